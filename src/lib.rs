@@ -1,1 +1,20 @@
-//! placeholder
+//! Wing-rock roll dynamics and moving-fuzzy sliding-mode control, in plain Rust (no FMI).
+//!
+//! - [`plant`]: the Nayfeh–Elzebda roll model, its aerodynamic table and a Dormand–Prince integrator.
+//! - [`fuzzy`]: the Gaussian grid fuzzy approximator with exact gradients.
+//! - [`controller`]: MF-SMC and the baselines (adaptive fuzzy SMC, classical SMC).
+//! - [`sim`]: the sampled-data closed loop the FMUs reproduce, and the open-loop run.
+//! - [`metrics`]: settling time, RMS, peak and chattering figures of SPEC §4.
+
+pub mod cases;
+pub mod controller;
+pub mod fuzzy;
+pub mod integrate;
+pub mod metrics;
+pub mod params;
+pub mod plant;
+pub mod sim;
+
+pub use controller::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
+pub use params::ParamError;
+pub use plant::{Aero, Plant, PlantError, PlantParams};

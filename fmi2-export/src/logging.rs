@@ -1,0 +1,144 @@
+//! Forwarding messages to the importer's `fmi2CallbackLogger`, filtered by log category.
+
+use std::ffi::{CStr, CString};
+use std::fmt;
+
+use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+
+use crate::Status;
+
+/// The log categories declared in `LogCategories`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    StatusWarning = 0,
+    StatusError = 1,
+    StatusFatal = 2,
+    All = 3,
+    Events = 4,
+}
+
+/// `(name, description)` of every category, indexed by `Category as usize`.
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    ("logStatusWarning", "Messages returned with status fmi2Warning"),
+    ("logStatusError", "Messages returned with status fmi2Error (always logged)"),
+    ("logStatusFatal", "Messages returned with status fmi2Fatal (always logged)"),
+    ("logAll", "All messages, including call traces"),
+    ("logEvents", "State-machine transitions and step results"),
+];
+
+impl Category {
+    const ALL: [Category; 5] = [
+        Category::StatusWarning,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::All,
+        Category::Events,
+    ];
+
+    /// Name as declared in the model description.
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self as usize].0
+    }
+
+    /// Name as a C string, for the logger callback.
+    pub fn c_name(self) -> &'static CStr {
+        [c"logStatusWarning", c"logStatusError", c"logStatusFatal", c"logAll", c"logEvents"][self as usize]
+    }
+
+    /// Look a category up by its name.
+    pub fn from_name(name: &[u8]) -> Option<Category> {
+        Self::ALL.into_iter().find(|c| c.name().as_bytes() == name)
+    }
+
+    /// Default category for a message returned with `status`.
+    pub fn for_status(status: Status) -> Category {
+        match status {
+            Status::Warning => Category::StatusWarning,
+            Status::Discard | Status::Error => Category::StatusError,
+            Status::Fatal => Category::StatusFatal,
+            Status::Ok | Status::Pending => Category::All,
+        }
+    }
+}
+
+/// Logger callback, its environment, the instance name and the category switches.
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; 5],
+}
+
+// SAFETY: the callback and environment belong to the importer, which must call the instance
+// from one thread at a time (FMI 2.0); moving the instance between threads is allowed.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    /// A logger for `instance_name`; all categories start as `logging_on`.
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Logger { callback, env, instance_name, enabled: [logging_on; 5] }
+    }
+
+    /// The instance name given at fmi2Instantiate.
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// Whether a non-error message in `category` would be forwarded.
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.callback.is_some() && (self.enabled[category as usize] || self.enabled[Category::All as usize])
+    }
+
+    /// Whether any category is on.
+    pub fn logging_on(&self) -> bool {
+        self.enabled.iter().any(|&e| e)
+    }
+
+    /// Switch every category on or off.
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled = [on; 5];
+    }
+
+    /// Switch one category on or off.
+    pub fn set(&mut self, category: Category, on: bool) {
+        self.enabled[category as usize] = on;
+    }
+
+    /// Log `args` with `status` in the default category for that status.
+    pub fn log(&self, status: Status, args: fmt::Arguments<'_>) {
+        self.log_in(status, Category::for_status(status), args);
+    }
+
+    /// Log in an explicit category. Error and fatal messages are always forwarded; others only
+    /// when their category (or logAll) is enabled. Formats (allocates) only when forwarding.
+    pub fn log_in(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
+        let always = matches!(status, Status::Error | Status::Fatal);
+        if always && self.callback.is_some() || self.is_enabled(category) {
+            emit(self.callback, self.env, &self.instance_name, status, category, args);
+        }
+    }
+}
+
+/// Call the variadic logger as `logger(env, name, status, category, "%s", message)`.
+pub(crate) fn emit(
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance_name: &CStr,
+    status: Status,
+    category: Category,
+    args: fmt::Arguments<'_>,
+) {
+    let Some(cb) = callback else { return };
+    let text = fmt::format(args).replace('\0', "\\0");
+    let msg = CString::new(text).unwrap_or_default();
+    // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
+    // message is passed as a "%s" argument, never as the format.
+    unsafe {
+        cb(env, instance_name.as_ptr(), status as u32, category.c_name().as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+    }
+}

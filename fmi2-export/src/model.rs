@@ -1,0 +1,206 @@
+//! The trait a model implements to be exported as an FMI 2.0 co-simulation slave.
+
+use crate::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};
+
+/// `DefaultExperiment` of the model description.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub tolerance: Option<f64>,
+}
+
+/// A co-simulation model: plain data plus a static variable table.
+pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
+    const MODEL_IDENTIFIER: &'static str;
+    const MODEL_NAME: &'static str;
+    /// Checked at fmi2Instantiate and written to the XML.
+    const GUID: &'static str;
+    const DESCRIPTION: &'static str;
+    const VARIABLES: &'static [Variable<Self>];
+    const UNITS: &'static [Unit];
+    const ENUMERATIONS: &'static [EnumerationType];
+    const DEFAULT_EXPERIMENT: DefaultExperiment;
+
+    /// At fmi2ExitInitializationMode: validate parameters and set the initial state from them.
+    /// `Err(message naming the parameter)` refuses initialization.
+    fn initialize(&mut self, start_time: f64) -> Result<(), String>;
+
+    /// Recompute outputs that depend on inputs/state at `time`. Called lazily by the layer.
+    /// Must not allocate.
+    fn update_outputs(&mut self, time: f64);
+
+    /// Advance from `time` to `time + step` with inputs held. `Err(message)` refuses the step.
+    /// Must not allocate.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+}
+
+/// Start value of a variable read from `M::default()`, for the XML.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// Read the current value of `v` from `model`.
+pub fn value_of<M>(v: &Variable<M>, model: &M) -> Value {
+    match v.access {
+        Access::Real { get, .. } => Value::Real(get(model)),
+        Access::Integer { get, .. } | Access::Enumeration { get, .. } => Value::Integer(get(model)),
+        Access::Boolean { get, .. } => Value::Boolean(get(model)),
+    }
+}
+
+/// Check the static description of `M` for consistency: unique names and value references
+/// (per base type), known units and enumeration types, legal causality/variability/initial
+/// combinations, setters where FMI lets the importer set, `depends_on` naming inputs, start
+/// values inside `[min, max]` and among the enumeration items.
+pub fn validate_table<M: Model>() -> Result<(), String> {
+    let vars = M::VARIABLES;
+    if M::MODEL_IDENTIFIER.is_empty() || M::GUID.is_empty() {
+        return Err("MODEL_IDENTIFIER and GUID must not be empty".into());
+    }
+    for (i, u) in M::UNITS.iter().enumerate() {
+        if M::UNITS[..i].iter().any(|o| o.name == u.name) {
+            return Err(format!("duplicate unit '{}'", u.name));
+        }
+        if !(u.factor.is_finite() && u.factor != 0.0) {
+            return Err(format!("unit '{}': factor must be finite and nonzero", u.name));
+        }
+    }
+    for (i, e) in M::ENUMERATIONS.iter().enumerate() {
+        if M::ENUMERATIONS[..i].iter().any(|o| o.name == e.name) {
+            return Err(format!("duplicate enumeration type '{}'", e.name));
+        }
+        if e.items.is_empty() {
+            return Err(format!("enumeration type '{}' has no items", e.name));
+        }
+        for (j, it) in e.items.iter().enumerate() {
+            if e.items[..j].iter().any(|o| o.value == it.value || o.name == it.name) {
+                return Err(format!("enumeration type '{}': duplicate item '{}'", e.name, it.name));
+            }
+        }
+    }
+    let default = M::default();
+    for (i, v) in vars.iter().enumerate() {
+        let err = |msg: &str| Err(format!("variable '{}' (vr {}): {msg}", v.name, v.value_reference));
+        if v.name.is_empty() {
+            return Err(format!("variable #{} has an empty name", i + 1));
+        }
+        if vars[..i].iter().any(|o| o.name == v.name) {
+            return err("duplicate name");
+        }
+        if vars[..i].iter().any(|o| o.value_reference == v.value_reference && o.base_type() == v.base_type()) {
+            return err("duplicate value reference for this base type");
+        }
+        use Causality as C;
+        use Variability as V;
+        let combo_ok = match v.causality {
+            C::Parameter | C::CalculatedParameter => matches!(v.variability, V::Fixed | V::Tunable),
+            C::Input => matches!(v.variability, V::Discrete | V::Continuous),
+            C::Output => matches!(v.variability, V::Constant | V::Discrete | V::Continuous),
+            C::Local => true,
+            C::Independent => v.variability == V::Continuous && v.base_type() == BaseType::Real,
+        };
+        if !combo_ok {
+            return err("illegal causality/variability combination");
+        }
+        if v.variability == V::Continuous && v.base_type() != BaseType::Real {
+            return err("only Real variables can be continuous");
+        }
+        if let Some(init) = v.initial {
+            let allowed: &[Initial] = match (v.causality, v.variability) {
+                (C::Input | C::Independent, _) => &[],
+                (C::Parameter, _) | (_, V::Constant) => &[Initial::Exact],
+                (C::CalculatedParameter, _) | (C::Local, V::Fixed | V::Tunable) => {
+                    &[Initial::Approx, Initial::Calculated]
+                }
+                _ => &[Initial::Exact, Initial::Approx, Initial::Calculated],
+            };
+            if !allowed.contains(&init) {
+                return err("initial attribute not allowed for this causality/variability");
+            }
+        }
+        let needs_setter = matches!(v.causality, C::Input | C::Parameter);
+        if needs_setter && !v.access.has_setter() {
+            return err("inputs and parameters need a setter");
+        }
+        if v.unit.is_some() && v.base_type() != BaseType::Real {
+            return err("unit on a non-Real variable");
+        }
+        if let Some(u) = v.unit {
+            if !M::UNITS.iter().any(|d| d.name == u) {
+                return err(&format!("unknown unit '{u}'"));
+            }
+        }
+        let enum_type = match v.access {
+            Access::Enumeration { type_name, .. } => match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
+                Some(e) => Some(e),
+                None => return err(&format!("unknown enumeration type '{type_name}'")),
+            },
+            _ => None,
+        };
+        for b in [v.min, v.max].into_iter().flatten() {
+            if b.is_nan() {
+                return err("min/max is NaN");
+            }
+            if v.base_type() == BaseType::Boolean {
+                return err("min/max on a Boolean variable");
+            }
+            if v.base_type() == BaseType::Integer && (b.fract() != 0.0 || b.abs() > i32::MAX as f64) {
+                return err("min/max of an Integer/Enumeration must be an i32");
+            }
+        }
+        if let (Some(lo), Some(hi)) = (v.min, v.max) {
+            if lo > hi {
+                return err("min > max");
+            }
+        }
+        if v.has_start() {
+            let x = match value_of(v, &default) {
+                Value::Real(x) if !x.is_finite() => return err("start value is not finite"),
+                Value::Real(x) => Some(x),
+                Value::Integer(k) => {
+                    if let Some(e) = enum_type {
+                        if !e.contains(k) {
+                            return err(&format!("start value {k} is not an item of '{}'", e.name));
+                        }
+                    }
+                    Some(k as f64)
+                }
+                Value::Boolean(_) => None,
+            };
+            if let Some(x) = x {
+                if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
+                    return err("start value outside [min, max]");
+                }
+            }
+        }
+        if !v.depends_on.is_empty() && v.causality != C::Output {
+            return err("depends_on is only meaningful for outputs");
+        }
+        for (k, &d) in v.depends_on.iter().enumerate() {
+            if v.depends_on[..k].contains(&d) {
+                return err(&format!("depends_on lists vr {d} twice"));
+            }
+            input_index::<M>(d).map_err(|m| format!("variable '{}': {m}", v.name))?;
+        }
+    }
+    Ok(())
+}
+
+/// 0-based index in `M::VARIABLES` of the unique input with value reference `vr`.
+pub(crate) fn input_index<M: Model>(vr: u32) -> Result<usize, String> {
+    let mut found = None;
+    for (i, v) in M::VARIABLES.iter().enumerate() {
+        if v.value_reference == vr && v.causality == Causality::Input {
+            if found.is_some() {
+                return Err(format!("depends_on vr {vr} is ambiguous (several inputs with that vr)"));
+            }
+            found = Some(i);
+        }
+    }
+    found.ok_or_else(|| format!("depends_on vr {vr} is not an input"))
+}

@@ -1,0 +1,388 @@
+//! Declarative variable tables: what a model exposes through FMI and how to reach it.
+
+/// FMI 2.0 `causality` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// FMI 2.0 `variability` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+impl Causality {
+    /// Attribute value in modelDescription.xml.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+impl Variability {
+    /// Attribute value in modelDescription.xml.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+impl Initial {
+    /// Attribute value in modelDescription.xml.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// Typed accessors into the model struct; non-capturing closures coerce to these fn pointers.
+pub enum Access<M: 'static> {
+    Real {
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+    },
+    Integer {
+        get: fn(&M) -> i32,
+        set: Option<fn(&mut M, i32)>,
+    },
+    Boolean {
+        get: fn(&M) -> bool,
+        set: Option<fn(&mut M, bool)>,
+    },
+    /// Enumeration variable; `type_name` refers to an entry of `Model::ENUMERATIONS`. Get/set as fmi2Integer.
+    Enumeration {
+        type_name: &'static str,
+        get: fn(&M) -> i32,
+        set: Option<fn(&mut M, i32)>,
+    },
+}
+
+// Manual impls: derives would needlessly require `M: Clone`.
+impl<M> Clone for Access<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Access<M> {}
+
+/// The FMI base type a variable is accessed with (Enumeration goes through fmi2Integer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl<M> Access<M> {
+    /// The fmi2Get/Set function family this variable belongs to.
+    pub const fn base_type(&self) -> BaseType {
+        match self {
+            Access::Real { .. } => BaseType::Real,
+            Access::Integer { .. } | Access::Enumeration { .. } => BaseType::Integer,
+            Access::Boolean { .. } => BaseType::Boolean,
+        }
+    }
+
+    /// Whether a setter is present.
+    pub const fn has_setter(&self) -> bool {
+        match self {
+            Access::Real { set, .. } => set.is_some(),
+            Access::Integer { set, .. } | Access::Enumeration { set, .. } => set.is_some(),
+            Access::Boolean { set, .. } => set.is_some(),
+        }
+    }
+
+    /// XML element name of the type child of `ScalarVariable`.
+    pub const fn element_name(&self) -> &'static str {
+        match self {
+            Access::Real { .. } => "Real",
+            Access::Integer { .. } => "Integer",
+            Access::Boolean { .. } => "Boolean",
+            Access::Enumeration { .. } => "Enumeration",
+        }
+    }
+}
+
+/// One entry of a model's variable table (`Model::VARIABLES`).
+pub struct Variable<M: 'static> {
+    /// FMI structured names allowed, e.g. `"theta[1]"`, `"c[2,1]"`.
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None` = FMI default for the causality/variability combination.
+    pub initial: Option<Initial>,
+    /// Real only; must name an entry of `Model::UNITS`.
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// For outputs: value references of the inputs this output depends on directly.
+    /// Empty = no direct feedthrough.
+    pub depends_on: &'static [u32],
+    pub access: Access<M>,
+}
+
+impl<M> Clone for Variable<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Variable<M> {}
+
+impl<M> Variable<M> {
+    const fn new(name: &'static str, vr: u32, description: &'static str, variability: Variability, access: Access<M>) -> Self {
+        Variable {
+            name,
+            value_reference: vr,
+            description,
+            causality: Causality::Local,
+            variability,
+            initial: None,
+            unit: None,
+            min: None,
+            max: None,
+            depends_on: &[],
+            access,
+        }
+    }
+
+    /// A read-only continuous Real local; refine with the builder methods.
+    pub const fn real(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> f64) -> Self {
+        Self::new(name, vr, description, Variability::Continuous, Access::Real { get, set: None })
+    }
+
+    /// A read-only discrete Integer local.
+    pub const fn integer(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> i32) -> Self {
+        Self::new(name, vr, description, Variability::Discrete, Access::Integer { get, set: None })
+    }
+
+    /// A read-only discrete Boolean local.
+    pub const fn boolean(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> bool) -> Self {
+        Self::new(name, vr, description, Variability::Discrete, Access::Boolean { get, set: None })
+    }
+
+    /// A read-only discrete Enumeration local of type `type_name` (an entry of `Model::ENUMERATIONS`).
+    pub const fn enumeration(
+        name: &'static str,
+        vr: u32,
+        description: &'static str,
+        type_name: &'static str,
+        get: fn(&M) -> i32,
+    ) -> Self {
+        Self::new(name, vr, description, Variability::Discrete, Access::Enumeration { type_name, get, set: None })
+    }
+
+    /// Attach a setter to a Real variable (compile-time panic on other types when used in a const).
+    pub const fn set_real(mut self, f: fn(&mut M, f64)) -> Self {
+        match &mut self.access {
+            Access::Real { set, .. } => *set = Some(f),
+            _ => panic!("set_real on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Attach a setter to an Integer or Enumeration variable.
+    pub const fn set_integer(mut self, f: fn(&mut M, i32)) -> Self {
+        match &mut self.access {
+            Access::Integer { set, .. } | Access::Enumeration { set, .. } => *set = Some(f),
+            _ => panic!("set_integer on a non-Integer/Enumeration variable"),
+        }
+        self
+    }
+
+    /// Attach a setter to a Boolean variable.
+    pub const fn set_boolean(mut self, f: fn(&mut M, bool)) -> Self {
+        match &mut self.access {
+            Access::Boolean { set, .. } => *set = Some(f),
+            _ => panic!("set_boolean on a non-Boolean variable"),
+        }
+        self
+    }
+
+    /// Causality input (variability stays continuous for Real, discrete otherwise). Needs a setter.
+    pub const fn input(mut self) -> Self {
+        self.causality = Causality::Input;
+        self
+    }
+
+    /// Causality output.
+    pub const fn output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self
+    }
+
+    /// Causality parameter, variability fixed. Needs a setter.
+    pub const fn parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self
+    }
+
+    /// Causality parameter, variability tunable (settable between steps). Needs a setter.
+    pub const fn tunable_parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Causality calculatedParameter, variability fixed (computed in `Model::initialize`).
+    pub const fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self
+    }
+
+    /// Causality independent (the time variable; Real, continuous).
+    pub const fn independent(mut self) -> Self {
+        self.causality = Causality::Independent;
+        self.variability = Variability::Continuous;
+        self
+    }
+
+    /// Override the causality.
+    pub const fn causality(mut self, c: Causality) -> Self {
+        self.causality = c;
+        self
+    }
+
+    /// Override the variability.
+    pub const fn variability(mut self, v: Variability) -> Self {
+        self.variability = v;
+        self
+    }
+
+    /// Set the `initial` attribute explicitly.
+    pub const fn initial(mut self, i: Initial) -> Self {
+        self.initial = Some(i);
+        self
+    }
+
+    /// Unit (Real only); must name an entry of `Model::UNITS`.
+    pub const fn unit(mut self, u: &'static str) -> Self {
+        self.unit = Some(u);
+        self
+    }
+
+    /// Minimum value (also enforced by nothing but the importer; documented in the XML).
+    pub const fn min(mut self, v: f64) -> Self {
+        self.min = Some(v);
+        self
+    }
+
+    /// Maximum value (documented in the XML).
+    pub const fn max(mut self, v: f64) -> Self {
+        self.max = Some(v);
+        self
+    }
+
+    /// Outputs: value references of the inputs this output depends on directly.
+    pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
+        self.depends_on = vrs;
+        self
+    }
+
+    /// The base type used by fmi2Get/Set.
+    pub const fn base_type(&self) -> BaseType {
+        self.access.base_type()
+    }
+
+    /// `initial` after applying the FMI 2.0 defaults for the causality/variability combination
+    /// (`None` where the attribute is not allowed: inputs and the independent variable).
+    pub const fn effective_initial(&self) -> Option<Initial> {
+        if let Some(i) = self.initial {
+            return Some(i);
+        }
+        match (self.causality, self.variability) {
+            (Causality::Input, _) | (Causality::Independent, _) => None,
+            (Causality::Parameter, _) => Some(Initial::Exact),
+            (_, Variability::Constant) => Some(Initial::Exact),
+            (Causality::CalculatedParameter, _) => Some(Initial::Calculated),
+            (Causality::Local, Variability::Fixed | Variability::Tunable) => Some(Initial::Calculated),
+            (Causality::Output | Causality::Local, _) => Some(Initial::Calculated),
+        }
+    }
+
+    /// Whether the XML carries a `start` attribute (and the variable has a meaningful start value).
+    pub const fn has_start(&self) -> bool {
+        match self.effective_initial() {
+            Some(Initial::Exact) | Some(Initial::Approx) => true,
+            Some(Initial::Calculated) => false,
+            None => matches!(self.causality, Causality::Input),
+        }
+    }
+}
+
+/// A unit definition (`UnitDefinitions/Unit` with its `BaseUnit`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unit {
+    pub name: &'static str,
+    /// Exponent of the SI base unit "rad".
+    pub rad: i32,
+    /// Exponent of the SI base unit "s".
+    pub s: i32,
+    /// value in SI = factor * value in this unit.
+    pub factor: f64,
+}
+
+impl Unit {
+    /// A unit with the given exponents and factor 1.
+    pub const fn new(name: &'static str, rad: i32, s: i32) -> Self {
+        Unit { name, rad, s, factor: 1.0 }
+    }
+}
+
+/// An enumeration type (`TypeDefinitions/SimpleType/Enumeration`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EnumerationType {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub items: &'static [EnumerationItem],
+}
+
+/// One item of an [`EnumerationType`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EnumerationItem {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
+}
+
+impl EnumerationType {
+    /// Whether `value` is one of the items.
+    pub fn contains(&self, value: i32) -> bool {
+        self.items.iter().any(|i| i.value == value)
+    }
+}

@@ -1,0 +1,314 @@
+//! `wingrock`: run the wing-rock closed loop, the open-loop plant, or the paper's study, in Rust.
+
+use std::{fs, io::Write, path::PathBuf, process::ExitCode, time::Instant};
+
+use clap::{Args, Parser, Subcommand};
+use wingrock::{
+    cases::paper_cases,
+    fuzzy::default_centres,
+    metrics::RunMetrics,
+    sim::{open_loop, simulate, Grid, Sample, SimError},
+    Aero, Algorithm, ControllerParams, PlantParams,
+};
+
+#[derive(Parser)]
+#[command(version, about = "Wing-rock roll plant and moving-fuzzy sliding-mode control (no FMI involved)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Closed loop with the FMUs' sampled-data semantics; writes t,phi,p,u,e1,e2,s,f,f_hat.
+    Simulate {
+        #[command(flatten)]
+        plant: PlantArgs,
+        #[command(flatten)]
+        controller: ControllerArgs,
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// The plant alone with u = 0 (e.g. the limit cycles); writes t,phi,p,f.
+    OpenLoop {
+        #[command(flatten)]
+        plant: PlantArgs,
+        #[command(flatten)]
+        run: RunArgs,
+    },
+    /// The paper's six cases with all three algorithms: prints SPEC §4's figures, writes CSVs.
+    Cases {
+        /// Folder for `<case>_<algorithm>.csv`.
+        #[arg(long, default_value = "results/rust")]
+        out_dir: PathBuf,
+        /// Communication step (s).
+        #[arg(long, default_value_t = 1e-3)]
+        step: f64,
+        /// Stop time (s).
+        #[arg(long, default_value_t = 20.0)]
+        stop: f64,
+    },
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Communication step (s).
+    #[arg(long, default_value_t = 1e-3)]
+    step: f64,
+    /// Stop time (s).
+    #[arg(long, default_value_t = 20.0)]
+    stop: f64,
+    /// Output CSV file ("-" for standard output).
+    #[arg(long, default_value = "-")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+#[command(next_help_heading = "Plant (SPEC §1)")]
+struct PlantArgs {
+    /// Angle of attack (deg): 15, 21.5, 25 are the table rows, linear in between.
+    #[arg(long, default_value_t = Aero::default().alpha)]
+    alpha: f64,
+    /// Use --a1..--a5 instead of the table.
+    #[arg(long)]
+    custom_coefficients: bool,
+    #[arg(long, default_value_t = Aero::default().a[0], allow_negative_numbers = true)]
+    a1: f64,
+    #[arg(long, default_value_t = Aero::default().a[1], allow_negative_numbers = true)]
+    a2: f64,
+    #[arg(long, default_value_t = Aero::default().a[2], allow_negative_numbers = true)]
+    a3: f64,
+    #[arg(long, default_value_t = Aero::default().a[3], allow_negative_numbers = true)]
+    a4: f64,
+    #[arg(long, default_value_t = Aero::default().a[4], allow_negative_numbers = true)]
+    a5: f64,
+    /// C = rho U S b / 2 Ixx.
+    #[arg(long = "C", default_value_t = Aero::default().c)]
+    c: f64,
+    /// Damping D in mu1 = C a2 - D.
+    #[arg(long = "D", default_value_t = Aero::default().d, allow_negative_numbers = true)]
+    d: f64,
+    /// Disturbance amplitude (rad/s^2) of Ad cos(omega_d t).
+    #[arg(long = "Ad", default_value_t = PlantParams::default().ad, allow_negative_numbers = true)]
+    ad: f64,
+    /// Disturbance frequency (rad/s).
+    #[arg(long, default_value_t = PlantParams::default().omega_d, allow_negative_numbers = true)]
+    omega_d: f64,
+    /// Initial roll angle (rad).
+    #[arg(long, default_value_t = PlantParams::default().phi0, allow_negative_numbers = true)]
+    phi0: f64,
+    /// Initial roll rate (rad/s).
+    #[arg(long, default_value_t = PlantParams::default().p0, allow_negative_numbers = true)]
+    p0: f64,
+}
+
+impl PlantArgs {
+    fn params(&self) -> PlantParams {
+        PlantParams {
+            aero: Aero {
+                alpha: self.alpha,
+                custom_coefficients: self.custom_coefficients,
+                a: [self.a1, self.a2, self.a3, self.a4, self.a5],
+                c: self.c,
+                d: self.d,
+            },
+            ad: self.ad,
+            omega_d: self.omega_d,
+            phi0: self.phi0,
+            p0: self.p0,
+        }
+    }
+}
+
+fn defaults() -> ControllerParams {
+    ControllerParams::default()
+}
+
+#[derive(Args)]
+#[command(next_help_heading = "Controller (SPEC §2)")]
+struct ControllerArgs {
+    /// mfsmc (moving-fuzzy SMC), afsmc (fixed fuzzy sets), smc (true model).
+    #[arg(long, default_value_t = defaults().algorithm)]
+    algorithm: Algorithm,
+    /// Surface s = k1 e2 + k2 e1.
+    #[arg(long, default_value_t = defaults().k1, allow_negative_numbers = true)]
+    k1: f64,
+    #[arg(long, default_value_t = defaults().k2, allow_negative_numbers = true)]
+    k2: f64,
+    /// Adaptation gain of theta.
+    #[arg(long, default_value_t = defaults().gamma_f, allow_negative_numbers = true)]
+    gamma_f: f64,
+    /// Adaptation gain of the centres.
+    #[arg(long, default_value_t = defaults().gamma_c, allow_negative_numbers = true)]
+    gamma_c: f64,
+    /// Adaptation gain of the widths.
+    #[arg(long, default_value_t = defaults().gamma_sigma, allow_negative_numbers = true)]
+    gamma_sigma: f64,
+    /// Adaptation gain of kp, ki.
+    #[arg(long, default_value_t = defaults().gamma_pi, allow_negative_numbers = true)]
+    gamma_pi: f64,
+    /// Projection bound on |theta|.
+    #[arg(long = "M-f", alias = "m-f", default_value_t = defaults().m_f, allow_negative_numbers = true)]
+    m_f: f64,
+    /// Projection bound on |c|.
+    #[arg(long = "M-c", alias = "m-c", default_value_t = defaults().m_c, allow_negative_numbers = true)]
+    m_c: f64,
+    /// Lower bound of the widths.
+    #[arg(long, default_value_t = defaults().sigma_min, allow_negative_numbers = true)]
+    sigma_min: f64,
+    /// Upper bound of the widths.
+    #[arg(long, default_value_t = defaults().sigma_max, allow_negative_numbers = true)]
+    sigma_max: f64,
+    /// Gaussian sets per input (m; m^2 rules). The FMU uses 2.
+    #[arg(long, default_value_t = defaults().sets)]
+    sets: usize,
+    /// Initial centres, 2m comma-separated values: phi's sets, then p's [default: evenly on -1..1].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    c0: Option<Vec<f64>>,
+    /// Initial widths, 2m comma-separated values [default: all 1].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    sigma0: Option<Vec<f64>>,
+    /// Initial PI gains.
+    #[arg(long, default_value_t = defaults().kp0, allow_negative_numbers = true)]
+    kp0: f64,
+    #[arg(long, default_value_t = defaults().ki0, allow_negative_numbers = true)]
+    ki0: f64,
+    /// Linear reaching gain of smc/afsmc.
+    #[arg(long = "K", default_value_t = defaults().k_gain, allow_negative_numbers = true)]
+    k_gain: f64,
+    /// Switching gain of smc/afsmc.
+    #[arg(long, default_value_t = defaults().eta, allow_negative_numbers = true)]
+    eta: f64,
+    /// Boundary layer of sat(s/Phi); 0 = sign.
+    #[arg(long = "Phi", default_value_t = defaults().phi_boundary, allow_negative_numbers = true)]
+    phi_boundary: f64,
+    /// Actuator limit |u| <= u_max (rad/s^2); 0 = none.
+    #[arg(long, default_value_t = defaults().u_max, allow_negative_numbers = true)]
+    u_max: f64,
+    /// Angle of attack (deg) of the model smc cancels.
+    #[arg(long, default_value_t = defaults().model.alpha)]
+    model_alpha: f64,
+    /// Reference amplitude A (rad) of phi_d = A sin(Omega t + psi).
+    #[arg(long, default_value_t = defaults().ref_amplitude, allow_negative_numbers = true)]
+    ref_amplitude: f64,
+    /// Reference frequency Omega (rad/s).
+    #[arg(long, default_value_t = defaults().ref_omega, allow_negative_numbers = true)]
+    ref_omega: f64,
+    /// Reference phase psi (rad).
+    #[arg(long, default_value_t = defaults().ref_phase, allow_negative_numbers = true)]
+    ref_phase: f64,
+}
+
+impl ControllerArgs {
+    fn params(&self) -> ControllerParams {
+        let base = ControllerParams::with_sets(self.sets);
+        ControllerParams {
+            algorithm: self.algorithm,
+            k1: self.k1,
+            k2: self.k2,
+            gamma_f: self.gamma_f,
+            gamma_c: self.gamma_c,
+            gamma_sigma: self.gamma_sigma,
+            gamma_pi: self.gamma_pi,
+            m_f: self.m_f,
+            m_c: self.m_c,
+            sigma_min: self.sigma_min,
+            sigma_max: self.sigma_max,
+            sets: self.sets,
+            c0: self.c0.clone().unwrap_or_else(|| default_centres(self.sets.max(2))),
+            sigma0: self.sigma0.clone().unwrap_or(base.sigma0),
+            kp0: self.kp0,
+            ki0: self.ki0,
+            k_gain: self.k_gain,
+            eta: self.eta,
+            phi_boundary: self.phi_boundary,
+            u_max: self.u_max,
+            model: Aero { alpha: self.model_alpha, ..Aero::default() },
+            external_reference: false,
+            ref_amplitude: self.ref_amplitude,
+            ref_omega: self.ref_omega,
+            ref_phase: self.ref_phase,
+        }
+    }
+}
+
+fn write_csv(path: &PathBuf, header: &str, rows: impl Iterator<Item = String>) -> std::io::Result<()> {
+    let mut text = String::from(header);
+    text.push('\n');
+    for row in rows {
+        text.push_str(&row);
+        text.push('\n');
+    }
+    if path.as_os_str() == "-" {
+        std::io::stdout().write_all(text.as_bytes())
+    } else {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            fs::create_dir_all(dir)?;
+        }
+        fs::write(path, text)
+    }
+}
+
+fn fmt_time(t: Option<f64>) -> String {
+    t.map_or("never".into(), |t| format!("{t:.3}"))
+}
+
+fn run_cases(out_dir: &PathBuf, grid: Grid) -> Result<(), String> {
+    let start = Instant::now();
+    println!(
+        "| case | algorithm | settle e1 (s) | settle e2 (s) | RMS e1 10-20 s (rad) | peak abs(u) (rad/s2) | chattering | max abs(f - f_hat), 2nd half |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for case in paper_cases() {
+        for algorithm in Algorithm::ALL {
+            let controller = ControllerParams { algorithm, ..ControllerParams::default() };
+            let samples = simulate(&case.plant, &controller, grid).map_err(|e| format!("{}: {e}", case.name))?;
+            let m = RunMetrics::of(&samples);
+            println!(
+                "| {} | {} | {} | {} | {:.3e} | {:.1} | {:.1} | {:.3} |",
+                case.name,
+                algorithm,
+                fmt_time(m.settling_position),
+                fmt_time(m.settling_velocity),
+                m.rms_e1,
+                m.peak_u,
+                m.chattering,
+                m.max_approx_error
+            );
+            let path = out_dir.join(format!("{}_{}.csv", case.name, algorithm));
+            write_csv(&path, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row)).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+    }
+    eprintln!("study: 18 runs in {:.2} s, CSVs in {}", start.elapsed().as_secs_f64(), out_dir.display());
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Simulate { plant, controller, run } => {
+            let grid = Grid { step: run.step, stop: run.stop };
+            let samples = simulate(&plant.params(), &controller.params(), grid).map_err(|e| e.to_string())?;
+            write_csv(&run.out, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row)).map_err(|e| e.to_string())
+        }
+        Command::OpenLoop { plant, run } => {
+            let grid = Grid { step: run.step, stop: run.stop };
+            let samples = open_loop(&plant.params(), grid).map_err(|e| match e {
+                SimError::Plant { error, completed } => format!("{error} (after {completed} samples)"),
+                e => e.to_string(),
+            })?;
+            let rows = samples.iter().map(|s| format!("{:e},{:e},{:e},{:e}", s.t, s.phi, s.p, s.f));
+            write_csv(&run.out, "t,phi,p,f", rows).map_err(|e| e.to_string())
+        }
+        Command::Cases { out_dir, step, stop } => run_cases(&out_dir, Grid { step, stop }),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

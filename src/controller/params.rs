@@ -1,0 +1,251 @@
+//! Controller parameters (SPEC §2, §5) and their validation.
+
+use serde::{Deserialize, Serialize};
+use std::{fmt, str::FromStr};
+
+use crate::fuzzy::{default_centres, INPUTS};
+use crate::params::{finite, non_negative, positive, ParamError};
+use crate::plant::Aero;
+
+/// Which control law runs (the FMU's `Algorithm` enumeration, items numbered from 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Algorithm {
+    /// Moving-fuzzy SMC: θ, centres and widths adapt, adaptive PI reaching term.
+    Mfsmc = 1,
+    /// Adaptive fuzzy SMC with fixed membership functions and a saturated switching term.
+    Afsmc = 2,
+    /// Classical SMC with the true model and a saturated switching term.
+    Smc = 3,
+}
+
+impl Algorithm {
+    pub const ALL: [Algorithm; 3] = [Algorithm::Mfsmc, Algorithm::Afsmc, Algorithm::Smc];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Mfsmc => "mfsmc",
+            Algorithm::Afsmc => "afsmc",
+            Algorithm::Smc => "smc",
+        }
+    }
+
+    /// The algorithm with FMI enumeration value `value` (1, 2, 3).
+    pub fn from_value(value: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| *a as i32 == value)
+    }
+}
+
+impl fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("unknown algorithm `{s}` (expected mfsmc, afsmc or smc)"))
+    }
+}
+
+/// All controller parameters with SPEC §2's defaults. Names follow the FMU variables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerParams {
+    pub algorithm: Algorithm,
+    /// Sliding surface s = k1·e2 + k2·e1.
+    pub k1: f64,
+    pub k2: f64,
+    /// Adaptation gains of θ, centres, widths and the PI gains.
+    pub gamma_f: f64,
+    pub gamma_c: f64,
+    pub gamma_sigma: f64,
+    pub gamma_pi: f64,
+    /// Projection bounds: ‖θ‖ ≤ M_f, |c| ≤ M_c, σ in [sigma_min, sigma_max].
+    pub m_f: f64,
+    pub m_c: f64,
+    pub sigma_min: f64,
+    pub sigma_max: f64,
+    /// Gaussian sets per input (m ≥ 2; m² rules).
+    pub sets: usize,
+    /// Initial centres and widths, `[i·m + j]` for set j of input i (i = 0: φ, i = 1: p).
+    pub c0: Vec<f64>,
+    pub sigma0: Vec<f64>,
+    /// Initial PI gains.
+    pub kp0: f64,
+    pub ki0: f64,
+    /// Switching term (K·s + η·sat(s/Φ))/k1 of `smc` and `afsmc`; Φ = 0 is the pure sign.
+    pub k_gain: f64,
+    pub eta: f64,
+    pub phi_boundary: f64,
+    /// Actuator limit |u| ≤ u_max (rad/s²); 0 = none.
+    pub u_max: f64,
+    /// The "true model" `smc` cancels.
+    pub model: Aero,
+    /// Use the reference inputs instead of φd = A·sin(Ω·t + ψ).
+    pub external_reference: bool,
+    pub ref_amplitude: f64,
+    pub ref_omega: f64,
+    pub ref_phase: f64,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        Self::with_sets(2)
+    }
+}
+
+impl ControllerParams {
+    /// Defaults with `m` sets per input: centres evenly spaced on [−1, 1], widths 1.
+    pub fn with_sets(m: usize) -> Self {
+        Self {
+            algorithm: Algorithm::Mfsmc,
+            k1: 1.0,
+            k2: 60.0,
+            gamma_f: 10.0,
+            gamma_c: 0.5,
+            gamma_sigma: 0.5,
+            gamma_pi: 0.3,
+            m_f: 10.0,
+            m_c: 5.0,
+            sigma_min: 0.05,
+            sigma_max: 10.0,
+            sets: m,
+            c0: default_centres(m.max(2)),
+            sigma0: vec![1.0; INPUTS * m.max(2)],
+            kp0: 0.0,
+            ki0: 0.0,
+            k_gain: 20.0,
+            eta: 1.5,
+            phi_boundary: 0.05,
+            u_max: 0.0,
+            model: Aero::default(),
+            external_reference: false,
+            ref_amplitude: 1.0,
+            ref_omega: 1.0,
+            ref_phase: 0.0,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("k1", self.k1)?;
+        positive("k2", self.k2)?;
+        for (name, v) in [
+            ("gamma_f", self.gamma_f),
+            ("gamma_c", self.gamma_c),
+            ("gamma_sigma", self.gamma_sigma),
+            ("gamma_pi", self.gamma_pi),
+            ("K", self.k_gain),
+            ("eta", self.eta),
+            ("Phi", self.phi_boundary),
+            ("u_max", self.u_max),
+        ] {
+            non_negative(name, v)?;
+        }
+        positive("M_f", self.m_f)?;
+        positive("M_c", self.m_c)?;
+        positive("sigma_min", self.sigma_min)?;
+        positive("sigma_max", self.sigma_max)?;
+        if self.sigma_min >= self.sigma_max {
+            return Err(ParamError::new(
+                "sigma_min",
+                format!("must be below sigma_max (got {} >= {})", self.sigma_min, self.sigma_max),
+            ));
+        }
+        if self.sets < 2 {
+            return Err(ParamError::new("sets", format!("need at least 2 sets per input (got {})", self.sets)));
+        }
+        let n = INPUTS * self.sets;
+        for (name, v) in [("c0", &self.c0), ("sigma0", &self.sigma0)] {
+            if v.len() != n {
+                return Err(ParamError::new(name, format!("needs {n} values (2 inputs x {} sets), got {}", self.sets, v.len())));
+            }
+        }
+        for k in 0..n {
+            let name = |base: &str| format!("{base}[{},{}]", k / self.sets + 1, k % self.sets + 1);
+            let (c, s) = (self.c0[k], self.sigma0[k]);
+            if !c.is_finite() || c.abs() > self.m_c {
+                return Err(ParamError::new(name("c0"), format!("must be finite with |c| <= M_c = {} (got {c})", self.m_c)));
+            }
+            if !(self.sigma_min..=self.sigma_max).contains(&s) {
+                return Err(ParamError::new(
+                    name("sigma0"),
+                    format!("must lie in [sigma_min, sigma_max] = [{}, {}] (got {s})", self.sigma_min, self.sigma_max),
+                ));
+            }
+        }
+        finite("kp0", self.kp0)?;
+        finite("ki0", self.ki0)?;
+        finite("ref_amplitude", self.ref_amplitude)?;
+        finite("ref_omega", self.ref_omega)?;
+        finite("ref_phase", self.ref_phase)?;
+        if self.algorithm == Algorithm::Smc {
+            self.model
+                .validate()
+                .map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rejected(change: impl FnOnce(&mut ControllerParams)) -> String {
+        let mut p = ControllerParams::default();
+        change(&mut p);
+        p.validate().expect_err("should be rejected").name
+    }
+
+    #[test]
+    fn defaults_are_valid() {
+        ControllerParams::default().validate().unwrap();
+        ControllerParams::with_sets(5).validate().unwrap();
+    }
+
+    #[test]
+    fn each_rule_names_its_parameter() {
+        assert_eq!(rejected(|p| p.k1 = 0.0), "k1");
+        assert_eq!(rejected(|p| p.k2 = -1.0), "k2");
+        assert_eq!(rejected(|p| p.gamma_f = -0.1), "gamma_f");
+        assert_eq!(rejected(|p| p.gamma_c = f64::NAN), "gamma_c");
+        assert_eq!(rejected(|p| p.gamma_sigma = -1.0), "gamma_sigma");
+        assert_eq!(rejected(|p| p.gamma_pi = f64::INFINITY), "gamma_pi");
+        assert_eq!(rejected(|p| p.m_f = 0.0), "M_f");
+        assert_eq!(rejected(|p| p.m_c = -2.0), "M_c");
+        assert_eq!(rejected(|p| p.sigma_min = 0.0), "sigma_min");
+        assert_eq!(rejected(|p| p.sigma_min = 20.0), "sigma_min");
+        assert_eq!(rejected(|p| p.sigma_max = f64::NAN), "sigma_max");
+        assert_eq!(rejected(|p| p.sets = 1), "sets");
+        assert_eq!(rejected(|p| { p.c0.pop(); }), "c0");
+        assert_eq!(rejected(|p| p.c0[3] = 7.0), "c0[2,2]");
+        assert_eq!(rejected(|p| p.sigma0[1] = 0.0), "sigma0[1,2]");
+        assert_eq!(rejected(|p| p.sigma0[2] = -1.0), "sigma0[2,1]");
+        assert_eq!(rejected(|p| p.k_gain = -1.0), "K");
+        assert_eq!(rejected(|p| p.eta = -1.0), "eta");
+        assert_eq!(rejected(|p| p.phi_boundary = -0.1), "Phi");
+        assert_eq!(rejected(|p| p.u_max = -5.0), "u_max");
+        assert_eq!(rejected(|p| p.kp0 = f64::NAN), "kp0");
+        assert_eq!(rejected(|p| p.ref_omega = f64::NEG_INFINITY), "ref_omega");
+        assert_eq!(
+            rejected(|p| {
+                p.algorithm = Algorithm::Smc;
+                p.model.alpha = 40.0
+            }),
+            "model_alpha"
+        );
+    }
+
+    #[test]
+    fn algorithm_names_round_trip() {
+        for a in Algorithm::ALL {
+            assert_eq!(a.name().parse::<Algorithm>().unwrap(), a);
+            assert_eq!(Algorithm::from_value(a as i32), Some(a));
+        }
+        assert!("sign".parse::<Algorithm>().is_err());
+        assert_eq!(Algorithm::from_value(0), None);
+    }
+}

@@ -1,0 +1,172 @@
+//! Dormand–Prince 5(4) with step-size control, for small fixed-size systems.
+//!
+//! No allocation: states are `[f64; N]` arrays. The caller owns the last accepted step size
+//! (`h_hint`) so a run continued from a saved state takes exactly the same substeps.
+
+/// Tolerances and safety limits of [`dopri5`].
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerances {
+    pub rtol: f64,
+    pub atol: f64,
+    /// Largest number of attempted substeps in one call.
+    pub max_substeps: usize,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self { rtol: 1e-11, atol: 1e-12, max_substeps: 200_000 }
+    }
+}
+
+/// Why an integration stopped early.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IntegrationFailure {
+    /// The state left the region accepted by the `admissible` predicate (or became non-finite).
+    Inadmissible { t: f64 },
+    /// The step size collapsed or the substep budget ran out (finite-time escape, stiffness).
+    StepSizeCollapse { t: f64 },
+}
+
+// Dormand–Prince coefficients (Hairer, Nørsett & Wanner, Table 5.2).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+// Error coefficients: 5th-order minus embedded 4th-order weights.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+fn comb<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut acc = 0.0;
+        for (a, k) in terms {
+            acc += a * k[i];
+        }
+        *o += h * acc;
+    }
+    out
+}
+
+/// Integrates `y' = rhs(t, y)` from `t0` to `t1`, in place.
+///
+/// `h_hint` is the initial trial step and receives the last accepted step size.
+/// `admissible` is checked on every accepted state; non-finite states are always rejected.
+pub fn dopri5<const N: usize>(
+    rhs: impl Fn(f64, &[f64; N]) -> [f64; N],
+    admissible: impl Fn(&[f64; N]) -> bool,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64; N],
+    h_hint: &mut f64,
+    tol: Tolerances,
+) -> Result<(), IntegrationFailure> {
+    let span = t1 - t0;
+    if span <= 0.0 {
+        return Ok(());
+    }
+    let mut t = t0;
+    let mut h = if h_hint.is_finite() && *h_hint > 0.0 { h_hint.min(span) } else { span };
+    let mut k1 = rhs(t, y);
+    let min_h = 1e-14 * span.max(t0.abs()).max(1.0);
+    for _ in 0..tol.max_substeps {
+        let last = t + h >= t1 - 1e-12 * span;
+        if last {
+            h = t1 - t;
+        }
+        let k2 = rhs(t + C2 * h, &comb(y, h, &[(A21, &k1)]));
+        let k3 = rhs(t + C3 * h, &comb(y, h, &[(A31, &k1), (A32, &k2)]));
+        let k4 = rhs(t + C4 * h, &comb(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
+        let k5 = rhs(t + C5 * h, &comb(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = rhs(
+            t + h,
+            &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+        );
+        let y_new = comb(y, h, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+        let k7 = rhs(t + h, &y_new);
+        let mut err = 0.0_f64;
+        for i in 0..N {
+            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let scale = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+            err = err.max((e / scale).abs());
+        }
+        if !err.is_finite() {
+            // Non-finite trial: shrink hard and retry.
+            h *= 0.1;
+        } else if err <= 1.0 {
+            if !y_new.iter().all(|v| v.is_finite()) || !admissible(&y_new) {
+                return Err(IntegrationFailure::Inadmissible { t: t + h });
+            }
+            t = if last { t1 } else { t + h };
+            *y = y_new;
+            k1 = k7;
+            if !last {
+                *h_hint = h;
+            }
+            if last {
+                return Ok(());
+            }
+            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+            h *= factor;
+        } else {
+            h *= (0.9 * err.powf(-0.2)).clamp(0.1, 1.0);
+        }
+        if h < min_h {
+            return Err(IntegrationFailure::StepSizeCollapse { t });
+        }
+    }
+    Err(IntegrationFailure::StepSizeCollapse { t })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonic_oscillator_is_accurate() {
+        let mut y = [1.0, 0.0];
+        let mut h = 0.0;
+        let tol = Tolerances::default();
+        dopri5(|_, y| [y[1], -y[0]], |_| true, 0.0, 10.0, &mut y, &mut h, tol).unwrap();
+        assert!((y[0] - 10f64.cos()).abs() < 1e-9, "{y:?}");
+        assert!((y[1] + 10f64.sin()).abs() < 1e-9, "{y:?}");
+    }
+
+    #[test]
+    fn finite_time_escape_is_reported() {
+        // y' = y², y(0) = 1 escapes at t = 1.
+        let mut y = [1.0];
+        let mut h = 0.0;
+        let r = dopri5(|_, y| [y[0] * y[0]], |y| y[0].abs() < 1e6, 0.0, 2.0, &mut y, &mut h, Tolerances::default());
+        match r {
+            Err(IntegrationFailure::Inadmissible { t }) | Err(IntegrationFailure::StepSizeCollapse { t }) => {
+                assert!(t > 0.99 && t <= 1.0, "t = {t}")
+            }
+            Ok(()) => panic!("escape not detected"),
+        }
+    }
+}

@@ -1,0 +1,136 @@
+//! The wing-rock roll plant (SPEC §1): φ̇ = p, ṗ = f(φ, p) + u + d(t).
+
+mod aero;
+
+pub use aero::{table_coefficients, Aero, RollCoefficients, TABLE};
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+use crate::integrate::{dopri5, IntegrationFailure, Tolerances};
+use crate::params::{finite, ParamError};
+
+/// |φ| or |p| beyond this is a runaway (the cubic terms escape in finite time).
+pub const RUNAWAY_LIMIT: f64 = 1e4;
+
+/// Plant parameters with SPEC §5's defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    pub aero: Aero,
+    /// Disturbance amplitude Ad (rad/s²) in d(t) = Ad·cos(ωd·t) + d_ext.
+    pub ad: f64,
+    /// Disturbance frequency ωd (rad/s).
+    pub omega_d: f64,
+    /// Initial roll angle (rad).
+    pub phi0: f64,
+    /// Initial roll rate (rad/s).
+    pub p0: f64,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        Self { aero: Aero::default(), ad: 1.0, omega_d: 10.0, phi0: 0.2, p0: 0.05 }
+    }
+}
+
+impl PlantParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.aero.validate()?;
+        finite("Ad", self.ad)?;
+        finite("omega_d", self.omega_d)?;
+        finite("phi0", self.phi0)?;
+        finite("p0", self.p0)?;
+        for (name, v) in [("phi0", self.phi0), ("p0", self.p0)] {
+            if v.abs() > RUNAWAY_LIMIT {
+                return Err(ParamError::new(name, format!("|{v}| exceeds the runaway limit {RUNAWAY_LIMIT}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A refused step: the state escaped, with when and where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantError {
+    /// Time at which the escape was detected (s).
+    pub time: f64,
+    /// State at the start of the refused communication step.
+    pub phi: f64,
+    pub p: f64,
+    pub reason: &'static str,
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "plant state ran away ({}) at t = {} s; step refused, state kept at phi = {} rad, p = {} rad/s",
+            self.reason, self.time, self.phi, self.p
+        )
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// The plant: coefficients, disturbance and state. `Copy`-cheap and serialisable.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    pub coefficients: RollCoefficients,
+    pub ad: f64,
+    pub omega_d: f64,
+    /// Roll angle φ (rad).
+    pub phi: f64,
+    /// Roll rate p (rad/s).
+    pub p: f64,
+    /// Last accepted internal step size (s), carried so a restored state re-steps identically.
+    h_hint: f64,
+}
+
+impl Plant {
+    pub fn new(params: &PlantParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
+            coefficients: params.aero.coefficients()?,
+            ad: params.ad,
+            omega_d: params.omega_d,
+            phi: params.phi0,
+            p: params.p0,
+            h_hint: 0.0,
+        })
+    }
+
+    /// f(φ, p) at the current state.
+    pub fn f(&self) -> f64 {
+        self.coefficients.f(self.phi, self.p)
+    }
+
+    /// Built-in disturbance Ad·cos(ωd·t).
+    #[inline]
+    pub fn disturbance(&self, t: f64) -> f64 {
+        self.ad * (self.omega_d * t).cos()
+    }
+
+    /// Advances from `t` to `t + h` with `u` and `d_ext` held. On error the state is unchanged.
+    pub fn step(&mut self, t: f64, h: f64, u: f64, d_ext: f64) -> Result<(), PlantError> {
+        let k = self.coefficients;
+        let (ad, wd) = (self.ad, self.omega_d);
+        let rhs = |tau: f64, y: &[f64; 2]| [y[1], k.f(y[0], y[1]) + u + ad * (wd * tau).cos() + d_ext];
+        let admissible = |y: &[f64; 2]| y[0].abs() <= RUNAWAY_LIMIT && y[1].abs() <= RUNAWAY_LIMIT;
+        let mut y = [self.phi, self.p];
+        let mut h_hint = self.h_hint;
+        match dopri5(rhs, admissible, t, t + h, &mut y, &mut h_hint, Tolerances::default()) {
+            Ok(()) => {
+                [self.phi, self.p] = y;
+                self.h_hint = h_hint;
+                Ok(())
+            }
+            Err(failure) => {
+                let (time, reason) = match failure {
+                    IntegrationFailure::Inadmissible { t } => (t, "|phi| or |p| beyond 1e4 or not finite"),
+                    IntegrationFailure::StepSizeCollapse { t } => (t, "integrator step size collapsed"),
+                };
+                Err(PlantError { time, phi: self.phi, p: self.p, reason })
+            }
+        }
+    }
+}

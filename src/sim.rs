@@ -1,0 +1,155 @@
+//! Sampled-data closed loop with exactly the FMUs' semantics, and the open-loop plant run.
+//!
+//! At each communication point t_k = min(k·h, stop): the plant's outputs are read, the controller
+//! samples them and returns u_k, the controller advances its adaptive states over the step, and
+//! the plant integrates over [t_k, t_k+1] with u_k held.
+
+use serde::Serialize;
+use std::fmt;
+
+use crate::controller::{Controller, ControllerParams, Reference};
+use crate::params::{positive, ParamError};
+use crate::plant::{Plant, PlantError, PlantParams};
+
+/// One CSV row of a closed-loop run (SPEC §6: `t,phi,p,u,e1,e2,s,f,f_hat`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    pub t: f64,
+    pub phi: f64,
+    pub p: f64,
+    pub u: f64,
+    pub e1: f64,
+    pub e2: f64,
+    pub s: f64,
+    pub f: f64,
+    pub f_hat: f64,
+}
+
+impl Sample {
+    pub const CSV_HEADER: &'static str = "t,phi,p,u,e1,e2,s,f,f_hat";
+
+    pub fn csv_row(&self) -> String {
+        let v = [self.t, self.phi, self.p, self.u, self.e1, self.e2, self.s, self.f, self.f_hat];
+        v.map(|x| format!("{x:e}")).join(",")
+    }
+}
+
+/// Communication grid: step size and stop time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    pub step: f64,
+    pub stop: f64,
+}
+
+impl Grid {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("step", self.step)?;
+        positive("stop", self.stop)
+    }
+
+    /// Number of steps; the last one is shortened to end exactly at `stop`.
+    pub fn steps(&self) -> usize {
+        (self.stop / self.step - 1e-9).ceil().max(0.0) as usize
+    }
+
+    /// The k-th communication point.
+    pub fn time(&self, k: usize) -> f64 {
+        (k as f64 * self.step).min(self.stop)
+    }
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    Param(ParamError),
+    /// The plant refused a step; `completed` holds the rows up to the last good point.
+    Plant { error: PlantError, completed: usize },
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Param(e) => e.fmt(f),
+            SimError::Plant { error, .. } => error.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<ParamError> for SimError {
+    fn from(e: ParamError) -> Self {
+        SimError::Param(e)
+    }
+}
+
+/// Runs the loop from built models, calling `observe` at every communication point (t = 0 included).
+pub fn run_closed_loop(
+    plant: &mut Plant,
+    controller: &mut Controller,
+    grid: Grid,
+    mut observe: impl FnMut(&Sample, &Plant, &Controller),
+) -> Result<(), PlantError> {
+    let n = grid.steps();
+    for k in 0..=n {
+        let t = grid.time(k);
+        let out = controller.sample(t, plant.phi, plant.p, Reference::default());
+        let sample = Sample {
+            t,
+            phi: plant.phi,
+            p: plant.p,
+            u: out.u,
+            e1: out.e1,
+            e2: out.e2,
+            s: out.s,
+            f: plant.f(),
+            f_hat: out.f_hat,
+        };
+        observe(&sample, plant, controller);
+        if k == n {
+            break;
+        }
+        let h = grid.time(k + 1) - t;
+        controller.advance(h);
+        plant.step(t, h, out.u, 0.0)?;
+    }
+    Ok(())
+}
+
+/// The closed loop from parameters; all samples, or the error and how far it got.
+pub fn simulate(plant: &PlantParams, controller: &ControllerParams, grid: Grid) -> Result<Vec<Sample>, SimError> {
+    grid.validate()?;
+    let mut plant = Plant::new(plant)?;
+    let mut controller = Controller::new(controller.clone())?;
+    let mut samples = Vec::with_capacity(grid.steps() + 1);
+    run_closed_loop(&mut plant, &mut controller, grid, |s, _, _| samples.push(*s))
+        .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
+    Ok(samples)
+}
+
+/// One row of an open-loop run (u = 0): `t,phi,p,f`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct OpenLoopSample {
+    pub t: f64,
+    pub phi: f64,
+    pub p: f64,
+    pub f: f64,
+}
+
+/// The plant alone with u = 0 (disturbance as configured).
+pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>, SimError> {
+    grid.validate()?;
+    let mut plant = Plant::new(params)?;
+    let n = grid.steps();
+    let mut samples = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let t = grid.time(k);
+        samples.push(OpenLoopSample { t, phi: plant.phi, p: plant.p, f: plant.f() });
+        if k < n {
+            plant
+                .step(t, grid.time(k + 1) - t, 0.0, 0.0)
+                .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
+        }
+    }
+    Ok(samples)
+}
