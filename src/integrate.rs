@@ -102,10 +102,7 @@ pub fn dopri5<const N: usize>(
         let k3 = rhs(t + C3 * h, &comb(y, h, &[(A31, &k1), (A32, &k2)]));
         let k4 = rhs(t + C4 * h, &comb(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
         let k5 = rhs(t + C5 * h, &comb(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-        let k6 = rhs(
-            t + h,
-            &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        );
+        let k6 = rhs(t + h, &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y_new = comb(y, h, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
         let k7 = rhs(t + h, &y_new);
         let mut err = 0.0_f64;

@@ -6,6 +6,9 @@
 //! - [`sim`]: the sampled-data closed loop the FMUs reproduce, and the open-loop run.
 //! - [`metrics`]: settling time, RMS, peak and chattering figures of SPEC §4.
 
+// Index loops read closest to the equations in this numeric code.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cases;
 pub mod controller;
 pub mod fuzzy;

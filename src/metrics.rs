@@ -10,7 +10,7 @@ pub const VELOCITY_TOL: f64 = 0.05;
 
 /// Earliest sample time after which |e| ≤ `tol` for good; None if the last sample is outside.
 pub fn settling_time(t: &[f64], e: &[f64], tol: f64) -> Option<f64> {
-    let last_out = e.iter().rposition(|v| !(v.abs() <= tol));
+    let last_out = e.iter().rposition(|v| v.is_nan() || v.abs() > tol);
     match last_out {
         None => t.first().copied(),
         Some(i) if i + 1 < t.len() => Some(t[i + 1]),
@@ -57,13 +57,9 @@ impl RunMetrics {
         let col = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
         let (t, e1, e2, u) = (col(|s| s.t), col(|s| s.e1), col(|s| s.e2), col(|s| s.u));
         let t_end = t.last().copied().unwrap_or(0.0);
-        let approx = samples
-            .iter()
-            .filter(|s| s.t >= t_end / 2.0)
-            .fold(0.0_f64, |m, s| m.max((s.f - s.f_hat).abs()));
-        let finite = samples
-            .iter()
-            .all(|s| [s.phi, s.p, s.u, s.e1, s.e2, s.s, s.f, s.f_hat].iter().all(|v| v.is_finite()));
+        let approx = samples.iter().filter(|s| s.t >= t_end / 2.0).fold(0.0_f64, |m, s| m.max((s.f - s.f_hat).abs()));
+        let finite =
+            samples.iter().all(|s| [s.phi, s.p, s.u, s.e1, s.e2, s.s, s.f, s.f_hat].iter().all(|v| v.is_finite()));
         Self {
             settling_position: settling_time(&t, &e1, POSITION_TOL),
             settling_velocity: settling_time(&t, &e2, VELOCITY_TOL),

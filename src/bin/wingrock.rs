@@ -1,6 +1,12 @@
 //! `wingrock`: run the wing-rock closed loop, the open-loop plant, or the paper's study, in Rust.
 
-use std::{fs, io::Write, path::PathBuf, process::ExitCode, time::Instant};
+use std::{
+    fs,
+    io::Write,
+    path::{Path, PathBuf},
+    process::ExitCode,
+    time::Instant,
+};
 
 use clap::{Args, Parser, Subcommand};
 use wingrock::{
@@ -19,6 +25,7 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+#[allow(clippy::large_enum_variant)] // parsed once
 enum Command {
     /// Closed loop with the FMUs' sampled-data semantics; writes t,phi,p,u,e1,e2,s,f,f_hat.
     Simulate {
@@ -185,9 +192,9 @@ struct ControllerArgs {
     /// Actuator limit |u| <= u_max (rad/s^2); 0 = none.
     #[arg(long, default_value_t = defaults().u_max, allow_negative_numbers = true)]
     u_max: f64,
-    /// Angle of attack (deg) of the model smc cancels.
-    #[arg(long, default_value_t = defaults().model.alpha)]
-    model_alpha: f64,
+    /// Angle of attack (deg) of the model smc cancels [default: the plant's, i.e. the true model].
+    #[arg(long)]
+    model_alpha: Option<f64>,
     /// Reference amplitude A (rad) of phi_d = A sin(Omega t + psi).
     #[arg(long, default_value_t = defaults().ref_amplitude, allow_negative_numbers = true)]
     ref_amplitude: f64,
@@ -200,7 +207,7 @@ struct ControllerArgs {
 }
 
 impl ControllerArgs {
-    fn params(&self) -> ControllerParams {
+    fn params(&self, plant: &PlantParams) -> ControllerParams {
         let base = ControllerParams::with_sets(self.sets);
         ControllerParams {
             algorithm: self.algorithm,
@@ -223,7 +230,10 @@ impl ControllerArgs {
             eta: self.eta,
             phi_boundary: self.phi_boundary,
             u_max: self.u_max,
-            model: Aero { alpha: self.model_alpha, ..Aero::default() },
+            model: match self.model_alpha {
+                Some(alpha) => Aero { alpha, ..plant.aero.clone() },
+                None => plant.aero.clone(),
+            },
             external_reference: false,
             ref_amplitude: self.ref_amplitude,
             ref_omega: self.ref_omega,
@@ -232,7 +242,7 @@ impl ControllerArgs {
     }
 }
 
-fn write_csv(path: &PathBuf, header: &str, rows: impl Iterator<Item = String>) -> std::io::Result<()> {
+fn write_csv(path: &Path, header: &str, rows: impl Iterator<Item = String>) -> std::io::Result<()> {
     let mut text = String::from(header);
     text.push('\n');
     for row in rows {
@@ -253,7 +263,7 @@ fn fmt_time(t: Option<f64>) -> String {
     t.map_or("never".into(), |t| format!("{t:.3}"))
 }
 
-fn run_cases(out_dir: &PathBuf, grid: Grid) -> Result<(), String> {
+fn run_cases(out_dir: &Path, grid: Grid) -> Result<(), String> {
     let start = Instant::now();
     println!(
         "| case | algorithm | settle e1 (s) | settle e2 (s) | RMS e1 10-20 s (rad) | peak abs(u) (rad/s2) | chattering | max abs(f - f_hat), 2nd half |"
@@ -261,7 +271,8 @@ fn run_cases(out_dir: &PathBuf, grid: Grid) -> Result<(), String> {
     println!("|---|---|---|---|---|---|---|---|");
     for case in paper_cases() {
         for algorithm in Algorithm::ALL {
-            let controller = ControllerParams { algorithm, ..ControllerParams::default() };
+            let controller =
+                ControllerParams { algorithm, model: case.plant.aero.clone(), ..ControllerParams::default() };
             let samples = simulate(&case.plant, &controller, grid).map_err(|e| format!("{}: {e}", case.name))?;
             let m = RunMetrics::of(&samples);
             println!(
@@ -276,7 +287,8 @@ fn run_cases(out_dir: &PathBuf, grid: Grid) -> Result<(), String> {
                 m.max_approx_error
             );
             let path = out_dir.join(format!("{}_{}.csv", case.name, algorithm));
-            write_csv(&path, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row)).map_err(|e| format!("{}: {e}", path.display()))?;
+            write_csv(&path, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
         }
     }
     eprintln!("study: 18 runs in {:.2} s, CSVs in {}", start.elapsed().as_secs_f64(), out_dir.display());
@@ -287,7 +299,8 @@ fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate { plant, controller, run } => {
             let grid = Grid { step: run.step, stop: run.stop };
-            let samples = simulate(&plant.params(), &controller.params(), grid).map_err(|e| e.to_string())?;
+            let plant = plant.params();
+            let samples = simulate(&plant, &controller.params(&plant), grid).map_err(|e| e.to_string())?;
             write_csv(&run.out, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row)).map_err(|e| e.to_string())
         }
         Command::OpenLoop { plant, run } => {

@@ -64,7 +64,9 @@ impl Controller {
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
         params.validate()?;
         let model = match params.algorithm {
-            Algorithm::Smc => params.model.coefficients().map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?,
+            Algorithm::Smc => {
+                params.model.coefficients().map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?
+            }
             _ => RollCoefficients { omega2: 0.0, mu1: 0.0, b1: 0.0, mu2: 0.0, b2: 0.0 },
         };
         let n = INPUTS * params.sets;
@@ -123,7 +125,8 @@ impl Controller {
         let s = prm.k1 * e2 + prm.k2 * e1;
         let nominal = -(prm.k2 / prm.k1) * e2 + r.pdot;
         let switching = || {
-            let sw = if prm.phi_boundary > 0.0 { sat(s / prm.phi_boundary) } else { s.signum() * (s != 0.0) as u8 as f64 };
+            let sw =
+                if prm.phi_boundary > 0.0 { sat(s / prm.phi_boundary) } else { s.signum() * (s != 0.0) as u8 as f64 };
             (prm.k_gain * s + prm.eta * sw) / prm.k1
         };
         let (f_hat, u) = match prm.algorithm {

@@ -160,14 +160,20 @@ impl ControllerParams {
         let n = INPUTS * self.sets;
         for (name, v) in [("c0", &self.c0), ("sigma0", &self.sigma0)] {
             if v.len() != n {
-                return Err(ParamError::new(name, format!("needs {n} values (2 inputs x {} sets), got {}", self.sets, v.len())));
+                return Err(ParamError::new(
+                    name,
+                    format!("needs {n} values (2 inputs x {} sets), got {}", self.sets, v.len()),
+                ));
             }
         }
         for k in 0..n {
             let name = |base: &str| format!("{base}[{},{}]", k / self.sets + 1, k % self.sets + 1);
             let (c, s) = (self.c0[k], self.sigma0[k]);
             if !c.is_finite() || c.abs() > self.m_c {
-                return Err(ParamError::new(name("c0"), format!("must be finite with |c| <= M_c = {} (got {c})", self.m_c)));
+                return Err(ParamError::new(
+                    name("c0"),
+                    format!("must be finite with |c| <= M_c = {} (got {c})", self.m_c),
+                ));
             }
             if !(self.sigma_min..=self.sigma_max).contains(&s) {
                 return Err(ParamError::new(
@@ -182,9 +188,7 @@ impl ControllerParams {
         finite("ref_omega", self.ref_omega)?;
         finite("ref_phase", self.ref_phase)?;
         if self.algorithm == Algorithm::Smc {
-            self.model
-                .validate()
-                .map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?;
+            self.model.validate().map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?;
         }
         Ok(())
     }
@@ -220,7 +224,12 @@ mod tests {
         assert_eq!(rejected(|p| p.sigma_min = 20.0), "sigma_min");
         assert_eq!(rejected(|p| p.sigma_max = f64::NAN), "sigma_max");
         assert_eq!(rejected(|p| p.sets = 1), "sets");
-        assert_eq!(rejected(|p| { p.c0.pop(); }), "c0");
+        assert_eq!(
+            rejected(|p| {
+                p.c0.pop();
+            }),
+            "c0"
+        );
         assert_eq!(rejected(|p| p.c0[3] = 7.0), "c0[2,2]");
         assert_eq!(rejected(|p| p.sigma0[1] = 0.0), "sigma0[1,2]");
         assert_eq!(rejected(|p| p.sigma0[2] = -1.0), "sigma0[2,1]");

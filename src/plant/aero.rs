@@ -45,8 +45,7 @@ impl RollCoefficients {
     /// The roll-moment function f(φ, p).
     #[inline]
     pub fn f(&self, phi: f64, p: f64) -> f64 {
-        -self.omega2 * phi + self.mu1 * p + self.b1 * p * p * p + self.mu2 * phi * phi * p
-            + self.b2 * phi * p * p
+        -self.omega2 * phi + self.mu1 * p + self.b1 * p * p * p + self.mu2 * phi * phi * p + self.b2 * phi * p * p
     }
 
     /// Averaging estimate of the limit-cycle amplitude, `A² = −4μ1/(μ2 + 3·b1·ω²)`; None if A² ≤ 0.

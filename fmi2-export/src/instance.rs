@@ -1,0 +1,666 @@
+//! One FMU instance in safe Rust: the FMI 2.0 co-simulation state machine and value dispatch.
+
+use std::ffi::{CStr, CString};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+
+use crate::logging::{Category, Logger};
+use crate::model::Model;
+use crate::state::Snapshot;
+use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
+use crate::Status;
+
+/// Co-simulation state-machine states (FMI 2.0, section 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum MachineState {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    /// The model refused a step: only Get*, status queries, SetFMUstate, Reset, Terminate and
+    /// FreeInstance are allowed.
+    StepFailed,
+    Terminated,
+    /// A panic was caught: only FreeInstance is allowed.
+    Fatal,
+}
+
+use MachineState as S;
+
+const MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
+
+/// `(value reference, index into M::VARIABLES)` sorted by value reference, per base type.
+struct Index {
+    real: Vec<(u32, usize)>,
+    integer: Vec<(u32, usize)>,
+    boolean: Vec<(u32, usize)>,
+}
+
+impl Index {
+    fn new<M: Model>() -> Index {
+        let mut ix = Index { real: Vec::new(), integer: Vec::new(), boolean: Vec::new() };
+        for (i, v) in M::VARIABLES.iter().enumerate() {
+            ix.table_mut(v.base_type()).push((v.value_reference, i));
+        }
+        for t in [&mut ix.real, &mut ix.integer, &mut ix.boolean] {
+            t.sort_unstable();
+        }
+        ix
+    }
+
+    fn table(&self, t: BaseType) -> &[(u32, usize)] {
+        match t {
+            BaseType::Real => &self.real,
+            BaseType::Integer => &self.integer,
+            BaseType::Boolean => &self.boolean,
+        }
+    }
+
+    fn table_mut(&mut self, t: BaseType) -> &mut Vec<(u32, usize)> {
+        match t {
+            BaseType::Real => &mut self.real,
+            BaseType::Integer => &mut self.integer,
+            BaseType::Boolean => &mut self.boolean,
+        }
+    }
+
+    fn find(&self, t: BaseType, vr: u32) -> Option<usize> {
+        let tab = self.table(t);
+        tab.binary_search_by_key(&vr, |e| e.0).ok().map(|k| tab[k].1)
+    }
+}
+
+/// A co-simulation slave instance of model `M`.
+pub struct Instance<M: Model> {
+    magic: u64,
+    logger: Logger,
+    state: MachineState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    tolerance: Option<f64>,
+    stale: bool,
+    model: M,
+    resource_dir: Option<PathBuf>,
+    index: Index,
+}
+
+/// Relative + absolute tolerance for comparing communication points.
+fn time_tol(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+fn done(r: Result<(), Status>) -> Status {
+    r.err().unwrap_or(Status::Ok)
+}
+
+fn type_name(t: BaseType) -> &'static str {
+    match t {
+        BaseType::Real => "Real",
+        BaseType::Integer => "Integer",
+        BaseType::Boolean => "Boolean",
+    }
+}
+
+impl<M: Model> Instance<M> {
+    /// A fresh instance in state Instantiated holding `M::default()`.
+    pub fn new(
+        instance_name: CString,
+        logger: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+        resource_dir: Option<PathBuf>,
+    ) -> Self {
+        Instance {
+            magic: MAGIC,
+            logger: Logger::new(logger, env, instance_name, logging_on),
+            state: S::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            stale: false,
+            model: M::default(),
+            resource_dir,
+            index: Index::new::<M>(),
+        }
+    }
+
+    pub(crate) fn magic_ok(&self) -> bool {
+        self.magic == MAGIC
+    }
+
+    pub(crate) fn clear_magic(&mut self) {
+        self.magic = 0;
+    }
+
+    /// Current state-machine state.
+    pub fn state(&self) -> MachineState {
+        self.state
+    }
+    /// Current simulation time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Start time from fmi2SetupExperiment (0 by default).
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+    /// Stop time from fmi2SetupExperiment, if defined.
+    pub fn stop_time(&self) -> Option<f64> {
+        self.stop_time
+    }
+    /// Tolerance from fmi2SetupExperiment, if defined.
+    pub fn tolerance(&self) -> Option<f64> {
+        self.tolerance
+    }
+    /// The model value.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    /// The unpacked `resources` directory, when the location was a parsable file URI.
+    pub fn resource_dir(&self) -> Option<&Path> {
+        self.resource_dir.as_deref()
+    }
+    /// The instance name.
+    pub fn instance_name(&self) -> &CStr {
+        self.logger.instance_name()
+    }
+    /// The logger (for messages from the ABI layer).
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    /// Log `"{func}: {args}"` as an error and return [`Status::Error`].
+    pub fn error(&self, func: &str, args: fmt::Arguments<'_>) -> Status {
+        self.logger.log(Status::Error, format_args!("{func}: {args}"));
+        Status::Error
+    }
+
+    fn trace(&self, args: fmt::Arguments<'_>) {
+        self.logger.log_in(Status::Ok, Category::All, args);
+    }
+
+    fn event(&self, args: fmt::Arguments<'_>) {
+        self.logger.log_in(Status::Ok, Category::Events, args);
+    }
+
+    fn require(&self, func: &str, allowed: &[MachineState]) -> Result<(), Status> {
+        if allowed.contains(&self.state) {
+            Ok(())
+        } else {
+            Err(self.error(func, format_args!("not allowed in state {:?}", self.state)))
+        }
+    }
+
+    /// After a caught panic: enter the Fatal state and log.
+    pub fn mark_fatal(&mut self, func: &str, what: &str) {
+        self.state = S::Fatal;
+        self.logger.log(Status::Fatal, format_args!("{func}: panic: {what}; the instance is unusable"));
+    }
+
+    /// `fmi2SetDebugLogging`. `categories` empty = all categories. Unknown or NULL names are
+    /// refused before anything changes.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Status {
+        const F: &str = "fmi2SetDebugLogging";
+        if let Err(s) = self.require(F, &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated]) {
+            return s;
+        }
+        let mut parsed = [None; 5];
+        for (k, c) in categories.iter().enumerate() {
+            let Some(c) = c else {
+                return self.error(F, format_args!("category #{k} is NULL"));
+            };
+            match Category::from_name(c.to_bytes()) {
+                Some(cat) => parsed[cat as usize] = Some(cat),
+                None => {
+                    return self.error(F, format_args!("unknown log category '{}'", c.to_string_lossy()));
+                }
+            }
+        }
+        if categories.is_empty() {
+            self.logger.set_all(on);
+        } else {
+            for cat in parsed.into_iter().flatten() {
+                self.logger.set(cat, on);
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        const F: &str = "fmi2SetupExperiment";
+        done((|| {
+            self.require(F, &[S::Instantiated])?;
+            if !start.is_finite() {
+                return Err(self.error(F, format_args!("startTime {start} is not finite")));
+            }
+            if let Some(stop) = stop {
+                if !(stop.is_finite() && stop >= start) {
+                    return Err(self.error(F, format_args!("stopTime {stop} must be finite and >= startTime {start}")));
+                }
+            }
+            if let Some(tol) = tolerance {
+                if !(tol.is_finite() && tol > 0.0) {
+                    return Err(self.error(F, format_args!("tolerance {tol} must be finite and > 0")));
+                }
+            }
+            self.tolerance = tolerance;
+            self.start_time = start;
+            self.stop_time = stop;
+            self.time = start;
+            self.trace(format_args!("{F}: start {start}, stop {stop:?}, tolerance {tolerance:?}"));
+            Ok(())
+        })())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.require("fmi2EnterInitializationMode", &[S::Instantiated]) {
+            return s;
+        }
+        self.time = self.start_time;
+        self.state = S::InitializationMode;
+        self.stale = true;
+        self.event(format_args!("entered initialization mode at t={}", self.time));
+        Status::Ok
+    }
+
+    /// `fmi2ExitInitializationMode`: runs `Model::initialize` on a copy and commits it only on
+    /// success, so a refused parameter set leaves the instance in initialization mode.
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        const F: &str = "fmi2ExitInitializationMode";
+        if let Err(s) = self.require(F, &[S::InitializationMode]) {
+            return s;
+        }
+        let mut m = self.model.clone();
+        if let Err(msg) = m.initialize(self.start_time) {
+            return self.error(F, format_args!("initialization failed: {msg}"));
+        }
+        m.update_outputs(self.time);
+        self.model = m;
+        self.stale = false;
+        self.state = S::StepComplete;
+        self.event(format_args!("initialized at t={}", self.time));
+        Status::Ok
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.require("fmi2Terminate", &[S::StepComplete, S::StepFailed]) {
+            return s;
+        }
+        self.state = S::Terminated;
+        self.event(format_args!("terminated at t={}", self.time));
+        Status::Ok
+    }
+
+    /// `fmi2Reset`: back to Instantiated with `M::default()`; logging settings are kept.
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.require(
+            "fmi2Reset",
+            &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated],
+        ) {
+            return s;
+        }
+        self.model = M::default();
+        self.state = S::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.tolerance = None;
+        self.stale = false;
+        self.event(format_args!("reset"));
+        Status::Ok
+    }
+
+    fn variable(&self, t: BaseType, vr: u32) -> Option<&'static Variable<M>> {
+        self.index.find(t, vr).map(|i| &M::VARIABLES[i])
+    }
+
+    /// Look up `vr` of base type `t`, explaining type mismatches.
+    fn lookup(&self, func: &str, t: BaseType, vr: u32) -> Result<&'static Variable<M>, Status> {
+        if let Some(v) = self.variable(t, vr) {
+            return Ok(v);
+        }
+        let other = [BaseType::Real, BaseType::Integer, BaseType::Boolean]
+            .into_iter()
+            .find_map(|o| self.variable(o, vr).filter(|_| o != t));
+        Err(match other {
+            Some(v) => self.error(
+                func,
+                format_args!("vr {vr} ('{}') is a {}, not a {}", v.name, v.access.element_name(), type_name(t)),
+            ),
+            None => self.error(func, format_args!("unknown {} value reference {vr}", type_name(t))),
+        })
+    }
+
+    fn refresh(&mut self) {
+        if self.stale && matches!(self.state, S::InitializationMode | S::StepComplete) {
+            self.model.update_outputs(self.time);
+            self.stale = false;
+        }
+    }
+
+    fn get_values<T>(&mut self, func: &str, t: BaseType, vrs: &[u32], out: &mut [T], read: fn(&Access<M>, &M) -> T) -> Status {
+        done((|| {
+            self.require(func, &[S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated])?;
+            for &vr in vrs {
+                self.lookup(func, t, vr)?;
+            }
+            self.refresh();
+            for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                if let Some(v) = self.variable(t, vr) {
+                    *o = read(&v.access, &self.model);
+                }
+            }
+            Ok(())
+        })())
+    }
+
+    /// Whether `v` may be set in the current state (FMI 2.0 CS rules).
+    fn settable(&self, v: &Variable<M>) -> bool {
+        if !v.access.has_setter() || v.variability == Variability::Constant {
+            return false;
+        }
+        let init = v.effective_initial();
+        match self.state {
+            S::Instantiated | S::InitializationMode => match v.causality {
+                Causality::Input | Causality::Parameter => true,
+                Causality::Local => {
+                    init == Some(Initial::Exact) || (self.state == S::Instantiated && init == Some(Initial::Approx))
+                }
+                _ => false,
+            },
+            S::StepComplete => {
+                v.causality == Causality::Input
+                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+            }
+            _ => false,
+        }
+    }
+
+    fn set_values<T: Copy + fmt::Debug>(
+        &mut self,
+        func: &str,
+        t: BaseType,
+        vrs: &[u32],
+        vals: &[T],
+        check: fn(&Variable<M>, T) -> Result<(), String>,
+        apply: fn(&Access<M>, &mut M, T),
+    ) -> Status {
+        done((|| {
+            self.require(func, &[S::Instantiated, S::InitializationMode, S::StepComplete])?;
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                let v = self.lookup(func, t, vr)?;
+                if !self.settable(v) {
+                    return Err(self.error(
+                        func,
+                        format_args!(
+                            "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
+                            v.name,
+                            v.causality.as_str(),
+                            v.variability.as_str(),
+                            self.state
+                        ),
+                    ));
+                }
+                if let Err(msg) = check(v, x) {
+                    return Err(self.error(func, format_args!("variable '{}' (vr {vr}): {msg}", v.name)));
+                }
+            }
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                if let Some(v) = self.variable(t, vr) {
+                    apply(&v.access, &mut self.model, x);
+                }
+            }
+            if !vrs.is_empty() {
+                self.stale = true;
+            }
+            Ok(())
+        })())
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_values("fmi2GetReal", BaseType::Real, vrs, out, |a, m| match a {
+            Access::Real { get, .. } => get(m),
+            _ => f64::NAN,
+        })
+    }
+
+    /// `fmi2GetInteger` (Integer and Enumeration variables).
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_values("fmi2GetInteger", BaseType::Integer, vrs, out, |a, m| match a {
+            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
+            _ => 0,
+        })
+    }
+
+    /// `fmi2GetBoolean`; writes 1 for true and 0 for false.
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_values("fmi2GetBoolean", BaseType::Boolean, vrs, out, |a, m| match a {
+            Access::Boolean { get, .. } => get(m) as i32,
+            _ => 0,
+        })
+    }
+
+    /// `fmi2SetReal`; NaN and infinities are refused.
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+        self.set_values(
+            "fmi2SetReal",
+            BaseType::Real,
+            vrs,
+            vals,
+            |_, x| if x.is_finite() { Ok(()) } else { Err(format!("value {x} is not finite")) },
+            |a, m, x| {
+                if let Access::Real { set: Some(set), .. } = a {
+                    set(m, x)
+                }
+            },
+        )
+    }
+
+    /// `fmi2SetInteger`; Enumeration values must be among the items.
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+        self.set_values(
+            "fmi2SetInteger",
+            BaseType::Integer,
+            vrs,
+            vals,
+            |v, x| match v.access {
+                Access::Enumeration { type_name, .. } => {
+                    match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
+                        Some(e) if e.contains(x) => Ok(()),
+                        _ => Err(format!("{x} is not an item of enumeration '{type_name}'")),
+                    }
+                }
+                _ => Ok(()),
+            },
+            |a, m, x| match a {
+                Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
+                _ => {}
+            },
+        )
+    }
+
+    /// `fmi2SetBoolean`; nonzero is true.
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+        self.set_values(
+            "fmi2SetBoolean",
+            BaseType::Boolean,
+            vrs,
+            vals,
+            |_, _| Ok(()),
+            |a, m, x| {
+                if let Access::Boolean { set: Some(set), .. } = a {
+                    set(m, x != 0)
+                }
+            },
+        )
+    }
+
+    /// `fmi2GetString` / `fmi2SetString`: there are no String variables.
+    pub fn string_access(&mut self, func: &str, nvr: usize) -> Status {
+        let allowed: &[MachineState] = if func == "fmi2SetString" {
+            &[S::Instantiated, S::InitializationMode, S::StepComplete]
+        } else {
+            &[S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated]
+        };
+        if let Err(s) = self.require(func, allowed) {
+            return s;
+        }
+        if nvr > 0 {
+            return self.error(func, format_args!("the model has no String variables"));
+        }
+        Status::Ok
+    }
+
+    /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Status {
+        const F: &str = "fmi2DoStep";
+        if let Err(s) = self.require(F, &[S::StepComplete]) {
+            return s;
+        }
+        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
+            return self.error(F, format_args!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
+        }
+        if (tc - self.time).abs() > time_tol(self.time) {
+            return self.error(
+                F,
+                format_args!("currentCommunicationPoint {tc} does not match the instance time {}", self.time),
+            );
+        }
+        if let Some(stop) = self.stop_time {
+            if tc + h > stop + time_tol(stop) {
+                return self.error(F, format_args!("step to {} would pass stopTime {stop}", tc + h));
+            }
+        }
+        self.trace(format_args!("{F}: t={tc}, h={h}"));
+        match self.model.do_step(tc, h) {
+            Ok(()) => {
+                self.time = tc + h;
+                self.model.update_outputs(self.time);
+                self.stale = false;
+                Status::Ok
+            }
+            Err(msg) => {
+                self.time = tc;
+                self.state = S::StepFailed;
+                self.error(F, format_args!("step from t={tc} with h={h} failed: {msg}"))
+            }
+        }
+    }
+
+    /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
+    pub fn cancel_step(&mut self) -> Status {
+        self.error("fmi2CancelStep", format_args!("no asynchronous step is running (canRunAsynchronuously=false)"))
+    }
+
+    /// An unsupported optional function.
+    pub fn unsupported(&self, func: &str, why: &str) -> Status {
+        self.error(func, format_args!("not supported: {why}"))
+    }
+
+    fn status_query(&self, func: &str) -> Result<(), Status> {
+        self.require(func, &[S::StepComplete, S::StepFailed, S::Terminated])
+    }
+
+    /// `fmi2GetStatus`: there is never a pending asynchronous step.
+    pub fn get_status(&self, kind: u32) -> Status {
+        const F: &str = "fmi2GetStatus";
+        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    }
+
+    /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime is the current time.
+    pub fn get_real_status(&self, kind: u32) -> Result<f64, Status> {
+        const F: &str = "fmi2GetRealStatus";
+        self.status_query(F)?;
+        if kind == fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime {
+            Ok(self.time)
+        } else {
+            Err(self.status_kind(F, kind))
+        }
+    }
+
+    /// `fmi2GetIntegerStatus`: no integer status is defined in FMI 2.0.
+    pub fn get_integer_status(&self, kind: u32) -> Status {
+        const F: &str = "fmi2GetIntegerStatus";
+        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    }
+
+    /// `fmi2GetBooleanStatus`: fmi2Terminated is always false (the slave never asks to stop).
+    pub fn get_boolean_status(&self, kind: u32) -> Result<bool, Status> {
+        const F: &str = "fmi2GetBooleanStatus";
+        self.status_query(F)?;
+        if kind == fmi_sys::fmi2::fmi2StatusKind_fmi2Terminated {
+            Ok(false)
+        } else {
+            Err(self.status_kind(F, kind))
+        }
+    }
+
+    /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
+    pub fn get_string_status(&self, kind: u32) -> Status {
+        const F: &str = "fmi2GetStringStatus";
+        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    }
+
+    /// The answer for a status kind this function cannot deliver.
+    fn status_kind(&self, func: &str, kind: u32) -> Status {
+        use fmi_sys::fmi2::*;
+        match kind {
+            fmi2StatusKind_fmi2DoStepStatus | fmi2StatusKind_fmi2PendingStatus => {
+                self.error(func, format_args!("no asynchronous step (fmi2DoStep never returns fmi2Pending)"))
+            }
+            fmi2StatusKind_fmi2LastSuccessfulTime | fmi2StatusKind_fmi2Terminated => {
+                self.logger.log(Status::Discard, format_args!("{func}: status kind {kind} is not of this type"));
+                Status::Discard
+            }
+            _ => self.error(func, format_args!("invalid status kind {kind}")),
+        }
+    }
+
+    /// States in which FMU states can be taken, restored, serialized or freed.
+    pub(crate) fn fmu_state_op(&self, func: &str) -> Result<(), Status> {
+        self.require(func, &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated])
+    }
+
+    /// A snapshot of everything that evolves during a simulation.
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            model: self.model.clone(),
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            tolerance: self.tolerance,
+            state: self.state,
+            stale: self.stale,
+        }
+    }
+
+    /// Overwrite `snap` in place (reusing its allocations where `M::clone_from` can).
+    pub fn snapshot_into(&self, snap: &mut Snapshot<M>) {
+        snap.model.clone_from(&self.model);
+        snap.time = self.time;
+        snap.start_time = self.start_time;
+        snap.stop_time = self.stop_time;
+        snap.tolerance = self.tolerance;
+        snap.state = self.state;
+        snap.stale = self.stale;
+    }
+
+    /// Restore a snapshot taken from an instance of the same model.
+    pub fn restore(&mut self, snap: &Snapshot<M>) {
+        self.model.clone_from(&snap.model);
+        self.time = snap.time;
+        self.start_time = snap.start_time;
+        self.stop_time = snap.stop_time;
+        self.tolerance = snap.tolerance;
+        self.state = snap.state;
+        self.stale = snap.stale;
+        self.event(format_args!("FMU state restored (t={}, {:?})", self.time, self.state));
+    }
+}

@@ -1,0 +1,130 @@
+//! Open-loop plant behaviour (SPEC §1) and integrator accuracy.
+
+use wingrock::{
+    plant::RollCoefficients,
+    sim::{open_loop, Grid, SimError},
+    Aero, Plant, PlantParams,
+};
+
+fn undisturbed(alpha: f64, phi0: f64, p0: f64) -> PlantParams {
+    PlantParams { aero: Aero { alpha, ..Aero::default() }, ad: 0.0, phi0, p0, ..PlantParams::default() }
+}
+
+/// Amplitude max|φ| and mean period (upward zero crossings) over the last `window` seconds.
+fn cycle(params: &PlantParams, stop: f64, window: f64) -> (f64, f64) {
+    let run = open_loop(params, Grid { step: 0.02, stop }).expect("open loop runs");
+    let tail: Vec<_> = run.iter().filter(|s| s.t >= stop - window).collect();
+    let amplitude = tail.iter().fold(0.0_f64, |m, s| m.max(s.phi.abs()));
+    let ups: Vec<f64> = tail
+        .windows(2)
+        .filter(|w| w[0].phi < 0.0 && w[1].phi >= 0.0)
+        .map(|w| w[0].t - w[0].phi * (w[1].t - w[0].t) / (w[1].phi - w[0].phi))
+        .collect();
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    (amplitude, period)
+}
+
+#[test]
+fn alpha_25_settles_on_the_wing_rock_limit_cycle() {
+    for start in [(0.2, 0.05), (0.05, 0.0)] {
+        let (a, period) = cycle(&undisturbed(25.0, start.0, start.1), 3000.0, 300.0);
+        assert!((a - 0.588).abs() < 0.02 * 0.588, "amplitude {a} from {start:?}");
+        assert!((period - 45.0).abs() < 0.05 * 45.0, "period {period}");
+    }
+}
+
+#[test]
+fn alpha_21_5_settles_on_its_limit_cycle() {
+    let (a, period) = cycle(&undisturbed(21.5, 0.2, 0.05), 4000.0, 300.0);
+    assert!((a - 0.507).abs() < 0.02 * 0.507, "amplitude {a}");
+    assert!((period - 52.0).abs() < 0.05 * 52.0, "period {period}");
+}
+
+#[test]
+fn alpha_15_origin_is_stable_inside_the_unstable_cycle() {
+    let run = open_loop(&undisturbed(15.0, 0.2, 0.0), Grid { step: 0.05, stop: 1500.0 }).unwrap();
+    let late = run.iter().filter(|s| s.t > 1300.0).fold(0.0_f64, |m, s| m.max(s.phi.abs()));
+    assert!(late < 2e-3, "phi should decay, still {late}");
+    // The unstable cycle sits at ≈ 0.31 rad: just inside decays, just outside escapes.
+    assert!(open_loop(&undisturbed(15.0, 0.29, 0.0), Grid { step: 0.05, stop: 1500.0 }).is_ok());
+    assert!(matches!(
+        open_loop(&undisturbed(15.0, 0.33, 0.0), Grid { step: 0.05, stop: 1500.0 }),
+        Err(SimError::Plant { .. })
+    ));
+}
+
+#[test]
+fn large_case_open_loop_is_refused_not_nan() {
+    let params = PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() };
+    match open_loop(&params, Grid { step: 1e-3, stop: 20.0 }) {
+        Err(SimError::Plant { error, completed }) => {
+            assert!(error.time > 0.0 && error.time < 20.0, "{error}");
+            assert!(error.phi.is_finite() && error.p.is_finite());
+            assert!(completed > 0);
+            let text = error.to_string();
+            assert!(text.contains("t = ") && text.contains("phi = "), "{text}");
+        }
+        other => panic!("expected a refused step, got {:?}", other.map(|r| r.len())),
+    }
+}
+
+/// Classical RK4 with fine fixed substeps, the reference for the accuracy test.
+#[allow(clippy::too_many_arguments)]
+fn rk4_reference(k: RollCoefficients, ad: f64, wd: f64, y: &mut [f64; 2], t0: f64, h: f64, u: f64, n: usize) {
+    let rhs = |t: f64, y: [f64; 2]| [y[1], k.f(y[0], y[1]) + u + ad * (wd * t).cos()];
+    let dt = h / n as f64;
+    for i in 0..n {
+        let t = t0 + i as f64 * dt;
+        let k1 = rhs(t, *y);
+        let k2 = rhs(t + dt / 2.0, [y[0] + dt / 2.0 * k1[0], y[1] + dt / 2.0 * k1[1]]);
+        let k3 = rhs(t + dt / 2.0, [y[0] + dt / 2.0 * k2[0], y[1] + dt / 2.0 * k2[1]]);
+        let k4 = rhs(t + dt, [y[0] + dt * k3[0], y[1] + dt * k3[1]]);
+        for j in 0..2 {
+            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+}
+
+#[test]
+fn integrator_matches_a_fine_rk4_reference_to_1e_8_over_20_s() {
+    // A rich held input: u changes every communication step, the disturbance runs at 10 rad/s.
+    for (phi0, p0, h) in [(0.2, 0.05, 1e-3_f64), (1.0, -2.0, 1e-2)] {
+        let params = PlantParams { phi0, p0, ..PlantParams::default() };
+        let mut plant = Plant::new(&params).unwrap();
+        let mut reference = [phi0, p0];
+        let n = (20.0 / h).round() as usize;
+        let mut worst = 0.0_f64;
+        for i in 0..n {
+            let t = i as f64 * h;
+            let u = -3.0 * plant.phi - 2.0 * plant.p + (3.0 * t).sin();
+            plant.step(t, h, u, 0.0).unwrap();
+            rk4_reference(plant.coefficients, params.ad, params.omega_d, &mut reference, t, h, u, (h / 1e-5) as usize);
+            worst = worst.max((plant.phi - reference[0]).abs()).max((plant.p - reference[1]).abs());
+        }
+        assert!(worst < 1e-8, "max deviation {worst} at h = {h}");
+    }
+}
+
+#[test]
+fn plant_parameters_are_validated_by_name() {
+    let bad = |f: fn(&mut PlantParams)| {
+        let mut p = PlantParams::default();
+        f(&mut p);
+        Plant::new(&p).expect_err("should be rejected").name
+    };
+    assert_eq!(bad(|p| p.aero.alpha = 14.0), "alpha");
+    assert_eq!(bad(|p| p.aero.alpha = f64::NAN), "alpha");
+    assert_eq!(bad(|p| p.aero.c = f64::INFINITY), "C");
+    assert_eq!(bad(|p| p.aero.d = f64::NAN), "D");
+    assert_eq!(bad(|p| p.ad = f64::NAN), "Ad");
+    assert_eq!(bad(|p| p.omega_d = f64::INFINITY), "omega_d");
+    assert_eq!(bad(|p| p.phi0 = f64::NAN), "phi0");
+    assert_eq!(bad(|p| p.p0 = 1e9), "p0");
+    assert_eq!(
+        bad(|p| {
+            p.aero.custom_coefficients = true;
+            p.aero.a[0] = f64::NAN
+        }),
+        "a1"
+    );
+}
