@@ -5,8 +5,10 @@
 //! # Safety
 //! All functions are `unsafe`: pointers must be what the FMI 2.0 standard says they are
 //! (a component from [`instantiate`] of the same `M`, arrays of the stated length, ...).
+//! The component handed out by [`instantiate`] is a `Box<Instance<M>>` turned raw.
+#![allow(clippy::missing_safety_doc)]
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
@@ -21,11 +23,18 @@ use crate::Status;
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 
 fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
-    p.downcast_ref::<&str>().copied().or_else(|| p.downcast_ref::<String>().map(String::as_str)).unwrap_or("(non-string payload)")
+    p.downcast_ref::<&str>()
+        .copied()
+        .or_else(|| p.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(non-string payload)")
 }
 
 /// Run `f` on the instance behind `c`, catching panics.
-unsafe fn with<M: Model>(c: fmi2Component, func: &str, f: impl FnOnce(&mut Instance<M>) -> Status) -> fmi2Status {
+unsafe fn with<M: Model>(
+    c: fmi2Component,
+    func: &str,
+    f: impl FnOnce(&mut Instance<M>) -> Status,
+) -> fmi2Status {
     let p = c as *mut Instance<M>;
     if p.is_null() || !(*p).magic_ok() {
         return ERROR;
@@ -87,20 +96,35 @@ pub unsafe fn instantiate<M: Model>(
     let name_c = (!instance_name.is_null()).then(|| CStr::from_ptr(instance_name));
     let fail = |msg: &str| {
         let name = name_c.unwrap_or(c"");
-        emit(logger, env, name, Status::Error, Category::StatusError, format_args!("fmi2Instantiate: {msg}"));
+        emit(
+            logger,
+            env,
+            name,
+            Status::Error,
+            Category::StatusError,
+            format_args!("fmi2Instantiate: {msg}"),
+        );
         std::ptr::null_mut()
     };
     let r = catch_unwind(AssertUnwindSafe(|| {
-        let Some(name) = name_c else { return fail("instanceName is NULL") };
+        let Some(name) = name_c else {
+            return fail("instanceName is NULL");
+        };
         if fmu_type != fmi2Type_fmi2CoSimulation {
-            return fail(&format!("fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"));
+            return fail(&format!(
+                "fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"
+            ));
         }
         if guid.is_null() {
             return fail("fmuGUID is NULL");
         }
         let g = CStr::from_ptr(guid);
         if g.to_bytes() != M::GUID.as_bytes() {
-            return fail(&format!("GUID '{}' does not match '{}'", g.to_string_lossy(), M::GUID));
+            return fail(&format!(
+                "GUID '{}' does not match '{}'",
+                g.to_string_lossy(),
+                M::GUID
+            ));
         }
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
@@ -113,9 +137,18 @@ pub unsafe fn instantiate<M: Model>(
                 .map_err(|_| "fmuResourceLocation is not UTF-8".to_string())
                 .and_then(file_uri_to_path)
         };
-        let inst = Instance::<M>::new(name.to_owned(), logger, env, logging_on != 0, resources.as_ref().ok().cloned());
+        let inst = Instance::<M>::new(
+            name.to_owned(),
+            logger,
+            env,
+            logging_on != 0,
+            resources.as_ref().ok().cloned(),
+        );
         if let Err(e) = &resources {
-            inst.logger().log(Status::Warning, format_args!("fmi2Instantiate: resources unavailable: {e}"));
+            inst.logger().log(
+                Status::Warning,
+                format_args!("fmi2Instantiate: resources unavailable: {e}"),
+            );
         }
         Box::into_raw(Box::new(inst)) as fmi2Component
     }));
@@ -143,8 +176,13 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
     with::<M>(c, F, |inst| {
-        let Some(cats) = slice(categories, n) else { return null(inst, F, "categories") };
-        let cats: Vec<Option<&CStr>> = cats.iter().map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p))).collect();
+        let Some(cats) = slice(categories, n) else {
+            return null(inst, F, "categories");
+        };
+        let cats: Vec<Option<&CStr>> = cats
+            .iter()
+            .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
+            .collect();
         inst.set_debug_logging(logging_on != 0, &cats)
     })
 }
@@ -169,7 +207,9 @@ pub unsafe fn setup_experiment<M: Model>(
 
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization_mode())
+    with::<M>(c, "fmi2EnterInitializationMode", |i| {
+        i.enter_initialization_mode()
+    })
 }
 
 /// `fmi2ExitInitializationMode`.
@@ -227,15 +267,29 @@ setter!(/// `fmi2SetBoolean`.
     set_boolean, "fmi2SetBoolean", fmi2Boolean, set_boolean);
 
 /// `fmi2GetString`: no String variables.
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     let _ = (vr, value);
-    with::<M>(c, "fmi2GetString", |inst| inst.string_access("fmi2GetString", nvr))
+    with::<M>(c, "fmi2GetString", |inst| {
+        inst.string_access("fmi2GetString", nvr)
+    })
 }
 
 /// `fmi2SetString`: no String variables.
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     let _ = (vr, value);
-    with::<M>(c, "fmi2SetString", |inst| inst.string_access("fmi2SetString", nvr))
+    with::<M>(c, "fmi2SetString", |inst| {
+        inst.string_access("fmi2SetString", nvr)
+    })
 }
 
 /// `fmi2GetFMUstate`: a new boxed snapshot, or overwrite `*state` in place when non-NULL.
@@ -245,7 +299,9 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
         if let Err(s) = inst.fmu_state_op(F) {
             return s;
         }
-        let Some(slot) = state.as_mut() else { return null(inst, F, "FMUstate") };
+        let Some(slot) = state.as_mut() else {
+            return null(inst, F, "FMUstate");
+        };
         if slot.is_null() {
             *slot = Box::into_raw(Box::new(StateBox::new(inst.snapshot()))) as fmi2FMUstate;
         } else {
@@ -259,8 +315,14 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     })
 }
 
-unsafe fn state_ref<'a, M: Model>(inst: &Instance<M>, func: &str, state: fmi2FMUstate) -> Result<&'a StateBox<M>, Status> {
-    let Some(b) = (state as *const StateBox<M>).as_ref() else { return Err(null(inst, func, "FMUstate")) };
+unsafe fn state_ref<'a, M: Model>(
+    inst: &Instance<M>,
+    func: &str,
+    state: fmi2FMUstate,
+) -> Result<&'a StateBox<M>, Status> {
+    let Some(b) = (state as *const StateBox<M>).as_ref() else {
+        return Err(null(inst, func, "FMUstate"));
+    };
     if !b.is_valid() {
         return Err(inst.error(func, format_args!("FMUstate is not an FMU state of this model")));
     }
@@ -288,7 +350,9 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     with::<M>(c, F, |inst| {
-        let Some(slot) = state.as_mut() else { return Status::Ok };
+        let Some(slot) = state.as_mut() else {
+            return Status::Ok;
+        };
         if slot.is_null() {
             return Status::Ok;
         }
@@ -304,7 +368,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 }
 
 /// `fmi2SerializedFMUstateSize`.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     with::<M>(c, F, |inst| {
         if let Err(s) = inst.fmu_state_op(F) {
@@ -314,7 +382,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
             Ok(b) => b,
             Err(s) => return s,
         };
-        let Some(size) = size.as_mut() else { return null(inst, F, "size") };
+        let Some(size) = size.as_mut() else {
+            return null(inst, F, "size");
+        };
         match state::serialized_size(&b.snap) {
             Ok(n) => {
                 *size = n;
@@ -326,7 +396,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
 }
 
 /// `fmi2SerializeFMUstate`: `size` must be at least [`serialized_fmu_state_size`].
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, buf: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buf: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     with::<M>(c, F, |inst| {
         if let Err(s) = inst.fmu_state_op(F) {
@@ -341,9 +416,14 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
             Err(e) => return inst.error(F, format_args!("{e}")),
         };
         if size < bytes.len() {
-            return inst.error(F, format_args!("buffer of {size} bytes is too small, {} needed", bytes.len()));
+            return inst.error(
+                F,
+                format_args!("buffer of {size} bytes is too small, {} needed", bytes.len()),
+            );
         }
-        let Some(out) = slice_mut(buf as *mut u8, size) else { return null(inst, F, "serializedState") };
+        let Some(out) = slice_mut(buf as *mut u8, size) else {
+            return null(inst, F, "serializedState");
+        };
         out[..bytes.len()].copy_from_slice(&bytes);
         Status::Ok
     })
@@ -361,8 +441,12 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
         if let Err(s) = inst.fmu_state_op(F) {
             return s;
         }
-        let Some(bytes) = slice(buf as *const u8, size) else { return null(inst, F, "serializedState") };
-        let Some(slot) = state.as_mut() else { return null(inst, F, "FMUstate") };
+        let Some(bytes) = slice(buf as *const u8, size) else {
+            return null(inst, F, "serializedState");
+        };
+        let Some(slot) = state.as_mut() else {
+            return null(inst, F, "FMUstate");
+        };
         match state::deserialize::<M>(bytes) {
             Ok(snap) => {
                 *slot = Box::into_raw(Box::new(StateBox::new(snap))) as fmi2FMUstate;
@@ -427,7 +511,11 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// `fmi2GetStatus`.
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetStatus", |inst| {
         if value.is_null() {
             return null(inst, "fmi2GetStatus", "value");
@@ -437,9 +525,15 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value
 }
 
 /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetRealStatus", |inst| {
-        let Some(value) = value.as_mut() else { return null(inst, "fmi2GetRealStatus", "value") };
+        let Some(value) = value.as_mut() else {
+            return null(inst, "fmi2GetRealStatus", "value");
+        };
         match inst.get_real_status(kind) {
             Ok(t) => {
                 *value = t;
@@ -451,7 +545,11 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
 }
 
 /// `fmi2GetIntegerStatus`: no kind applies.
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetIntegerStatus", |inst| {
         if value.is_null() {
             return null(inst, "fmi2GetIntegerStatus", "value");
@@ -461,9 +559,15 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
 }
 
 /// `fmi2GetBooleanStatus`: fmi2Terminated (always false).
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetBooleanStatus", |inst| {
-        let Some(value) = value.as_mut() else { return null(inst, "fmi2GetBooleanStatus", "value") };
+        let Some(value) = value.as_mut() else {
+            return null(inst, "fmi2GetBooleanStatus", "value");
+        };
         match inst.get_boolean_status(kind) {
             Ok(b) => {
                 *value = b as fmi2Boolean;
@@ -475,7 +579,11 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
 }
 
 /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetStringStatus", |inst| {
         if value.is_null() {
             return null(inst, "fmi2GetStringStatus", "value");
@@ -483,7 +591,3 @@ pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind
         inst.get_string_status(kind)
     })
 }
-
-/// Hidden re-export so the macro's CString use doesn't need imports in the caller.
-#[doc(hidden)]
-pub type _CString = CString;

@@ -39,7 +39,11 @@ struct Index {
 
 impl Index {
     fn new<M: Model>() -> Index {
-        let mut ix = Index { real: Vec::new(), integer: Vec::new(), boolean: Vec::new() };
+        let mut ix = Index {
+            real: Vec::new(),
+            integer: Vec::new(),
+            boolean: Vec::new(),
+        };
         for (i, v) in M::VARIABLES.iter().enumerate() {
             ix.table_mut(v.base_type()).push((v.value_reference, i));
         }
@@ -197,14 +201,26 @@ impl<M: Model> Instance<M> {
     /// After a caught panic: enter the Fatal state and log.
     pub fn mark_fatal(&mut self, func: &str, what: &str) {
         self.state = S::Fatal;
-        self.logger.log(Status::Fatal, format_args!("{func}: panic: {what}; the instance is unusable"));
+        self.logger.log(
+            Status::Fatal,
+            format_args!("{func}: panic: {what}; the instance is unusable"),
+        );
     }
 
     /// `fmi2SetDebugLogging`. `categories` empty = all categories. Unknown or NULL names are
     /// refused before anything changes.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Status {
         const F: &str = "fmi2SetDebugLogging";
-        if let Err(s) = self.require(F, &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated]) {
+        if let Err(s) = self.require(
+            F,
+            &[
+                S::Instantiated,
+                S::InitializationMode,
+                S::StepComplete,
+                S::StepFailed,
+                S::Terminated,
+            ],
+        ) {
             return s;
         }
         let mut parsed = [None; 5];
@@ -239,7 +255,10 @@ impl<M: Model> Instance<M> {
             }
             if let Some(stop) = stop {
                 if !(stop.is_finite() && stop >= start) {
-                    return Err(self.error(F, format_args!("stopTime {stop} must be finite and >= startTime {start}")));
+                    return Err(self.error(
+                        F,
+                        format_args!("stopTime {stop} must be finite and >= startTime {start}"),
+                    ));
                 }
             }
             if let Some(tol) = tolerance {
@@ -251,7 +270,9 @@ impl<M: Model> Instance<M> {
             self.start_time = start;
             self.stop_time = stop;
             self.time = start;
-            self.trace(format_args!("{F}: start {start}, stop {stop:?}, tolerance {tolerance:?}"));
+            self.trace(format_args!(
+                "{F}: start {start}, stop {stop:?}, tolerance {tolerance:?}"
+            ));
             Ok(())
         })())
     }
@@ -301,7 +322,13 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         if let Err(s) = self.require(
             "fmi2Reset",
-            &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated],
+            &[
+                S::Instantiated,
+                S::InitializationMode,
+                S::StepComplete,
+                S::StepFailed,
+                S::Terminated,
+            ],
         ) {
             return s;
         }
@@ -331,9 +358,17 @@ impl<M: Model> Instance<M> {
         Err(match other {
             Some(v) => self.error(
                 func,
-                format_args!("vr {vr} ('{}') is a {}, not a {}", v.name, v.access.element_name(), type_name(t)),
+                format_args!(
+                    "vr {vr} ('{}') is a {}, not a {}",
+                    v.name,
+                    v.access.element_name(),
+                    type_name(t)
+                ),
             ),
-            None => self.error(func, format_args!("unknown {} value reference {vr}", type_name(t))),
+            None => self.error(
+                func,
+                format_args!("unknown {} value reference {vr}", type_name(t)),
+            ),
         })
     }
 
@@ -344,9 +379,24 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn get_values<T>(&mut self, func: &str, t: BaseType, vrs: &[u32], out: &mut [T], read: fn(&Access<M>, &M) -> T) -> Status {
+    fn get_values<T>(
+        &mut self,
+        func: &str,
+        t: BaseType,
+        vrs: &[u32],
+        out: &mut [T],
+        read: fn(&Access<M>, &M) -> T,
+    ) -> Status {
         done((|| {
-            self.require(func, &[S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated])?;
+            self.require(
+                func,
+                &[
+                    S::InitializationMode,
+                    S::StepComplete,
+                    S::StepFailed,
+                    S::Terminated,
+                ],
+            )?;
             for &vr in vrs {
                 self.lookup(func, t, vr)?;
             }
@@ -370,7 +420,8 @@ impl<M: Model> Instance<M> {
             S::Instantiated | S::InitializationMode => match v.causality {
                 Causality::Input | Causality::Parameter => true,
                 Causality::Local => {
-                    init == Some(Initial::Exact) || (self.state == S::Instantiated && init == Some(Initial::Approx))
+                    init == Some(Initial::Exact)
+                        || (self.state == S::Instantiated && init == Some(Initial::Approx))
                 }
                 _ => false,
             },
@@ -454,7 +505,13 @@ impl<M: Model> Instance<M> {
             BaseType::Real,
             vrs,
             vals,
-            |_, x| if x.is_finite() { Ok(()) } else { Err(format!("value {x} is not finite")) },
+            |_, x| {
+                if x.is_finite() {
+                    Ok(())
+                } else {
+                    Err(format!("value {x} is not finite"))
+                }
+            },
             |a, m, x| {
                 if let Access::Real { set: Some(set), .. } = a {
                     set(m, x)
@@ -480,7 +537,9 @@ impl<M: Model> Instance<M> {
                 _ => Ok(()),
             },
             |a, m, x| match a {
-                Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
+                Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => {
+                    set(m, x)
+                }
                 _ => {}
             },
         )
@@ -507,7 +566,12 @@ impl<M: Model> Instance<M> {
         let allowed: &[MachineState] = if func == "fmi2SetString" {
             &[S::Instantiated, S::InitializationMode, S::StepComplete]
         } else {
-            &[S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated]
+            &[
+                S::InitializationMode,
+                S::StepComplete,
+                S::StepFailed,
+                S::Terminated,
+            ]
         };
         if let Err(s) = self.require(func, allowed) {
             return s;
@@ -525,12 +589,18 @@ impl<M: Model> Instance<M> {
             return s;
         }
         if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return self.error(F, format_args!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
+            return self.error(
+                F,
+                format_args!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"),
+            );
         }
         if (tc - self.time).abs() > time_tol(self.time) {
             return self.error(
                 F,
-                format_args!("currentCommunicationPoint {tc} does not match the instance time {}", self.time),
+                format_args!(
+                    "currentCommunicationPoint {tc} does not match the instance time {}",
+                    self.time
+                ),
             );
         }
         if let Some(stop) = self.stop_time {
@@ -556,7 +626,10 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
     pub fn cancel_step(&mut self) -> Status {
-        self.error("fmi2CancelStep", format_args!("no asynchronous step is running (canRunAsynchronuously=false)"))
+        self.error(
+            "fmi2CancelStep",
+            format_args!("no asynchronous step is running (canRunAsynchronuously=false)"),
+        )
     }
 
     /// An unsupported optional function.
@@ -610,13 +683,21 @@ impl<M: Model> Instance<M> {
 
     /// The answer for a status kind this function cannot deliver.
     fn status_kind(&self, func: &str, kind: u32) -> Status {
-        use fmi_sys::fmi2::*;
+        use fmi_sys::fmi2 as f;
+        const DO_STEP: u32 = f::fmi2StatusKind_fmi2DoStepStatus;
+        const PENDING: u32 = f::fmi2StatusKind_fmi2PendingStatus;
+        const LAST_TIME: u32 = f::fmi2StatusKind_fmi2LastSuccessfulTime;
+        const TERMINATED: u32 = f::fmi2StatusKind_fmi2Terminated;
         match kind {
-            fmi2StatusKind_fmi2DoStepStatus | fmi2StatusKind_fmi2PendingStatus => {
-                self.error(func, format_args!("no asynchronous step (fmi2DoStep never returns fmi2Pending)"))
-            }
-            fmi2StatusKind_fmi2LastSuccessfulTime | fmi2StatusKind_fmi2Terminated => {
-                self.logger.log(Status::Discard, format_args!("{func}: status kind {kind} is not of this type"));
+            DO_STEP | PENDING => self.error(
+                func,
+                format_args!("no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
+            ),
+            LAST_TIME | TERMINATED => {
+                self.logger.log(
+                    Status::Discard,
+                    format_args!("{func}: status kind {kind} is not of this type"),
+                );
                 Status::Discard
             }
             _ => self.error(func, format_args!("invalid status kind {kind}")),
@@ -625,7 +706,16 @@ impl<M: Model> Instance<M> {
 
     /// States in which FMU states can be taken, restored, serialized or freed.
     pub(crate) fn fmu_state_op(&self, func: &str) -> Result<(), Status> {
-        self.require(func, &[S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated])
+        self.require(
+            func,
+            &[
+                S::Instantiated,
+                S::InitializationMode,
+                S::StepComplete,
+                S::StepFailed,
+                S::Terminated,
+            ],
+        )
     }
 
     /// A snapshot of everything that evolves during a simulation.
@@ -661,6 +751,9 @@ impl<M: Model> Instance<M> {
         self.tolerance = snap.tolerance;
         self.state = snap.state;
         self.stale = snap.stale;
-        self.event(format_args!("FMU state restored (t={}, {:?})", self.time, self.state));
+        self.event(format_args!(
+            "FMU state restored (t={}, {:?})",
+            self.time, self.state
+        ));
     }
 }

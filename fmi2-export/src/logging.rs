@@ -20,8 +20,14 @@ pub enum Category {
 /// `(name, description)` of every category, indexed by `Category as usize`.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logStatusWarning", "Messages returned with status fmi2Warning"),
-    ("logStatusError", "Messages returned with status fmi2Error (always logged)"),
-    ("logStatusFatal", "Messages returned with status fmi2Fatal (always logged)"),
+    (
+        "logStatusError",
+        "Messages returned with status fmi2Error (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "Messages returned with status fmi2Fatal (always logged)",
+    ),
     ("logAll", "All messages, including call traces"),
     ("logEvents", "State-machine transitions and step results"),
 ];
@@ -42,7 +48,13 @@ impl Category {
 
     /// Name as a C string, for the logger callback.
     pub fn c_name(self) -> &'static CStr {
-        [c"logStatusWarning", c"logStatusError", c"logStatusFatal", c"logAll", c"logEvents"][self as usize]
+        [
+            c"logStatusWarning",
+            c"logStatusError",
+            c"logStatusFatal",
+            c"logAll",
+            c"logEvents",
+        ][self as usize]
     }
 
     /// Look a category up by its name.
@@ -81,7 +93,12 @@ impl Logger {
         instance_name: CString,
         logging_on: bool,
     ) -> Self {
-        Logger { callback, env, instance_name, enabled: [logging_on; 5] }
+        Logger {
+            callback,
+            env,
+            instance_name,
+            enabled: [logging_on; 5],
+        }
     }
 
     /// The instance name given at fmi2Instantiate.
@@ -119,7 +136,14 @@ impl Logger {
     pub fn log_in(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         let always = matches!(status, Status::Error | Status::Fatal);
         if always && self.callback.is_some() || self.is_enabled(category) {
-            emit(self.callback, self.env, &self.instance_name, status, category, args);
+            emit(
+                self.callback,
+                self.env,
+                &self.instance_name,
+                status,
+                category,
+                args,
+            );
         }
     }
 }
@@ -139,6 +163,13 @@ pub(crate) fn emit(
     // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
     // message is passed as a "%s" argument, never as the format.
     unsafe {
-        cb(env, instance_name.as_ptr(), status as u32, category.c_name().as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+        cb(
+            env,
+            instance_name.as_ptr(),
+            status as u32,
+            category.c_name().as_ptr(),
+            c"%s".as_ptr(),
+            msg.as_ptr(),
+        );
     }
 }

@@ -38,7 +38,11 @@ pub(crate) struct StateBox<M> {
 
 impl<M: Model> StateBox<M> {
     pub(crate) fn new(snap: Snapshot<M>) -> Self {
-        StateBox { magic: BOX_MAGIC, guid: M::GUID, snap }
+        StateBox {
+            magic: BOX_MAGIC,
+            guid: M::GUID,
+            snap,
+        }
     }
 
     /// Best-effort check that a pointer handed back by the importer is one of ours.
@@ -52,7 +56,9 @@ impl<M: Model> StateBox<M> {
 }
 
 fn options() -> impl Options {
-    bincode::DefaultOptions::new().with_fixint_encoding().with_little_endian()
+    bincode::DefaultOptions::new()
+        .with_fixint_encoding()
+        .with_little_endian()
 }
 
 fn header_len<M: Model>() -> usize {
@@ -61,13 +67,17 @@ fn header_len<M: Model>() -> usize {
 
 /// Exact size of the serialized form of `snap`.
 pub fn serialized_size<M: Model>(snap: &Snapshot<M>) -> Result<usize, String> {
-    let payload = options().serialized_size(snap).map_err(|e| format!("cannot size FMU state: {e}"))?;
+    let payload = options()
+        .serialized_size(snap)
+        .map_err(|e| format!("cannot size FMU state: {e}"))?;
     Ok(header_len::<M>() + payload as usize + 4)
 }
 
 /// Serialize `snap` into a fresh byte vector.
 pub fn serialize<M: Model>(snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    let payload = options().serialize(snap).map_err(|e| format!("cannot serialize FMU state: {e}"))?;
+    let payload = options()
+        .serialize(snap)
+        .map_err(|e| format!("cannot serialize FMU state: {e}"))?;
     let mut out = Vec::with_capacity(header_len::<M>() + payload.len() + 4);
     out.extend_from_slice(STATE_MAGIC);
     out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
@@ -98,9 +108,12 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     }
     let version = u32::from_le_bytes(take(&mut b, 4, "version")?.try_into().unwrap_or_default());
     if version != STATE_FORMAT_VERSION {
-        return Err(format!("unsupported FMU state format version {version} (expected {STATE_FORMAT_VERSION})"));
+        return Err(format!(
+            "unsupported FMU state format version {version} (expected {STATE_FORMAT_VERSION})"
+        ));
     }
-    let guid_len = u32::from_le_bytes(take(&mut b, 4, "GUID length")?.try_into().unwrap_or_default()) as usize;
+    let guid_len =
+        u32::from_le_bytes(take(&mut b, 4, "GUID length")?.try_into().unwrap_or_default()) as usize;
     let guid = take(&mut b, guid_len, "GUID")?;
     if guid != M::GUID.as_bytes() {
         return Err(format!(

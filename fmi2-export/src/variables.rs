@@ -163,7 +163,13 @@ impl<M> Clone for Variable<M> {
 impl<M> Copy for Variable<M> {}
 
 impl<M> Variable<M> {
-    const fn new(name: &'static str, vr: u32, description: &'static str, variability: Variability, access: Access<M>) -> Self {
+    const fn new(
+        name: &'static str,
+        vr: u32,
+        description: &'static str,
+        variability: Variability,
+        access: Access<M>,
+    ) -> Self {
         Variable {
             name,
             value_reference: vr,
@@ -181,17 +187,40 @@ impl<M> Variable<M> {
 
     /// A read-only continuous Real local; refine with the builder methods.
     pub const fn real(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> f64) -> Self {
-        Self::new(name, vr, description, Variability::Continuous, Access::Real { get, set: None })
+        Self::new(
+            name,
+            vr,
+            description,
+            Variability::Continuous,
+            Access::Real { get, set: None },
+        )
     }
 
     /// A read-only discrete Integer local.
     pub const fn integer(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> i32) -> Self {
-        Self::new(name, vr, description, Variability::Discrete, Access::Integer { get, set: None })
+        Self::new(
+            name,
+            vr,
+            description,
+            Variability::Discrete,
+            Access::Integer { get, set: None },
+        )
     }
 
     /// A read-only discrete Boolean local.
-    pub const fn boolean(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> bool) -> Self {
-        Self::new(name, vr, description, Variability::Discrete, Access::Boolean { get, set: None })
+    pub const fn boolean(
+        name: &'static str,
+        vr: u32,
+        description: &'static str,
+        get: fn(&M) -> bool,
+    ) -> Self {
+        Self::new(
+            name,
+            vr,
+            description,
+            Variability::Discrete,
+            Access::Boolean { get, set: None },
+        )
     }
 
     /// A read-only discrete Enumeration local of type `type_name` (an entry of `Model::ENUMERATIONS`).
@@ -202,7 +231,17 @@ impl<M> Variable<M> {
         type_name: &'static str,
         get: fn(&M) -> i32,
     ) -> Self {
-        Self::new(name, vr, description, Variability::Discrete, Access::Enumeration { type_name, get, set: None })
+        Self::new(
+            name,
+            vr,
+            description,
+            Variability::Discrete,
+            Access::Enumeration {
+                type_name,
+                get,
+                set: None,
+            },
+        )
     }
 
     /// Attach a setter to a Real variable (compile-time panic on other types when used in a const).
@@ -360,7 +399,12 @@ pub struct Unit {
 impl Unit {
     /// A unit with the given exponents and factor 1.
     pub const fn new(name: &'static str, rad: i32, s: i32) -> Self {
-        Unit { name, rad, s, factor: 1.0 }
+        Unit {
+            name,
+            rad,
+            s,
+            factor: 1.0,
+        }
     }
 }
 

@@ -1,0 +1,384 @@
+//! The `export_fmi2!` macro emitting the C entry points of a cdylib.
+
+/// Emit `#[no_mangle] extern "C"` definitions of every FMI 2.0 common and co-simulation function
+/// for the model type, each delegating to [`crate::abi`]. Invoke once per cdylib:
+/// `fmi2_export::export_fmi2!(MyModel);`. Signatures are checked at compile time against the
+/// `fmi2*TYPE` definitions of `fmi-sys`.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        const _: () = {
+            use $crate::abi;
+            use $crate::fmi_sys::fmi2::*;
+            type M = $model;
+
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
+                abi::get_types_platform()
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
+                abi::get_version()
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                loggingOn: fmi2Boolean,
+                nCategories: usize,
+                categories: *const fmi2String,
+            ) -> fmi2Status {
+                unsafe { abi::set_debug_logging::<M>(c, loggingOn, nCategories, categories) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                instanceName: fmi2String,
+                fmuType: fmi2Type,
+                fmuGUID: fmi2String,
+                fmuResourceLocation: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                loggingOn: fmi2Boolean,
+            ) -> fmi2Component {
+                unsafe {
+                    abi::instantiate::<M>(
+                        instanceName,
+                        fmuType,
+                        fmuGUID,
+                        fmuResourceLocation,
+                        functions,
+                        visible,
+                        loggingOn,
+                    )
+                }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                unsafe { abi::free_instance::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component,
+                toleranceDefined: fmi2Boolean,
+                tolerance: fmi2Real,
+                startTime: fmi2Real,
+                stopTimeDefined: fmi2Boolean,
+                stopTime: fmi2Real,
+            ) -> fmi2Status {
+                unsafe {
+                    abi::setup_experiment::<M>(
+                        c,
+                        toleranceDefined,
+                        tolerance,
+                        startTime,
+                        stopTimeDefined,
+                        stopTime,
+                    )
+                }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::enter_initialization_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::exit_initialization_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::terminate::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::reset::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
+                unsafe { abi::get_real::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status {
+                unsafe { abi::get_integer::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { abi::get_boolean::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2String,
+            ) -> fmi2Status {
+                unsafe { abi::get_string::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Real,
+            ) -> fmi2Status {
+                unsafe { abi::set_real::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Integer,
+            ) -> fmi2Status {
+                unsafe { abi::set_integer::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { abi::set_boolean::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2String,
+            ) -> fmi2Status {
+                unsafe { abi::set_string::<M>(c, vr, nvr, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                FMUstate: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                unsafe { abi::get_fmu_state::<M>(c, FMUstate) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+                unsafe { abi::set_fmu_state::<M>(c, FMUstate) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                FMUstate: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                unsafe { abi::free_fmu_state::<M>(c, FMUstate) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                FMUstate: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
+                unsafe { abi::serialized_fmu_state_size::<M>(c, FMUstate, size) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                FMUstate: fmi2FMUstate,
+                serializedState: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
+                unsafe { abi::serialize_fmu_state::<M>(c, FMUstate, serializedState, size) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                serializedState: *const fmi2Byte,
+                size: usize,
+                FMUstate: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                unsafe { abi::de_serialize_fmu_state::<M>(c, serializedState, size, FMUstate) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component,
+                vUnknown_ref: *const fmi2ValueReference,
+                nUnknown: usize,
+                vKnown_ref: *const fmi2ValueReference,
+                nKnown: usize,
+                dvKnown: *const fmi2Real,
+                dvUnknown: *mut fmi2Real,
+            ) -> fmi2Status {
+                unsafe {
+                    abi::get_directional_derivative::<M>(
+                        c,
+                        vUnknown_ref,
+                        nUnknown,
+                        vKnown_ref,
+                        nKnown,
+                        dvKnown,
+                        dvUnknown,
+                    )
+                }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *const fmi2Real,
+            ) -> fmi2Status {
+                unsafe { abi::set_real_input_derivatives::<M>(c, vr, nvr, order, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
+                unsafe { abi::get_real_output_derivatives::<M>(c, vr, nvr, order, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                currentCommunicationPoint: fmi2Real,
+                communicationStepSize: fmi2Real,
+                noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe {
+                    abi::do_step::<M>(
+                        c,
+                        currentCommunicationPoint,
+                        communicationStepSize,
+                        noSetFMUStatePriorToCurrentPoint,
+                    )
+                }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::cancel_step::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                s: fmi2StatusKind,
+                value: *mut fmi2Status,
+            ) -> fmi2Status {
+                unsafe { abi::get_status::<M>(c, s, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                s: fmi2StatusKind,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
+                unsafe { abi::get_real_status::<M>(c, s, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                s: fmi2StatusKind,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status {
+                unsafe { abi::get_integer_status::<M>(c, s, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                s: fmi2StatusKind,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { abi::get_boolean_status::<M>(c, s, value) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                s: fmi2StatusKind,
+                value: *mut fmi2String,
+            ) -> fmi2Status {
+                unsafe { abi::get_string_status::<M>(c, s, value) }
+            }
+
+            // Compile-time signature check against the standard headers (via fmi-sys).
+            const _: fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+            const _: fmi2GetVersionTYPE = Some(fmi2GetVersion);
+            const _: fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+            const _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
+            const _: fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+            const _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+            const _: fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
+            const _: fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
+            const _: fmi2TerminateTYPE = Some(fmi2Terminate);
+            const _: fmi2ResetTYPE = Some(fmi2Reset);
+            const _: fmi2GetRealTYPE = Some(fmi2GetReal);
+            const _: fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+            const _: fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+            const _: fmi2GetStringTYPE = Some(fmi2GetString);
+            const _: fmi2SetRealTYPE = Some(fmi2SetReal);
+            const _: fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+            const _: fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+            const _: fmi2SetStringTYPE = Some(fmi2SetString);
+            const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+            const _: fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+            const _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+            const _: fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
+            const _: fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+            const _: fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
+            const _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
+            const _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
+            const _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
+            const _: fmi2DoStepTYPE = Some(fmi2DoStep);
+            const _: fmi2CancelStepTYPE = Some(fmi2CancelStep);
+            const _: fmi2GetStatusTYPE = Some(fmi2GetStatus);
+            const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+            const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+            const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+            const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+        };
+    };
+}

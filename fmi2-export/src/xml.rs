@@ -1,0 +1,274 @@
+//! modelDescription.xml generation (FMI 2.0 Co-Simulation), written with quick-xml.
+
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+
+use crate::logging::LOG_CATEGORIES;
+use crate::model::{input_index, validate_table, value_of, Model, Value};
+use crate::variables::{Access, BaseType, Causality, Initial};
+
+/// Text of a Real attribute: shortest round-trip form; exponent notation for very large or
+/// small magnitudes; xs:double spellings for non-finite values.
+pub fn format_real(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 {
+            "INF".into()
+        } else {
+            "-INF".into()
+        }
+    } else if x == 0.0 || (1e-5..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn b(v: bool) -> String {
+    if v { "true" } else { "false" }.to_string()
+}
+
+struct Xml(Writer<Vec<u8>>);
+
+type Attrs<'a> = &'a [(&'a str, String)];
+
+impl Xml {
+    fn tag<'a>(name: &'a str, attrs: Attrs<'_>) -> BytesStart<'a> {
+        let mut e = BytesStart::new(name);
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        e
+    }
+    fn start(&mut self, name: &str, attrs: Attrs<'_>) -> Result<(), String> {
+        self.0
+            .write_event(Event::Start(Self::tag(name, attrs)))
+            .map_err(|e| e.to_string())
+    }
+    fn empty(&mut self, name: &str, attrs: Attrs<'_>) -> Result<(), String> {
+        self.0
+            .write_event(Event::Empty(Self::tag(name, attrs)))
+            .map_err(|e| e.to_string())
+    }
+    fn end(&mut self, name: &str) -> Result<(), String> {
+        self.0
+            .write_event(Event::End(BytesEnd::new(name)))
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// The model description of `M`; panics if the variable table is invalid (see
+/// [`try_model_description`]).
+pub fn model_description<M: Model>(generation_date_and_time: &str) -> String {
+    try_model_description::<M>(generation_date_and_time).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The model description of `M`, after [`validate_table`].
+pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result<String, String> {
+    validate_table::<M>()?;
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .map_err(|e| e.to_string())?;
+    let mut root = vec![
+        ("fmiVersion", "2.0".to_string()),
+        ("modelName", M::MODEL_NAME.to_string()),
+        ("guid", M::GUID.to_string()),
+    ];
+    if !M::DESCRIPTION.is_empty() {
+        root.push(("description", M::DESCRIPTION.to_string()));
+    }
+    root.extend([
+        (
+            "generationTool",
+            format!("wingrock-fmu fmi2-export {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("generationDateAndTime", generation_date_and_time.to_string()),
+        ("variableNamingConvention", "structured".to_string()),
+        ("numberOfEventIndicators", "0".to_string()),
+    ]);
+    x.start("fmiModelDescription", &root)?;
+
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", M::MODEL_IDENTIFIER.to_string()),
+            ("needsExecutionTool", b(false)),
+            ("canHandleVariableCommunicationStepSize", b(true)),
+            ("canInterpolateInputs", b(false)),
+            ("maxOutputDerivativeOrder", "0".to_string()),
+            ("canRunAsynchronuously", b(false)),
+            ("canBeInstantiatedOnlyOncePerProcess", b(false)),
+            ("canNotUseMemoryManagementFunctions", b(true)),
+            ("canGetAndSetFMUstate", b(true)),
+            ("canSerializeFMUstate", b(true)),
+            ("providesDirectionalDerivative", b(false)),
+        ],
+    )?;
+
+    if !M::UNITS.is_empty() {
+        x.start("UnitDefinitions", &[])?;
+        for u in M::UNITS {
+            x.start("Unit", &[("name", u.name.to_string())])?;
+            let mut base = Vec::new();
+            if u.rad != 0 {
+                base.push(("rad", u.rad.to_string()));
+            }
+            if u.s != 0 {
+                base.push(("s", u.s.to_string()));
+            }
+            if u.factor != 1.0 {
+                base.push(("factor", format_real(u.factor)));
+            }
+            x.empty("BaseUnit", &base)?;
+            x.end("Unit")?;
+        }
+        x.end("UnitDefinitions")?;
+    }
+
+    if !M::ENUMERATIONS.is_empty() {
+        x.start("TypeDefinitions", &[])?;
+        for e in M::ENUMERATIONS {
+            let mut attrs = vec![("name", e.name.to_string())];
+            if !e.description.is_empty() {
+                attrs.push(("description", e.description.to_string()));
+            }
+            x.start("SimpleType", &attrs)?;
+            x.start("Enumeration", &[])?;
+            for it in e.items {
+                let mut attrs = vec![("name", it.name.to_string()), ("value", it.value.to_string())];
+                if !it.description.is_empty() {
+                    attrs.push(("description", it.description.to_string()));
+                }
+                x.empty("Item", &attrs)?;
+            }
+            x.end("Enumeration")?;
+            x.end("SimpleType")?;
+        }
+        x.end("TypeDefinitions")?;
+    }
+
+    x.start("LogCategories", &[])?;
+    for (name, description) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            &[
+                ("name", name.to_string()),
+                ("description", description.to_string()),
+            ],
+        )?;
+    }
+    x.end("LogCategories")?;
+
+    let de = M::DEFAULT_EXPERIMENT;
+    let mut attrs = vec![
+        ("startTime", format_real(de.start_time)),
+        ("stopTime", format_real(de.stop_time)),
+    ];
+    if let Some(tol) = de.tolerance {
+        attrs.push(("tolerance", format_real(tol)));
+    }
+    attrs.push(("stepSize", format_real(de.step_size)));
+    x.empty("DefaultExperiment", &attrs)?;
+
+    let default = M::default();
+    x.start("ModelVariables", &[])?;
+    for (i, v) in M::VARIABLES.iter().enumerate() {
+        let mut attrs = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", v.value_reference.to_string()),
+        ];
+        if !v.description.is_empty() {
+            attrs.push(("description", v.description.to_string()));
+        }
+        attrs.push(("causality", v.causality.as_str().to_string()));
+        attrs.push(("variability", v.variability.as_str().to_string()));
+        if let Some(init) = v.initial {
+            attrs.push(("initial", init.as_str().to_string()));
+        }
+        x.0.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))))
+        .map_err(|e| e.to_string())?;
+        x.start("ScalarVariable", &attrs)?;
+        let mut t = Vec::new();
+        if let Access::Enumeration { type_name, .. } = v.access {
+            t.push(("declaredType", type_name.to_string()));
+        }
+        if let Some(u) = v.unit {
+            t.push(("unit", u.to_string()));
+        }
+        let int = v.base_type() == BaseType::Integer;
+        let bound = |y: f64| {
+            if int {
+                (y as i32).to_string()
+            } else {
+                format_real(y)
+            }
+        };
+        if let Some(lo) = v.min {
+            t.push(("min", bound(lo)));
+        }
+        if let Some(hi) = v.max {
+            t.push(("max", bound(hi)));
+        }
+        if v.has_start() {
+            t.push((
+                "start",
+                match value_of(v, &default) {
+                    Value::Real(y) => format_real(y),
+                    Value::Integer(k) => k.to_string(),
+                    Value::Boolean(z) => b(z),
+                },
+            ));
+        }
+        x.empty(v.access.element_name(), &t)?;
+        x.end("ScalarVariable")?;
+    }
+    x.end("ModelVariables")?;
+
+    let outputs: Vec<usize> = (0..M::VARIABLES.len())
+        .filter(|&i| M::VARIABLES[i].causality == Causality::Output)
+        .collect();
+    let initial_unknowns: Vec<usize> = (0..M::VARIABLES.len())
+        .filter(|&i| {
+            let v = &M::VARIABLES[i];
+            (v.causality == Causality::Output && v.effective_initial() != Some(Initial::Exact))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect();
+    if outputs.is_empty() && initial_unknowns.is_empty() {
+        x.empty("ModelStructure", &[])?;
+    } else {
+        x.start("ModelStructure", &[])?;
+        if !outputs.is_empty() {
+            x.start("Outputs", &[])?;
+            for &i in &outputs {
+                let mut deps = Vec::new();
+                for &d in M::VARIABLES[i].depends_on {
+                    deps.push(input_index::<M>(d)? + 1);
+                }
+                deps.sort_unstable();
+                let deps: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+                x.empty(
+                    "Unknown",
+                    &[("index", (i + 1).to_string()), ("dependencies", deps.join(" "))],
+                )?;
+            }
+            x.end("Outputs")?;
+        }
+        if !initial_unknowns.is_empty() {
+            x.start("InitialUnknowns", &[])?;
+            for &i in &initial_unknowns {
+                x.empty("Unknown", &[("index", (i + 1).to_string())])?;
+            }
+            x.end("InitialUnknowns")?;
+        }
+        x.end("ModelStructure")?;
+    }
+    x.end("fmiModelDescription")?;
+    let mut out = String::from_utf8(x.0.into_inner()).map_err(|e| e.to_string())?;
+    out.push('\n');
+    Ok(out)
+}

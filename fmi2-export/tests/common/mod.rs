@@ -1,0 +1,369 @@
+//! Toy model (first-order lag) and C-style test harness shared by the integration tests.
+#![allow(dead_code)]
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use fmi2_export::fmi_sys::fmi2::*;
+use fmi2_export::{abi, DefaultExperiment, EnumerationItem, EnumerationType, Model, Unit, Variable};
+use serde::{Deserialize, Serialize};
+
+/// y' = (u - y)/T, z = K*u + y (direct feedthrough), counter of steps, enumeration method.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Lag {
+    pub t: f64,
+    pub k: f64,
+    pub u: f64,
+    pub y: f64,
+    pub z: f64,
+    pub fail_above: f64,
+    pub rate: f64,
+    pub method: i32,
+    pub enabled: bool,
+    pub steps: i32,
+    pub history: Vec<f64>,
+}
+
+impl Default for Lag {
+    fn default() -> Self {
+        Lag {
+            t: 1.0,
+            k: 2.0,
+            u: 0.0,
+            y: 0.0,
+            z: 0.0,
+            fail_above: 1e6,
+            rate: 0.0,
+            method: 2,
+            enabled: true,
+            steps: 0,
+            history: Vec::new(),
+        }
+    }
+}
+
+pub const VR_T: u32 = 0;
+pub const VR_K: u32 = 1;
+pub const VR_U: u32 = 2;
+pub const VR_Y: u32 = 3;
+pub const VR_Z: u32 = 4;
+pub const VR_FAIL: u32 = 5;
+pub const VR_RATE: u32 = 6;
+pub const VR_METHOD: u32 = 0; // Integer space
+pub const VR_STEPS: u32 = 1; // Integer space
+pub const VR_ENABLED: u32 = 0; // Boolean space
+
+/// Input value that makes `do_step` panic (to test panic containment).
+pub const PANIC_INPUT: f64 = 999.0;
+
+impl Model for Lag {
+    const MODEL_IDENTIFIER: &'static str = "Lag";
+    const MODEL_NAME: &'static str = "Lag";
+    const GUID: &'static str = "{5d0c2b6e-lag-test}";
+    const DESCRIPTION: &'static str = "First-order lag <test> & \"quotes\"";
+    const VARIABLES: &'static [Variable<Self>] = &[
+        Variable::real("T", VR_T, "Time constant", |m: &Lag| m.t)
+            .set_real(|m, v| m.t = v)
+            .parameter()
+            .unit("s")
+            .min(0.0),
+        Variable::real("K", VR_K, "Feedthrough gain", |m: &Lag| m.k)
+            .set_real(|m, v| m.k = v)
+            .tunable_parameter(),
+        Variable::real("u", VR_U, "Input", |m: &Lag| m.u)
+            .set_real(|m, v| m.u = v)
+            .input(),
+        Variable::real("y", VR_Y, "Lag output", |m: &Lag| m.y).output(),
+        Variable::real("z[1]", VR_Z, "K*u + y", |m: &Lag| m.z)
+            .output()
+            .depends_on(&[VR_U]),
+        Variable::real(
+            "fail_above",
+            VR_FAIL,
+            "Refuse steps when |y| exceeds this",
+            |m: &Lag| m.fail_above,
+        )
+        .set_real(|m, v| m.fail_above = v)
+        .parameter(),
+        Variable::real("rate", VR_RATE, "1/T", |m: &Lag| m.rate)
+            .calculated_parameter()
+            .unit("1/s"),
+        Variable::enumeration(
+            "method",
+            VR_METHOD,
+            "Integration method",
+            "Lag.Method",
+            |m: &Lag| m.method,
+        )
+        .set_integer(|m, v| m.method = v)
+        .parameter(),
+        Variable::boolean("enabled", VR_ENABLED, "Integrate when true", |m: &Lag| m.enabled)
+            .set_boolean(|m, v| m.enabled = v)
+            .parameter(),
+        Variable::integer("steps", VR_STEPS, "Number of steps taken", |m: &Lag| m.steps).output(),
+    ];
+    const UNITS: &'static [Unit] = &[
+        Unit::new("s", 0, 1),
+        Unit::new("1/s", 0, -1),
+        Unit {
+            name: "deg",
+            rad: 1,
+            s: 0,
+            factor: std::f64::consts::PI / 180.0,
+        },
+    ];
+    const ENUMERATIONS: &'static [EnumerationType] = &[EnumerationType {
+        name: "Lag.Method",
+        description: "Integration method",
+        items: &[
+            EnumerationItem {
+                name: "euler",
+                value: 1,
+                description: "Explicit Euler",
+            },
+            EnumerationItem {
+                name: "exact",
+                value: 2,
+                description: "Exact discretization",
+            },
+        ],
+    }];
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 0.01,
+        tolerance: Some(1e-6),
+    };
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+        if !(self.t > 0.0) {
+            return Err(format!("parameter T must be > 0, got {}", self.t));
+        }
+        self.rate = 1.0 / self.t;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _time: f64) {
+        self.z = self.k * self.u + self.y;
+    }
+
+    fn do_step(&mut self, _time: f64, h: f64) -> Result<(), String> {
+        if self.u == PANIC_INPUT {
+            panic!("test panic inside do_step");
+        }
+        if self.enabled {
+            self.y = match self.method {
+                1 => self.y + h * (self.u - self.y) / self.t,
+                _ => self.u + (self.y - self.u) * (-h / self.t).exp(),
+            };
+        }
+        self.steps += 1;
+        if self.history.len() < 4 {
+            self.history.push(self.y); // exercises non-Copy state in snapshots
+        }
+        if self.y.abs() > self.fail_above {
+            return Err(format!(
+                "|y| = {} exceeds fail_above = {}",
+                self.y.abs(),
+                self.fail_above
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Messages received by the test logger: (status, category, message).
+#[derive(Default)]
+pub struct Log(pub Mutex<Vec<(u32, String, String)>>);
+
+impl Log {
+    pub fn take(&self) -> Vec<(u32, String, String)> {
+        std::mem::take(&mut *self.0.lock().unwrap())
+    }
+    pub fn contains(&self, needle: &str) -> bool {
+        self.0.lock().unwrap().iter().any(|(_, _, m)| m.contains(needle))
+    }
+    pub fn dump(&self) -> String {
+        format!("{:#?}", self.0.lock().unwrap())
+    }
+}
+
+/// Non-variadic stand-in for the variadic logger: on x86_64 SysV (and aarch64 Linux) the
+/// first variadic pointer argument arrives exactly like a sixth fixed one.
+extern "C" fn test_logger(
+    env: *mut c_void,
+    name: *const c_char,
+    status: u32,
+    category: *const c_char,
+    fmt: *const c_char,
+    msg: *const c_char,
+) {
+    unsafe {
+        assert_eq!(
+            CStr::from_ptr(fmt).to_bytes(),
+            b"%s",
+            "message must not be passed as the format"
+        );
+        assert!(!name.is_null());
+        let log = &*(env as *const Log);
+        log.0.lock().unwrap().push((
+            status,
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(msg).to_string_lossy().into_owned(),
+        ));
+    }
+}
+
+type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    let logger: fmi2CallbackLogger = Some(unsafe {
+        std::mem::transmute::<
+            Fixed6,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(test_logger)
+    });
+    fmi2CallbackFunctions {
+        logger,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+pub const OK: u32 = fmi2Status_fmi2OK;
+pub const WARNING: u32 = fmi2Status_fmi2Warning;
+pub const DISCARD: u32 = fmi2Status_fmi2Discard;
+pub const ERROR: u32 = fmi2Status_fmi2Error;
+pub const FATAL: u32 = fmi2Status_fmi2Fatal;
+
+/// An instance with a capturing logger; frees itself on drop.
+pub struct Fmu {
+    pub c: fmi2Component,
+    pub log: Box<Log>,
+}
+
+// The component is only used by one thread at a time.
+unsafe impl Send for Fmu {}
+
+impl Fmu {
+    pub fn new(logging_on: bool) -> Fmu {
+        let log = Box::new(Log::default());
+        let cb = callbacks(&log);
+        let name = CString::new("inst").unwrap();
+        let guid = CString::new(Lag::GUID).unwrap();
+        let res = CString::new("file:///tmp/lag%20resources").unwrap();
+        let c = unsafe {
+            abi::instantiate::<Lag>(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                res.as_ptr(),
+                &cb,
+                0,
+                logging_on as i32,
+            )
+        };
+        assert!(!c.is_null(), "{}", log.dump());
+        Fmu { c, log }
+    }
+
+    /// Instantiated → StepComplete at t = 0 with stop time 10.
+    pub fn initialized() -> Fmu {
+        let f = Fmu::new(false);
+        assert_eq!(f.setup(0.0, Some(10.0)), OK);
+        assert_eq!(f.enter(), OK);
+        assert_eq!(f.exit(), OK, "{}", f.log.dump());
+        f
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
+        unsafe {
+            abi::setup_experiment::<Lag>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0))
+        }
+    }
+    pub fn enter(&self) -> u32 {
+        unsafe { abi::enter_initialization_mode::<Lag>(self.c) }
+    }
+    pub fn exit(&self) -> u32 {
+        unsafe { abi::exit_initialization_mode::<Lag>(self.c) }
+    }
+    pub fn step(&self, t: f64, h: f64) -> u32 {
+        unsafe { abi::do_step::<Lag>(self.c, t, h, 1) }
+    }
+    pub fn get_real(&self, vr: u32) -> (u32, f64) {
+        let mut v = f64::NAN;
+        let s = unsafe { abi::get_real::<Lag>(self.c, &vr, 1, &mut v) };
+        (s, v)
+    }
+    pub fn real(&self, vr: u32) -> f64 {
+        let (s, v) = self.get_real(vr);
+        assert_eq!(s, OK, "{}", self.log.dump());
+        v
+    }
+    pub fn set_real(&self, vr: u32, v: f64) -> u32 {
+        unsafe { abi::set_real::<Lag>(self.c, &vr, 1, &v) }
+    }
+    pub fn set_reals(&self, vrs: &[u32], vs: &[f64]) -> u32 {
+        unsafe { abi::set_real::<Lag>(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr()) }
+    }
+    pub fn get_int(&self, vr: u32) -> (u32, i32) {
+        let mut v = -7;
+        let s = unsafe { abi::get_integer::<Lag>(self.c, &vr, 1, &mut v) };
+        (s, v)
+    }
+    pub fn set_int(&self, vr: u32, v: i32) -> u32 {
+        unsafe { abi::set_integer::<Lag>(self.c, &vr, 1, &v) }
+    }
+    pub fn get_bool(&self, vr: u32) -> (u32, i32) {
+        let mut v = -7;
+        let s = unsafe { abi::get_boolean::<Lag>(self.c, &vr, 1, &mut v) };
+        (s, v)
+    }
+    pub fn set_bool(&self, vr: u32, v: i32) -> u32 {
+        unsafe { abi::set_boolean::<Lag>(self.c, &vr, 1, &v) }
+    }
+    pub fn get_state(&self, state: &mut fmi2FMUstate) -> u32 {
+        unsafe { abi::get_fmu_state::<Lag>(self.c, state) }
+    }
+    pub fn set_state(&self, state: fmi2FMUstate) -> u32 {
+        unsafe { abi::set_fmu_state::<Lag>(self.c, state) }
+    }
+    pub fn free_state(&self, state: &mut fmi2FMUstate) -> u32 {
+        unsafe { abi::free_fmu_state::<Lag>(self.c, state) }
+    }
+    pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        assert_eq!(
+            unsafe { abi::serialized_fmu_state_size::<Lag>(self.c, state, &mut n) },
+            OK
+        );
+        let mut buf = vec![0u8; n];
+        let s =
+            unsafe { abi::serialize_fmu_state::<Lag>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
+        assert_eq!(s, OK, "{}", self.log.dump());
+        buf
+    }
+    pub fn deserialize(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> u32 {
+        unsafe {
+            abi::de_serialize_fmu_state::<Lag>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state)
+        }
+    }
+    pub fn instance(&self) -> &fmi2_export::Instance<Lag> {
+        unsafe { &*(self.c as *const fmi2_export::Instance<Lag>) }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { abi::free_instance::<Lag>(self.c) }
+    }
+}
