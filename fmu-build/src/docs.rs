@@ -1,0 +1,68 @@
+//! `documentation/index.html`: the model, its variables (from the table) and the paper reference.
+
+use fmi2_export::{
+    model::{value_of, Value},
+    Access, Model,
+};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn start_text<M: Model>(v: &fmi2_export::Variable<M>, default: &M) -> String {
+    if !v.has_start() {
+        return String::new();
+    }
+    match (value_of(v, default), v.access) {
+        (Value::Integer(k), Access::Enumeration { type_name, .. }) => M::ENUMERATIONS
+            .iter()
+            .find(|e| e.name == type_name)
+            .and_then(|e| e.items.iter().find(|i| i.value == k))
+            .map_or(k.to_string(), |i| i.name.to_string()),
+        (Value::Real(x), _) => x.to_string(),
+        (Value::Integer(k), _) => k.to_string(),
+        (Value::Boolean(b), _) => b.to_string(),
+    }
+}
+
+pub fn index_html<M: Model>() -> String {
+    let default = M::default();
+    let mut rows = String::new();
+    for v in M::VARIABLES {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.value_reference,
+            v.causality.as_str(),
+            v.unit.unwrap_or(""),
+            escape(&start_text(v, &default)),
+            escape(v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{id}</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left}}</style>
+</head><body>
+<h1>{id}</h1>
+<p>{description}</p>
+<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code>. Variable step sizes, FMU state get/set and serialization are supported.
+Default experiment: {start} to {stop} s, communication step {step} s.</p>
+<p>Wiring with its counterpart: <code>WingRockPlant.phi &rarr; WingRockController.phi</code>,
+<code>WingRockPlant.p &rarr; WingRockController.p</code>, <code>WingRockController.u &rarr; WingRockPlant.u</code>.</p>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+<h2>Reference</h2>
+<p>Moving-fuzzy sliding mode control of aircraft wing-rock motion (the paper this project reproduces);
+plant model after Nayfeh, Elzebda &amp; Mook (1989). Built by wingrock-fmu.</p>
+</body></html>
+"#,
+        id = M::MODEL_IDENTIFIER,
+        description = escape(M::DESCRIPTION),
+        guid = M::GUID,
+        start = M::DEFAULT_EXPERIMENT.start_time,
+        stop = M::DEFAULT_EXPERIMENT.stop_time,
+        step = M::DEFAULT_EXPERIMENT.step_size,
+    )
+}

@@ -1,0 +1,109 @@
+//! `WingRockPlant`: the roll dynamics of SPEC §1 as an FMU model.
+
+use fmi2_export::{Model, Variable};
+use serde::{Deserialize, Serialize};
+use wingrock::{Plant, PlantParams};
+
+/// Parameters and inputs as set by the master; the plant itself exists from initialization on.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct PlantFmu {
+    params: PlantParams,
+    u: f64,
+    d_ext: f64,
+    plant: Option<Plant>,
+    f: f64,
+}
+
+impl PlantFmu {
+    fn phi(&self) -> f64 {
+        self.plant.as_ref().map_or(self.params.phi0, |p| p.phi)
+    }
+    fn p(&self) -> f64 {
+        self.plant.as_ref().map_or(self.params.p0, |p| p.p)
+    }
+}
+
+type V = Variable<PlantFmu>;
+
+/// Value references: outputs 0–2, inputs 10–11, parameters from 20.
+const VARIABLES: &[V] = &[
+    V::real("phi", 0, "Roll angle", |m| m.phi()).output().unit("rad"),
+    V::real("p", 1, "Roll rate", |m| m.p()).output().unit("rad/s"),
+    V::real("f", 2, "True roll moment f(phi, p) without control and disturbance", |m| m.f).output().unit("rad/s2"),
+    V::real("u", 10, "Control input (roll acceleration command), held over the step", |m| m.u)
+        .set_real(|m, v| m.u = v)
+        .input()
+        .unit("rad/s2"),
+    V::real("d_ext", 11, "External disturbance added to Ad*cos(omega_d*t)", |m| m.d_ext)
+        .set_real(|m, v| m.d_ext = v)
+        .input()
+        .unit("rad/s2"),
+    V::real("alpha", 20, "Angle of attack: 15, 21.5, 25 are table rows, linear in between", |m| m.params.aero.alpha)
+        .set_real(|m, v| m.params.aero.alpha = v)
+        .parameter()
+        .unit("deg")
+        .min(15.0)
+        .max(25.0),
+    V::boolean("custom_coefficients", 21, "Use a1..a5 instead of the alpha table", |m| m.params.aero.custom_coefficients)
+        .set_boolean(|m, v| m.params.aero.custom_coefficients = v)
+        .parameter(),
+    V::real("a1", 22, "Aerodynamic coefficient a1 (omega^2 = -C*a1), if custom_coefficients", |m| m.params.aero.a[0])
+        .set_real(|m, v| m.params.aero.a[0] = v)
+        .parameter(),
+    V::real("a2", 23, "Aerodynamic coefficient a2 (mu1 = C*a2 - D), if custom_coefficients", |m| m.params.aero.a[1])
+        .set_real(|m, v| m.params.aero.a[1] = v)
+        .parameter(),
+    V::real("a3", 24, "Aerodynamic coefficient a3 (b1 = C*a3), if custom_coefficients", |m| m.params.aero.a[2])
+        .set_real(|m, v| m.params.aero.a[2] = v)
+        .parameter(),
+    V::real("a4", 25, "Aerodynamic coefficient a4 (mu2 = C*a4), if custom_coefficients", |m| m.params.aero.a[3])
+        .set_real(|m, v| m.params.aero.a[3] = v)
+        .parameter(),
+    V::real("a5", 26, "Aerodynamic coefficient a5 (b2 = C*a5), if custom_coefficients", |m| m.params.aero.a[4])
+        .set_real(|m, v| m.params.aero.a[4] = v)
+        .parameter(),
+    V::real("C", 27, "C = rho*U*S*b/(2*Ixx)", |m| m.params.aero.c).set_real(|m, v| m.params.aero.c = v).parameter(),
+    V::real("D", 28, "Damping D in mu1 = C*a2 - D", |m| m.params.aero.d).set_real(|m, v| m.params.aero.d = v).parameter(),
+    V::real("Ad", 29, "Disturbance amplitude of Ad*cos(omega_d*t)", |m| m.params.ad)
+        .set_real(|m, v| m.params.ad = v)
+        .parameter()
+        .unit("rad/s2"),
+    V::real("omega_d", 30, "Disturbance frequency", |m| m.params.omega_d)
+        .set_real(|m, v| m.params.omega_d = v)
+        .parameter()
+        .unit("rad/s"),
+    V::real("phi0", 31, "Initial roll angle", |m| m.params.phi0)
+        .set_real(|m, v| m.params.phi0 = v)
+        .parameter()
+        .unit("rad"),
+    V::real("p0", 32, "Initial roll rate", |m| m.params.p0).set_real(|m, v| m.params.p0 = v).parameter().unit("rad/s"),
+];
+
+impl Model for PlantFmu {
+    const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
+    const MODEL_NAME: &'static str = "WingRockPlant";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a11}";
+    const DESCRIPTION: &'static str =
+        "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
+    const VARIABLES: &'static [Variable<Self>] = VARIABLES;
+    const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
+    const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
+    const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+        self.plant = Some(Plant::new(&self.params).map_err(|e| e.to_string())?);
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _time: f64) {
+        self.f = match &self.plant {
+            Some(plant) => plant.f(),
+            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(self.params.phi0, self.params.p0)),
+        };
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        let plant = self.plant.as_mut().ok_or("plant not initialized")?;
+        plant.step(time, step, self.u, self.d_ext).map_err(|e| e.to_string())
+    }
+}

@@ -1,0 +1,332 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a12}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="WingRockController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit rad="1" s="-2"/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Algorithm" description="Control law of WingRockController">
+      <Enumeration>
+        <Item name="mfsmc" value="1" description="Moving-fuzzy SMC (adapted theta, centres, widths; adaptive PI)"/>
+        <Item name="afsmc" value="2" description="Adaptive fuzzy SMC with fixed membership functions"/>
+        <Item name="smc" value="3" description="Classical SMC with the true model"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Messages returned with status fmi2Warning"/>
+    <Category name="logStatusError" description="Messages returned with status fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages returned with status fmi2Fatal (always logged)"/>
+    <Category name="logAll" description="All messages, including call traces"/>
+    <Category name="logEvents" description="State-machine transitions and step results"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="phi" valueReference="0" description="Measured roll angle (from the plant)" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="p" valueReference="1" description="Measured roll rate (from the plant)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="phi_ref" valueReference="2" description="External reference roll angle (if external_reference)" causality="input" variability="continuous">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="p_ref" valueReference="3" description="External reference roll rate (if external_reference)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="pdot_ref" valueReference="4" description="External reference roll acceleration (if external_reference)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="u" valueReference="10" description="Control input to the plant" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="s" valueReference="11" description="Sliding surface s = k1*e2 + k2*e1" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="e1" valueReference="12" description="Position error phi - phi_d" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="e2" valueReference="13" description="Velocity error p - p_d" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="f_hat" valueReference="14" description="Estimate of f(phi, p): fuzzy output, or the model for smc" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="kp" valueReference="15" description="Adaptive proportional gain of u_PI" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="ki" valueReference="16" description="Adaptive integral gain of u_PI" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="theta[1]" valueReference="20" description="Fuzzy consequent of rule (1,1)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="theta[2]" valueReference="21" description="Fuzzy consequent of rule (1,2)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="theta[3]" valueReference="22" description="Fuzzy consequent of rule (2,1)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="theta[4]" valueReference="23" description="Fuzzy consequent of rule (2,2)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="c[1,1]" valueReference="24" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="c[1,2]" valueReference="25" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="c[2,1]" valueReference="26" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="c[2,2]" valueReference="27" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="sigma[1,1]" valueReference="28" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="sigma[1,2]" valueReference="29" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="sigma[2,1]" valueReference="30" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="sigma[2,2]" valueReference="31" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="algorithm" valueReference="100" description="Control law" causality="parameter" variability="fixed">
+      <Enumeration declaredType="Algorithm" start="1"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="k1" valueReference="101" description="Surface gain on e2 (k1 &gt; 0)" causality="parameter" variability="fixed">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="k2" valueReference="102" description="Surface gain on e1 (k2 &gt; 0)" causality="parameter" variability="fixed">
+      <Real start="60"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="gamma_f" valueReference="103" description="Adaptation gain of theta" causality="parameter" variability="fixed">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="gamma_c" valueReference="104" description="Adaptation gain of the centres" causality="parameter" variability="fixed">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="gamma_sigma" valueReference="105" description="Adaptation gain of the widths" causality="parameter" variability="fixed">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="gamma_pi" valueReference="106" description="Adaptation gain of kp and ki" causality="parameter" variability="fixed">
+      <Real start="0.3"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="M_f" valueReference="107" description="Projection bound on the norm of theta" causality="parameter" variability="fixed">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="M_c" valueReference="108" description="Projection bound on the centres" causality="parameter" variability="fixed">
+      <Real start="5"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="sigma_min" valueReference="109" description="Lower bound of the widths" causality="parameter" variability="fixed">
+      <Real start="0.05"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="sigma_max" valueReference="110" description="Upper bound of the widths" causality="parameter" variability="fixed">
+      <Real start="10"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="c0[1,1]" valueReference="111" description="Initial centre of set 1 of phi" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="c0[1,2]" valueReference="112" description="Initial centre of set 2 of phi" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="c0[2,1]" valueReference="113" description="Initial centre of set 1 of p" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="-1"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="c0[2,2]" valueReference="114" description="Initial centre of set 2 of p" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="1"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="sigma0[1,1]" valueReference="115" description="Initial width of set 1 of phi" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="sigma0[1,2]" valueReference="116" description="Initial width of set 2 of phi" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="sigma0[2,1]" valueReference="117" description="Initial width of set 1 of p" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="1"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="sigma0[2,2]" valueReference="118" description="Initial width of set 2 of p" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="1"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="kp0" valueReference="119" description="Initial kp" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="ki0" valueReference="120" description="Initial ki" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="K" valueReference="121" description="Linear reaching gain of smc and afsmc" causality="parameter" variability="fixed">
+      <Real start="20"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="eta" valueReference="122" description="Switching gain of smc and afsmc" causality="parameter" variability="fixed">
+      <Real start="1.5"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="Phi" valueReference="123" description="Boundary layer of sat(s/Phi); 0 = sign(s)" causality="parameter" variability="fixed">
+      <Real start="0.05"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="u_max" valueReference="124" description="Actuator limit on |u|; 0 = none" causality="parameter" variability="fixed">
+      <Real unit="rad/s2" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="external_reference" valueReference="125" description="Track phi_ref, p_ref, pdot_ref instead of the internal sine" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="ref_amplitude" valueReference="126" description="Internal reference amplitude A of A*sin(Omega*t + psi)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="ref_omega" valueReference="127" description="Internal reference frequency Omega" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="1"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="ref_phase" valueReference="128" description="Internal reference phase psi" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="model_alpha" valueReference="129" description="Angle of attack of the model smc cancels" causality="parameter" variability="fixed">
+      <Real unit="deg" min="15" max="25" start="25"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="model_custom_coefficients" valueReference="130" description="smc model uses model_a1..a5 instead of the table" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="model_a1" valueReference="131" description="smc model coefficient a1 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+      <Real start="-0.05686"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="model_a2" valueReference="132" description="smc model coefficient a2 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+      <Real start="0.03254"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="model_a3" valueReference="133" description="smc model coefficient a3 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+      <Real start="0.07334"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="model_a4" valueReference="134" description="smc model coefficient a4 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+      <Real start="-0.3597"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="model_a5" valueReference="135" description="smc model coefficient a5 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+      <Real start="1.4681"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="model_C" valueReference="136" description="smc model C" causality="parameter" variability="fixed">
+      <Real start="0.354"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="model_D" valueReference="137" description="smc model D" causality="parameter" variability="fixed">
+      <Real start="0.001"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="6" dependencies="1 2 3 4 5"/>
+      <Unknown index="7" dependencies="1 2 3 4"/>
+      <Unknown index="8" dependencies="1 3"/>
+      <Unknown index="9" dependencies="2 4"/>
+      <Unknown index="10" dependencies="1 2"/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,115 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a11}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit rad="1" s="-2"/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Messages returned with status fmi2Warning"/>
+    <Category name="logStatusError" description="Messages returned with status fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages returned with status fmi2Fatal (always logged)"/>
+    <Category name="logAll" description="All messages, including call traces"/>
+    <Category name="logEvents" description="State-machine transitions and step results"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="phi" valueReference="0" description="Roll angle" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="p" valueReference="1" description="Roll rate" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="f" valueReference="2" description="True roll moment f(phi, p) without control and disturbance" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="u" valueReference="10" description="Control input (roll acceleration command), held over the step" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="d_ext" valueReference="11" description="External disturbance added to Ad*cos(omega_d*t)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="alpha" valueReference="20" description="Angle of attack: 15, 21.5, 25 are table rows, linear in between" causality="parameter" variability="fixed">
+      <Real unit="deg" min="15" max="25" start="25"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="custom_coefficients" valueReference="21" description="Use a1..a5 instead of the alpha table" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="a1" valueReference="22" description="Aerodynamic coefficient a1 (omega^2 = -C*a1), if custom_coefficients" causality="parameter" variability="fixed">
+      <Real start="-0.05686"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="a2" valueReference="23" description="Aerodynamic coefficient a2 (mu1 = C*a2 - D), if custom_coefficients" causality="parameter" variability="fixed">
+      <Real start="0.03254"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="a3" valueReference="24" description="Aerodynamic coefficient a3 (b1 = C*a3), if custom_coefficients" causality="parameter" variability="fixed">
+      <Real start="0.07334"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="a4" valueReference="25" description="Aerodynamic coefficient a4 (mu2 = C*a4), if custom_coefficients" causality="parameter" variability="fixed">
+      <Real start="-0.3597"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="a5" valueReference="26" description="Aerodynamic coefficient a5 (b2 = C*a5), if custom_coefficients" causality="parameter" variability="fixed">
+      <Real start="1.4681"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="C" valueReference="27" description="C = rho*U*S*b/(2*Ixx)" causality="parameter" variability="fixed">
+      <Real start="0.354"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="D" valueReference="28" description="Damping D in mu1 = C*a2 - D" causality="parameter" variability="fixed">
+      <Real start="0.001"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="Ad" valueReference="29" description="Disturbance amplitude of Ad*cos(omega_d*t)" causality="parameter" variability="fixed">
+      <Real unit="rad/s2" start="1"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="omega_d" valueReference="30" description="Disturbance frequency" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="10"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="phi0" valueReference="31" description="Initial roll angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="p0" valueReference="32" description="Initial roll rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.05"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="1" dependencies=""/>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="3" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="1"/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
