@@ -359,7 +359,7 @@ impl<M: Model> Instance<M> {
             Some(v) => self.error(
                 func,
                 format_args!(
-                    "vr {vr} ('{}') is a {}, not a {}",
+                    "vr {vr} ('{}') has type {}, not {}",
                     v.name,
                     v.access.element_name(),
                     type_name(t)

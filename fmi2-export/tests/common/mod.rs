@@ -136,7 +136,7 @@ impl Model for Lag {
     };
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
-        if !(self.t > 0.0) {
+        if self.t.is_nan() || self.t <= 0.0 {
             return Err(format!("parameter T must be > 0, got {}", self.t));
         }
         self.rate = 1.0 / self.t;

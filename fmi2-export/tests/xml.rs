@@ -1,0 +1,408 @@
+//! modelDescription.xml: well-formed, schema-ordered, with the expected attributes.
+mod common;
+
+use std::collections::HashMap;
+
+use common::Lag;
+use fmi2_export::xml::format_real;
+use fmi2_export::{model_description, try_model_description, validate_table, Model, Variable};
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::Reader;
+
+type Attrs = HashMap<String, String>;
+
+/// (depth, element name, attributes) of every element, in document order.
+fn elements(xml: &str) -> Vec<(usize, String, Attrs)> {
+    fn attrs(e: &BytesStart) -> Attrs {
+        e.attributes()
+            .map(|a| {
+                let a = a.expect("valid attribute");
+                (
+                    String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
+                    a.unescape_value().unwrap().into_owned(),
+                )
+            })
+            .collect()
+    }
+    let mut r = Reader::from_str(xml);
+    r.config_mut().check_end_names = true;
+    let mut out = Vec::new();
+    let mut depth = 0;
+    loop {
+        match r.read_event().expect("well-formed XML") {
+            Event::Start(e) => {
+                out.push((
+                    depth,
+                    String::from_utf8(e.name().as_ref().to_vec()).unwrap(),
+                    attrs(&e),
+                ));
+                depth += 1;
+            }
+            Event::Empty(e) => out.push((
+                depth,
+                String::from_utf8(e.name().as_ref().to_vec()).unwrap(),
+                attrs(&e),
+            )),
+            Event::End(_) => depth -= 1,
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    assert_eq!(depth, 0);
+    out
+}
+
+fn xml() -> (String, Vec<(usize, String, Attrs)>) {
+    let x = model_description::<Lag>("2024-01-01T00:00:00Z");
+    let e = elements(&x);
+    (x, e)
+}
+
+#[test]
+fn root_and_capabilities() {
+    let (x, e) = xml();
+    assert!(x.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"));
+    let (d, name, root) = &e[0];
+    assert_eq!((*d, name.as_str()), (0, "fmiModelDescription"));
+    assert_eq!(root["fmiVersion"], "2.0");
+    assert_eq!(root["guid"], Lag::GUID);
+    assert_eq!(root["modelName"], "Lag");
+    assert_eq!(root["description"], "First-order lag <test> & \"quotes\"");
+    assert_eq!(root["generationDateAndTime"], "2024-01-01T00:00:00Z");
+    assert!(root["generationTool"].starts_with("wingrock-fmu fmi2-export "));
+    assert_eq!(root["variableNamingConvention"], "structured");
+    assert_eq!(root["numberOfEventIndicators"], "0");
+    let cs = &e.iter().find(|x| x.1 == "CoSimulation").unwrap().2;
+    for (k, v) in [
+        ("modelIdentifier", "Lag"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("canGetAndSetFMUstate", "true"),
+        ("canSerializeFMUstate", "true"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        ("canInterpolateInputs", "false"),
+        ("providesDirectionalDerivative", "false"),
+        ("needsExecutionTool", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canRunAsynchronuously", "false"),
+    ] {
+        assert_eq!(cs[k], v, "{k}");
+    }
+    // reproducible
+    assert_eq!(x, model_description::<Lag>("2024-01-01T00:00:00Z"));
+}
+
+#[test]
+fn schema_element_order() {
+    let (_, e) = xml();
+    let top: Vec<&str> = e.iter().filter(|x| x.0 == 1).map(|x| x.1.as_str()).collect();
+    assert_eq!(
+        top,
+        [
+            "CoSimulation",
+            "UnitDefinitions",
+            "TypeDefinitions",
+            "LogCategories",
+            "DefaultExperiment",
+            "ModelVariables",
+            "ModelStructure"
+        ]
+    );
+    let ms: Vec<&str> = e
+        .iter()
+        .filter(|x| x.0 == 2 && (x.1 == "Outputs" || x.1 == "InitialUnknowns" || x.1 == "Derivatives"))
+        .map(|x| x.1.as_str())
+        .collect();
+    assert_eq!(ms, ["Outputs", "InitialUnknowns"]);
+}
+
+#[test]
+fn units_types_categories_experiment() {
+    let (_, e) = xml();
+    let base: Vec<&Attrs> = e.iter().filter(|x| x.1 == "BaseUnit").map(|x| &x.2).collect();
+    assert_eq!(base.len(), 3);
+    assert_eq!(base[0].get("s").map(String::as_str), Some("1"));
+    assert!(!base[0].contains_key("rad") && !base[0].contains_key("factor"));
+    assert_eq!(base[1]["s"], "-1");
+    assert_eq!(base[2]["rad"], "1");
+    assert_eq!(
+        base[2]["factor"].parse::<f64>().unwrap(),
+        std::f64::consts::PI / 180.0
+    );
+    let st = &e.iter().find(|x| x.1 == "SimpleType").unwrap().2;
+    assert_eq!(st["name"], "Lag.Method");
+    let items: Vec<(&str, &str)> = e
+        .iter()
+        .filter(|x| x.1 == "Item")
+        .map(|x| (x.2["name"].as_str(), x.2["value"].as_str()))
+        .collect();
+    assert_eq!(items, [("euler", "1"), ("exact", "2")]);
+    let cats: Vec<&str> = e
+        .iter()
+        .filter(|x| x.1 == "Category")
+        .map(|x| x.2["name"].as_str())
+        .collect();
+    assert_eq!(
+        cats,
+        [
+            "logStatusWarning",
+            "logStatusError",
+            "logStatusFatal",
+            "logAll",
+            "logEvents"
+        ]
+    );
+    assert!(e
+        .iter()
+        .filter(|x| x.1 == "Category")
+        .all(|x| !x.2["description"].is_empty()));
+    let de = &e.iter().find(|x| x.1 == "DefaultExperiment").unwrap().2;
+    assert_eq!((de["startTime"].as_str(), de["stopTime"].as_str()), ("0", "10"));
+    assert_eq!(
+        (de["stepSize"].as_str(), de["tolerance"].as_str()),
+        ("0.01", "1e-6")
+    );
+}
+
+#[test]
+fn scalar_variables_and_start_values() {
+    let (_, e) = xml();
+    let mut vars = Vec::new();
+    for (k, x) in e.iter().enumerate() {
+        if x.1 == "ScalarVariable" {
+            vars.push((&x.2, &e[k + 1].1, &e[k + 1].2));
+        }
+    }
+    assert_eq!(vars.len(), Lag::VARIABLES.len());
+    let by_name: HashMap<&str, _> = vars.iter().map(|v| (v.0["name"].as_str(), *v)).collect();
+    let (sv, ty, t) = by_name["T"];
+    assert_eq!(
+        (
+            sv["valueReference"].as_str(),
+            sv["causality"].as_str(),
+            sv["variability"].as_str()
+        ),
+        ("0", "parameter", "fixed")
+    );
+    assert!(!sv.contains_key("initial"));
+    assert_eq!(
+        (
+            ty.as_str(),
+            t["start"].as_str(),
+            t["unit"].as_str(),
+            t["min"].as_str()
+        ),
+        ("Real", "1", "s", "0")
+    );
+    let (sv, _, t) = by_name["u"];
+    assert_eq!(
+        (
+            sv["causality"].as_str(),
+            sv["variability"].as_str(),
+            t["start"].as_str()
+        ),
+        ("input", "continuous", "0")
+    );
+    let (sv, _, t) = by_name["y"];
+    assert_eq!(sv["causality"], "output");
+    assert!(!t.contains_key("start"), "calculated output has no start");
+    let (_, _, t) = by_name["rate"];
+    assert!(!t.contains_key("start"));
+    assert_eq!(t["unit"], "1/s");
+    let (sv, ty, t) = by_name["method"];
+    assert_eq!(
+        (ty.as_str(), t["declaredType"].as_str(), t["start"].as_str()),
+        ("Enumeration", "Lag.Method", "2")
+    );
+    assert_eq!(sv["valueReference"], "0");
+    let (_, ty, t) = by_name["enabled"];
+    assert_eq!((ty.as_str(), t["start"].as_str()), ("Boolean", "true"));
+    let (sv, ty, t) = by_name["steps"];
+    assert_eq!((ty.as_str(), sv["variability"].as_str()), ("Integer", "discrete"));
+    assert!(!t.contains_key("start"));
+    assert_eq!(by_name["z[1]"].0["description"], "K*u + y");
+    let (_, _, t) = by_name["fail_above"];
+    assert_eq!(t["start"], "1000000");
+}
+
+#[test]
+fn model_structure_dependencies() {
+    let (x, e) = xml();
+    let pos = |name: &str| Lag::VARIABLES.iter().position(|v| v.name == name).unwrap() + 1;
+    let outputs_at = e.iter().position(|x| x.1 == "Outputs").unwrap();
+    let init_at = e.iter().position(|x| x.1 == "InitialUnknowns").unwrap();
+    let outs: Vec<&Attrs> = e[outputs_at + 1..init_at].iter().map(|x| &x.2).collect();
+    assert_eq!(outs.len(), 3);
+    assert_eq!(outs[0]["index"], pos("y").to_string());
+    assert_eq!(
+        outs[0]["dependencies"], "",
+        "no direct feedthrough must be explicit"
+    );
+    assert_eq!(outs[1]["index"], pos("z[1]").to_string());
+    assert_eq!(outs[1]["dependencies"], pos("u").to_string());
+    assert_eq!(outs[2]["index"], pos("steps").to_string());
+    assert!(x.contains("dependencies=\"\""));
+    let inits: Vec<&Attrs> = e[init_at + 1..].iter().map(|x| &x.2).collect();
+    let idx: Vec<String> = inits.iter().map(|a| a["index"].clone()).collect();
+    let mut expected = [pos("y"), pos("z[1]"), pos("rate"), pos("steps")];
+    expected.sort();
+    assert_eq!(idx, expected.iter().map(|i| i.to_string()).collect::<Vec<_>>());
+    assert!(inits.iter().all(|a| !a.contains_key("dependencies")));
+}
+
+#[test]
+fn real_formatting_round_trips() {
+    for x in [
+        0.0,
+        1.0,
+        -2.5,
+        0.1,
+        1e-7,
+        6.02214076e23,
+        std::f64::consts::PI,
+        f64::MIN_POSITIVE,
+        f64::MAX,
+        123456.789,
+    ] {
+        let s = format_real(x);
+        assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
+    }
+    assert_eq!(format_real(0.25), "0.25");
+    assert_eq!(format_real(f64::INFINITY), "INF");
+}
+
+macro_rules! bad_model {
+    ($name:ident, $vars:expr) => {
+        #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+        struct $name {
+            a: f64,
+            b: f64,
+            i: i32,
+        }
+        impl Model for $name {
+            const MODEL_IDENTIFIER: &'static str = "Bad";
+            const MODEL_NAME: &'static str = "Bad";
+            const GUID: &'static str = "{bad}";
+            const DESCRIPTION: &'static str = "";
+            const VARIABLES: &'static [Variable<Self>] = $vars;
+            const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s", 0, 1)];
+            const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
+            const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                step_size: 0.1,
+                tolerance: None,
+            };
+            fn initialize(&mut self, _: f64) -> Result<(), String> {
+                Ok(())
+            }
+            fn update_outputs(&mut self, _: f64) {}
+            fn do_step(&mut self, _: f64, _: f64) -> Result<(), String> {
+                Ok(())
+            }
+        }
+    };
+}
+
+#[test]
+fn invalid_tables_are_rejected() {
+    bad_model!(
+        DupVr,
+        &[
+            Variable::real("a", 1, "", |m: &DupVr| m.a).output(),
+            Variable::real("b", 1, "", |m: &DupVr| m.b).output(),
+        ]
+    );
+    bad_model!(
+        DupName,
+        &[
+            Variable::real("a", 1, "", |m: &DupName| m.a).output(),
+            Variable::real("a", 2, "", |m: &DupName| m.b).output(),
+        ]
+    );
+    bad_model!(
+        NoUnit,
+        &[Variable::real("a", 1, "", |m: &NoUnit| m.a).output().unit("m")]
+    );
+    bad_model!(
+        NoEnum,
+        &[Variable::enumeration("i", 1, "", "E", |m: &NoEnum| m.i).output()]
+    );
+    bad_model!(
+        DepNotInput,
+        &[
+            Variable::real("a", 1, "", |m: &DepNotInput| m.a)
+                .output()
+                .depends_on(&[2]),
+            Variable::real("b", 2, "", |m: &DepNotInput| m.b).output(),
+        ]
+    );
+    bad_model!(
+        NoSetter,
+        &[Variable::real("a", 1, "", |m: &NoSetter| m.a).input()]
+    );
+    bad_model!(
+        ContInt,
+        &[Variable::integer("i", 1, "", |m: &ContInt| m.i)
+            .output()
+            .variability(fmi2_export::Variability::Continuous)]
+    );
+    bad_model!(
+        BadInitial,
+        &[Variable::real("a", 1, "", |m: &BadInitial| m.a)
+            .set_real(|m, v| m.a = v)
+            .parameter()
+            .initial(fmi2_export::Initial::Calculated)]
+    );
+    bad_model!(
+        StartOutOfRange,
+        &[Variable::real("a", 1, "", |m: &StartOutOfRange| m.a)
+            .set_real(|m, v| m.a = v)
+            .parameter()
+            .min(1.0)]
+    );
+    // same vr for different base types is fine
+    bad_model!(
+        Fine,
+        &[
+            Variable::real("a", 1, "", |m: &Fine| m.a)
+                .set_real(|m, v| m.a = v)
+                .input()
+                .unit("s"),
+            Variable::integer("i", 1, "", |m: &Fine| m.i).output(),
+            Variable::real("b", 2, "", |m: &Fine| m.b)
+                .output()
+                .depends_on(&[1]),
+        ]
+    );
+    let cases = [
+        (validate_table::<DupVr>(), "duplicate value reference"),
+        (validate_table::<DupName>(), "duplicate name"),
+        (validate_table::<NoUnit>(), "unknown unit 'm'"),
+        (validate_table::<NoEnum>(), "unknown enumeration type 'E'"),
+        (validate_table::<DepNotInput>(), "vr 2 is not an input"),
+        (validate_table::<NoSetter>(), "need a setter"),
+        (validate_table::<ContInt>(), "continuous"),
+        (validate_table::<BadInitial>(), "initial attribute not allowed"),
+        (validate_table::<StartOutOfRange>(), "outside [min, max]"),
+    ];
+    for (r, needle) in cases {
+        let e = r.expect_err(needle);
+        assert!(e.contains(needle), "{e} / {needle}");
+    }
+    validate_table::<Fine>().unwrap();
+    validate_table::<Lag>().unwrap();
+    assert!(try_model_description::<DupVr>("x").is_err());
+    // an invalid table cannot be instantiated either
+    let c = unsafe {
+        fmi2_export::abi::instantiate::<DupVr>(
+            c"x".as_ptr(),
+            fmi2_export::fmi_sys::fmi2::fmi2Type_fmi2CoSimulation,
+            c"{bad}".as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+}
