@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The whole test suite: Rust (every crate of the workspace) and Python (FMPy, validators) against
+# freshly built FMUs. Installs what it needs first (scripts/setup.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/setup.sh
+echo "== build the FMUs (dist/)"
+cargo run --release -q -p fmu-build
+echo "== Rust tests"
+cargo test --workspace --release
+echo "== Python tests"
+set +e
+.venv/bin/python -m pytest tests/python -q -rs
+status=$?
+set -e
+if [ "$status" -eq 5 ]; then
+  echo "pytest collected no tests: failing" >&2
+  exit 1
+fi
+exit "$status"
