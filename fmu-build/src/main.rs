@@ -1,5 +1,6 @@
-//! `cargo run --release -p fmu-build`: builds both cdylibs in release mode, regenerates
-//! `modelDescription/*.xml` from the variable tables and writes `dist/<id>.fmu`.
+//! `cargo run --release -p fmu-build [-- --dist DIR]`: builds both cdylibs in release mode,
+//! regenerates `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu`
+//! (default `dist/`).
 
 mod docs;
 mod package;
@@ -52,14 +53,24 @@ fn cargo_build(root: &Path, packages: &[&str]) -> Result<PathBuf, String> {
     Ok(target_dir.join("release"))
 }
 
+/// The output folder: `--dist DIR`, else `dist/` in the workspace.
+fn dist_dir(root: &Path) -> Result<PathBuf, String> {
+    let mut args = std::env::args().skip(1);
+    match (args.next().as_deref(), args.next(), args.next()) {
+        (None, ..) => Ok(root.join("dist")),
+        (Some("--dist"), Some(dir), None) => Ok(PathBuf::from(dir)),
+        _ => Err("usage: fmu-build [--dist DIR]".into()),
+    }
+}
+
 fn run() -> Result<(), String> {
     let root = workspace_root();
+    let dist = dist_dir(&root)?;
     let targets = [
         target::<PlantFmu>("wingrock-plant-fmu", "wingrock_plant_fmu")?,
         target::<ControllerFmu>("wingrock-controller-fmu", "wingrock_controller_fmu")?,
     ];
     let release = cargo_build(&root, &targets.iter().map(|t| t.package).collect::<Vec<_>>())?;
-    let dist = root.join("dist");
     std::fs::create_dir_all(&dist).map_err(|e| format!("{}: {e}", dist.display()))?;
     for t in &targets {
         let xml_path = root.join("modelDescription").join(format!("{}.xml", t.model_identifier));
