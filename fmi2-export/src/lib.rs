@@ -5,6 +5,43 @@
 //! point, and a build tool writes [`model_description`] into the FMU. The C-facing logic lives
 //! in [`abi`] (pointer checks, panic catching) over the safe [`Instance`] (state machine,
 //! value dispatch), generic over the model.
+//!
+//! ```
+//! use fmi2_export::{DefaultExperiment, Model, Unit, Variable};
+//!
+//! #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+//! pub struct Lag { t: f64, u: f64, y: f64 }
+//!
+//! impl Model for Lag {
+//!     const MODEL_IDENTIFIER: &'static str = "Lag";
+//!     const MODEL_NAME: &'static str = "Lag";
+//!     const GUID: &'static str = "{0b4e6c2a-0000-4000-8000-000000000001}";
+//!     const DESCRIPTION: &'static str = "y' = (u - y)/T";
+//!     const VARIABLES: &'static [Variable<Self>] = &[
+//!         Variable::real("T", 0, "Time constant", |m: &Lag| m.t).set_real(|m, v| m.t = v).parameter().unit("s"),
+//!         Variable::real("u", 1, "Input", |m: &Lag| m.u).set_real(|m, v| m.u = v).input(),
+//!         Variable::real("y", 2, "Output", |m: &Lag| m.y).output(), // depends_on(&[]) = no feedthrough
+//!     ];
+//!     const UNITS: &'static [Unit] = &[Unit::new("s", 0, 1)];
+//!     const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
+//!     const DEFAULT_EXPERIMENT: DefaultExperiment =
+//!         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.1, tolerance: None };
+//!     fn initialize(&mut self, _t0: f64) -> Result<(), String> {
+//!         if self.t > 0.0 { Ok(()) } else { Err(format!("parameter T must be > 0, got {}", self.t)) }
+//!     }
+//!     fn update_outputs(&mut self, _t: f64) {}
+//!     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
+//!         self.y = self.u + (self.y - self.u) * (-h / self.t).exp();
+//!         Ok(())
+//!     }
+//! }
+//!
+//! fmi2_export::export_fmi2!(Lag); // in the cdylib crate
+//! # fn main() {
+//! let xml = fmi2_export::model_description::<Lag>("2024-01-01T00:00:00Z"); // in the packaging tool
+//! # assert!(xml.contains("dependencies=\"\""));
+//! # }
+//! ```
 
 pub mod abi;
 mod export;

@@ -406,3 +406,9 @@ fn invalid_tables_are_rejected() {
     };
     assert!(c.is_null());
 }
+
+#[test]
+#[ignore]
+fn print_xml() {
+    print!("{}", model_description::<Lag>("2024-01-01T00:00:00Z"));
+}
