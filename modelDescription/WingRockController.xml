@@ -62,7 +62,7 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="s" valueReference="11" description="Sliding surface s = k1*e2 + k2*e1" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="e1" valueReference="12" description="Position error phi - phi_d" causality="output" variability="continuous">
@@ -85,52 +85,52 @@
       <Real/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="theta[1]" valueReference="20" description="Fuzzy consequent of rule (1,1)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="theta[1]" valueReference="20" description="Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="theta[2]" valueReference="21" description="Fuzzy consequent of rule (1,2)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="theta[2]" valueReference="21" description="Fuzzy consequent of rule (1,2) (set j1 of phi, set j2 of p)" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="theta[3]" valueReference="22" description="Fuzzy consequent of rule (2,1)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="theta[3]" valueReference="22" description="Fuzzy consequent of rule (2,1) (set j1 of phi, set j2 of p)" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="theta[4]" valueReference="23" description="Fuzzy consequent of rule (2,2)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="theta[4]" valueReference="23" description="Fuzzy consequent of rule (2,2) (set j1 of phi, set j2 of p)" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="c[1,1]" valueReference="24" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="c[1,1]" valueReference="24" description="Adapted centre of set 1 of phi" causality="output" variability="continuous">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="c[1,2]" valueReference="25" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="c[1,2]" valueReference="25" description="Adapted centre of set 2 of phi" causality="output" variability="continuous">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="c[2,1]" valueReference="26" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="c[2,1]" valueReference="26" description="Adapted centre of set 1 of p" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="c[2,2]" valueReference="27" description="Adapted centre of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="c[2,2]" valueReference="27" description="Adapted centre of set 2 of p" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="sigma[1,1]" valueReference="28" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="sigma[1,1]" valueReference="28" description="Adapted width of set 1 of phi" causality="output" variability="continuous">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="sigma[1,2]" valueReference="29" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="sigma[1,2]" valueReference="29" description="Adapted width of set 2 of phi" causality="output" variability="continuous">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="sigma[2,1]" valueReference="30" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="sigma[2,1]" valueReference="30" description="Adapted width of set 1 of p" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="sigma[2,2]" valueReference="31" description="Adapted width of set j of input i (1: phi, 2: p)" causality="output" variability="continuous">
-      <Real/>
+    <ScalarVariable name="sigma[2,2]" valueReference="31" description="Adapted width of set 2 of p" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="algorithm" valueReference="100" description="Control law" causality="parameter" variability="fixed">

@@ -611,9 +611,10 @@ impl<M: Model> Instance<M> {
         self.trace(format_args!("{F}: t={tc}, h={h}"));
         match self.model.do_step(tc, h) {
             Ok(()) => {
+                // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new
+                // inputs first, so computing them here would be wasted work.
                 self.time = tc + h;
-                self.model.update_outputs(self.time);
-                self.stale = false;
+                self.stale = true;
                 Status::Ok
             }
             Err(msg) => {

@@ -55,18 +55,18 @@ macro_rules! param {
     };
 }
 
-/// The four entries of a 2 x 2 array output or parameter, structured names `name[i,j]` / `name[k]`.
+/// The four entries `name[i,j]` (set j of input i; input 1 is phi in rad, input 2 is p in rad/s).
 macro_rules! grid4 {
     ($name:literal, $vr:literal, $desc:literal, $get:ident) => {
         [
-            grid4!(@one $name, "[1,1]", $vr, 0, $desc, $get),
-            grid4!(@one $name, "[1,2]", $vr + 1, 1, $desc, $get),
-            grid4!(@one $name, "[2,1]", $vr + 2, 2, $desc, $get),
-            grid4!(@one $name, "[2,2]", $vr + 3, 3, $desc, $get),
+            grid4!(@one $name, "[1,1]", $vr, 0, $desc, " of set 1 of phi", "rad", $get),
+            grid4!(@one $name, "[1,2]", $vr + 1, 1, $desc, " of set 2 of phi", "rad", $get),
+            grid4!(@one $name, "[2,1]", $vr + 2, 2, $desc, " of set 1 of p", "rad/s", $get),
+            grid4!(@one $name, "[2,2]", $vr + 3, 3, $desc, " of set 2 of p", "rad/s", $get),
         ]
     };
-    (@one $name:literal, $idx:literal, $vr:expr, $k:literal, $desc:literal, $get:ident) => {
-        V::real(concat!($name, $idx), $vr, $desc, |m| m.$get($k)).output()
+    (@one $name:literal, $idx:literal, $vr:expr, $k:literal, $desc:literal, $set:literal, $unit:literal, $get:ident) => {
+        V::real(concat!($name, $idx), $vr, concat!($desc, $set), |m| m.$get($k)).output().unit($unit)
     };
 }
 
@@ -107,7 +107,7 @@ const SIGNALS: [V; 12] = [
         .output()
         .unit("rad/s2")
         .depends_on(&[PHI, P, PHI_REF, P_REF, PDOT_REF]),
-    V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s).output().depends_on(&[PHI, P, PHI_REF, P_REF]),
+    V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s).output().unit("rad/s").depends_on(&[PHI, P, PHI_REF, P_REF]),
     V::real("e1", 12, "Position error phi - phi_d", |m| m.out.e1).output().unit("rad").depends_on(&[PHI, PHI_REF]),
     V::real("e2", 13, "Velocity error p - p_d", |m| m.out.e2).output().unit("rad/s").depends_on(&[P, P_REF]),
     V::real("f_hat", 14, "Estimate of f(phi, p): fuzzy output, or the model for smc", |m| m.out.f_hat)
@@ -120,13 +120,13 @@ const SIGNALS: [V; 12] = [
 
 const ADAPTED: [V; 12] = {
     let theta = [
-        V::real("theta[1]", 20, "Fuzzy consequent of rule (1,1)", |m| m.theta(0)).output(),
-        V::real("theta[2]", 21, "Fuzzy consequent of rule (1,2)", |m| m.theta(1)).output(),
-        V::real("theta[3]", 22, "Fuzzy consequent of rule (2,1)", |m| m.theta(2)).output(),
-        V::real("theta[4]", 23, "Fuzzy consequent of rule (2,2)", |m| m.theta(3)).output(),
+        V::real("theta[1]", 20, "Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)", |m| m.theta(0)).output().unit("rad/s2"),
+        V::real("theta[2]", 21, "Fuzzy consequent of rule (1,2) (set j1 of phi, set j2 of p)", |m| m.theta(1)).output().unit("rad/s2"),
+        V::real("theta[3]", 22, "Fuzzy consequent of rule (2,1) (set j1 of phi, set j2 of p)", |m| m.theta(2)).output().unit("rad/s2"),
+        V::real("theta[4]", 23, "Fuzzy consequent of rule (2,2) (set j1 of phi, set j2 of p)", |m| m.theta(3)).output().unit("rad/s2"),
     ];
-    let c = grid4!("c", 24, "Adapted centre of set j of input i (1: phi, 2: p)", centre);
-    let sigma = grid4!("sigma", 28, "Adapted width of set j of input i (1: phi, 2: p)", width);
+    let c = grid4!("c", 24, "Adapted centre", centre);
+    let sigma = grid4!("sigma", 28, "Adapted width", width);
     cat::<8, 4, 12>(cat::<4, 4, 8>(theta, c), sigma)
 };
 
