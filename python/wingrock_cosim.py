@@ -7,20 +7,48 @@
     run["t"], run["phi"], run["u"], run["e1"], ...
 
 Wiring (SPEC §5): plant.phi -> controller.phi, plant.p -> controller.p, controller.u -> plant.u.
+
+For step-by-step control (interleaving loops, FMU state) use `ClosedLoop`; `fmi2_callbacks(logger)`
+captures the FMUs' log messages instead of printing them.
 """
 
 from __future__ import annotations
 
 import shutil
 import tempfile
+from ctypes import byref
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
 
 #: Columns of a run, the same as the Rust CLI's CSV.
 COLUMNS = ("t", "phi", "p", "u", "e1", "e2", "s", "f", "f_hat")
+
+#: A log sink: logger(instance_name, status, category, message); status 0..4 = OK..Fatal.
+Logger = Callable[[str, int, str, str], None]
+
+
+def fmi2_callbacks(logger: Logger) -> fmi2CallbackFunctions:
+    """FMI 2.0 callbacks whose logger forwards the formatted messages to `logger`.
+
+    Keep the returned object alive as long as any instance created with it.
+    """
+    def forward(_component, instance_name, status, category, message):
+        logger(instance_name.decode("utf-8", "replace") if instance_name else "", int(status),
+               category.decode("utf-8", "replace") if category else "",
+               message.decode("utf-8", "replace") if message else "")
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(forward)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    from fmpy.logging import addLoggerProxy  # formats the variadic message in C
+    addLoggerProxy(byref(callbacks))
+    return callbacks
 
 
 @dataclass
@@ -33,17 +61,26 @@ class Slave:
     unzipdir: str
     time: float = 0.0
     _vr_cache: dict = field(default_factory=dict)
+    owns_unzipdir: bool = True
+    callbacks: object = None
 
     @classmethod
     def load(cls, path: str, instance_name: str, start_values: dict | None = None,
-             start_time: float = 0.0, stop_time: float | None = None) -> "Slave":
-        md = read_model_description(path)
-        unzipdir = extract(path, unzipdir=tempfile.mkdtemp(prefix=instance_name + "-"))
+             start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
+             unzipdir: str | None = None) -> "Slave":
+        """Instantiate and initialize `path` (.fmu); `unzipdir`: an already extracted copy to share
+        (instances then share one loaded library; it is not deleted on close)."""
+        md = read_model_description(unzipdir or path)
+        owns = unzipdir is None
+        if owns:
+            unzipdir = extract(path, unzipdir=tempfile.mkdtemp(prefix=instance_name + "-"))
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
-        fmu.instantiate()
+        callbacks = fmi2_callbacks(logger) if logger is not None else None
+        fmu.instantiate(callbacks=callbacks)
         enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
-        slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time)
+        slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
+                    owns_unzipdir=owns, callbacks=callbacks)
         fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
         slave.set(**(start_values or {}))
         fmu.enterInitializationMode()
@@ -78,10 +115,39 @@ class Slave:
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
 
+    def get_state(self):
+        """(time, fmi2FMUstate); free it with `self.fmu.freeFMUstate`."""
+        return self.time, self.fmu.getFMUstate()
+
+    def set_state(self, state):
+        self.time, fmu_state = state
+        self.fmu.setFMUstate(fmu_state)
+
+    def serialize(self) -> tuple[float, bytes]:
+        """The current FMU state as (time, bytes)."""
+        state = self.fmu.getFMUstate()
+        try:
+            return self.time, self.fmu.serializeFMUstate(state)
+        finally:
+            self.fmu.freeFMUstate(state)
+
+    def deserialize(self, saved: tuple[float, bytes]):
+        """Restore a state from `serialize` (possibly of another instance of the same FMU)."""
+        time, blob = saved
+        state = self.fmu.deSerializeFMUstate(blob)
+        try:
+            self.fmu.setFMUstate(state)
+        finally:
+            self.fmu.freeFMUstate(state)
+        self.time = time
+
     def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.unzipdir, ignore_errors=True)
+        try:
+            self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
+            if self.owns_unzipdir:
+                shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
 def step_sizes(step, stop: float) -> np.ndarray:
@@ -93,8 +159,116 @@ def step_sizes(step, stop: float) -> np.ndarray:
     return np.diff(times)
 
 
+def _field(name: str) -> str:
+    return name.replace("[", "_").replace("]", "").replace(",", "_")
+
+
+class ClosedLoop:
+    """Plant and controller wired as in SPEC §5, advanced one communication step at a time.
+
+        loop = ClosedLoop(plant_fmu, controller_fmu, plant={...}, controller={...})
+        row = loop.exchange()   # values at loop.time (COLUMNS + extra)
+        loop.step(1e-3)         # both FMUs from loop.time to loop.time + h
+    """
+
+    def __init__(self, plant_fmu: str, controller_fmu: str, plant: dict | None = None,
+                 controller: dict | None = None, ordering: str = "gauss-seidel", extra=(),
+                 logger: Logger | None = None, unzipdirs: tuple[str, str] | None = None,
+                 names: tuple[str, str] = ("plant", "controller")):
+        if ordering not in ("gauss-seidel", "jacobi"):
+            raise ValueError(f"unknown ordering {ordering!r}")
+        self.ordering = ordering
+        self.extra = tuple(extra)
+        self.names = list(COLUMNS) + [_field(x) for x in self.extra]
+        pdir, cdir = unzipdirs or (None, None)
+        self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir)
+        try:
+            self.controller = Slave.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir)
+        except BaseException:
+            self.plant.close()
+            raise
+        self.time = 0.0
+        self._p_out = self.plant.real_vrs(["phi", "p", "f"])
+        self._c_in = self.controller.real_vrs(["phi", "p"])
+        self._c_out = self.controller.real_vrs(["u", "e1", "e2", "s", "f_hat", *self.extra])
+        self._p_u = self.plant.real_vrs(["u"])
+
+    def exchange(self) -> tuple:
+        """Move values along the wires at the current point; returns (t, phi, p, u, ..., *extra).
+
+        Gauss-Seidel: plant outputs -> controller inputs, then u is read (direct feedthrough).
+        Jacobi: all outputs are read first (u from the inputs of the previous point), then set.
+        """
+        p, c = self.plant.fmu, self.controller.fmu
+        phi, rate, f = p.getReal(self._p_out)
+        if self.ordering == "gauss-seidel":
+            c.setReal(self._c_in, [phi, rate])
+            u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
+        else:
+            u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
+            c.setReal(self._c_in, [phi, rate])
+        p.setReal(self._p_u, [u])
+        return (self.time, phi, rate, u, e1, e2, s, f, f_hat, *more)
+
+    def step(self, h: float):
+        self.controller.step(h)
+        self.plant.step(h)
+        self.time += h
+
+    def get_state(self):
+        """Both FMU states (in memory) at the current point."""
+        return self.time, self.plant.get_state(), self.controller.get_state()
+
+    def set_state(self, state):
+        self.time, ps, cs = state
+        self.plant.set_state(ps)
+        self.controller.set_state(cs)
+
+    def free_state(self, state):
+        _, (_, ps), (_, cs) = state
+        self.plant.fmu.freeFMUstate(ps)
+        self.controller.fmu.freeFMUstate(cs)
+
+    def serialize(self) -> tuple[float, bytes, bytes]:
+        """(time, plant bytes, controller bytes)."""
+        return self.time, self.plant.serialize()[1], self.controller.serialize()[1]
+
+    def deserialize(self, saved: tuple[float, bytes, bytes]):
+        time, pb, cb = saved
+        self.plant.deserialize((time, pb))
+        self.controller.deserialize((time, cb))
+        self.time = time
+
+    def run(self, steps) -> np.ndarray:
+        """Exchange, step over each h of `steps`, exchange at the end; one row per point."""
+        steps = np.asarray(steps, dtype=float)
+        rows = np.empty((len(steps) + 1, len(self.names)))
+        for k, h in enumerate(steps):
+            rows[k] = self.exchange()
+            self.step(h)
+        rows[len(steps)] = self.exchange()
+        return to_records(rows, self.names)
+
+    def close(self):
+        try:
+            self.controller.close()
+        finally:
+            self.plant.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def to_records(rows: np.ndarray, names) -> np.ndarray:
+    return np.rec.fromarrays(np.asarray(rows).T, names=list(names))
+
+
 def cosimulate(plant_fmu: str, controller_fmu: str, plant: dict | None = None, controller: dict | None = None,
-               step=1e-3, stop: float = 20.0, ordering: str = "gauss-seidel", extra=()) -> np.ndarray:
+               step=1e-3, stop: float = 20.0, ordering: str = "gauss-seidel", extra=(),
+               logger: Logger | None = None) -> np.ndarray:
     """Run the closed loop; returns a structured array with COLUMNS (+ `extra` controller outputs).
 
     ordering="gauss-seidel": plant outputs -> controller inputs, then u is read at the same point.
@@ -102,32 +276,5 @@ def cosimulate(plant_fmu: str, controller_fmu: str, plant: dict | None = None, c
     """
     if ordering not in ("gauss-seidel", "jacobi"):
         raise ValueError(f"unknown ordering {ordering!r}")
-    hs = step_sizes(step, stop)
-    p = Slave.load(plant_fmu, "plant", plant)
-    c = Slave.load(controller_fmu, "controller", controller)
-    try:
-        p_out = p.real_vrs(["phi", "p", "f"])
-        c_in = c.real_vrs(["phi", "p"])
-        c_out = c.real_vrs(["u", "e1", "e2", "s", "f_hat", *extra])
-        p_u = p.real_vrs(["u"])
-        rows = np.empty((len(hs) + 1, len(COLUMNS) + len(extra)))
-        t = 0.0
-        for k in range(len(hs) + 1):
-            phi, rate, f = p.fmu.getReal(p_out)
-            if ordering == "gauss-seidel":
-                c.fmu.setReal(c_in, [phi, rate])
-                u, e1, e2, s, f_hat, *more = c.fmu.getReal(c_out)
-            else:
-                u, e1, e2, s, f_hat, *more = c.fmu.getReal(c_out)
-                c.fmu.setReal(c_in, [phi, rate])
-            p.fmu.setReal(p_u, [u])
-            rows[k] = (t, phi, rate, u, e1, e2, s, f, f_hat, *more)
-            if k == len(hs):
-                break
-            c.step(hs[k])
-            p.step(hs[k])
-            t += hs[k]
-    finally:
-        p.close()
-        c.close()
-    return np.rec.fromarrays(rows.T, names=list(COLUMNS) + [x.replace("[", "_").replace("]", "").replace(",", "_") for x in extra])
+    with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger) as loop:
+        return loop.run(step_sizes(step, stop))
