@@ -1,6 +1,6 @@
 //! Sampled-data closed loop with exactly the FMUs' semantics, and the open-loop plant run.
 //!
-//! At each communication point t_k = min(k·h, stop): the plant's outputs are read, the controller
+//! At each communication point t_k (see [`Grid`]): the plant's outputs are read, the controller
 //! samples them and returns u_k, the controller advances its adaptive states over the step, and
 //! the plant integrates over [t_k, t_k+1] with u_k held.
 
@@ -35,6 +35,10 @@ impl Sample {
 }
 
 /// Communication grid: step size and stop time.
+///
+/// Time advances as a master's clock does, t_k+1 = t_k + h (not k·h), so a master that
+/// accumulates its time the same way reproduces a run bit for bit; the last step is shortened to
+/// end at `stop` when `step` does not divide it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
     pub step: f64,
@@ -47,14 +51,27 @@ impl Grid {
         positive("stop", self.stop)
     }
 
-    /// Number of steps; the last one is shortened to end exactly at `stop`.
+    /// Number of steps.
     pub fn steps(&self) -> usize {
         (self.stop / self.step - 1e-9).ceil().max(0.0) as usize
     }
 
-    /// The k-th communication point.
-    pub fn time(&self, k: usize) -> f64 {
-        (k as f64 * self.step).min(self.stop)
+    /// The communication points t_0 = 0, …, t_n ≈ stop, each with the step that leaves it
+    /// (`None` at the last point).
+    pub fn points(&self) -> impl Iterator<Item = (f64, Option<f64>)> {
+        let (n, step, stop) = (self.steps(), self.step, self.stop);
+        let mut t = 0.0;
+        (0..=n).map(move |k| {
+            // A last step shorter than `step` only when `step` does not divide `stop`.
+            let h = match k {
+                _ if k == n => None,
+                _ if k + 1 == n && stop - t < step * (1.0 - 1e-6) => Some(stop - t),
+                _ => Some(step),
+            };
+            let point = (t, h);
+            t += h.unwrap_or(0.0);
+            point
+        })
     }
 }
 
@@ -93,9 +110,7 @@ pub fn run_closed_loop(
     grid: Grid,
     mut observe: impl FnMut(&Sample, &Plant, &Controller),
 ) -> Result<(), PlantError> {
-    let n = grid.steps();
-    for k in 0..=n {
-        let t = grid.time(k);
+    for (t, h) in grid.points() {
         let out = controller.sample(t, plant.phi, plant.p, Reference::default());
         let sample = Sample {
             t,
@@ -109,12 +124,10 @@ pub fn run_closed_loop(
             f_hat: out.f_hat,
         };
         observe(&sample, plant, controller);
-        if k == n {
-            break;
+        if let Some(h) = h {
+            controller.advance(h);
+            plant.step(t, h, out.u, 0.0)?;
         }
-        let h = grid.time(k + 1) - t;
-        controller.advance(h);
-        plant.step(t, h, out.u, 0.0)?;
     }
     Ok(())
 }
@@ -143,15 +156,11 @@ pub struct OpenLoopSample {
 pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>, SimError> {
     grid.validate()?;
     let mut plant = Plant::new(params)?;
-    let n = grid.steps();
-    let mut samples = Vec::with_capacity(n + 1);
-    for k in 0..=n {
-        let t = grid.time(k);
+    let mut samples = Vec::with_capacity(grid.steps() + 1);
+    for (t, h) in grid.points() {
         samples.push(OpenLoopSample { t, phi: plant.phi, p: plant.p, f: plant.f() });
-        if k < n {
-            plant
-                .step(t, grid.time(k + 1) - t, 0.0, 0.0)
-                .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
+        if let Some(h) = h {
+            plant.step(t, h, 0.0, 0.0).map_err(|error| SimError::Plant { error, completed: samples.len() })?;
         }
     }
     Ok(samples)

@@ -2,8 +2,12 @@
 //!
 //! Sampled-data use, as inside the controller FMU: [`Controller::sample`] takes the inputs at a
 //! communication point and returns u (direct feedthrough); [`Controller::advance`] then moves the
-//! adaptive states across the step with those inputs held (one explicit Euler step of the
-//! adaptive laws, with the projections applied).
+//! adaptive states across the step with those inputs held: one explicit Euler step of the
+//! adaptive laws, projected onto the constraint sets (‖θ‖ ≤ M_f, |c| ≤ M_c, σmin ≤ σ ≤ σmax).
+//! Projecting the Euler step onto the (convex) set is the discrete form of SPEC §2's projection
+//! (removing the outward component at the boundary): it agrees to first order in h, keeps the
+//! bounds exactly, and is continuous in its inputs, so rounding-level input differences stay
+//! rounding-level.
 
 mod params;
 
@@ -159,18 +163,11 @@ impl Controller {
                 self.fuzzy.gradients(self.x, &mut self.dc, &mut self.dsigma);
                 self.adapt_theta(h, g);
                 let prm = &self.params;
-                let (lo, hi) = (prm.sigma_min, prm.sigma_max);
                 for k in 0..self.dc.len() {
                     let c = &mut self.fuzzy.c[k];
-                    let dc = prm.gamma_c * g * self.dc[k];
-                    if !(c.abs() >= prm.m_c && *c * dc > 0.0) {
-                        *c = (*c + h * dc).clamp(-prm.m_c, prm.m_c);
-                    }
+                    *c = (*c + h * prm.gamma_c * g * self.dc[k]).clamp(-prm.m_c, prm.m_c);
                     let sigma = &mut self.fuzzy.sigma[k];
-                    let ds = prm.gamma_sigma * g * self.dsigma[k];
-                    if !((*sigma <= lo && ds < 0.0) || (*sigma >= hi && ds > 0.0)) {
-                        *sigma = (*sigma + h * ds).clamp(lo, hi);
-                    }
+                    *sigma = (*sigma + h * prm.gamma_sigma * g * self.dsigma[k]).clamp(prm.sigma_min, prm.sigma_max);
                 }
                 let s = self.out.s;
                 let rate = self.pi_sign * prm.gamma_pi * prm.k1 * s;
@@ -183,14 +180,11 @@ impl Controller {
 
     /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f.
     fn adapt_theta(&mut self, h: f64, g: f64) {
-        let gain = self.params.gamma_f * g;
+        let gain = h * self.params.gamma_f * g;
         let m_f = self.params.m_f;
         let (theta, xi) = self.fuzzy.theta_and_xi();
-        let norm2: f64 = theta.iter().map(|t| t * t).sum();
-        let radial: f64 = theta.iter().zip(xi).map(|(t, x)| t * gain * x).sum();
-        let remove = if norm2 >= m_f * m_f && radial > 0.0 { radial / norm2 } else { 0.0 };
         for (t, x) in theta.iter_mut().zip(xi) {
-            *t += h * (gain * x - remove * *t);
+            *t += gain * x;
         }
         let norm = theta.iter().map(|t| t * t).sum::<f64>().sqrt();
         if norm > m_f {
