@@ -90,7 +90,10 @@ const SIGNALS: [V; 12] = [
         .set_real(|m, v| m.set_input(|m| m.phi = v))
         .input()
         .unit("rad"),
-    V::real("p", P, "Measured roll rate (from the plant)", |m| m.p).set_real(|m, v| m.set_input(|m| m.p = v)).input().unit("rad/s"),
+    V::real("p", P, "Measured roll rate (from the plant)", |m| m.p)
+        .set_real(|m, v| m.set_input(|m| m.p = v))
+        .input()
+        .unit("rad/s"),
     V::real("phi_ref", PHI_REF, "External reference roll angle (if external_reference)", |m| m.reference.phi)
         .set_real(|m, v| m.set_input(|m| m.reference.phi = v))
         .input()
@@ -107,7 +110,10 @@ const SIGNALS: [V; 12] = [
         .output()
         .unit("rad/s2")
         .depends_on(&[PHI, P, PHI_REF, P_REF, PDOT_REF]),
-    V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s).output().unit("rad/s").depends_on(&[PHI, P, PHI_REF, P_REF]),
+    V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s)
+        .output()
+        .unit("rad/s")
+        .depends_on(&[PHI, P, PHI_REF, P_REF]),
     V::real("e1", 12, "Position error phi - phi_d", |m| m.out.e1).output().unit("rad").depends_on(&[PHI, PHI_REF]),
     V::real("e2", 13, "Velocity error p - p_d", |m| m.out.e2).output().unit("rad/s").depends_on(&[P, P_REF]),
     V::real("f_hat", 14, "Estimate of f(phi, p): fuzzy output, or the model for smc", |m| m.out.f_hat)
@@ -120,10 +126,18 @@ const SIGNALS: [V; 12] = [
 
 const ADAPTED: [V; 12] = {
     let theta = [
-        V::real("theta[1]", 20, "Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)", |m| m.theta(0)).output().unit("rad/s2"),
-        V::real("theta[2]", 21, "Fuzzy consequent of rule (1,2) (set j1 of phi, set j2 of p)", |m| m.theta(1)).output().unit("rad/s2"),
-        V::real("theta[3]", 22, "Fuzzy consequent of rule (2,1) (set j1 of phi, set j2 of p)", |m| m.theta(2)).output().unit("rad/s2"),
-        V::real("theta[4]", 23, "Fuzzy consequent of rule (2,2) (set j1 of phi, set j2 of p)", |m| m.theta(3)).output().unit("rad/s2"),
+        V::real("theta[1]", 20, "Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)", |m| m.theta(0))
+            .output()
+            .unit("rad/s2"),
+        V::real("theta[2]", 21, "Fuzzy consequent of rule (1,2) (set j1 of phi, set j2 of p)", |m| m.theta(1))
+            .output()
+            .unit("rad/s2"),
+        V::real("theta[3]", 22, "Fuzzy consequent of rule (2,1) (set j1 of phi, set j2 of p)", |m| m.theta(2))
+            .output()
+            .unit("rad/s2"),
+        V::real("theta[4]", 23, "Fuzzy consequent of rule (2,2) (set j1 of phi, set j2 of p)", |m| m.theta(3))
+            .output()
+            .unit("rad/s2"),
     ];
     let c = grid4!("c", 24, "Adapted centre", centre);
     let sigma = grid4!("sigma", 28, "Adapted width", width);
@@ -191,7 +205,11 @@ const ALGORITHM: EnumerationType = EnumerationType {
     name: "Algorithm",
     description: "Control law of WingRockController",
     items: &[
-        EnumerationItem { name: "mfsmc", value: 1, description: "Moving-fuzzy SMC (adapted theta, centres, widths; adaptive PI)" },
+        EnumerationItem {
+            name: "mfsmc",
+            value: 1,
+            description: "Moving-fuzzy SMC (adapted theta, centres, widths; adaptive PI)",
+        },
         EnumerationItem { name: "afsmc", value: 2, description: "Adaptive fuzzy SMC with fixed membership functions" },
         EnumerationItem { name: "smc", value: 3, description: "Classical SMC with the true model" },
     ],

@@ -44,9 +44,11 @@ const VARIABLES: &[V] = &[
         .unit("deg")
         .min(15.0)
         .max(25.0),
-    V::boolean("custom_coefficients", 21, "Use a1..a5 instead of the alpha table", |m| m.params.aero.custom_coefficients)
-        .set_boolean(|m, v| m.params.aero.custom_coefficients = v)
-        .parameter(),
+    V::boolean("custom_coefficients", 21, "Use a1..a5 instead of the alpha table", |m| {
+        m.params.aero.custom_coefficients
+    })
+    .set_boolean(|m, v| m.params.aero.custom_coefficients = v)
+    .parameter(),
     V::real("a1", 22, "Aerodynamic coefficient a1 (omega^2 = -C*a1), if custom_coefficients", |m| m.params.aero.a[0])
         .set_real(|m, v| m.params.aero.a[0] = v)
         .parameter(),
@@ -63,7 +65,9 @@ const VARIABLES: &[V] = &[
         .set_real(|m, v| m.params.aero.a[4] = v)
         .parameter(),
     V::real("C", 27, "C = rho*U*S*b/(2*Ixx)", |m| m.params.aero.c).set_real(|m, v| m.params.aero.c = v).parameter(),
-    V::real("D", 28, "Damping D in mu1 = C*a2 - D", |m| m.params.aero.d).set_real(|m, v| m.params.aero.d = v).parameter(),
+    V::real("D", 28, "Damping D in mu1 = C*a2 - D", |m| m.params.aero.d)
+        .set_real(|m, v| m.params.aero.d = v)
+        .parameter(),
     V::real("Ad", 29, "Disturbance amplitude of Ad*cos(omega_d*t)", |m| m.params.ad)
         .set_real(|m, v| m.params.ad = v)
         .parameter()
