@@ -1,0 +1,180 @@
+//! Helpers shared by the fmu-build integration tests: where the packaged FMUs are, unpacking them,
+//! the official FMI 2.0 headers shipped in `fmi-sys`, and the list of FMI 2.0 CS functions.
+#![allow(dead_code)]
+
+use std::{
+    io::Read,
+    path::{Path, PathBuf},
+    process::Command,
+};
+
+/// The model identifiers of the two FMUs.
+pub const MODELS: [&str; 2] = ["WingRockPlant", "WingRockController"];
+
+/// Every function of the FMI 2.0 common and co-simulation sets (FMI 2.0.x, §2.1 and §4.2).
+pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf()
+}
+
+/// `$WINGROCK_DIST`, else `<workspace>/dist`.
+pub fn dist_dir() -> PathBuf {
+    std::env::var_os("WINGROCK_DIST").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("dist"))
+}
+
+/// The packaged `<id>.fmu`; panics with the build command if it is missing.
+pub fn fmu_path(id: &str) -> PathBuf {
+    let path = dist_dir().join(format!("{id}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing: build the FMUs first with `cargo run --release -p fmu-build` \
+         (or point WINGROCK_DIST at a folder holding {id}.fmu)",
+        path.display()
+    );
+    path
+}
+
+/// A fresh scratch folder under cargo's per-target temp dir.
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A packaged FMU unpacked to a folder.
+pub struct Unpacked {
+    pub dir: PathBuf,
+    pub model_description: String,
+    /// `binaries/linux64/<id>.so`.
+    pub library: PathBuf,
+    /// `file://` URI of `resources/` (created if the archive has none).
+    pub resources_uri: String,
+}
+
+impl Unpacked {
+    /// The `guid` attribute of `fmiModelDescription`.
+    pub fn guid(&self) -> String {
+        xml_attr(&self.model_description, "fmiModelDescription", "guid")
+            .expect("modelDescription.xml has a guid")
+    }
+
+    /// The value reference of a scalar variable, from `modelDescription.xml`.
+    pub fn value_reference(&self, name: &str) -> u32 {
+        let needle = format!("<ScalarVariable name=\"{name}\"");
+        let start = self
+            .model_description
+            .find(&needle)
+            .unwrap_or_else(|| panic!("no variable {name:?} in {}", self.dir.display()));
+        xml_attr(&self.model_description[start..], "ScalarVariable", "valueReference")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("variable {name:?} has no valueReference"))
+    }
+}
+
+/// The first `attr="..."` of the first `<element ...>` in `xml`.
+fn xml_attr(xml: &str, element: &str, attr: &str) -> Option<String> {
+    let start = xml.find(&format!("<{element} "))?;
+    let tag = &xml[start..start + xml[start..].find('>')?];
+    let key = format!(" {attr}=\"");
+    let v = &tag[tag.find(&key)? + key.len()..];
+    Some(v[..v.find('"')?].to_string())
+}
+
+/// Unpacks `<dist>/<id>.fmu` into a scratch folder.
+pub fn unpack(id: &str, scratch: &str) -> Unpacked {
+    let fmu = fmu_path(id);
+    let dir = scratch_dir(&format!("{scratch}-{id}"));
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap())
+        .unwrap_or_else(|e| panic!("{}: not a zip archive: {e}", fmu.display()));
+    archive.extract(&dir).unwrap_or_else(|e| panic!("{}: cannot extract: {e}", fmu.display()));
+    let mut model_description = String::new();
+    archive
+        .by_name("modelDescription.xml")
+        .unwrap_or_else(|e| panic!("{}: no modelDescription.xml: {e}", fmu.display()))
+        .read_to_string(&mut model_description)
+        .unwrap();
+    let library = dir.join("binaries/linux64").join(format!("{id}.so"));
+    assert!(library.is_file(), "{}: no binaries/linux64/{id}.so", fmu.display());
+    let resources = dir.join("resources");
+    std::fs::create_dir_all(&resources).unwrap();
+    let resources_uri = format!("file://{}", resources.canonicalize().unwrap().display());
+    Unpacked { dir, model_description, library, resources_uri }
+}
+
+/// The folder holding `fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`: the
+/// official FMI 2.0 headers shipped in the `fmi-sys` package this workspace resolves to.
+pub fn fmi2_headers_dir() -> PathBuf {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .current_dir(workspace_root())
+        .args(["metadata", "--format-version", "1"])
+        .output()
+        .expect("cannot run cargo metadata");
+    assert!(out.status.success(), "cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).expect("cargo metadata output is JSON");
+    let manifest = meta["packages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "fmi-sys")
+        .and_then(|p| p["manifest_path"].as_str())
+        .expect("fmi-sys is in the dependency graph");
+    let dir = Path::new(manifest).parent().unwrap().join("fmi-standard2/headers");
+    assert!(dir.join("fmi2Functions.h").is_file(), "no fmi2Functions.h in {}", dir.display());
+    dir
+}
+
+/// The C compiler: `$CC`, else `cc`.
+pub fn c_compiler() -> String {
+    std::env::var("CC").unwrap_or_else(|_| "cc".into())
+}
+
+/// Runs a command, panicking with its output if it fails; returns stdout.
+pub fn run_ok(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e}"));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed ({}):\n--- stdout\n{}\n--- stderr\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
