@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job: build both FMUs, co-simulate the paper's cases through them and write results/.
+# The main job: build both FMUs, co-simulate the paper's study through them (FMPy) and write results/
+# (figures and summary.md; per-run CSVs in results/csv/). FMUs go to $WINGROCK_DIST (default dist/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
 
 scripts/setup.sh
-cargo run --release -q -p fmu-build
-cargo run --release -q --bin wingrock -- cases --out-dir results/rust
+export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
+cargo run --release -q -p fmu-build -- --dist "$WINGROCK_DIST"
+.venv/bin/python python/study.py
+echo "study.sh: done in $((SECONDS - start)) s (setup, FMU build, study)"

@@ -1,0 +1,244 @@
+"""Figures of the study (matplotlib, Agg), in the style of the paper's Figs. 2–19.
+
+Roll angle and rate are plotted in degrees (as the paper quotes its initial conditions);
+errors, s, u and f in SI units (rad, rad/s, rad/s²)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+DPI = 110
+DEG = 180.0 / np.pi
+COLORS = {"mfsmc": "C0", "afsmc": "C1", "smc": "C2", "sign-smc": "C3"}
+plt.rcParams.update({"font.size": 9, "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 8,
+                     "figure.constrained_layout.use": True})
+
+
+ENV = 2 * np.pi / 10.0  # envelope window: one period of the cos 10t disturbance
+ENV_LABEL = "max over a 0.63 s window"
+
+
+def envelope(t, y, width=ENV):
+    """Centred running max of |y| over `width` seconds (uniform samples): readable error envelopes."""
+    n = max(1, int(round(width / (t[1] - t[0]))))
+    padded = np.concatenate([np.zeros(n // 2), np.abs(y), np.zeros(n - 1 - n // 2)])  # |y| >= 0: neutral
+    return t, np.lib.stride_tricks.sliding_window_view(padded, n).max(axis=1)
+
+
+def _index(runs):
+    return {(r.case, r.alpha, r.label): r for r in runs if r.data is not None}
+
+
+def _title(case, alpha):
+    phi0, p0 = {"small": (11.46, 2.865), "large": (103.14, 57.3)}[case]
+    return f"{case} case, α = {alpha:g}°: φ(0) = {phi0}°, φ̇(0) = {p0}°/s"
+
+
+def _inset(ax, t, *ys, lo=2.0, color=None):
+    """Zoom on the tail (t >= lo) of converged signals."""
+    m = t >= lo
+    ins = ax.inset_axes([0.45, 0.45, 0.52, 0.5])
+    for k, y in enumerate(ys):
+        ins.plot(t[m], y[m], lw=0.7, color=color or f"C{k}", ls="-" if k == 0 else "--")
+    ins.tick_params(labelsize=7)
+    ins.set_title(f"zoom t ≥ {lo:g} s", fontsize=7)
+    ins.grid(alpha=0.3)
+
+
+def tracking(r, path):
+    """Figs. 2–7 / 10–15: φ and p vs reference, e1, e2, s, u."""
+    d = r.data
+    ref_phi, ref_p = d.phi - d.e1, d.p - d.e2
+    fig, ax = plt.subplots(3, 2, figsize=(10, 8.5), sharex=True)
+    ax[0, 0].plot(d.t, d.phi * DEG, label="φ")
+    ax[0, 0].plot(d.t, ref_phi * DEG, "k--", lw=0.9, label="φd = sin t")
+    ax[0, 0].set_ylabel("roll angle (deg)")
+    ax[0, 1].plot(d.t, d.p * DEG, label="φ̇ = p")
+    ax[0, 1].plot(d.t, ref_p * DEG, "k--", lw=0.9, label="φ̇d = cos t")
+    ax[0, 1].set_ylabel("roll rate (deg/s)")
+    ax[1, 0].plot(d.t, d.e1)
+    ax[1, 0].set_ylabel("e1 = φ − φd (rad)")
+    _inset(ax[1, 0], d.t, d.e1)
+    ax[1, 1].plot(d.t, d.e2)
+    ax[1, 1].set_ylabel("e2 = p − φ̇d (rad/s)")
+    _inset(ax[1, 1], d.t, d.e2)
+    ax[2, 0].plot(d.t, d.s)
+    ax[2, 0].set_ylabel("s = k1·e2 + k2·e1")
+    _inset(ax[2, 0], d.t, d.s)
+    ax[2, 1].plot(d.t, d.u)
+    ax[2, 1].set_ylabel("u (rad/s²)")
+    _inset(ax[2, 1], d.t, d.u)
+    for a in ax[0]:
+        a.legend(loc="lower left")
+    for a in ax[2]:
+        a.set_xlabel("t (s)")
+    fig.suptitle(f"MF-SMC through the FMUs — {_title(r.case, r.alpha)}")
+    return _save(fig, path)
+
+
+def adaptation(r, path):
+    """Figs. 8–9 / 16–17: f vs f̂, f − f̂, θ, centres, widths, PI gains."""
+    d = r.data
+    fig, ax = plt.subplots(3, 2, figsize=(10, 8.5), sharex=True)
+    ax[0, 0].plot(d.t, d.f, label="f (plant)")
+    ax[0, 0].plot(d.t, d.f_hat, "--", label="f̂ (fuzzy)")
+    ax[0, 0].set_ylabel("f (rad/s²)")
+    ax[0, 0].legend(loc="lower left")
+    _inset(ax[0, 0], d.t, d.f, d.f_hat)
+    ax[0, 1].plot(d.t, d.f - d.f_hat, color="C3")
+    ax[0, 1].set_ylabel("f − f̂ (rad/s²)")
+    _inset(ax[0, 1], d.t, d.f - d.f_hat, color="C3")
+    for k in range(1, 5):
+        ax[1, 0].plot(d.t, d[f"theta_{k}"], label=f"θ{k}")
+    ax[1, 0].set_ylabel("θ (rad/s²)")
+    ax[1, 0].legend(loc="upper right", ncol=2)
+    ax[1, 1].plot(d.t, d.kp, label="kp")
+    ax[1, 1].plot(d.t, d.ki, label="ki")
+    ax[1, 1].set_ylabel("adaptive PI gains")
+    ax[1, 1].legend(loc="center right")
+    names = {1: "φ", 2: "p"}
+    for i in (1, 2):
+        for j in (1, 2):
+            ax[2, 0].plot(d.t, d[f"c_{i}_{j}"], label=f"c{i}{j} ({names[i]})")
+            ax[2, 1].plot(d.t, d[f"sigma_{i}_{j}"], label=f"σ{i}{j} ({names[i]})")
+    ax[2, 0].set_ylabel("centres c_ij (rad, rad/s)")
+    ax[2, 1].set_ylabel("widths σ_ij (rad, rad/s)")
+    for a in ax[2]:
+        a.legend(loc="best", ncol=2)
+        a.set_xlabel("t (s)")
+    fig.suptitle(f"MF-SMC adaptation — {_title(r.case, r.alpha)}")
+    return _save(fig, path)
+
+
+def alpha_grid(idx, alphas, path):
+    """MF-SMC at every α: |e1| (log) and u, small and large case."""
+    fig, ax = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    for col, case in enumerate(("small", "large")):
+        for k, alpha in enumerate(alphas):
+            r = idx.get((case, alpha, "mfsmc"))
+            if r is None:
+                continue
+            d = r.data
+            ax[0, col].semilogy(*envelope(d.t, d.e1), lw=0.9, color=f"C{k}", label=f"α = {alpha:g}°")
+            m = d.t >= 1.0
+            ax[1, col].plot(d.t[m], d.f[m], lw=0.8, color=f"C{k}", label=f"α = {alpha:g}°")
+        ax[0, col].axhline(0.01, color="k", ls=":", lw=0.8)
+        ax[0, col].set_ylim(5e-6, 3)
+        ax[0, col].set_title(f"{case} case")
+        ax[0, col].set_ylabel(f"|e1| (rad), {ENV_LABEL}")
+        ax[1, col].set_ylabel("plant f(φ, p) along the run, t ≥ 1 s (rad/s²)")
+        ax[1, col].set_xlabel("t (s)")
+        ax[0, col].legend(loc="upper right")
+    fig.suptitle("MF-SMC over the angle of attack: the plant's f differs, the tracking error hardly does")
+    return _save(fig, path)
+
+
+def open_loop(loops, path):
+    """Open-loop plant (u = 0, d = 0): φ(t) and phase portraits at each α."""
+    alphas = sorted({lp["alpha"] for lp in loops}, reverse=True)
+    fig, ax = plt.subplots(2, len(alphas), figsize=(12, 6.5))
+    for col, alpha in enumerate(alphas):
+        for k, lp in enumerate(x for x in loops if x["alpha"] == alpha):
+            lbl = f"φ0 = {lp['phi0']:g} rad, p0 = {lp['p0']:g} rad/s"
+            if lp["error"]:
+                lbl += f" (escapes, FMI error at t ≈ {lp['t'][-1]:.0f} s)"
+            ax[0, col].plot(lp["t"], lp["phi"] * DEG, lw=0.7, color=f"C{k}", label=lbl)
+            ax[1, col].plot(lp["phi"] * DEG, lp["p"] * DEG, lw=0.6, color=f"C{k}")
+            ax[1, col].plot(lp["phi"][0] * DEG, lp["p"][0] * DEG, "o", color=f"C{k}", ms=4)
+        ax[0, col].set_title(f"α = {alpha:g}°")
+        ax[0, col].set_xlabel("t (s)")
+        ax[0, col].set_ylabel("φ (deg)")
+        ax[0, col].set_ylim(-90, 90)
+        ax[0, col].legend(loc="lower left", fontsize=7)
+        ax[1, col].set_xlabel("φ (deg)")
+        ax[1, col].set_ylabel("p (deg/s)")
+        if alpha == 15.0:
+            ax[1, col].set_xlim(-40, 40)
+            ax[1, col].set_ylim(-6, 6)
+            ax[1, col].set_title("origin stable inside an unstable cycle ≈ 0.31 rad (18°)", fontsize=8)
+        else:
+            ax[1, col].set_title("stable limit cycle (wing rock)", fontsize=8)
+    fig.suptitle("Open-loop plant FMU (u = 0, Ad = 0, communication step 0.05 s)")
+    return _save(fig, path)
+
+
+def comparison(idx, alpha, path):
+    """mfsmc / afsmc / smc / sign-smc: |e1|, u during the transient, u zoomed (chattering)."""
+    fig, ax = plt.subplots(3, 2, figsize=(10, 9))
+    for col, case in enumerate(("small", "large")):
+        for label, color in COLORS.items():
+            r = idx.get((case, alpha, label))
+            if r is None:
+                continue
+            d = r.data
+            ax[0, col].semilogy(*envelope(d.t, d.e1), lw=0.9, color=color, label=label)
+            m = d.t <= 0.5
+            ax[1, col].plot(d.t[m], d.u[m], lw=0.8, color=color, label=label)
+            z = (d.t >= 10.0) & (d.t <= 10.1)
+            ax[2, col].plot(d.t[z], d.u[z], lw=0.8, color=color, label=label, drawstyle="steps-post")
+        ax[0, col].axhline(0.01, color="k", ls=":", lw=0.8)
+        ax[0, col].set_ylim(5e-6, 3)
+        ax[0, col].set_ylabel(f"|e1| (rad), {ENV_LABEL}")
+        ax[0, col].set_xlabel("t (s)")
+        ax[0, col].set_title(_title(case, alpha), fontsize=9)
+        ax[1, col].set_ylabel("u (rad/s²), first 0.5 s")
+        ax[1, col].set_xlabel("t (s)")
+        ax[2, col].set_ylabel("u (rad/s²), zoom 10–10.1 s")
+        ax[2, col].set_xlabel("t (s)")
+        ax[0, col].legend(loc="upper right", ncol=2)
+    fig.suptitle("MF-SMC vs adaptive fuzzy SMC (fixed MFs) vs SMC with the true model (sat, and sign: Φ = 0)")
+    return _save(fig, path)
+
+
+def ablation(idx, labels, alpha, path):
+    """Moving vs fixed membership functions vs PI only vs no PI."""
+    fig, ax = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    for col, case in enumerate(("small", "large")):
+        for k, label in enumerate(labels):
+            r = idx.get((case, alpha, label))
+            if r is None:
+                continue
+            d = r.data
+            ax[0, col].semilogy(*envelope(d.t, d.e1), lw=0.9, color=f"C{k}", label=label)
+            ax[1, col].semilogy(*envelope(d.t, d.f - d.f_hat), lw=0.9, color=f"C{k}", label=label)
+        ax[0, col].axhline(0.01, color="k", ls=":", lw=0.8)
+        ax[0, col].set_ylim(5e-6, 3)
+        ax[0, col].set_ylabel(f"|e1| (rad), {ENV_LABEL}")
+        ax[0, col].set_title(_title(case, alpha), fontsize=9)
+        ax[1, col].set_ylabel(f"|f − f̂| (rad/s²), {ENV_LABEL}")
+        ax[1, col].set_xlabel("t (s)")
+    ax[0, 0].legend(loc="lower left", fontsize=7)
+    ax[1, 0].text(0.98, 0.97, "PI only: f̂ ≡ 0, so its curve is |f| itself", transform=ax[1, 0].transAxes,
+                  ha="right", va="top", fontsize=7, color="C2")
+    fig.suptitle("Ablation: moving vs fixed membership functions, and the adaptive PI term")
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> Path:
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def make_all(runs, loops, out: Path, alpha: float = 25.0) -> list[Path]:
+    idx = _index(runs)
+    alphas = sorted({r.alpha for r in runs})
+    paths = []
+    for n, case in enumerate(("small", "large")):
+        r = idx.get((case, alpha, "mfsmc"))
+        if r is not None:
+            paths.append(tracking(r, out / f"fig{2 * n + 1}_{case}_a{alpha:g}_tracking.png"))
+            paths.append(adaptation(r, out / f"fig{2 * n + 2}_{case}_a{alpha:g}_adaptation.png"))
+    paths.append(comparison(idx, alpha, out / "fig5_comparison.png"))
+    variants = list(dict.fromkeys(r.label for r in runs if r.label.startswith("mfsmc,")))
+    ablation_labels = ["mfsmc", *variants, "afsmc"]
+    paths.append(ablation(idx, ablation_labels, alpha, out / "fig6_ablation.png"))
+    paths.append(alpha_grid(idx, alphas, out / "fig7_alpha_grid.png"))
+    paths.append(open_loop(loops, out / "fig8_open_loop.png"))
+    return paths

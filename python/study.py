@@ -1,0 +1,456 @@
+"""The paper's study through the FMUs: every case (SPEC §3) with every algorithm, an ablation,
+open-loop limit cycles; writes results/csv/*.csv, results/*.png and results/summary.md.
+
+    .venv/bin/python python/study.py          (FMUs from $WINGROCK_DIST, default <repo>/dist)
+
+The metrics (SPEC §4) are implemented here once (`settling_time` … `run_metrics`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from wingrock_cosim import Slave, cosimulate  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+DIST = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
+PLANT_FMU = str(DIST / "WingRockPlant.fmu")
+CONTROLLER_FMU = str(DIST / "WingRockController.fmu")
+OUT = REPO / "results"
+CSV = OUT / "csv"
+
+STEP, STOP = 1e-3, 20.0
+POSITION_TOL, VELOCITY_TOL = 0.01, 0.05  # rad on e1, rad/s on e2 (SPEC §4)
+WINDOW = (10.0, 20.0)  # steady-state window for RMS e1, chattering and |f - f_hat|
+
+ALPHAS = (15.0, 21.5, 25.0)
+STARTS = {"small": (0.2, 0.05), "large": (1.8, 1.0)}  # (phi0 rad, p0 rad/s)
+
+#: Controller outputs recorded beside the standard columns.
+EXTRA = ("kp", "ki", *(f"theta[{k}]" for k in range(1, 5)),
+         *(f"c[{i},{j}]" for i in (1, 2) for j in (1, 2)), *(f"sigma[{i},{j}]" for i in (1, 2) for j in (1, 2)))
+
+
+def algorithms(alpha: float) -> dict:
+    """The compared controllers (label -> FMU parameters); smc gets the plant's true model."""
+    return {
+        "mfsmc": {"algorithm": "mfsmc"},
+        "afsmc": {"algorithm": "afsmc"},
+        "smc": {"algorithm": "smc", "model_alpha": alpha},
+        "sign-smc": {"algorithm": "smc", "model_alpha": alpha, "Phi": 0.0},
+    }
+
+
+#: Ablation of MF-SMC: which adaptive part does the work.
+ABLATION = {
+    "mfsmc, fixed MFs (γc = γσ = 0)": {"algorithm": "mfsmc", "gamma_c": 0.0, "gamma_sigma": 0.0},
+    "mfsmc, PI only (γf = γc = γσ = 0)": {"algorithm": "mfsmc", "gamma_f": 0.0, "gamma_c": 0.0, "gamma_sigma": 0.0},
+    "mfsmc, no PI (γPI = 0)": {"algorithm": "mfsmc", "gamma_pi": 0.0},
+}
+
+
+@dataclass
+class Run:
+    case: str
+    alpha: float
+    label: str
+    data: np.ndarray | None  # recarray from cosimulate, None if the co-simulation failed
+    metrics: dict
+    error: str = ""
+
+
+# --- metrics (SPEC §4) -------------------------------------------------------------------------
+
+def settling_time(t, e, tol) -> float:
+    """Earliest t after which |e| <= tol for good; inf if the last sample is outside the band."""
+    out = np.flatnonzero(~(np.abs(e) <= tol))
+    if out.size == 0:
+        return float(t[0])
+    return float(t[out[-1] + 1]) if out[-1] + 1 < len(t) else float("inf")
+
+
+def window(t, lo=WINDOW[0], hi=WINDOW[1]):
+    return (t >= lo - 1e-9) & (t <= hi + 1e-9)
+
+
+def rms(x) -> float:
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def chattering_index(u) -> float:
+    """Σ|u(k+1) − u(k)| over the samples given."""
+    return float(np.sum(np.abs(np.diff(u))))
+
+
+def run_metrics(r) -> dict:
+    w = window(r.t)
+    k = int(np.argmax(np.abs(r.u)))
+    return {
+        "ts_pos": settling_time(r.t, r.e1, POSITION_TOL),
+        "ts_vel": settling_time(r.t, r.e2, VELOCITY_TOL),
+        "rms_e1": rms(r.e1[w]),
+        "peak_u": float(abs(r.u[k])),
+        "t_peak_u": float(r.t[k]),
+        "chatter": chattering_index(r.u),
+        "chatter_ss": chattering_index(r.u[w]),
+        "f_err": float(np.max(np.abs(r.f - r.f_hat)[w])),
+        "f_max": float(np.max(np.abs(r.f)[w])),
+        "kp_end": float(r.kp[-1]) if "kp" in r.dtype.names else float("nan"),
+        "theta_max": float(np.max(np.sqrt(sum(r[f"theta_{k}"] ** 2 for k in range(1, 5)))))
+        if "theta_1" in r.dtype.names else float("nan"),
+        "e1_range": (float(r.e1.min()), float(r.e1.max())),
+        "e2_range": (float(r.e2.min()), float(r.e2.max())),
+        "peak_p": float(np.max(np.abs(r.p))),
+        "finite": bool(np.all(np.isfinite([r[n] for n in r.dtype.names]))),
+    }
+
+
+# --- runs --------------------------------------------------------------------------------------
+
+def write_csv(path: Path, r):
+    np.savetxt(path, np.column_stack([r[n] for n in r.dtype.names]), delimiter=",", fmt="%.10g",
+               header=",".join(r.dtype.names), comments="")
+
+
+def closed_loop(case: str, alpha: float, label: str, controller: dict, tag: str) -> Run:
+    phi0, p0 = STARTS[case]
+    extra = EXTRA if controller["algorithm"] != "smc" else ()
+    try:
+        r = cosimulate(PLANT_FMU, CONTROLLER_FMU, plant={"alpha": alpha, "phi0": phi0, "p0": p0},
+                       controller=controller, step=STEP, stop=STOP, extra=extra)
+    except Exception as exc:  # the plant refuses a runaway step with an FMI error
+        return Run(case, alpha, label, None, {}, error=f"{type(exc).__name__}: {exc}")
+    write_csv(CSV / f"{case}_a{alpha:g}_{tag}.csv", r)
+    return Run(case, alpha, label, r, run_metrics(r))
+
+
+def open_loop(alpha: float, phi0: float, p0: float, h: float = 0.05, stop: float = 1500.0):
+    """Plant alone (u = 0, Ad = 0) on a coarse communication grid; stops at an FMI error.
+
+    Returns (t, phi, p) up to the last accepted step and the error text ('' if none)."""
+    s = Slave.load(PLANT_FMU, "plant", {"alpha": alpha, "phi0": phi0, "p0": p0, "Ad": 0.0})
+    vrs = s.real_vrs(["phi", "p"])
+    n = int(round(stop / h))
+    rows, error = [], ""
+    try:
+        for k in range(n + 1):
+            rows.append((k * h, *s.fmu.getReal(vrs)))
+            if k < n:
+                s.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+    except Exception as exc:
+        error = f"{type(exc).__name__}: {exc}"
+    finally:
+        try:
+            s.close()
+        except Exception:
+            pass
+    return np.array(rows).T, error
+
+
+def cycle_figures(t, phi, tail=300.0):
+    """Amplitude max|φ| and period (mean spacing of upward zero crossings) over the last `tail` s."""
+    m = t >= t[-1] - tail
+    tt, x = t[m], phi[m]
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    tc = tt[up] - x[up] * (tt[up + 1] - tt[up]) / (x[up + 1] - x[up])
+    period = float(np.mean(np.diff(tc))) if tc.size >= 2 else float("nan")
+    return float(np.max(np.abs(x))), period
+
+
+def loop_outcome(amplitude: float) -> str:
+    """Classifies a bounded open-loop run by its final amplitude (threshold 0.05 rad ≈ 3°)."""
+    return "limit cycle" if amplitude > 0.05 else "decays to the origin"
+
+
+#: Open-loop starts per α: (phi0, p0); see SPEC §1 for the expected behaviour.
+OPEN_LOOP_STARTS = {
+    25.0: [(0.2, 0.05), (1.0, 0.0)],
+    21.5: [(0.2, 0.05), (0.9, 0.0)],
+    15.0: [(0.25, 0.0), (0.32, 0.0), (0.2, 0.05)],
+}
+
+
+def fmt_t(x: float) -> str:
+    return "never" if not np.isfinite(x) else f"{x:.3f} s"
+
+
+def progress(i: int, n: int, run: Run, dt: float):
+    head = f"[{i:2d}/{n}] {run.case:5s} α={run.alpha:<4g} {run.label:34s}"
+    if run.data is None:
+        print(f"{head} FAILED ({run.error})  {dt:.1f} s", flush=True)
+        return
+    m = run.metrics
+    print(f"{head} ts(e1)={fmt_t(m['ts_pos']):>8s} ts(e2)={fmt_t(m['ts_vel']):>8s} "
+          f"RMS e1={m['rms_e1']:.2e} rad  peak|u|={m['peak_u']:6.0f}  chatter={m['chatter']:7.0f}  "
+          f"{dt:.1f} s", flush=True)
+
+
+# --- summary.md --------------------------------------------------------------------------------
+
+PAPER = {  # the paper's Tables 2–3; ESAFIS and RBF are its citations of Rong et al. 2014
+    "ESAFIS [26]": ("5 s", "0 … 10", "3 s", "−10 … 0"),
+    "RBF [26]": ("7 s", "−40 … 40", "8 s", "−80 … 80"),
+    "MF-SMC (paper)": ("4 s", "0 … 0.2", "1 s", "−0.7 … 0"),
+}
+MAIN = ("mfsmc", "afsmc", "smc", "sign-smc")
+
+
+def _num(x):
+    return f"{x:.3g}".replace("-", "−")
+
+
+def _rng(x):
+    return f"{_num(x[0])} … {_num(x[1])}"
+
+
+def _ts(x):
+    return "never" if not np.isfinite(x) else f"{x:.2f} s"
+
+
+def _paper_tables(idx, alpha):
+    lines = []
+    for title, ts, rng, paper_ts, paper_rng in (
+            ("Table 2 — position (e1)", "ts_pos", "e1_range", 0, 1),
+            ("Table 3 — velocity (e2)", "ts_vel", "e2_range", 2, 3)):
+        ours = [lab for lab in MAIN[:3]]
+        lines += [f"**{title}**, α = {alpha:g}°; ours as small case / large case", "",
+                  "| | " + " | ".join(PAPER) + " | " + " | ".join(f"{o} (ours)" for o in ours) + " |",
+                  "|---" * (1 + len(PAPER) + len(ours)) + "|"]
+        conv = [v[paper_ts] for v in PAPER.values()]
+        bnd = [v[paper_rng] for v in PAPER.values()]
+        for o in ours:
+            sm, lg = idx.get(("small", alpha, o)), idx.get(("large", alpha, o))
+            conv.append(" / ".join(_ts(r.metrics[ts]) if r else "—" for r in (sm, lg)))
+            bnd.append(" / ".join(_rng(r.metrics[rng]) if r else "—" for r in (sm, lg)))
+        lines += ["| Convergence time | " + " | ".join(conv) + " |",
+                  "| Signal bounded | " + " | ".join(bnd) + " |", ""]
+    return lines
+
+
+def _case_table(rows):
+    lines = ["| case | α (°) | algorithm | ts pos (s) | ts vel (s) | RMS e1 10–20 s (rad) | peak \\|u\\| (rad/s²) "
+             "| chattering, run | chattering, 10–20 s | max \\|f − f̂\\| 10–20 s (rad/s²) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r.data is None:
+            lines.append(f"| {r.case} | {r.alpha:g} | {r.label} | failed: {r.error} | | | | | | |")
+            continue
+        m = r.metrics
+        ts = lambda x: "never" if not np.isfinite(x) else f"{x:.3f}"  # noqa: E731
+        lines.append(f"| {r.case} | {r.alpha:g} | {r.label} | {ts(m['ts_pos'])} | {ts(m['ts_vel'])} | "
+                     f"{m['rms_e1']:.2e} | {m['peak_u']:.0f} | {m['chatter']:.0f} | {m['chatter_ss']:.1f} | "
+                     f"{m['f_err']:.3f} |")
+    return lines
+
+
+def _ratio_span(idx, a, b, key, cases=tuple(STARTS)):
+    """min and max over α (and the given cases) of metric(b) / metric(a)."""
+    q = [idx[(c, al, b)].metrics[key] / idx[(c, al, a)].metrics[key]
+         for c in cases for al in ALPHAS if (c, al, a) in idx and (c, al, b) in idx]
+    return (min(q), max(q)) if q else (float("nan"), float("nan"))
+
+
+def _mm(lo, hi, fmt="{:.2f}"):
+    """'lo–hi', or one value if both print the same."""
+    a, b = fmt.format(lo), fmt.format(hi)
+    return a if a == b else f"{a}–{b}"
+
+
+def _span(idx, a, b, key):
+    """'x–y (small), x–y (large)' for metric(b) / metric(a)."""
+    return ", ".join(f"{_mm(*_ratio_span(idx, a, b, key, (c,)))} ({c})" for c in STARTS)
+
+
+def _values(idx, label, key, case, fmt="{:.2g}"):
+    v = [idx[(case, al, label)].metrics[key] for al in ALPHAS if (case, al, label) in idx]
+    return _mm(min(v), max(v), fmt) if v else "—"
+
+
+def _ablation_text(idx):
+    fixed, pi_only, no_pi = ABLATION
+    out = ["Ratios are variant / full MF-SMC on the same case, ranges over the three α.", ""]
+    out.append(f"- **Moving vs fixed membership functions.** Freezing the centres and widths inside MF-SMC "
+               f"(everything else unchanged) multiplies RMS e1 over 10–20 s by {_span(idx, 'mfsmc', fixed, 'rms_e1')} "
+               f"and the position settling time by {_span(idx, 'mfsmc', fixed, 'ts_pos')}; max |f − f̂| goes from "
+               f"{_values(idx, 'mfsmc', 'f_err', 'large')} to {_values(idx, fixed, 'f_err', 'large')} rad/s² in the "
+               f"large case.")
+    out.append(f"- **The adaptive PI term alone** (θ frozen at 0, so f̂ ≡ 0: no fuzzy approximation at all) gives "
+               f"RMS e1 {_span(idx, 'mfsmc', pi_only, 'rms_e1')} and position settling "
+               f"{_span(idx, 'mfsmc', pi_only, 'ts_pos')} × those of full MF-SMC. In the small case PI alone "
+               f"settles in {_values(idx, pi_only, 'ts_pos', 'small', '{:.2f}')} s against "
+               f"{_values(idx, 'mfsmc', 'ts_pos', 'small', '{:.2f}')} s: the fuzzy part's transient (f̂ up to "
+               f"≈ 10 rad/s² in the first second, fig2) delays convergence.")
+    fe = [(idx[k].metrics["f_err"], idx[k].metrics["f_max"]) for k in idx if k[2] == "mfsmc"]
+    if fe:
+        worse = sum(e > f for e, f in fe)
+        out.append(f"- **Approximation quality.** Over 10–20 s, max |f − f̂| of MF-SMC is "
+                   f"{min(e for e, _ in fe):.2f}–{max(e for e, _ in fe):.2f} rad/s², while max |f| itself is only "
+                   f"{min(f for _, f in fe):.2f}–{max(f for _, f in fe):.2f} rad/s² along the tracked trajectory: in "
+                   f"{worse} of {len(fe)} cases the fuzzy estimate is further from f than f̂ = 0 would be. With "
+                   f"2 × 2 rules, f̂ absorbs the 1 rad/s² disturbance and the transient (max ‖θ‖ over the run: "
+                   f"{_values(idx, 'mfsmc', 'theta_max', 'small', '{:.2f}')} small, "
+                   f"{_values(idx, 'mfsmc', 'theta_max', 'large', '{:.2f}')} large, against the projection bound "
+                   f"Mf = 10; figs. 2 and 4), not f.")
+    npi = [idx[k] for k in idx if k[2] == no_pi]
+    if npi:
+        out.append(f"- **Without the PI term** (γPI = 0, kp = ki = 0) MF-SMC keeps only −f̂ and the equivalent "
+                   f"control: position settling "
+                   + ", ".join(f"{_ts(r.metrics['ts_pos'])} ({r.case}, {r.alpha:g}°)" for r in npi)
+                   + f"; RMS e1 {min(r.metrics['rms_e1'] for r in npi):.1e}–{max(r.metrics['rms_e1'] for r in npi):.1e}"
+                   f" rad (SPEC §4 asks ≤ 3e-3 rad). It stays bounded but does not converge.")
+    out.append(f"- **afsmc** (fixed MFs, linear gain K = 20 and sat(s/Φ) instead of the adaptive PI) has RMS e1 "
+               f"{_span(idx, 'mfsmc', 'afsmc', 'rms_e1')} × MF-SMC's. The adaptive kp ends at "
+               f"{_values(idx, 'mfsmc', 'kp_end', 'small', '{:.1f}')} in the small case (below K = 20: afsmc tracks "
+               f"better) and at {_values(idx, 'mfsmc', 'kp_end', 'large', '{:.0f}')} in the large case (above K: "
+               f"MF-SMC tracks better). The difference is the gain on s, not the fuzzy part.")
+    out.append("")
+    out.append("Conclusion: the adaptive PI gain on s does the tracking. Moving membership functions are "
+               "indistinguishable from fixed ones in the small case; in the large case they recover part of what "
+               "the fuzzy approximator's transient bias costs, and there PI alone (no fuzzy system) beats fixed MFs. This "
+               "agrees with SPEC §2's note from an independent implementation; the paper's attribution of the "
+               "performance to the moving membership functions is not supported by our runs.")
+    return out
+
+
+def _chattering_text(idx):
+    ss = {lab: [idx[k].metrics["chatter_ss"] for k in idx if k[2] == lab] for lab in MAIN}
+    rm = {lab: [idx[k].metrics["rms_e1"] for k in idx if k[2] == lab] for lab in MAIN}
+    if not all(ss.values()):
+        return []
+    floor = 4 * 1.0 * 10.0 / (2 * np.pi) * (WINDOW[1] - WINDOW[0])
+    cont = ss["mfsmc"] + ss["afsmc"] + ss["smc"]
+    return ["", "## Chattering", "",
+            f"Over 10–20 s the chattering index is {min(cont):.0f}–{max(cont):.0f} for mfsmc, afsmc and smc, "
+            f"essentially the floor set by cancelling the disturbance cos 10t itself (4·1·10/(2π)·10 s ≈ "
+            f"{floor:.0f}), and {_mm(min(ss['sign-smc']), max(ss['sign-smc']), '{:,.0f}')} for sign-SMC: about "
+            f"{(min(ss['sign-smc']) - floor) / (2 * 1.5 * (WINDOW[1] - WINDOW[0])):.0f} jumps of 2η = 3 rad/s² per "
+            f"second (fig5, bottom row). In exchange sign-SMC has the smallest RMS e1 "
+            f"({_mm(min(rm['sign-smc']), max(rm['sign-smc']), '{:.1e}')} rad, vs "
+            f"{min(rm['smc']):.1e} rad for the boundary-layer smc): at a 1 kHz update rate chattering buys accuracy."]
+
+
+def write_summary(path: Path, runs, loops, wall: float):
+    import fmpy
+    idx = {(r.case, r.alpha, r.label): r for r in runs if r.data is not None}
+    L = ["# Study: moving-fuzzy SMC of wing rock, through the FMUs", "",
+         f"Generated by `scripts/study.sh` (builds the FMUs, then `python/study.py`); {len(runs)} closed-loop "
+         f"co-simulations, {len(loops)} open-loop runs and the figures took **{wall:.0f} s** wall time "
+         f"(FMPy {fmpy.__version__}, 2-core machine). CSVs of every run: `results/csv/` (not in git).", "",
+         "## Setup", "",
+         f"- `WingRockPlant.fmu` + `WingRockController.fmu`, FMPy `FMU2Slave`, Gauss–Seidel, communication step "
+         f"{STEP * 1e3:g} ms, {STOP:g} s; reference φd = sin t, disturbance cos 10t (plant defaults), k1 = 1, k2 = 60, "
+         f"γPI = 0.3 (SPEC §3).",
+         "- Cases: α ∈ {15, 21.5, 25}° × small (φ0 = 0.2 rad, p0 = 0.05 rad/s) / large (1.8 rad, 1.0 rad/s).",
+         "- `mfsmc`: controller defaults (SPEC §2). `afsmc`: fixed MFs, K = 20, η = 1.5, Φ = 0.05. `smc`: the true "
+         "model (`model_alpha` = plant α), same K, η, Φ. `sign-smc`: `smc` with Φ = 0 (pure sign, the chattering "
+         "baseline).", "",
+         "## Metric definitions (ours; the paper's tables define none)", "",
+         f"- Convergence (settling) time: earliest t after which |e1| ≤ {POSITION_TOL} rad (position) or "
+         f"|e2| ≤ {VELOCITY_TOL} rad/s (velocity) for the rest of the run (SPEC §4); samples every 1 ms.",
+         "- Signal bounded: [min, max] of e1 (rad) or e2 (rad/s) over the whole run.",
+         "- RMS e1 over 10–20 s; peak |u| over the run; chattering index Σ|u(k+1) − u(k)| over all 1 ms samples "
+         "(the whole run, which includes the initial transient, and over 10–20 s only); max |f − f̂| over 10–20 s "
+         "(f from the plant, f̂ from the controller at the same sample; for `smc` f̂ is the model).", "",
+         "## Tables 2–3 (paper's shape)", "",
+         "ESAFIS and RBF are the paper's citations of Rong et al. 2014, not runs of ours. The paper does not say "
+         "which α or which initial condition its tables refer to, nor how it measures convergence.", ""]
+    L += _paper_tables(idx, 25.0)
+    L += ["## Every case and algorithm", ""]
+    L += _case_table([r for r in runs if r.label in MAIN])
+    L += ["", "## Ablation: moving vs fixed membership functions", ""]
+    L += _case_table([r for r in runs if r.label == "mfsmc" or r.label in ABLATION])
+    L += [""] + _ablation_text(idx)
+    L += _chattering_text(idx)
+    large = [idx[k] for k in idx if k[0] == "large" and k[2] in MAIN]
+    if large:
+        pk = [r.metrics["peak_u"] for r in large]
+        tp = [r.metrics["t_peak_u"] for r in large]
+        pp = [r.metrics["peak_p"] for r in large]
+        L += ["", "## Control effort", "",
+              f"In the large case every algorithm asks for peak |u| = {min(pk):,.0f}–{max(pk):,.0f} rad/s² "
+              f"(at t = {min(tp) * 1e3:.0f}–{max(tp) * 1e3:.0f} ms) and drives |p| up to "
+              f"{min(pp):.0f}–{max(pp):.0f} rad/s: k2 = 60 with e1(0) = 1.8 rad gives s(0) = 108. No real aileron "
+              "provides a roll acceleration of ~2,100 rad/s²; the paper's large case is a numerical exercise. The "
+              "controller's `u_max` parameter shows what a real actuator limit does."]
+    L += ["", "## Open loop (plant alone, u = 0, Ad = 0)", "",
+          "| α (°) | φ0 (rad) | p0 (rad/s) | simulated | outcome | max \\|φ\\|, last 300 s (rad) | period (s) |",
+          "|---|---|---|---|---|---|---|"]
+    for lp in loops:
+        if lp["error"]:
+            outcome, amp, per = f"escapes; plant refuses the step after t = {lp['t'][-1]:.1f} s (FMI error)", "—", "—"
+        else:
+            outcome = loop_outcome(lp["amplitude"])
+            amp = f"{lp['amplitude']:.3f}"
+            per = f"{lp['period']:.1f}" if outcome == "limit cycle" else "—"
+        L.append(f"| {lp['alpha']:g} | {lp['phi0']:g} | {lp['p0']:g} | {lp['t'][-1]:.0f} s | {outcome} | {amp} | {per} |")
+    L += ["", "SPEC §1 expects ≈ 0.588 rad / 45 s at 25°, ≈ 0.507 rad / 52 s at 21.5°, and at 15° a stable origin "
+          "inside an unstable cycle at ≈ 0.31 rad. At 15° the paper's small start (0.2 rad, 0.05 rad/s) lies "
+          "outside that cycle (p0 is large against ω·0.31 ≈ 0.019 rad/s) and escapes.", "",
+          "## Figures", "",
+          "- `fig1_small_a25_tracking.png`, `fig3_large_a25_tracking.png`: φ, p against the reference (deg), e1, e2, "
+          "s, u (paper Figs. 2–7, 10–15).",
+          "- `fig2_small_a25_adaptation.png`, `fig4_large_a25_adaptation.png`: f vs f̂, f − f̂, θ, kp/ki, centres, "
+          "widths (Figs. 8–9, 16–17).",
+          "- `fig5_comparison.png`: mfsmc / afsmc / smc / sign-smc, |e1|, u, and a 10–10.1 s zoom of u (chattering).",
+          "- `fig6_ablation.png`: moving vs fixed MFs, PI only, no PI, afsmc.",
+          "- `fig7_alpha_grid.png`: MF-SMC at each α. `fig8_open_loop.png`: open-loop limit cycles.", ""]
+    path.write_text("\n".join(L))
+
+
+def main() -> int:
+    import figures
+
+    t_start = time.perf_counter()
+    CSV.mkdir(parents=True, exist_ok=True)
+    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+        if not Path(fmu).is_file():
+            print(f"study: {fmu} not found (build with `cargo run --release -p fmu-build`)", file=sys.stderr)
+            return 2
+
+    jobs = []
+    for case in STARTS:
+        for alpha in ALPHAS:
+            for label, ctrl in algorithms(alpha).items():
+                jobs.append((case, alpha, label, ctrl, label))
+            for k, (label, ctrl) in enumerate(ABLATION.items()):
+                jobs.append((case, alpha, label, ctrl, f"ablation{k + 1}"))
+    runs = []
+    for i, (case, alpha, label, ctrl, tag) in enumerate(jobs, 1):
+        t0 = time.perf_counter()
+        runs.append(closed_loop(case, alpha, label, ctrl, tag))
+        progress(i, len(jobs), runs[-1], time.perf_counter() - t0)
+
+    loops = []
+    for alpha, starts in OPEN_LOOP_STARTS.items():
+        for phi0, p0 in starts:
+            (t, phi, p), error = open_loop(alpha, phi0, p0)
+            np.savetxt(CSV / f"open_loop_a{alpha:g}_phi{phi0:g}_p{p0:g}.csv", np.column_stack([t, phi, p]),
+                       delimiter=",", fmt="%.10g", header="t,phi,p", comments="")
+            amp, period = cycle_figures(t, phi) if not error else (float("nan"), float("nan"))
+            loops.append({"alpha": alpha, "phi0": phi0, "p0": p0, "t": t, "phi": phi, "p": p, "error": error,
+                          "amplitude": amp, "period": period})
+            what = (f"escapes: FMI error after t = {t[-1]:.2f} s (runaway refused)" if error else
+                    f"{loop_outcome(amp)}: max|φ| over last 300 s = {amp:.3f} rad"
+                    + (f", period {period:.1f} s" if loop_outcome(amp) == "limit cycle" else ""))
+            print(f"[open loop] α={alpha:<4g} φ0={phi0:<4g} p0={p0:<4g} {t[-1]:5.0f} s simulated: {what}", flush=True)
+
+    paths = figures.make_all(runs, loops, OUT)
+    for p in paths:
+        print(f"[figure] {p.relative_to(REPO)}", flush=True)
+    wall = time.perf_counter() - t_start
+    write_summary(OUT / "summary.md", runs, loops, wall)
+    print(f"[summary] {(OUT / 'summary.md').relative_to(REPO)}")
+    print(f"study: {len(runs)} closed-loop runs, {len(loops)} open-loop runs, wall time {wall:.1f} s")
+    failed = [r for r in runs if r.data is None and r.label in ("mfsmc", "afsmc", "smc", "sign-smc")]
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
