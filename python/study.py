@@ -378,7 +378,7 @@ def write_summary(path: Path, runs, loops, wall: float):
               f"(at t = {min(tp) * 1e3:.0f}–{max(tp) * 1e3:.0f} ms) and drives |p| up to "
               f"{min(pp):.0f}–{max(pp):.0f} rad/s: k2 = 60 with e1(0) = 1.8 rad gives s(0) = 108. No real aileron "
               "provides a roll acceleration of ~2,100 rad/s²; the paper's large case is a numerical exercise. The "
-              "controller's `u_max` parameter shows what a real actuator limit does."]
+              "controller's `u_max` parameter (not used in this study) imposes an actuator limit."]
     L += ["", "## Open loop (plant alone, u = 0, Ad = 0)", "",
           "| α (°) | φ0 (rad) | p0 (rad/s) | simulated | outcome | max \\|φ\\|, last 300 s (rad) | period (s) |",
           "|---|---|---|---|---|---|---|"]
