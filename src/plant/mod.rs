@@ -52,9 +52,11 @@ impl PlantParams {
 /// A refused step: the state escaped, with when and where.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantError {
-    /// Time at which the escape was detected (s).
+    /// Start of the refused communication step (s); the state stays at its value there.
+    pub step_start: f64,
+    /// Time inside the step at which the escape was detected (s).
     pub time: f64,
-    /// State at the start of the refused communication step.
+    /// State at `step_start`, which the plant keeps.
     pub phi: f64,
     pub p: f64,
     pub reason: &'static str,
@@ -64,8 +66,9 @@ impl fmt::Display for PlantError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "plant state ran away ({}) at t = {} s; step refused, state kept at phi = {} rad, p = {} rad/s",
-            self.reason, self.time, self.phi, self.p
+            "plant state ran away at t = {} s ({}) in the step from t = {} s; step refused, the state \
+             stays at its value at t = {} s: phi = {} rad, p = {} rad/s",
+            self.time, self.reason, self.step_start, self.step_start, self.phi, self.p
         )
     }
 }
@@ -126,10 +129,10 @@ impl Plant {
             }
             Err(failure) => {
                 let (time, reason) = match failure {
-                    IntegrationFailure::Inadmissible { t } => (t, "|phi| or |p| beyond 1e4 or not finite"),
+                    IntegrationFailure::Inadmissible { t } => (t, "|phi| or |p| above 1e4, or not finite"),
                     IntegrationFailure::StepSizeCollapse { t } => (t, "integrator step size collapsed"),
                 };
-                Err(PlantError { time, phi: self.phi, p: self.p, reason })
+                Err(PlantError { step_start: t, time, phi: self.phi, p: self.p, reason })
             }
         }
     }
