@@ -14,6 +14,7 @@ captures the FMUs' log messages instead of printing them.
 
 from __future__ import annotations
 
+import itertools
 import shutil
 import tempfile
 from ctypes import byref
@@ -32,22 +33,54 @@ COLUMNS = ("t", "phi", "p", "u", "e1", "e2", "s", "f", "f_hat")
 Logger = Callable[[str, int, str, str], None]
 
 
+# FMPy formats variadic log messages in C (fmpy.logging.addLoggerProxy), and that proxy keeps ONE
+# Python logger per process (the last one registered). So all our callbacks share one dispatcher,
+# alive for the whole process, and route by componentEnvironment to the sink of each instance.
+_SINKS: dict[int, Logger] = {}
+_KEYS = itertools.count(1)
+
+
+def _dispatch(environment, instance_name, status, category, message):
+    text = lambda b: b.decode("utf-8", "replace") if b else ""  # noqa: E731
+    sink = _SINKS.get(environment or 0)
+    if sink is None:  # an instance with FMPy's default callbacks: print as FMPy does
+        label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"][status] if 0 <= status < 6 else status
+        print(f"[{label}] {text(message)}")
+        return
+    sink(text(instance_name), int(status), text(category), text(message))
+
+
+_DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)
+_ALLOCATE = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FREE = fmi2CallbackFreeMemoryTYPE(free)
+
+
+def install_log_proxy():
+    """Point FMPy's process-wide log proxy at our dispatcher again (e.g. after simulate_fmu(logger=))."""
+    from fmpy.logging import addLoggerProxy
+
+    scratch = fmi2CallbackFunctions()
+    scratch.logger = _DISPATCH
+    addLoggerProxy(byref(scratch))
+
+
 def fmi2_callbacks(logger: Logger) -> fmi2CallbackFunctions:
-    """FMI 2.0 callbacks whose logger forwards the formatted messages to `logger`.
+    """FMI 2.0 callbacks whose log messages (formatted) go to `logger`.
 
-    Keep the returned object alive as long as any instance created with it.
+    Keep the returned object alive as long as any instance created with it. Don't mix with
+    `fmpy.simulate_fmu(logger=...)` in one process: that re-points FMPy's single proxy at a temporary
+    callback (pass `fmu_instance=` made with these callbacks instead).
     """
-    def forward(_component, instance_name, status, category, message):
-        logger(instance_name.decode("utf-8", "replace") if instance_name else "", int(status),
-               category.decode("utf-8", "replace") if category else "",
-               message.decode("utf-8", "replace") if message else "")
+    from fmpy.logging import addLoggerProxy
 
+    key = next(_KEYS)
+    _SINKS[key] = logger
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(forward)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    from fmpy.logging import addLoggerProxy  # formats the variadic message in C
-    addLoggerProxy(byref(callbacks))
+    callbacks.logger = _DISPATCH
+    callbacks.allocateMemory = _ALLOCATE
+    callbacks.freeMemory = _FREE
+    callbacks.componentEnvironment = key
+    addLoggerProxy(byref(callbacks))  # (re)points the process-wide proxy at _DISPATCH
     return callbacks
 
 

@@ -1,0 +1,99 @@
+"""Helpers of the FMPy suite: SPEC §4 metrics (independent of the Rust ones) and FMI log capture."""
+
+from __future__ import annotations
+
+import numpy as np
+from fmpy.fmi2 import FMU2Slave
+from wingrock_cosim import fmi2_callbacks
+
+POSITION_TOL = 0.01  # rad, on e1
+VELOCITY_TOL = 0.05  # rad/s, on e2
+
+#: The paper's six cases (SPEC §3): (id, alpha, phi0, p0).
+CASES = [(f"alpha{a}-{size}", a, phi0, p0)
+         for a in (15, 21.5, 25)
+         for size, phi0, p0 in (("small", 0.2, 0.05), ("large", 1.8, 1.0))]
+
+
+def settling_time(t, e, tol) -> float:
+    """Earliest sample time t_k with |e(t_j)| <= tol for all j >= k (inf if the last sample is out)."""
+    outside = np.flatnonzero(~(np.abs(np.asarray(e)) <= tol))  # NaN counts as outside
+    if outside.size == 0:
+        return float(t[0])
+    if outside[-1] == len(t) - 1:
+        return float("inf")
+    return float(t[outside[-1] + 1])
+
+
+def rms(t, e, t0=10.0, t1=20.0) -> float:
+    w = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    return float(np.sqrt(np.mean(np.asarray(e)[w] ** 2)))
+
+
+def chattering_index(u) -> float:
+    """Σ|u(k+1) − u(k)| over the run."""
+    return float(np.sum(np.abs(np.diff(u))))
+
+
+def metrics(run) -> dict:
+    return {
+        "position_settling": settling_time(run.t, run.e1, POSITION_TOL),
+        "velocity_settling": settling_time(run.t, run.e2, VELOCITY_TOL),
+        "rms_e1": rms(run.t, run.e1),
+        "peak_u": float(np.max(np.abs(run.u))),
+        "chattering": chattering_index(run.u),
+    }
+
+
+def assert_tracks(run, stop=20.0):
+    """SPEC §4 acceptance: settling ≤ 2 s / ≤ 1 s, RMS e1 over 10–20 s ≤ 3e-3 rad, no NaN, full run."""
+    for name in run.dtype.names:
+        assert np.all(np.isfinite(run[name])), f"non-finite values in {name}"
+    assert abs(run.t[-1] - stop) < 1e-9, f"run ended at {run.t[-1]}"
+    m = metrics(run)
+    assert m["position_settling"] <= 2.0, m
+    assert m["velocity_settling"] <= 1.0, m
+    assert m["rms_e1"] <= 3e-3, m
+    return m
+
+
+class LogCapture:
+    """FMI logger collecting (instance, status, category, message)."""
+
+    def __init__(self):
+        self.records = []
+        self.callbacks = fmi2_callbacks(self)
+
+    def __call__(self, instance, status, category, message):
+        self.records.append((instance, status, category, message))
+
+    def clear(self):
+        self.records.clear()
+
+    def messages(self, min_status=0):
+        return [m for _, s, _, m in self.records if s >= min_status]
+
+    def errors(self):
+        return self.messages(min_status=3)
+
+
+def instantiate(unzipdir, md, log: LogCapture, guid=None, name=None, call_logger=None) -> FMU2Slave:
+    """A low-level instance (state Instantiated) logging into `log` (FMI calls into `call_logger`)."""
+    fmu = FMU2Slave(guid=md.guid if guid is None else guid, unzipDirectory=unzipdir,
+                    modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName=name or md.coSimulation.modelIdentifier, fmiCallLogger=call_logger)
+    fmu.instantiate(callbacks=log.callbacks, loggingOn=False)
+    return fmu
+
+
+def vr(md, name) -> int:
+    return next(v.valueReference for v in md.modelVariables if v.name == name)
+
+
+def initialize(fmu, start: dict | None = None, md=None):
+    """setupExperiment(0) + start values (Real by name; needs md) + init mode in and out."""
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for name, value in (start or {}).items():
+        fmu.setReal([vr(md, name)], [float(value)])
+    fmu.exitInitializationMode()
