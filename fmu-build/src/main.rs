@@ -1,9 +1,10 @@
 //! `cargo run --release -p fmu-build [-- --dist DIR]`: builds both cdylibs in release mode,
 //! regenerates `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu`
-//! (default `dist/`).
+//! and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`).
 
 mod docs;
 mod package;
+mod ssp;
 
 use std::{
     path::{Path, PathBuf},
@@ -80,6 +81,10 @@ fn run() -> Result<(), String> {
         package::write_fmu(&fmu, t.model_identifier, &t.xml, &library, &t.documentation)?;
         println!("wrote {}", fmu.display());
     }
+    let ssp = dist.join(format!("{}.ssp", ssp::NAME));
+    let fmu = |t: &Target| dist.join(format!("{}.fmu", t.model_identifier));
+    ssp::write_ssp(&ssp, &fmu(&targets[0]), &fmu(&targets[1]))?;
+    println!("wrote {}", ssp.display());
     Ok(())
 }
 

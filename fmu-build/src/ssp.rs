@@ -1,0 +1,334 @@
+//! `WingRockClosedLoop.ssp`: an SSP 1.0 package (`SystemStructure.ssd` + both FMUs under
+//! `resources/`) wiring `plant` and `controller` as in SPEC §5, plus one SSV parameter set per
+//! paper case (`resources/<case>.ssv`, referenced by nothing, so the default run is SPEC's default).
+//!
+//! SSP 1.0 has no step size in `DefaultExperiment` (only `startTime`/`stopTime`); the 1 ms step
+//! stays in each FMU's own `DefaultExperiment`.
+
+use std::{fs::File, io::Write, path::Path};
+
+use fmi2_export::{BaseType, Causality, Model, Unit};
+use quick_xml::{
+    events::{BytesDecl, Event},
+    Writer,
+};
+use wingrock_fmus::{ControllerFmu, PlantFmu, DEFAULT_EXPERIMENT, GENERATION_DATE};
+use zip::{write::SimpleFileOptions, CompressionMethod, DateTime, ZipWriter};
+
+/// Name of the system and of the archive (`<NAME>.ssp`).
+pub const NAME: &str = "WingRockClosedLoop";
+
+const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+const GENERATION_TOOL: &str = concat!("wingrock-fmu fmu-build ", env!("CARGO_PKG_VERSION"));
+
+/// SPEC §5 wiring: (start element, start connector, end element, end connector).
+pub const CONNECTIONS: [(&str, &str, &str, &str); 3] =
+    [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"), ("controller", "u", "plant", "u")];
+
+/// SPEC §3 cases: α (deg) × (name, φ(0) rad, p(0) rad/s); named like `wingrock::cases`.
+const ALPHAS: [f64; 3] = [15.0, 21.5, 25.0];
+const INITIAL_CONDITIONS: [(&str, f64, f64); 2] = [("small", 0.2, 0.05), ("large", 1.8, 1.0)];
+
+type XmlResult = std::io::Result<()>;
+
+/// One SSD connector, taken from an FMU's variable table.
+struct Connector {
+    name: &'static str,
+    kind: &'static str,
+    unit: Option<&'static str>,
+}
+
+/// A component: its name, FMU model identifier, connectors and unit definitions.
+struct Component {
+    name: &'static str,
+    model_identifier: &'static str,
+    connectors: Vec<Connector>,
+    units: &'static [Unit],
+}
+
+impl Component {
+    fn source(&self) -> String {
+        format!("resources/{}.fmu", self.model_identifier)
+    }
+}
+
+/// The connectors of `name` used by [`CONNECTIONS`], in variable-table order, checked against
+/// the table (must exist, be Real, and be an output when a start, an input when an end).
+fn component<M: Model>(name: &'static str) -> Result<Component, String> {
+    let mut connectors = Vec::new();
+    for v in M::VARIABLES {
+        let as_start = CONNECTIONS.iter().any(|c| c.0 == name && c.1 == v.name);
+        let as_end = CONNECTIONS.iter().any(|c| c.2 == name && c.3 == v.name);
+        let (kind, causality) = match (as_start, as_end) {
+            (false, false) => continue,
+            (true, false) => ("output", Causality::Output),
+            (false, true) => ("input", Causality::Input),
+            (true, true) => return Err(format!("{name}.{} is both start and end of a connection", v.name)),
+        };
+        if v.causality != causality || v.access.base_type() != BaseType::Real {
+            return Err(format!("{name}.{}: must be a Real {kind} of {}", v.name, M::MODEL_IDENTIFIER));
+        }
+        connectors.push(Connector { name: v.name, kind, unit: v.unit });
+    }
+    for (se, sc, ee, ec) in CONNECTIONS {
+        for (e, c) in [(se, sc), (ee, ec)] {
+            if e == name && !connectors.iter().any(|k| k.name == c) {
+                return Err(format!("{name}.{c}: no such variable in {}", M::MODEL_IDENTIFIER));
+            }
+        }
+    }
+    Ok(Component { name, model_identifier: M::MODEL_IDENTIFIER, connectors, units: M::UNITS })
+}
+
+fn components() -> Result<[Component; 2], String> {
+    Ok([component::<PlantFmu>("plant")?, component::<ControllerFmu>("controller")?])
+}
+
+/// `<ssc:Unit>` definitions for `names` (sorted, deduplicated), looked up in `table`.
+fn write_units<W: Write>(w: &mut Writer<W>, tag: &str, names: &[&str], table: &[Unit]) -> XmlResult {
+    let mut names = names.to_vec();
+    names.sort_unstable();
+    names.dedup();
+    w.create_element(tag).write_inner_content(|w| {
+        for name in names {
+            let unit = table.iter().find(|u| u.name == name).expect("units of the variable tables are validated");
+            let mut base: Vec<(&str, String)> = Vec::new();
+            if unit.rad != 0 {
+                base.push(("rad", unit.rad.to_string()));
+            }
+            if unit.s != 0 {
+                base.push(("s", unit.s.to_string()));
+            }
+            if unit.factor != 1.0 {
+                base.push(("factor", unit.factor.to_string()));
+            }
+            w.create_element("ssc:Unit").with_attribute(("name", name)).write_inner_content(|w| {
+                w.create_element("ssc:BaseUnit")
+                    .with_attributes(base.iter().map(|(k, v)| (*k, v.as_str())))
+                    .write_empty()?;
+                Ok(())
+            })?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn declaration<W: Write>(w: &mut Writer<W>) -> XmlResult {
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+}
+
+/// `SystemStructure.ssd`.
+pub fn system_structure() -> Result<String, String> {
+    let comps = components()?;
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let start = DEFAULT_EXPERIMENT.start_time.to_string();
+    let stop = DEFAULT_EXPERIMENT.stop_time.to_string();
+    let result: XmlResult = (|| {
+        declaration(&mut w)?;
+        w.create_element("ssd:SystemStructureDescription")
+            .with_attributes([
+                ("xmlns:ssd", NS_SSD),
+                ("xmlns:ssc", NS_SSC),
+                ("version", "1.0"),
+                ("name", NAME),
+                ("generationTool", GENERATION_TOOL),
+                ("generationDateAndTime", GENERATION_DATE),
+            ])
+            .write_inner_content(|w| {
+                w.create_element("ssd:System")
+                    .with_attributes([
+                        ("name", NAME),
+                        (
+                            "description",
+                            "Wing-rock plant under the moving-fuzzy sliding-mode controller (SPEC §5 wiring)",
+                        ),
+                    ])
+                    .write_inner_content(|w| {
+                        w.create_element("ssd:Elements").write_inner_content(|w| write_components(w, &comps))?;
+                        w.create_element("ssd:Connections").write_inner_content(|w| {
+                            for (se, sc, ee, ec) in CONNECTIONS {
+                                w.create_element("ssd:Connection")
+                                    .with_attributes([
+                                        ("startElement", se),
+                                        ("startConnector", sc),
+                                        ("endElement", ee),
+                                        ("endConnector", ec),
+                                    ])
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        })?;
+                        Ok(())
+                    })?;
+                let units: Vec<&str> = comps.iter().flat_map(|c| c.connectors.iter().filter_map(|k| k.unit)).collect();
+                let table: Vec<Unit> = comps.iter().flat_map(|c| c.units.iter().copied()).collect();
+                write_units(w, "ssd:Units", &units, &table)?;
+                w.create_element("ssd:DefaultExperiment")
+                    .with_attributes([("startTime", start.as_str()), ("stopTime", stop.as_str())])
+                    .write_empty()?;
+                Ok(())
+            })?;
+        Ok(())
+    })();
+    result.map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+    let mut xml = String::from_utf8(w.into_inner()).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+    xml.push('\n');
+    Ok(xml)
+}
+
+fn write_components<W: Write>(w: &mut Writer<W>, comps: &[Component]) -> XmlResult {
+    for c in comps {
+        let source = c.source();
+        w.create_element("ssd:Component")
+            .with_attributes([
+                ("name", c.name),
+                ("type", "application/x-fmu-sharedlibrary"),
+                ("source", source.as_str()),
+                ("implementation", "CoSimulation"),
+            ])
+            .write_inner_content(|w| {
+                w.create_element("ssd:Connectors").write_inner_content(|w| {
+                    for k in &c.connectors {
+                        w.create_element("ssd:Connector")
+                            .with_attributes([("name", k.name), ("kind", k.kind)])
+                            .write_inner_content(|w| {
+                                let real = w.create_element("ssc:Real");
+                                match k.unit {
+                                    Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
+                                    None => real.write_empty()?,
+                                };
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+                Ok(())
+            })?;
+    }
+    Ok(())
+}
+
+/// One SSV per paper case: `plant.alpha`, `plant.phi0`, `plant.p0` (names relative to the
+/// system, i.e. for a system-level ParameterBinding or FMPy's `simulate_ssp(parameter_set=...)`).
+pub fn parameter_sets() -> Result<Vec<(String, String)>, String> {
+    let names = ["alpha", "phi0", "p0"];
+    let vars: Vec<_> = names
+        .iter()
+        .map(|n| {
+            PlantFmu::VARIABLES
+                .iter()
+                .find(|v| v.name == *n && v.causality == Causality::Parameter && v.access.base_type() == BaseType::Real)
+                .ok_or_else(|| format!("WingRockPlant has no Real parameter {n}"))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut sets = Vec::new();
+    for alpha in ALPHAS {
+        for (initial, phi0, p0) in INITIAL_CONDITIONS {
+            let name = format!("alpha{}_{initial}", alpha.to_string().replace('.', "p"));
+            let values = [alpha, phi0, p0].map(|x| x.to_string());
+            let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+            let result: XmlResult = (|| {
+                declaration(&mut w)?;
+                w.create_element("ssv:ParameterSet")
+                    .with_attributes([
+                        ("xmlns:ssv", NS_SSV),
+                        ("xmlns:ssc", NS_SSC),
+                        ("version", "1.0"),
+                        ("name", name.as_str()),
+                        ("generationTool", GENERATION_TOOL),
+                        ("generationDateAndTime", GENERATION_DATE),
+                    ])
+                    .write_inner_content(|w| {
+                        w.create_element("ssv:Parameters").write_inner_content(|w| {
+                            for (v, value) in vars.iter().zip(&values) {
+                                let full = format!("plant.{}", v.name);
+                                w.create_element("ssv:Parameter")
+                                    .with_attribute(("name", full.as_str()))
+                                    .write_inner_content(|w| {
+                                        let real =
+                                            w.create_element("ssv:Real").with_attribute(("value", value.as_str()));
+                                        match v.unit {
+                                            Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
+                                            None => real.write_empty()?,
+                                        };
+                                        Ok(())
+                                    })?;
+                            }
+                            Ok(())
+                        })?;
+                        let units: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
+                        write_units(w, "ssv:Units", &units, PlantFmu::UNITS)
+                    })?;
+                Ok(())
+            })();
+            result.map_err(|e| format!("{name}.ssv: {e}"))?;
+            let mut xml = String::from_utf8(w.into_inner()).map_err(|e| format!("{name}.ssv: {e}"))?;
+            xml.push('\n');
+            sets.push((name, xml));
+        }
+    }
+    Ok(sets)
+}
+
+/// Writes the deterministic `.ssp` (fixed timestamps and order) from the two built FMUs.
+pub fn write_ssp(path: &Path, plant_fmu: &Path, controller_fmu: &Path) -> Result<(), String> {
+    let ssd = system_structure()?;
+    let comps = components()?;
+    let mut entries: Vec<(String, Vec<u8>, CompressionMethod)> =
+        vec![("SystemStructure.ssd".into(), ssd.into_bytes(), CompressionMethod::Deflated)];
+    for (c, fmu) in comps.iter().zip([plant_fmu, controller_fmu]) {
+        let data = std::fs::read(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        // Already a zip archive: stored, not compressed again.
+        entries.push((c.source(), data, CompressionMethod::Stored));
+    }
+    for (name, xml) in parameter_sets()? {
+        entries.push((format!("resources/{name}.ssv"), xml.into_bytes(), CompressionMethod::Deflated));
+    }
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = File::create(path).map_err(|e| err(&e))?;
+    let mut zip = ZipWriter::new(file);
+    for (name, data, method) in entries {
+        let options = SimpleFileOptions::default()
+            .compression_method(method)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(0o644);
+        zip.start_file(name, options).map_err(|e| err(&e))?;
+        zip.write_all(&data).map_err(|e| err(&e))?;
+    }
+    zip.finish().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ssd_is_deterministic_and_wires_spec_5() {
+        let ssd = system_structure().unwrap();
+        assert_eq!(ssd, system_structure().unwrap());
+        for (se, sc, ee, ec) in CONNECTIONS {
+            let conn = format!(
+                r#"<ssd:Connection startElement="{se}" startConnector="{sc}" endElement="{ee}" endConnector="{ec}"/>"#
+            );
+            assert!(ssd.contains(&conn), "missing {conn}");
+        }
+        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0" stopTime="20"/>"#));
+        assert!(ssd.contains(r#"<ssd:Connector name="u" kind="input">"#));
+    }
+
+    #[test]
+    fn six_parameter_sets() {
+        let sets = parameter_sets().unwrap();
+        let names: Vec<_> = sets.iter().map(|s| s.0.as_str()).collect();
+        assert_eq!(
+            names,
+            ["alpha15_small", "alpha15_large", "alpha21p5_small", "alpha21p5_large", "alpha25_small", "alpha25_large"]
+        );
+        assert!(sets[5].1.contains(r#"<ssv:Parameter name="plant.phi0">"#));
+        assert!(sets[5].1.contains(r#"<ssv:Real value="1.8" unit="rad"/>"#));
+    }
+}

@@ -1,0 +1,295 @@
+"""The closed loop in masters we did not write: FMPy's SSP master and OSP libcosim (libcosimpy).
+
+FMUs and the SSP come from $WINGROCK_DIST (default <repo>/dist), built by `fmu-build`.
+Tracking criterion (SPEC §4): |e1| = |phi - sin t| <= 0.01 rad for t >= 2 s, computed from the
+plant's phi so every master is judged on the same signal.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+from wingrock_cosim import Slave, cosimulate  # noqa: E402
+
+DIST = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
+PLANT = DIST / "WingRockPlant.fmu"
+CONTROLLER = DIST / "WingRockController.fmu"
+SSP = DIST / "WingRockClosedLoop.ssp"
+
+H = 1e-3  # communication step (SPEC §5)
+STOP = 20.0
+N = round(STOP / H)
+TOL_E1 = 0.01
+K1, K2 = 1.0, 60.0  # controller defaults (SPEC §3)
+# Value references (modelDescription/*.xml): plant phi, p, u; controller phi, p, u.
+PLANT_PHI, PLANT_P, PLANT_U = 0, 1, 10
+CTRL_PHI, CTRL_P, CTRL_U = 0, 1, 10
+
+CONNECTIONS = [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"),
+               ("controller", "u", "plant", "u")]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _artifacts():
+    missing = [p for p in (PLANT, CONTROLLER, SSP) if not p.is_file()]
+    if missing:
+        pytest.fail(f"missing {', '.join(map(str, missing))}: run `cargo run --release -p fmu-build`")
+
+
+def max_e1_after(t, phi, t0=2.0):
+    t, phi = np.asarray(t), np.asarray(phi)
+    return float(np.max(np.abs(phi - np.sin(t))[t >= t0 - 1e-9]))
+
+
+def reference_jacobi(consistent_start: bool, grid_times: bool, plant: dict | None = None) -> np.ndarray:
+    """A Jacobi loop through FMPy's FMU2Slave that mimics a master's start-up and time arithmetic.
+
+    consistent_start: u(0) computed from phi(0), p(0) (libcosim's initialisation passes) instead of
+    connectors that start at 0 (FMPy's simulate_ssp). grid_times: t_k = k/1000 and h = t_{k+1} - t_k
+    (libcosim's integer-nanosecond clock) instead of t += h. Returns phi(t_k), k = 0..N.
+    """
+    p = Slave.load(str(PLANT), "plant", plant)
+    c = Slave.load(str(CONTROLLER), "controller")
+    try:
+        x = p.fmu.getReal([PLANT_PHI, PLANT_P])
+        if consistent_start:
+            c.fmu.setReal([CTRL_PHI, CTRL_P], x)
+            p.fmu.setReal([PLANT_U], c.fmu.getReal([CTRL_U]))
+        else:
+            c.fmu.setReal([CTRL_PHI, CTRL_P], [0.0, 0.0])
+            p.fmu.setReal([PLANT_U], [0.0])
+        phi = np.empty(N + 1)
+        phi[0] = x[0]
+        t = 0.0
+        for k in range(N):
+            h = (k + 1) / 1000 - k / 1000 if grid_times else H
+            t = k / 1000 if grid_times else t
+            c.fmu.doStep(t, h)
+            p.fmu.doStep(t, h)
+            t += h
+            x = p.fmu.getReal([PLANT_PHI, PLANT_P])
+            u = c.fmu.getReal([CTRL_U])  # before the new inputs: Jacobi
+            c.fmu.setReal([CTRL_PHI, CTRL_P], x)
+            p.fmu.setReal([PLANT_U], u)
+            phi[k + 1] = x[0]
+        return phi
+    finally:
+        p.close()
+        c.close()
+
+
+# --- the SSP archive ---------------------------------------------------------------------------
+
+def fmpy_schema(name: str):
+    from lxml import etree
+    import fmpy.ssp
+
+    return etree.XMLSchema(file=str(Path(fmpy.ssp.__file__).parent / "schema" / name))
+
+
+def test_ssp_layout_is_deterministic_and_carries_the_built_fmus():
+    with zipfile.ZipFile(SSP) as z:
+        names = z.namelist()
+        assert names[:3] == ["SystemStructure.ssd", "resources/WingRockPlant.fmu",
+                             "resources/WingRockController.fmu"]
+        assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in z.infolist())
+        assert z.read("resources/WingRockPlant.fmu") == PLANT.read_bytes()
+        assert z.read("resources/WingRockController.fmu") == CONTROLLER.read_bytes()
+
+
+def test_ssd_and_ssvs_are_schema_valid():
+    from lxml import etree
+
+    ssd_schema = fmpy_schema("SystemStructureDescription.xsd")
+    ssv_schema = fmpy_schema("SystemStructureParameterValues.xsd")
+    with zipfile.ZipFile(SSP) as z:
+        ssd = etree.fromstring(z.read("SystemStructure.ssd"))
+        assert ssd_schema.validate(ssd), ssd_schema.error_log
+        ssvs = [n for n in z.namelist() if n.endswith(".ssv")]
+        assert len(ssvs) == 6
+        for n in ssvs:
+            doc = etree.fromstring(z.read(n))
+            assert ssv_schema.validate(doc), (n, ssv_schema.error_log)
+
+
+def test_ssd_wires_spec_5():
+    from fmpy.ssp.ssd import read_ssd  # validates against the schema again
+
+    ssd = read_ssd(str(SSP))
+    comps = {c.name: c for c in ssd.system.elements}
+    assert set(comps) == {"plant", "controller"}
+    assert comps["plant"].source == "resources/WingRockPlant.fmu"
+    assert comps["controller"].source == "resources/WingRockController.fmu"
+    assert all(c.type == "application/x-fmu-sharedlibrary" for c in comps.values())
+    wired = [(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections]
+    assert sorted(wired) == sorted(CONNECTIONS)
+    kinds = {(c.name, k.name): k.kind for c in comps.values() for k in c.connectors}
+    assert kinds == {("plant", "phi"): "output", ("plant", "p"): "output", ("plant", "u"): "input",
+                     ("controller", "phi"): "input", ("controller", "p"): "input", ("controller", "u"): "output"}
+    from lxml import etree
+
+    with zipfile.ZipFile(SSP) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+    exp = root.find("ssd:DefaultExperiment", ns)
+    assert float(exp.get("startTime")) == 0.0 and float(exp.get("stopTime")) == STOP
+    units = {k.getparent().get("name"): k.get("unit")
+             for k in root.iterfind(".//ssd:Connector/ssc:Real", ns)}
+    assert units == {"phi": "rad", "p": "rad/s", "u": "rad/s2"}
+
+
+# --- FMPy's SSP master -------------------------------------------------------------------------
+
+def fmpy_ssp(parameter_set=None):
+    from fmpy.ssp.simulation import simulate_ssp
+
+    # simulate_ssp ignores the SSD's DefaultExperiment: stop_time defaults to 1 s and step_size to
+    # stop_time/100, so both are given. Each row holds the connector values *after* the step that
+    # starts at row["time"]; connectors start at 0 (no initial exchange); ordering is Jacobi.
+    return simulate_ssp(str(SSP), stop_time=STOP, step_size=H, parameter_set=parameter_set)
+
+
+def test_fmpy_ssp_master_tracks():
+    r = fmpy_ssp()
+    t = r["time"] + H
+    assert len(r) == N and abs(t[-1] - STOP) < 1e-9
+    assert np.array_equal(r["plant.phi"], r["controller.phi"])  # the wire really carries phi
+    assert max_e1_after(t, r["plant.phi"]) <= TOL_E1
+    print(f"FMPy SSP: final e1 = {r['plant.phi'][-1] - np.sin(t[-1]):.3e} rad")
+
+
+def test_fmpy_ssp_master_is_jacobi_from_zero_connectors():
+    """simulate_ssp reproduces, bit for bit, a Jacobi loop whose connectors start at 0."""
+    r = fmpy_ssp()
+    ref = reference_jacobi(consistent_start=False, grid_times=False)
+    assert np.array_equal(r["plant.phi"], ref[1:])
+
+
+def test_fmpy_ssp_applies_a_case_parameter_set():
+    from fmpy.ssp.ssd import read_ssv
+
+    ps = read_ssv(str(SSP), resource="resources/alpha25_large.ssv")
+    r = fmpy_ssp(parameter_set=ps)
+    ref = reference_jacobi(False, False, plant={"alpha": 25.0, "phi0": 1.8, "p0": 1.0})
+    assert np.array_equal(r["plant.phi"], ref[1:])
+    assert max_e1_after(r["time"] + H, r["plant.phi"]) <= TOL_E1
+
+
+# --- OSP libcosim ------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def cosim():
+    try:
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+        log_output_level(CosimLogLevel.WARNING)  # its default level traces every FMI call
+    except (ImportError, OSError) as e:  # package missing, or libcosimc.so cannot be loaded here
+        pytest.skip(f"libcosimpy unavailable: {e}")
+    from libcosimpy import CosimEnums, CosimExecution, CosimObserver, CosimSlave
+
+    return CosimExecution.CosimExecution, CosimObserver.CosimObserver, CosimSlave.CosimLocalSlave, CosimEnums
+
+
+def run_cosim(cosim, execution, plant: int, controller: int) -> dict:
+    """Runs `execution` to STOP and returns phi(t_k), u(t_k), k = 0..N, from a time-series observer."""
+    _, Observer, _, enums = cosim
+    obs = Observer.create_time_series(buffer_size=N + 10)
+    assert execution.add_observer(obs)
+    signals = {"phi": (plant, PLANT_PHI), "u": (controller, CTRL_U)}
+    for slave, vr in signals.values():
+        obs.start_time_series(slave, vr, enums.CosimVariableType.REAL)
+    assert execution.simulate_until(int(STOP * 1e9))
+    out = {}
+    for name, (slave, vr) in signals.items():
+        # Read in chunks: libcosimc 0.0.6 leaves the newest sample out of a read that starts at step 0.
+        steps, values, start = [], [], 0
+        while start <= N:
+            _, s, v = obs.time_series_real_samples(slave, vr, from_step=start, sample_count=N + 1 - start)
+            assert s and s[0] == start
+            steps += s
+            values += v
+            start = s[-1] + 1
+        assert steps == list(range(N + 1))
+        out[name] = np.array(values)
+    return out
+
+
+@pytest.fixture(scope="module")
+def cosim_ssp(cosim):
+    Execution = cosim[0]
+    # The SSD holds no step size (SSP 1.0 has none), so the step is given here; without it
+    # libcosimc 0.0.6 needs its own `com.opensimulationplatform` annotation.
+    ex = Execution.from_ssp_file(str(SSP), step_size=int(H * 1e9))
+    return run_cosim(cosim, ex, ex.slave_index_from_instance_name("plant"),
+                     ex.slave_index_from_instance_name("controller"))
+
+
+@pytest.fixture(scope="module")
+def cosim_by_hand(cosim):
+    Execution, _, LocalSlave, _ = cosim
+    ex = Execution.from_step_size(int(H * 1e9))
+    slaves = [LocalSlave(str(PLANT), "plant"), LocalSlave(str(CONTROLLER), "controller")]
+    plant, controller = (ex.add_local_slave(s) for s in slaves)
+    assert plant >= 0 and controller >= 0
+    for out_slave, out_vr, in_slave, in_vr in [(plant, PLANT_PHI, controller, CTRL_PHI),
+                                               (plant, PLANT_P, controller, CTRL_P),
+                                               (controller, CTRL_U, plant, PLANT_U)]:
+        assert ex.connect_real_variables(out_slave, out_vr, in_slave, in_vr) == 0  # libcosimc: 0 = success
+    return run_cosim(cosim, ex, plant, controller)
+
+
+@pytest.fixture(scope="module")
+def fmpy_jacobi():
+    return cosimulate(str(PLANT), str(CONTROLLER), step=H, stop=STOP, ordering="jacobi")
+
+
+T = np.arange(N + 1) / 1000
+
+
+def test_libcosim_ssp_tracks(cosim_ssp):
+    assert max_e1_after(T, cosim_ssp["phi"]) <= TOL_E1
+    print(f"libcosim SSP: final e1 = {cosim_ssp['phi'][-1] - np.sin(STOP):.3e} rad")
+
+
+def test_libcosim_by_hand_tracks_and_equals_the_ssp_run(cosim_by_hand, cosim_ssp):
+    assert max_e1_after(T, cosim_by_hand["phi"]) <= TOL_E1
+    # Same FMUs, same wiring, same algorithm: the SSP loader must add nothing.
+    assert np.array_equal(cosim_by_hand["phi"], cosim_ssp["phi"])
+
+
+def test_libcosim_is_jacobi_with_a_consistent_start(cosim_ssp):
+    """libcosim = Jacobi after initialisation passes, on its nanosecond clock: bit for bit."""
+    ref = reference_jacobi(consistent_start=True, grid_times=True)
+    assert np.array_equal(cosim_ssp["phi"], ref)
+
+
+def test_libcosim_agrees_with_fmpy_jacobi(cosim_ssp, fmpy_jacobi):
+    j = fmpy_jacobi
+    assert np.allclose(j["t"], T, rtol=0, atol=1e-9)
+    # The two Jacobi runs differ in one place: u on the first step. libcosim's initialisation
+    # passes give u(0) from phi(0), p(0); wingrock_cosim reads u(0) before the controller has
+    # seen them. To first order that perturbs the plant at t = h by dp = du0*h, dphi = du0*h^2/2,
+    # i.e. the sliding variable s = k1*e2 + k2*e1 by ds = k1*dp + k2*dphi. The controller drives s
+    # back to 0 and k1*e1' + k2*e1 = s passes it to e1 with gain 1/k2, so |dphi(t)| <=
+    # dphi(h) + ds/k2. The factor 2 covers what this linear estimate leaves out (the adaptive
+    # laws see the perturbed s too; libcosim's clock t_k = k/1000 vs t += h, which alone moves phi
+    # by < 1e-6 here).
+    du0 = abs(cosim_ssp["u"][0] - j["u"][0])
+    assert du0 > 0, "the start-up difference this bound is built on is gone: tighten the test"
+    dphi_h, ds = du0 * H**2 / 2, K1 * du0 * H + K2 * du0 * H**2 / 2
+    bound = 2 * (dphi_h + ds / K2)
+    gap = np.abs(cosim_ssp["phi"] - j["phi"])
+    print(f"libcosim vs FMPy Jacobi: du0 = {du0:.3g}, max |dphi| = {gap.max():.3e} "
+          f"(at t = {T[gap.argmax()]:.3f} s), bound {bound:.3e}; final e1: libcosim "
+          f"{cosim_ssp['phi'][-1] - np.sin(STOP):.3e}, FMPy Jacobi {j['phi'][-1] - np.sin(STOP):.3e}")
+    assert gap.max() <= bound
