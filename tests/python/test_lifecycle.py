@@ -116,3 +116,43 @@ def test_debug_logging_categories(raw, unzipped, log):
     assert log.records, "logAll produced no messages"
     assert all(s < 3 for _, s, _, _ in log.records), log.records
     fmu.setDebugLogging(False, [])
+
+
+@pytest.mark.parametrize("setter,name", [("setInteger", "alpha"), ("setBoolean", "alpha"),
+                                         ("setReal", "custom_coefficients")])
+def test_setter_of_the_wrong_type_is_refused(raw, unzipped, log, setter, name):
+    md = unzipped["plant"][1]
+    fmu = raw("plant")
+    value = 1.0 if setter == "setReal" else (True if setter == "setBoolean" else 21)
+    log.clear()
+    with pytest.raises(FMICallException) as err:
+        getattr(fmu, setter)([vr(md, name)], [value])
+    assert err.value.status == 3 and any(name in m for m in log.errors())
+
+
+def test_get_fmu_state_reuses_an_existing_state(raw, unzipped):
+    """fmi2GetFMUstate with *FMUstate != NULL overwrites that state (FMI 2.0, 2.1.8)."""
+    from ctypes import byref
+
+    md = unzipped["plant"][1]
+    fmu = raw("plant")
+    initialize(fmu)
+    outs = [vr(md, "phi"), vr(md, "p")]
+    t = 0.0
+
+    def advance(n):
+        nonlocal t
+        for _ in range(n):
+            fmu.doStep(t, 1e-3)
+            t += 1e-3
+
+    advance(100)
+    state = fmu.getFMUstate()
+    advance(100)
+    at_200 = fmu.getReal(outs)
+    fmu.fmi2GetFMUstate(fmu.component, byref(state))  # raises unless fmi2OK
+    advance(100)
+    fmu.setFMUstate(state)
+    assert fmu.getReal(outs) == at_200
+    assert fmu.getRealStatus(2) == pytest.approx(0.2, abs=1e-12)  # fmi2LastSuccessfulTime
+    fmu.freeFMUstate(state)

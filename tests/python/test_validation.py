@@ -1,7 +1,6 @@
 """Both archives pass FMPy's validation and fmu-manipulation-toolbox's `fmutool -check`; a broken
 copy is caught by both (so the checks can fail)."""
 
-import os
 import shutil
 import subprocess
 import sys
