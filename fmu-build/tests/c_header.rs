@@ -48,12 +48,16 @@ fn generation_unavailable() -> Option<String> {
 /// The crate `package` after macro expansion.
 fn expand(package: &str) -> String {
     let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cbindgen-expand");
-    common::run_ok(
-        nightly_cargo()
-            .current_dir(common::workspace_root())
-            .env("CARGO_TARGET_DIR", target)
-            .args(["rustc", "--quiet", "--lib", "--profile=check", "-p", package, "--", "-Zunpretty=expanded"]),
-    )
+    common::run_ok(nightly_cargo().current_dir(common::workspace_root()).env("CARGO_TARGET_DIR", target).args([
+        "rustc",
+        "--quiet",
+        "--lib",
+        "--profile=check",
+        "-p",
+        package,
+        "--",
+        "-Zunpretty=expanded",
+    ]))
 }
 
 fn is_exported(f: &syn::ItemFn) -> bool {

@@ -25,8 +25,13 @@ fn every_fmi2_cs_function_is_exported() {
         let symbols = dynamic_symbols(&fmu.library);
         let missing: Vec<_> = common::FMI2_CS_FUNCTIONS.iter().filter(|f| symbols.get(**f) != Some(&'T')).collect();
         assert!(missing.is_empty(), "{id}.so does not export as text symbols: {missing:?}");
-        let extra: Vec<_> =
-            symbols.keys().filter(|s| s.starts_with("fmi2") && !common::FMI2_CS_FUNCTIONS.contains(&s.as_str())).collect();
-        println!("{id}.so: all {} FMI 2.0 CS functions exported; other fmi2* symbols: {extra:?}", common::FMI2_CS_FUNCTIONS.len());
+        let extra: Vec<_> = symbols
+            .keys()
+            .filter(|s| s.starts_with("fmi2") && !common::FMI2_CS_FUNCTIONS.contains(&s.as_str()))
+            .collect();
+        println!(
+            "{id}.so: all {} FMI 2.0 CS functions exported; other fmi2* symbols: {extra:?}",
+            common::FMI2_CS_FUNCTIONS.len()
+        );
     }
 }

@@ -64,11 +64,7 @@ impl Slave {
 }
 
 fn vr(import: &Fmi2Import, name: &str) -> u32 {
-    import
-        .model_description()
-        .model_variable_by_name(name)
-        .unwrap_or_else(|e| panic!("{name}: {e}"))
-        .value_reference
+    import.model_description().model_variable_by_name(name).unwrap_or_else(|e| panic!("{name}: {e}")).value_reference
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -163,7 +159,7 @@ fn max_diff(a: &[Point], b: &[Point]) -> (f64, f64) {
     for (x, y) in a.iter().zip(b) {
         assert!((x.t - y.t).abs() <= 1e-9, "grids differ: {} vs {}", x.t, y.t);
         for d in [x.phi - y.phi, x.p - y.p, x.u - y.u] {
-            if !(d.abs() <= worst.0) {
+            if d.is_nan() || d.abs() > worst.0 {
                 worst = (d.abs(), x.t);
             }
         }
@@ -200,7 +196,10 @@ fn gauss_seidel_reproduces_the_monolithic_loop() {
     let fmi = cosimulate(&grid, Ordering::GaussSeidel);
     let core = core_run();
     let (diff, at) = max_diff(&fmi, &core);
-    println!("Gauss-Seidel (t += h) vs monolithic: {} points, max |diff| of phi, p, u = {diff:e} (t = {at})", fmi.len());
+    println!(
+        "Gauss-Seidel (t += h) vs monolithic: {} points, max |diff| of phi, p, u = {diff:e} (t = {at})",
+        fmi.len()
+    );
     assert!(diff <= 1e-12, "fmi-crate co-simulation departs from the core by {diff:e} at t = {at}");
     assert!(fmi.iter().zip(&core).all(|(a, b)| (a.e1 - b.e1).abs() <= 1e-12), "controller e1 differs");
     assert_tracks(&fmi, "Gauss-Seidel 1 ms");

@@ -70,9 +70,11 @@ pub fn fmu_path(id: &str) -> PathBuf {
     path
 }
 
-/// A fresh scratch folder under cargo's per-target temp dir.
+/// A fresh scratch folder under cargo's per-target temp dir, unique per call.
 pub fn scratch_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -91,8 +93,7 @@ pub struct Unpacked {
 impl Unpacked {
     /// The `guid` attribute of `fmiModelDescription`.
     pub fn guid(&self) -> String {
-        xml_attr(&self.model_description, "fmiModelDescription", "guid")
-            .expect("modelDescription.xml has a guid")
+        xml_attr(&self.model_description, "fmiModelDescription", "guid").expect("modelDescription.xml has a guid")
     }
 
     /// The value reference of a scalar variable, from `modelDescription.xml`.
@@ -105,6 +106,12 @@ impl Unpacked {
         xml_attr(&self.model_description[start..], "ScalarVariable", "valueReference")
             .and_then(|v| v.parse().ok())
             .unwrap_or_else(|| panic!("variable {name:?} has no valueReference"))
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
