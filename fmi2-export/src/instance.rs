@@ -690,10 +690,14 @@ impl<M: Model> Instance<M> {
         const LAST_TIME: u32 = f::fmi2StatusKind_fmi2LastSuccessfulTime;
         const TERMINATED: u32 = f::fmi2StatusKind_fmi2Terminated;
         match kind {
-            DO_STEP | PENDING => self.error(
-                func,
-                format_args!("no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
-            ),
+            // FMI 2.0 §4.2.3: a status the slave cannot deliver is answered with fmi2Discard.
+            DO_STEP | PENDING => {
+                self.logger.log(
+                    Status::Discard,
+                    format_args!("{func}: no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
+                );
+                Status::Discard
+            }
             LAST_TIME | TERMINATED => {
                 self.logger.log(
                     Status::Discard,

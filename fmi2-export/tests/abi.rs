@@ -716,14 +716,15 @@ fn status_queries_and_unsupported_functions() {
     let mut i = 0;
     let mut p: fmi2String = null();
     unsafe {
+        assert_eq!(abi::set_debug_logging::<Lag>(f.c, 1, 0, null()), OK);
         assert_eq!(
             abi::get_status::<Lag>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s),
-            ERROR
+            DISCARD
         );
         assert!(f.log.contains("no asynchronous step"));
         assert_eq!(
             abi::get_string_status::<Lag>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut p),
-            ERROR
+            DISCARD
         );
         assert_eq!(
             abi::get_boolean_status::<Lag>(f.c, fmi2StatusKind_fmi2Terminated, &mut b),

@@ -67,12 +67,7 @@ fn sat(v: f64) -> f64 {
 impl Controller {
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let model = match params.algorithm {
-            Algorithm::Smc => {
-                params.model.coefficients().map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?
-            }
-            _ => RollCoefficients { omega2: 0.0, mu1: 0.0, b1: 0.0, mu2: 0.0, b2: 0.0 },
-        };
+        let model = params.model.coefficients_named("model_")?;
         let n = INPUTS * params.sets;
         Ok(Self {
             model,

@@ -187,9 +187,8 @@ impl ControllerParams {
         finite("ref_amplitude", self.ref_amplitude)?;
         finite("ref_omega", self.ref_omega)?;
         finite("ref_phase", self.ref_phase)?;
-        if self.algorithm == Algorithm::Smc {
-            self.model.validate().map_err(|e| ParamError::new(format!("model_{}", e.name), e.message))?;
-        }
+        // Checked whatever the algorithm: an invalid value is refused even where it is unused.
+        self.model.coefficients_named("model_")?;
         Ok(())
     }
 }
@@ -245,6 +244,14 @@ mod tests {
                 p.model.alpha = 40.0
             }),
             "model_alpha"
+        );
+        assert_eq!(rejected(|p| p.model.alpha = 40.0), "model_alpha");
+        assert_eq!(
+            rejected(|p| {
+                p.model.custom_coefficients = true;
+                p.model.a[2] = f64::NAN
+            }),
+            "model_a3"
         );
     }
 

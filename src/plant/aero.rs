@@ -57,12 +57,21 @@ impl RollCoefficients {
 
 /// Table coefficients at `alpha` (deg): exact rows at 15, 21.5 and 25, piecewise-linear in between.
 pub fn table_coefficients(alpha: f64) -> Result<[f64; 5], ParamError> {
-    finite("alpha", alpha)?;
+    tabulated("", alpha)
+}
+
+/// [`table_coefficients`], with errors naming `{prefix}alpha` and the other prefixed parameters.
+fn tabulated(prefix: &str, alpha: f64) -> Result<[f64; 5], ParamError> {
+    let name = format!("{prefix}alpha");
+    finite(&name, alpha)?;
     let (lo, hi) = (TABLE[0].0, TABLE[TABLE.len() - 1].0);
     if !(lo..=hi).contains(&alpha) {
         return Err(ParamError::new(
-            "alpha",
-            format!("{alpha} deg is outside the tabulated range [{lo}, {hi}] deg; set custom_coefficients and a1..a5 instead"),
+            name,
+            format!(
+                "{alpha} deg is outside the tabulated range [{lo}, {hi}] deg; set {prefix}custom_coefficients and \
+                 {prefix}a1..{prefix}a5 instead"
+            ),
         ));
     }
     if let Some((_, row)) = TABLE.iter().find(|(a, _)| *a == alpha) {
@@ -81,15 +90,20 @@ impl Aero {
 
     /// The roll coefficients, or the parameter that makes them invalid.
     pub fn coefficients(&self) -> Result<RollCoefficients, ParamError> {
-        finite("C", self.c)?;
-        finite("D", self.d)?;
+        self.coefficients_named("")
+    }
+
+    /// [`Self::coefficients`] with parameter names prefixed (the controller's `model_…`).
+    pub fn coefficients_named(&self, prefix: &str) -> Result<RollCoefficients, ParamError> {
+        finite(&format!("{prefix}C"), self.c)?;
+        finite(&format!("{prefix}D"), self.d)?;
         let a = if self.custom_coefficients {
             for (i, v) in self.a.iter().enumerate() {
-                finite(["a1", "a2", "a3", "a4", "a5"][i], *v)?;
+                finite(&format!("{prefix}a{}", i + 1), *v)?;
             }
             self.a
         } else {
-            table_coefficients(self.alpha)?
+            tabulated(prefix, self.alpha)?
         };
         let c = self.c;
         Ok(RollCoefficients { omega2: -c * a[0], mu1: c * a[1] - self.d, b1: c * a[2], mu2: c * a[3], b2: c * a[4] })
