@@ -65,7 +65,7 @@ fn projections_hold_when_the_adaptation_pushes_against_them() {
     let (mut peak_theta, mut c_hit, mut sigma_lo_hit, mut sigma_hi_hit) = (0.0_f64, false, false, false);
     let mut p = Plant::new(&plant).unwrap();
     let mut c = Controller::new(params.clone()).unwrap();
-    run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 5.0 }, |_, _, ctrl| {
+    run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 5.0 }.points(), |_, _, ctrl| {
         let fz = ctrl.fuzzy();
         let norm = fz.theta.iter().map(|t| t * t).sum::<f64>().sqrt();
         assert!(norm <= params.m_f * (1.0 + 1e-12), "|theta| = {norm}");

@@ -12,8 +12,8 @@ use fmi::{
     traits::{FmiImport, FmiInstance},
 };
 use wingrock::{
-    sim::{simulate, Grid},
-    Aero, Controller, ControllerParams, Plant, PlantParams, Reference,
+    sim::{run_closed_loop, simulate, Grid},
+    Aero, Controller, ControllerParams, Plant, PlantParams,
 };
 
 /// The large case at α = 25 (SPEC §3).
@@ -136,19 +136,15 @@ fn multiplied(h: f64, n: usize) -> Vec<(f64, Option<f64>)> {
     (0..=n).map(|k| (k as f64 * h, (k < n).then_some(h))).collect()
 }
 
-/// The core's sampled-data loop (the sequence of `wingrock::sim::run_closed_loop`) on any grid.
+/// The core's sampled-data loop on any grid.
 fn monolithic(grid: &[(f64, Option<f64>)]) -> Vec<Point> {
     let mut plant = Plant::new(&plant_params()).unwrap();
     let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
     let mut points = Vec::new();
-    for &(t, h) in grid {
-        let out = ctrl.sample(t, plant.phi, plant.p, Reference::default());
-        points.push(Point { t, phi: plant.phi, p: plant.p, u: out.u, e1: out.e1 });
-        if let Some(h) = h {
-            ctrl.advance(h);
-            plant.step(t, h, out.u, 0.0).unwrap();
-        }
-    }
+    run_closed_loop(&mut plant, &mut ctrl, grid.iter().copied(), |s, _, _| {
+        points.push(Point { t: s.t, phi: s.phi, p: s.p, u: s.u, e1: s.e1 })
+    })
+    .unwrap();
     points
 }
 
