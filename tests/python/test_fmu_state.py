@@ -105,3 +105,40 @@ def test_state_of_the_other_model_is_refused(loop):
         loop.controller.fmu.deSerializeFMUstate(plant_blob)
     with pytest.raises(FMICallException):
         loop.plant.fmu.deSerializeFMUstate(ctrl_blob)
+
+
+_WRITER = r"""
+import pickle, sys
+sys.path.insert(0, sys.argv[1])
+from wingrock_cosim import ClosedLoop
+loop = ClosedLoop(sys.argv[2], sys.argv[3], plant={"alpha": 25, "phi0": 1.8, "p0": 1.0})
+for _ in range(5000):
+    loop.exchange()
+    loop.step(1e-3)
+with open(sys.argv[4], "wb") as f:
+    pickle.dump(loop.serialize(), f)
+loop.close()
+"""
+
+
+def test_serialized_state_restores_in_another_process(tmp_path, plant_fmu, controller_fmu, loop):
+    """A state serialized by one process continues in another exactly as it would have in the first."""
+    import pickle
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    blob = tmp_path / "state.pickle"
+    python_dir = str(Path(__file__).resolve().parents[2] / "python")
+    subprocess.run([sys.executable, "-c", _WRITER, python_dir, plant_fmu, controller_fmu, str(blob)],
+                   check=True, timeout=120)
+    with open(blob, "rb") as f:
+        saved = pickle.load(f)
+    _advance(loop, 5.0)
+    reference = _advance(loop, 6.0)
+    fresh = ClosedLoop(plant_fmu, controller_fmu, extra=EXTRA, names=("plant3", "controller3"))
+    try:
+        fresh.deserialize(saved)
+        np.testing.assert_array_equal(_advance(fresh, 6.0), reference)
+    finally:
+        fresh.close()
