@@ -12,6 +12,7 @@ use quick_xml::{
     events::{BytesDecl, Event},
     Writer,
 };
+use wingrock::cases::paper_cases;
 use wingrock_fmus::{ControllerFmu, PlantFmu, DEFAULT_EXPERIMENT, GENERATION_DATE};
 use zip::{write::SimpleFileOptions, CompressionMethod, DateTime, ZipWriter};
 
@@ -26,10 +27,6 @@ const GENERATION_TOOL: &str = concat!("wingrock-fmu fmu-build ", env!("CARGO_PKG
 /// SPEC §5 wiring: (start element, start connector, end element, end connector).
 pub const CONNECTIONS: [(&str, &str, &str, &str); 3] =
     [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"), ("controller", "u", "plant", "u")];
-
-/// SPEC §3 cases: α (deg) × (name, φ(0) rad, p(0) rad/s); named like `wingrock::cases`.
-const ALPHAS: [f64; 3] = [15.0, 21.5, 25.0];
-const INITIAL_CONDITIONS: [(&str, f64, f64); 2] = [("small", 0.2, 0.05), ("large", 1.8, 1.0)];
 
 type XmlResult = std::io::Result<()>;
 
@@ -225,50 +222,47 @@ pub fn parameter_sets() -> Result<Vec<(String, String)>, String> {
         })
         .collect::<Result<_, _>>()?;
     let mut sets = Vec::new();
-    for alpha in ALPHAS {
-        for (initial, phi0, p0) in INITIAL_CONDITIONS {
-            let name = format!("alpha{}_{initial}", alpha.to_string().replace('.', "p"));
-            let values = [alpha, phi0, p0].map(|x| x.to_string());
-            let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-            let result: XmlResult = (|| {
-                declaration(&mut w)?;
-                w.create_element("ssv:ParameterSet")
-                    .with_attributes([
-                        ("xmlns:ssv", NS_SSV),
-                        ("xmlns:ssc", NS_SSC),
-                        ("version", "1.0"),
-                        ("name", name.as_str()),
-                        ("generationTool", GENERATION_TOOL),
-                        ("generationDateAndTime", GENERATION_DATE),
-                    ])
-                    .write_inner_content(|w| {
-                        w.create_element("ssv:Parameters").write_inner_content(|w| {
-                            for (v, value) in vars.iter().zip(&values) {
-                                let full = format!("plant.{}", v.name);
-                                w.create_element("ssv:Parameter")
-                                    .with_attribute(("name", full.as_str()))
-                                    .write_inner_content(|w| {
-                                        let real =
-                                            w.create_element("ssv:Real").with_attribute(("value", value.as_str()));
-                                        match v.unit {
-                                            Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
-                                            None => real.write_empty()?,
-                                        };
-                                        Ok(())
-                                    })?;
-                            }
-                            Ok(())
-                        })?;
-                        let units: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
-                        write_units(w, "ssv:Units", &units, PlantFmu::UNITS)
+    for case in paper_cases() {
+        let name = case.name;
+        let values = [case.alpha, case.plant.phi0, case.plant.p0].map(|x| x.to_string());
+        let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+        let result: XmlResult = (|| {
+            declaration(&mut w)?;
+            w.create_element("ssv:ParameterSet")
+                .with_attributes([
+                    ("xmlns:ssv", NS_SSV),
+                    ("xmlns:ssc", NS_SSC),
+                    ("version", "1.0"),
+                    ("name", name.as_str()),
+                    ("generationTool", GENERATION_TOOL),
+                    ("generationDateAndTime", GENERATION_DATE),
+                ])
+                .write_inner_content(|w| {
+                    w.create_element("ssv:Parameters").write_inner_content(|w| {
+                        for (v, value) in vars.iter().zip(&values) {
+                            let full = format!("plant.{}", v.name);
+                            w.create_element("ssv:Parameter")
+                                .with_attribute(("name", full.as_str()))
+                                .write_inner_content(|w| {
+                                    let real = w.create_element("ssv:Real").with_attribute(("value", value.as_str()));
+                                    match v.unit {
+                                        Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
+                                        None => real.write_empty()?,
+                                    };
+                                    Ok(())
+                                })?;
+                        }
+                        Ok(())
                     })?;
-                Ok(())
-            })();
-            result.map_err(|e| format!("{name}.ssv: {e}"))?;
-            let mut xml = String::from_utf8(w.into_inner()).map_err(|e| format!("{name}.ssv: {e}"))?;
-            xml.push('\n');
-            sets.push((name, xml));
-        }
+                    let units: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
+                    write_units(w, "ssv:Units", &units, PlantFmu::UNITS)
+                })?;
+            Ok(())
+        })();
+        result.map_err(|e| format!("{name}.ssv: {e}"))?;
+        let mut xml = String::from_utf8(w.into_inner()).map_err(|e| format!("{name}.ssv: {e}"))?;
+        xml.push('\n');
+        sets.push((name, xml));
     }
     Ok(sets)
 }
