@@ -18,6 +18,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from wingrock_cosim import Slave, cosimulate  # noqa: E402
+from wingrock_metrics import (  # noqa: E402
+    POSITION_TOL, VELOCITY_TOL, WINDOW, chattering_index, rms, settling_time, window)
 
 REPO = Path(__file__).resolve().parent.parent
 DIST = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
@@ -27,8 +29,6 @@ OUT = REPO / "results"
 CSV = OUT / "csv"
 
 STEP, STOP = 1e-3, 20.0
-POSITION_TOL, VELOCITY_TOL = 0.01, 0.05  # rad on e1, rad/s on e2 (SPEC §4)
-WINDOW = (10.0, 20.0)  # steady-state window for RMS e1, chattering and |f - f_hat|
 
 ALPHAS = (15.0, 21.5, 25.0)
 STARTS = {"small": (0.2, 0.05), "large": (1.8, 1.0)}  # (phi0 rad, p0 rad/s)
@@ -68,34 +68,13 @@ class Run:
 
 # --- metrics (SPEC §4) -------------------------------------------------------------------------
 
-def settling_time(t, e, tol) -> float:
-    """Earliest t after which |e| <= tol for good; inf if the last sample is outside the band."""
-    out = np.flatnonzero(~(np.abs(e) <= tol))
-    if out.size == 0:
-        return float(t[0])
-    return float(t[out[-1] + 1]) if out[-1] + 1 < len(t) else float("inf")
-
-
-def window(t, lo=WINDOW[0], hi=WINDOW[1]):
-    return (t >= lo - 1e-9) & (t <= hi + 1e-9)
-
-
-def rms(x) -> float:
-    return float(np.sqrt(np.mean(np.square(x))))
-
-
-def chattering_index(u) -> float:
-    """Σ|u(k+1) − u(k)| over the samples given."""
-    return float(np.sum(np.abs(np.diff(u))))
-
-
 def run_metrics(r) -> dict:
     w = window(r.t)
     k = int(np.argmax(np.abs(r.u)))
     return {
         "ts_pos": settling_time(r.t, r.e1, POSITION_TOL),
         "ts_vel": settling_time(r.t, r.e2, VELOCITY_TOL),
-        "rms_e1": rms(r.e1[w]),
+        "rms_e1": rms(r.t, r.e1),
         "peak_u": float(abs(r.u[k])),
         "t_peak_u": float(r.t[k]),
         "chatter": chattering_index(r.u),

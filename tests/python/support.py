@@ -1,38 +1,16 @@
-"""Helpers of the FMPy suite: SPEC §4 metrics (independent of the Rust ones) and FMI log capture."""
+"""Helpers of the FMPy suite: the paper cases, SPEC §4 acceptance and FMI log capture."""
 
 from __future__ import annotations
 
 import numpy as np
 from fmpy.fmi2 import FMU2Slave
 from wingrock_cosim import fmi2_callbacks
-
-POSITION_TOL = 0.01  # rad, on e1
-VELOCITY_TOL = 0.05  # rad/s, on e2
+from wingrock_metrics import POSITION_TOL, VELOCITY_TOL, chattering_index, rms, settling_time
 
 #: The paper's six cases (SPEC §3): (id, alpha, phi0, p0).
 CASES = [(f"alpha{a}-{size}", a, phi0, p0)
          for a in (15, 21.5, 25)
          for size, phi0, p0 in (("small", 0.2, 0.05), ("large", 1.8, 1.0))]
-
-
-def settling_time(t, e, tol) -> float:
-    """Earliest sample time t_k with |e(t_j)| <= tol for all j >= k (inf if the last sample is out)."""
-    outside = np.flatnonzero(~(np.abs(np.asarray(e)) <= tol))  # NaN counts as outside
-    if outside.size == 0:
-        return float(t[0])
-    if outside[-1] == len(t) - 1:
-        return float("inf")
-    return float(t[outside[-1] + 1])
-
-
-def rms(t, e, t0=10.0, t1=20.0) -> float:
-    w = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
-    return float(np.sqrt(np.mean(np.asarray(e)[w] ** 2)))
-
-
-def chattering_index(u) -> float:
-    """Σ|u(k+1) − u(k)| over the run."""
-    return float(np.sum(np.abs(np.diff(u))))
 
 
 def metrics(run) -> dict:

@@ -1,10 +1,10 @@
-"""The suite's own SPEC §4 metrics on hand-made signals."""
+"""The Python SPEC §4 metrics (python/wingrock_metrics.py) on hand-made signals."""
 
 import math
 
 import numpy as np
 
-from support import chattering_index, rms, settling_time
+from wingrock_metrics import chattering_index, rms, settling_time
 
 
 def test_settling_time():
