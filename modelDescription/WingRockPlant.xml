@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a11}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -40,11 +40,11 @@
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="u" valueReference="10" description="Control input (roll acceleration command), held over the step" causality="input" variability="continuous">
+    <ScalarVariable name="u" valueReference="10" description="Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="d_ext" valueReference="11" description="External disturbance added to Ad*cos(omega_d*t)" causality="input" variability="continuous">
+    <ScalarVariable name="d_ext" valueReference="11" description="External disturbance added to Ad*cos(omega_d*t); held or extrapolated like u" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
     <!-- index 6 -->

@@ -20,4 +20,4 @@ pub mod sim;
 
 pub use controller::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
 pub use params::ParamError;
-pub use plant::{Aero, Plant, PlantError, PlantParams};
+pub use plant::{Aero, Input, Plant, PlantError, PlantParams};

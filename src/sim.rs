@@ -9,7 +9,7 @@ use std::fmt;
 
 use crate::controller::{Controller, ControllerParams, Reference};
 use crate::params::{positive, ParamError};
-use crate::plant::{Plant, PlantError, PlantParams};
+use crate::plant::{Input, Plant, PlantError, PlantParams};
 
 /// One CSV row of a closed-loop run (SPEC §6: `t,phi,p,u,e1,e2,s,f,f_hat`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -127,7 +127,7 @@ pub fn run_closed_loop(
         observe(&sample, plant, controller);
         if let Some(h) = h {
             controller.advance(h);
-            plant.step(t, h, out.u, 0.0)?;
+            plant.step(t, h, Input::held(out.u), Input::held(0.0))?;
         }
     }
     Ok(())
@@ -161,7 +161,9 @@ pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>
     for (t, h) in grid.points() {
         samples.push(OpenLoopSample { t, phi: plant.phi, p: plant.p, f: plant.f() });
         if let Some(h) = h {
-            plant.step(t, h, 0.0, 0.0).map_err(|error| SimError::Plant { error, completed: samples.len() })?;
+            plant
+                .step(t, h, Input::held(0.0), Input::held(0.0))
+                .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
         }
     }
     Ok(samples)

@@ -3,7 +3,7 @@
 use wingrock::{
     plant::RollCoefficients,
     sim::{open_loop, Grid, SimError},
-    Aero, Plant, PlantParams,
+    Aero, Input, Plant, PlantParams,
 };
 
 fn undisturbed(alpha: f64, phi0: f64, p0: f64) -> PlantParams {
@@ -70,8 +70,8 @@ fn large_case_open_loop_is_refused_not_nan() {
 
 /// Classical RK4 with fine fixed substeps, the reference for the accuracy test.
 #[allow(clippy::too_many_arguments)]
-fn rk4_reference(k: RollCoefficients, ad: f64, wd: f64, y: &mut [f64; 2], t0: f64, h: f64, u: f64, n: usize) {
-    let rhs = |t: f64, y: [f64; 2]| [y[1], k.f(y[0], y[1]) + u + ad * (wd * t).cos()];
+fn rk4_reference(k: RollCoefficients, ad: f64, wd: f64, y: &mut [f64; 2], t0: f64, h: f64, u: Input, n: usize) {
+    let rhs = |t: f64, y: [f64; 2]| [y[1], k.f(y[0], y[1]) + u.value + u.rate * (t - t0) + ad * (wd * t).cos()];
     let dt = h / n as f64;
     for i in 0..n {
         let t = t0 + i as f64 * dt;
@@ -97,12 +97,38 @@ fn integrator_matches_a_fine_rk4_reference_to_1e_8_over_20_s() {
         for i in 0..n {
             let t = i as f64 * h;
             let u = -3.0 * plant.phi - 2.0 * plant.p + (3.0 * t).sin();
-            plant.step(t, h, u, 0.0).unwrap();
-            rk4_reference(plant.coefficients, params.ad, params.omega_d, &mut reference, t, h, u, (h / 1e-5) as usize);
+            plant.step(t, h, Input::held(u), Input::held(0.0)).unwrap();
+            rk4_reference(
+                plant.coefficients,
+                params.ad,
+                params.omega_d,
+                &mut reference,
+                t,
+                h,
+                Input::held(u),
+                (h / 1e-5) as usize,
+            );
             worst = worst.max((plant.phi - reference[0]).abs()).max((plant.p - reference[1]).abs());
         }
         assert!(worst < 1e-8, "max deviation {worst} at h = {h}");
     }
+}
+
+#[test]
+fn input_rates_extrapolate_linearly_over_the_step() {
+    // A master's first input derivative: u(τ) = u + rate·(τ − t) over one 0.1 s step.
+    let params = PlantParams::default();
+    let u = Input { value: 2.0, rate: -30.0 };
+    let mut ramped = Plant::new(&params).unwrap();
+    ramped.step(1.0, 0.1, u, Input::held(0.5)).unwrap();
+    let mut reference = [params.phi0, params.p0];
+    let k = ramped.coefficients;
+    let d = Input { value: u.value + 0.5, rate: u.rate };
+    rk4_reference(k, params.ad, params.omega_d, &mut reference, 1.0, 0.1, d, 10_000);
+    assert!((ramped.phi - reference[0]).abs() < 1e-10 && (ramped.p - reference[1]).abs() < 1e-10);
+    let mut held = Plant::new(&params).unwrap();
+    held.step(1.0, 0.1, Input::held(2.0), Input::held(0.5)).unwrap();
+    assert!((held.p - ramped.p).abs() > 0.1, "the rate must matter: {} vs {}", held.p, ramped.p);
 }
 
 #[test]

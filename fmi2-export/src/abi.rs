@@ -471,16 +471,28 @@ pub unsafe fn get_directional_derivative<M: Model>(
     with::<M>(c, F, |i| i.unsupported(F, "providesDirectionalDerivative=false"))
 }
 
-/// `fmi2SetRealInputDerivatives`: unsupported (canInterpolateInputs=false).
+/// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs, for models with
+/// `canInterpolateInputs` (otherwise unsupported).
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
-    with::<M>(c, F, |i| i.unsupported(F, "canInterpolateInputs=false"))
+    with::<M>(c, F, |inst| {
+        let Some(vr) = slice(vr, nvr) else {
+            return null(inst, F, "vr");
+        };
+        let Some(order) = slice(order, nvr) else {
+            return null(inst, F, "order");
+        };
+        let Some(value) = slice(value, nvr) else {
+            return null(inst, F, "value");
+        };
+        inst.set_real_input_derivatives(vr, order, value)
+    })
 }
 
 /// `fmi2GetRealOutputDerivatives`: unsupported (maxOutputDerivativeOrder=0).

@@ -633,6 +633,37 @@ impl<M: Model> Instance<M> {
         )
     }
 
+    /// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs for the next step
+    /// (models with [`Model::CAN_INTERPOLATE_INPUTS`]; higher orders are refused).
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], vals: &[f64]) -> Status {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        if !M::CAN_INTERPOLATE_INPUTS {
+            return self.unsupported(F, "canInterpolateInputs=false");
+        }
+        done((|| {
+            self.require(F, &[S::InitializationMode, S::StepComplete])?;
+            for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
+                let v = self.lookup(F, BaseType::Real, vr)?;
+                let problem = if v.causality != Causality::Input {
+                    Some(format!("is not an input (causality {})", v.causality.as_str()))
+                } else if order != 1 {
+                    Some(format!("derivative order {order} is not supported (only 1)"))
+                } else if !x.is_finite() {
+                    Some(format!("derivative {x} is not finite"))
+                } else {
+                    None
+                };
+                if let Some(p) = problem {
+                    return Err(self.error(F, format_args!("variable '{}' (vr {vr}): {p}", v.name)));
+                }
+            }
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                self.model.set_input_derivative(vr, x);
+            }
+            Ok(())
+        })())
+    }
+
     /// An unsupported optional function.
     pub fn unsupported(&self, func: &str, why: &str) -> Status {
         self.error(func, format_args!("not supported: {why}"))

@@ -31,9 +31,17 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// Must not allocate.
     fn update_outputs(&mut self, time: f64);
 
-    /// Advance from `time` to `time + step` with inputs held. `Err(message)` refuses the step.
-    /// Must not allocate.
+    /// Advance from `time` to `time + step` with inputs held (or extrapolated with the rates of
+    /// [`Model::set_input_derivative`]). `Err(message)` refuses the step. Must not allocate.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+
+    /// `canInterpolateInputs`: the model extrapolates Real inputs linearly over a step from the
+    /// first derivatives a master passes with `fmi2SetRealInputDerivatives`.
+    const CAN_INTERPOLATE_INPUTS: bool = false;
+
+    /// The first time derivative of the Real input `vr` (validated by the layer: an input, order 1,
+    /// finite), for the next `do_step` only: the model drops it after that step.
+    fn set_input_derivative(&mut self, _vr: u32, _rate: f64) {}
 }
 
 /// Start value of a variable read from `M::default()`, for the XML.

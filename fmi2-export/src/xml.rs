@@ -95,7 +95,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
             ("modelIdentifier", M::MODEL_IDENTIFIER.to_string()),
             ("needsExecutionTool", b(false)),
             ("canHandleVariableCommunicationStepSize", b(true)),
-            ("canInterpolateInputs", b(false)),
+            ("canInterpolateInputs", b(M::CAN_INTERPOLATE_INPUTS)),
             ("maxOutputDerivativeOrder", "0".to_string()),
             ("canRunAsynchronuously", b(false)),
             ("canBeInstantiatedOnlyOncePerProcess", b(false)),

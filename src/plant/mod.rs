@@ -75,6 +75,26 @@ impl fmt::Display for PlantError {
 
 impl std::error::Error for PlantError {}
 
+/// An input over a communication step: `value` at the step's start, changing at `rate` per second
+/// (0 = zero-order hold; a master's first input derivative gives first-order extrapolation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Input {
+    pub value: f64,
+    pub rate: f64,
+}
+
+impl Input {
+    /// `value` held over the step.
+    pub const fn held(value: f64) -> Self {
+        Self { value, rate: 0.0 }
+    }
+
+    #[inline]
+    fn at(&self, dt: f64) -> f64 {
+        self.value + self.rate * dt
+    }
+}
+
 /// The plant: coefficients, disturbance and state. `Copy`-cheap and serialisable.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -113,11 +133,13 @@ impl Plant {
         self.ad * (self.omega_d * t).cos()
     }
 
-    /// Advances from `t` to `t + h` with `u` and `d_ext` held. On error the state is unchanged.
-    pub fn step(&mut self, t: f64, h: f64, u: f64, d_ext: f64) -> Result<(), PlantError> {
+    /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
+    pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
         let k = self.coefficients;
         let (ad, wd) = (self.ad, self.omega_d);
-        let rhs = |tau: f64, y: &[f64; 2]| [y[1], k.f(y[0], y[1]) + u + ad * (wd * tau).cos() + d_ext];
+        let rhs = |tau: f64, y: &[f64; 2]| {
+            [y[1], k.f(y[0], y[1]) + u.at(tau - t) + ad * (wd * tau).cos() + d_ext.at(tau - t)]
+        };
         let admissible = |y: &[f64; 2]| y[0].abs() <= RUNAWAY_LIMIT && y[1].abs() <= RUNAWAY_LIMIT;
         let mut y = [self.phi, self.p];
         let mut h_hint = self.h_hint;

@@ -2,14 +2,15 @@
 
 use fmi2_export::{Model, Variable};
 use serde::{Deserialize, Serialize};
-use wingrock::{Plant, PlantParams};
+use wingrock::{Input, Plant, PlantParams};
 
 /// Parameters and inputs as set by the master; the plant itself exists from initialization on.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PlantFmu {
     params: PlantParams,
-    u: f64,
-    d_ext: f64,
+    /// Inputs; their rates come from fmi2SetRealInputDerivatives and last one step.
+    u: Input,
+    d_ext: Input,
     plant: Option<Plant>,
     f: f64,
 }
@@ -25,17 +26,20 @@ impl PlantFmu {
 
 type V = Variable<PlantFmu>;
 
+const VR_U: u32 = 10;
+const VR_D_EXT: u32 = 11;
+
 /// Value references: outputs 0–2, inputs 10–11, parameters from 20.
 const VARIABLES: &[V] = &[
     V::real("phi", 0, "Roll angle", |m| m.phi()).output().unit("rad"),
     V::real("p", 1, "Roll rate", |m| m.p()).output().unit("rad/s"),
     V::real("f", 2, "True roll moment f(phi, p) without control and disturbance", |m| m.f).output().unit("rad/s2"),
-    V::real("u", 10, "Control input (roll acceleration command), held over the step", |m| m.u)
-        .set_real(|m, v| m.u = v)
+    V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
+        .set_real(|m, v| m.u.value = v)
         .input()
         .unit("rad/s2"),
-    V::real("d_ext", 11, "External disturbance added to Ad*cos(omega_d*t)", |m| m.d_ext)
-        .set_real(|m, v| m.d_ext = v)
+    V::real("d_ext", VR_D_EXT, "External disturbance added to Ad*cos(omega_d*t); held or extrapolated like u", |m| m.d_ext.value)
+        .set_real(|m, v| m.d_ext.value = v)
         .input()
         .unit("rad/s2"),
     V::real("alpha", 20, "Angle of attack: 15, 21.5, 25 are table rows, linear in between", |m| m.params.aero.alpha)
@@ -108,6 +112,19 @@ impl Model for PlantFmu {
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         let plant = self.plant.as_mut().ok_or("plant not initialized")?;
-        plant.step(time, step, self.u, self.d_ext).map_err(|e| e.to_string())
+        plant.step(time, step, self.u, self.d_ext).map_err(|e| e.to_string())?;
+        self.u.rate = 0.0;
+        self.d_ext.rate = 0.0;
+        Ok(())
+    }
+
+    const CAN_INTERPOLATE_INPUTS: bool = true;
+
+    fn set_input_derivative(&mut self, vr: u32, rate: f64) {
+        match vr {
+            VR_U => self.u.rate = rate,
+            VR_D_EXT => self.d_ext.rate = rate,
+            _ => {}
+        }
     }
 }
