@@ -14,7 +14,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { rtol: 1e-11, atol: 1e-12, max_substeps: 200_000 }
+        Self { rtol: 1e-11, atol: 1e-12, max_substeps: 2_000_000 }
     }
 }
 
@@ -23,8 +23,10 @@ impl Default for Tolerances {
 pub enum IntegrationFailure {
     /// The state left the region accepted by the `admissible` predicate (or became non-finite).
     Inadmissible { t: f64 },
-    /// The step size collapsed or the substep budget ran out (finite-time escape, stiffness).
+    /// The step size collapsed (finite-time escape, stiffness).
     StepSizeCollapse { t: f64 },
+    /// `max_substeps` were not enough to reach the end of the span.
+    TooManySubsteps { t: f64 },
 }
 
 // Dormand–Prince coefficients (Hairer, Nørsett & Wanner, Table 5.2).
@@ -72,6 +74,34 @@ fn comb<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
     out
 }
 
+fn scale(tol: Tolerances, y: f64) -> f64 {
+    tol.atol + tol.rtol * y.abs()
+}
+
+/// Starting step size (Hairer, Nørsett & Wanner, II.4): small enough that an explicit Euler
+/// step changes the state and its slope by about 1 % in the error norm.
+fn initial_step<const N: usize>(
+    rhs: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    t0: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    tol: Tolerances,
+) -> f64 {
+    let norm = |v: &[f64; N]| (0..N).map(|i| (v[i] / scale(tol, y[i])).powi(2)).sum::<f64>().sqrt() / (N as f64).sqrt();
+    let (d0, d1) = (norm(y), norm(f0));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h0 * f0[i]);
+    let f1 = rhs(t0 + h0, &y1);
+    let d2 = norm(&std::array::from_fn(|i| f1[i] - f0[i])) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+    let h = (100.0 * h0).min(h1);
+    if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1e-6
+    }
+}
+
 /// Integrates `y' = rhs(t, y)` from `t0` to `t1`, in place.
 ///
 /// `h_hint` is the initial trial step and receives the last accepted step size.
@@ -90,8 +120,9 @@ pub fn dopri5<const N: usize>(
         return Ok(());
     }
     let mut t = t0;
-    let mut h = if h_hint.is_finite() && *h_hint > 0.0 { h_hint.min(span) } else { span };
     let mut k1 = rhs(t, y);
+    let mut h = if h_hint.is_finite() && *h_hint > 0.0 { *h_hint } else { initial_step(&rhs, t0, y, &k1, tol) };
+    h = h.min(span);
     let min_h = 1e-14 * span.max(t0.abs()).max(1.0);
     for _ in 0..tol.max_substeps {
         let last = t + h >= t1 - 1e-12 * span;
@@ -105,11 +136,12 @@ pub fn dopri5<const N: usize>(
         let k6 = rhs(t + h, &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y_new = comb(y, h, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
         let k7 = rhs(t + h, &y_new);
+        // Error relative to the state at the start of the substep: a wild trial step cannot
+        // excuse its own error by growing the scale it is measured against.
         let mut err = 0.0_f64;
         for i in 0..N {
             let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let scale = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
-            err = err.max((e / scale).abs());
+            err = err.max((e / scale(tol, y[i])).abs());
         }
         if !err.is_finite() {
             // Non-finite trial: shrink hard and retry.
@@ -136,7 +168,7 @@ pub fn dopri5<const N: usize>(
             return Err(IntegrationFailure::StepSizeCollapse { t });
         }
     }
-    Err(IntegrationFailure::StepSizeCollapse { t })
+    Err(IntegrationFailure::TooManySubsteps { t })
 }
 
 #[cfg(test)]
@@ -154,16 +186,26 @@ mod tests {
     }
 
     #[test]
+    fn one_huge_first_step_of_a_bounded_solution_is_not_a_runaway() {
+        // A stiff-ish decaying system integrated over a long span in one call from a cold start.
+        let mut y = [1.0, 0.0];
+        let mut h = 0.0;
+        let f = |_: f64, y: &[f64; 2]| [y[1], -4.0 * y[0] - 0.5 * y[1] - y[1] * y[1] * y[1]];
+        dopri5(f, |y| y[0].abs() < 1e4 && y[1].abs() < 1e4, 0.0, 500.0, &mut y, &mut h, Tolerances::default()).unwrap();
+        assert!(y[0].abs() < 1e-3 && y[1].abs() < 1e-3, "{y:?}");
+    }
+
+    #[test]
     fn finite_time_escape_is_reported() {
         // y' = y², y(0) = 1 escapes at t = 1.
         let mut y = [1.0];
         let mut h = 0.0;
         let r = dopri5(|_, y| [y[0] * y[0]], |y| y[0].abs() < 1e6, 0.0, 2.0, &mut y, &mut h, Tolerances::default());
         match r {
-            Err(IntegrationFailure::Inadmissible { t }) | Err(IntegrationFailure::StepSizeCollapse { t }) => {
+            Err(IntegrationFailure::Inadmissible { t } | IntegrationFailure::StepSizeCollapse { t }) => {
                 assert!(t > 0.99 && t <= 1.0, "t = {t}")
             }
-            Ok(()) => panic!("escape not detected"),
+            other => panic!("escape not detected: {other:?}"),
         }
     }
 }

@@ -115,6 +115,19 @@ fn integrator_matches_a_fine_rk4_reference_to_1e_8_over_20_s() {
 }
 
 #[test]
+fn one_long_communication_step_matches_many_short_ones() {
+    // A cold start over 500 s in one step must not be mistaken for a runaway.
+    let params = undisturbed(25.0, 0.2, 0.05);
+    let mut long = Plant::new(&params).unwrap();
+    long.step(0.0, 500.0, Input::held(0.0), Input::held(0.0)).unwrap();
+    let mut short = Plant::new(&params).unwrap();
+    for k in 0..500 {
+        short.step(k as f64, 1.0, Input::held(0.0), Input::held(0.0)).unwrap();
+    }
+    assert!((long.phi - short.phi).abs() < 1e-7 && (long.p - short.p).abs() < 1e-7, "{long:?} vs {short:?}");
+}
+
+#[test]
 fn input_rates_extrapolate_linearly_over_the_step() {
     // A master's first input derivative: u(τ) = u + rate·(τ − t) over one 0.1 s step.
     let params = PlantParams::default();

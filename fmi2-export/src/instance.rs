@@ -373,7 +373,14 @@ impl<M: Model> Instance<M> {
     }
 
     fn refresh(&mut self) {
-        if self.stale && matches!(self.state, S::InitializationMode | S::StepComplete) {
+        // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
+        // values there, and the model still holds a consistent state at `self.time`.
+        if self.stale
+            && matches!(
+                self.state,
+                S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated
+            )
+        {
             self.model.update_outputs(self.time);
             self.stale = false;
         }
@@ -417,14 +424,13 @@ impl<M: Model> Instance<M> {
         }
         let init = v.effective_initial();
         match self.state {
-            S::Instantiated | S::InitializationMode => match v.causality {
-                Causality::Input | Causality::Parameter => true,
-                Causality::Local => {
-                    init == Some(Initial::Exact)
-                        || (self.state == S::Instantiated && init == Some(Initial::Approx))
-                }
-                _ => false,
-            },
+            // FMI 2.0 CS calling sequence: inputs, and any variable with initial exact (or approx,
+            // before initialization mode).
+            S::Instantiated | S::InitializationMode => {
+                v.causality == Causality::Input
+                    || init == Some(Initial::Exact)
+                    || (self.state == S::Instantiated && init == Some(Initial::Approx))
+            }
             S::StepComplete => {
                 v.causality == Causality::Input
                     || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
@@ -641,7 +647,7 @@ impl<M: Model> Instance<M> {
             return self.unsupported(F, "canInterpolateInputs=false");
         }
         done((|| {
-            self.require(F, &[S::InitializationMode, S::StepComplete])?;
+            self.require(F, &[S::Instantiated, S::InitializationMode, S::StepComplete])?;
             for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
                 let v = self.lookup(F, BaseType::Real, vr)?;
                 let problem = if v.causality != Causality::Input {

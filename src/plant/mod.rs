@@ -49,7 +49,7 @@ impl PlantParams {
     }
 }
 
-/// A refused step: the state escaped, with when and where.
+/// A refused step (the state escaped, or the step was too long to integrate), with when and where.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantError {
     /// Start of the refused communication step (s); the state stays at its value there.
@@ -153,6 +153,9 @@ impl Plant {
                 let (time, reason) = match failure {
                     IntegrationFailure::Inadmissible { t } => (t, "|phi| or |p| above 1e4, or not finite"),
                     IntegrationFailure::StepSizeCollapse { t } => (t, "integrator step size collapsed"),
+                    IntegrationFailure::TooManySubsteps { t } => {
+                        (t, "over 2e6 internal steps needed; use a shorter communication step")
+                    }
                 };
                 Err(PlantError { step_start: t, time, phi: self.phi, p: self.p, reason })
             }

@@ -1,0 +1,61 @@
+//! Values read after the last step: FMI 2.0 lets a master read the final values after
+//! fmi2Terminate (and after a refused step), so outputs left stale by the step must be refreshed.
+
+use std::ffi::CString;
+
+use fmi2_export::{Instance, Model, Status};
+use wingrock::{Input, Plant, PlantParams};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+fn vr<M: Model>(name: &str) -> u32 {
+    M::VARIABLES.iter().find(|v| v.name == name).unwrap().value_reference
+}
+
+fn initialized<M: Model>() -> Instance<M> {
+    let mut i = Instance::<M>::new(CString::new("i").unwrap(), None, std::ptr::null_mut(), false, None);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    i
+}
+
+#[test]
+fn outputs_after_terminate_are_the_final_values() {
+    let mut plant = initialized::<PlantFmu>();
+    let mut core = Plant::new(&PlantParams::default()).unwrap();
+    let mut t = 0.0;
+    for _ in 0..100 {
+        assert_eq!(plant.do_step(t, 0.01), Status::Ok);
+        core.step(t, 0.01, Input::held(0.0), Input::held(0.0)).unwrap();
+        t += 0.01;
+    }
+    assert_eq!(plant.terminate(), Status::Ok);
+    let mut f = [0.0];
+    assert_eq!(plant.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Ok);
+    assert_eq!(f[0], core.f());
+
+    let mut ctrl = initialized::<ControllerFmu>();
+    assert_eq!(ctrl.do_step(0.0, 0.5), Status::Ok);
+    assert_eq!(ctrl.terminate(), Status::Ok);
+    let mut e1 = [0.0];
+    assert_eq!(ctrl.get_real(&[vr::<ControllerFmu>("e1")], &mut e1), Status::Ok);
+    assert_eq!(e1[0], -(0.5f64.sin()), "e1 = phi - sin t at the final time with phi = 0");
+}
+
+#[test]
+fn outputs_after_a_refused_step_describe_the_kept_state() {
+    let mut plant = Instance::<PlantFmu>::new(CString::new("i").unwrap(), None, std::ptr::null_mut(), false, None);
+    assert_eq!(plant.set_real(&[vr::<PlantFmu>("phi0"), vr::<PlantFmu>("p0")], &[1.8, 1.0]), Status::Ok);
+    assert_eq!(plant.enter_initialization_mode(), Status::Ok);
+    assert_eq!(plant.exit_initialization_mode(), Status::Ok);
+    let (mut t, h) = (0.0, 0.01);
+    while plant.do_step(t, h) == Status::Ok {
+        t += h;
+        assert!(t < 20.0, "the large case open loop must run away");
+    }
+    let mut y = [0.0; 3];
+    assert_eq!(plant.get_real(&[vr::<PlantFmu>("phi"), vr::<PlantFmu>("p"), vr::<PlantFmu>("f")], &mut y), Status::Ok);
+    let params = PlantParams::default();
+    let k = params.aero.coefficients().unwrap();
+    assert!(y.iter().all(|v| v.is_finite()));
+    assert_eq!(y[2], k.f(y[0], y[1]), "f matches the state kept at the start of the refused step");
+}
