@@ -107,9 +107,9 @@
       <Unknown index="3" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="1"/>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
+      <Unknown index="1" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="2" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="3" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

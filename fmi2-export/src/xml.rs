@@ -242,26 +242,50 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         x.empty("ModelStructure", &[])?;
     } else {
         x.start("ModelStructure", &[])?;
+        // 1-based indices of the inputs an output depends on directly.
+        let direct = |i: usize| -> Result<Vec<usize>, String> {
+            let mut deps = M::VARIABLES[i]
+                .depends_on
+                .iter()
+                .map(|&d| input_index::<M>(d).map(|k| k + 1))
+                .collect::<Result<Vec<_>, _>>()?;
+            deps.sort_unstable();
+            Ok(deps)
+        };
+        let joined = |deps: &[usize]| deps.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" ");
         if !outputs.is_empty() {
             x.start("Outputs", &[])?;
             for &i in &outputs {
-                let mut deps = Vec::new();
-                for &d in M::VARIABLES[i].depends_on {
-                    deps.push(input_index::<M>(d)? + 1);
-                }
-                deps.sort_unstable();
-                let deps: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
                 x.empty(
                     "Unknown",
-                    &[("index", (i + 1).to_string()), ("dependencies", deps.join(" "))],
+                    &[
+                        ("index", (i + 1).to_string()),
+                        ("dependencies", joined(&direct(i)?)),
+                    ],
                 )?;
             }
             x.end("Outputs")?;
         }
         if !initial_unknowns.is_empty() {
+            // At initialization an unknown depends on its direct inputs and on the exact-initial
+            // parameters (a conservative superset); without the attribute an importer would have
+            // to assume every input, which closes false algebraic loops between FMUs.
+            let parameters: Vec<usize> = (0..M::VARIABLES.len())
+                .filter(|&k| {
+                    let v = &M::VARIABLES[k];
+                    v.causality == Causality::Parameter && v.effective_initial() == Some(Initial::Exact)
+                })
+                .map(|k| k + 1)
+                .collect();
             x.start("InitialUnknowns", &[])?;
             for &i in &initial_unknowns {
-                x.empty("Unknown", &[("index", (i + 1).to_string())])?;
+                let mut deps = direct(i)?;
+                deps.extend(&parameters);
+                deps.sort_unstable();
+                x.empty(
+                    "Unknown",
+                    &[("index", (i + 1).to_string()), ("dependencies", joined(&deps))],
+                )?;
             }
             x.end("InitialUnknowns")?;
         }

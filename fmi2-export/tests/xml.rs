@@ -246,7 +246,24 @@ fn model_structure_dependencies() {
     let mut expected = [pos("y"), pos("z[1]"), pos("rate"), pos("steps")];
     expected.sort();
     assert_eq!(idx, expected.iter().map(|i| i.to_string()).collect::<Vec<_>>());
-    assert!(inits.iter().all(|a| !a.contains_key("dependencies")));
+    // Initial unknowns depend on the exact parameters and on their direct inputs, never on all
+    // inputs implicitly (which would close false algebraic loops in the importer).
+    let mut params: Vec<usize> = (0..Lag::VARIABLES.len())
+        .filter(|&k| Lag::VARIABLES[k].causality == fmi2_export::Causality::Parameter)
+        .map(|k| k + 1)
+        .collect();
+    let join = |v: &[usize]| v.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" ");
+    let deps_of = |name: &str| {
+        inits
+            .iter()
+            .find(|a| a["index"] == pos(name).to_string())
+            .unwrap()["dependencies"]
+            .clone()
+    };
+    assert_eq!(deps_of("y"), join(&params));
+    params.push(pos("u"));
+    params.sort();
+    assert_eq!(deps_of("z[1]"), join(&params));
 }
 
 #[test]
