@@ -120,16 +120,17 @@ class Slave:
         fmu.exitInitializationMode()
         return slave
 
-    def _vr(self, name: str):
-        v = self.variables[name]
-        return v.valueReference, v.type
+    def variable(self, name: str):
+        """The model variable `name`, or a KeyError that lists the valid names."""
+        var = self.variables.get(name)
+        if var is None:
+            raise KeyError(f"{name!r} is not a variable of this FMU; its variables: {', '.join(self.variables)}")
+        return var
 
     def set(self, **values):
         """Set variables by name; enumeration items may be given by name."""
         for name, value in values.items():
-            var = self.variables.get(name)
-            if var is None:
-                raise KeyError(f"{name!r} is not a variable of this FMU")
+            var = self.variable(name)
             vr = var.valueReference
             if var.type == "Real":
                 self.fmu.setReal([vr], [float(value)])
@@ -137,12 +138,15 @@ class Slave:
                 self.fmu.setBoolean([vr], [bool(value)])
             elif var.type == "Enumeration":
                 items = self.enumerations[var.declaredType.name]
+                if isinstance(value, str) and value not in items:
+                    raise ValueError(f"{value!r} is not an item of {name}; items: "
+                                     + ", ".join(f"{k} = {v}" for k, v in items.items()))
                 self.fmu.setInteger([vr], [items[value] if isinstance(value, str) else int(value)])
             else:
                 self.fmu.setInteger([vr], [int(value)])
 
     def real_vrs(self, names) -> list:
-        return [self.variables[n].valueReference for n in names]
+        return [self.variable(n).valueReference for n in names]
 
     def step(self, h: float):
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
@@ -184,12 +188,20 @@ class Slave:
 
 
 def step_sizes(step, stop: float) -> np.ndarray:
-    """Communication steps: a constant `step` (last one shortened to end at `stop`) or a given sequence."""
+    """Communication steps: a given sequence, or `step` repeated up to `stop` (the last one
+    shortened only when `step` does not divide `stop`), the clock of `wingrock::sim::Grid`."""
     if np.ndim(step):
         return np.asarray(step, dtype=float)
+    if not step > 0 or not stop > 0:
+        raise ValueError(f"step and stop must be > 0 (got step={step}, stop={stop})")
     n = int(np.ceil(stop / step - 1e-9))
-    times = np.minimum(np.arange(n + 1) * step, stop)
-    return np.diff(times)
+    hs = np.full(n, float(step))
+    t_last = 0.0  # the master's clock before the last step, accumulated t += h like the loop
+    for h in hs[:-1]:
+        t_last += h
+    if stop - t_last < step * (1 - 1e-6):
+        hs[-1] = stop - t_last
+    return hs
 
 
 def _field(name: str) -> str:

@@ -28,7 +28,6 @@ def test_fmpy_matches_rust_cli(wingrock_bin, plant_fmu, controller_fmu, tmp_path
     assert rust.dtype.names == COLUMNS
     fmi = cosimulate(plant_fmu, controller_fmu, plant=plant, controller=controller, step=1e-3, stop=20.0)
     assert len(rust) == len(fmi) == 20001
-    np.testing.assert_allclose(fmi.t, rust["t"], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(fmi.phi, rust["phi"], rtol=0, atol=1e-9)
-    for name in COLUMNS[2:]:
-        np.testing.assert_allclose(fmi[name], rust[name], rtol=1e-9, atol=1e-9, err_msg=name)
+    # Same sampled-data semantics and the same clock (t += h): the same numbers, bit for bit.
+    for name in COLUMNS:
+        np.testing.assert_array_equal(fmi[name], rust[name], err_msg=name)
