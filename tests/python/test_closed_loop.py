@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from support import CASES, assert_tracks, chattering_index, metrics
-from wingrock_cosim import ClosedLoop, cosimulate
+from wingrock_cosim import ClosedLoop, cosimulate, step_sizes
 
 ORDERINGS = ("gauss-seidel", "jacobi")
 
@@ -154,7 +154,7 @@ def test_interleaved_instances_match_separate_runs(plant_fmu, controller_fmu, un
              for i, (p, c) in enumerate(cases)]
     try:
         rows = [[], []]
-        hs = np.diff(np.minimum(np.arange(20001) * 1e-3, 20.0))
+        hs = step_sizes(1e-3, 20.0)
         for h in hs:
             for i, loop in enumerate(loops):
                 rows[i].append(loop.exchange())
