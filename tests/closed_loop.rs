@@ -153,6 +153,29 @@ fn cli_writes_the_spec_csv_and_matches_the_library() {
 }
 
 #[test]
+fn cli_takes_negative_lists_and_keeps_the_rows_before_a_runaway() {
+    let dir = std::env::temp_dir().join(format!("wingrock-cli-partial-{}", std::process::id()));
+    let out = dir.join("sub").join("ol.csv");
+    let o = wingrock(&[
+        "simulate",
+        "--sets",
+        "3",
+        "--c0",
+        "-1,0,1,-2,0,2",
+        "--stop",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = wingrock(&["open-loop", "--phi0", "1.8", "--p0", "1", "--out", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    assert!(rows > 1000 && String::from_utf8_lossy(&o.stderr).contains(&format!("wrote the {rows} rows")));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
 fn cli_rejects_bad_arguments_with_a_message() {
     for (args, needle) in [
         (&["simulate", "--k1", "-1"][..], "k1"),
@@ -162,6 +185,8 @@ fn cli_rejects_bad_arguments_with_a_message() {
         (&["simulate", "--step", "0"][..], "step"),
         (&["simulate", "--no-such-flag"][..], "no-such-flag"),
         (&["open-loop", "--phi0", "1.8", "--p0", "1"][..], "ran away"),
+        (&["simulate", "--stop", "-1"][..], "stop"),
+        (&["simulate", "--sets", "3", "--c0", "-1,0,1"][..], "c0"),
     ] {
         let o = wingrock(args);
         let err = String::from_utf8_lossy(&o.stderr);

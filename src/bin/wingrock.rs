@@ -13,8 +13,8 @@ use wingrock::{
     cases::paper_cases,
     fuzzy::default_centres,
     metrics::RunMetrics,
-    sim::{open_loop, simulate, Grid, Sample, SimError},
-    Aero, Algorithm, ControllerParams, PlantParams,
+    sim::{run_closed_loop, run_open_loop, simulate, Grid, Sample},
+    Aero, Algorithm, Controller, ControllerParams, Plant, PlantError, PlantParams,
 };
 
 #[derive(Parser)]
@@ -60,12 +60,13 @@ enum Command {
 #[derive(Args)]
 struct RunArgs {
     /// Communication step (s).
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     step: f64,
     /// Stop time (s).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     stop: f64,
-    /// Output CSV file ("-" for standard output).
+    /// Output CSV file ("-" for standard output); missing folders are created. After a refused
+    /// step (runaway) the rows before it are still written.
     #[arg(long, default_value = "-")]
     out: PathBuf,
 }
@@ -79,14 +80,19 @@ struct PlantArgs {
     /// Use --a1..--a5 instead of the table.
     #[arg(long)]
     custom_coefficients: bool,
+    /// Aerodynamic coefficient a1 (used with --custom-coefficients).
     #[arg(long, default_value_t = Aero::default().a[0], allow_negative_numbers = true)]
     a1: f64,
+    /// Aerodynamic coefficient a2 (used with --custom-coefficients).
     #[arg(long, default_value_t = Aero::default().a[1], allow_negative_numbers = true)]
     a2: f64,
+    /// Aerodynamic coefficient a3 (used with --custom-coefficients).
     #[arg(long, default_value_t = Aero::default().a[2], allow_negative_numbers = true)]
     a3: f64,
+    /// Aerodynamic coefficient a4 (used with --custom-coefficients).
     #[arg(long, default_value_t = Aero::default().a[3], allow_negative_numbers = true)]
     a4: f64,
+    /// Aerodynamic coefficient a5 (used with --custom-coefficients).
     #[arg(long, default_value_t = Aero::default().a[4], allow_negative_numbers = true)]
     a5: f64,
     /// C = rho U S b / 2 Ixx.
@@ -170,10 +176,10 @@ struct ControllerArgs {
     #[arg(long, default_value_t = defaults().sets)]
     sets: usize,
     /// Initial centres, 2m comma-separated values: phi's sets, then p's [default: evenly on -1..1].
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     c0: Option<Vec<f64>>,
     /// Initial widths, 2m comma-separated values [default: all 1].
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     sigma0: Option<Vec<f64>>,
     /// Initial PI gains.
     #[arg(long, default_value_t = defaults().kp0, allow_negative_numbers = true)]
@@ -192,9 +198,28 @@ struct ControllerArgs {
     /// Actuator limit |u| <= u_max (rad/s^2); 0 = none.
     #[arg(long, default_value_t = defaults().u_max, allow_negative_numbers = true)]
     u_max: f64,
-    /// Angle of attack (deg) of the model smc cancels [default: the plant's, i.e. the true model].
+    /// Angle of attack (deg) of the model smc cancels [default: the plant's, i.e. the true model;
+    /// the FMU's default is 25].
     #[arg(long)]
     model_alpha: Option<f64>,
+    /// The smc model uses --model-a1..--model-a5 [default: as the plant].
+    #[arg(long)]
+    model_custom_coefficients: Option<bool>,
+    /// smc model coefficients a1..a5, C and D [default: the plant's].
+    #[arg(long, allow_negative_numbers = true)]
+    model_a1: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    model_a2: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    model_a3: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    model_a4: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    model_a5: Option<f64>,
+    #[arg(long = "model-C", allow_negative_numbers = true)]
+    model_c: Option<f64>,
+    #[arg(long = "model-D", allow_negative_numbers = true)]
+    model_d: Option<f64>,
     /// Reference amplitude A (rad) of phi_d = A sin(Omega t + psi).
     #[arg(long, default_value_t = defaults().ref_amplitude, allow_negative_numbers = true)]
     ref_amplitude: f64,
@@ -230,9 +255,16 @@ impl ControllerArgs {
             eta: self.eta,
             phi_boundary: self.phi_boundary,
             u_max: self.u_max,
-            model: match self.model_alpha {
-                Some(alpha) => Aero { alpha, ..plant.aero.clone() },
-                None => plant.aero.clone(),
+            model: {
+                let p = &plant.aero;
+                let a = [self.model_a1, self.model_a2, self.model_a3, self.model_a4, self.model_a5];
+                Aero {
+                    alpha: self.model_alpha.unwrap_or(p.alpha),
+                    custom_coefficients: self.model_custom_coefficients.unwrap_or(p.custom_coefficients),
+                    a: std::array::from_fn(|i| a[i].unwrap_or(p.a[i])),
+                    c: self.model_c.unwrap_or(p.c),
+                    d: self.model_d.unwrap_or(p.d),
+                }
             },
             external_reference: false,
             ref_amplitude: self.ref_amplitude,
@@ -295,22 +327,35 @@ fn run_cases(out_dir: &Path, grid: Grid) -> Result<(), String> {
     Ok(())
 }
 
+/// Writes the rows a run produced (all of them, or those before a refused step), then reports
+/// the refusal as the command's error.
+fn finish(out: &Path, header: &str, rows: Vec<String>, result: Result<(), PlantError>) -> Result<(), String> {
+    let n = rows.len();
+    write_csv(out, header, rows.into_iter()).map_err(|e| format!("{}: {e}", out.display()))?;
+    result.map_err(|e| format!("{e}\n(wrote the {n} rows before it to {})", out.display()))
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate { plant, controller, run } => {
             let grid = Grid { step: run.step, stop: run.stop };
-            let plant = plant.params();
-            let samples = simulate(&plant, &controller.params(&plant), grid).map_err(|e| e.to_string())?;
-            write_csv(&run.out, Sample::CSV_HEADER, samples.iter().map(Sample::csv_row)).map_err(|e| e.to_string())
+            grid.validate().map_err(|e| e.to_string())?;
+            let plant_params = plant.params();
+            let mut model = Plant::new(&plant_params).map_err(|e| e.to_string())?;
+            let mut ctrl = Controller::new(controller.params(&plant_params)).map_err(|e| e.to_string())?;
+            let mut rows = Vec::with_capacity(grid.steps() + 1);
+            let result = run_closed_loop(&mut model, &mut ctrl, grid.points(), |s, _, _| rows.push(s.csv_row()));
+            finish(&run.out, Sample::CSV_HEADER, rows, result)
         }
         Command::OpenLoop { plant, run } => {
             let grid = Grid { step: run.step, stop: run.stop };
-            let samples = open_loop(&plant.params(), grid).map_err(|e| match e {
-                SimError::Plant { error, completed } => format!("{error} (after {completed} samples)"),
-                e => e.to_string(),
-            })?;
-            let rows = samples.iter().map(|s| format!("{:e},{:e},{:e},{:e}", s.t, s.phi, s.p, s.f));
-            write_csv(&run.out, "t,phi,p,f", rows).map_err(|e| e.to_string())
+            grid.validate().map_err(|e| e.to_string())?;
+            let mut model = Plant::new(&plant.params()).map_err(|e| e.to_string())?;
+            let mut rows = Vec::with_capacity(grid.steps() + 1);
+            let result = run_open_loop(&mut model, grid.points(), |s| {
+                rows.push(format!("{:e},{:e},{:e},{:e}", s.t, s.phi, s.p, s.f))
+            });
+            finish(&run.out, "t,phi,p,f", rows, result)
         }
         Command::Cases { out_dir, step, stop } => run_cases(&out_dir, Grid { step, stop }),
     }
