@@ -17,6 +17,12 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Algorithm" description="Control law of WingRockController">
@@ -78,11 +84,11 @@
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="kp" valueReference="15" description="Adaptive proportional gain of u_PI" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1/s"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="ki" valueReference="16" description="Adaptive integral gain of u_PI" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1/s2"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="theta[1]" valueReference="20" description="Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)" causality="output" variability="continuous">
@@ -142,7 +148,7 @@
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="k2" valueReference="102" description="Surface gain on e1 (k2 &gt; 0)" causality="parameter" variability="fixed">
-      <Real start="60"/>
+      <Real unit="1/s" start="60"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="gamma_f" valueReference="103" description="Adaptation gain of theta" causality="parameter" variability="fixed">
@@ -210,23 +216,23 @@
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="kp0" valueReference="119" description="Initial kp" causality="parameter" variability="fixed">
-      <Real start="0"/>
+      <Real unit="1/s" start="0"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="ki0" valueReference="120" description="Initial ki" causality="parameter" variability="fixed">
-      <Real start="0"/>
+      <Real unit="1/s2" start="0"/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="K" valueReference="121" description="Linear reaching gain of smc and afsmc" causality="parameter" variability="fixed">
-      <Real start="20"/>
+      <Real unit="1/s" start="20"/>
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="eta" valueReference="122" description="Switching gain of smc and afsmc" causality="parameter" variability="fixed">
-      <Real start="1.5"/>
+      <Real unit="rad/s2" start="1.5"/>
     </ScalarVariable>
     <!-- index 48 -->
     <ScalarVariable name="Phi" valueReference="123" description="Boundary layer of sat(s/Phi); 0 = sign(s)" causality="parameter" variability="fixed">
-      <Real start="0.05"/>
+      <Real unit="rad/s" start="0.05"/>
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="u_max" valueReference="124" description="Actuator limit on |u|; 0 = none" causality="parameter" variability="fixed">

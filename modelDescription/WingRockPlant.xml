@@ -17,6 +17,12 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages returned with status fmi2Warning"/>

@@ -120,8 +120,8 @@ const SIGNALS: [V; 12] = [
         .output()
         .unit("rad/s2")
         .depends_on(&[PHI, P]),
-    V::real("kp", 15, "Adaptive proportional gain of u_PI", |m| m.kp()).output(),
-    V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki()).output(),
+    V::real("kp", 15, "Adaptive proportional gain of u_PI", |m| m.kp()).output().unit("1/s"),
+    V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki()).output().unit("1/s2"),
 ];
 
 const ADAPTED: [V; 12] = {
@@ -153,7 +153,7 @@ const PARAMETERS: [V; 38] = [
         })
         .parameter(),
     param!("k1", 101, "Surface gain on e2 (k1 > 0)", k1),
-    param!("k2", 102, "Surface gain on e1 (k2 > 0)", k2),
+    param!("k2", 102, "Surface gain on e1 (k2 > 0)", k2).unit("1/s"),
     param!("gamma_f", 103, "Adaptation gain of theta", gamma_f),
     param!("gamma_c", 104, "Adaptation gain of the centres", gamma_c),
     param!("gamma_sigma", 105, "Adaptation gain of the widths", gamma_sigma),
@@ -170,11 +170,11 @@ const PARAMETERS: [V; 38] = [
     param!("sigma0[1,2]", 116, "Initial width of set 2 of phi", sigma0[1]).unit("rad"),
     param!("sigma0[2,1]", 117, "Initial width of set 1 of p", sigma0[2]).unit("rad/s"),
     param!("sigma0[2,2]", 118, "Initial width of set 2 of p", sigma0[3]).unit("rad/s"),
-    param!("kp0", 119, "Initial kp", kp0),
-    param!("ki0", 120, "Initial ki", ki0),
-    param!("K", 121, "Linear reaching gain of smc and afsmc", k_gain),
-    param!("eta", 122, "Switching gain of smc and afsmc", eta),
-    param!("Phi", 123, "Boundary layer of sat(s/Phi); 0 = sign(s)", phi_boundary),
+    param!("kp0", 119, "Initial kp", kp0).unit("1/s"),
+    param!("ki0", 120, "Initial ki", ki0).unit("1/s2"),
+    param!("K", 121, "Linear reaching gain of smc and afsmc", k_gain).unit("1/s"),
+    param!("eta", 122, "Switching gain of smc and afsmc", eta).unit("rad/s2"),
+    param!("Phi", 123, "Boundary layer of sat(s/Phi); 0 = sign(s)", phi_boundary).unit("rad/s"),
     param!("u_max", 124, "Actuator limit on |u|; 0 = none", u_max).unit("rad/s2").min(0.0),
     V::boolean("external_reference", 125, "Track phi_ref, p_ref, pdot_ref instead of the internal sine", |m| {
         m.params.external_reference
