@@ -1,7 +1,7 @@
 //! Co-simulate WingRockPlant.fmu and WingRockController.fmu with the `fmi` crate (a Rust master).
 //!
 //!     cargo run --release -p fmu-build                 # builds dist/*.fmu
-//!     cargo run --release --example fmi_closed_loop     # this file
+//!     cargo run --release --example fmi_closed_loop     # this file (FMUs from $WINGROCK_DIST or dist/)
 //!
 //! Gauss–Seidel at 1 ms for 20 s, the paper's large case at α = 25 deg; prints every second.
 
@@ -20,9 +20,12 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
     import.model_description().model_variable_by_name(name).expect("known variable").value_reference
 }
 
-/// Imports `dist/<id>.fmu`, sets `start` values by name and initializes.
+/// Imports `<dist>/<id>.fmu` (`$WINGROCK_DIST`, default `dist`), sets `start` values by name and
+/// initializes.
 fn load(id: &str, start: &[(&str, f64)]) -> Result<(Fmi2Import, InstanceCS)> {
-    let import: Fmi2Import = fmi::import::from_path(format!("dist/{id}.fmu"))?;
+    let dist = std::env::var("WINGROCK_DIST").unwrap_or_else(|_| "dist".into());
+    let path = std::path::Path::new(&dist).join(format!("{id}.fmu"));
+    let import: Fmi2Import = fmi::import::from_path(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut inst = import.instantiate_cs(id, false, true)?;
     let (names, values): (Vec<_>, Vec<_>) = start.iter().map(|(n, v)| (vr(&import, n), *v)).unzip();
     inst.set_real(&names, &values)?;
