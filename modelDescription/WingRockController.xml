@@ -39,6 +39,7 @@
     <Category name="logStatusFatal" description="Messages returned with status fmi2Fatal (always logged)"/>
     <Category name="logAll" description="All messages, including call traces"/>
     <Category name="logEvents" description="State-machine transitions and step results"/>
+    <Category name="logStatusDiscard" description="Messages returned with status fmi2Discard"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
   <ModelVariables>

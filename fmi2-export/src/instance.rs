@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 
-use crate::logging::{Category, Logger};
+use crate::logging::{Category, Logger, LOG_CATEGORIES};
 use crate::model::Model;
 use crate::state::Snapshot;
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
@@ -223,7 +223,7 @@ impl<M: Model> Instance<M> {
         ) {
             return s;
         }
-        let mut parsed = [None; 5];
+        let mut parsed = [None; LOG_CATEGORIES.len()];
         for (k, c) in categories.iter().enumerate() {
             let Some(c) = c else {
                 return self.error(F, format_args!("category #{k} is NULL"));

@@ -15,10 +15,14 @@ pub enum Category {
     StatusFatal = 2,
     All = 3,
     Events = 4,
+    StatusDiscard = 5,
 }
 
+/// Number of log categories.
+const N: usize = 6;
+
 /// `(name, description)` of every category, indexed by `Category as usize`.
-pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+pub const LOG_CATEGORIES: [(&str, &str); N] = [
     ("logStatusWarning", "Messages returned with status fmi2Warning"),
     (
         "logStatusError",
@@ -30,15 +34,17 @@ pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ),
     ("logAll", "All messages, including call traces"),
     ("logEvents", "State-machine transitions and step results"),
+    ("logStatusDiscard", "Messages returned with status fmi2Discard"),
 ];
 
 impl Category {
-    const ALL: [Category; 5] = [
+    const ALL: [Category; N] = [
         Category::StatusWarning,
         Category::StatusError,
         Category::StatusFatal,
         Category::All,
         Category::Events,
+        Category::StatusDiscard,
     ];
 
     /// Name as declared in the model description.
@@ -54,6 +60,7 @@ impl Category {
             c"logStatusFatal",
             c"logAll",
             c"logEvents",
+            c"logStatusDiscard",
         ][self as usize]
     }
 
@@ -66,7 +73,8 @@ impl Category {
     pub fn for_status(status: Status) -> Category {
         match status {
             Status::Warning => Category::StatusWarning,
-            Status::Discard | Status::Error => Category::StatusError,
+            Status::Discard => Category::StatusDiscard,
+            Status::Error => Category::StatusError,
             Status::Fatal => Category::StatusFatal,
             Status::Ok | Status::Pending => Category::All,
         }
@@ -78,7 +86,7 @@ pub struct Logger {
     callback: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
     instance_name: CString,
-    enabled: [bool; 5],
+    enabled: [bool; N],
 }
 
 // SAFETY: the callback and environment belong to the importer, which must call the instance
@@ -97,7 +105,7 @@ impl Logger {
             callback,
             env,
             instance_name,
-            enabled: [logging_on; 5],
+            enabled: [logging_on; N],
         }
     }
 
@@ -118,7 +126,7 @@ impl Logger {
 
     /// Switch every category on or off.
     pub fn set_all(&mut self, on: bool) {
-        self.enabled = [on; 5];
+        self.enabled = [on; N];
     }
 
     /// Switch one category on or off.

@@ -148,7 +148,8 @@ fn units_types_categories_experiment() {
             "logStatusError",
             "logStatusFatal",
             "logAll",
-            "logEvents"
+            "logEvents",
+            "logStatusDiscard"
         ]
     );
     assert!(e
