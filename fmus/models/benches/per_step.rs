@@ -5,9 +5,12 @@
 //!
 //! Prints ns per communication step for both and their ratio (median of 7 repetitions).
 
-use std::{ffi::CString, hint::black_box, time::Instant};
+use std::{hint::black_box, time::Instant};
 
-use fmi2_export::{Instance, Model, Status};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::{initialized, vr};
 use wingrock::{
     sim::{run_closed_loop, Grid},
     Controller, ControllerParams, Plant, PlantParams,
@@ -16,20 +19,6 @@ use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 20_000;
-
-fn vr<M: Model>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).unwrap().value_reference
-}
-
-fn instance<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
-    let mut i = Instance::<M>::new(CString::new("bench").unwrap(), None, std::ptr::null_mut(), false, None);
-    for (name, v) in reals {
-        assert_eq!(i.set_real(&[vr::<M>(name)], &[*v]), Status::Ok);
-    }
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    i
-}
 
 fn core_loop() -> f64 {
     let mut plant = Plant::new(&PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() }).unwrap();
@@ -41,8 +30,8 @@ fn core_loop() -> f64 {
 }
 
 fn layer_loop() -> f64 {
-    let mut plant = instance::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
-    let mut ctrl = instance::<ControllerFmu>(&[]);
+    let mut plant = initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
+    let mut ctrl = initialized::<ControllerFmu>(&[]);
     let (p_out, c_in, c_out, p_in) = (
         [vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")],
         [vr::<ControllerFmu>("phi"), vr::<ControllerFmu>("p")],

@@ -3,9 +3,11 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::CString;
 
-use fmi2_export::{Instance, Model, Status};
+mod common;
+
+use common::{initialized, vr};
+use fmi2_export::Status;
 use wingrock::{sim::simulate, sim::Grid, ControllerParams, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -25,26 +27,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn vr<M: Model>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
-}
-
-fn instance<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
-    let mut i = Instance::<M>::new(CString::new(M::MODEL_IDENTIFIER).unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
-    for (name, v) in reals {
-        assert_eq!(i.set_real(&[vr::<M>(name)], &[*v]), Status::Ok, "{name}");
-    }
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    i
-}
-
 #[test]
 fn gauss_seidel_loop_matches_the_core_loop_and_does_not_allocate() {
     let (h, n) = (1e-3, 20_000);
-    let mut plant = instance::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
-    let mut ctrl = instance::<ControllerFmu>(&[]);
+    let mut plant = initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
+    let mut ctrl = initialized::<ControllerFmu>(&[]);
     let (p_out, c_in, c_out, p_in) = (
         [vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")],
         [vr::<ControllerFmu>("phi"), vr::<ControllerFmu>("p")],

@@ -1,26 +1,16 @@
 //! `fmi2SetRealInputDerivatives`: the plant extrapolates u and d_ext linearly over the next step
 //! only; the controller (which samples its inputs) refuses them.
 
-use std::ffi::CString;
+mod common;
 
-use fmi2_export::{Instance, Model, Status};
+use common::{initialized, vr};
+use fmi2_export::Status;
 use wingrock::{Input, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
-fn vr<M: Model>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).unwrap().value_reference
-}
-
-fn initialized<M: Model>() -> Instance<M> {
-    let mut i = Instance::<M>::new(CString::new("i").unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    i
-}
-
 #[test]
 fn plant_extrapolates_inputs_for_one_step() {
-    let mut fmu = initialized::<PlantFmu>();
+    let mut fmu = initialized::<PlantFmu>(&[]);
     let (u, d, state) = (vr::<PlantFmu>("u"), vr::<PlantFmu>("d_ext"), [vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")]);
     let mut core = Plant::new(&PlantParams::default()).unwrap();
     assert_eq!(fmu.set_real(&[u, d], &[2.0, 0.5]), Status::Ok);
@@ -37,13 +27,13 @@ fn plant_extrapolates_inputs_for_one_step() {
 
 #[test]
 fn bad_input_derivatives_are_refused() {
-    let mut fmu = initialized::<PlantFmu>();
+    let mut fmu = initialized::<PlantFmu>(&[]);
     let (u, phi) = (vr::<PlantFmu>("u"), vr::<PlantFmu>("phi"));
     assert_eq!(fmu.set_real_input_derivatives(&[u], &[2], &[1.0]), Status::Error, "order 2");
     assert_eq!(fmu.set_real_input_derivatives(&[u], &[0], &[1.0]), Status::Error, "order 0");
     assert_eq!(fmu.set_real_input_derivatives(&[phi], &[1], &[1.0]), Status::Error, "an output");
     assert_eq!(fmu.set_real_input_derivatives(&[u], &[1], &[f64::NAN]), Status::Error, "NaN");
     assert_eq!(fmu.set_real_input_derivatives(&[999], &[1], &[1.0]), Status::Error, "unknown vr");
-    let mut ctrl = initialized::<ControllerFmu>();
+    let mut ctrl = initialized::<ControllerFmu>(&[]);
     assert_eq!(ctrl.set_real_input_derivatives(&[vr::<ControllerFmu>("phi")], &[1], &[1.0]), Status::Error);
 }

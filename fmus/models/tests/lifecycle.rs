@@ -1,26 +1,16 @@
 //! Values read after the last step: FMI 2.0 lets a master read the final values after
 //! fmi2Terminate (and after a refused step), so outputs left stale by the step must be refreshed.
 
-use std::ffi::CString;
+mod common;
 
-use fmi2_export::{Instance, Model, Status};
+use common::{initialized, vr};
+use fmi2_export::Status;
 use wingrock::{Input, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
-fn vr<M: Model>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).unwrap().value_reference
-}
-
-fn initialized<M: Model>() -> Instance<M> {
-    let mut i = Instance::<M>::new(CString::new("i").unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    i
-}
-
 #[test]
 fn outputs_after_terminate_are_the_final_values() {
-    let mut plant = initialized::<PlantFmu>();
+    let mut plant = initialized::<PlantFmu>(&[]);
     let mut core = Plant::new(&PlantParams::default()).unwrap();
     let mut t = 0.0;
     for _ in 0..100 {
@@ -33,7 +23,7 @@ fn outputs_after_terminate_are_the_final_values() {
     assert_eq!(plant.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Ok);
     assert_eq!(f[0], core.f());
 
-    let mut ctrl = initialized::<ControllerFmu>();
+    let mut ctrl = initialized::<ControllerFmu>(&[]);
     assert_eq!(ctrl.do_step(0.0, 0.5), Status::Ok);
     assert_eq!(ctrl.terminate(), Status::Ok);
     let mut e1 = [0.0];
@@ -43,10 +33,7 @@ fn outputs_after_terminate_are_the_final_values() {
 
 #[test]
 fn outputs_after_a_refused_step_describe_the_kept_state() {
-    let mut plant = Instance::<PlantFmu>::new(CString::new("i").unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(plant.set_real(&[vr::<PlantFmu>("phi0"), vr::<PlantFmu>("p0")], &[1.8, 1.0]), Status::Ok);
-    assert_eq!(plant.enter_initialization_mode(), Status::Ok);
-    assert_eq!(plant.exit_initialization_mode(), Status::Ok);
+    let mut plant = initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
     let (mut t, h) = (0.0, 0.01);
     while plant.do_step(t, h) == Status::Ok {
         t += h;

@@ -1,0 +1,22 @@
+//! Helpers shared by the model tests: instances driven through the layer's safe `Instance` API.
+
+use std::ffi::CString;
+
+use fmi2_export::{Instance, Model, Status};
+
+/// Value reference of the variable `name` of `M`.
+pub fn vr<M: Model>(name: &str) -> u32 {
+    M::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
+}
+
+/// An instance with the Real start values `reals`, initialized at t = 0.
+pub fn initialized<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
+    let mut i = Instance::<M>::new(CString::new(M::MODEL_IDENTIFIER).unwrap(), None, std::ptr::null_mut(), false, None);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    for (name, v) in reals {
+        assert_eq!(i.set_real(&[vr::<M>(name)], &[*v]), Status::Ok, "{name}");
+    }
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    i
+}
