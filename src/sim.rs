@@ -177,3 +177,30 @@ pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>
         .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
     Ok(samples)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flipping_the_pi_law_sign_diverges_quickly() {
+        // Guards the sign of k̇p = γPI·k1·s²: with it flipped, the loop must blow up within 0.25 s.
+        let plant = PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() };
+        let run = |flip: bool| {
+            let mut p = Plant::new(&plant).unwrap();
+            let mut c = Controller::new(ControllerParams::default()).unwrap();
+            if flip {
+                c.flip_pi_law();
+            }
+            let mut peak = 0.0_f64;
+            let r = run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 0.25 }.points(), |s, _, _| {
+                peak = peak.max(s.e1.abs())
+            });
+            (r.is_err(), peak)
+        };
+        let (failed, peak) = run(true);
+        assert!(failed || peak > 100.0, "flipped PI law did not diverge: peak |e1| = {peak}");
+        let (failed, peak) = run(false);
+        assert!(!failed && peak < 1.81, "correct law: failed {failed}, peak |e1| {peak}");
+    }
+}
