@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 echo "== build the FMUs (dist/)"
 cargo run --release -q -p fmu-build
+echo "== Rust format and lints"
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --release -q -- -D warnings
 echo "== Rust tests"
 cargo test --workspace --release
 echo "== Python tests"
