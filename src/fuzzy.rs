@@ -36,10 +36,6 @@ impl Fuzzy {
         Self { m, theta: vec![0.0; m * m], c, sigma, marginal: vec![0.0; INPUTS * m], xi: vec![0.0; m * m], f_hat: 0.0 }
     }
 
-    pub fn sets_per_input(&self) -> usize {
-        self.m
-    }
-
     /// Evaluates ξ(x) and f̂(x) and keeps them for [`Self::xi`], [`Self::f_hat`] and the gradients.
     pub fn evaluate(&mut self, x: [f64; INPUTS]) -> f64 {
         let m = self.m;
@@ -80,10 +76,6 @@ impl Fuzzy {
     /// θ for updating, beside ξ at the last evaluated point.
     pub fn theta_and_xi(&mut self) -> (&mut [f64], &[f64]) {
         (&mut self.theta, &self.xi)
-    }
-
-    pub fn f_hat(&self) -> f64 {
-        self.f_hat
     }
 
     /// Σ_{k∈K_ij} ξk·(θk − f̂): the share of set j of input i in f̂'s sensitivity.

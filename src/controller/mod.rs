@@ -84,10 +84,6 @@ impl Controller {
         })
     }
 
-    pub fn params(&self) -> &ControllerParams {
-        &self.params
-    }
-
     pub fn fuzzy(&self) -> &Fuzzy {
         &self.fuzzy
     }
@@ -98,11 +94,6 @@ impl Controller {
 
     pub fn ki(&self) -> f64 {
         self.ki
-    }
-
-    /// The output of the last [`Controller::sample`].
-    pub fn output(&self) -> &ControllerOutput {
-        &self.out
     }
 
     /// The reference at `t`: the internal sine, or `external` when `external_reference` is set.
