@@ -232,7 +232,8 @@ impl ControllerFmu {
 impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockController";
     const MODEL_NAME: &'static str = "WingRockController";
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a12}";
+    /// Ends with the fingerprint of the model description (checked by a test).
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-8fe324a5c32f}";
     const DESCRIPTION: &'static str =
         "Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)";
     const VARIABLES: &'static [Variable<Self>] = &TABLE;

@@ -90,7 +90,8 @@ const VARIABLES: &[V] = &[
 impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-3c5d7e9f0a11}";
+    /// Ends with the fingerprint of the model description (checked by a test).
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-b56463df1628}";
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
     const VARIABLES: &'static [Variable<Self>] = VARIABLES;

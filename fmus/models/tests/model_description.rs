@@ -1,4 +1,6 @@
-//! The variable tables are consistent and the committed `modelDescription/*.xml` is what they generate.
+//! The variable tables are consistent, the committed `modelDescription/*.xml` is what they
+//! generate, and each GUID changes with its model description (an importer pairs an XML with a
+//! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
 use fmi2_export::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
@@ -17,12 +19,31 @@ fn check<M: Model>() {
     );
 }
 
+/// 48-bit FNV-1a fingerprint of the model description without its GUID.
+fn fingerprint<M: Model>() -> String {
+    let xml = model_description::<M>(GENERATION_DATE).replace(M::GUID, "");
+    let hash = xml.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3));
+    format!("{:012x}", hash & 0xffff_ffff_ffff)
+}
+
+fn check_guid<M: Model>() {
+    let want = fingerprint::<M>();
+    assert!(
+        M::GUID.trim_end_matches('}').ends_with(&want),
+        "{}: the model description changed; end its GUID with {want} (now {})",
+        M::MODEL_IDENTIFIER,
+        M::GUID
+    );
+}
+
 #[test]
 fn plant_description_matches_the_table() {
     check::<PlantFmu>();
+    check_guid::<PlantFmu>();
 }
 
 #[test]
 fn controller_description_matches_the_table() {
     check::<ControllerFmu>();
+    check_guid::<ControllerFmu>();
 }
