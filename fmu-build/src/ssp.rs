@@ -3,7 +3,7 @@
 //! paper case (`resources/<case>.ssv`, referenced by nothing, so the default run is SPEC's default).
 //!
 //! SSP 1.0 has no step size in `DefaultExperiment` (only `startTime`/`stopTime`); the 1 ms step
-//! stays in each FMU's own `DefaultExperiment`.
+//! stays in each FMU's own `DefaultExperiment` and in an OSP annotation that libcosim reads.
 
 use std::{fs::File, io::Write, path::Path};
 
@@ -22,6 +22,8 @@ pub const NAME: &str = "WingRockClosedLoop";
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// Namespace of the Open Simulation Platform's SSP annotations (libcosim reads the step from it).
+const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 const GENERATION_TOOL: &str = concat!("wingrock-fmu fmu-build ", env!("CARGO_PKG_VERSION"));
 
 /// SPEC §5 wiring: (start element, start connector, end element, end connector).
@@ -123,12 +125,14 @@ pub fn system_structure() -> Result<String, String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let start = DEFAULT_EXPERIMENT.start_time.to_string();
     let stop = DEFAULT_EXPERIMENT.stop_time.to_string();
+    let step = DEFAULT_EXPERIMENT.step_size.to_string();
     let result: XmlResult = (|| {
         declaration(&mut w)?;
         w.create_element("ssd:SystemStructureDescription")
             .with_attributes([
                 ("xmlns:ssd", NS_SSD),
                 ("xmlns:ssc", NS_SSC),
+                ("xmlns:osp", NS_OSP),
                 ("version", "1.0"),
                 ("name", NAME),
                 ("generationTool", GENERATION_TOOL),
@@ -163,9 +167,27 @@ pub fn system_structure() -> Result<String, String> {
                 let units: Vec<&str> = comps.iter().flat_map(|c| c.connectors.iter().filter_map(|k| k.unit)).collect();
                 let table: Vec<Unit> = comps.iter().flat_map(|c| c.units.iter().copied()).collect();
                 write_units(w, "ssd:Units", &units, &table)?;
+                // SSP 1.0 has no step size; the 1 ms step goes into the vendor annotation that
+                // OSP's libcosim reads (other masters ignore it).
                 w.create_element("ssd:DefaultExperiment")
                     .with_attributes([("startTime", start.as_str()), ("stopTime", stop.as_str())])
-                    .write_empty()?;
+                    .write_inner_content(|w| {
+                        w.create_element("ssd:Annotations").write_inner_content(|w| {
+                            w.create_element("ssc:Annotation")
+                                .with_attribute(("type", "com.opensimulationplatform"))
+                                .write_inner_content(|w| {
+                                w.create_element("osp:Algorithm").write_inner_content(|w| {
+                                    w.create_element("osp:FixedStepAlgorithm")
+                                        .with_attribute(("baseStepSize", step.as_str()))
+                                        .write_empty()?;
+                                    Ok(())
+                                })?;
+                                Ok(())
+                            })?;
+                            Ok(())
+                        })?;
+                        Ok(())
+                    })?;
                 Ok(())
             })?;
         Ok(())
@@ -310,7 +332,8 @@ mod tests {
             );
             assert!(ssd.contains(&conn), "missing {conn}");
         }
-        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0" stopTime="20"/>"#));
+        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0" stopTime="20">"#));
+        assert!(ssd.contains(r#"<osp:FixedStepAlgorithm baseStepSize="0.001"/>"#));
         assert!(ssd.contains(r#"<ssd:Connector name="u" kind="input">"#));
     }
 

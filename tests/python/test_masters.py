@@ -227,11 +227,33 @@ def run_cosim(cosim, execution, plant: int, controller: int) -> dict:
 @pytest.fixture(scope="module")
 def cosim_ssp(cosim):
     Execution = cosim[0]
-    # The SSD holds no step size (SSP 1.0 has none), so the step is given here; without it
-    # libcosimc 0.0.6 needs its own `com.opensimulationplatform` annotation.
+    # SSP 1.0 has no step size; libcosim takes it from the SSD's OSP annotation (checked in
+    # test_libcosim_takes_the_step_from_the_ssp), here it is passed explicitly as well.
     ex = Execution.from_ssp_file(str(SSP), step_size=int(H * 1e9))
     return run_cosim(cosim, ex, ex.slave_index_from_instance_name("plant"),
                      ex.slave_index_from_instance_name("controller"))
+
+
+_STEP_FROM_SSP = r"""
+import sys
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.WARNING)
+ex = CosimExecution.from_ssp_file(ssp_path=sys.argv[1])
+assert ex.step(1)
+print(ex.status().current_time)
+"""
+
+
+def test_libcosim_takes_the_step_from_the_ssp(cosim):
+    """No step given: libcosim reads 1 ms from the SSD annotation (run apart: libcosimpy 0.0.6
+    crashes the process when an SSP carries no step)."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", _STEP_FROM_SSP, str(SSP)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert int(r.stdout.split()[-1]) == int(round(H * 1e9))
 
 
 @pytest.fixture(scope="module")
