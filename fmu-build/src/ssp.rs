@@ -119,6 +119,13 @@ fn declaration<W: Write>(w: &mut Writer<W>) -> XmlResult {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
 }
 
+/// An empty `<tag value=".." unit=".."/>` (a connector's or a parameter's Real type).
+fn write_real<W: Write>(w: &mut Writer<W>, tag: &str, value: Option<&str>, unit: Option<&str>) -> XmlResult {
+    let attrs = [("value", value), ("unit", unit)];
+    w.create_element(tag).with_attributes(attrs.iter().filter_map(|(k, v)| v.map(|v| (*k, v)))).write_empty()?;
+    Ok(())
+}
+
 /// `SystemStructure.ssd`.
 pub fn system_structure() -> Result<String, String> {
     let comps = components()?;
@@ -213,14 +220,7 @@ fn write_components<W: Write>(w: &mut Writer<W>, comps: &[Component]) -> XmlResu
                     for k in &c.connectors {
                         w.create_element("ssd:Connector")
                             .with_attributes([("name", k.name), ("kind", k.kind)])
-                            .write_inner_content(|w| {
-                                let real = w.create_element("ssc:Real");
-                                match k.unit {
-                                    Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
-                                    None => real.write_empty()?,
-                                };
-                                Ok(())
-                            })?;
+                            .write_inner_content(|w| write_real(w, "ssc:Real", None, k.unit))?;
                     }
                     Ok(())
                 })?;
@@ -265,14 +265,7 @@ pub fn parameter_sets() -> Result<Vec<(String, String)>, String> {
                             let full = format!("plant.{}", v.name);
                             w.create_element("ssv:Parameter")
                                 .with_attribute(("name", full.as_str()))
-                                .write_inner_content(|w| {
-                                    let real = w.create_element("ssv:Real").with_attribute(("value", value.as_str()));
-                                    match v.unit {
-                                        Some(unit) => real.with_attribute(("unit", unit)).write_empty()?,
-                                        None => real.write_empty()?,
-                                    };
-                                    Ok(())
-                                })?;
+                                .write_inner_content(|w| write_real(w, "ssv:Real", Some(value), v.unit))?;
                         }
                         Ok(())
                     })?;
