@@ -300,9 +300,8 @@ impl<M: Model> Instance<M> {
         if let Err(msg) = m.initialize(self.start_time) {
             return self.error(F, format_args!("initialization failed: {msg}"));
         }
-        m.update_outputs(self.time);
         self.model = m;
-        self.stale = false;
+        self.stale = true; // outputs are computed at the first get
         self.state = S::StepComplete;
         self.event(format_args!("initialized at t={}", self.time));
         Status::Ok
@@ -372,7 +371,8 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    fn refresh(&mut self) {
+    /// Recomputes stale outputs; an output the model cannot compute fails the calling `func`.
+    fn refresh(&mut self, func: &str) -> Result<(), Status> {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
         if self.stale
@@ -381,9 +381,15 @@ impl<M: Model> Instance<M> {
                 S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated
             )
         {
-            self.model.update_outputs(self.time);
+            if let Err(msg) = self.model.update_outputs(self.time) {
+                return Err(self.error(
+                    func,
+                    format_args!("outputs at t = {} cannot be computed: {msg}", self.time),
+                ));
+            }
             self.stale = false;
         }
+        Ok(())
     }
 
     fn get_values<T>(
@@ -407,7 +413,7 @@ impl<M: Model> Instance<M> {
             for &vr in vrs {
                 self.lookup(func, t, vr)?;
             }
-            self.refresh();
+            self.refresh(func)?;
             for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
                 if let Some(v) = self.variable(t, vr) {
                     *o = read(&v.access, &self.model);

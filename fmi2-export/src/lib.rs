@@ -29,7 +29,7 @@
 //!     fn initialize(&mut self, _t0: f64) -> Result<(), String> {
 //!         if self.t > 0.0 { Ok(()) } else { Err(format!("parameter T must be > 0, got {}", self.t)) }
 //!     }
-//!     fn update_outputs(&mut self, _t: f64) {}
+//!     fn update_outputs(&mut self, _t: f64) -> Result<(), String> { Ok(()) }
 //!     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
 //!         self.y = self.u + (self.y - self.u) * (-h / self.t).exp();
 //!         Ok(())

@@ -28,8 +28,9 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     fn initialize(&mut self, start_time: f64) -> Result<(), String>;
 
     /// Recompute outputs that depend on inputs/state at `time`. Called lazily by the layer.
-    /// Must not allocate.
-    fn update_outputs(&mut self, time: f64);
+    /// `Err(message)` when they cannot be computed (e.g. not finite): the get that asked for them
+    /// fails with fmi2Error instead of handing garbage to the master. Must not allocate on success.
+    fn update_outputs(&mut self, time: f64) -> Result<(), String>;
 
     /// Advance from `time` to `time + step` with inputs held (or extrapolated with the rates of
     /// [`Model::set_input_derivative`]). `Err(message)` refuses the step. Must not allocate.

@@ -313,7 +313,9 @@ macro_rules! bad_model {
             fn initialize(&mut self, _: f64) -> Result<(), String> {
                 Ok(())
             }
-            fn update_outputs(&mut self, _: f64) {}
+            fn update_outputs(&mut self, _: f64) -> Result<(), String> {
+                Ok(())
+            }
             fn do_step(&mut self, _: f64, _: f64) -> Result<(), String> {
                 Ok(())
             }

@@ -55,6 +55,8 @@ pub struct Controller {
     out: ControllerOutput,
     /// Sign of the PI adaptation (always +1; a test flips it to show the loop then diverges).
     pi_sign: f64,
+    /// The last `advance` was refused (its result would not have been finite).
+    diverged: bool,
     /// Scratch for ∂f̂/∂c and ∂f̂/∂σ, so `advance` does not allocate.
     dc: Vec<f64>,
     dsigma: Vec<f64>,
@@ -78,6 +80,7 @@ impl Controller {
             x: [0.0; INPUTS],
             out: ControllerOutput::default(),
             pi_sign: 1.0,
+            diverged: false,
             dc: vec![0.0; n],
             dsigma: vec![0.0; n],
             params,
@@ -139,43 +142,67 @@ impl Controller {
         self.out
     }
 
-    /// Advances the adaptive states over `h` with the last sample held.
+    /// Advances the adaptive states over `h` with the last sample held. An update that would not
+    /// be finite (absurd gains or inputs) is not applied: the states stay as they were and
+    /// [`Controller::diverged`] says so.
     pub fn advance(&mut self, h: f64) {
         let g = self.params.k1 * self.out.s;
+        self.diverged = !self.try_advance(h, g);
+    }
+
+    /// Whether the last [`Controller::advance`] was refused because its result was not finite.
+    pub fn diverged(&self) -> bool {
+        self.diverged
+    }
+
+    fn try_advance(&mut self, h: f64, g: f64) -> bool {
         match self.params.algorithm {
-            Algorithm::Smc => {}
+            Algorithm::Smc => true,
             Algorithm::Afsmc => self.adapt_theta(h, g),
             Algorithm::Mfsmc => {
                 self.fuzzy.gradients(self.x, &mut self.dc, &mut self.dsigma);
-                self.adapt_theta(h, g);
+                let prm = &self.params;
+                let (gc, gs) = (h * prm.gamma_c * g, h * prm.gamma_sigma * g);
+                let s = self.out.s;
+                let rate = self.pi_sign * prm.gamma_pi * prm.k1 * s;
+                let pi = [self.kp + h * rate * s, self.ki + h * rate * self.int_s, self.int_s + h * s];
+                let finite = self.dc.iter().all(|d| (gc * d).is_finite())
+                    && self.dsigma.iter().all(|d| (gs * d).is_finite())
+                    && pi.iter().all(|v| v.is_finite());
+                if !finite || !self.adapt_theta(h, g) {
+                    return false;
+                }
                 let prm = &self.params;
                 for k in 0..self.dc.len() {
                     let c = &mut self.fuzzy.c[k];
-                    *c = (*c + h * prm.gamma_c * g * self.dc[k]).clamp(-prm.m_c, prm.m_c);
+                    *c = (*c + gc * self.dc[k]).clamp(-prm.m_c, prm.m_c);
                     let sigma = &mut self.fuzzy.sigma[k];
-                    *sigma = (*sigma + h * prm.gamma_sigma * g * self.dsigma[k]).clamp(prm.sigma_min, prm.sigma_max);
+                    *sigma = (*sigma + gs * self.dsigma[k]).clamp(prm.sigma_min, prm.sigma_max);
                 }
-                let s = self.out.s;
-                let rate = self.pi_sign * prm.gamma_pi * prm.k1 * s;
-                self.kp += h * rate * s;
-                self.ki += h * rate * self.int_s;
-                self.int_s += h * s;
+                [self.kp, self.ki, self.int_s] = pi;
+                true
             }
         }
     }
 
-    /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f.
-    fn adapt_theta(&mut self, h: f64, g: f64) {
+    /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f; false (θ untouched) if the step is not finite.
+    fn adapt_theta(&mut self, h: f64, g: f64) -> bool {
         let gain = h * self.params.gamma_f * g;
+        if !gain.is_finite() {
+            return false;
+        }
         let m_f = self.params.m_f;
         let (theta, xi) = self.fuzzy.theta_and_xi();
         for (t, x) in theta.iter_mut().zip(xi) {
             *t += gain * x;
         }
-        let norm = theta.iter().map(|t| t * t).sum::<f64>().sqrt();
+        // ‖θ‖ scaled by its largest entry, so huge entries do not overflow the norm.
+        let big = theta.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+        let norm = if big > 0.0 { big * theta.iter().map(|t| (t / big).powi(2)).sum::<f64>().sqrt() } else { 0.0 };
         if norm > m_f {
             theta.iter_mut().for_each(|t| *t *= m_f / norm);
         }
+        true
     }
 
     #[cfg(test)]

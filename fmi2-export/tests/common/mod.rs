@@ -143,8 +143,13 @@ impl Model for Lag {
         Ok(())
     }
 
-    fn update_outputs(&mut self, _time: f64) {
+    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
         self.z = self.k * self.u + self.y;
+        if self.z.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("z = K*u + y = {} is not finite", self.z))
+        }
     }
 
     fn do_step(&mut self, _time: f64, h: f64) -> Result<(), String> {

@@ -216,8 +216,9 @@ const ALGORITHM: EnumerationType = EnumerationType {
 };
 
 impl ControllerFmu {
-    /// Samples the inputs at `time` (u is direct feedthrough).
-    fn sample(&mut self, time: f64) {
+    /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite
+    /// (inputs or gains far outside any physical range), so no NaN reaches the master.
+    fn sample(&mut self, time: f64) -> Result<(), String> {
         self.out = match &mut self.ctrl {
             Some(c) => c.sample(time, self.phi, self.p, self.reference),
             // Before initialization: what the controller would answer with the current parameters.
@@ -225,7 +226,17 @@ impl ControllerFmu {
                 .map(|mut c| c.sample(time, self.phi, self.p, self.reference))
                 .unwrap_or_default(),
         };
-        self.sampled = self.ctrl.is_some();
+        let o = &self.out;
+        if [o.u, o.s, o.e1, o.e2, o.f_hat].iter().all(|v| v.is_finite()) {
+            self.sampled = self.ctrl.is_some();
+            Ok(())
+        } else {
+            self.sampled = false;
+            Err(format!(
+                "control output not finite (u = {}, s = {}, f_hat = {}) from inputs phi = {}, p = {}",
+                o.u, o.s, o.f_hat, self.phi, self.p
+            ))
+        }
     }
 }
 
@@ -247,15 +258,21 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
-    fn update_outputs(&mut self, time: f64) {
-        self.sample(time);
+    fn update_outputs(&mut self, time: f64) -> Result<(), String> {
+        self.sample(time)
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         if !self.sampled {
-            self.sample(time);
+            self.sample(time)?;
         }
-        self.ctrl.as_mut().ok_or("controller not initialized")?.advance(step);
+        let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
+        ctrl.advance(step);
+        if ctrl.diverged() {
+            return Err("the adaptive states would not stay finite (inputs or gains far outside any physical \
+                        range); step refused, states kept"
+                .into());
+        }
         self.sampled = false;
         Ok(())
     }

@@ -104,11 +104,13 @@ impl Model for PlantFmu {
         Ok(())
     }
 
-    fn update_outputs(&mut self, _time: f64) {
+    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+        // The state is bounded by the runaway limit, so f is finite once the plant exists.
         self.f = match &self.plant {
             Some(plant) => plant.f(),
             None => self.params.aero.coefficients().map_or(0.0, |k| k.f(self.params.phi0, self.params.p0)),
         };
+        Ok(())
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {

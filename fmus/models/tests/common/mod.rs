@@ -1,4 +1,5 @@
 //! Helpers shared by the model tests: instances driven through the layer's safe `Instance` API.
+#![allow(dead_code)] // each test crate uses its own subset
 
 use std::ffi::CString;
 

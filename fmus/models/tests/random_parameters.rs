@@ -1,0 +1,87 @@
+//! Random (often absurd) parameter values and inputs through the layer: every call answers Ok or
+//! Error, nothing panics, and whatever an Ok get returns is finite (no NaN reaches a master).
+
+mod common;
+
+use std::ffi::CString;
+
+use common::vr;
+use fmi2_export::{BaseType, Causality, Instance, Model, Status};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Mostly ordinary magnitudes, sometimes extremes, zeros and negatives.
+    fn value(&mut self) -> f64 {
+        let sign = if self.next().is_multiple_of(3) { -1.0 } else { 1.0 };
+        sign * match self.next() % 10 {
+            0 => 0.0,
+            1 => 1e300 * self.unit(),
+            2 => 1e-300 * self.unit(),
+            3 => 1e6 * self.unit(),
+            _ => 30.0 * self.unit(),
+        }
+    }
+}
+
+fn reals<M: Model>(c: Causality) -> Vec<u32> {
+    M::VARIABLES
+        .iter()
+        .filter(|v| v.causality == c && v.base_type() == BaseType::Real)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+fn exercise<M: Model>(rng: &mut Rng, inputs_from: &[&str]) {
+    let (params, outputs) = (reals::<M>(Causality::Parameter), reals::<M>(Causality::Output));
+    let inputs: Vec<u32> = inputs_from.iter().map(|n| vr::<M>(n)).collect();
+    for _ in 0..200 {
+        let mut inst = Instance::<M>::new(CString::new("fuzz").unwrap(), None, std::ptr::null_mut(), false, None);
+        for &p in &params {
+            if rng.next().is_multiple_of(4) {
+                let s = inst.set_real(&[p], &[rng.value()]);
+                assert!(matches!(s, Status::Ok | Status::Error));
+            }
+        }
+        assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+        if inst.exit_initialization_mode() != Status::Ok {
+            continue; // refused parameters: a clear error, checked elsewhere
+        }
+        let (mut t, mut out) = (0.0, vec![0.0; outputs.len()]);
+        for _ in 0..50 {
+            let x: Vec<f64> = inputs.iter().map(|_| rng.value()).collect();
+            assert!(matches!(inst.set_real(&inputs, &x), Status::Ok | Status::Error));
+            match inst.get_real(&outputs, &mut out) {
+                Status::Ok => assert!(out.iter().all(|v| v.is_finite()), "{}: non-finite {out:?}", M::MODEL_IDENTIFIER),
+                Status::Error => break, // outputs that cannot be computed are refused, not returned
+                s => panic!("unexpected {s:?}"),
+            }
+            let h = [1e-3, 0.05, 1e-6][(rng.next() % 3) as usize];
+            match inst.do_step(t, h) {
+                Status::Ok => t += h,
+                Status::Error => break,
+                s => panic!("unexpected {s:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn the_plant_survives_random_parameters_and_inputs() {
+    exercise::<PlantFmu>(&mut Rng(0x1234_5678_9abc_def1), &["u", "d_ext"]);
+}
+
+#[test]
+fn the_controller_survives_random_parameters_and_inputs() {
+    exercise::<ControllerFmu>(&mut Rng(0x0fed_cba9_8765_4321), &["phi", "p", "phi_ref", "p_ref", "pdot_ref"]);
+}
