@@ -817,3 +817,21 @@ fn many_instances_on_many_threads() {
     .unwrap();
     assert_eq!(f.get_int(VR_STEPS), (OK, 10));
 }
+
+#[test]
+fn outputs_the_model_cannot_compute_are_refused_not_returned() {
+    let f = Fmu::initialized();
+    // K·u overflows: the model's update_outputs reports it and the get fails with a message.
+    assert_eq!(f.set_reals(&[VR_K, VR_U], &[1e300, 1e300]), OK);
+    let mut z = [0.0];
+    assert_eq!(
+        unsafe { abi::get_real::<Lag>(f.c, &VR_Z, 1, z.as_mut_ptr()) },
+        ERROR
+    );
+    assert!(f.log.contains("cannot be computed"));
+    assert_eq!(z, [0.0], "nothing written on a refused get");
+    // Back to sane inputs, the same instance answers again.
+    assert_eq!(f.set_reals(&[VR_U], &[1.0]), OK);
+    assert_eq!(unsafe { abi::get_real::<Lag>(f.c, &VR_Z, 1, z.as_mut_ptr()) }, OK);
+    assert!(z[0].is_finite());
+}
