@@ -105,14 +105,16 @@ impl From<ParamError> for SimError {
 
 /// Runs the loop from built models over communication points `(t_k, h_k)` (`h_k = None` at the
 /// last point; [`Grid::points`] or any variable-step sequence), calling `observe` at every point.
+/// `external` is the controller's reference input (used with `external_reference`), held constant.
 pub fn run_closed_loop(
     plant: &mut Plant,
     controller: &mut Controller,
     points: impl IntoIterator<Item = (f64, Option<f64>)>,
+    external: Reference,
     mut observe: impl FnMut(&Sample, &Plant, &Controller),
 ) -> Result<(), PlantError> {
     for (t, h) in points {
-        let out = controller.sample(t, plant.phi, plant.p, Reference::default());
+        let out = controller.sample(t, plant.phi, plant.p, external);
         let sample = Sample {
             t,
             phi: plant.phi,
@@ -139,7 +141,7 @@ pub fn simulate(plant: &PlantParams, controller: &ControllerParams, grid: Grid) 
     let mut plant = Plant::new(plant)?;
     let mut controller = Controller::new(controller.clone())?;
     let mut samples = Vec::with_capacity(grid.steps() + 1);
-    run_closed_loop(&mut plant, &mut controller, grid.points(), |s, _, _| samples.push(*s))
+    run_closed_loop(&mut plant, &mut controller, grid.points(), Reference::default(), |s, _, _| samples.push(*s))
         .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
     Ok(samples)
 }
@@ -193,9 +195,13 @@ mod tests {
                 c.flip_pi_law();
             }
             let mut peak = 0.0_f64;
-            let r = run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 0.25 }.points(), |s, _, _| {
-                peak = peak.max(s.e1.abs())
-            });
+            let r = run_closed_loop(
+                &mut p,
+                &mut c,
+                Grid { step: 1e-3, stop: 0.25 }.points(),
+                Reference::default(),
+                |s, _, _| peak = peak.max(s.e1.abs()),
+            );
             (r.is_err(), peak)
         };
         let (failed, peak) = run(true);

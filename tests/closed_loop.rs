@@ -6,7 +6,7 @@ use wingrock::{
     cases::paper_cases,
     metrics::RunMetrics,
     sim::{run_closed_loop, simulate, Grid},
-    Algorithm, Controller, ControllerParams, Plant, PlantParams,
+    Algorithm, Controller, ControllerParams, Plant, PlantParams, Reference,
 };
 
 const GRID: Grid = Grid { step: 1e-3, stop: 20.0 };
@@ -65,7 +65,7 @@ fn projections_hold_when_the_adaptation_pushes_against_them() {
     let (mut peak_theta, mut c_hit, mut sigma_lo_hit, mut sigma_hi_hit) = (0.0_f64, false, false, false);
     let mut p = Plant::new(&plant).unwrap();
     let mut c = Controller::new(params.clone()).unwrap();
-    run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 5.0 }.points(), |_, _, ctrl| {
+    run_closed_loop(&mut p, &mut c, Grid { step: 1e-3, stop: 5.0 }.points(), Reference::default(), |_, _, ctrl| {
         let fz = ctrl.fuzzy();
         let norm = fz.theta.iter().map(|t| t * t).sum::<f64>().sqrt();
         assert!(norm <= params.m_f * (1.0 + 1e-12), "|theta| = {norm}");
@@ -173,6 +173,26 @@ fn cli_takes_negative_lists_and_keeps_the_rows_before_a_runaway() {
     let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
     assert!(rows > 1000 && String::from_utf8_lossy(&o.stderr).contains(&format!("wrote the {rows} rows")));
     std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn cli_tracks_a_constant_external_reference() {
+    let out = std::env::temp_dir().join(format!("wingrock-cli-ext-{}.csv", std::process::id()));
+    let o = wingrock(&[
+        "simulate",
+        "--external-reference",
+        "--phi-ref",
+        "0.3",
+        "--stop",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let last: Vec<f64> = text.lines().last().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((last[1] - 0.3).abs() < 1e-3 && (last[4] - (last[1] - 0.3)).abs() < 1e-15, "{last:?}");
+    std::fs::remove_file(out).ok();
 }
 
 #[test]

@@ -13,7 +13,7 @@ use fmi::{
 };
 use wingrock::{
     sim::{run_closed_loop, simulate, Grid},
-    Aero, Controller, ControllerParams, Plant, PlantParams,
+    Aero, Controller, ControllerParams, Plant, PlantParams, Reference,
 };
 
 /// The large case at α = 25 (SPEC §3).
@@ -141,7 +141,7 @@ fn monolithic(grid: &[(f64, Option<f64>)]) -> Vec<Point> {
     let mut plant = Plant::new(&plant_params()).unwrap();
     let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
     let mut points = Vec::new();
-    run_closed_loop(&mut plant, &mut ctrl, grid.iter().copied(), |s, _, _| {
+    run_closed_loop(&mut plant, &mut ctrl, grid.iter().copied(), Reference::default(), |s, _, _| {
         points.push(Point { t: s.t, phi: s.phi, p: s.p, u: s.u, e1: s.e1 })
     })
     .unwrap();

@@ -14,7 +14,7 @@ use wingrock::{
     fuzzy::default_centres,
     metrics::RunMetrics,
     sim::{run_closed_loop, run_open_loop, simulate, Grid, Sample},
-    Aero, Algorithm, Controller, ControllerParams, Plant, PlantError, PlantParams,
+    Aero, Algorithm, Controller, ControllerParams, Plant, PlantError, PlantParams, Reference,
 };
 
 #[derive(Parser)]
@@ -220,6 +220,18 @@ struct ControllerArgs {
     model_c: Option<f64>,
     #[arg(long = "model-D", allow_negative_numbers = true)]
     model_d: Option<f64>,
+    /// Track the constant external reference --phi-ref, --p-ref, --pdot-ref instead of the sine.
+    #[arg(long)]
+    external_reference: bool,
+    /// External reference roll angle (rad), with --external-reference.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    phi_ref: f64,
+    /// External reference roll rate (rad/s), with --external-reference.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    p_ref: f64,
+    /// External reference roll acceleration (rad/s^2), with --external-reference.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pdot_ref: f64,
     /// Reference amplitude A (rad) of phi_d = A sin(Omega t + psi).
     #[arg(long, default_value_t = defaults().ref_amplitude, allow_negative_numbers = true)]
     ref_amplitude: f64,
@@ -266,7 +278,7 @@ impl ControllerArgs {
                     d: self.model_d.unwrap_or(p.d),
                 }
             },
-            external_reference: false,
+            external_reference: self.external_reference,
             ref_amplitude: self.ref_amplitude,
             ref_omega: self.ref_omega,
             ref_phase: self.ref_phase,
@@ -344,7 +356,9 @@ fn run(cli: Cli) -> Result<(), String> {
             let mut model = Plant::new(&plant_params).map_err(|e| e.to_string())?;
             let mut ctrl = Controller::new(controller.params(&plant_params)).map_err(|e| e.to_string())?;
             let mut rows = Vec::with_capacity(grid.steps() + 1);
-            let result = run_closed_loop(&mut model, &mut ctrl, grid.points(), |s, _, _| rows.push(s.csv_row()));
+            let external = Reference { phi: controller.phi_ref, p: controller.p_ref, pdot: controller.pdot_ref };
+            let result =
+                run_closed_loop(&mut model, &mut ctrl, grid.points(), external, |s, _, _| rows.push(s.csv_row()));
             finish(&run.out, Sample::CSV_HEADER, rows, result)
         }
         Command::OpenLoop { plant, run } => {

@@ -13,7 +13,7 @@ mod common;
 use common::{initialized, vr};
 use wingrock::{
     sim::{run_closed_loop, Grid},
-    Controller, ControllerParams, Plant, PlantParams,
+    Controller, ControllerParams, Plant, PlantParams, Reference,
 };
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -24,8 +24,14 @@ fn core_loop() -> f64 {
     let mut plant = Plant::new(&PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() }).unwrap();
     let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
     let mut last = 0.0;
-    run_closed_loop(&mut plant, &mut ctrl, Grid { step: H, stop: STEPS as f64 * H }.points(), |s, _, _| last = s.phi)
-        .unwrap();
+    run_closed_loop(
+        &mut plant,
+        &mut ctrl,
+        Grid { step: H, stop: STEPS as f64 * H }.points(),
+        Reference::default(),
+        |s, _, _| last = s.phi,
+    )
+    .unwrap();
     last
 }
 
