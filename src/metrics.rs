@@ -18,12 +18,15 @@ pub fn settling_time(t: &[f64], e: &[f64], tol: f64) -> Option<f64> {
     }
 }
 
-/// Root mean square of `e` over samples with t in [t0, t1]; NaN if none.
+/// Root mean square of `e` over samples with t in [t0, t1] (ends widened by 1e-9 relative, for
+/// a master's accumulated clock); NaN if none.
 pub fn rms_window(t: &[f64], e: &[f64], t0: f64, t1: f64) -> f64 {
+    let slack = |x: f64| 1e-9 * x.abs().max(1.0);
+    let (lo, hi) = (t0 - slack(t0), t1 + slack(t1));
     let (sum, n) = t
         .iter()
         .zip(e)
-        .filter(|(t, _)| (t0..=t1).contains(*t))
+        .filter(|(t, _)| (lo..=hi).contains(*t))
         .fold((0.0, 0usize), |(s, n), (_, e)| (s + e * e, n + 1));
     (sum / n as f64).sqrt()
 }

@@ -105,12 +105,18 @@ impl Model for PlantFmu {
     }
 
     fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
-        // The state is bounded by the runaway limit, so f is finite once the plant exists.
+        let (phi, p) = (self.phi(), self.p());
         self.f = match &self.plant {
             Some(plant) => plant.f(),
-            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(self.params.phi0, self.params.p0)),
+            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(phi, p)),
         };
-        Ok(())
+        // The state is bounded by the runaway limit, but absurd custom coefficients can still
+        // overflow f: refuse rather than hand a non-finite value to the master.
+        if self.f.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f))
+        }
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {

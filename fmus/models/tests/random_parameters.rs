@@ -85,3 +85,20 @@ fn the_plant_survives_random_parameters_and_inputs() {
 fn the_controller_survives_random_parameters_and_inputs() {
     exercise::<ControllerFmu>(&mut Rng(0x0fed_cba9_8765_4321), &["phi", "p", "phi_ref", "p_ref", "pdot_ref"]);
 }
+
+#[test]
+fn an_overflowing_roll_moment_is_refused_not_returned() {
+    let mut plant = common::initialized::<PlantFmu>(&[("a3", 1e300), ("a5", -1e301), ("phi0", 1.0), ("p0", 1e4)]);
+    assert_eq!(plant.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1]), Status::Error, "fixed after init");
+    let mut f = [0.0];
+    // With the table coefficients f is finite; now with the absurd custom ones:
+    assert_eq!(plant.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Ok);
+    let mut inst = Instance::<PlantFmu>::new(CString::new("f").unwrap(), None, std::ptr::null_mut(), false, None);
+    assert_eq!(inst.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1]), Status::Ok);
+    for (name, v) in [("a3", 1e300), ("a5", -1e301), ("phi0", 1.0), ("p0", 1e4)] {
+        assert_eq!(inst.set_real(&[vr::<PlantFmu>(name)], &[v]), Status::Ok);
+    }
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Error);
+}
