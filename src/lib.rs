@@ -18,6 +18,6 @@ pub mod params;
 pub mod plant;
 pub mod sim;
 
-pub use controller::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
+pub use controller::{Algorithm, Controller, ControllerError, ControllerOutput, ControllerParams, Reference};
 pub use params::ParamError;
 pub use plant::{Aero, Input, Plant, PlantError, PlantParams};

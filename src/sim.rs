@@ -7,7 +7,7 @@
 use serde::Serialize;
 use std::fmt;
 
-use crate::controller::{Controller, ControllerParams, Reference};
+use crate::controller::{Controller, ControllerError, ControllerParams, Reference};
 use crate::params::{positive, ParamError};
 use crate::plant::{Input, Plant, PlantError, PlantParams};
 
@@ -75,6 +75,36 @@ impl Grid {
     }
 }
 
+/// A refused point or step of the loop, as the FMUs would refuse it with `fmi2Error`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LoopError {
+    Plant(PlantError),
+    Controller(ControllerError),
+}
+
+impl fmt::Display for LoopError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LoopError::Plant(e) => e.fmt(f),
+            LoopError::Controller(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for LoopError {}
+
+impl From<PlantError> for LoopError {
+    fn from(e: PlantError) -> Self {
+        LoopError::Plant(e)
+    }
+}
+
+impl From<ControllerError> for LoopError {
+    fn from(e: ControllerError) -> Self {
+        LoopError::Controller(e)
+    }
+}
+
 /// Why a run stopped.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SimError {
@@ -84,6 +114,20 @@ pub enum SimError {
         error: PlantError,
         completed: usize,
     },
+    /// The controller refused a point or a step; `completed` as for `Plant`.
+    Controller {
+        error: ControllerError,
+        completed: usize,
+    },
+}
+
+impl SimError {
+    fn stopped(error: LoopError, completed: usize) -> Self {
+        match error {
+            LoopError::Plant(error) => SimError::Plant { error, completed },
+            LoopError::Controller(error) => SimError::Controller { error, completed },
+        }
+    }
 }
 
 impl fmt::Display for SimError {
@@ -91,6 +135,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Param(e) => e.fmt(f),
             SimError::Plant { error, .. } => error.fmt(f),
+            SimError::Controller { error, .. } => error.fmt(f),
         }
     }
 }
@@ -112,9 +157,9 @@ pub fn run_closed_loop(
     points: impl IntoIterator<Item = (f64, Option<f64>)>,
     external: Reference,
     mut observe: impl FnMut(&Sample, &Plant, &Controller),
-) -> Result<(), PlantError> {
+) -> Result<(), LoopError> {
     for (t, h) in points {
-        let out = controller.sample(t, plant.phi, plant.p, external);
+        let out = controller.checked_sample(t, plant.phi, plant.p, external)?;
         let sample = Sample {
             t,
             phi: plant.phi,
@@ -128,7 +173,7 @@ pub fn run_closed_loop(
         };
         observe(&sample, plant, controller);
         if let Some(h) = h {
-            controller.advance(h);
+            controller.advance(t, h)?;
             plant.step(t, h, Input::held(out.u), Input::held(0.0))?;
         }
     }
@@ -142,7 +187,7 @@ pub fn simulate(plant: &PlantParams, controller: &ControllerParams, grid: Grid) 
     let mut controller = Controller::new(controller.clone())?;
     let mut samples = Vec::with_capacity(grid.steps() + 1);
     run_closed_loop(&mut plant, &mut controller, grid.points(), Reference::default(), |s, _, _| samples.push(*s))
-        .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
+        .map_err(|error| SimError::stopped(error, samples.len()))?;
     Ok(samples)
 }
 

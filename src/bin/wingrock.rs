@@ -14,7 +14,7 @@ use wingrock::{
     fuzzy::default_centres,
     metrics::RunMetrics,
     sim::{run_closed_loop, run_open_loop, simulate, Grid, Sample},
-    Aero, Algorithm, Controller, ControllerParams, Plant, PlantError, PlantParams, Reference,
+    Aero, Algorithm, Controller, ControllerParams, Plant, PlantParams, Reference,
 };
 
 #[derive(Parser)]
@@ -341,7 +341,12 @@ fn run_cases(out_dir: &Path, grid: Grid) -> Result<(), String> {
 
 /// Writes the rows a run produced (all of them, or those before a refused step), then reports
 /// the refusal as the command's error.
-fn finish(out: &Path, header: &str, rows: Vec<String>, result: Result<(), PlantError>) -> Result<(), String> {
+fn finish<E: std::fmt::Display>(
+    out: &Path,
+    header: &str,
+    rows: Vec<String>,
+    result: Result<(), E>,
+) -> Result<(), String> {
     let n = rows.len();
     write_csv(out, header, rows.into_iter()).map_err(|e| format!("{}: {e}", out.display()))?;
     result.map_err(|e| format!("{e}\n(wrote the {n} rows before it to {})", out.display()))

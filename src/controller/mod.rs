@@ -40,6 +40,33 @@ pub struct ControllerOutput {
     pub reference: Reference,
 }
 
+impl ControllerOutput {
+    /// Whether every output is finite.
+    pub fn is_finite(&self) -> bool {
+        [self.u, self.s, self.e1, self.e2, self.f_hat].iter().all(|v| v.is_finite())
+    }
+}
+
+/// Why the controller refused a point or a step: values that would not be finite (inputs or gains
+/// far outside any physical range). The adaptive states are kept as they were.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControllerError {
+    pub time: f64,
+    pub reason: &'static str,
+}
+
+impl std::fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "controller refused at t = {} s: {} (inputs or gains far outside any physical range)",
+            self.time, self.reason
+        )
+    }
+}
+
+impl std::error::Error for ControllerError {}
+
 /// A controller instance: parameters, adaptive states and the last sample.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -53,10 +80,9 @@ pub struct Controller {
     /// Inputs and outputs of the last [`Controller::sample`].
     x: [f64; INPUTS],
     out: ControllerOutput,
-    /// Sign of the PI adaptation (always +1; a test flips it to show the loop then diverges).
+    /// Sign of the PI adaptation: +1; a unit test flips it to show the loop then diverges.
+    #[cfg(test)]
     pi_sign: f64,
-    /// The last `advance` was refused (its result would not have been finite).
-    diverged: bool,
     /// Scratch for ∂f̂/∂c and ∂f̂/∂σ, so `advance` does not allocate.
     dc: Vec<f64>,
     dsigma: Vec<f64>,
@@ -79,8 +105,8 @@ impl Controller {
             int_s: 0.0,
             x: [0.0; INPUTS],
             out: ControllerOutput::default(),
+            #[cfg(test)]
             pi_sign: 1.0,
-            diverged: false,
             dc: vec![0.0; n],
             dsigma: vec![0.0; n],
             params,
@@ -142,17 +168,31 @@ impl Controller {
         self.out
     }
 
-    /// Advances the adaptive states over `h` with the last sample held. An update that would not
-    /// be finite (absurd gains or inputs) is not applied: the states stay as they were and
-    /// [`Controller::diverged`] says so.
-    pub fn advance(&mut self, h: f64) {
-        let g = self.params.k1 * self.out.s;
-        self.diverged = !self.try_advance(h, g);
+    /// [`Controller::sample`], refusing outputs that are not finite.
+    pub fn checked_sample(
+        &mut self,
+        t: f64,
+        phi: f64,
+        p: f64,
+        external: Reference,
+    ) -> Result<ControllerOutput, ControllerError> {
+        let out = self.sample(t, phi, p, external);
+        if out.is_finite() {
+            Ok(out)
+        } else {
+            Err(ControllerError { time: t, reason: "control output not finite" })
+        }
     }
 
-    /// Whether the last [`Controller::advance`] was refused because its result was not finite.
-    pub fn diverged(&self) -> bool {
-        self.diverged
+    /// Advances the adaptive states from `t` over `h` with the last sample held. An update that
+    /// would not be finite is not applied: the states stay as they were.
+    pub fn advance(&mut self, t: f64, h: f64) -> Result<(), ControllerError> {
+        let g = self.params.k1 * self.out.s;
+        if self.try_advance(h, g) {
+            Ok(())
+        } else {
+            Err(ControllerError { time: t, reason: "the adaptive states would not stay finite" })
+        }
     }
 
     fn try_advance(&mut self, h: f64, g: f64) -> bool {
@@ -164,7 +204,7 @@ impl Controller {
                 let prm = &self.params;
                 let (gc, gs) = (h * prm.gamma_c * g, h * prm.gamma_sigma * g);
                 let s = self.out.s;
-                let rate = self.pi_sign * prm.gamma_pi * prm.k1 * s;
+                let rate = self.pi_law_sign() * prm.gamma_pi * prm.k1 * s;
                 let pi = [self.kp + h * rate * s, self.ki + h * rate * self.int_s, self.int_s + h * s];
                 let finite = self.dc.iter().all(|d| (gc * d).is_finite())
                     && self.dsigma.iter().all(|d| (gs * d).is_finite())
@@ -203,6 +243,13 @@ impl Controller {
             theta.iter_mut().for_each(|t| *t *= m_f / norm);
         }
         true
+    }
+
+    fn pi_law_sign(&self) -> f64 {
+        #[cfg(test)]
+        return self.pi_sign;
+        #[cfg(not(test))]
+        1.0
     }
 
     #[cfg(test)]

@@ -216,27 +216,20 @@ const ALGORITHM: EnumerationType = EnumerationType {
 };
 
 impl ControllerFmu {
-    /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite
-    /// (inputs or gains far outside any physical range), so no NaN reaches the master.
+    /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite,
+    /// so no NaN reaches the master.
     fn sample(&mut self, time: f64) -> Result<(), String> {
-        self.out = match &mut self.ctrl {
-            Some(c) => c.sample(time, self.phi, self.p, self.reference),
+        let (phi, p, r) = (self.phi, self.p, self.reference);
+        self.sampled = false;
+        let out = match &mut self.ctrl {
+            Some(c) => c.checked_sample(time, phi, p, r),
             // Before initialization: what the controller would answer with the current parameters.
             None => Controller::new(self.params.clone())
-                .map(|mut c| c.sample(time, self.phi, self.p, self.reference))
-                .unwrap_or_default(),
+                .map_or(Ok(ControllerOutput::default()), |mut c| c.checked_sample(time, phi, p, r)),
         };
-        let o = &self.out;
-        if [o.u, o.s, o.e1, o.e2, o.f_hat].iter().all(|v| v.is_finite()) {
-            self.sampled = self.ctrl.is_some();
-            Ok(())
-        } else {
-            self.sampled = false;
-            Err(format!(
-                "control output not finite (u = {}, s = {}, f_hat = {}) from inputs phi = {}, p = {}",
-                o.u, o.s, o.f_hat, self.phi, self.p
-            ))
-        }
+        self.out = out.map_err(|e| format!("{e}; inputs phi = {phi}, p = {p}"))?;
+        self.sampled = self.ctrl.is_some();
+        Ok(())
     }
 }
 
@@ -267,12 +260,7 @@ impl Model for ControllerFmu {
             self.sample(time)?;
         }
         let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
-        ctrl.advance(step);
-        if ctrl.diverged() {
-            return Err("the adaptive states would not stay finite (inputs or gains far outside any physical \
-                        range); step refused, states kept"
-                .into());
-        }
+        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept"))?;
         self.sampled = false;
         Ok(())
     }
