@@ -122,10 +122,10 @@ pub fn dopri5<const N: usize>(
     let mut t = t0;
     let mut k1 = rhs(t, y);
     let mut h = if h_hint.is_finite() && *h_hint > 0.0 { *h_hint } else { initial_step(&rhs, t0, y, &k1, tol) };
-    h = h.min(span);
     let min_h = 1e-14 * span.max(t0.abs()).max(1.0);
     for _ in 0..tol.max_substeps {
         let last = t + h >= t1 - 1e-12 * span;
+        let h_full = h;
         if last {
             h = t1 - t;
         }
@@ -153,14 +153,15 @@ pub fn dopri5<const N: usize>(
             t = if last { t1 } else { t + h };
             *y = y_new;
             k1 = k7;
-            if !last {
-                *h_hint = h;
-            }
+            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
             if last {
+                // The next call starts from here: a comfortable step cut short by the end of the
+                // span keeps its full length, otherwise the error-based proposal.
+                *h_hint = if factor >= 1.0 { (h * factor).max(h_full) } else { h * factor };
                 return Ok(());
             }
-            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
             h *= factor;
+            *h_hint = h;
         } else {
             h *= (0.9 * err.powf(-0.2)).clamp(0.1, 1.0);
         }
