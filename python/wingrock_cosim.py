@@ -110,15 +110,25 @@ class Slave:
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
         callbacks = fmi2_callbacks(logger) if logger is not None else None
-        fmu.instantiate(callbacks=callbacks)
-        enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
-        slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
-                    owns_unzipdir=owns, callbacks=callbacks)
-        fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
-        slave.set(**(start_values or {}))
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
-        return slave
+        instantiated = False
+        try:
+            fmu.instantiate(callbacks=callbacks)
+            instantiated = True
+            enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
+            slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
+                        owns_unzipdir=owns, callbacks=callbacks)
+            fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+            slave.set(**(start_values or {}))
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            return slave
+        except BaseException:
+            # A refused parameter or start value: free what was made before re-raising.
+            if instantiated:
+                fmu.freeInstance()
+            if owns:
+                shutil.rmtree(unzipdir, ignore_errors=True)
+            raise
 
     def variable(self, name: str):
         """The model variable `name`, or a KeyError that lists the valid names."""

@@ -5,8 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh
-echo "== build the FMUs (dist/)"
-cargo run --release -q -p fmu-build
+export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
+echo "== build the FMUs ($WINGROCK_DIST)"
+cargo run --release -q -p fmu-build -- --dist "$WINGROCK_DIST"
 echo "== Rust format and lints"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings

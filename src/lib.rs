@@ -20,4 +20,4 @@ pub mod sim;
 
 pub use controller::{Algorithm, Controller, ControllerError, ControllerOutput, ControllerParams, Reference};
 pub use params::ParamError;
-pub use plant::{Aero, Input, Plant, PlantError, PlantParams};
+pub use plant::{Aero, Input, Plant, PlantError, PlantFailure, PlantParams};

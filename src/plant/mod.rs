@@ -59,16 +59,45 @@ pub struct PlantError {
     /// State at `step_start`, which the plant keeps.
     pub phi: f64,
     pub p: f64,
-    pub reason: &'static str,
+    pub cause: PlantFailure,
+}
+
+/// What made the plant refuse a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlantFailure {
+    /// |φ| or |p| passed [`RUNAWAY_LIMIT`] or became non-finite (the cubic terms escape in finite time).
+    Runaway,
+    /// The integrator's step size collapsed (also a finite-time escape, caught earlier).
+    StepSizeCollapse,
+    /// The communication step needed more internal steps than the integrator's budget.
+    TooManySubsteps,
 }
 
 impl fmt::Display for PlantError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.cause {
+            PlantFailure::Runaway => {
+                write!(
+                    f,
+                    "plant state ran away at t = {} s (|phi| or |p| above {RUNAWAY_LIMIT:e}, or not finite)",
+                    self.time
+                )
+            }
+            PlantFailure::StepSizeCollapse => {
+                write!(f, "plant state ran away at t = {} s (the integrator's step size collapsed)", self.time)
+            }
+            PlantFailure::TooManySubsteps => write!(
+                f,
+                "plant integration stopped at t = {} s after {} internal steps; use a shorter communication step",
+                self.time,
+                Tolerances::default().max_substeps
+            ),
+        }?;
         write!(
             f,
-            "plant state ran away at t = {} s ({}) in the step from t = {} s; step refused, the state \
-             stays at its value at t = {} s: phi = {} rad, p = {} rad/s",
-            self.time, self.reason, self.step_start, self.step_start, self.phi, self.p
+            " in the step from t = {} s; step refused, the state stays at its value at t = {} s: phi = {} rad, \
+             p = {} rad/s",
+            self.step_start, self.step_start, self.phi, self.p
         )
     }
 }
@@ -135,10 +164,8 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        let k = self.coefficients;
-        let (ad, wd) = (self.ad, self.omega_d);
         let rhs = |tau: f64, y: &[f64; 2]| {
-            [y[1], k.f(y[0], y[1]) + u.at(tau - t) + ad * (wd * tau).cos() + d_ext.at(tau - t)]
+            [y[1], self.coefficients.f(y[0], y[1]) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t)]
         };
         let admissible = |y: &[f64; 2]| y[0].abs() <= RUNAWAY_LIMIT && y[1].abs() <= RUNAWAY_LIMIT;
         let mut y = [self.phi, self.p];
@@ -150,14 +177,12 @@ impl Plant {
                 Ok(())
             }
             Err(failure) => {
-                let (time, reason) = match failure {
-                    IntegrationFailure::Inadmissible { t } => (t, "|phi| or |p| above 1e4, or not finite"),
-                    IntegrationFailure::StepSizeCollapse { t } => (t, "integrator step size collapsed"),
-                    IntegrationFailure::TooManySubsteps { t } => {
-                        (t, "over 2e6 internal steps needed; use a shorter communication step")
-                    }
+                let (time, cause) = match failure {
+                    IntegrationFailure::Inadmissible { t } => (t, PlantFailure::Runaway),
+                    IntegrationFailure::StepSizeCollapse { t } => (t, PlantFailure::StepSizeCollapse),
+                    IntegrationFailure::TooManySubsteps { t } => (t, PlantFailure::TooManySubsteps),
                 };
-                Err(PlantError { step_start: t, time, phi: self.phi, p: self.p, reason })
+                Err(PlantError { step_start: t, time, phi: self.phi, p: self.p, cause })
             }
         }
     }

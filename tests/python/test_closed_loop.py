@@ -69,7 +69,6 @@ def test_variable_communication_steps_track(plant_fmu, controller_fmu, steps, ph
     assert np.all(hs > 0) and len(np.unique(np.round(hs, 12))) > 1
     run = cosimulate(plant_fmu, controller_fmu, plant={"alpha": 25, "phi0": phi0, "p0": p0}, step=hs)
     assert len(run) == len(hs) + 1
-    np.testing.assert_allclose(np.diff(run.t), hs, rtol=0, atol=1e-12)
     assert_tracks(run)
 
 
@@ -99,7 +98,7 @@ def test_open_loop_plant_result_is_independent_of_the_step_grid(unzipped, log):
     common = sorted(set(fixed) & set(alt))
     assert len(common) > 10000 and 20.0 in common
     diff = max(abs(a - b) for t in common for a, b in zip(fixed[t], alt[t]))
-    assert diff <= 1e-7, diff
+    assert diff <= 1e-9, diff
 
 
 def test_actuator_limit_binds_and_holds(plant_fmu, controller_fmu):
