@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from fmpy.fmi1 import FMICallException
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from wingrock_cosim import Slave, cosimulate  # noqa: E402
@@ -104,7 +105,7 @@ def closed_loop(case: str, alpha: float, label: str, controller: dict, tag: str)
     try:
         r = cosimulate(PLANT_FMU, CONTROLLER_FMU, plant={"alpha": alpha, "phi0": phi0, "p0": p0},
                        controller=controller, step=STEP, stop=STOP, extra=extra)
-    except Exception as exc:  # the plant refuses a runaway step with an FMI error
+    except FMICallException as exc:  # an FMU refused a step (e.g. a runaway) with fmi2Error
         return Run(case, alpha, label, None, {}, error=f"{type(exc).__name__}: {exc}")
     write_csv(CSV / f"{case}_a{alpha:g}_{tag}.csv", r)
     return Run(case, alpha, label, r, run_metrics(r))
@@ -123,7 +124,7 @@ def open_loop(alpha: float, phi0: float, p0: float, h: float = 0.05, stop: float
             rows.append((k * h, *s.fmu.getReal(vrs)))
             if k < n:
                 s.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-    except Exception as exc:
+    except FMICallException as exc:  # the plant refuses the runaway step
         error = f"{type(exc).__name__}: {exc}"
     finally:
         try:
@@ -283,7 +284,7 @@ def _ablation_text(idx):
                    f"control: position settling "
                    + ", ".join(f"{_ts(r.metrics['ts_pos'])} ({r.case}, {r.alpha:g}°)" for r in npi)
                    + f"; RMS e1 {min(r.metrics['rms_e1'] for r in npi):.1e}–{max(r.metrics['rms_e1'] for r in npi):.1e}"
-                   f" rad (SPEC §4 asks ≤ 3e-3 rad). It stays bounded but does not converge.")
+                   f" rad (SPEC §4 asks ≤ 3e-3 rad): bounded, but far from the acceptance figures.")
     out.append(f"- **afsmc** (fixed MFs, linear gain K = 20 and sat(s/Φ) instead of the adaptive PI) has RMS e1 "
                f"{_span(idx, 'mfsmc', 'afsmc', 'rms_e1')} × MF-SMC's. The adaptive kp ends at "
                f"{_values(idx, 'mfsmc', 'kp_end', 'small', '{:.1f}')} in the small case (below K = 20: afsmc tracks "
