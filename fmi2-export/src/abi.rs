@@ -522,18 +522,36 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     with::<M>(c, "fmi2CancelStep", |i| i.cancel_step())
 }
 
+/// The shared shape of the fmi2Get*Status functions: check `value`, ask the instance, write the
+/// answer (if any) as the C type.
+unsafe fn status_into<M: Model, T, C>(
+    c: fmi2Component,
+    func: &'static str,
+    value: *mut C,
+    query: impl FnOnce(&Instance<M>) -> Result<T, Status>,
+    to_c: impl FnOnce(T) -> C,
+) -> fmi2Status {
+    with::<M>(c, func, |inst| {
+        let Some(value) = value.as_mut() else {
+            return null(inst, func, "value");
+        };
+        match query(inst) {
+            Ok(v) => {
+                *value = to_c(v);
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
 /// `fmi2GetStatus`.
 pub unsafe fn get_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2GetStatus", |inst| {
-        if value.is_null() {
-            return null(inst, "fmi2GetStatus", "value");
-        }
-        inst.get_status(kind)
-    })
+    status_into::<M, (), _>(c, "fmi2GetStatus", value, |i| Err(i.get_status(kind)), |()| 0)
 }
 
 /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
@@ -542,18 +560,7 @@ pub unsafe fn get_real_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2GetRealStatus", |inst| {
-        let Some(value) = value.as_mut() else {
-            return null(inst, "fmi2GetRealStatus", "value");
-        };
-        match inst.get_real_status(kind) {
-            Ok(t) => {
-                *value = t;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    status_into::<M, _, _>(c, "fmi2GetRealStatus", value, |i| i.get_real_status(kind), |t| t)
 }
 
 /// `fmi2GetIntegerStatus`: no kind applies.
@@ -562,12 +569,13 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2GetIntegerStatus", |inst| {
-        if value.is_null() {
-            return null(inst, "fmi2GetIntegerStatus", "value");
-        }
-        inst.get_integer_status(kind)
-    })
+    status_into::<M, (), _>(
+        c,
+        "fmi2GetIntegerStatus",
+        value,
+        |i| Err(i.get_integer_status(kind)),
+        |()| 0,
+    )
 }
 
 /// `fmi2GetBooleanStatus`: fmi2Terminated (always false).
@@ -576,18 +584,13 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2GetBooleanStatus", |inst| {
-        let Some(value) = value.as_mut() else {
-            return null(inst, "fmi2GetBooleanStatus", "value");
-        };
-        match inst.get_boolean_status(kind) {
-            Ok(b) => {
-                *value = b as fmi2Boolean;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    status_into::<M, _, _>(
+        c,
+        "fmi2GetBooleanStatus",
+        value,
+        |i| i.get_boolean_status(kind),
+        |b| b as fmi2Boolean,
+    )
 }
 
 /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
@@ -596,10 +599,11 @@ pub unsafe fn get_string_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2GetStringStatus", |inst| {
-        if value.is_null() {
-            return null(inst, "fmi2GetStringStatus", "value");
-        }
-        inst.get_string_status(kind)
-    })
+    status_into::<M, (), _>(
+        c,
+        "fmi2GetStringStatus",
+        value,
+        |i| Err(i.get_string_status(kind)),
+        |()| std::ptr::null(),
+    )
 }

@@ -406,6 +406,22 @@ impl Unit {
             factor: 1.0,
         }
     }
+
+    /// The attributes of its `BaseUnit` element (FMI 2.0 and SSP alike): non-zero exponents and
+    /// a factor other than 1, Reals in shortest round-trip form.
+    pub fn base_unit_attributes(&self) -> Vec<(&'static str, String)> {
+        let mut base = Vec::new();
+        if self.rad != 0 {
+            base.push(("rad", self.rad.to_string()));
+        }
+        if self.s != 0 {
+            base.push(("s", self.s.to_string()));
+        }
+        if self.factor != 1.0 {
+            base.push(("factor", crate::xml::format_real(self.factor)));
+        }
+        base
+    }
 }
 
 /// An enumeration type (`TypeDefinitions/SimpleType/Enumeration`).

@@ -110,17 +110,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         x.start("UnitDefinitions", &[])?;
         for u in M::UNITS {
             x.start("Unit", &[("name", u.name.to_string())])?;
-            let mut base = Vec::new();
-            if u.rad != 0 {
-                base.push(("rad", u.rad.to_string()));
-            }
-            if u.s != 0 {
-                base.push(("s", u.s.to_string()));
-            }
-            if u.factor != 1.0 {
-                base.push(("factor", format_real(u.factor)));
-            }
-            x.empty("BaseUnit", &base)?;
+            x.empty("BaseUnit", &u.base_unit_attributes())?;
             x.end("Unit")?;
         }
         x.end("UnitDefinitions")?;

@@ -93,16 +93,7 @@ fn write_units<W: Write>(w: &mut Writer<W>, tag: &str, names: &[&str], table: &[
     w.create_element(tag).write_inner_content(|w| {
         for name in names {
             let unit = table.iter().find(|u| u.name == name).expect("units of the variable tables are validated");
-            let mut base: Vec<(&str, String)> = Vec::new();
-            if unit.rad != 0 {
-                base.push(("rad", unit.rad.to_string()));
-            }
-            if unit.s != 0 {
-                base.push(("s", unit.s.to_string()));
-            }
-            if unit.factor != 1.0 {
-                base.push(("factor", unit.factor.to_string()));
-            }
+            let base = unit.base_unit_attributes();
             w.create_element("ssc:Unit").with_attribute(("name", name)).write_inner_content(|w| {
                 w.create_element("ssc:BaseUnit")
                     .with_attributes(base.iter().map(|(k, v)| (*k, v.as_str())))
