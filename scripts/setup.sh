@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need on a fresh machine: libclang (for fmi-sys's bindgen)
-# and a Python venv (.venv) with the pinned packages of tests/python/requirements.txt.
+# Installs what the build and the tests need on a fresh machine: the machine prerequisites
+# (scripts/prereqs.py: C compiler, libclang, MinGW-w64, Rust cross targets; with --tests also
+# Wine and valgrind), then a Python venv (.venv) with the pinned packages of
+# tests/python/requirements.txt (FMPy, validators, zig and cargo-zigbuild for cross-linking).
+#   scripts/setup.sh [--tests]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! compgen -G "/usr/lib/llvm-*/lib/libclang.so*" >/dev/null && ! compgen -G "/usr/lib/*/libclang*.so*" >/dev/null; then
-  echo "setup: installing libclang-dev (needed by fmi-sys)"
-  sudo_cmd=""
-  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  $sudo_cmd apt-get install -y -qq libclang-dev >/dev/null
-fi
+command -v python3 >/dev/null || { echo "setup: python3 (>= 3.11) is required" >&2; exit 1; }
+python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+  || { echo "setup: Python >= 3.11 is required, found $(python3 --version)" >&2; exit 1; }
+command -v cargo >/dev/null || { echo "setup: a Rust stable toolchain (cargo, rustup) is required" >&2; exit 1; }
+python3 scripts/prereqs.py install "$@"
 
 req=tests/python/requirements.txt
 stamp=.venv/.requirements.sha256
@@ -21,3 +22,5 @@ if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; th
   .venv/bin/python -m pip install -q --disable-pip-version-check -r "$req"
   echo "$want" > "$stamp"
 fi
+.venv/bin/cargo-zigbuild --version >/dev/null || { echo "setup: .venv has no working cargo-zigbuild" >&2; exit 1; }
+.venv/bin/python -m ziglang version >/dev/null || { echo "setup: .venv has no working zig (ziglang)" >&2; exit 1; }

@@ -11,7 +11,7 @@
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_sys::fmi2::*;
+use crate::ffi::*;
 
 use crate::instance::Instance;
 use crate::logging::{emit, Category};

@@ -2,14 +2,15 @@
 
 /// Emit `#[no_mangle] extern "C"` definitions of every FMI 2.0 common and co-simulation function
 /// for the model type, each delegating to [`crate::abi`]. Invoke once per cdylib:
-/// `fmi2_export::export_fmi2!(MyModel);`. Signatures are checked at compile time against the
-/// `fmi2*TYPE` definitions of `fmi-sys`.
+/// `fmi2_export::export_fmi2!(MyModel);`. `export_fmi2!(MyModel, check_signatures: fmi_sys::fmi2)`
+/// also checks each signature at compile time against the `fmi2*TYPE` definitions of a bindgen
+/// crate made from the official headers (the tests do; the cdylibs do not link `fmi-sys`).
 #[macro_export]
 macro_rules! export_fmi2 {
-    ($model:ty) => {
+    (@emit $model:ty; $($sys:ident)::*) => {
         const _: () = {
             use $crate::abi;
-            use $crate::fmi_sys::fmi2::*;
+            use $crate::ffi::*;
             type M = $model;
 
             #[unsafe(no_mangle)]
@@ -344,41 +345,57 @@ macro_rules! export_fmi2 {
                 unsafe { abi::get_string_status::<M>(c, s, value) }
             }
 
-            // Compile-time signature check against the standard headers (via fmi-sys).
-            const _: fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-            const _: fmi2GetVersionTYPE = Some(fmi2GetVersion);
-            const _: fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-            const _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
-            const _: fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-            const _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-            const _: fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-            const _: fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-            const _: fmi2TerminateTYPE = Some(fmi2Terminate);
-            const _: fmi2ResetTYPE = Some(fmi2Reset);
-            const _: fmi2GetRealTYPE = Some(fmi2GetReal);
-            const _: fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-            const _: fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-            const _: fmi2GetStringTYPE = Some(fmi2GetString);
-            const _: fmi2SetRealTYPE = Some(fmi2SetReal);
-            const _: fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-            const _: fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-            const _: fmi2SetStringTYPE = Some(fmi2SetString);
-            const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-            const _: fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-            const _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-            const _: fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-            const _: fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-            const _: fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-            const _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-            const _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-            const _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-            const _: fmi2DoStepTYPE = Some(fmi2DoStep);
-            const _: fmi2CancelStepTYPE = Some(fmi2CancelStep);
-            const _: fmi2GetStatusTYPE = Some(fmi2GetStatus);
-            const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-            const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-            const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-            const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+            $crate::__fmi2_signature_checks!($($sys)::*);
         };
+    };
+    ($model:ty) => {
+        $crate::export_fmi2!(@emit $model;);
+    };
+    ($model:ty, check_signatures: $($sys:ident)::+) => {
+        $crate::export_fmi2!(@emit $model; $($sys)::+);
+    };
+}
+
+/// The compile-time checks of [`export_fmi2!`]'s `check_signatures:` form: each exported function
+/// coerces to the `fmi2*TYPE` of the given bindgen module. `fmi2Instantiate` is left out: its
+/// `fmi2CallbackFunctions` is a struct of each crate's own; `tests/export.rs` compares the layouts.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_signature_checks {
+    () => {};
+    ($($sys:ident)::+) => {
+        const _: $($sys)::+::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+        const _: $($sys)::+::fmi2GetVersionTYPE = Some(fmi2GetVersion);
+        const _: $($sys)::+::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+        const _: $($sys)::+::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+        const _: $($sys)::+::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+        const _: $($sys)::+::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
+        const _: $($sys)::+::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
+        const _: $($sys)::+::fmi2TerminateTYPE = Some(fmi2Terminate);
+        const _: $($sys)::+::fmi2ResetTYPE = Some(fmi2Reset);
+        const _: $($sys)::+::fmi2GetRealTYPE = Some(fmi2GetReal);
+        const _: $($sys)::+::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+        const _: $($sys)::+::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+        const _: $($sys)::+::fmi2GetStringTYPE = Some(fmi2GetString);
+        const _: $($sys)::+::fmi2SetRealTYPE = Some(fmi2SetReal);
+        const _: $($sys)::+::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+        const _: $($sys)::+::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+        const _: $($sys)::+::fmi2SetStringTYPE = Some(fmi2SetString);
+        const _: $($sys)::+::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+        const _: $($sys)::+::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+        const _: $($sys)::+::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+        const _: $($sys)::+::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
+        const _: $($sys)::+::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+        const _: $($sys)::+::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
+        const _: $($sys)::+::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
+        const _: $($sys)::+::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
+        const _: $($sys)::+::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
+        const _: $($sys)::+::fmi2DoStepTYPE = Some(fmi2DoStep);
+        const _: $($sys)::+::fmi2CancelStepTYPE = Some(fmi2CancelStep);
+        const _: $($sys)::+::fmi2GetStatusTYPE = Some(fmi2GetStatus);
+        const _: $($sys)::+::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+        const _: $($sys)::+::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+        const _: $($sys)::+::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+        const _: $($sys)::+::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
     };
 }

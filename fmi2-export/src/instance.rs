@@ -4,7 +4,7 @@ use std::ffi::{CStr, CString};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
 use crate::model::Model;
@@ -695,7 +695,7 @@ impl<M: Model> Instance<M> {
     pub fn get_real_status(&self, kind: u32) -> Result<f64, Status> {
         const F: &str = "fmi2GetRealStatus";
         self.status_query(F)?;
-        if kind == fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime {
+        if kind == crate::ffi::fmi2StatusKind_fmi2LastSuccessfulTime {
             Ok(self.time)
         } else {
             Err(self.status_kind(F, kind))
@@ -712,7 +712,7 @@ impl<M: Model> Instance<M> {
     pub fn get_boolean_status(&self, kind: u32) -> Result<bool, Status> {
         const F: &str = "fmi2GetBooleanStatus";
         self.status_query(F)?;
-        if kind == fmi_sys::fmi2::fmi2StatusKind_fmi2Terminated {
+        if kind == crate::ffi::fmi2StatusKind_fmi2Terminated {
             Ok(false)
         } else {
             Err(self.status_kind(F, kind))
@@ -727,7 +727,7 @@ impl<M: Model> Instance<M> {
 
     /// The answer for a status kind this function cannot deliver.
     fn status_kind(&self, func: &str, kind: u32) -> Status {
-        use fmi_sys::fmi2 as f;
+        use crate::ffi as f;
         const DO_STEP: u32 = f::fmi2StatusKind_fmi2DoStepStatus;
         const PENDING: u32 = f::fmi2StatusKind_fmi2PendingStatus;
         const LAST_TIME: u32 = f::fmi2StatusKind_fmi2LastSuccessfulTime;

@@ -53,7 +53,7 @@ pub mod uri;
 pub mod variables;
 pub mod xml;
 
-pub use fmi_sys;
+pub mod ffi;
 
 pub use instance::{Instance, MachineState};
 pub use logging::{Category, LOG_CATEGORIES};

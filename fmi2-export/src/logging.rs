@@ -3,7 +3,7 @@
 use std::ffi::{CStr, CString};
 use std::fmt;
 
-use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 
 use crate::Status;
 

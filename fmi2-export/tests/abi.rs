@@ -5,7 +5,7 @@ use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
 
 use common::*;
-use fmi2_export::fmi_sys::fmi2::*;
+use fmi2_export::ffi::*;
 use fmi2_export::{abi, MachineState, Model};
 
 fn instantiate(

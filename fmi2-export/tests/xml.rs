@@ -416,7 +416,7 @@ fn invalid_tables_are_rejected() {
     let c = unsafe {
         fmi2_export::abi::instantiate::<DupVr>(
             c"x".as_ptr(),
-            fmi2_export::fmi_sys::fmi2::fmi2Type_fmi2CoSimulation,
+            fmi2_export::ffi::fmi2Type_fmi2CoSimulation,
             c"{bad}".as_ptr(),
             std::ptr::null(),
             std::ptr::null(),

@@ -4,7 +4,7 @@
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-use fmi2_export::fmi_sys::fmi2::*;
+use fmi2_export::ffi::*;
 use fmi2_export::{abi, DefaultExperiment, EnumerationItem, EnumerationType, Model, Unit, Variable};
 use serde::{Deserialize, Serialize};
 

@@ -82,6 +82,7 @@ pub fn scratch_dir(name: &str) -> PathBuf {
 
 /// A packaged FMU unpacked to a folder.
 pub struct Unpacked {
+    pub id: String,
     pub dir: PathBuf,
     pub model_description: String,
     /// `binaries/linux64/<id>.so`.
@@ -90,7 +91,18 @@ pub struct Unpacked {
     pub resources_uri: String,
 }
 
+/// The FMI 2.0 platform folders the archives carry, with each one's library extension.
+pub const PLATFORMS: [(&str, &str); 3] = [("linux64", "so"), ("win64", "dll"), ("darwin64", "dylib")];
+
 impl Unpacked {
+    /// `binaries/<platform>/<id>.<ext>`; panics if the archive has none for `platform`.
+    pub fn binary(&self, platform: &str) -> PathBuf {
+        let ext = PLATFORMS.iter().find(|p| p.0 == platform).unwrap_or_else(|| panic!("unknown platform {platform}")).1;
+        let path = self.dir.join("binaries").join(platform).join(format!("{}.{ext}", self.id));
+        assert!(path.is_file(), "{}.fmu has no binaries/{platform}/{}.{ext}", self.id, self.id);
+        path
+    }
+
     /// The `guid` attribute of `fmiModelDescription`.
     pub fn guid(&self) -> String {
         xml_attr(&self.model_description, "fmiModelDescription", "guid").expect("modelDescription.xml has a guid")
@@ -142,7 +154,7 @@ pub fn unpack(id: &str, scratch: &str) -> Unpacked {
     let resources = dir.join("resources");
     std::fs::create_dir_all(&resources).unwrap();
     let resources_uri = format!("file://{}", resources.canonicalize().unwrap().display());
-    Unpacked { dir, model_description, library, resources_uri }
+    Unpacked { id: id.to_string(), dir, model_description, library, resources_uri }
 }
 
 /// The folder holding `fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`: the
