@@ -1,13 +1,19 @@
-/* A minimal FMI 2.0 co-simulation master in C: loads WingRockPlant.so and WingRockController.so
- * with dlopen/dlsym (official headers only), runs the closed loop for 1 s at 1 ms in Gauss-Seidel
- * and Jacobi order, checks the result, and checks that misuse returns fmi2Error.
+/* A minimal FMI 2.0 co-simulation master in C: loads WingRockPlant and WingRockController
+ * (dlopen/dlsym on POSIX, LoadLibrary/GetProcAddress on Windows; official headers only), runs the
+ * closed loop for 1 s at 1 ms in Gauss-Seidel and Jacobi order, checks the result, and checks that
+ * misuse returns fmi2Error. The same source builds natively and with x86_64-w64-mingw32-gcc.
  *
- * usage: closed_loop PLANT_SO PLANT_GUID PLANT_RESOURCES CONTROLLER_SO CONTROLLER_GUID CONTROLLER_RESOURCES
+ * usage: closed_loop PLANT_LIB PLANT_GUID PLANT_RESOURCES CONTROLLER_LIB CONTROLLER_GUID CONTROLLER_RESOURCES
  * Prints one "RESULT <ordering> t=... phi=... p=... u=... e1=..." line per run; exit 0 when every
  * check passed. */
+#ifdef _WIN32
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#else
 #define _POSIX_C_SOURCE 200809L
-
 #include <dlfcn.h>
+#endif
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -15,6 +21,47 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+
+/* The platform's shared-library loader behind one small interface. Symbols are copied into the
+ * typed function-pointer slots with memcpy: no object-to-function pointer cast. */
+#ifdef _WIN32
+typedef HMODULE Library;
+
+static Library library_open(const char *path) { return LoadLibraryA(path); }
+
+static void library_close(Library lib) { FreeLibrary(lib); }
+
+static const char *library_error(void) {
+  static char text[64];
+  snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
+  return text;
+}
+
+static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
+  FARPROC sym = GetProcAddress(lib, name);
+  if (!sym || size != sizeof sym) return 0;
+  memcpy(slot, &sym, size);
+  return 1;
+}
+#else
+typedef void *Library;
+
+static Library library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+
+static void library_close(Library lib) { dlclose(lib); }
+
+static const char *library_error(void) {
+  const char *e = dlerror();
+  return e ? e : "unknown error";
+}
+
+static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
+  void *sym = dlsym(lib, name);
+  if (!sym || size != sizeof sym) return 0;
+  memcpy(slot, &sym, size);
+  return 1;
+}
+#endif
 
 /* Value references from modelDescription/WingRock{Plant,Controller}.xml (the Rust test checks
  * them against the packaged FMUs). */
@@ -72,7 +119,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
 
 /* The entry points this master uses, typed with the standard's fmi2...TYPE. */
 typedef struct {
-  void *lib;
+  Library lib;
   const char *guid;
   const char *resources;
   fmi2GetVersionTYPE *GetVersion;
@@ -91,14 +138,11 @@ typedef struct {
   fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
 } Fmu;
 
-/* dlsym into a function pointer without an object-to-function pointer cast. */
-static int load_symbol(void *lib, const char *name, void *slot, size_t size) {
-  void *sym = dlsym(lib, name);
-  if (!sym) {
-    fprintf(stderr, "missing symbol %s: %s\n", name, dlerror());
+static int load_symbol(Library lib, const char *name, void *slot, size_t size) {
+  if (!library_symbol(lib, name, slot, size)) {
+    fprintf(stderr, "missing symbol %s: %s\n", name, library_error());
     return 0;
   }
-  memcpy(slot, &sym, size);
   return 1;
 }
 
@@ -109,9 +153,9 @@ static int load_fmu(Fmu *f, const char *path, const char *guid, const char *reso
   memset(f, 0, sizeof *f);
   f->guid = guid;
   f->resources = resources;
-  f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+  f->lib = library_open(path);
   if (!f->lib) {
-    fprintf(stderr, "dlopen %s: %s\n", path, dlerror());
+    fprintf(stderr, "cannot load %s: %s\n", path, library_error());
     return 0;
   }
   LOAD(f, GetVersion);
@@ -272,7 +316,7 @@ int main(int argc, char **argv) {
   double gap_end, gap_max = 0.0;
   int k;
   if (argc != 7) {
-    fprintf(stderr, "usage: %s PLANT_SO PLANT_GUID PLANT_RESOURCES CONTROLLER_SO CONTROLLER_GUID "
+    fprintf(stderr, "usage: %s PLANT_LIB PLANT_GUID PLANT_RESOURCES CONTROLLER_LIB CONTROLLER_GUID "
                     "CONTROLLER_RESOURCES\n", argv[0]);
     return 2;
   }
@@ -296,8 +340,8 @@ int main(int argc, char **argv) {
 
   error_paths(&ctrl);
 
-  dlclose(plant.lib);
-  dlclose(ctrl.lib);
+  library_close(plant.lib);
+  library_close(ctrl.lib);
   printf("%s: %d check(s) failed\n", failures ? "FAIL" : "OK", failures);
   return failures ? 1 : 0;
 }

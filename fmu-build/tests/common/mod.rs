@@ -2,6 +2,8 @@
 //! the official FMI 2.0 headers shipped in `fmi-sys`, and the list of FMI 2.0 CS functions.
 #![allow(dead_code)]
 
+pub mod wine;
+
 use std::{
     io::Read,
     path::{Path, PathBuf},
