@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job: build both FMUs, co-simulate the paper's study through them (FMPy) and write results/
+# The main job: build both FMUs (linux64, win64, darwin64 in each archive), co-simulate the paper's study through them (FMPy) and write results/
 # (figures and summary.md; per-run CSVs in results/csv/). FMUs go to $WINGROCK_DIST (default dist/).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The whole test suite: Rust (every crate of the workspace) and Python (FMPy, validators) against
-# freshly built FMUs. Installs what it needs first (scripts/setup.sh).
+# freshly built FMUs (every platform: linux64, win64, darwin64). Installs what it needs first
+# (scripts/setup.sh --tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-scripts/setup.sh
+scripts/setup.sh --tests
 export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
-echo "== build the FMUs ($WINGROCK_DIST)"
+echo "== build the FMUs for every platform ($WINGROCK_DIST)"
 cargo run --release -q -p fmu-build -- --dist "$WINGROCK_DIST"
 echo "== Rust format and lints"
 cargo fmt --all --check

@@ -1,17 +1,20 @@
-//! `cargo run --release -p fmu-build [-- --dist DIR]`: builds both cdylibs in release mode,
+//! `cargo run --release -p fmu-build [-- [--native] [--dist DIR]]`: builds both cdylibs for
+//! linux64, win64 and darwin64 (see [`platforms`]; `--native`: the host's platform only),
 //! regenerates `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu`
 //! and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`).
 
 mod docs;
 mod package;
+mod platforms;
 mod ssp;
 
 use std::{
     path::{Path, PathBuf},
-    process::{Command, ExitCode},
+    process::ExitCode,
 };
 
 use fmi2_export::{model_description, validate_table, Model};
+use platforms::{Library, Selection, Toolchain};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
 /// One FMU to build: its cargo package (cdylib) and its model.
@@ -38,48 +41,46 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf()
 }
 
-fn cargo_build(root: &Path, packages: &[&str]) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release"]);
-    for p in packages {
-        cmd.args(["-p", p]);
-    }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build failed ({status})"));
-    }
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
-    let target_dir = if target_dir.is_absolute() { target_dir } else { root.join(target_dir) };
-    Ok(target_dir.join("release"))
+struct Options {
+    dist: PathBuf,
+    selection: Selection,
 }
 
-/// The output folder: `--dist DIR`, else `dist/` in the workspace.
-fn dist_dir(root: &Path) -> Result<PathBuf, String> {
+const USAGE: &str = "usage: fmu-build [--native] [--dist DIR]";
+
+fn options(root: &Path) -> Result<Options, String> {
+    let mut opts = Options { dist: root.join("dist"), selection: Selection::All };
     let mut args = std::env::args().skip(1);
-    match (args.next().as_deref(), args.next(), args.next()) {
-        (None, ..) => Ok(root.join("dist")),
-        (Some("--dist"), Some(dir), None) => Ok(PathBuf::from(dir)),
-        _ => Err("usage: fmu-build [--dist DIR]".into()),
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--native" => opts.selection = Selection::Native,
+            "--dist" => opts.dist = PathBuf::from(args.next().ok_or(USAGE)?),
+            "-h" | "--help" => return Err(USAGE.into()),
+            other => return Err(format!("unknown argument {other:?}; {USAGE}")),
+        }
     }
+    Ok(opts)
 }
 
 fn run() -> Result<(), String> {
     let root = workspace_root();
-    let dist = dist_dir(&root)?;
+    let Options { dist, selection } = options(&root)?;
     let targets = [
         target::<PlantFmu>("wingrock-plant-fmu", "wingrock_plant_fmu")?,
         target::<ControllerFmu>("wingrock-controller-fmu", "wingrock_controller_fmu")?,
     ];
-    let release = cargo_build(&root, &targets.iter().map(|t| t.package).collect::<Vec<_>>())?;
+    let tools = Toolchain::new(&root);
     std::fs::create_dir_all(&dist).map_err(|e| format!("{}: {e}", dist.display()))?;
     for t in &targets {
         let xml_path = root.join("modelDescription").join(format!("{}.xml", t.model_identifier));
         std::fs::write(&xml_path, &t.xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let library = release.join(package::library_file_name(t.library));
+        let library = Library { package: t.package, name: t.library, model_identifier: t.model_identifier };
+        let binaries = platforms::build(&tools, selection, &library)?;
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
-        package::write_fmu(&fmu, t.model_identifier, &t.xml, &library, &t.documentation)?;
-        println!("wrote {}", fmu.display());
+        package::write_fmu(&fmu, &t.xml, &binaries, &t.documentation)?;
+        let listing: Vec<_> =
+            binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
+        println!("wrote {}: {}", fmu.display(), listing.join(", "));
     }
     let ssp = dist.join(format!("{}.ssp", ssp::NAME));
     let fmu = |t: &Target| dist.join(format!("{}.fmu", t.model_identifier));
