@@ -86,26 +86,77 @@ fn callback_struct_has_the_header_layout() {
     use std::mem::{align_of, offset_of, size_of};
     type Ours = fmi2_export::ffi::fmi2CallbackFunctions;
     type Header = fmi_sys::fmi2::fmi2CallbackFunctions;
-    assert_eq!((size_of::<Ours>(), align_of::<Ours>()), (size_of::<Header>(), align_of::<Header>()));
+    assert_eq!(
+        (size_of::<Ours>(), align_of::<Ours>()),
+        (size_of::<Header>(), align_of::<Header>())
+    );
     assert_eq!(offset_of!(Ours, logger), offset_of!(Header, logger));
-    assert_eq!(offset_of!(Ours, allocateMemory), offset_of!(Header, allocateMemory));
+    assert_eq!(
+        offset_of!(Ours, allocateMemory),
+        offset_of!(Header, allocateMemory)
+    );
     assert_eq!(offset_of!(Ours, freeMemory), offset_of!(Header, freeMemory));
     assert_eq!(offset_of!(Ours, stepFinished), offset_of!(Header, stepFinished));
-    assert_eq!(offset_of!(Ours, componentEnvironment), offset_of!(Header, componentEnvironment));
-    use fmi_sys::fmi2 as h;
+    assert_eq!(
+        offset_of!(Ours, componentEnvironment),
+        offset_of!(Header, componentEnvironment)
+    );
     use fmi2_export::ffi as o;
+    use fmi_sys::fmi2 as h;
     // Same types, or this does not compile.
     let logger: o::fmi2CallbackLogger = None;
     let _: h::fmi2CallbackLogger = logger;
-    let _: (h::fmi2Component, h::fmi2FMUstate, h::fmi2String, h::fmi2Real, h::fmi2Integer, h::fmi2Byte) =
-        (std::ptr::null_mut() as o::fmi2Component, std::ptr::null_mut() as o::fmi2FMUstate, std::ptr::null() as o::fmi2String, 0.0 as o::fmi2Real, 0 as o::fmi2Integer, 0 as o::fmi2Byte);
-    let ours = [o::fmi2Status_fmi2OK, o::fmi2Status_fmi2Warning, o::fmi2Status_fmi2Discard, o::fmi2Status_fmi2Error];
-    let header = [h::fmi2Status_fmi2OK, h::fmi2Status_fmi2Warning, h::fmi2Status_fmi2Discard, h::fmi2Status_fmi2Error];
+    let _: (
+        h::fmi2Component,
+        h::fmi2FMUstate,
+        h::fmi2String,
+        h::fmi2Real,
+        h::fmi2Integer,
+        h::fmi2Byte,
+    ) = (
+        std::ptr::null_mut() as o::fmi2Component,
+        std::ptr::null_mut() as o::fmi2FMUstate,
+        std::ptr::null() as o::fmi2String,
+        0.0 as o::fmi2Real,
+        0 as o::fmi2Integer,
+        0 as o::fmi2Byte,
+    );
+    let ours = [
+        o::fmi2Status_fmi2OK,
+        o::fmi2Status_fmi2Warning,
+        o::fmi2Status_fmi2Discard,
+        o::fmi2Status_fmi2Error,
+    ];
+    let header = [
+        h::fmi2Status_fmi2OK,
+        h::fmi2Status_fmi2Warning,
+        h::fmi2Status_fmi2Discard,
+        h::fmi2Status_fmi2Error,
+    ];
     assert_eq!(ours, header);
-    assert_eq!((o::fmi2Status_fmi2Fatal, o::fmi2Status_fmi2Pending), (h::fmi2Status_fmi2Fatal, h::fmi2Status_fmi2Pending));
-    assert_eq!((o::fmi2Type_fmi2ModelExchange, o::fmi2Type_fmi2CoSimulation), (h::fmi2Type_fmi2ModelExchange, h::fmi2Type_fmi2CoSimulation));
-    let kinds = [o::fmi2StatusKind_fmi2DoStepStatus, o::fmi2StatusKind_fmi2PendingStatus, o::fmi2StatusKind_fmi2LastSuccessfulTime, o::fmi2StatusKind_fmi2Terminated];
-    let header_kinds = [h::fmi2StatusKind_fmi2DoStepStatus, h::fmi2StatusKind_fmi2PendingStatus, h::fmi2StatusKind_fmi2LastSuccessfulTime, h::fmi2StatusKind_fmi2Terminated];
+    assert_eq!(
+        (o::fmi2Status_fmi2Fatal, o::fmi2Status_fmi2Pending),
+        (h::fmi2Status_fmi2Fatal, h::fmi2Status_fmi2Pending)
+    );
+    assert_eq!(
+        (o::fmi2Type_fmi2ModelExchange, o::fmi2Type_fmi2CoSimulation),
+        (h::fmi2Type_fmi2ModelExchange, h::fmi2Type_fmi2CoSimulation)
+    );
+    let kinds = [
+        o::fmi2StatusKind_fmi2DoStepStatus,
+        o::fmi2StatusKind_fmi2PendingStatus,
+        o::fmi2StatusKind_fmi2LastSuccessfulTime,
+        o::fmi2StatusKind_fmi2Terminated,
+    ];
+    let header_kinds = [
+        h::fmi2StatusKind_fmi2DoStepStatus,
+        h::fmi2StatusKind_fmi2PendingStatus,
+        h::fmi2StatusKind_fmi2LastSuccessfulTime,
+        h::fmi2StatusKind_fmi2Terminated,
+    ];
     assert_eq!(kinds, header_kinds);
-    assert_eq!((o::fmi2True as i64, o::fmi2False as i64), (h::fmi2True as i64, h::fmi2False as i64));
+    assert_eq!(
+        (o::fmi2True as i64, o::fmi2False as i64),
+        (h::fmi2True as i64, h::fmi2False as i64)
+    );
 }
