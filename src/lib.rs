@@ -17,6 +17,7 @@ pub mod metrics;
 pub mod params;
 pub mod plant;
 pub mod sim;
+pub mod sweep;
 
 pub use controller::{Algorithm, Controller, ControllerError, ControllerOutput, ControllerParams, Reference};
 pub use params::ParamError;

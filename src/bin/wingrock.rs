@@ -14,6 +14,7 @@ use wingrock::{
     fuzzy::default_centres,
     metrics::RunMetrics,
     sim::{run_closed_loop, run_open_loop, simulate, Grid, Sample},
+    sweep::{self, Sweep},
     Aero, Algorithm, Controller, ControllerParams, Plant, PlantParams, Reference,
 };
 
@@ -43,6 +44,8 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
     },
+    /// Parameter sweep in parallel: one CSV row of SPEC §4 figures (or the failure) per case.
+    Sweep(SweepArgs),
     /// The paper's six cases with all three algorithms: prints SPEC §4's figures, writes CSVs.
     Cases {
         /// Folder for `<case>_<algorithm>.csv`.
@@ -55,6 +58,74 @@ enum Command {
         #[arg(long, default_value_t = 20.0)]
         stop: f64,
     },
+}
+
+/// Parameters are named as the FMUs name them (alpha, phi0, p0, Ad, omega_d, C, D, algorithm,
+/// k1, k2, gamma_f, gamma_c, gamma_sigma, gamma_pi, M_f, M_c, sigma_min, sigma_max, sets, kp0,
+/// ki0, K, eta, Phi, u_max, ref_amplitude, ref_omega, ref_phase), plus model_error (the plant runs
+/// model_error x the table row at alpha; the smc model keeps the row) and model_alpha (the smc
+/// model's alpha, default the plant's).
+#[derive(Args)]
+struct SweepArgs {
+    /// Grid axis, repeatable (first slowest): name=v1,v2,... or name=lo:hi:n[:log].
+    #[arg(long, allow_hyphen_values = true)]
+    grid: Vec<String>,
+    /// Random parameter, repeatable: name=lo:hi[:log] (uniform) or name=v1,v2,... (a choice).
+    #[arg(long, allow_hyphen_values = true)]
+    random: Vec<String>,
+    /// Random draws per grid point.
+    #[arg(long, default_value_t = 0)]
+    samples: usize,
+    /// Seed of the random draws.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Fixed setting for every case, repeatable: name=value.
+    #[arg(long, allow_hyphen_values = true)]
+    set: Vec<String>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+    /// Communication step (s).
+    #[arg(long, default_value_t = 1e-3)]
+    step: f64,
+    /// Stop time (s).
+    #[arg(long, default_value_t = 20.0)]
+    stop: f64,
+    /// Output CSV file ("-" for standard output); missing folders are created.
+    #[arg(long, default_value = "-")]
+    out: PathBuf,
+}
+
+fn run_sweep(args: &SweepArgs) -> Result<(), String> {
+    let err = |e: wingrock::ParamError| e.to_string();
+    let sweep = Sweep {
+        fixed: args.set.iter().map(|s| sweep::parse_setting(s)).collect::<Result<_, _>>().map_err(err)?,
+        grid: args.grid.iter().map(|s| sweep::Axis::parse(s)).collect::<Result<_, _>>().map_err(err)?,
+        random: args.random.iter().map(|s| sweep::RandomAxis::parse(s)).collect::<Result<_, _>>().map_err(err)?,
+        samples: args.samples,
+        seed: args.seed,
+    };
+    let grid = Grid { step: args.step, stop: args.stop };
+    grid.validate().map_err(err)?;
+    let cases = sweep.cases().map_err(err)?;
+    let bar = indicatif::ProgressBar::new(cases.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, {eta} left")
+            .expect("valid template"),
+    );
+    let start = Instant::now();
+    let outcomes = sweep::run(&cases, grid, args.jobs, || bar.inc(1))?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let threads = if args.jobs == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { args.jobs };
+    let ok = outcomes.iter().filter(|o| o.result.is_ok()).count();
+    eprintln!(
+        "sweep: {} cases in {seconds:.2} s on {threads} threads ({:.1} cases/s); {ok} ran to the end, {} stopped",
+        cases.len(),
+        cases.len() as f64 / seconds,
+        cases.len() - ok
+    );
+    write_csv(&args.out, &sweep::csv_header(&sweep.columns()), outcomes.iter().map(sweep::Outcome::csv_row))
+        .map_err(|e| format!("{}: {e}", args.out.display()))
 }
 
 #[derive(Args)]
@@ -377,6 +448,7 @@ fn run(cli: Cli) -> Result<(), String> {
             finish(&run.out, "t,phi,p,f", rows, result)
         }
         Command::Cases { out_dir, step, stop } => run_cases(&out_dir, Grid { step, stop }),
+        Command::Sweep(args) => run_sweep(&args),
     }
 }
 
