@@ -14,7 +14,8 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { rtol: 1e-11, atol: 1e-12, max_substeps: 2_000_000 }
+        // ~0.1 s of work at most: a master is never kept waiting for seconds by one step.
+        Self { rtol: 1e-11, atol: 1e-12, max_substeps: 100_000 }
     }
 }
 

@@ -2,6 +2,11 @@
 //! panics: a panic never crosses the C boundary; it is logged, the instance becomes Fatal and
 //! fmi2Fatal (or NULL from [`instantiate`]) is returned. A NULL component gives fmi2Error.
 //!
+//! Log messages are delivered after the instance call has returned, with no reference to the
+//! instance alive. A logger may then call back into the same instance: gets and status queries
+//! are served, any other function is refused with fmi2Error, and fmi2FreeInstance is deferred
+//! until the outermost call returns (so it never frees an instance still in use).
+//!
 //! # Safety
 //! All functions are `unsafe`: pointers must be what the FMI 2.0 standard says they are
 //! (a component from [`instantiate`] of the same `M`, arrays of the stated length, ...).
@@ -14,9 +19,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::ffi::*;
 
 use crate::instance::Instance;
-use crate::logging::{emit, Category};
+use crate::logging::{emit, emit_text, Category};
 use crate::model::{validate_table, Model};
-use crate::state::{self, StateBox};
 use crate::uri::file_uri_to_path;
 use crate::Status;
 
@@ -29,23 +33,93 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
         .unwrap_or("(non-string payload)")
 }
 
-/// Run `f` on the instance behind `c`, catching panics.
+/// Functions a logger may call on the instance whose message it is handling (reads only).
+const REENTRANT_OK: &[&str] = &[
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Run `f` on the instance behind `c`, catching panics, then deliver the queued log messages
+/// (and carry out an fmi2FreeInstance the logger asked for). A call made from the logger during
+/// that delivery is refused unless it is in [`REENTRANT_OK`].
 unsafe fn with<M: Model>(
     c: fmi2Component,
-    func: &str,
+    func: &'static str,
     f: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     let p = c as *mut Instance<M>;
     if p.is_null() || !(*p).magic_ok() {
         return ERROR;
     }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *p))) {
-        Ok(s) => s as fmi2Status,
-        Err(payload) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| (*p).mark_fatal(func, panic_text(&*payload))));
-            Status::Fatal as fmi2Status
+    let outer = (*p).calls.delivering;
+    let status = match outer {
+        Some(o) if !REENTRANT_OK.contains(&func) => (*p).error(
+            func,
+            format_args!(
+                "refused: called from the logger during {o} on the same instance (only gets and status \
+                 queries may be called from there)"
+            ),
+        ) as fmi2Status,
+        _ => match catch_unwind(AssertUnwindSafe(|| f(&mut *p))) {
+            Ok(s) => s as fmi2Status,
+            Err(payload) => {
+                let _ = catch_unwind(AssertUnwindSafe(|| (*p).mark_fatal(func, panic_text(&*payload))));
+                Status::Fatal as fmi2Status
+            }
+        },
+    };
+    if outer.is_none() {
+        finish_outer(p, func);
+    } else {
+        deliver(p); // the messages of this nested call, still inside the outer delivery
+    }
+    status
+}
+
+/// After the outermost call `func`: deliver its messages, then carry out an fmi2FreeInstance the
+/// logger asked for. False if the instance was freed.
+unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
+    (*p).calls.delivering = Some(func);
+    deliver(p);
+    (*p).calls.delivering = None;
+    if (*p).calls.free_pending {
+        drop_instance(p);
+        return false;
+    }
+    true
+}
+
+/// Hand the queued messages to the logger. No reference to the instance is alive while the
+/// logger runs; once it has asked for the instance to be freed, nothing more is delivered.
+unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
+    loop {
+        let batch = (*p).logger().take_queued();
+        if batch.is_empty() {
+            return;
+        }
+        let (callback, env) = (*p).logger().callback();
+        let name = (*p).instance_name().to_owned();
+        for m in batch {
+            if (*p).calls.free_pending {
+                return;
+            }
+            emit_text(callback, env, &name, m.status, m.category, &m.text);
         }
     }
+}
+
+unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        (*p).clear_magic();
+        drop(Box::from_raw(p));
+    }));
 }
 
 unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
@@ -150,21 +224,28 @@ pub unsafe fn instantiate<M: Model>(
                 format_args!("fmi2Instantiate: resources unavailable: {e}"),
             );
         }
-        Box::into_raw(Box::new(inst)) as fmi2Component
+        let p = Box::into_raw(Box::new(inst));
+        if finish_outer(p, "fmi2Instantiate") {
+            p as fmi2Component
+        } else {
+            std::ptr::null_mut()
+        }
     }));
     r.unwrap_or_else(|p| fail(&format!("panic: {}", panic_text(&*p))))
 }
 
-/// `fmi2FreeInstance` (NULL is ignored).
+/// `fmi2FreeInstance` (NULL is ignored): frees the instance and the FMU states the master still
+/// holds. Called from the logger, it is carried out when the outermost call returns.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     let p = c as *mut Instance<M>;
     if p.is_null() || !(*p).magic_ok() {
         return;
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        (*p).clear_magic();
-        drop(Box::from_raw(p));
-    }));
+    if (*p).calls.delivering.is_some() {
+        (*p).calls.free_pending = true;
+    } else {
+        drop_instance(p);
+    }
 }
 
 /// `fmi2SetDebugLogging`.
@@ -292,78 +373,31 @@ pub unsafe fn set_string<M: Model>(
     })
 }
 
-/// `fmi2GetFMUstate`: a new boxed snapshot, or overwrite `*state` in place when non-NULL.
+/// `fmi2GetFMUstate`: a new state, or overwrite `*state` in place when it is one of this instance's.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    with::<M>(c, F, |inst| {
-        if let Err(s) = inst.fmu_state_op(F) {
-            return s;
-        }
-        let Some(slot) = state.as_mut() else {
-            return null(inst, F, "FMUstate");
-        };
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(StateBox::new(inst.snapshot()))) as fmi2FMUstate;
-        } else {
-            let b = &mut *(*slot as *mut StateBox<M>);
-            if !b.is_valid() {
-                return inst.error(F, format_args!("*FMUstate is not an FMU state of this model"));
-            }
-            inst.snapshot_into(&mut b.snap);
-        }
-        Status::Ok
+    with::<M>(c, F, |inst| match state.as_mut() {
+        Some(slot) => inst.get_fmu_state(slot),
+        None => null(inst, F, "FMUstate"),
     })
-}
-
-unsafe fn state_ref<'a, M: Model>(
-    inst: &Instance<M>,
-    func: &str,
-    state: fmi2FMUstate,
-) -> Result<&'a StateBox<M>, Status> {
-    let Some(b) = (state as *const StateBox<M>).as_ref() else {
-        return Err(null(inst, func, "FMUstate"));
-    };
-    if !b.is_valid() {
-        return Err(inst.error(func, format_args!("FMUstate is not an FMU state of this model")));
-    }
-    Ok(b)
 }
 
 /// `fmi2SetFMUstate`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
     with::<M>(c, F, |inst| {
-        if let Err(s) = inst.fmu_state_op(F) {
-            return s;
+        if state.is_null() {
+            return null(inst, F, "FMUstate");
         }
-        match state_ref(inst, F, state) {
-            Ok(b) => {
-                inst.restore(&b.snap);
-                Status::Ok
-            }
-            Err(s) => s,
-        }
+        inst.set_fmu_state(state)
     })
 }
 
 /// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL (NULL is ignored; allowed in any state).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
-    with::<M>(c, F, |inst| {
-        let Some(slot) = state.as_mut() else {
-            return Status::Ok;
-        };
-        if slot.is_null() {
-            return Status::Ok;
-        }
-        let p = *slot as *mut StateBox<M>;
-        if !(*p).is_valid() {
-            return inst.error(F, format_args!("*FMUstate is not an FMU state of this model"));
-        }
-        (*p).invalidate();
-        drop(Box::from_raw(p));
-        *slot = std::ptr::null_mut();
-        Status::Ok
+    with::<M>(c, "fmi2FreeFMUstate", |inst| match state.as_mut() {
+        Some(slot) => inst.free_fmu_state(slot),
+        None => Status::Ok,
     })
 }
 
@@ -375,22 +409,15 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     with::<M>(c, F, |inst| {
-        if let Err(s) = inst.fmu_state_op(F) {
-            return s;
-        }
-        let b = match state_ref(inst, F, state) {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
         let Some(size) = size.as_mut() else {
             return null(inst, F, "size");
         };
-        match state::serialized_size(&b.snap) {
+        match inst.serialized_fmu_state_size(state) {
             Ok(n) => {
                 *size = n;
                 Status::Ok
             }
-            Err(e) => inst.error(F, format_args!("{e}")),
+            Err(s) => s,
         }
     })
 }
@@ -402,34 +429,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     buf: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
-    with::<M>(c, F, |inst| {
-        if let Err(s) = inst.fmu_state_op(F) {
-            return s;
-        }
-        let b = match state_ref(inst, F, state) {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        let bytes = match state::serialize(&b.snap) {
-            Ok(v) => v,
-            Err(e) => return inst.error(F, format_args!("{e}")),
-        };
-        if size < bytes.len() {
-            return inst.error(
-                F,
-                format_args!("buffer of {size} bytes is too small, {} needed", bytes.len()),
-            );
-        }
-        let Some(out) = slice_mut(buf as *mut u8, size) else {
-            return null(inst, F, "serializedState");
-        };
-        out[..bytes.len()].copy_from_slice(&bytes);
-        Status::Ok
+    with::<M>(c, "fmi2SerializeFMUstate", |inst| {
+        inst.serialize_fmu_state(state, slice_mut(buf as *mut u8, size))
     })
 }
 
-/// `fmi2DeSerializeFMUstate`: always allocates a new state into `*state`.
+/// `fmi2DeSerializeFMUstate`: a checked state into `*state`, new or reusing the state there.
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
     buf: *const fmi2Byte,
@@ -438,22 +443,13 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 ) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
     with::<M>(c, F, |inst| {
-        if let Err(s) = inst.fmu_state_op(F) {
-            return s;
-        }
         let Some(bytes) = slice(buf as *const u8, size) else {
             return null(inst, F, "serializedState");
         };
         let Some(slot) = state.as_mut() else {
             return null(inst, F, "FMUstate");
         };
-        match state::deserialize::<M>(bytes) {
-            Ok(snap) => {
-                *slot = Box::into_raw(Box::new(StateBox::new(snap))) as fmi2FMUstate;
-                Status::Ok
-            }
-            Err(e) => inst.error(F, format_args!("{e}")),
-        }
+        inst.de_serialize_fmu_state(bytes, slot)
     })
 }
 

@@ -4,11 +4,11 @@ use std::ffi::{CStr, CString};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
 use crate::model::Model;
-use crate::state::Snapshot;
+use crate::state::{self, Registry, Snapshot};
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
 use crate::Status;
 
@@ -88,6 +88,19 @@ pub struct Instance<M: Model> {
     model: M,
     resource_dir: Option<PathBuf>,
     index: Index,
+    /// The FMU states handed out to the master; freed with the instance.
+    states: Registry<M>,
+    /// Re-entrancy bookkeeping of the ABI layer.
+    pub(crate) calls: Calls,
+}
+
+/// What the ABI layer knows about the FMI call in progress on an instance.
+#[derive(Default)]
+pub(crate) struct Calls {
+    /// The outermost call whose queued log messages are being delivered, if any.
+    pub(crate) delivering: Option<&'static str>,
+    /// fmi2FreeInstance was called from the logger: free when the outermost call returns.
+    pub(crate) free_pending: bool,
 }
 
 /// Relative + absolute tolerance for comparing communication points.
@@ -128,6 +141,8 @@ impl<M: Model> Instance<M> {
             model: M::default(),
             resource_dir,
             index: Index::new::<M>(),
+            states: Registry::default(),
+            calls: Calls::default(),
         }
     }
 
@@ -615,9 +630,19 @@ impl<M: Model> Instance<M> {
                 ),
             );
         }
+        let end = tc + h;
+        if !(end.is_finite() && end > tc) {
+            return self.error(
+                F,
+                format_args!(
+                    "the clock cannot advance from t={tc} by h={h} (t+h = {end}: below the resolution of t, or \
+                     overflow)"
+                ),
+            );
+        }
         if let Some(stop) = self.stop_time {
-            if tc + h > stop + time_tol(stop) {
-                return self.error(F, format_args!("step to {} would pass stopTime {stop}", tc + h));
+            if end > stop + time_tol(stop) {
+                return self.error(F, format_args!("step to {end} would pass stopTime {stop}"));
             }
         }
         self.trace(format_args!("{F}: t={tc}, h={h}"));
@@ -625,7 +650,7 @@ impl<M: Model> Instance<M> {
             Ok(()) => {
                 // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new
                 // inputs first, so computing them here would be wasted work.
-                self.time = tc + h;
+                self.time = end;
                 self.stale = true;
                 Status::Ok
             }
@@ -790,18 +815,148 @@ impl<M: Model> Instance<M> {
         snap.stale = self.stale;
     }
 
-    /// Restore a snapshot taken from an instance of the same model.
-    pub fn restore(&mut self, snap: &Snapshot<M>) {
-        self.model.clone_from(&snap.model);
+    /// Restore `snap` after [`Snapshot::validate`]; a refused snapshot leaves the instance as it
+    /// was. Outputs are recomputed before they are read.
+    pub fn restore(&mut self, mut snap: Snapshot<M>) -> Result<(), String> {
+        snap.validate()?;
+        self.model = snap.model;
         self.time = snap.time;
         self.start_time = snap.start_time;
         self.stop_time = snap.stop_time;
         self.tolerance = snap.tolerance;
         self.state = snap.state;
-        self.stale = snap.stale;
+        self.stale = true;
         self.event(format_args!(
             "FMU state restored (t={}, {:?})",
             self.time, self.state
         ));
+        Ok(())
+    }
+
+    /// Number of FMU states handed out and not yet freed.
+    pub fn fmu_states(&self) -> usize {
+        self.states.len()
+    }
+
+    fn not_ours(&self, func: &str, handle: fmi2FMUstate) -> Status {
+        self.error(
+            func,
+            format_args!(
+                "FMUstate {handle:?} is not an FMU state of this instance (freed, of another instance or \
+                 model, or never handed out); not used"
+            ),
+        )
+    }
+
+    fn registered(&self, func: &str, handle: fmi2FMUstate) -> Result<&Snapshot<M>, Status> {
+        self.states.get(handle).ok_or_else(|| self.not_ours(func, handle))
+    }
+
+    /// `fmi2GetFMUstate`: a new state into a NULL `*slot`, else overwrite the registered state
+    /// there in place (FMI 2.0 lets the master pass an existing state to reuse).
+    pub fn get_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Status {
+        const F: &str = "fmi2GetFMUstate";
+        if let Err(s) = self.fmu_state_op(F) {
+            return s;
+        }
+        if slot.is_null() {
+            let snap = self.snapshot();
+            *slot = self.states.insert(snap);
+            return Status::Ok;
+        }
+        // Moved out for the call, so the snapshot can borrow the rest of the instance.
+        let mut states = std::mem::take(&mut self.states);
+        let r = match states.get_mut(*slot) {
+            Some(existing) => {
+                self.snapshot_into(existing);
+                Status::Ok
+            }
+            None => self.not_ours(F, *slot),
+        };
+        self.states = states;
+        r
+    }
+
+    /// `fmi2SetFMUstate`: only a state of this instance, checked again before it is restored.
+    pub fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Status {
+        const F: &str = "fmi2SetFMUstate";
+        if let Err(s) = self.fmu_state_op(F) {
+            return s;
+        }
+        let snap = match self.registered(F, handle) {
+            Ok(s) => s.clone(),
+            Err(s) => return s,
+        };
+        match self.restore(snap) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.error(F, format_args!("FMU state refused, instance unchanged: {e}")),
+        }
+    }
+
+    /// `fmi2FreeFMUstate`: frees `*slot` and sets it to NULL (NULL is ignored; allowed in any state).
+    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Status {
+        if slot.is_null() {
+            return Status::Ok;
+        }
+        if !self.states.remove(*slot) {
+            return self.not_ours("fmi2FreeFMUstate", *slot);
+        }
+        *slot = std::ptr::null_mut();
+        Status::Ok
+    }
+
+    /// `fmi2SerializedFMUstateSize`.
+    pub fn serialized_fmu_state_size(&self, handle: fmi2FMUstate) -> Result<usize, Status> {
+        const F: &str = "fmi2SerializedFMUstateSize";
+        self.fmu_state_op(F)?;
+        state::serialized_size(self.registered(F, handle)?).map_err(|e| self.error(F, format_args!("{e}")))
+    }
+
+    /// `fmi2SerializeFMUstate` into `buf` (`None` = the master passed NULL).
+    pub fn serialize_fmu_state(&self, handle: fmi2FMUstate, buf: Option<&mut [u8]>) -> Status {
+        const F: &str = "fmi2SerializeFMUstate";
+        done((|| {
+            self.fmu_state_op(F)?;
+            let bytes = state::serialize(self.registered(F, handle)?)
+                .map_err(|e| self.error(F, format_args!("{e}")))?;
+            let Some(out) = buf else {
+                return Err(self.error(F, format_args!("argument 'serializedState' is NULL")));
+            };
+            if out.len() < bytes.len() {
+                return Err(self.error(
+                    F,
+                    format_args!(
+                        "buffer of {} bytes is too small, {} needed",
+                        out.len(),
+                        bytes.len()
+                    ),
+                ));
+            }
+            out[..bytes.len()].copy_from_slice(&bytes);
+            Ok(())
+        })())
+    }
+
+    /// `fmi2DeSerializeFMUstate`: a checked state into `*slot`, new or reusing the state there.
+    pub fn de_serialize_fmu_state(&mut self, bytes: &[u8], slot: &mut fmi2FMUstate) -> Status {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        if let Err(s) = self.fmu_state_op(F) {
+            return s;
+        }
+        let snap = match state::deserialize::<M>(bytes) {
+            Ok(snap) => snap,
+            Err(e) => return self.error(F, format_args!("{e}")),
+        };
+        if slot.is_null() {
+            *slot = self.states.insert(snap);
+            return Status::Ok;
+        }
+        match self.states.get_mut(*slot) {
+            Some(existing) => {
+                *existing = snap;
+                Status::Ok
+            }
+            None => self.not_ours(F, *slot),
+        }
     }
 }

@@ -1,5 +1,10 @@
 //! Forwarding messages to the importer's `fmi2CallbackLogger`, filtered by log category.
+//!
+//! Messages are queued while an FMI call runs and delivered by the ABI layer after the call has
+//! finished with the instance ([`Logger::take_queued`]), so a logger that calls back into the
+//! instance never finds it in the middle of an operation.
 
+use std::cell::RefCell;
 use std::ffi::{CStr, CString};
 use std::fmt;
 
@@ -81,12 +86,21 @@ impl Category {
     }
 }
 
-/// Logger callback, its environment, the instance name and the category switches.
+/// A formatted message waiting for delivery.
+pub struct Message {
+    pub status: Status,
+    pub category: Category,
+    pub text: CString,
+}
+
+/// Logger callback, its environment, the instance name, the category switches and the queue of
+/// messages not yet delivered.
 pub struct Logger {
     callback: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: [bool; N],
+    queued: RefCell<Vec<Message>>,
 }
 
 // SAFETY: the callback and environment belong to the importer, which must call the instance
@@ -106,7 +120,18 @@ impl Logger {
             env,
             instance_name,
             enabled: [logging_on; N],
+            queued: RefCell::new(Vec::new()),
         }
+    }
+
+    /// The callback and its environment.
+    pub fn callback(&self) -> (fmi2CallbackLogger, fmi2ComponentEnvironment) {
+        (self.callback, self.env)
+    }
+
+    /// The messages queued since the last call, oldest first.
+    pub fn take_queued(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.queued.borrow_mut())
     }
 
     /// The instance name given at fmi2Instantiate.
@@ -140,23 +165,27 @@ impl Logger {
     }
 
     /// Log in an explicit category. Error and fatal messages are always forwarded; others only
-    /// when their category (or logAll) is enabled. Formats (allocates) only when forwarding.
+    /// when their category (or logAll) is enabled. Formats (allocates) only when forwarding; the
+    /// message is queued for delivery after the current call.
     pub fn log_in(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         let always = matches!(status, Status::Error | Status::Fatal);
         if always && self.callback.is_some() || self.is_enabled(category) {
-            emit(
-                self.callback,
-                self.env,
-                &self.instance_name,
+            let text = c_text(args);
+            self.queued.borrow_mut().push(Message {
                 status,
                 category,
-                args,
-            );
+                text,
+            });
         }
     }
 }
 
-/// Call the variadic logger as `logger(env, name, status, category, "%s", message)`.
+/// `args` as a C string (interior NULs written as `\0`).
+fn c_text(args: fmt::Arguments<'_>) -> CString {
+    CString::new(fmt::format(args).replace('\0', "\\0")).unwrap_or_default()
+}
+
+/// Format `args` and call the logger at once (for messages without an instance).
 pub(crate) fn emit(
     callback: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
@@ -165,9 +194,21 @@ pub(crate) fn emit(
     category: Category,
     args: fmt::Arguments<'_>,
 ) {
+    if callback.is_some() {
+        emit_text(callback, env, instance_name, status, category, &c_text(args));
+    }
+}
+
+/// Call the variadic logger as `logger(env, name, status, category, "%s", text)`.
+pub(crate) fn emit_text(
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance_name: &CStr,
+    status: Status,
+    category: Category,
+    text: &CStr,
+) {
     let Some(cb) = callback else { return };
-    let text = fmt::format(args).replace('\0', "\\0");
-    let msg = CString::new(text).unwrap_or_default();
     // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
     // message is passed as a "%s" argument, never as the format.
     unsafe {
@@ -177,7 +218,7 @@ pub(crate) fn emit(
             status as u32,
             category.c_name().as_ptr(),
             c"%s".as_ptr(),
-            msg.as_ptr(),
+            text.as_ptr(),
         );
     }
 }

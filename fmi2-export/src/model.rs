@@ -36,6 +36,17 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// [`Model::set_input_derivative`]). `Err(message)` refuses the step. Must not allocate.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
 
+    /// Check a model value restored from an FMU state (fmi2SetFMUstate, fmi2DeSerializeFMUstate)
+    /// with the rules of initialization and simulation: shapes the variable getters rely on,
+    /// finite states within their limits, consistency with the parameters. `initialized` tells
+    /// whether the state was taken after fmi2ExitInitializationMode. The model may also rebuild
+    /// data derived from the rest (caches, scratch) instead of trusting it. The layer checks
+    /// afterwards that inputs and parameters are finite and enumeration values among the items,
+    /// and recomputes the outputs before they are read. `Err(message)` refuses the state.
+    fn restored(&mut self, _initialized: bool) -> Result<(), String> {
+        Ok(())
+    }
+
     /// `canInterpolateInputs`: the model extrapolates Real inputs linearly over a step from the
     /// first derivatives a master passes with `fmi2SetRealInputDerivatives`.
     const CAN_INTERPOLATE_INPUTS: bool = false;

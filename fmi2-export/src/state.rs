@@ -1,14 +1,19 @@
-//! FMU states: in-memory snapshots and their self-checking serialized form.
+//! FMU states: in-memory snapshots, the per-instance registry of the states handed out, and their
+//! self-checking serialized form.
 //!
 //! Serialized layout (little endian):
 //! `b"FMI2EXP\0"` | format version `u32` | GUID length `u32` | GUID bytes |
 //! payload length `u64` | bincode payload of [`Snapshot`] | CRC-32 of all preceding bytes `u32`.
+
+use std::collections::HashSet;
+use std::ffi::c_void;
 
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 
 use crate::instance::MachineState;
 use crate::model::Model;
+use crate::variables::{Access, Causality};
 
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
@@ -27,31 +32,139 @@ pub struct Snapshot<M> {
     pub stale: bool,
 }
 
-const BOX_MAGIC: u64 = 0x464d_4932_5354_4154; // "FMI2STAT"
-
-/// What an `fmi2FMUstate` points to: a tagged snapshot.
-pub(crate) struct StateBox<M> {
-    magic: u64,
-    guid: &'static str,
-    pub(crate) snap: Snapshot<M>,
+impl<M: Model> Snapshot<M> {
+    /// Check a snapshot that is about to be restored with the rules the layer and the model apply
+    /// during a simulation: a restorable machine state, a finite clock inside the experiment,
+    /// finite inputs and parameters, enumeration values among their items, and the model's own
+    /// [`Model::restored`] (which may also rebuild derived data). `Err` names the first problem.
+    pub fn validate(&mut self) -> Result<(), String> {
+        if self.state == MachineState::Fatal {
+            return Err("the machine state is Fatal, which cannot be restored".into());
+        }
+        for (name, v) in [("time", self.time), ("start time", self.start_time)] {
+            if !v.is_finite() {
+                return Err(format!("{name} {v} is not finite"));
+            }
+        }
+        if self.time < self.start_time {
+            return Err(format!(
+                "time {} is before the start time {}",
+                self.time, self.start_time
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if !(stop.is_finite() && stop >= self.start_time) {
+                return Err(format!("stop time {stop} is not finite or before the start time"));
+            }
+            if self.time > stop + 1e-9 * stop.abs().max(1.0) {
+                return Err(format!("time {} is past the stop time {stop}", self.time));
+            }
+        }
+        if let Some(tol) = self.tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(format!("tolerance {tol} is not finite and > 0"));
+            }
+        }
+        let initialized = matches!(
+            self.state,
+            MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated
+        );
+        // The model first: it checks the shapes the variable getters rely on.
+        self.model.restored(initialized)?;
+        for v in M::VARIABLES
+            .iter()
+            .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
+        {
+            match v.access {
+                Access::Real { get, .. } if !get(&self.model).is_finite() => {
+                    return Err(format!(
+                        "variable '{}' = {} is not finite",
+                        v.name,
+                        get(&self.model)
+                    ));
+                }
+                Access::Enumeration { get, type_name, .. } => {
+                    let k = get(&self.model);
+                    if !M::ENUMERATIONS
+                        .iter()
+                        .any(|e| e.name == type_name && e.contains(k))
+                    {
+                        return Err(format!(
+                            "variable '{}' = {k} is not an item of '{type_name}'",
+                            v.name
+                        ));
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
 }
 
-impl<M: Model> StateBox<M> {
-    pub(crate) fn new(snap: Snapshot<M>) -> Self {
-        StateBox {
-            magic: BOX_MAGIC,
-            guid: M::GUID,
-            snap,
+/// The FMU states an instance handed out, owned by the instance: a pointer the master passes back
+/// is used only if it is one of these, so freed, foreign or made-up pointers are never
+/// dereferenced, and dropping the registry (fmi2FreeInstance) frees what the master still holds.
+pub(crate) struct Registry<M> {
+    live: HashSet<usize>,
+    _model: std::marker::PhantomData<fn() -> M>,
+}
+
+impl<M> Default for Registry<M> {
+    fn default() -> Self {
+        Registry {
+            live: HashSet::new(),
+            _model: std::marker::PhantomData,
         }
     }
+}
 
-    /// Best-effort check that a pointer handed back by the importer is one of ours.
-    pub(crate) fn is_valid(&self) -> bool {
-        self.magic == BOX_MAGIC && self.guid == M::GUID
+impl<M> Registry<M> {
+    /// Take ownership of `snap` and return its handle.
+    pub(crate) fn insert(&mut self, snap: Snapshot<M>) -> *mut c_void {
+        let p = Box::into_raw(Box::new(snap));
+        self.live.insert(p as usize);
+        p as *mut c_void
     }
 
-    pub(crate) fn invalidate(&mut self) {
-        self.magic = 0;
+    /// The snapshot behind `handle`, if this registry handed it out and it was not freed.
+    pub(crate) fn get(&self, handle: *mut c_void) -> Option<&Snapshot<M>> {
+        // SAFETY: every member is a live `Box<Snapshot<M>>` owned by this registry.
+        self.live
+            .contains(&(handle as usize))
+            .then(|| unsafe { &*(handle as *const Snapshot<M>) })
+    }
+
+    /// [`Registry::get`], mutably.
+    pub(crate) fn get_mut(&mut self, handle: *mut c_void) -> Option<&mut Snapshot<M>> {
+        // SAFETY: as in `get`; `&mut self` makes the borrow exclusive.
+        self.live
+            .contains(&(handle as usize))
+            .then(|| unsafe { &mut *(handle as *mut Snapshot<M>) })
+    }
+
+    /// Free the snapshot behind `handle`; false (nothing touched) if it is not a member.
+    pub(crate) fn remove(&mut self, handle: *mut c_void) -> bool {
+        if !self.live.remove(&(handle as usize)) {
+            return false;
+        }
+        // SAFETY: it was a member, so a live box from `insert`, and it is no longer reachable.
+        drop(unsafe { Box::from_raw(handle as *mut Snapshot<M>) });
+        true
+    }
+
+    /// Number of live states.
+    pub(crate) fn len(&self) -> usize {
+        self.live.len()
+    }
+}
+
+impl<M> Drop for Registry<M> {
+    fn drop(&mut self) {
+        for p in self.live.drain() {
+            // SAFETY: members are live boxes from `insert`.
+            drop(unsafe { Box::from_raw(p as *mut Snapshot<M>) });
+        }
     }
 }
 
@@ -75,19 +188,29 @@ pub fn serialized_size<M: Model>(snap: &Snapshot<M>) -> Result<usize, String> {
 
 /// Serialize `snap` into a fresh byte vector.
 pub fn serialize<M: Model>(snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    let payload = options()
+    Ok(seal::<M>(&serialize_payload(snap)?))
+}
+
+/// The bincode payload of `snap` alone (what [`seal`] wraps).
+pub fn serialize_payload<M: Model>(snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
+    options()
         .serialize(snap)
-        .map_err(|e| format!("cannot serialize FMU state: {e}"))?;
+        .map_err(|e| format!("cannot serialize FMU state: {e}"))
+}
+
+/// Wrap a payload in the header and checksum of the serialized layout (also lets a fuzzer reach
+/// the decoder and the validation with mutated payloads).
+pub fn seal<M: Model>(payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(header_len::<M>() + payload.len() + 4);
     out.extend_from_slice(STATE_MAGIC);
     out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(M::GUID.len() as u32).to_le_bytes());
     out.extend_from_slice(M::GUID.as_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&payload);
+    out.extend_from_slice(payload);
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
-    Ok(out)
+    out
 }
 
 fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
@@ -99,7 +222,8 @@ fn take<'a>(bytes: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], Stri
     Ok(head)
 }
 
-/// Parse and check a serialized FMU state: magic, version, GUID, lengths, CRC, payload.
+/// Parse and check a serialized FMU state: magic, version, GUID, lengths, CRC, payload, and the
+/// contents ([`Snapshot::validate`]).
 pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let all = bytes;
     let mut b = bytes;
@@ -139,8 +263,8 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         .reject_trailing_bytes()
         .deserialize(payload)
         .map_err(|e| format!("serialized FMU state payload is invalid: {e}"))?;
-    if snap.state == MachineState::Fatal || !snap.time.is_finite() || !snap.start_time.is_finite() {
-        return Err("serialized FMU state is inconsistent".into());
-    }
+    let mut snap = snap;
+    snap.validate()
+        .map_err(|e| format!("serialized FMU state is inconsistent: {e}"))?;
     Ok(snap)
 }

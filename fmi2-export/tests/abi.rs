@@ -615,7 +615,7 @@ fn bad_serialized_states_are_refused() {
     // a foreign state pointer is refused
     let mut junk = [0u64; 16];
     assert_eq!(f.set_state(junk.as_mut_ptr() as fmi2FMUstate), ERROR);
-    assert!(f.log.contains("not an FMU state of this model"));
+    assert!(f.log.contains("not an FMU state of this instance"));
 }
 
 #[test]
@@ -673,6 +673,9 @@ fn debug_logging_categories() {
     assert_eq!(msgs.len(), 1);
     assert_eq!((msgs[0].0, msgs[0].1.as_str()), (ERROR, "logStatusError"));
 }
+
+// Links fmi-sys' C object that defines `callback_logger_handler` (nothing else of it is used).
+extern crate fmi_sys;
 
 extern "C" {
     /// fmi-sys' genuinely variadic C logger (vsnprintf-based), forwarding to the `log` crate.

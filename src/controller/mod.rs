@@ -88,6 +88,25 @@ pub struct Controller {
     dsigma: Vec<f64>,
 }
 
+/// `(big, ratio)` with ‖v‖ = big·ratio, big = max |vᵢ|: huge entries do not overflow the ratio.
+fn scaled_norm(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let big = v.clone().fold(0.0_f64, |m, t| m.max(t.abs()));
+    if big > 0.0 {
+        (big, v.map(|t| (t / big).powi(2)).sum::<f64>().sqrt())
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// ‖θ‖; not finite if an entry is not, or if the norm overflows.
+fn theta_norm(theta: &[f64]) -> f64 {
+    if !theta.iter().all(|t| t.is_finite()) {
+        return f64::NAN;
+    }
+    let (big, ratio) = scaled_norm(theta.iter().copied());
+    big * ratio
+}
+
 fn sat(v: f64) -> f64 {
     v.clamp(-1.0, 1.0)
 }
@@ -111,6 +130,54 @@ impl Controller {
             dsigma: vec![0.0; n],
             params,
         })
+    }
+
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// A controller rebuilt from the parameters and adaptive states of `self`, which come from a
+    /// saved state and are checked as construction and the adaptive laws guarantee them: valid
+    /// parameters, vector lengths matching the sets, finite states inside the projection sets.
+    /// Derived data (the roll model, the basis, scratch) is recomputed, and the last sample is not
+    /// carried over: call [`Controller::sample`] before [`Controller::advance`].
+    pub fn rebuilt(&self) -> Result<Controller, String> {
+        let p = &self.params;
+        let f = &self.fuzzy;
+        let n = INPUTS.checked_mul(p.sets);
+        if p.sets.checked_mul(p.sets) != Some(f.theta.len()) || n != Some(f.c.len()) || n != Some(f.sigma.len()) {
+            return Err(format!(
+                "{} rule consequents, {} centres and {} widths do not fit {} sets per input",
+                f.theta.len(),
+                f.c.len(),
+                f.sigma.len(),
+                p.sets
+            ));
+        }
+        let mut c = Controller::new(p.clone()).map_err(|e| e.to_string())?;
+        let norm = theta_norm(&f.theta);
+        if !(norm.is_finite() && norm <= p.m_f * (1.0 + 1e-12)) {
+            return Err(format!("||theta|| = {norm} is not finite or above M_f = {}", p.m_f));
+        }
+        if let Some(k) = f.c.iter().position(|c| !(c.is_finite() && c.abs() <= p.m_c)) {
+            return Err(format!("centre {k} = {} is not finite or outside |c| <= M_c = {}", f.c[k], p.m_c));
+        }
+        if let Some(k) = f.sigma.iter().position(|s| !(p.sigma_min..=p.sigma_max).contains(s)) {
+            return Err(format!(
+                "width {k} = {} is outside [sigma_min, sigma_max] = [{}, {}]",
+                f.sigma[k], p.sigma_min, p.sigma_max
+            ));
+        }
+        for (name, v) in [("kp", self.kp), ("ki", self.ki), ("the integral of s", self.int_s)] {
+            if !v.is_finite() {
+                return Err(format!("{name} = {v} is not finite"));
+            }
+        }
+        c.fuzzy.theta.clone_from(&f.theta);
+        c.fuzzy.c.clone_from(&f.c);
+        c.fuzzy.sigma.clone_from(&f.sigma);
+        [c.kp, c.ki, c.int_s] = [self.kp, self.ki, self.int_s];
+        Ok(c)
     }
 
     pub fn fuzzy(&self) -> &Fuzzy {
@@ -225,7 +292,9 @@ impl Controller {
         }
     }
 
-    /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f; false (θ untouched) if the step is not finite.
+    /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f; false (θ untouched) unless every updated entry
+    /// is finite. The update is formed twice on the fly (checked, then applied) instead of in a
+    /// copy, so the step does not allocate.
     fn adapt_theta(&mut self, h: f64, g: f64) -> bool {
         let gain = h * self.params.gamma_f * g;
         if !gain.is_finite() {
@@ -233,14 +302,27 @@ impl Controller {
         }
         let m_f = self.params.m_f;
         let (theta, xi) = self.fuzzy.theta_and_xi();
+        let next = |k: usize| theta[k] + gain * xi[k];
+        if !(0..theta.len()).all(|k| next(k).is_finite()) {
+            return false;
+        }
+        let (big, ratio) = scaled_norm((0..theta.len()).map(next));
+        let norm = big * ratio;
+        // The projection factor, also when the norm itself overflows though every entry is finite.
+        let scale = if norm.is_finite() {
+            if norm > m_f {
+                m_f / norm
+            } else {
+                1.0
+            }
+        } else {
+            (m_f / ratio) / big
+        };
         for (t, x) in theta.iter_mut().zip(xi) {
             *t += gain * x;
-        }
-        // ‖θ‖ scaled by its largest entry, so huge entries do not overflow the norm.
-        let big = theta.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
-        let norm = if big > 0.0 { big * theta.iter().map(|t| (t / big).powi(2)).sum::<f64>().sqrt() } else { 0.0 };
-        if norm > m_f {
-            theta.iter_mut().for_each(|t| *t *= m_f / norm);
+            if scale != 1.0 {
+                *t *= scale;
+            }
         }
         true
     }

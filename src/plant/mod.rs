@@ -13,6 +13,12 @@ use crate::params::{finite, ParamError};
 /// |φ| or |p| beyond this is a runaway (the cubic terms escape in finite time).
 pub const RUNAWAY_LIMIT: f64 = 1e4;
 
+/// Largest accepted |ωd| (rad/s). The integrator resolves the disturbance to its tolerance with
+/// about a thousand substeps per period: at this bound a 1 ms communication step needs ~2000
+/// substeps; far above it no step finishes within the substep budget, and ωd·t loses all
+/// precision (cos of a number whose spacing exceeds 2π is noise).
+pub const OMEGA_D_MAX: f64 = 1e4;
+
 /// Plant parameters with SPEC §5's defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
@@ -38,6 +44,15 @@ impl PlantParams {
         self.aero.validate()?;
         finite("Ad", self.ad)?;
         finite("omega_d", self.omega_d)?;
+        if self.omega_d.abs() > OMEGA_D_MAX {
+            return Err(ParamError::new(
+                "omega_d",
+                format!(
+                    "|{}| rad/s exceeds {OMEGA_D_MAX:e} rad/s: the disturbance could not be resolved by the integrator",
+                    self.omega_d
+                ),
+            ));
+        }
         finite("phi0", self.phi0)?;
         finite("p0", self.p0)?;
         for (name, v) in [("phi0", self.phi0), ("p0", self.p0)] {
@@ -149,6 +164,25 @@ impl Plant {
             p: params.p0,
             h_hint: 0.0,
         })
+    }
+
+    /// Check a plant restored from a saved state against the parameters it was built from: the
+    /// same coefficients and disturbance, a finite state inside [`RUNAWAY_LIMIT`], a usable
+    /// step-size hint.
+    pub fn check_restored(&self, params: &PlantParams) -> Result<(), String> {
+        let fresh = Plant::new(params).map_err(|e| e.to_string())?;
+        if fresh.coefficients != self.coefficients || fresh.ad != self.ad || fresh.omega_d != self.omega_d {
+            return Err("the plant's coefficients or disturbance differ from its parameters".into());
+        }
+        for (name, v) in [("phi", self.phi), ("p", self.p)] {
+            if !(v.is_finite() && v.abs() <= RUNAWAY_LIMIT) {
+                return Err(format!("{name} = {v} is not finite or beyond the runaway limit {RUNAWAY_LIMIT:e}"));
+            }
+        }
+        if !(self.h_hint.is_finite() && self.h_hint >= 0.0) {
+            return Err(format!("the integrator's step-size hint {} is not finite and >= 0", self.h_hint));
+        }
+        Ok(())
     }
 
     /// f(φ, p) at the current state.

@@ -2,7 +2,11 @@
 
 use fmi2_export::{EnumerationItem, EnumerationType, Model, Variable};
 use serde::{Deserialize, Serialize};
+use wingrock::fuzzy::INPUTS;
 use wingrock::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
+
+/// Gaussian sets per input: the variable table has `c[i,j]`, `sigma[i,j]` for j = 1, 2.
+const SETS: usize = 2;
 
 /// Parameters and inputs as set by the master; the controller exists from initialization on.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -248,6 +252,32 @@ impl Model for ControllerFmu {
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
         self.sampled = false;
+        Ok(())
+    }
+
+    fn restored(&mut self, initialized: bool) -> Result<(), String> {
+        let p = &self.params;
+        if p.sets != SETS || p.c0.len() != INPUTS * SETS || p.sigma0.len() != INPUTS * SETS {
+            return Err(format!(
+                "{} sets per input with {} initial centres and {} widths; this FMU has {SETS} sets per input",
+                p.sets,
+                p.c0.len(),
+                p.sigma0.len()
+            ));
+        }
+        self.ctrl = match (&self.ctrl, initialized) {
+            (Some(c), true) if c.params() == &self.params => Some(c.rebuilt()?),
+            (Some(_), true) => return Err("the controller's parameters differ from the parameter variables".into()),
+            (None, false) => None,
+            (c, _) => {
+                return Err(format!(
+                    "the controller is {} but the state was taken {} initialization",
+                    if c.is_some() { "built" } else { "missing" },
+                    if initialized { "after" } else { "before" }
+                ))
+            }
+        };
+        self.sampled = false; // sample again from the restored inputs and states
         Ok(())
     }
 

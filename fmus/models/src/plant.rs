@@ -104,6 +104,26 @@ impl Model for PlantFmu {
         Ok(())
     }
 
+    fn restored(&mut self, initialized: bool) -> Result<(), String> {
+        match (&self.plant, initialized) {
+            (Some(plant), true) => plant.check_restored(&self.params)?,
+            (None, false) => {}
+            (plant, _) => {
+                return Err(format!(
+                    "the plant is {} but the state was taken {} initialization",
+                    if plant.is_some() { "built" } else { "missing" },
+                    if initialized { "after" } else { "before" }
+                ))
+            }
+        }
+        for (name, rate) in [("u", self.u.rate), ("d_ext", self.d_ext.rate)] {
+            if !rate.is_finite() {
+                return Err(format!("the rate of input {name} = {rate} is not finite"));
+            }
+        }
+        Ok(())
+    }
+
     fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
         let (phi, p) = (self.phi(), self.p());
         self.f = match &self.plant {

@@ -1,0 +1,718 @@
+//! Fuzz harnesses over both FMUs, shared by the cargo-fuzz targets in `fuzz/` (which include this
+//! file by path) and the corpus replay test `tests/fuzz_corpus.rs` (stable Rust, no fuzz crates).
+//!
+//! Each harness panics when an FMI guarantee is broken: a get or status query answering fmi2OK
+//! with a non-finite value, fmi2Fatal (a caught panic), a clock that does not advance on an OK
+//! step, a serialized state that does not round-trip. Memory errors (use of freed or foreign
+//! FMU states, leaks) show up under the fuzzer's sanitizer and under valgrind.
+#![allow(dead_code)]
+
+use std::cell::{Cell, RefCell};
+use std::ffi::{c_char, c_void, CString};
+use std::ptr::null_mut;
+
+use fmi2_export::ffi::*;
+use fmi2_export::{abi, state, Access, Instance, Model, Status};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+const OK: u32 = Status::Ok as u32;
+const FATAL: u32 = Status::Fatal as u32;
+
+/// Interesting Reals: defaults, limits, the values of issue 9's defects, non-finite ones.
+const REALS: [f64; 25] = [
+    0.0,
+    1.0,
+    -1.0,
+    0.5,
+    1e-3,
+    10.0,
+    25.0,
+    15.0,
+    1e300,
+    -1e300,
+    1e308,
+    1.7e308,
+    1e16,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e-300,
+    2.0,
+    60.0,
+    1e4,
+    0.05,
+    20.0,
+    5e-324,
+    1.8,
+    0.02,
+];
+
+fn real(b: u8) -> f64 {
+    REALS[b as usize % REALS.len()]
+}
+
+// ---------------------------------------------------------------------------------------------
+// Serialized states
+// ---------------------------------------------------------------------------------------------
+
+/// Byte 0 picks the model (even: plant, odd: controller); the rest is a bincode payload, sealed
+/// with a valid header and checksum so mutations reach the decoder and the validation. True if
+/// the state was accepted.
+pub fn state_blob(data: &[u8]) -> bool {
+    let Some((&which, payload)) = data.split_first() else { return false };
+    if which % 2 == 0 {
+        blob::<PlantFmu>(payload)
+    } else {
+        blob::<ControllerFmu>(payload)
+    }
+}
+
+fn blob<M: Model>(payload: &[u8]) -> bool {
+    let bytes = state::seal::<M>(payload);
+    let decoded = state::deserialize::<M>(&bytes).is_ok();
+    let f = Fmu::<M>::new();
+    let mut slot: fmi2FMUstate = null_mut();
+    let s = f.deserialize(&bytes, &mut slot);
+    assert_eq!(s == OK, decoded, "the layer and the decoder disagree: {}", f.log());
+    if s != OK {
+        assert!(slot.is_null());
+        return false;
+    }
+    // Deserializing again into the same slot reuses it.
+    let before = slot;
+    assert_eq!(f.deserialize(&bytes, &mut slot), OK);
+    assert_eq!(slot, before);
+    assert_eq!(f.set_state(slot), OK, "{}", f.log());
+    f.check_outputs();
+    // A state that was accepted serializes back to a state that decodes.
+    let again = f.serialize(slot);
+    assert!(state::deserialize::<M>(&again).is_ok());
+    for _ in 0..3 {
+        let s = f.step_from_now(1e-3);
+        assert_ne!(s, FATAL, "{}", f.log());
+        f.check_outputs();
+    }
+    assert_eq!(f.free_state(&mut slot), OK);
+    true
+}
+
+/// Seeds of [`state_blob`]: payloads of states taken at each stage of a simulation of both models.
+pub fn blob_seeds() -> Vec<Vec<u8>> {
+    fn seeds<M: Model>(tag: u8, out: &mut Vec<Vec<u8>>) {
+        let mut i = Instance::<M>::new(CString::new("seed").unwrap(), None, null_mut(), false, None);
+        let mut push = |i: &Instance<M>| {
+            let mut v = vec![tag];
+            v.extend(state::serialize_payload(&i.snapshot()).unwrap());
+            out.push(v);
+        };
+        push(&i);
+        assert_eq!(i.setup_experiment(None, 0.0, Some(20.0)), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        push(&i);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        push(&i);
+        for k in 0..50 {
+            assert_eq!(i.do_step(k as f64 * 1e-2, 1e-2), Status::Ok);
+        }
+        push(&i);
+    }
+    let mut out = Vec::new();
+    seeds::<PlantFmu>(0, &mut out);
+    seeds::<ControllerFmu>(1, &mut out);
+    out
+}
+
+// ---------------------------------------------------------------------------------------------
+// FMI call sequences
+// ---------------------------------------------------------------------------------------------
+
+/// Opcodes of [`call_sequence`]; each is followed by two argument bytes `a`, `b`.
+pub mod op {
+    /// `fmi2SetupExperiment(start = REALS[a], stop = none if b is even, else start + REALS[b])`.
+    pub const SETUP: u8 = 0;
+    pub const ENTER: u8 = 1;
+    pub const EXIT: u8 = 2;
+    /// `fmi2SetReal(VARIABLES[a], REALS[b])` (Integer/Boolean variables get `b` as an integer).
+    pub const SET: u8 = 3;
+    /// `fmi2DoStep(t, REALS[b])`, `t` = the instance's time if `a` is even, else `REALS[a]`.
+    pub const STEP: u8 = 4;
+    /// Get every variable; checks that OK values are finite.
+    pub const GET_ALL: u8 = 5;
+    /// `fmi2GetFMUstate` into slot `a % 3` (reusing it if set).
+    pub const GET_STATE: u8 = 6;
+    /// `fmi2SetFMUstate` with slot `a % 3`; with `b` odd, a freed state or a state of another
+    /// instance instead.
+    pub const SET_STATE: u8 = 7;
+    /// `fmi2FreeFMUstate` of slot `a % 3` (kept in the graveyard of freed pointers).
+    pub const FREE_STATE: u8 = 8;
+    /// Serialize slot `a % 3` into the blob buffer.
+    pub const SERIALIZE: u8 = 9;
+    /// Deserialize the blob buffer, byte `a` xor-ed with `b`, into slot `b % 3`.
+    pub const DESERIALIZE: u8 = 10;
+    pub const RESET: u8 = 11;
+    pub const TERMINATE: u8 = 12;
+    /// `fmi2SetDebugLogging(b odd, all categories)`.
+    pub const LOGGING: u8 = 13;
+    /// At the next logger message the logger calls [`super::Reentry`] `a` on the same instance.
+    pub const ARM_LOGGER: u8 = 14;
+    /// Status queries (all kinds).
+    pub const STATUS: u8 = 15;
+    /// `fmi2SetRealInputDerivatives(VARIABLES[a], order 1, REALS[b])`.
+    pub const INPUT_DERIVATIVE: u8 = 16;
+    /// Free the instance with its states outstanding and instantiate a new one.
+    pub const RENEW: u8 = 17;
+    pub const COUNT: u8 = 18;
+}
+
+/// What an armed logger does on the instance whose message it receives.
+#[derive(Clone, Copy, Debug)]
+pub enum Reentry {
+    FreeInstance,
+    DoStep,
+    GetReal,
+    SetReal,
+    GetState,
+}
+
+impl Reentry {
+    fn from(a: u8) -> Reentry {
+        [Reentry::FreeInstance, Reentry::DoStep, Reentry::GetReal, Reentry::SetReal, Reentry::GetState][a as usize % 5]
+    }
+}
+
+/// Byte 0 picks the model (even: plant, odd: controller); then triples `(opcode, a, b)` of [`op`].
+pub fn call_sequence(data: &[u8]) {
+    let Some((&which, ops)) = data.split_first() else { return };
+    if which % 2 == 0 {
+        calls::<PlantFmu>(ops)
+    } else {
+        calls::<ControllerFmu>(ops)
+    }
+}
+
+fn calls<M: Model>(ops: &[u8]) {
+    let mut f = Fmu::<M>::new();
+    let other = Fmu::<M>::new();
+    let mut foreign: fmi2FMUstate = null_mut();
+    assert_eq!(other.get_state(&mut foreign), OK);
+    let mut slots: [fmi2FMUstate; 3] = [null_mut(); 3];
+    let mut graveyard: Vec<fmi2FMUstate> = Vec::new();
+    let mut blob: Vec<u8> = Vec::new();
+    for chunk in ops.chunks_exact(3).take(200) {
+        let (code, a, b) = (chunk[0] % op::COUNT, chunk[1], chunk[2]);
+        let k = a as usize % 3;
+        let s = match code {
+            op::SETUP => {
+                let start = real(a);
+                let stop = (b % 2 == 1).then(|| start + real(b));
+                unsafe { abi::setup_experiment::<M>(f.c(), 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
+            }
+            op::ENTER => unsafe { abi::enter_initialization_mode::<M>(f.c()) },
+            op::EXIT => unsafe { abi::exit_initialization_mode::<M>(f.c()) },
+            op::SET => f.set(a, b),
+            op::STEP => {
+                let h = real(b);
+                if a % 2 == 0 {
+                    f.step_from_now(h)
+                } else {
+                    f.step(real(a), h)
+                }
+            }
+            op::GET_ALL => {
+                f.check_outputs();
+                OK
+            }
+            op::GET_STATE => f.get_state(&mut slots[k]),
+            op::SET_STATE => match b % 4 {
+                1 if !graveyard.is_empty() => f.set_state(graveyard[b as usize % graveyard.len()]),
+                3 => f.set_state(foreign),
+                _ => f.set_state(slots[k]),
+            },
+            op::FREE_STATE => {
+                let p = slots[k];
+                let s = f.free_state(&mut slots[k]);
+                if s == OK && !p.is_null() {
+                    graveyard.push(p);
+                }
+                if b % 2 == 1 && !graveyard.is_empty() {
+                    // Freeing a freed state again is refused, not a double free.
+                    let mut dead = graveyard[b as usize % graveyard.len()];
+                    assert_ne!(f.free_state(&mut dead), OK);
+                }
+                s
+            }
+            op::SERIALIZE => {
+                let mut n = 0usize;
+                let s = unsafe { abi::serialized_fmu_state_size::<M>(f.c(), slots[k], &mut n) };
+                if s == OK {
+                    blob = vec![0; n];
+                    unsafe { abi::serialize_fmu_state::<M>(f.c(), slots[k], blob.as_mut_ptr() as *mut c_char, n) }
+                } else {
+                    s
+                }
+            }
+            op::DESERIALIZE => {
+                let mut bytes = blob.clone();
+                if let Some(x) = bytes.get_mut(a as usize) {
+                    *x ^= b;
+                }
+                f.deserialize(&bytes, &mut slots[b as usize % 3])
+            }
+            op::RESET => unsafe { abi::reset::<M>(f.c()) },
+            op::TERMINATE => unsafe { abi::terminate::<M>(f.c()) },
+            op::LOGGING => unsafe { abi::set_debug_logging::<M>(f.c(), (b % 2) as i32, 0, std::ptr::null()) },
+            op::ARM_LOGGER => {
+                f.ctx.armed.set(Some(Reentry::from(a)));
+                OK
+            }
+            op::STATUS => {
+                f.check_status();
+                OK
+            }
+            op::INPUT_DERIVATIVE => {
+                let v = &M::VARIABLES[a as usize % M::VARIABLES.len()];
+                let (order, x) = (1, real(b));
+                unsafe { abi::set_real_input_derivatives::<M>(f.c(), &v.value_reference, 1, &order, &x) }
+            }
+            op::RENEW => {
+                // The states still held are freed with the instance (checked by the leak checkers).
+                slots = [null_mut(); 3];
+                graveyard.clear();
+                f = Fmu::<M>::new();
+                OK
+            }
+            _ => unreachable!(),
+        };
+        assert_ne!(s, FATAL, "opcode {code}: {}", f.log());
+        if f.freed() {
+            // The armed logger freed the instance: that took effect after the call returned.
+            slots = [null_mut(); 3];
+            graveyard.clear();
+            f = Fmu::<M>::new();
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// An instance through the C ABI with a logger that can call back into it
+// ---------------------------------------------------------------------------------------------
+
+/// The logger's environment.
+struct Ctx {
+    c: Cell<fmi2Component>,
+    armed: Cell<Option<Reentry>>,
+    freed: Cell<bool>,
+    messages: RefCell<Vec<String>>,
+    free: unsafe fn(fmi2Component),
+    reenter: unsafe fn(fmi2Component, Reentry) -> u32,
+}
+
+/// Non-variadic stand-in for the variadic logger: on x86_64 SysV (and aarch64 Linux) the first
+/// variadic pointer argument arrives exactly like a sixth fixed one.
+extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    _status: u32,
+    _category: *const c_char,
+    _fmt: *const c_char,
+    msg: *const c_char,
+) {
+    // SAFETY: `env` is the `Ctx` of a live `Fmu`; `msg` a C string from the layer.
+    unsafe {
+        let ctx = &*(env as *const Ctx);
+        let mut messages = ctx.messages.borrow_mut();
+        if messages.len() < 64 {
+            messages.push(std::ffi::CStr::from_ptr(msg).to_string_lossy().into_owned());
+        }
+        drop(messages);
+        if let Some(r) = ctx.armed.take() {
+            let c = ctx.c.get();
+            match r {
+                Reentry::FreeInstance => {
+                    (ctx.free)(c);
+                    ctx.freed.set(true);
+                }
+                _ => {
+                    let s = (ctx.reenter)(c, r);
+                    let allowed = matches!(r, Reentry::GetReal);
+                    assert!(allowed || s != OK, "re-entrant {r:?} from the logger was not refused");
+                }
+            }
+        }
+    }
+}
+
+unsafe fn reenter<M: Model>(c: fmi2Component, r: Reentry) -> u32 {
+    let vr = M::VARIABLES[0].value_reference;
+    let mut v = 0.0;
+    match r {
+        Reentry::DoStep => abi::do_step::<M>(c, 0.0, 1e-3, 0),
+        Reentry::GetReal => abi::get_real::<M>(c, &vr, 1, &mut v),
+        Reentry::SetReal => abi::set_real::<M>(c, &vr, 1, &1.0),
+        Reentry::GetState => {
+            let mut st: fmi2FMUstate = null_mut();
+            abi::get_fmu_state::<M>(c, &mut st)
+        }
+        Reentry::FreeInstance => unreachable!(),
+    }
+}
+
+/// An instance of `M` through the C ABI; frees itself on drop (unless its logger did).
+pub struct Fmu<M: Model> {
+    ctx: Box<Ctx>,
+    _m: std::marker::PhantomData<M>,
+}
+
+type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+
+impl<M: Model> Fmu<M> {
+    pub fn new() -> Self {
+        let ctx = Box::new(Ctx {
+            c: Cell::new(null_mut()),
+            armed: Cell::new(None),
+            freed: Cell::new(false),
+            messages: RefCell::new(Vec::new()),
+            free: abi::free_instance::<M>,
+            reenter: reenter::<M>,
+        });
+        // SAFETY: see `logger`.
+        let cb = fmi2CallbackFunctions {
+            logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(logger as Fixed6) }),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*ctx as *const Ctx as *mut c_void,
+        };
+        let name = CString::new("fuzz").unwrap();
+        let guid = CString::new(M::GUID).unwrap();
+        let res = CString::new("file:///nonexistent").unwrap();
+        let c = unsafe {
+            abi::instantiate::<M>(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), res.as_ptr(), &cb, 0, 0)
+        };
+        assert!(!c.is_null());
+        ctx.c.set(c);
+        Fmu { ctx, _m: std::marker::PhantomData }
+    }
+
+    /// The component, or NULL once the logger has freed it (every call then answers fmi2Error).
+    pub fn c(&self) -> fmi2Component {
+        if self.ctx.freed.get() {
+            null_mut()
+        } else {
+            self.ctx.c.get()
+        }
+    }
+
+    pub fn freed(&self) -> bool {
+        self.ctx.freed.get()
+    }
+
+    pub fn log(&self) -> String {
+        self.ctx.messages.borrow().join("\n")
+    }
+
+    fn time(&self) -> Option<f64> {
+        let mut t = f64::NAN;
+        (unsafe { abi::get_real_status::<M>(self.c(), fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) } == OK)
+            .then_some(t)
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> u32 {
+        let before = self.time();
+        let s = unsafe { abi::do_step::<M>(self.c(), t, h, 0) };
+        if s == OK && !self.freed() {
+            let (t0, t1) =
+                (before.expect("OK step in a state without a clock"), self.time().expect("clock after OK step"));
+            assert!(t1.is_finite() && t1 > t0, "OK step from {t0} by {h} left the clock at {t1}");
+        }
+        s
+    }
+
+    pub fn step_from_now(&self, h: f64) -> u32 {
+        self.step(self.time().unwrap_or(0.0), h)
+    }
+
+    fn set(&self, a: u8, b: u8) -> u32 {
+        let v = &M::VARIABLES[a as usize % M::VARIABLES.len()];
+        let vr = v.value_reference;
+        unsafe {
+            match v.access {
+                Access::Real { .. } => abi::set_real::<M>(self.c(), &vr, 1, &real(b)),
+                Access::Integer { .. } | Access::Enumeration { .. } => {
+                    abi::set_integer::<M>(self.c(), &vr, 1, &(b as i32 % 5))
+                }
+                Access::Boolean { .. } => abi::set_boolean::<M>(self.c(), &vr, 1, &((b % 2) as i32)),
+            }
+        }
+    }
+
+    /// Every variable read one by one: an OK answer is finite.
+    pub fn check_outputs(&self) {
+        for v in M::VARIABLES {
+            let vr = v.value_reference;
+            if let Access::Real { .. } = v.access {
+                let mut x = f64::NAN;
+                let s = unsafe { abi::get_real::<M>(self.c(), &vr, 1, &mut x) };
+                assert_ne!(s, FATAL, "{}", self.log());
+                assert!(s != OK || x.is_finite(), "{} = {x} with fmi2OK", v.name);
+            }
+        }
+    }
+
+    fn check_status(&self) {
+        let mut st = 0;
+        let mut b = 0;
+        for kind in 0..5 {
+            unsafe {
+                assert_ne!(abi::get_status::<M>(self.c(), kind, &mut st), FATAL);
+                assert_ne!(abi::get_boolean_status::<M>(self.c(), kind, &mut b), FATAL);
+            }
+        }
+        if let Some(t) = self.time() {
+            assert!(t.is_finite(), "LastSuccessfulTime {t} with fmi2OK");
+        }
+    }
+
+    pub fn get_state(&self, slot: &mut fmi2FMUstate) -> u32 {
+        unsafe { abi::get_fmu_state::<M>(self.c(), slot) }
+    }
+    pub fn set_state(&self, st: fmi2FMUstate) -> u32 {
+        unsafe { abi::set_fmu_state::<M>(self.c(), st) }
+    }
+    pub fn free_state(&self, slot: &mut fmi2FMUstate) -> u32 {
+        unsafe { abi::free_fmu_state::<M>(self.c(), slot) }
+    }
+    pub fn serialize(&self, st: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        assert_eq!(unsafe { abi::serialized_fmu_state_size::<M>(self.c(), st, &mut n) }, OK);
+        let mut buf = vec![0u8; n];
+        assert_eq!(unsafe { abi::serialize_fmu_state::<M>(self.c(), st, buf.as_mut_ptr() as *mut c_char, n) }, OK);
+        buf
+    }
+    pub fn deserialize(&self, bytes: &[u8], slot: &mut fmi2FMUstate) -> u32 {
+        unsafe { abi::de_serialize_fmu_state::<M>(self.c(), bytes.as_ptr() as *const c_char, bytes.len(), slot) }
+    }
+}
+
+impl<M: Model> Drop for Fmu<M> {
+    fn drop(&mut self) {
+        unsafe { abi::free_instance::<M>(self.c()) }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs that found the defects of issue 9 (and seeds), for the committed corpus
+// ---------------------------------------------------------------------------------------------
+
+/// Position of variable `name` in `M::VARIABLES`, as an argument byte of [`op::SET`].
+fn var<M: Model>(name: &str) -> u8 {
+    M::VARIABLES.iter().position(|v| v.name == name).expect("variable") as u8
+}
+
+/// Argument byte selecting `x` from [`REALS`] (bit-exact).
+fn r(x: f64) -> u8 {
+    REALS.iter().position(|v| v.to_bits() == x.to_bits()).expect("value in REALS") as u8
+}
+
+/// Opcode triples opening a simulation at `start` without stop time.
+fn start(at: f64) -> Vec<u8> {
+    vec![op::SETUP, r(at), 0, op::ENTER, 0, 0, op::EXIT, 0, 0]
+}
+
+/// `(name, input)` of [`call_sequence`] reproducing the defects of issue 9, plus a few seeds.
+pub fn call_inputs() -> Vec<(&'static str, Vec<u8>)> {
+    let plant = |ops: Vec<u8>| [vec![0], ops].concat();
+    let ctrl = |ops: Vec<u8>| [vec![1], ops].concat();
+    let steps = |n: usize, h: f64| [op::STEP, 0, r(h)].repeat(n);
+    let (gamma_f, m_f) = (var::<ControllerFmu>("gamma_f"), var::<ControllerFmu>("M_f"));
+    let (phi, p) = (var::<ControllerFmu>("phi"), var::<ControllerFmu>("p"));
+    let omega_d = var::<PlantFmu>("omega_d");
+    vec![
+        ("seed-plant-steps", plant([start(0.0), steps(20, 1e-3), vec![op::GET_ALL, 0, 0, op::STATUS, 0, 0]].concat())),
+        ("seed-controller-steps", ctrl([start(0.0), steps(20, 1e-3), vec![op::GET_ALL, 0, 0]].concat())),
+        (
+            "seed-controller-states",
+            ctrl(
+                [
+                    start(0.0),
+                    steps(3, 1e-3),
+                    vec![op::GET_STATE, 0, 0, op::SERIALIZE, 0, 0],
+                    steps(3, 1e-3),
+                    vec![op::SET_STATE, 0, 0, op::DESERIALIZE, 0, 1, op::SET_STATE, 1, 0],
+                ]
+                .concat(),
+            ),
+        ),
+        // 1: deserializing into an occupied slot leaked the state there.
+        (
+            "defect1-deserialize-reuses-slot",
+            plant(
+                [start(0.0), vec![op::GET_STATE, 0, 0, op::SERIALIZE, 0, 0], [op::DESERIALIZE, 0, 0].repeat(5)]
+                    .concat(),
+            ),
+        ),
+        // 2: states outstanding when the instance is freed.
+        (
+            "defect2-free-instance-with-states",
+            ctrl(
+                [
+                    start(0.0),
+                    vec![
+                        op::GET_STATE,
+                        0,
+                        0,
+                        op::GET_STATE,
+                        1,
+                        0,
+                        op::SERIALIZE,
+                        0,
+                        0,
+                        op::DESERIALIZE,
+                        0,
+                        2,
+                        op::RENEW,
+                        0,
+                        0,
+                    ],
+                ]
+                .concat(),
+            ),
+        ),
+        // 3: freed (double free) and foreign state pointers.
+        (
+            "defect3-freed-state",
+            plant(
+                [
+                    start(0.0),
+                    vec![op::GET_STATE, 0, 0, op::FREE_STATE, 0, 1, op::SET_STATE, 0, 1, op::FREE_STATE, 0, 1],
+                ]
+                .concat(),
+            ),
+        ),
+        ("defect3-foreign-state", ctrl([start(0.0), vec![op::SET_STATE, 0, 3]].concat())),
+        // 5: absurd gains drove theta to +inf with fmi2OK.
+        (
+            "defect5-theta-overflow",
+            ctrl(
+                [
+                    vec![op::SET, gamma_f, r(1e308), op::SET, m_f, r(1e308), op::SET, phi, r(1.0), op::SET, p, r(1.0)],
+                    start(0.0),
+                    steps(3, 0.02),
+                    vec![op::GET_ALL, 0, 0],
+                ]
+                .concat(),
+            ),
+        ),
+        // 6: the clock stopped (1e16 + 1e-3 == 1e16) or overflowed with fmi2OK.
+        ("defect6-clock-stops", plant([start(1e16), steps(3, 1e-3), vec![op::STATUS, 0, 0]].concat())),
+        (
+            "defect6-clock-overflows",
+            plant([start(1.7e308), steps(1, 1.7e308), vec![op::STEP, 5, r(1.0), op::STATUS, 0, 0]].concat()),
+        ),
+        // 7: a logger freeing the instance or stepping it during fmi2DoStep.
+        (
+            "defect7-logger-frees-in-step",
+            plant([start(0.0), vec![op::ARM_LOGGER, 0, 0], steps(1, f64::NAN), steps(2, 1e-3)].concat()),
+        ),
+        (
+            "defect7-logger-steps-in-step",
+            ctrl(
+                [
+                    start(0.0),
+                    vec![op::ARM_LOGGER, 1, 0],
+                    steps(1, -1.0),
+                    vec![op::ARM_LOGGER, 2, 0],
+                    steps(1, f64::NAN),
+                    steps(2, 1e-3),
+                ]
+                .concat(),
+            ),
+        ),
+        // 8: an unresolvable disturbance or a very long step stalled the master for seconds.
+        ("defect8-omega-d", plant([vec![op::SET, omega_d, r(1e300)], start(0.0), steps(1, 1e-3)].concat())),
+        ("defect8-long-step", plant([start(0.0), steps(1, 1e4)].concat())),
+    ]
+}
+
+/// The payload of a state of `M` taken after `n` steps of 10 ms, with the Real start values
+/// `reals` (before initialization).
+fn payload<M: Model>(reals: &[(&str, f64)], n: usize) -> Vec<u8> {
+    let mut i = Instance::<M>::new(CString::new("forge").unwrap(), None, null_mut(), false, None);
+    for (name, v) in reals {
+        let vr = M::VARIABLES.iter().find(|x| x.name == *name).expect("variable").value_reference;
+        assert_eq!(i.set_real(&[vr], &[*v]), Status::Ok, "{name}");
+    }
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    for k in 0..n {
+        assert_eq!(i.do_step(k as f64 * 1e-2, 1e-2), Status::Ok);
+    }
+    state::serialize_payload(&i.snapshot()).unwrap()
+}
+
+/// Replace the encodings of `from` in `bytes` (the last one only, or all) by `to`.
+fn patch(mut bytes: Vec<u8>, from: &[u8], to: &[u8], all: bool) -> Vec<u8> {
+    let hits: Vec<usize> = (0..=bytes.len() - from.len()).filter(|&k| bytes[k..k + from.len()] == *from).collect();
+    assert!(!hits.is_empty(), "pattern not in the payload");
+    let chosen = if all { &hits[..] } else { &hits[hits.len() - 1..] };
+    for &k in chosen {
+        bytes[k..k + to.len()].copy_from_slice(to);
+    }
+    bytes
+}
+
+fn f(x: f64) -> [u8; 8] {
+    x.to_le_bytes()
+}
+
+/// `(name, input)` of [`state_blob`]: serialized states with a valid checksum but contents a
+/// simulation can never reach (issue 9, defect 4). Every one must be refused.
+pub fn forged_blobs() -> Vec<(&'static str, Vec<u8>)> {
+    let tag = |t: u8, p: Vec<u8>| [vec![t], p].concat();
+    let phi0 = 0.123_456_789;
+    let plant = || payload::<PlantFmu>(&[("phi0", phi0)], 0);
+    let ctrl = |name: &str, v: f64| payload::<ControllerFmu>(&[(name, v)], 5);
+    let two = 2u64.to_le_bytes();
+    vec![
+        ("forged-plant-phi-nan", tag(0, patch(plant(), &f(phi0), &f(f64::NAN), false))),
+        ("forged-plant-phi-runaway", tag(0, patch(plant(), &f(phi0), &f(1e5), false))),
+        (
+            "forged-plant-omega-d-nan",
+            tag(0, patch(payload::<PlantFmu>(&[("omega_d", 9.8765)], 1), &f(9.8765), &f(f64::NAN), false)),
+        ),
+        ("forged-controller-kp-nan", tag(1, patch(ctrl("kp0", 0.314_159), &f(0.314_159), &f(f64::NAN), false))),
+        (
+            "forged-controller-sigma-min-above-max",
+            tag(1, patch(ctrl("sigma_min", 0.051_234_5), &f(0.051_234_5), &f(20.0), true)),
+        ),
+        ("forged-controller-m-f-nan", tag(1, patch(ctrl("M_f", 10.5), &f(10.5), &f(f64::NAN), true))),
+        (
+            "forged-controller-sets",
+            tag(
+                1,
+                patch(
+                    ctrl("sigma_max", 9.876_54),
+                    &[f(9.876_54), two].concat(),
+                    &[f(9.876_54), 3u64.to_le_bytes()].concat(),
+                    true,
+                ),
+            ),
+        ),
+        (
+            "forged-controller-theta-inf",
+            tag(1, {
+                // theta[1] (vr 20) after 5 steps: its last encoding in the payload is the adapted state.
+                let p = ctrl("kp0", 0.0);
+                let mut i = Instance::<ControllerFmu>::new(CString::new("t").unwrap(), None, null_mut(), false, None);
+                let snap = state::deserialize::<ControllerFmu>(&state::seal::<ControllerFmu>(&p)).unwrap();
+                assert!(i.restore(snap).is_ok());
+                let mut th = [0.0];
+                assert_eq!(i.get_real(&[20], &mut th), Status::Ok);
+                assert_ne!(th[0], 0.0);
+                patch(p, &f(th[0]), &f(f64::INFINITY), false)
+            }),
+        ),
+    ]
+}
