@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Valgrind memcheck (issue 9) of the shipped libraries driven from C, and of the logger
+# re-entrancy test: the C master's closed loop (tests/c/closed_loop.c), the FMU-state functions
+# (tests/c/fmu_state_memcheck.c) and fmi2-export's tests/hardening.rs. Fails on any memcheck
+# error or definitely lost byte. Skipped (exit 0) when valgrind is not installed.
+# usage: scripts/memcheck.sh   (honours CARGO_TARGET_DIR and CC)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! command -v valgrind >/dev/null; then
+    echo "memcheck: valgrind not installed, skipped"
+    exit 0
+fi
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+out="$target/memcheck"
+mkdir -p "$out/resources"
+vg=(valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite)
+
+echo "== memcheck: build the libraries and the C programs"
+cargo build --release -q -p wingrock-plant-fmu -p wingrock-controller-fmu
+headers=$(cargo metadata --format-version 1 | python3 -c '
+import json, os, sys
+pkg = next(p for p in json.load(sys.stdin)["packages"] if p["name"] == "fmi-sys")
+print(os.path.join(os.path.dirname(pkg["manifest_path"]), "fmi-standard2", "headers"))')
+for prog in closed_loop fmu_state_memcheck; do
+    "${CC:-cc}" -std=c99 -pedantic -Wall -Wextra -Werror -O1 -g -I "$headers" \
+        "tests/c/$prog.c" -o "$out/$prog" -ldl -lm
+done
+guid() { sed -n 's/.* guid="\([^"]*\)".*/\1/p' "modelDescription/$1.xml" | head -1; }
+plant="$target/release/libwingrock_plant_fmu.so"
+ctrl="$target/release/libwingrock_controller_fmu.so"
+res="file://$out/resources"
+
+echo "== memcheck: C master, closed loop"
+"${vg[@]}" "$out/closed_loop" "$plant" "$(guid WingRockPlant)" "$res" "$ctrl" "$(guid WingRockController)" "$res" >/dev/null
+echo "== memcheck: FMU-state functions"
+"${vg[@]}" "$out/fmu_state_memcheck" "$plant" "$(guid WingRockPlant)" "$ctrl" "$(guid WingRockController)"
+echo "== memcheck: logger re-entrancy (fmi2-export tests/hardening.rs)"
+hardening=$(cargo test --release -q -p fmi2-export --test hardening --no-run --message-format=json 2>/dev/null |
+    python3 -c '
+import json, sys
+for line in sys.stdin:
+    m = json.loads(line)
+    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "hardening" and m.get("executable"):
+        print(m["executable"])')
+"${vg[@]}" "$hardening" --test-threads=1 -q
+echo "memcheck: 0 errors, 0 bytes definitely lost"
