@@ -674,20 +674,9 @@ fn debug_logging_categories() {
     assert_eq!((msgs[0].0, msgs[0].1.as_str()), (ERROR, "logStatusError"));
 }
 
-// Links fmi-sys' C object that defines `callback_logger_handler` (nothing else of it is used).
-extern crate fmi_sys;
-
-extern "C" {
-    /// fmi-sys' genuinely variadic C logger (vsnprintf-based), forwarding to the `log` crate.
-    fn callback_logger_handler(
-        env: fmi2ComponentEnvironment,
-        name: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
-        ...
-    );
-}
+// fmi-sys' genuinely variadic C logger (vsnprintf-based, from its logger.c), forwarding to the
+// `log` crate; naming it from Rust is what links that C object into this test.
+use fmi_sys::fmi2::logger::callback_logger_handler;
 
 #[test]
 fn real_variadic_logger_gets_percent_s() {
