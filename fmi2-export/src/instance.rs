@@ -104,7 +104,7 @@ pub(crate) struct Calls {
 }
 
 /// Relative + absolute tolerance for comparing communication points.
-fn time_tol(t: f64) -> f64 {
+pub(crate) fn time_tol(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
@@ -121,7 +121,8 @@ fn type_name(t: BaseType) -> &'static str {
 }
 
 impl<M: Model> Instance<M> {
-    /// A fresh instance in state Instantiated holding `M::default()`.
+    /// A fresh instance in state Instantiated holding `M::default()`. Log messages are queued
+    /// for the ABI layer, which delivers them after each call (see [`crate::abi`]).
     pub fn new(
         instance_name: CString,
         logger: fmi2CallbackLogger,
@@ -630,13 +631,15 @@ impl<M: Model> Instance<M> {
                 ),
             );
         }
+        // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
-        if !(end.is_finite() && end > tc) {
+        if !(end.is_finite() && end > tc && end > self.time) {
             return self.error(
                 F,
                 format_args!(
-                    "the clock cannot advance from t={tc} by h={h} (t+h = {end}: below the resolution of t, or \
-                     overflow)"
+                    "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or \
+                     overflow)",
+                    self.time
                 ),
             );
         }

@@ -29,6 +29,7 @@ pub struct Snapshot<M> {
     pub stop_time: Option<f64>,
     pub tolerance: Option<f64>,
     pub state: MachineState,
+    /// Whether outputs were stale when the state was taken; a restore recomputes them anyway.
     pub stale: bool,
 }
 
@@ -56,7 +57,7 @@ impl<M: Model> Snapshot<M> {
             if !(stop.is_finite() && stop >= self.start_time) {
                 return Err(format!("stop time {stop} is not finite or before the start time"));
             }
-            if self.time > stop + 1e-9 * stop.abs().max(1.0) {
+            if self.time > stop + crate::instance::time_tol(stop) {
                 return Err(format!("time {} is past the stop time {stop}", self.time));
             }
         }

@@ -136,6 +136,16 @@ fn the_clock_never_stops_or_overflows() {
     assert!(f.log.contains("cannot advance"), "{}", f.log.dump());
     assert_eq!(f.step(1e16, 4.0), OK);
     assert_eq!(last_time(&f), 1e16 + 4.0);
+    // Found by the fuzzer: a communication point a tolerance before the instance time with a
+    // shorter step would move the clock back (or leave it where it is).
+    let b = Fmu::new(false);
+    assert_eq!(b.setup(1.0, None), OK);
+    assert_eq!(b.enter(), OK);
+    assert_eq!(b.exit(), OK);
+    assert_eq!(b.step(1.0 - 5e-10, 1e-10), ERROR, "the clock moved back");
+    assert_eq!(last_time(&b), 1.0);
+    assert_eq!(b.step(1.0 - 5e-10, 1e-9), OK);
+    assert!(last_time(&b) > 1.0);
 
     let g = Fmu::new(false);
     assert_eq!(g.setup(1.7e308, None), OK);
