@@ -1,15 +1,15 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-b56463df1628}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-303e7bb7afa0}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
     <Unit name="rad/s">
-      <BaseUnit rad="1" s="-1"/>
+      <BaseUnit s="-1" rad="1"/>
     </Unit>
     <Unit name="rad/s2">
-      <BaseUnit rad="1" s="-2"/>
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
     <Unit name="deg">
       <BaseUnit rad="1" factor="0.017453292519943295"/>

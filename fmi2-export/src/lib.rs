@@ -22,7 +22,7 @@
 //!         Variable::real("u", 1, "Input", |m: &Lag| m.u).set_real(|m, v| m.u = v).input(),
 //!         Variable::real("y", 2, "Output", |m: &Lag| m.y).output(), // depends_on(&[]) = no feedthrough
 //!     ];
-//!     const UNITS: &'static [Unit] = &[Unit::new("s", 0, 1)];
+//!     const UNITS: &'static [Unit] = &[Unit::new("s").s(1)];
 //!     const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
 //!     const DEFAULT_EXPERIMENT: DefaultExperiment =
 //!         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.1, tolerance: None };

@@ -22,6 +22,8 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     const UNITS: &'static [Unit];
     const ENUMERATIONS: &'static [EnumerationType];
     const DEFAULT_EXPERIMENT: DefaultExperiment;
+    /// `generationTool` of the model description.
+    const GENERATION_TOOL: &'static str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
 
     /// At fmi2ExitInitializationMode: validate parameters and set the initial state from them.
     /// `Err(message naming the parameter)` refuses initialization.

@@ -384,41 +384,79 @@ impl<M> Variable<M> {
     }
 }
 
-/// A unit definition (`UnitDefinitions/Unit` with its `BaseUnit`).
+/// The SI base units of an FMI 2.0 `BaseUnit`, in the order of its attributes.
+pub const BASE_UNITS: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+
+/// A unit definition (`UnitDefinitions/Unit` with its `BaseUnit`): value in SI base units =
+/// `factor` · value in this unit + `offset`. Built with const methods:
+/// `Unit::new("rad/s2").rad(1).s(-2)`, `Unit::new("deg").rad(1).factor(PI / 180.0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Unit {
     pub name: &'static str,
-    /// Exponent of the SI base unit "rad".
-    pub rad: i32,
-    /// Exponent of the SI base unit "s".
-    pub s: i32,
-    /// value in SI = factor * value in this unit.
+    /// Exponents of [`BASE_UNITS`], in that order.
+    pub exponents: [i32; 8],
     pub factor: f64,
+    pub offset: f64,
+}
+
+macro_rules! base_unit_setters {
+    ($($fn:ident = $i:literal),+) => {
+        $(
+            #[doc = concat!("With exponent `e` of the base unit ", stringify!($fn), ".")]
+            pub const fn $fn(mut self, e: i32) -> Self {
+                self.exponents[$i] = e;
+                self
+            }
+        )+
+    };
 }
 
 impl Unit {
-    /// A unit with the given exponents and factor 1.
-    pub const fn new(name: &'static str, rad: i32, s: i32) -> Self {
+    /// A dimensionless unit with factor 1 and offset 0 until the setters say otherwise.
+    pub const fn new(name: &'static str) -> Self {
         Unit {
             name,
-            rad,
-            s,
+            exponents: [0; 8],
             factor: 1.0,
+            offset: 0.0,
         }
     }
 
-    /// The attributes of its `BaseUnit` element (FMI 2.0 and SSP alike): non-zero exponents and
-    /// a factor other than 1, Reals in shortest round-trip form.
+    base_unit_setters!(
+        kg = 0,
+        m = 1,
+        s = 2,
+        ampere = 3,
+        kelvin = 4,
+        mol = 5,
+        cd = 6,
+        rad = 7
+    );
+
+    pub const fn factor(mut self, factor: f64) -> Self {
+        self.factor = factor;
+        self
+    }
+
+    pub const fn offset(mut self, offset: f64) -> Self {
+        self.offset = offset;
+        self
+    }
+
+    /// The attributes of its `BaseUnit` element (FMI 2.0 and SSP alike): non-zero exponents, a
+    /// factor other than 1 and an offset other than 0, Reals in shortest round-trip form.
     pub fn base_unit_attributes(&self) -> Vec<(&'static str, String)> {
-        let mut base = Vec::new();
-        if self.rad != 0 {
-            base.push(("rad", self.rad.to_string()));
-        }
-        if self.s != 0 {
-            base.push(("s", self.s.to_string()));
-        }
+        let mut base: Vec<_> = BASE_UNITS
+            .iter()
+            .zip(self.exponents)
+            .filter(|(_, e)| *e != 0)
+            .map(|(u, e)| (*u, e.to_string()))
+            .collect();
         if self.factor != 1.0 {
             base.push(("factor", crate::xml::format_real(self.factor)));
+        }
+        if self.offset != 0.0 {
+            base.push(("offset", crate::xml::format_real(self.offset)));
         }
         base
     }

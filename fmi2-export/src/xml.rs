@@ -79,10 +79,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         root.push(("description", M::DESCRIPTION.to_string()));
     }
     root.extend([
-        (
-            "generationTool",
-            format!("wingrock-fmu fmi2-export {}", env!("CARGO_PKG_VERSION")),
-        ),
+        ("generationTool", M::GENERATION_TOOL.to_string()),
         ("generationDateAndTime", generation_date_and_time.to_string()),
         ("variableNamingConvention", "structured".to_string()),
         ("numberOfEventIndicators", "0".to_string()),

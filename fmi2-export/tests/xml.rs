@@ -69,7 +69,10 @@ fn root_and_capabilities() {
     assert_eq!(root["modelName"], "Lag");
     assert_eq!(root["description"], "First-order lag <test> & \"quotes\"");
     assert_eq!(root["generationDateAndTime"], "2024-01-01T00:00:00Z");
-    assert!(root["generationTool"].starts_with("wingrock-fmu fmi2-export "));
+    assert!(
+        root["generationTool"].starts_with("fmi2-export "),
+        "the model did not set one: the layer's own"
+    );
     assert_eq!(root["variableNamingConvention"], "structured");
     assert_eq!(root["numberOfEventIndicators"], "0");
     let cs = &e.iter().find(|x| x.1 == "CoSimulation").unwrap().2;
@@ -302,7 +305,7 @@ macro_rules! bad_model {
             const GUID: &'static str = "{bad}";
             const DESCRIPTION: &'static str = "";
             const VARIABLES: &'static [Variable<Self>] = $vars;
-            const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s", 0, 1)];
+            const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s").s(1)];
             const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
             const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::DefaultExperiment {
                 start_time: 0.0,
@@ -431,4 +434,27 @@ fn invalid_tables_are_rejected() {
 #[ignore]
 fn print_xml() {
     print!("{}", model_description::<Lag>("2024-01-01T00:00:00Z"));
+}
+
+#[test]
+fn base_units_cover_every_fmi_exponent_factor_and_offset() {
+    use fmi2_export::Unit;
+    let celsius = Unit::new("degC").kelvin(1).offset(273.15);
+    assert_eq!(
+        celsius.base_unit_attributes(),
+        [("K", "1".to_string()), ("offset", "273.15".to_string())]
+    );
+    let all = Unit::new("x")
+        .kg(1)
+        .m(2)
+        .s(-3)
+        .ampere(-1)
+        .kelvin(4)
+        .mol(5)
+        .cd(6)
+        .rad(7)
+        .factor(0.5);
+    let names: Vec<_> = all.base_unit_attributes().into_iter().map(|(n, _)| n).collect();
+    assert_eq!(names, ["kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor"]);
+    assert!(Unit::new("1").base_unit_attributes().is_empty());
 }

@@ -103,14 +103,9 @@ impl Model for Lag {
         Variable::integer("steps", VR_STEPS, "Number of steps taken", |m: &Lag| m.steps).output(),
     ];
     const UNITS: &'static [Unit] = &[
-        Unit::new("s", 0, 1),
-        Unit::new("1/s", 0, -1),
-        Unit {
-            name: "deg",
-            rad: 1,
-            s: 0,
-            factor: std::f64::consts::PI / 180.0,
-        },
+        Unit::new("s").s(1),
+        Unit::new("1/s").s(-1),
+        Unit::new("deg").rad(1).factor(std::f64::consts::PI / 180.0),
     ];
     const ENUMERATIONS: &'static [EnumerationType] = &[EnumerationType {
         name: "Lag.Method",

@@ -241,13 +241,14 @@ impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockController";
     const MODEL_NAME: &'static str = "WingRockController";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-8fe324a5c32f}";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-f79a49744e7f}";
     const DESCRIPTION: &'static str =
         "Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)";
     const VARIABLES: &'static [Variable<Self>] = &TABLE;
     const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
     const ENUMERATIONS: &'static [EnumerationType] = &[ALGORITHM];
     const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
+    const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);

@@ -17,3 +17,6 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment =
 /// `generationDateAndTime` of the model descriptions: the date of the variable tables' current
 /// revision (fixed, so regeneration is byte-for-byte reproducible).
 pub const GENERATION_DATE: &str = "2026-12-14T00:00:00Z";
+
+/// `generationTool` of both model descriptions.
+pub const GENERATION_TOOL: &str = concat!("wingrock-fmu fmi2-export ", env!("CARGO_PKG_VERSION"));

@@ -91,13 +91,14 @@ impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-b56463df1628}";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-303e7bb7afa0}";
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
     const VARIABLES: &'static [Variable<Self>] = VARIABLES;
     const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
     const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
     const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
+    const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.plant = Some(Plant::new(&self.params).map_err(|e| e.to_string())?);
