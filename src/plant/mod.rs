@@ -1,14 +1,16 @@
 //! The wing-rock roll plant (SPEC §1): φ̇ = p, ṗ = f(φ, p) + u + d(t).
 
 mod aero;
+mod params;
 
 pub use aero::{table_coefficients, Aero, RollCoefficients, TABLE};
+pub use params::PlantParams;
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-use crate::integrate::{dopri5, IntegrationFailure, Tolerances};
-use crate::params::{finite, ParamError};
+use crate::integrate::{dopri5, IntegrationFailure, State, Tolerances};
+use crate::params::ParamError;
 
 /// |φ| or |p| beyond this is a runaway (the cubic terms escape in finite time).
 pub const RUNAWAY_LIMIT: f64 = 1e4;
@@ -18,51 +20,6 @@ pub const RUNAWAY_LIMIT: f64 = 1e4;
 /// substeps; far above it no step finishes within the substep budget, and ωd·t loses all
 /// precision (cos of a number whose spacing exceeds 2π is noise).
 pub const OMEGA_D_MAX: f64 = 1e4;
-
-/// Plant parameters with SPEC §5's defaults.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlantParams {
-    pub aero: Aero,
-    /// Disturbance amplitude Ad (rad/s²) in d(t) = Ad·cos(ωd·t) + d_ext.
-    pub ad: f64,
-    /// Disturbance frequency ωd (rad/s).
-    pub omega_d: f64,
-    /// Initial roll angle (rad).
-    pub phi0: f64,
-    /// Initial roll rate (rad/s).
-    pub p0: f64,
-}
-
-impl Default for PlantParams {
-    fn default() -> Self {
-        Self { aero: Aero::default(), ad: 1.0, omega_d: 10.0, phi0: 0.2, p0: 0.05 }
-    }
-}
-
-impl PlantParams {
-    pub fn validate(&self) -> Result<(), ParamError> {
-        self.aero.validate()?;
-        finite("Ad", self.ad)?;
-        finite("omega_d", self.omega_d)?;
-        if self.omega_d.abs() > OMEGA_D_MAX {
-            return Err(ParamError::new(
-                "omega_d",
-                format!(
-                    "|{}| rad/s exceeds {OMEGA_D_MAX:e} rad/s: the disturbance could not be resolved by the integrator",
-                    self.omega_d
-                ),
-            ));
-        }
-        finite("phi0", self.phi0)?;
-        finite("p0", self.p0)?;
-        for (name, v) in [("phi0", self.phi0), ("p0", self.p0)] {
-            if v.abs() > RUNAWAY_LIMIT {
-                return Err(ParamError::new(name, format!("|{v}| exceeds the runaway limit {RUNAWAY_LIMIT}")));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// A refused step (the state escaped, or the step was too long to integrate), with when and where.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,6 +96,9 @@ impl Input {
     }
 }
 
+/// The plant state x = (φ, p).
+pub type RollState = State<2>;
+
 /// The plant: coefficients, disturbance and state. `Copy`-cheap and serialisable.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -185,6 +145,11 @@ impl Plant {
         Ok(())
     }
 
+    /// The state x = (φ, p).
+    pub fn state(&self) -> RollState {
+        RollState::new(self.phi, self.p)
+    }
+
     /// f(φ, p) at the current state.
     pub fn f(&self) -> f64 {
         self.coefficients.f(self.phi, self.p)
@@ -198,15 +163,17 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        let rhs = |tau: f64, y: &[f64; 2]| {
-            [y[1], self.coefficients.f(y[0], y[1]) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t)]
+        // ẋ = (p, f(φ, p) + u + d(t)).
+        let rhs = |tau: f64, x: &RollState| {
+            let (phi, p) = (x[0], x[1]);
+            RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t))
         };
-        let admissible = |y: &[f64; 2]| y[0].abs() <= RUNAWAY_LIMIT && y[1].abs() <= RUNAWAY_LIMIT;
-        let mut y = [self.phi, self.p];
+        let admissible = |x: &RollState| x.amax() <= RUNAWAY_LIMIT;
+        let mut x = self.state();
         let mut h_hint = self.h_hint;
-        match dopri5(rhs, admissible, t, t + h, &mut y, &mut h_hint, Tolerances::default()) {
+        match dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default()) {
             Ok(()) => {
-                [self.phi, self.p] = y;
+                [self.phi, self.p] = [x[0], x[1]];
                 self.h_hint = h_hint;
                 Ok(())
             }
