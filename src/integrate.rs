@@ -1,7 +1,13 @@
 //! Dormand–Prince 5(4) with step-size control, for small fixed-size systems.
 //!
-//! No allocation: states are `[f64; N]` arrays. The caller owns the last accepted step size
-//! (`h_hint`) so a run continued from a saved state takes exactly the same substeps.
+//! No allocation: the state and the stages are fixed-size vectors ([`State`]). The caller owns the
+//! last accepted step size (`h_hint`) so a run continued from a saved state takes exactly the same
+//! substeps.
+
+use nalgebra::SVector;
+
+/// A state of `N` components, and each stage (a slope) of the method.
+pub type State<const N: usize> = SVector<f64, N>;
 
 /// Tolerances and safety limits of [`dopri5`].
 #[derive(Clone, Copy, Debug)]
@@ -63,16 +69,9 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-fn comb<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    let mut out = *y;
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut acc = 0.0;
-        for (a, k) in terms {
-            acc += a * k[i];
-        }
-        *o += h * acc;
-    }
-    out
+/// y + h·Σ aⱼ·kⱼ: a stage's argument, or the solution.
+fn comb<const N: usize>(y: &State<N>, h: f64, terms: &[(f64, &State<N>)]) -> State<N> {
+    y + terms.iter().fold(State::zeros(), |acc, &(a, k)| acc + k * a) * h
 }
 
 fn scale(tol: Tolerances, y: f64) -> f64 {
@@ -82,18 +81,17 @@ fn scale(tol: Tolerances, y: f64) -> f64 {
 /// Starting step size (Hairer, Nørsett & Wanner, II.4): small enough that an explicit Euler
 /// step changes the state and its slope by about 1 % in the error norm.
 fn initial_step<const N: usize>(
-    rhs: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    rhs: &impl Fn(f64, &State<N>) -> State<N>,
     t0: f64,
-    y: &[f64; N],
-    f0: &[f64; N],
+    y: &State<N>,
+    f0: &State<N>,
     tol: Tolerances,
 ) -> f64 {
-    let norm = |v: &[f64; N]| (0..N).map(|i| (v[i] / scale(tol, y[i])).powi(2)).sum::<f64>().sqrt() / (N as f64).sqrt();
+    let norm = |v: &State<N>| v.zip_map(y, |v, y| (v / scale(tol, y)).powi(2)).sum().sqrt() / (N as f64).sqrt();
     let (d0, d1) = (norm(y), norm(f0));
     let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h0 * f0[i]);
-    let f1 = rhs(t0 + h0, &y1);
-    let d2 = norm(&std::array::from_fn(|i| f1[i] - f0[i])) / h0;
+    let f1 = rhs(t0 + h0, &(y + f0 * h0));
+    let d2 = norm(&(f1 - f0)) / h0;
     let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
     let h = (100.0 * h0).min(h1);
     if h.is_finite() && h > 0.0 {
@@ -108,11 +106,11 @@ fn initial_step<const N: usize>(
 /// `h_hint` is the initial trial step and receives the last accepted step size.
 /// `admissible` is checked on every accepted state; non-finite states are always rejected.
 pub fn dopri5<const N: usize>(
-    rhs: impl Fn(f64, &[f64; N]) -> [f64; N],
-    admissible: impl Fn(&[f64; N]) -> bool,
+    rhs: impl Fn(f64, &State<N>) -> State<N>,
+    admissible: impl Fn(&State<N>) -> bool,
     t0: f64,
     t1: f64,
-    y: &mut [f64; N],
+    y: &mut State<N>,
     h_hint: &mut f64,
     tol: Tolerances,
 ) -> Result<(), IntegrationFailure> {
@@ -139,11 +137,8 @@ pub fn dopri5<const N: usize>(
         let k7 = rhs(t + h, &y_new);
         // Error relative to the state at the start of the substep: a wild trial step cannot
         // excuse its own error by growing the scale it is measured against.
-        let mut err = 0.0_f64;
-        for i in 0..N {
-            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            err = err.max((e / scale(tol, y[i])).abs());
-        }
+        let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        let err = e.zip_fold(y, 0.0_f64, |err, e, y| err.max((e / scale(tol, y)).abs()));
         if !err.is_finite() {
             // Non-finite trial: shrink hard and retry.
             h *= 0.1;
@@ -179,10 +174,10 @@ mod tests {
 
     #[test]
     fn harmonic_oscillator_is_accurate() {
-        let mut y = [1.0, 0.0];
+        let mut y = State::<2>::new(1.0, 0.0);
         let mut h = 0.0;
         let tol = Tolerances::default();
-        dopri5(|_, y| [y[1], -y[0]], |_| true, 0.0, 10.0, &mut y, &mut h, tol).unwrap();
+        dopri5(|_, y| State::<2>::new(y[1], -y[0]), |_| true, 0.0, 10.0, &mut y, &mut h, tol).unwrap();
         assert!((y[0] - 10f64.cos()).abs() < 1e-9, "{y:?}");
         assert!((y[1] + 10f64.sin()).abs() < 1e-9, "{y:?}");
     }
@@ -190,9 +185,9 @@ mod tests {
     #[test]
     fn one_huge_first_step_of_a_bounded_solution_is_not_a_runaway() {
         // A stiff-ish decaying system integrated over a long span in one call from a cold start.
-        let mut y = [1.0, 0.0];
+        let mut y = State::<2>::new(1.0, 0.0);
         let mut h = 0.0;
-        let f = |_: f64, y: &[f64; 2]| [y[1], -4.0 * y[0] - 0.5 * y[1] - y[1] * y[1] * y[1]];
+        let f = |_: f64, y: &State<2>| State::<2>::new(y[1], -4.0 * y[0] - 0.5 * y[1] - y[1] * y[1] * y[1]);
         dopri5(f, |y| y[0].abs() < 1e4 && y[1].abs() < 1e4, 0.0, 500.0, &mut y, &mut h, Tolerances::default()).unwrap();
         assert!(y[0].abs() < 1e-3 && y[1].abs() < 1e-3, "{y:?}");
     }
@@ -200,9 +195,17 @@ mod tests {
     #[test]
     fn finite_time_escape_is_reported() {
         // y' = y², y(0) = 1 escapes at t = 1.
-        let mut y = [1.0];
+        let mut y = State::<1>::new(1.0);
         let mut h = 0.0;
-        let r = dopri5(|_, y| [y[0] * y[0]], |y| y[0].abs() < 1e6, 0.0, 2.0, &mut y, &mut h, Tolerances::default());
+        let r = dopri5(
+            |_, y| State::<1>::new(y[0] * y[0]),
+            |y| y[0].abs() < 1e6,
+            0.0,
+            2.0,
+            &mut y,
+            &mut h,
+            Tolerances::default(),
+        );
         match r {
             Err(IntegrationFailure::Inadmissible { t } | IntegrationFailure::StepSizeCollapse { t }) => {
                 assert!(t > 0.99 && t <= 1.0, "t = {t}")

@@ -168,7 +168,7 @@ impl Plant {
             let (phi, p) = (x[0], x[1]);
             RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t))
         };
-        let admissible = |x: &RollState| x.amax() <= RUNAWAY_LIMIT;
+        let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = self.state();
         let mut h_hint = self.h_hint;
         match dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default()) {
