@@ -14,6 +14,8 @@ cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings
 echo "== Rust tests"
 cargo test --workspace --release
+echo "== valgrind memcheck (C master, FMU-state functions, logger re-entrancy)"
+scripts/memcheck.sh
 echo "== Python tests"
 set +e
 .venv/bin/python -m pytest tests/python -q -rs
