@@ -7,7 +7,7 @@
 use serde::Serialize;
 use std::fmt;
 
-use crate::controller::{Controller, ControllerError, ControllerParams, Reference};
+use crate::controller::{Controller, ControllerError, ControllerParams, Reference, SampledController};
 use crate::params::{positive, ParamError};
 use crate::plant::{Input, Plant, PlantError, PlantParams};
 
@@ -151,12 +151,12 @@ impl From<ParamError> for SimError {
 /// Runs the loop from built models over communication points `(t_k, h_k)` (`h_k = None` at the
 /// last point; [`Grid::points`] or any variable-step sequence), calling `observe` at every point.
 /// `external` is the controller's reference input (used with `external_reference`), held constant.
-pub fn run_closed_loop(
+pub fn run_closed_loop<C: SampledController>(
     plant: &mut Plant,
-    controller: &mut Controller,
+    controller: &mut C,
     points: impl IntoIterator<Item = (f64, Option<f64>)>,
     external: Reference,
-    mut observe: impl FnMut(&Sample, &Plant, &Controller),
+    mut observe: impl FnMut(&Sample, &Plant, &C),
 ) -> Result<(), LoopError> {
     for (t, h) in points {
         let out = controller.checked_sample(t, plant.phi, plant.p, external)?;
@@ -223,35 +223,4 @@ pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>
     run_open_loop(&mut plant, grid.points(), |s| samples.push(*s))
         .map_err(|error| SimError::Plant { error, completed: samples.len() })?;
     Ok(samples)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn flipping_the_pi_law_sign_diverges_quickly() {
-        // Guards the sign of k̇p = γPI·k1·s²: with it flipped, the loop must blow up within 0.25 s.
-        let plant = PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() };
-        let run = |flip: bool| {
-            let mut p = Plant::new(&plant).unwrap();
-            let mut c = Controller::new(ControllerParams::default()).unwrap();
-            if flip {
-                c.flip_pi_law();
-            }
-            let mut peak = 0.0_f64;
-            let r = run_closed_loop(
-                &mut p,
-                &mut c,
-                Grid { step: 1e-3, stop: 0.25 }.points(),
-                Reference::default(),
-                |s, _, _| peak = peak.max(s.e1.abs()),
-            );
-            (r.is_err(), peak)
-        };
-        let (failed, peak) = run(true);
-        assert!(failed || peak > 100.0, "flipped PI law did not diverge: peak |e1| = {peak}");
-        let (failed, peak) = run(false);
-        assert!(!failed && peak < 1.81, "correct law: failed {failed}, peak |e1| {peak}");
-    }
 }

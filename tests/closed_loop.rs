@@ -70,11 +70,11 @@ fn projections_hold_when_the_adaptation_pushes_against_them() {
         let norm = fz.theta.iter().map(|t| t * t).sum::<f64>().sqrt();
         assert!(norm <= params.m_f * (1.0 + 1e-12), "|theta| = {norm}");
         peak_theta = peak_theta.max(norm);
-        for &ci in &fz.c {
+        for &ci in fz.c {
             assert!(ci.abs() <= params.m_c, "c = {ci}");
             c_hit |= ci.abs() == params.m_c;
         }
-        for &s in &fz.sigma {
+        for &s in fz.sigma {
             assert!((params.sigma_min..=params.sigma_max).contains(&s), "sigma = {s}");
             sigma_lo_hit |= s == params.sigma_min;
             sigma_hi_hit |= s == params.sigma_max;

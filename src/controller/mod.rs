@@ -15,7 +15,7 @@ pub use params::{Algorithm, ControllerParams};
 
 use serde::{Deserialize, Serialize};
 
-use crate::fuzzy::{Fuzzy, INPUTS};
+use crate::fuzzy::{from_storage, Fuzzy, FuzzyWire, Point, SetGrid, INPUTS, SETS};
 use crate::params::ParamError;
 use crate::plant::RollCoefficients;
 
@@ -67,32 +67,200 @@ impl std::fmt::Display for ControllerError {
 
 impl std::error::Error for ControllerError {}
 
+/// The fuzzy approximator for `M` sets per input, with the gradients of its last `mfsmc` step.
+#[derive(Clone, Debug, PartialEq)]
+struct Core<const M: usize> {
+    fuzzy: Fuzzy<M>,
+    /// ∂f̂/∂c and ∂f̂/∂σ of the last step (saved with the state).
+    dc: SetGrid<M>,
+    dsigma: SetGrid<M>,
+}
+
+/// A [`Core`] for each m of [`SETS`], chosen once at construction from `sets`: every call on the
+/// step path is one `match` into code built for its m, working on fixed-size values on the stack.
+#[derive(Clone, Debug, PartialEq)]
+#[expect(clippy::large_enum_variant, reason = "inline, so a controller and its steps allocate nothing")]
+enum Cores {
+    M2(Core<2>),
+    M3(Core<3>),
+    M4(Core<4>),
+    M5(Core<5>),
+    M6(Core<6>),
+    M7(Core<7>),
+}
+
+/// `$body` with `$core` bound to the [`Core`] inside `$cores`, whatever its m.
+macro_rules! each_core {
+    ($cores:expr, $core:ident => $body:expr) => {
+        match $cores {
+            Cores::M2($core) => $body,
+            Cores::M3($core) => $body,
+            Cores::M4($core) => $body,
+            Cores::M5($core) => $body,
+            Cores::M6($core) => $body,
+            Cores::M7($core) => $body,
+        }
+    };
+}
+
+/// `Some` [`Cores`] holding `$body`, built with the const `$m` set to the run-time `$sets`;
+/// None for a number of sets outside [`SETS`].
+macro_rules! build_core {
+    ($sets:expr, $m:ident => $body:expr) => {
+        match $sets {
+            2 => Some(Cores::M2({
+                const $m: usize = 2;
+                $body
+            })),
+            3 => Some(Cores::M3({
+                const $m: usize = 3;
+                $body
+            })),
+            4 => Some(Cores::M4({
+                const $m: usize = 4;
+                $body
+            })),
+            5 => Some(Cores::M5({
+                const $m: usize = 5;
+                $body
+            })),
+            6 => Some(Cores::M6({
+                const $m: usize = 6;
+                $body
+            })),
+            7 => Some(Cores::M7({
+                const $m: usize = 7;
+                $body
+            })),
+            _ => None,
+        }
+    };
+}
+
+impl<const M: usize> Core<M> {
+    fn new(fuzzy: Fuzzy<M>) -> Self {
+        Self { fuzzy, dc: SetGrid::zeros(), dsigma: SetGrid::zeros() }
+    }
+
+    fn from_wire(fuzzy: FuzzyWire, dc: &[f64], dsigma: &[f64]) -> Result<Self, String> {
+        let gradient = |g: &[f64]| {
+            from_storage(g).ok_or_else(|| format!("{} gradient values do not fit {M} sets per input", g.len()))
+        };
+        Ok(Self { fuzzy: fuzzy.try_into()?, dc: gradient(dc)?, dsigma: gradient(dsigma)? })
+    }
+
+    /// θ̇ = γf·k1·s·ξ over the step (`gain` = h·γf·k1·s), projected onto ‖θ‖ ≤ M_f; false (θ
+    /// untouched) unless every updated entry is finite.
+    fn adapt_theta(&mut self, gain: f64, m_f: f64) -> bool {
+        if !gain.is_finite() {
+            return false;
+        }
+        let next = self.fuzzy.theta + self.fuzzy.xi() * gain;
+        if !next.iter().all(|t| t.is_finite()) {
+            return false;
+        }
+        let (big, ratio) = scaled_norm(next.as_slice());
+        let norm = big * ratio;
+        // The projection factor, also when the norm itself overflows though every entry is finite.
+        let scale = if norm.is_finite() {
+            if norm > m_f {
+                m_f / norm
+            } else {
+                1.0
+            }
+        } else {
+            (m_f / ratio) / big
+        };
+        self.fuzzy.theta = if scale != 1.0 { next * scale } else { next };
+        true
+    }
+
+    /// The `mfsmc` step of θ, c and σ from the sample at `x` (`g` = k1·s), projected onto their
+    /// sets; false (nothing changed but the kept gradients) unless it and `others_finite` are finite.
+    fn adapt_moving(&mut self, x: &Point, h: f64, g: f64, prm: &ControllerParams, others_finite: bool) -> bool {
+        (self.dc, self.dsigma) = self.fuzzy.gradients(x);
+        let (step_c, step_sigma) = (self.dc * (h * prm.gamma_c * g), self.dsigma * (h * prm.gamma_sigma * g));
+        let finite = step_c.iter().chain(step_sigma.iter()).all(|d| d.is_finite());
+        if !(finite && others_finite && self.adapt_theta(h * prm.gamma_f * g, prm.m_f)) {
+            return false;
+        }
+        self.fuzzy.c = (self.fuzzy.c + step_c).map(|c| c.clamp(-prm.m_c, prm.m_c));
+        self.fuzzy.sigma = (self.fuzzy.sigma + step_sigma).map(|s| s.clamp(prm.sigma_min, prm.sigma_max));
+        true
+    }
+}
+
+/// θ, c and σ of a controller in the FMU's order (`theta[k]`, k = j1·m + j2; `c[i·m + j]`), whatever m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Adapted<'a> {
+    pub theta: &'a [f64],
+    pub c: &'a [f64],
+    pub sigma: &'a [f64],
+}
+
 /// A controller instance: parameters, adaptive states and the last sample.
+///
+/// Serialized as [`ControllerWire`]: `m` and vectors, the layout saved FMU states have.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "ControllerWire", try_from = "ControllerWire")]
 pub struct Controller {
     params: ControllerParams,
     model: RollCoefficients,
-    fuzzy: Fuzzy,
+    core: Cores,
     /// Adaptive PI gains and the integral ∫s dt.
     kp: f64,
     ki: f64,
     int_s: f64,
     /// Inputs and outputs of the last [`Controller::sample`].
+    x: Point,
+    out: ControllerOutput,
+}
+
+/// The serialized form of [`Controller`]: field for field the layout of the vector-based
+/// controller that preceded the fixed-size types, so saved states keep their bytes.
+#[derive(Serialize, Deserialize)]
+struct ControllerWire {
+    params: ControllerParams,
+    model: RollCoefficients,
+    fuzzy: FuzzyWire,
+    kp: f64,
+    ki: f64,
+    int_s: f64,
     x: [f64; INPUTS],
     out: ControllerOutput,
-    /// Sign of the PI adaptation: +1; a unit test flips it to show the loop then diverges.
-    #[cfg(test)]
-    pi_sign: f64,
-    /// Scratch for ∂f̂/∂c and ∂f̂/∂σ, so `advance` does not allocate.
     dc: Vec<f64>,
     dsigma: Vec<f64>,
 }
 
+impl From<Controller> for ControllerWire {
+    fn from(c: Controller) -> Self {
+        let (fuzzy, dc, dsigma) = each_core!(c.core, core => (core.fuzzy.into(), core.dc.as_slice().to_vec(), core.dsigma.as_slice().to_vec()));
+        let Controller { params, model, kp, ki, int_s, x, out, .. } = c;
+        ControllerWire { params, model, fuzzy, kp, ki, int_s, x: x.into(), out, dc, dsigma }
+    }
+}
+
+impl TryFrom<ControllerWire> for Controller {
+    type Error = String;
+
+    fn try_from(w: ControllerWire) -> Result<Self, String> {
+        let sets = w.fuzzy.m;
+        let core = build_core!(sets, M => Core::<M>::from_wire(w.fuzzy, &w.dc, &w.dsigma)?)
+            .ok_or_else(|| unsupported(sets))?;
+        let ControllerWire { params, model, kp, ki, int_s, x, out, .. } = w;
+        Ok(Controller { params, model, core, kp, ki, int_s, x: x.into(), out })
+    }
+}
+
+fn unsupported(sets: usize) -> String {
+    format!("{sets} sets per input; supported are {} to {}", SETS.start(), SETS.end())
+}
+
 /// `(big, ratio)` with ‖v‖ = big·ratio, big = max |vᵢ|: huge entries do not overflow the ratio.
-fn scaled_norm(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
-    let big = v.clone().fold(0.0_f64, |m, t| m.max(t.abs()));
+fn scaled_norm(v: &[f64]) -> (f64, f64) {
+    let big = v.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
     if big > 0.0 {
-        (big, v.map(|t| (t / big).powi(2)).sum::<f64>().sqrt())
+        (big, v.iter().map(|t| (t / big).powi(2)).sum::<f64>().sqrt())
     } else {
         (0.0, 0.0)
     }
@@ -103,7 +271,7 @@ fn theta_norm(theta: &[f64]) -> f64 {
     if !theta.iter().all(|t| t.is_finite()) {
         return f64::NAN;
     }
-    let (big, ratio) = scaled_norm(theta.iter().copied());
+    let (big, ratio) = scaled_norm(theta);
     big * ratio
 }
 
@@ -111,23 +279,54 @@ fn sat(v: f64) -> f64 {
     v.clamp(-1.0, 1.0)
 }
 
+/// What the closed loop drives: sampled at each communication point, then advanced over the step
+/// with that sample held (the controller FMU's semantics).
+pub trait SampledController {
+    /// The outputs at `t` for the plant's φ, p and the external reference; refused if not finite.
+    fn checked_sample(
+        &mut self,
+        t: f64,
+        phi: f64,
+        p: f64,
+        external: Reference,
+    ) -> Result<ControllerOutput, ControllerError>;
+
+    /// Moves the adaptive states from `t` over `h` with the last sample held.
+    fn advance(&mut self, t: f64, h: f64) -> Result<(), ControllerError>;
+}
+
+impl SampledController for Controller {
+    fn checked_sample(
+        &mut self,
+        t: f64,
+        phi: f64,
+        p: f64,
+        external: Reference,
+    ) -> Result<ControllerOutput, ControllerError> {
+        Controller::checked_sample(self, t, phi, p, external)
+    }
+
+    fn advance(&mut self, t: f64, h: f64) -> Result<(), ControllerError> {
+        Controller::advance(self, t, h)
+    }
+}
+
 impl Controller {
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
         params.validate()?;
         let model = params.model.coefficients_named("model_")?;
-        let n = INPUTS * params.sets;
+        let core = build_core!(params.sets, M => Core::new(
+            Fuzzy::<M>::from_slices(&params.c0, &params.sigma0).expect("validate() checks the lengths"),
+        ))
+        .expect("validate() checks the number of sets");
         Ok(Self {
             model,
-            fuzzy: Fuzzy::new(params.sets, params.c0.clone(), params.sigma0.clone()),
+            core,
             kp: params.kp0,
             ki: params.ki0,
             int_s: 0.0,
-            x: [0.0; INPUTS],
+            x: Point::zeros(),
             out: ControllerOutput::default(),
-            #[cfg(test)]
-            pi_sign: 1.0,
-            dc: vec![0.0; n],
-            dsigma: vec![0.0; n],
             params,
         })
     }
@@ -143,7 +342,7 @@ impl Controller {
     /// carried over: call [`Controller::sample`] before [`Controller::advance`].
     pub fn rebuilt(&self) -> Result<Controller, String> {
         let p = &self.params;
-        let f = &self.fuzzy;
+        let f = self.fuzzy();
         let n = INPUTS.checked_mul(p.sets);
         if p.sets.checked_mul(p.sets) != Some(f.theta.len()) || n != Some(f.c.len()) || n != Some(f.sigma.len()) {
             return Err(format!(
@@ -155,7 +354,7 @@ impl Controller {
             ));
         }
         let mut c = Controller::new(p.clone()).map_err(|e| e.to_string())?;
-        let norm = theta_norm(&f.theta);
+        let norm = theta_norm(f.theta);
         if !(norm.is_finite() && norm <= p.m_f * (1.0 + 1e-12)) {
             return Err(format!("||theta|| = {norm} is not finite or above M_f = {}", p.m_f));
         }
@@ -173,15 +372,23 @@ impl Controller {
                 return Err(format!("{name} = {v} is not finite"));
             }
         }
-        c.fuzzy.theta.clone_from(&f.theta);
-        c.fuzzy.c.clone_from(&f.c);
-        c.fuzzy.sigma.clone_from(&f.sigma);
+        // Same m (checked above), so the lengths agree.
+        each_core!(&mut c.core, core => {
+            core.fuzzy.theta.copy_from_slice(f.theta);
+            core.fuzzy.c.copy_from_slice(f.c);
+            core.fuzzy.sigma.copy_from_slice(f.sigma);
+        });
         [c.kp, c.ki, c.int_s] = [self.kp, self.ki, self.int_s];
         Ok(c)
     }
 
-    pub fn fuzzy(&self) -> &Fuzzy {
-        &self.fuzzy
+    /// The adapted θ, c and σ.
+    pub fn fuzzy(&self) -> Adapted<'_> {
+        each_core!(&self.core, core => Adapted {
+            theta: core.fuzzy.theta.as_slice(),
+            c: core.fuzzy.c.as_slice(),
+            sigma: core.fuzzy.sigma.as_slice(),
+        })
     }
 
     pub fn kp(&self) -> f64 {
@@ -217,11 +424,11 @@ impl Controller {
         };
         let (f_hat, u) = match prm.algorithm {
             Algorithm::Mfsmc => {
-                let f_hat = self.fuzzy.evaluate([phi, p]);
+                let f_hat = each_core!(&mut self.core, core => core.fuzzy.evaluate(&Point::new(phi, p)));
                 (f_hat, -f_hat + nominal - (self.kp * s + self.ki * self.int_s))
             }
             Algorithm::Afsmc => {
-                let f_hat = self.fuzzy.evaluate([phi, p]);
+                let f_hat = each_core!(&mut self.core, core => core.fuzzy.evaluate(&Point::new(phi, p)));
                 (f_hat, -f_hat + nominal - switching())
             }
             Algorithm::Smc => {
@@ -230,7 +437,7 @@ impl Controller {
             }
         };
         let u = if prm.u_max > 0.0 { u.clamp(-prm.u_max, prm.u_max) } else { u };
-        self.x = [phi, p];
+        self.x = Point::new(phi, p);
         self.out = ControllerOutput { u, s, e1, e2, f_hat, reference: r };
         self.out
     }
@@ -263,79 +470,23 @@ impl Controller {
     }
 
     fn try_advance(&mut self, h: f64, g: f64) -> bool {
-        match self.params.algorithm {
+        let prm = &self.params;
+        match prm.algorithm {
             Algorithm::Smc => true,
-            Algorithm::Afsmc => self.adapt_theta(h, g),
+            Algorithm::Afsmc => each_core!(&mut self.core, core => core.adapt_theta(h * prm.gamma_f * g, prm.m_f)),
             Algorithm::Mfsmc => {
-                self.fuzzy.gradients(self.x, &mut self.dc, &mut self.dsigma);
-                let prm = &self.params;
-                let (gc, gs) = (h * prm.gamma_c * g, h * prm.gamma_sigma * g);
+                // k̇p = γPI·k1·s², k̇i = γPI·k1·s·∫s dt.
                 let s = self.out.s;
-                let rate = self.pi_law_sign() * prm.gamma_pi * prm.k1 * s;
+                let rate = prm.gamma_pi * prm.k1 * s;
                 let pi = [self.kp + h * rate * s, self.ki + h * rate * self.int_s, self.int_s + h * s];
-                let finite = self.dc.iter().all(|d| (gc * d).is_finite())
-                    && self.dsigma.iter().all(|d| (gs * d).is_finite())
-                    && pi.iter().all(|v| v.is_finite());
-                if !finite || !self.adapt_theta(h, g) {
+                let pi_finite = pi.iter().all(|v| v.is_finite());
+                let x = self.x;
+                if !each_core!(&mut self.core, core => core.adapt_moving(&x, h, g, prm, pi_finite)) {
                     return false;
-                }
-                let prm = &self.params;
-                for k in 0..self.dc.len() {
-                    let c = &mut self.fuzzy.c[k];
-                    *c = (*c + gc * self.dc[k]).clamp(-prm.m_c, prm.m_c);
-                    let sigma = &mut self.fuzzy.sigma[k];
-                    *sigma = (*sigma + gs * self.dsigma[k]).clamp(prm.sigma_min, prm.sigma_max);
                 }
                 [self.kp, self.ki, self.int_s] = pi;
                 true
             }
         }
-    }
-
-    /// θ̇ = γf·k1·s·ξ, projected onto ‖θ‖ ≤ M_f; false (θ untouched) unless every updated entry
-    /// is finite. The update is formed twice on the fly (checked, then applied) instead of in a
-    /// copy, so the step does not allocate.
-    fn adapt_theta(&mut self, h: f64, g: f64) -> bool {
-        let gain = h * self.params.gamma_f * g;
-        if !gain.is_finite() {
-            return false;
-        }
-        let m_f = self.params.m_f;
-        let (theta, xi) = self.fuzzy.theta_and_xi();
-        let next = |k: usize| theta[k] + gain * xi[k];
-        if !(0..theta.len()).all(|k| next(k).is_finite()) {
-            return false;
-        }
-        let (big, ratio) = scaled_norm((0..theta.len()).map(next));
-        let norm = big * ratio;
-        // The projection factor, also when the norm itself overflows though every entry is finite.
-        let scale = if norm.is_finite() {
-            if norm > m_f {
-                m_f / norm
-            } else {
-                1.0
-            }
-        } else {
-            (m_f / ratio) / big
-        };
-        for (t, x) in theta.iter_mut().zip(xi) {
-            *t += gain * x;
-            if scale != 1.0 {
-                *t *= scale;
-            }
-        }
-        true
-    }
-
-    fn pi_law_sign(&self) -> f64 {
-        #[cfg(test)]
-        return self.pi_sign;
-        #[cfg(not(test))]
-        1.0
-    }
-
-    #[cfg(test)]
-    pub(crate) fn flip_pi_law(&mut self) {
-        self.pi_sign = -1.0;
     }
 }

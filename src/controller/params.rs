@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use std::{fmt, str::FromStr};
 
-use crate::fuzzy::{default_centres, INPUTS};
+use crate::fuzzy::{default_centres, INPUTS, SETS};
 use crate::params::{finite, non_negative, positive, ParamError};
 use crate::plant::Aero;
 
@@ -154,8 +154,12 @@ impl ControllerParams {
                 format!("must be below sigma_max (got {} >= {})", self.sigma_min, self.sigma_max),
             ));
         }
-        if self.sets < 2 {
-            return Err(ParamError::new("sets", format!("need at least 2 sets per input (got {})", self.sets)));
+        if !SETS.contains(&self.sets) {
+            let (lo, hi) = (SETS.start(), SETS.end());
+            return Err(ParamError::new(
+                "sets",
+                format!("supported are {lo} to {hi} sets per input (got {})", self.sets),
+            ));
         }
         let n = INPUTS * self.sets;
         for (name, v) in [("c0", &self.c0), ("sigma0", &self.sigma0)] {
