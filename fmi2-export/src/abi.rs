@@ -12,15 +12,17 @@
 //! (a component from [`instantiate`] of the same `M`, arrays of the stated length, ...).
 //! The component handed out by [`instantiate`] is a `Box<Instance<M>>` turned raw.
 #![allow(clippy::missing_safety_doc)]
+#![deny(unsafe_op_in_unsafe_fn)]
 
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::ffi::*;
 
-use crate::instance::Instance;
+use crate::instance::{Instance, MachineState, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
 use crate::model::{validate_table, Model};
+use crate::rules::{self, Function};
 use crate::uri::file_uri_to_path;
 use crate::Status;
 
@@ -33,81 +35,117 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
         .unwrap_or("(non-string payload)")
 }
 
-/// Functions a logger may call on the instance whose message it is handling (reads only).
-const REENTRANT_OK: &[&str] = &[
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+/// Why `func` may not run now, if it may not: the state table ([`crate::rules`]) and the
+/// logger re-entrancy rule. `outer` is the call whose log messages are being delivered.
+fn forbidden(func: Function, state: MachineState, outer: Option<&str>) -> Option<String> {
+    if let Some(o) = outer.filter(|_| !func.allowed_from_logger()) {
+        return Some(format!(
+            "refused: called from the logger during {o} on the same instance (only gets and status queries may be \
+             called from there)"
+        ));
+    }
+    if func.allowed_in(state) {
+        return None;
+    }
+    let allowed: Vec<String> = rules::STATES
+        .iter()
+        .filter(|s| func.allowed_in(**s))
+        .map(|s| format!("{s:?}"))
+        .collect();
+    Some(if allowed.is_empty() {
+        format!("not allowed in state {state:?} (in no state of this FMU: steps are synchronous)")
+    } else {
+        format!(
+            "not allowed in state {state:?} (allowed in {})",
+            allowed.join(", ")
+        )
+    })
+}
 
-/// Run `f` on the instance behind `c`, catching panics, then deliver the queued log messages
-/// (and carry out an fmi2FreeInstance the logger asked for). A call made from the logger during
-/// that delivery is refused unless it is in [`REENTRANT_OK`].
+/// Run `f` on the instance behind `c` if the state rules allow `func` now, catching panics;
+/// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
+/// log messages (and carry out an fmi2FreeInstance the logger asked for).
 unsafe fn with<M: Model>(
     c: fmi2Component,
-    func: &'static str,
-    f: impl FnOnce(&mut Instance<M>) -> Status,
+    func: Function,
+    f: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     let p = c as *mut Instance<M>;
-    if p.is_null() || !(*p).magic_ok() {
+    // SAFETY: FMI 2.0 §2.1.5: `c` is NULL or a component returned by fmi2Instantiate of this
+    // library (a `Box<Instance<M>>`) that has not been freed; the magic field catches the
+    // cheapest violations of that rule.
+    if p.is_null() || !unsafe { (*p).magic_ok() } {
         return ERROR;
     }
-    let outer = (*p).calls.delivering;
-    let status = match outer {
-        Some(o) if !REENTRANT_OK.contains(&func) => (*p).error(
-            func,
-            format_args!(
-                "refused: called from the logger during {o} on the same instance (only gets and status \
-                 queries may be called from there)"
-            ),
-        ) as fmi2Status,
-        _ => match catch_unwind(AssertUnwindSafe(|| f(&mut *p))) {
-            Ok(s) => s as fmi2Status,
+    // SAFETY: as above; no other reference to the instance is alive (calls on one instance are
+    // not concurrent, FMI 2.0 §2.1.5, and none is held across the logger's callbacks).
+    let inst = unsafe { &mut *p };
+    let outer = inst.calls.delivering;
+    let status = match forbidden(func, inst.state(), outer) {
+        Some(why) => inst.error(func.name(), format_args!("{why}")) as fmi2Status,
+        None => match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+            Ok(Ok(())) => Status::Ok as fmi2Status,
+            Ok(Err(r)) => {
+                inst.logger()
+                    .log(r.status, format_args!("{}: {}", func.name(), r.message));
+                r.status as fmi2Status
+            }
             Err(payload) => {
-                let _ = catch_unwind(AssertUnwindSafe(|| (*p).mark_fatal(func, panic_text(&*payload))));
+                let _ = catch_unwind(AssertUnwindSafe(|| {
+                    inst.mark_fatal(func.name(), panic_text(&*payload))
+                }));
                 Status::Fatal as fmi2Status
             }
         },
     };
-    if outer.is_none() {
-        finish_outer(p, func);
-    } else {
-        deliver(p); // the messages of this nested call, still inside the outer delivery
+    // SAFETY: `inst` is not used below; the delivery functions re-borrow the instance only
+    // between logger callbacks.
+    unsafe {
+        if outer.is_none() {
+            finish_outer(p, func.name());
+        } else {
+            deliver(p); // the messages of this nested call, still inside the outer delivery
+        }
     }
     status
 }
 
 /// After the outermost call `func`: deliver its messages, then carry out an fmi2FreeInstance the
 /// logger asked for. False if the instance was freed.
+///
+/// # Safety
+/// `p` is a live instance of this library with no reference to it alive.
 unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
-    (*p).calls.delivering = Some(func);
-    deliver(p);
-    (*p).calls.delivering = None;
-    if (*p).calls.free_pending {
-        drop_instance(p);
-        return false;
+    // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
+    unsafe {
+        (*p).calls.delivering = Some(func);
+        deliver(p);
+        (*p).calls.delivering = None;
+        if (*p).calls.free_pending {
+            drop_instance(p);
+            return false;
+        }
     }
     true
 }
 
 /// Hand the queued messages to the logger. No reference to the instance is alive while the
 /// logger runs; once it has asked for the instance to be freed, nothing more is delivered.
+///
+/// # Safety
+/// As [`finish_outer`].
 unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
     loop {
-        let batch = (*p).logger().take_queued();
+        // SAFETY: the caller's contract; the borrow ends before the logger is called.
+        let batch = unsafe { (*p).logger().take_queued() };
         if batch.is_empty() {
             return;
         }
-        let (callback, env) = (*p).logger().callback();
-        let name = (*p).instance_name().to_owned();
+        // SAFETY: as above.
+        let ((callback, env), name) = unsafe { ((*p).logger().callback(), (*p).instance_name().to_owned()) };
         for m in batch {
-            if (*p).calls.free_pending {
+            // SAFETY: a free the logger asked for is deferred (free_pending), so `p` is still live.
+            if unsafe { (*p).calls.free_pending } {
                 return;
             }
             emit_text(callback, env, &name, m.status, m.category, &m.text);
@@ -115,31 +153,55 @@ unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
     }
 }
 
+/// # Safety
+/// `p` came from `Box::into_raw` in [`instantiate`] and is not used afterwards.
 unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        (*p).clear_magic();
-        drop(Box::from_raw(p));
+        // SAFETY: the caller's contract.
+        unsafe {
+            (*p).clear_magic();
+            drop(Box::from_raw(p));
+        }
     }));
 }
 
+/// The `n` elements at `p` (NULL is fine when `n` is 0).
+///
+/// # Safety
+/// FMI 2.0 §2.1.7: a non-NULL array argument holds the stated number of elements and outlives the call.
 unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     match (n, p.is_null()) {
         (0, _) => Some(&[]),
         (_, true) => None,
-        _ => Some(std::slice::from_raw_parts(p, n)),
+        // SAFETY: the caller's contract.
+        _ => Some(unsafe { std::slice::from_raw_parts(p, n) }),
     }
 }
 
+/// As [`slice`], for output arrays.
+///
+/// # Safety
+/// As [`slice`], and nothing else refers to the array during the call.
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     match (n, p.is_null()) {
         (0, _) => Some(&mut []),
         (_, true) => None,
-        _ => Some(std::slice::from_raw_parts_mut(p, n)),
+        // SAFETY: the caller's contract.
+        _ => Some(unsafe { std::slice::from_raw_parts_mut(p, n) }),
     }
 }
 
-fn null<M: Model>(inst: &Instance<M>, func: &str, arg: &str) -> Status {
-    inst.error(func, format_args!("argument '{arg}' is NULL"))
+fn null(arg: &str) -> Refusal {
+    Refusal::error(format!("argument '{arg}' is NULL"))
+}
+
+/// The C string at `p`, if not NULL.
+///
+/// # Safety
+/// FMI 2.0 §2.1.2: a non-NULL `fmi2String` is a NUL-terminated string that outlives the call.
+unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
+    // SAFETY: the caller's contract.
+    (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) })
 }
 
 /// `fmi2GetTypesPlatform`: `"default"`.
@@ -163,11 +225,15 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    let (logger, env) = match functions.as_ref() {
+    // SAFETY: FMI 2.0 §2.1.5: `functions` is NULL or points to callbacks valid for the
+    // instance's lifetime (copied here); the strings are NULL or NUL-terminated.
+    let (logger, env) = match unsafe { functions.as_ref() } {
         Some(f) => (f.logger, f.componentEnvironment),
         None => (None, std::ptr::null_mut()),
     };
-    let name_c = (!instance_name.is_null()).then(|| CStr::from_ptr(instance_name));
+    // SAFETY: as above.
+    let (name_c, guid_c, resources_c) =
+        unsafe { (c_str(instance_name), c_str(guid), c_str(resource_location)) };
     let fail = |msg: &str| {
         let name = name_c.unwrap_or(c"");
         emit(
@@ -189,10 +255,9 @@ pub unsafe fn instantiate<M: Model>(
                 "fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"
             ));
         }
-        if guid.is_null() {
+        let Some(g) = guid_c else {
             return fail("fmuGUID is NULL");
-        }
-        let g = CStr::from_ptr(guid);
+        };
         if g.to_bytes() != M::GUID.as_bytes() {
             return fail(&format!(
                 "GUID '{}' does not match '{}'",
@@ -203,13 +268,12 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let resources = if resource_location.is_null() {
-            Err("fmuResourceLocation is NULL".to_string())
-        } else {
-            CStr::from_ptr(resource_location)
+        let resources = match resources_c {
+            None => Err("fmuResourceLocation is NULL".to_string()),
+            Some(r) => r
                 .to_str()
                 .map_err(|_| "fmuResourceLocation is not UTF-8".to_string())
-                .and_then(file_uri_to_path)
+                .and_then(file_uri_to_path),
         };
         let inst = Instance::<M>::new(
             name.to_owned(),
@@ -225,7 +289,8 @@ pub unsafe fn instantiate<M: Model>(
             );
         }
         let p = Box::into_raw(Box::new(inst));
-        if finish_outer(p, "fmi2Instantiate") {
+        // SAFETY: `p` was just made and nothing else refers to it.
+        if unsafe { finish_outer(p, "fmi2Instantiate") } {
             p as fmi2Component
         } else {
             std::ptr::null_mut()
@@ -238,13 +303,16 @@ pub unsafe fn instantiate<M: Model>(
 /// holds. Called from the logger, it is carried out when the outermost call returns.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     let p = c as *mut Instance<M>;
-    if p.is_null() || !(*p).magic_ok() {
-        return;
-    }
-    if (*p).calls.delivering.is_some() {
-        (*p).calls.free_pending = true;
-    } else {
-        drop_instance(p);
+    // SAFETY: FMI 2.0 §2.1.5: `c` is NULL or a live component of this library (see `with`).
+    unsafe {
+        if p.is_null() || !(*p).magic_ok() {
+            return;
+        }
+        if (*p).calls.delivering.is_some() {
+            (*p).calls.free_pending = true;
+        } else {
+            drop_instance(p);
+        }
     }
 }
 
@@ -255,17 +323,15 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
-    with::<M>(c, F, |inst| {
-        let Some(cats) = slice(categories, n) else {
-            return null(inst, F, "categories");
-        };
-        let cats: Vec<Option<&CStr>> = cats
-            .iter()
-            .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
-            .collect();
-        inst.set_debug_logging(logging_on != 0, &cats)
-    })
+    // SAFETY: FMI 2.0 §2.1.5: `categories` holds `n` strings (NULL or NUL-terminated).
+    let cats = unsafe { slice(categories, n) }
+        .map(|cats| cats.iter().map(|&p| unsafe { c_str(p) }).collect::<Vec<_>>());
+    // SAFETY: `with` checks `c` (see there).
+    unsafe {
+        with::<M>(c, Function::SetDebugLogging, |inst| {
+            inst.set_debug_logging(logging_on != 0, &cats.ok_or_else(|| null("categories"))?)
+        })
+    }
 }
 
 /// `fmi2SetupExperiment`.
@@ -277,128 +343,144 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2SetupExperiment", |inst| {
-        inst.setup_experiment(
-            (tolerance_defined != 0).then_some(tolerance),
-            start_time,
-            (stop_time_defined != 0).then_some(stop_time),
-        )
-    })
+    let tolerance = (tolerance_defined != 0).then_some(tolerance);
+    let stop = (stop_time_defined != 0).then_some(stop_time);
+    // SAFETY: `with` checks `c`.
+    unsafe {
+        with::<M>(c, Function::SetupExperiment, |inst| {
+            inst.setup_experiment(tolerance, start_time, stop)
+        })
+    }
 }
 
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2EnterInitializationMode", |i| {
-        i.enter_initialization_mode()
-    })
+    // SAFETY: `with` checks `c`.
+    unsafe {
+        with::<M>(c, Function::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        })
+    }
 }
 
 /// `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization_mode())
+    // SAFETY: `with` checks `c`.
+    unsafe {
+        with::<M>(c, Function::ExitInitializationMode, |i| {
+            i.exit_initialization_mode()
+        })
+    }
 }
 
 /// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2Terminate", |i| i.terminate())
+    // SAFETY: `with` checks `c`.
+    unsafe { with::<M>(c, Function::Terminate, |i| i.terminate()) }
 }
 
 /// `fmi2Reset`.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2Reset", |i| i.reset())
+    // SAFETY: `with` checks `c`.
+    unsafe { with::<M>(c, Function::Reset, |i| i.reset()) }
 }
 
 macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $func:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status {
-            with::<M>(c, $func, |inst| {
-                let Some(vr) = slice(vr, nvr) else { return null(inst, $func, "vr") };
-                let Some(value) = slice_mut(value, nvr) else { return null(inst, $func, "value") };
-                inst.$method(vr, value)
-            })
+            // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
+            unsafe {
+                let (vr, value) = (slice(vr, nvr), slice_mut(value, nvr));
+                with::<M>(c, Function::$func, |inst| inst.$method(vr.ok_or_else(|| null("vr"))?, value.ok_or_else(|| null("value"))?))
+            }
         }
     };
 }
 
 macro_rules! setter {
-    ($(#[$doc:meta])* $name:ident, $func:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status {
-            with::<M>(c, $func, |inst| {
-                let Some(vr) = slice(vr, nvr) else { return null(inst, $func, "vr") };
-                let Some(value) = slice(value, nvr) else { return null(inst, $func, "value") };
-                inst.$method(vr, value)
-            })
+            // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
+            unsafe {
+                let (vr, value) = (slice(vr, nvr), slice(value, nvr));
+                with::<M>(c, Function::$func, |inst| inst.$method(vr.ok_or_else(|| null("vr"))?, value.ok_or_else(|| null("value"))?))
+            }
         }
     };
 }
 
 getter!(/// `fmi2GetReal`.
-    get_real, "fmi2GetReal", fmi2Real, get_real);
+    get_real, GetReal, fmi2Real, get_real);
 getter!(/// `fmi2GetInteger`.
-    get_integer, "fmi2GetInteger", fmi2Integer, get_integer);
+    get_integer, GetInteger, fmi2Integer, get_integer);
 getter!(/// `fmi2GetBoolean`.
-    get_boolean, "fmi2GetBoolean", fmi2Boolean, get_boolean);
+    get_boolean, GetBoolean, fmi2Boolean, get_boolean);
 setter!(/// `fmi2SetReal`.
-    set_real, "fmi2SetReal", fmi2Real, set_real);
+    set_real, SetReal, fmi2Real, set_real);
 setter!(/// `fmi2SetInteger`.
-    set_integer, "fmi2SetInteger", fmi2Integer, set_integer);
+    set_integer, SetInteger, fmi2Integer, set_integer);
 setter!(/// `fmi2SetBoolean`.
-    set_boolean, "fmi2SetBoolean", fmi2Boolean, set_boolean);
+    set_boolean, SetBoolean, fmi2Boolean, set_boolean);
 
 /// `fmi2GetString`: no String variables.
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
-    vr: *const fmi2ValueReference,
+    _vr: *const fmi2ValueReference,
     nvr: usize,
-    value: *mut fmi2String,
+    _value: *mut fmi2String,
 ) -> fmi2Status {
-    let _ = (vr, value);
-    with::<M>(c, "fmi2GetString", |inst| {
-        inst.string_access("fmi2GetString", nvr)
-    })
+    // SAFETY: `with` checks `c`; the arrays are not touched.
+    unsafe { with::<M>(c, Function::GetString, |inst| inst.string_access(nvr)) }
 }
 
 /// `fmi2SetString`: no String variables.
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
-    vr: *const fmi2ValueReference,
+    _vr: *const fmi2ValueReference,
     nvr: usize,
-    value: *const fmi2String,
+    _value: *const fmi2String,
 ) -> fmi2Status {
-    let _ = (vr, value);
-    with::<M>(c, "fmi2SetString", |inst| {
-        inst.string_access("fmi2SetString", nvr)
-    })
+    // SAFETY: `with` checks `c`; the arrays are not touched.
+    unsafe { with::<M>(c, Function::SetString, |inst| inst.string_access(nvr)) }
 }
 
 /// `fmi2GetFMUstate`: a new state, or overwrite `*state` in place when it is one of this instance's.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
-    with::<M>(c, F, |inst| match state.as_mut() {
-        Some(slot) => inst.get_fmu_state(slot),
-        None => null(inst, F, "FMUstate"),
-    })
+    // SAFETY: FMI 2.0 §2.1.8: `state` is NULL or points to the master's FMUstate variable;
+    // `with` checks `c`.
+    unsafe {
+        let slot = state.as_mut();
+        with::<M>(c, Function::GetFMUstate, |inst| {
+            inst.get_fmu_state(slot.ok_or_else(|| null("FMUstate"))?)
+        })
+    }
 }
 
-/// `fmi2SetFMUstate`.
+/// `fmi2SetFMUstate`: only a state this instance handed out (checked before it is read).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
-    with::<M>(c, F, |inst| {
-        if state.is_null() {
-            return null(inst, F, "FMUstate");
-        }
-        inst.set_fmu_state(state)
-    })
+    // SAFETY: `with` checks `c`; `state` is only compared with the instance's registry.
+    unsafe {
+        with::<M>(c, Function::SetFMUstate, |inst| {
+            if state.is_null() {
+                return Err(null("FMUstate"));
+            }
+            inst.set_fmu_state(state)
+        })
+    }
 }
 
-/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL (NULL is ignored; allowed in any state).
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL (NULL is ignored).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    with::<M>(c, "fmi2FreeFMUstate", |inst| match state.as_mut() {
-        Some(slot) => inst.free_fmu_state(slot),
-        None => Status::Ok,
-    })
+    // SAFETY: as `get_fmu_state`.
+    unsafe {
+        let slot = state.as_mut();
+        with::<M>(c, Function::FreeFMUstate, |inst| match slot {
+            Some(slot) => inst.free_fmu_state(slot),
+            None => Ok(()),
+        })
+    }
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -407,19 +489,15 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
-    with::<M>(c, F, |inst| {
-        let Some(size) = size.as_mut() else {
-            return null(inst, F, "size");
-        };
-        match inst.serialized_fmu_state_size(state) {
-            Ok(n) => {
-                *size = n;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    // SAFETY: `size` is NULL or points to the master's size_t; `with` checks `c`.
+    unsafe {
+        let size = size.as_mut();
+        with::<M>(c, Function::SerializedFMUstateSize, |inst| {
+            let size = size.ok_or_else(|| null("size"))?;
+            *size = inst.serialized_fmu_state_size(state)?;
+            Ok(())
+        })
+    }
 }
 
 /// `fmi2SerializeFMUstate`: `size` must be at least [`serialized_fmu_state_size`].
@@ -429,9 +507,13 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     buf: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2SerializeFMUstate", |inst| {
-        inst.serialize_fmu_state(state, slice_mut(buf as *mut u8, size))
-    })
+    // SAFETY: FMI 2.0 §2.1.8: `buf` holds `size` bytes; `with` checks `c`.
+    unsafe {
+        let buf = slice_mut(buf as *mut u8, size);
+        with::<M>(c, Function::SerializeFMUstate, |inst| {
+            inst.serialize_fmu_state(state, buf)
+        })
+    }
 }
 
 /// `fmi2DeSerializeFMUstate`: a checked state into `*state`, new or reusing the state there.
@@ -441,16 +523,17 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
-    with::<M>(c, F, |inst| {
-        let Some(bytes) = slice(buf as *const u8, size) else {
-            return null(inst, F, "serializedState");
-        };
-        let Some(slot) = state.as_mut() else {
-            return null(inst, F, "FMUstate");
-        };
-        inst.de_serialize_fmu_state(bytes, slot)
-    })
+    // SAFETY: FMI 2.0 §2.1.8: `buf` holds `size` bytes, `state` points to the master's
+    // FMUstate variable; `with` checks `c`.
+    unsafe {
+        let (bytes, slot) = (slice(buf as *const u8, size), state.as_mut());
+        with::<M>(c, Function::DeSerializeFMUstate, |inst| {
+            inst.de_serialize_fmu_state(
+                bytes.ok_or_else(|| null("serializedState"))?,
+                slot.ok_or_else(|| null("FMUstate"))?,
+            )
+        })
+    }
 }
 
 /// `fmi2GetDirectionalDerivative`: unsupported (providesDirectionalDerivative=false).
@@ -463,8 +546,12 @@ pub unsafe fn get_directional_derivative<M: Model>(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetDirectionalDerivative";
-    with::<M>(c, F, |i| i.unsupported(F, "providesDirectionalDerivative=false"))
+    // SAFETY: `with` checks `c`; the arrays are not touched.
+    unsafe {
+        with::<M>(c, Function::GetDirectionalDerivative, |_| {
+            Instance::<M>::unsupported("providesDirectionalDerivative=false")
+        })
+    }
 }
 
 /// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs, for models with
@@ -476,19 +563,17 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetRealInputDerivatives";
-    with::<M>(c, F, |inst| {
-        let Some(vr) = slice(vr, nvr) else {
-            return null(inst, F, "vr");
-        };
-        let Some(order) = slice(order, nvr) else {
-            return null(inst, F, "order");
-        };
-        let Some(value) = slice(value, nvr) else {
-            return null(inst, F, "value");
-        };
-        inst.set_real_input_derivatives(vr, order, value)
-    })
+    // SAFETY: FMI 2.0 §2.1.7: the three arrays hold `nvr` elements; `with` checks `c`.
+    unsafe {
+        let (vr, order, value) = (slice(vr, nvr), slice(order, nvr), slice(value, nvr));
+        with::<M>(c, Function::SetRealInputDerivatives, |inst| {
+            inst.set_real_input_derivatives(
+                vr.ok_or_else(|| null("vr"))?,
+                order.ok_or_else(|| null("order"))?,
+                value.ok_or_else(|| null("value"))?,
+            )
+        })
+    }
 }
 
 /// `fmi2GetRealOutputDerivatives`: unsupported (maxOutputDerivativeOrder=0).
@@ -499,8 +584,12 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealOutputDerivatives";
-    with::<M>(c, F, |i| i.unsupported(F, "maxOutputDerivativeOrder=0"))
+    // SAFETY: `with` checks `c`; the arrays are not touched.
+    unsafe {
+        with::<M>(c, Function::GetRealOutputDerivatives, |_| {
+            Instance::<M>::unsupported("maxOutputDerivativeOrder=0")
+        })
+    }
 }
 
 /// `fmi2DoStep` (`noSetFMUStatePriorToCurrentPoint` is ignored).
@@ -510,44 +599,63 @@ pub unsafe fn do_step<M: Model>(
     step: fmi2Real,
     _no_set_fmu_state_prior: fmi2Boolean,
 ) -> fmi2Status {
-    with::<M>(c, "fmi2DoStep", |i| i.do_step(current_communication_point, step))
+    // SAFETY: `with` checks `c`.
+    unsafe {
+        with::<M>(c, Function::DoStep, |i| {
+            i.do_step(current_communication_point, step)
+        })
+    }
 }
 
-/// `fmi2CancelStep`: always fmi2Error (steps are synchronous).
+/// `fmi2CancelStep`: always fmi2Error (steps are synchronous: the state table allows it nowhere).
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    with::<M>(c, "fmi2CancelStep", |i| i.cancel_step())
+    // SAFETY: `with` checks `c`.
+    unsafe {
+        with::<M>(c, Function::CancelStep, |_| {
+            unreachable!("fmi2CancelStep is allowed in no state")
+        })
+    }
 }
 
 /// The shared shape of the fmi2Get*Status functions: check `value`, ask the instance, write the
-/// answer (if any) as the C type.
+/// answer as the C type.
+///
+/// # Safety
+/// `value` is NULL or points to the master's variable; `c` as in `with`.
 unsafe fn status_into<M: Model, T, C>(
     c: fmi2Component,
-    func: &'static str,
+    func: Function,
     value: *mut C,
-    query: impl FnOnce(&Instance<M>) -> Result<T, Status>,
+    query: impl FnOnce(&Instance<M>) -> Outcome<T>,
     to_c: impl FnOnce(T) -> C,
 ) -> fmi2Status {
-    with::<M>(c, func, |inst| {
-        let Some(value) = value.as_mut() else {
-            return null(inst, func, "value");
-        };
-        match query(inst) {
-            Ok(v) => {
-                *value = to_c(v);
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    // SAFETY: the caller's contract.
+    unsafe {
+        let value = value.as_mut();
+        with::<M>(c, func, |inst| {
+            let value = value.ok_or_else(|| null("value"))?;
+            *value = to_c(query(inst)?);
+            Ok(())
+        })
+    }
 }
 
-/// `fmi2GetStatus`.
+/// `fmi2GetStatus`: no kind can be delivered (there is never a pending step).
 pub unsafe fn get_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    status_into::<M, (), _>(c, "fmi2GetStatus", value, |i| Err(i.get_status(kind)), |()| 0)
+    // SAFETY: FMI 2.0 §4.2.3: `value` points to the master's variable.
+    unsafe {
+        status_into::<M, _, _>(
+            c,
+            Function::GetStatus,
+            value,
+            |i| i.get_status(kind),
+            |s| s as fmi2Status,
+        )
+    }
 }
 
 /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
@@ -556,7 +664,16 @@ pub unsafe fn get_real_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    status_into::<M, _, _>(c, "fmi2GetRealStatus", value, |i| i.get_real_status(kind), |t| t)
+    // SAFETY: as `get_status`.
+    unsafe {
+        status_into::<M, _, _>(
+            c,
+            Function::GetRealStatus,
+            value,
+            |i| i.get_real_status(kind),
+            |t| t,
+        )
+    }
 }
 
 /// `fmi2GetIntegerStatus`: no kind applies.
@@ -565,13 +682,16 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    status_into::<M, (), _>(
-        c,
-        "fmi2GetIntegerStatus",
-        value,
-        |i| Err(i.get_integer_status(kind)),
-        |()| 0,
-    )
+    // SAFETY: as `get_status`.
+    unsafe {
+        status_into::<M, _, _>(
+            c,
+            Function::GetIntegerStatus,
+            value,
+            |i| i.get_integer_status(kind),
+            |v| v,
+        )
+    }
 }
 
 /// `fmi2GetBooleanStatus`: fmi2Terminated (always false).
@@ -580,13 +700,16 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    status_into::<M, _, _>(
-        c,
-        "fmi2GetBooleanStatus",
-        value,
-        |i| i.get_boolean_status(kind),
-        |b| b as fmi2Boolean,
-    )
+    // SAFETY: as `get_status`.
+    unsafe {
+        status_into::<M, _, _>(
+            c,
+            Function::GetBooleanStatus,
+            value,
+            |i| i.get_boolean_status(kind),
+            |b| b as fmi2Boolean,
+        )
+    }
 }
 
 /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
@@ -595,11 +718,14 @@ pub unsafe fn get_string_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    status_into::<M, (), _>(
-        c,
-        "fmi2GetStringStatus",
-        value,
-        |i| Err(i.get_string_status(kind)),
-        |()| std::ptr::null(),
-    )
+    // SAFETY: as `get_status`.
+    unsafe {
+        status_into::<M, (), _>(
+            c,
+            Function::GetStringStatus,
+            value,
+            |i| i.get_string_status(kind),
+            |()| std::ptr::null(),
+        )
+    }
 }

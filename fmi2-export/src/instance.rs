@@ -1,4 +1,7 @@
 //! One FMU instance in safe Rust: the FMI 2.0 co-simulation state machine and value dispatch.
+//!
+//! Operations return [`Outcome`]; they assume the call-state rule of their function holds
+//! ([`crate::rules`]), which [`crate::abi`] checks before calling them.
 
 use std::ffi::{CStr, CString};
 use std::fmt;
@@ -108,8 +111,44 @@ pub(crate) fn time_tol(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
-fn done(r: Result<(), Status>) -> Status {
-    r.err().unwrap_or(Status::Ok)
+/// Why an instance operation did not do what was asked: the status to return and the message
+/// to log. [`crate::abi`] turns it into the C return value and one log line `"<function>: <message>"`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    pub status: Status,
+    pub message: String,
+}
+
+impl Refusal {
+    /// fmi2Error with `message`.
+    pub fn error(message: impl Into<String>) -> Self {
+        Refusal {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+    /// fmi2Discard with `message` (a status the slave cannot deliver, FMI 2.0 §4.2.3).
+    pub fn discard(message: impl Into<String>) -> Self {
+        Refusal {
+            status: Status::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+/// The result of an instance operation.
+pub type Outcome<T = ()> = Result<T, Refusal>;
+
+/// The FMI status an outcome answers with.
+pub fn status_of<T>(outcome: &Outcome<T>) -> Status {
+    match outcome {
+        Ok(_) => Status::Ok,
+        Err(r) => r.status,
+    }
+}
+
+fn refuse<T>(message: String) -> Outcome<T> {
+    Err(Refusal::error(message))
 }
 
 fn type_name(t: BaseType) -> &'static str {
@@ -151,8 +190,10 @@ impl<M: Model> Instance<M> {
         self.magic == MAGIC
     }
 
+    /// Before deallocation: a volatile write, so the store is not removed as dead.
     pub(crate) fn clear_magic(&mut self) {
-        self.magic = 0;
+        // SAFETY: `self.magic` is a valid, aligned u64 of this live instance.
+        unsafe { std::ptr::write_volatile(&mut self.magic, 0) };
     }
 
     /// Current state-machine state.
@@ -192,7 +233,8 @@ impl<M: Model> Instance<M> {
         &self.logger
     }
 
-    /// Log `"{func}: {args}"` as an error and return [`Status::Error`].
+    /// Log `"{func}: {args}"` as an error and return [`Status::Error`] (for the ABI layer's own
+    /// refusals, before an instance operation runs).
     pub fn error(&self, func: &str, args: fmt::Arguments<'_>) -> Status {
         self.logger.log(Status::Error, format_args!("{func}: {args}"));
         Status::Error
@@ -206,14 +248,6 @@ impl<M: Model> Instance<M> {
         self.logger.log_in(Status::Ok, Category::Events, args);
     }
 
-    fn require(&self, func: &str, allowed: &[MachineState]) -> Result<(), Status> {
-        if allowed.contains(&self.state) {
-            Ok(())
-        } else {
-            Err(self.error(func, format_args!("not allowed in state {:?}", self.state)))
-        }
-    }
-
     /// After a caught panic: enter the Fatal state and log.
     pub fn mark_fatal(&mut self, func: &str, what: &str) {
         self.state = S::Fatal;
@@ -225,30 +259,15 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`. `categories` empty = all categories. Unknown or NULL names are
     /// refused before anything changes.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Status {
-        const F: &str = "fmi2SetDebugLogging";
-        if let Err(s) = self.require(
-            F,
-            &[
-                S::Instantiated,
-                S::InitializationMode,
-                S::StepComplete,
-                S::StepFailed,
-                S::Terminated,
-            ],
-        ) {
-            return s;
-        }
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Outcome {
         let mut parsed = [None; LOG_CATEGORIES.len()];
         for (k, c) in categories.iter().enumerate() {
             let Some(c) = c else {
-                return self.error(F, format_args!("category #{k} is NULL"));
+                return refuse(format!("category #{k} is NULL"));
             };
             match Category::from_name(c.to_bytes()) {
                 Some(cat) => parsed[cat as usize] = Some(cat),
-                None => {
-                    return self.error(F, format_args!("unknown log category '{}'", c.to_string_lossy()));
-                }
+                None => return refuse(format!("unknown log category '{}'", c.to_string_lossy())),
             }
         }
         if categories.is_empty() {
@@ -258,95 +277,66 @@ impl<M: Model> Instance<M> {
                 self.logger.set(cat, on);
             }
         }
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2SetupExperiment`.
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
-        const F: &str = "fmi2SetupExperiment";
-        done((|| {
-            self.require(F, &[S::Instantiated])?;
-            if !start.is_finite() {
-                return Err(self.error(F, format_args!("startTime {start} is not finite")));
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+        if !start.is_finite() {
+            return refuse(format!("startTime {start} is not finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start) {
+                return refuse(format!("stopTime {stop} must be finite and >= startTime {start}"));
             }
-            if let Some(stop) = stop {
-                if !(stop.is_finite() && stop >= start) {
-                    return Err(self.error(
-                        F,
-                        format_args!("stopTime {stop} must be finite and >= startTime {start}"),
-                    ));
-                }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return refuse(format!("tolerance {tol} must be finite and > 0"));
             }
-            if let Some(tol) = tolerance {
-                if !(tol.is_finite() && tol > 0.0) {
-                    return Err(self.error(F, format_args!("tolerance {tol} must be finite and > 0")));
-                }
-            }
-            self.tolerance = tolerance;
-            self.start_time = start;
-            self.stop_time = stop;
-            self.time = start;
-            self.trace(format_args!(
-                "{F}: start {start}, stop {stop:?}, tolerance {tolerance:?}"
-            ));
-            Ok(())
-        })())
+        }
+        self.tolerance = tolerance;
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.trace(format_args!(
+            "fmi2SetupExperiment: start {start}, stop {stop:?}, tolerance {tolerance:?}"
+        ));
+        Ok(())
     }
 
     /// `fmi2EnterInitializationMode`.
-    pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.require("fmi2EnterInitializationMode", &[S::Instantiated]) {
-            return s;
-        }
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
         self.time = self.start_time;
         self.state = S::InitializationMode;
         self.stale = true;
         self.event(format_args!("entered initialization mode at t={}", self.time));
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2ExitInitializationMode`: runs `Model::initialize` on a copy and commits it only on
     /// success, so a refused parameter set leaves the instance in initialization mode.
-    pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        if let Err(s) = self.require(F, &[S::InitializationMode]) {
-            return s;
-        }
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
         let mut m = self.model.clone();
         if let Err(msg) = m.initialize(self.start_time) {
-            return self.error(F, format_args!("initialization failed: {msg}"));
+            return refuse(format!("initialization failed: {msg}"));
         }
         self.model = m;
         self.stale = true; // outputs are computed at the first get
         self.state = S::StepComplete;
         self.event(format_args!("initialized at t={}", self.time));
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2Terminate`.
-    pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.require("fmi2Terminate", &[S::StepComplete, S::StepFailed]) {
-            return s;
-        }
+    pub fn terminate(&mut self) -> Outcome {
         self.state = S::Terminated;
         self.event(format_args!("terminated at t={}", self.time));
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2Reset`: back to Instantiated with `M::default()`; logging settings are kept.
-    pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.require(
-            "fmi2Reset",
-            &[
-                S::Instantiated,
-                S::InitializationMode,
-                S::StepComplete,
-                S::StepFailed,
-                S::Terminated,
-            ],
-        ) {
-            return s;
-        }
+    pub fn reset(&mut self) -> Outcome {
         self.model = M::default();
         self.state = S::Instantiated;
         self.time = 0.0;
@@ -355,7 +345,7 @@ impl<M: Model> Instance<M> {
         self.tolerance = None;
         self.stale = false;
         self.event(format_args!("reset"));
-        Status::Ok
+        Ok(())
     }
 
     fn variable(&self, t: BaseType, vr: u32) -> Option<&'static Variable<M>> {
@@ -363,32 +353,26 @@ impl<M: Model> Instance<M> {
     }
 
     /// Look up `vr` of base type `t`, explaining type mismatches.
-    fn lookup(&self, func: &str, t: BaseType, vr: u32) -> Result<&'static Variable<M>, Status> {
+    fn lookup(&self, t: BaseType, vr: u32) -> Outcome<&'static Variable<M>> {
         if let Some(v) = self.variable(t, vr) {
             return Ok(v);
         }
         let other = [BaseType::Real, BaseType::Integer, BaseType::Boolean]
             .into_iter()
             .find_map(|o| self.variable(o, vr).filter(|_| o != t));
-        Err(match other {
-            Some(v) => self.error(
-                func,
-                format_args!(
-                    "vr {vr} ('{}') has type {}, not {}",
-                    v.name,
-                    v.access.element_name(),
-                    type_name(t)
-                ),
+        refuse(match other {
+            Some(v) => format!(
+                "vr {vr} ('{}') has type {}, not {}",
+                v.name,
+                v.access.element_name(),
+                type_name(t)
             ),
-            None => self.error(
-                func,
-                format_args!("unknown {} value reference {vr}", type_name(t)),
-            ),
+            None => format!("unknown {} value reference {vr}", type_name(t)),
         })
     }
 
-    /// Recomputes stale outputs; an output the model cannot compute fails the calling `func`.
-    fn refresh(&mut self, func: &str) -> Result<(), Status> {
+    /// Recomputes stale outputs; an output the model cannot compute refuses the calling function.
+    fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
         if self.stale
@@ -398,10 +382,7 @@ impl<M: Model> Instance<M> {
             )
         {
             if let Err(msg) = self.model.update_outputs(self.time) {
-                return Err(self.error(
-                    func,
-                    format_args!("outputs at t = {} cannot be computed: {msg}", self.time),
-                ));
+                return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
             }
             self.stale = false;
         }
@@ -410,33 +391,21 @@ impl<M: Model> Instance<M> {
 
     fn get_values<T>(
         &mut self,
-        func: &str,
         t: BaseType,
         vrs: &[u32],
         out: &mut [T],
         read: fn(&Access<M>, &M) -> T,
-    ) -> Status {
-        done((|| {
-            self.require(
-                func,
-                &[
-                    S::InitializationMode,
-                    S::StepComplete,
-                    S::StepFailed,
-                    S::Terminated,
-                ],
-            )?;
-            for &vr in vrs {
-                self.lookup(func, t, vr)?;
+    ) -> Outcome {
+        for &vr in vrs {
+            self.lookup(t, vr)?;
+        }
+        self.refresh()?;
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            if let Some(v) = self.variable(t, vr) {
+                *o = read(&v.access, &self.model);
             }
-            self.refresh(func)?;
-            for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-                if let Some(v) = self.variable(t, vr) {
-                    *o = read(&v.access, &self.model);
-                }
-            }
-            Ok(())
-        })())
+        }
+        Ok(())
     }
 
     /// Whether `v` may be set in the current state (FMI 2.0 CS rules).
@@ -463,73 +432,65 @@ impl<M: Model> Instance<M> {
 
     fn set_values<T: Copy + fmt::Debug>(
         &mut self,
-        func: &str,
         t: BaseType,
         vrs: &[u32],
         vals: &[T],
         check: fn(&Variable<M>, T) -> Result<(), String>,
         apply: fn(&Access<M>, &mut M, T),
-    ) -> Status {
-        done((|| {
-            self.require(func, &[S::Instantiated, S::InitializationMode, S::StepComplete])?;
-            for (&vr, &x) in vrs.iter().zip(vals) {
-                let v = self.lookup(func, t, vr)?;
-                if !self.settable(v) {
-                    return Err(self.error(
-                        func,
-                        format_args!(
-                            "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
-                            v.name,
-                            v.causality.as_str(),
-                            v.variability.as_str(),
-                            self.state
-                        ),
-                    ));
-                }
-                if let Err(msg) = check(v, x) {
-                    return Err(self.error(func, format_args!("variable '{}' (vr {vr}): {msg}", v.name)));
-                }
+    ) -> Outcome {
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let v = self.lookup(t, vr)?;
+            if !self.settable(v) {
+                return refuse(format!(
+                    "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
+                    v.name,
+                    v.causality.as_str(),
+                    v.variability.as_str(),
+                    self.state
+                ));
             }
-            for (&vr, &x) in vrs.iter().zip(vals) {
-                if let Some(v) = self.variable(t, vr) {
-                    apply(&v.access, &mut self.model, x);
-                }
+            if let Err(msg) = check(v, x) {
+                return refuse(format!("variable '{}' (vr {vr}): {msg}", v.name));
             }
-            if !vrs.is_empty() {
-                self.stale = true;
+        }
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            if let Some(v) = self.variable(t, vr) {
+                apply(&v.access, &mut self.model, x);
             }
-            Ok(())
-        })())
+        }
+        if !vrs.is_empty() {
+            self.stale = true;
+        }
+        Ok(())
     }
 
     /// `fmi2GetReal`.
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_values("fmi2GetReal", BaseType::Real, vrs, out, |a, m| match a {
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        self.get_values(BaseType::Real, vrs, out, |a, m| match a {
             Access::Real { get, .. } => get(m),
             _ => f64::NAN,
         })
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
-    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_values("fmi2GetInteger", BaseType::Integer, vrs, out, |a, m| match a {
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
+        self.get_values(BaseType::Integer, vrs, out, |a, m| match a {
             Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
             _ => 0,
         })
     }
 
     /// `fmi2GetBoolean`; writes 1 for true and 0 for false.
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_values("fmi2GetBoolean", BaseType::Boolean, vrs, out, |a, m| match a {
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
+        self.get_values(BaseType::Boolean, vrs, out, |a, m| match a {
             Access::Boolean { get, .. } => get(m) as i32,
             _ => 0,
         })
     }
 
     /// `fmi2SetReal`; NaN and infinities are refused.
-    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
         self.set_values(
-            "fmi2SetReal",
             BaseType::Real,
             vrs,
             vals,
@@ -549,9 +510,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetInteger`; Enumeration values must be among the items.
-    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Outcome {
         self.set_values(
-            "fmi2SetInteger",
             BaseType::Integer,
             vrs,
             vals,
@@ -574,9 +534,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetBoolean`; nonzero is true.
-    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[i32]) -> Outcome {
         self.set_values(
-            "fmi2SetBoolean",
             BaseType::Boolean,
             vrs,
             vals,
@@ -590,171 +549,123 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetString` / `fmi2SetString`: there are no String variables.
-    pub fn string_access(&mut self, func: &str, nvr: usize) -> Status {
-        let allowed: &[MachineState] = if func == "fmi2SetString" {
-            &[S::Instantiated, S::InitializationMode, S::StepComplete]
-        } else {
-            &[
-                S::InitializationMode,
-                S::StepComplete,
-                S::StepFailed,
-                S::Terminated,
-            ]
-        };
-        if let Err(s) = self.require(func, allowed) {
-            return s;
-        }
+    pub fn string_access(&mut self, nvr: usize) -> Outcome {
         if nvr > 0 {
-            return self.error(func, format_args!("the model has no String variables"));
+            return refuse("the model has no String variables".into());
         }
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
-    pub fn do_step(&mut self, tc: f64, h: f64) -> Status {
-        const F: &str = "fmi2DoStep";
-        if let Err(s) = self.require(F, &[S::StepComplete]) {
-            return s;
-        }
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
         if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return self.error(
-                F,
-                format_args!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"),
-            );
+            return refuse(format!(
+                "need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"
+            ));
         }
         if (tc - self.time).abs() > time_tol(self.time) {
-            return self.error(
-                F,
-                format_args!(
-                    "currentCommunicationPoint {tc} does not match the instance time {}",
-                    self.time
-                ),
-            );
+            return refuse(format!(
+                "currentCommunicationPoint {tc} does not match the instance time {}",
+                self.time
+            ));
         }
         // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
         if !(end.is_finite() && end > tc && end > self.time) {
-            return self.error(
-                F,
-                format_args!(
-                    "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or \
-                     overflow)",
-                    self.time
-                ),
-            );
+            return refuse(format!(
+                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
+                self.time
+            ));
         }
         if let Some(stop) = self.stop_time {
             if end > stop + time_tol(stop) {
-                return self.error(F, format_args!("step to {end} would pass stopTime {stop}"));
+                return refuse(format!("step to {end} would pass stopTime {stop}"));
             }
         }
-        self.trace(format_args!("{F}: t={tc}, h={h}"));
+        self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         match self.model.do_step(tc, h) {
             Ok(()) => {
                 // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new
                 // inputs first, so computing them here would be wasted work.
                 self.time = end;
                 self.stale = true;
-                Status::Ok
+                Ok(())
             }
             Err(msg) => {
                 self.time = tc;
                 self.state = S::StepFailed;
-                self.error(F, format_args!("step from t={tc} with h={h} failed: {msg}"))
+                refuse(format!("step from t={tc} with h={h} failed: {msg}"))
             }
         }
-    }
-
-    /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
-    pub fn cancel_step(&mut self) -> Status {
-        self.error(
-            "fmi2CancelStep",
-            format_args!("no asynchronous step is running (canRunAsynchronuously=false)"),
-        )
     }
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs for the next step
     /// (models with [`Model::CAN_INTERPOLATE_INPUTS`]; higher orders are refused).
-    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], vals: &[f64]) -> Status {
-        const F: &str = "fmi2SetRealInputDerivatives";
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], vals: &[f64]) -> Outcome {
         if !M::CAN_INTERPOLATE_INPUTS {
-            return self.unsupported(F, "canInterpolateInputs=false");
+            return Self::unsupported("canInterpolateInputs=false");
         }
-        done((|| {
-            self.require(F, &[S::Instantiated, S::InitializationMode, S::StepComplete])?;
-            for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
-                let v = self.lookup(F, BaseType::Real, vr)?;
-                let problem = if v.causality != Causality::Input {
-                    Some(format!("is not an input (causality {})", v.causality.as_str()))
-                } else if order != 1 {
-                    Some(format!("derivative order {order} is not supported (only 1)"))
-                } else if !x.is_finite() {
-                    Some(format!("derivative {x} is not finite"))
-                } else {
-                    None
-                };
-                if let Some(p) = problem {
-                    return Err(self.error(F, format_args!("variable '{}' (vr {vr}): {p}", v.name)));
-                }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
+            let v = self.lookup(BaseType::Real, vr)?;
+            let problem = if v.causality != Causality::Input {
+                Some(format!("is not an input (causality {})", v.causality.as_str()))
+            } else if order != 1 {
+                Some(format!("derivative order {order} is not supported (only 1)"))
+            } else if !x.is_finite() {
+                Some(format!("derivative {x} is not finite"))
+            } else {
+                None
+            };
+            if let Some(p) = problem {
+                return refuse(format!("variable '{}' (vr {vr}): {p}", v.name));
             }
-            for (&vr, &x) in vrs.iter().zip(vals) {
-                self.model.set_input_derivative(vr, x);
-            }
-            Ok(())
-        })())
+        }
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            self.model.set_input_derivative(vr, x);
+        }
+        Ok(())
     }
 
-    /// An unsupported optional function.
-    pub fn unsupported(&self, func: &str, why: &str) -> Status {
-        self.error(func, format_args!("not supported: {why}"))
-    }
-
-    fn status_query(&self, func: &str) -> Result<(), Status> {
-        self.require(func, &[S::StepComplete, S::StepFailed, S::Terminated])
+    /// An unsupported optional function (`why`: the capability flag that says so).
+    pub fn unsupported<T>(why: &str) -> Outcome<T> {
+        refuse(format!("not supported: {why}"))
     }
 
     /// `fmi2GetStatus`: there is never a pending asynchronous step.
-    pub fn get_status(&self, kind: u32) -> Status {
-        const F: &str = "fmi2GetStatus";
-        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    pub fn get_status(&self, kind: u32) -> Outcome<Status> {
+        Err(Self::status_kind(kind))
     }
 
     /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime is the current time.
-    pub fn get_real_status(&self, kind: u32) -> Result<f64, Status> {
-        const F: &str = "fmi2GetRealStatus";
-        self.status_query(F)?;
+    pub fn get_real_status(&self, kind: u32) -> Outcome<f64> {
         if kind == crate::ffi::fmi2StatusKind_fmi2LastSuccessfulTime {
             Ok(self.time)
         } else {
-            Err(self.status_kind(F, kind))
+            Err(Self::status_kind(kind))
         }
     }
 
     /// `fmi2GetIntegerStatus`: no integer status is defined in FMI 2.0.
-    pub fn get_integer_status(&self, kind: u32) -> Status {
-        const F: &str = "fmi2GetIntegerStatus";
-        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    pub fn get_integer_status(&self, kind: u32) -> Outcome<i32> {
+        Err(Self::status_kind(kind))
     }
 
     /// `fmi2GetBooleanStatus`: fmi2Terminated is always false (the slave never asks to stop).
-    pub fn get_boolean_status(&self, kind: u32) -> Result<bool, Status> {
-        const F: &str = "fmi2GetBooleanStatus";
-        self.status_query(F)?;
+    pub fn get_boolean_status(&self, kind: u32) -> Outcome<bool> {
         if kind == crate::ffi::fmi2StatusKind_fmi2Terminated {
             Ok(false)
         } else {
-            Err(self.status_kind(F, kind))
+            Err(Self::status_kind(kind))
         }
     }
 
     /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
-    pub fn get_string_status(&self, kind: u32) -> Status {
-        const F: &str = "fmi2GetStringStatus";
-        done(self.status_query(F).and_then(|()| Err(self.status_kind(F, kind))))
+    pub fn get_string_status(&self, kind: u32) -> Outcome<()> {
+        Err(Self::status_kind(kind))
     }
 
-    /// The answer for a status kind this function cannot deliver.
-    fn status_kind(&self, func: &str, kind: u32) -> Status {
+    /// The answer for a status kind a function cannot deliver.
+    fn status_kind(kind: u32) -> Refusal {
         use crate::ffi as f;
         const DO_STEP: u32 = f::fmi2StatusKind_fmi2DoStepStatus;
         const PENDING: u32 = f::fmi2StatusKind_fmi2PendingStatus;
@@ -763,35 +674,11 @@ impl<M: Model> Instance<M> {
         match kind {
             // FMI 2.0 §4.2.3: a status the slave cannot deliver is answered with fmi2Discard.
             DO_STEP | PENDING => {
-                self.logger.log(
-                    Status::Discard,
-                    format_args!("{func}: no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
-                );
-                Status::Discard
+                Refusal::discard("no asynchronous step (fmi2DoStep never returns fmi2Pending)")
             }
-            LAST_TIME | TERMINATED => {
-                self.logger.log(
-                    Status::Discard,
-                    format_args!("{func}: status kind {kind} is not of this type"),
-                );
-                Status::Discard
-            }
-            _ => self.error(func, format_args!("invalid status kind {kind}")),
+            LAST_TIME | TERMINATED => Refusal::discard(format!("status kind {kind} is not of this type")),
+            _ => Refusal::error(format!("invalid status kind {kind}")),
         }
-    }
-
-    /// States in which FMU states can be taken, restored, serialized or freed.
-    pub(crate) fn fmu_state_op(&self, func: &str) -> Result<(), Status> {
-        self.require(
-            func,
-            &[
-                S::Instantiated,
-                S::InitializationMode,
-                S::StepComplete,
-                S::StepFailed,
-                S::Terminated,
-            ],
-        )
     }
 
     /// A snapshot of everything that evolves during a simulation.
@@ -841,125 +728,92 @@ impl<M: Model> Instance<M> {
         self.states.len()
     }
 
-    fn not_ours(&self, func: &str, handle: fmi2FMUstate) -> Status {
-        self.error(
-            func,
-            format_args!(
-                "FMUstate {handle:?} is not an FMU state of this instance (freed, of another instance or \
-                 model, or never handed out); not used"
-            ),
-        )
+    fn not_ours(handle: fmi2FMUstate) -> Refusal {
+        Refusal::error(format!(
+            "FMUstate {handle:?} is not an FMU state of this instance (freed, of another instance or model, or \
+             never handed out); not used"
+        ))
     }
 
-    fn registered(&self, func: &str, handle: fmi2FMUstate) -> Result<&Snapshot<M>, Status> {
-        self.states.get(handle).ok_or_else(|| self.not_ours(func, handle))
+    fn registered(&self, handle: fmi2FMUstate) -> Outcome<&Snapshot<M>> {
+        self.states.get(handle).ok_or_else(|| Self::not_ours(handle))
     }
 
     /// `fmi2GetFMUstate`: a new state into a NULL `*slot`, else overwrite the registered state
     /// there in place (FMI 2.0 lets the master pass an existing state to reuse).
-    pub fn get_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Status {
-        const F: &str = "fmi2GetFMUstate";
-        if let Err(s) = self.fmu_state_op(F) {
-            return s;
-        }
+    pub fn get_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Outcome {
         if slot.is_null() {
             let snap = self.snapshot();
             *slot = self.states.insert(snap);
-            return Status::Ok;
+            return Ok(());
         }
         // Moved out for the call, so the snapshot can borrow the rest of the instance.
         let mut states = std::mem::take(&mut self.states);
         let r = match states.get_mut(*slot) {
             Some(existing) => {
                 self.snapshot_into(existing);
-                Status::Ok
+                Ok(())
             }
-            None => self.not_ours(F, *slot),
+            None => Err(Self::not_ours(*slot)),
         };
         self.states = states;
         r
     }
 
     /// `fmi2SetFMUstate`: only a state of this instance, checked again before it is restored.
-    pub fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Status {
-        const F: &str = "fmi2SetFMUstate";
-        if let Err(s) = self.fmu_state_op(F) {
-            return s;
-        }
-        let snap = match self.registered(F, handle) {
-            Ok(s) => s.clone(),
-            Err(s) => return s,
-        };
-        match self.restore(snap) {
-            Ok(()) => Status::Ok,
-            Err(e) => self.error(F, format_args!("FMU state refused, instance unchanged: {e}")),
-        }
+    pub fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Outcome {
+        let snap = self.registered(handle)?.clone();
+        self.restore(snap)
+            .map_err(|e| Refusal::error(format!("FMU state refused, instance unchanged: {e}")))
     }
 
-    /// `fmi2FreeFMUstate`: frees `*slot` and sets it to NULL (NULL is ignored; allowed in any state).
-    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Status {
+    /// `fmi2FreeFMUstate`: frees `*slot` and sets it to NULL (NULL is ignored).
+    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Outcome {
         if slot.is_null() {
-            return Status::Ok;
+            return Ok(());
         }
         if !self.states.remove(*slot) {
-            return self.not_ours("fmi2FreeFMUstate", *slot);
+            return Err(Self::not_ours(*slot));
         }
         *slot = std::ptr::null_mut();
-        Status::Ok
+        Ok(())
     }
 
     /// `fmi2SerializedFMUstateSize`.
-    pub fn serialized_fmu_state_size(&self, handle: fmi2FMUstate) -> Result<usize, Status> {
-        const F: &str = "fmi2SerializedFMUstateSize";
-        self.fmu_state_op(F)?;
-        state::serialized_size(self.registered(F, handle)?).map_err(|e| self.error(F, format_args!("{e}")))
+    pub fn serialized_fmu_state_size(&self, handle: fmi2FMUstate) -> Outcome<usize> {
+        state::serialized_size(self.registered(handle)?).map_err(|e| Refusal::error(e.to_string()))
     }
 
     /// `fmi2SerializeFMUstate` into `buf` (`None` = the master passed NULL).
-    pub fn serialize_fmu_state(&self, handle: fmi2FMUstate, buf: Option<&mut [u8]>) -> Status {
-        const F: &str = "fmi2SerializeFMUstate";
-        done((|| {
-            self.fmu_state_op(F)?;
-            let bytes = state::serialize(self.registered(F, handle)?)
-                .map_err(|e| self.error(F, format_args!("{e}")))?;
-            let Some(out) = buf else {
-                return Err(self.error(F, format_args!("argument 'serializedState' is NULL")));
-            };
-            if out.len() < bytes.len() {
-                return Err(self.error(
-                    F,
-                    format_args!(
-                        "buffer of {} bytes is too small, {} needed",
-                        out.len(),
-                        bytes.len()
-                    ),
-                ));
-            }
-            out[..bytes.len()].copy_from_slice(&bytes);
-            Ok(())
-        })())
+    pub fn serialize_fmu_state(&self, handle: fmi2FMUstate, buf: Option<&mut [u8]>) -> Outcome {
+        let bytes = state::serialize(self.registered(handle)?).map_err(|e| Refusal::error(e.to_string()))?;
+        let Some(out) = buf else {
+            return refuse("argument 'serializedState' is NULL".into());
+        };
+        if out.len() < bytes.len() {
+            return refuse(format!(
+                "buffer of {} bytes is too small, {} needed",
+                out.len(),
+                bytes.len()
+            ));
+        }
+        out[..bytes.len()].copy_from_slice(&bytes);
+        Ok(())
     }
 
     /// `fmi2DeSerializeFMUstate`: a checked state into `*slot`, new or reusing the state there.
-    pub fn de_serialize_fmu_state(&mut self, bytes: &[u8], slot: &mut fmi2FMUstate) -> Status {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        if let Err(s) = self.fmu_state_op(F) {
-            return s;
-        }
-        let snap = match state::deserialize::<M>(bytes) {
-            Ok(snap) => snap,
-            Err(e) => return self.error(F, format_args!("{e}")),
-        };
+    pub fn de_serialize_fmu_state(&mut self, bytes: &[u8], slot: &mut fmi2FMUstate) -> Outcome {
+        let snap = state::deserialize::<M>(bytes).map_err(|e| Refusal::error(e.to_string()))?;
         if slot.is_null() {
             *slot = self.states.insert(snap);
-            return Status::Ok;
+            return Ok(());
         }
         match self.states.get_mut(*slot) {
             Some(existing) => {
                 *existing = snap;
-                Status::Ok
+                Ok(())
             }
-            None => self.not_ours(F, *slot),
+            None => Err(Self::not_ours(*slot)),
         }
     }
 }

@@ -48,6 +48,7 @@ mod export;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod rules;
 pub mod state;
 pub mod uri;
 pub mod variables;
@@ -55,9 +56,10 @@ pub mod xml;
 
 pub mod ffi;
 
-pub use instance::{Instance, MachineState};
+pub use instance::{status_of, Instance, MachineState, Outcome, Refusal};
 pub use logging::{Category, LOG_CATEGORIES};
 pub use model::{validate_table, DefaultExperiment, Model};
+pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;
 pub use variables::{
     Access, BaseType, Causality, EnumerationItem, EnumerationType, Initial, Unit, Variability, Variable,

@@ -46,12 +46,12 @@ fn layer_loop() -> f64 {
     );
     let (mut x, mut u, mut t) = ([0.0; 2], [0.0; 1], 0.0);
     for _ in 0..STEPS {
-        plant.get_real(&p_out, &mut x);
-        ctrl.set_real(&c_in, &x);
-        ctrl.get_real(&c_out, &mut u);
-        plant.set_real(&p_in, &u);
-        ctrl.do_step(t, H);
-        plant.do_step(t, H);
+        plant.get_real(&p_out, &mut x).unwrap();
+        ctrl.set_real(&c_in, &x).unwrap();
+        ctrl.get_real(&c_out, &mut u).unwrap();
+        plant.set_real(&p_in, &u).unwrap();
+        ctrl.do_step(t, H).unwrap();
+        plant.do_step(t, H).unwrap();
         t += H;
     }
     x[0]

@@ -7,7 +7,7 @@ use std::cell::Cell;
 mod common;
 
 use common::{initialized, vr};
-use fmi2_export::Status;
+use fmi2_export::{status_of, Status};
 use wingrock::{sim::simulate, sim::Grid, ControllerParams, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -49,14 +49,14 @@ fn gauss_seidel_loop_matches_the_core_loop_and_does_not_allocate() {
     let before = ALLOCS.with(|c| c.get());
     let mut t = 0.0;
     for k in 0..=n {
-        assert_eq!(plant.get_real(&p_out, &mut x), Status::Ok);
-        assert_eq!(ctrl.set_real(&c_in, &x), Status::Ok);
-        assert_eq!(ctrl.get_real(&c_out, &mut y), Status::Ok);
-        assert_eq!(plant.set_real(&p_in, &y[..1]), Status::Ok);
+        assert_eq!(status_of(&plant.get_real(&p_out, &mut x)), Status::Ok);
+        assert_eq!(status_of(&ctrl.set_real(&c_in, &x)), Status::Ok);
+        assert_eq!(status_of(&ctrl.get_real(&c_out, &mut y)), Status::Ok);
+        assert_eq!(status_of(&plant.set_real(&p_in, &y[..1])), Status::Ok);
         got.push((x[0], y[0]));
         if k < n {
-            assert_eq!(ctrl.do_step(t, h), Status::Ok);
-            assert_eq!(plant.do_step(t, h), Status::Ok);
+            assert_eq!(status_of(&ctrl.do_step(t, h)), Status::Ok);
+            assert_eq!(status_of(&plant.do_step(t, h)), Status::Ok);
             t += h;
         }
     }

@@ -5,14 +5,14 @@ mod common;
 use std::time::{Duration, Instant};
 
 use common::{initialized, vr};
-use fmi2_export::{Instance, MachineState, Model, Status};
+use fmi2_export::{status_of, Instance, MachineState, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 /// Every Real variable of `i` that reads with fmi2OK is finite.
 fn all_finite<M: Model>(i: &mut Instance<M>) {
     for v in M::VARIABLES.iter().filter(|v| matches!(v.access, fmi2_export::Access::Real { .. })) {
         let mut x = [f64::NAN];
-        if i.get_real(&[v.value_reference], &mut x) == Status::Ok {
+        if status_of(&i.get_real(&[v.value_reference], &mut x)) == Status::Ok {
             assert!(x[0].is_finite(), "{} = {} with fmi2OK", v.name, x[0]);
         }
     }
@@ -25,22 +25,26 @@ fn all_finite<M: Model>(i: &mut Instance<M>) {
 fn absurd_adaptation_gains_never_leave_theta_infinite() {
     for algorithm in [1, 2] {
         let mut i = Instance::<ControllerFmu>::new(c"c".into(), None, std::ptr::null_mut(), false, None);
-        assert_eq!(i.set_integer(&[vr::<ControllerFmu>("algorithm")], &[algorithm]), Status::Ok);
+        assert_eq!(status_of(&i.set_integer(&[vr::<ControllerFmu>("algorithm")], &[algorithm])), Status::Ok);
         for (name, v) in [("gamma_f", 1e308), ("M_f", 1e308), ("phi", 1.0), ("p", 1.0)] {
-            assert_eq!(i.set_real(&[vr::<ControllerFmu>(name)], &[v]), Status::Ok);
+            assert_eq!(status_of(&i.set_real(&[vr::<ControllerFmu>(name)], &[v])), Status::Ok);
         }
-        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
+        assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
+        assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
         // ξ concentrates on rule 4 at (1, 1) and s ≈ 60: each step adds ~1.2e308 to theta[4].
-        assert_eq!(i.do_step(0.0, 0.02), Status::Ok);
+        assert_eq!(status_of(&i.do_step(0.0, 0.02)), Status::Ok);
         all_finite(&mut i);
         let mut theta = [0.0; 4];
-        assert_eq!(i.get_real(&[20, 21, 22, 23], &mut theta), Status::Ok);
-        assert_eq!(i.do_step(0.02, 0.02), Status::Error, "algorithm {algorithm}: overflowing step accepted");
+        assert_eq!(status_of(&i.get_real(&[20, 21, 22, 23], &mut theta)), Status::Ok);
+        assert_eq!(
+            status_of(&i.do_step(0.02, 0.02)),
+            Status::Error,
+            "algorithm {algorithm}: overflowing step accepted"
+        );
         assert_eq!(i.state(), MachineState::StepFailed);
         let mut kept = [0.0; 4];
-        assert_eq!(i.get_real(&[20, 21, 22, 23], &mut kept), Status::Ok);
+        assert_eq!(status_of(&i.get_real(&[20, 21, 22, 23], &mut kept)), Status::Ok);
         assert_eq!(kept, theta, "states changed by a refused step");
         all_finite(&mut i);
     }
@@ -51,16 +55,16 @@ fn absurd_adaptation_gains_never_leave_theta_infinite() {
 fn unresolvable_disturbance_is_refused() {
     for w in [1e300, -1e5, f64::MAX] {
         let mut i = Instance::<PlantFmu>::new(c"p".into(), None, std::ptr::null_mut(), false, None);
-        assert_eq!(i.set_real(&[vr::<PlantFmu>("omega_d")], &[w]), Status::Ok);
-        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Status::Error, "omega_d = {w} accepted");
+        assert_eq!(status_of(&i.set_real(&[vr::<PlantFmu>("omega_d")], &[w])), Status::Ok);
+        assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
+        assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
+        assert_eq!(status_of(&i.exit_initialization_mode()), Status::Error, "omega_d = {w} accepted");
         assert_eq!(i.state(), MachineState::InitializationMode);
     }
     // The bound still resolves its disturbance at the default step.
     let mut i = initialized::<PlantFmu>(&[("omega_d", wingrock::plant::OMEGA_D_MAX)]);
     for k in 0..20 {
-        assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), Status::Ok);
+        assert_eq!(status_of(&i.do_step(k as f64 * 1e-3, 1e-3)), Status::Ok);
     }
 }
 
@@ -70,7 +74,7 @@ fn unresolvable_disturbance_is_refused() {
 fn a_step_too_long_to_integrate_answers_quickly() {
     let mut i = initialized::<PlantFmu>(&[]);
     let t0 = Instant::now();
-    let s = i.do_step(0.0, 1e4);
+    let s = status_of(&i.do_step(0.0, 1e4));
     let took = t0.elapsed();
     assert_eq!(s, Status::Error);
     eprintln!("fmi2DoStep(h = 1e4) refused after {took:?}");

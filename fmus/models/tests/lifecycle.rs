@@ -4,7 +4,7 @@
 mod common;
 
 use common::{initialized, vr};
-use fmi2_export::Status;
+use fmi2_export::{status_of, Status};
 use wingrock::{Input, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -14,20 +14,20 @@ fn outputs_after_terminate_are_the_final_values() {
     let mut core = Plant::new(&PlantParams::default()).unwrap();
     let mut t = 0.0;
     for _ in 0..100 {
-        assert_eq!(plant.do_step(t, 0.01), Status::Ok);
+        assert_eq!(status_of(&plant.do_step(t, 0.01)), Status::Ok);
         core.step(t, 0.01, Input::held(0.0), Input::held(0.0)).unwrap();
         t += 0.01;
     }
-    assert_eq!(plant.terminate(), Status::Ok);
+    assert_eq!(status_of(&plant.terminate()), Status::Ok);
     let mut f = [0.0];
-    assert_eq!(plant.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Ok);
+    assert_eq!(status_of(&plant.get_real(&[vr::<PlantFmu>("f")], &mut f)), Status::Ok);
     assert_eq!(f[0], core.f());
 
     let mut ctrl = initialized::<ControllerFmu>(&[]);
-    assert_eq!(ctrl.do_step(0.0, 0.5), Status::Ok);
-    assert_eq!(ctrl.terminate(), Status::Ok);
+    assert_eq!(status_of(&ctrl.do_step(0.0, 0.5)), Status::Ok);
+    assert_eq!(status_of(&ctrl.terminate()), Status::Ok);
     let mut e1 = [0.0];
-    assert_eq!(ctrl.get_real(&[vr::<ControllerFmu>("e1")], &mut e1), Status::Ok);
+    assert_eq!(status_of(&ctrl.get_real(&[vr::<ControllerFmu>("e1")], &mut e1)), Status::Ok);
     assert_eq!(e1[0], -(0.5f64.sin()), "e1 = phi - sin t at the final time with phi = 0");
 }
 
@@ -35,12 +35,15 @@ fn outputs_after_terminate_are_the_final_values() {
 fn outputs_after_a_refused_step_describe_the_kept_state() {
     let mut plant = initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]);
     let (mut t, h) = (0.0, 0.01);
-    while plant.do_step(t, h) == Status::Ok {
+    while plant.do_step(t, h).is_ok() {
         t += h;
         assert!(t < 20.0, "the large case open loop must run away");
     }
     let mut y = [0.0; 3];
-    assert_eq!(plant.get_real(&[vr::<PlantFmu>("phi"), vr::<PlantFmu>("p"), vr::<PlantFmu>("f")], &mut y), Status::Ok);
+    assert_eq!(
+        status_of(&plant.get_real(&[vr::<PlantFmu>("phi"), vr::<PlantFmu>("p"), vr::<PlantFmu>("f")], &mut y)),
+        Status::Ok
+    );
     let params = PlantParams::default();
     let k = params.aero.coefficients().unwrap();
     assert!(y.iter().all(|v| v.is_finite()));

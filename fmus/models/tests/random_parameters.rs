@@ -6,7 +6,7 @@ mod common;
 use std::ffi::CString;
 
 use common::vr;
-use fmi2_export::{BaseType, Causality, Instance, Model, Status};
+use fmi2_export::{status_of, BaseType, Causality, Instance, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 struct Rng(u64);
@@ -49,25 +49,25 @@ fn exercise<M: Model>(rng: &mut Rng, inputs_from: &[&str]) {
         let mut inst = Instance::<M>::new(CString::new("fuzz").unwrap(), None, std::ptr::null_mut(), false, None);
         for &p in &params {
             if rng.next().is_multiple_of(4) {
-                let s = inst.set_real(&[p], &[rng.value()]);
+                let s = status_of(&inst.set_real(&[p], &[rng.value()]));
                 assert!(matches!(s, Status::Ok | Status::Error));
             }
         }
-        assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-        if inst.exit_initialization_mode() != Status::Ok {
+        assert_eq!(status_of(&inst.enter_initialization_mode()), Status::Ok);
+        if status_of(&inst.exit_initialization_mode()) != Status::Ok {
             continue; // refused parameters: a clear error, checked elsewhere
         }
         let (mut t, mut out) = (0.0, vec![0.0; outputs.len()]);
         for _ in 0..50 {
             let x: Vec<f64> = inputs.iter().map(|_| rng.value()).collect();
-            assert!(matches!(inst.set_real(&inputs, &x), Status::Ok | Status::Error));
-            match inst.get_real(&outputs, &mut out) {
+            assert!(matches!(status_of(&inst.set_real(&inputs, &x)), Status::Ok | Status::Error));
+            match status_of(&inst.get_real(&outputs, &mut out)) {
                 Status::Ok => assert!(out.iter().all(|v| v.is_finite()), "{}: non-finite {out:?}", M::MODEL_IDENTIFIER),
                 Status::Error => break, // outputs that cannot be computed are refused, not returned
                 s => panic!("unexpected {s:?}"),
             }
             let h = [1e-3, 0.05, 1e-6][(rng.next() % 3) as usize];
-            match inst.do_step(t, h) {
+            match status_of(&inst.do_step(t, h)) {
                 Status::Ok => t += h,
                 Status::Error => break,
                 s => panic!("unexpected {s:?}"),
@@ -89,16 +89,20 @@ fn the_controller_survives_random_parameters_and_inputs() {
 #[test]
 fn an_overflowing_roll_moment_is_refused_not_returned() {
     let mut plant = common::initialized::<PlantFmu>(&[("a3", 1e300), ("a5", -1e301), ("phi0", 1.0), ("p0", 1e4)]);
-    assert_eq!(plant.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1]), Status::Error, "fixed after init");
+    assert_eq!(
+        status_of(&plant.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1])),
+        Status::Error,
+        "fixed after init"
+    );
     let mut f = [0.0];
     // With the table coefficients f is finite; now with the absurd custom ones:
-    assert_eq!(plant.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Ok);
+    assert_eq!(status_of(&plant.get_real(&[vr::<PlantFmu>("f")], &mut f)), Status::Ok);
     let mut inst = Instance::<PlantFmu>::new(CString::new("f").unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(inst.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1]), Status::Ok);
+    assert_eq!(status_of(&inst.set_boolean(&[vr::<PlantFmu>("custom_coefficients")], &[1])), Status::Ok);
     for (name, v) in [("a3", 1e300), ("a5", -1e301), ("phi0", 1.0), ("p0", 1e4)] {
-        assert_eq!(inst.set_real(&[vr::<PlantFmu>(name)], &[v]), Status::Ok);
+        assert_eq!(status_of(&inst.set_real(&[vr::<PlantFmu>(name)], &[v])), Status::Ok);
     }
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
-    assert_eq!(inst.get_real(&[vr::<PlantFmu>("f")], &mut f), Status::Error);
+    assert_eq!(status_of(&inst.enter_initialization_mode()), Status::Ok);
+    assert_eq!(status_of(&inst.exit_initialization_mode()), Status::Ok);
+    assert_eq!(status_of(&inst.get_real(&[vr::<PlantFmu>("f")], &mut f)), Status::Error);
 }

@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 
-use fmi2_export::{Instance, Model, Status};
+use fmi2_export::{status_of, Instance, Model, Status};
 
 /// Value reference of the variable `name` of `M`.
 pub fn vr<M: Model>(name: &str) -> u32 {
@@ -13,11 +13,11 @@ pub fn vr<M: Model>(name: &str) -> u32 {
 /// An instance with the Real start values `reals`, initialized at t = 0.
 pub fn initialized<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
     let mut i = Instance::<M>::new(CString::new(M::MODEL_IDENTIFIER).unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
     for (name, v) in reals {
-        assert_eq!(i.set_real(&[vr::<M>(name)], &[*v]), Status::Ok, "{name}");
+        assert_eq!(status_of(&i.set_real(&[vr::<M>(name)], &[*v])), Status::Ok, "{name}");
     }
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
+    assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
     i
 }

@@ -12,7 +12,7 @@ use std::ffi::{c_char, c_void, CString};
 use std::ptr::null_mut;
 
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, state, Access, Instance, Model, Status};
+use fmi2_export::{abi, state, status_of, Access, Instance, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = Status::Ok as u32;
@@ -106,13 +106,13 @@ pub fn blob_seeds() -> Vec<Vec<u8>> {
             out.push(v);
         };
         push(&i);
-        assert_eq!(i.setup_experiment(None, 0.0, Some(20.0)), Status::Ok);
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(status_of(&i.setup_experiment(None, 0.0, Some(20.0))), Status::Ok);
+        assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
         push(&i);
-        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
         push(&i);
         for k in 0..50 {
-            assert_eq!(i.do_step(k as f64 * 1e-2, 1e-2), Status::Ok);
+            assert_eq!(status_of(&i.do_step(k as f64 * 1e-2, 1e-2)), Status::Ok);
         }
         push(&i);
     }
@@ -641,13 +641,13 @@ fn payload<M: Model>(reals: &[(&str, f64)], n: usize) -> Vec<u8> {
     let mut i = Instance::<M>::new(CString::new("forge").unwrap(), None, null_mut(), false, None);
     for (name, v) in reals {
         let vr = M::VARIABLES.iter().find(|x| x.name == *name).expect("variable").value_reference;
-        assert_eq!(i.set_real(&[vr], &[*v]), Status::Ok, "{name}");
+        assert_eq!(status_of(&i.set_real(&[vr], &[*v])), Status::Ok, "{name}");
     }
-    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
+    assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
+    assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
     for k in 0..n {
-        assert_eq!(i.do_step(k as f64 * 1e-2, 1e-2), Status::Ok);
+        assert_eq!(status_of(&i.do_step(k as f64 * 1e-2, 1e-2)), Status::Ok);
     }
     state::serialize_payload(&i.snapshot()).unwrap()
 }
@@ -709,7 +709,7 @@ pub fn forged_blobs() -> Vec<(&'static str, Vec<u8>)> {
                 let snap = state::deserialize::<ControllerFmu>(&state::seal::<ControllerFmu>(&p)).unwrap();
                 assert!(i.restore(snap).is_ok());
                 let mut th = [0.0];
-                assert_eq!(i.get_real(&[20], &mut th), Status::Ok);
+                assert_eq!(status_of(&i.get_real(&[20], &mut th)), Status::Ok);
                 assert_ne!(th[0], 0.0);
                 patch(p, &f(th[0]), &f(f64::INFINITY), false)
             }),

@@ -1,0 +1,198 @@
+//! Every FMI 2.0 function that takes an instance, called in every state, against the one state
+//! table (`fmi2_export::STATE_TABLE`): where the table forbids the call it returns fmi2Error
+//! with "not allowed in state ..." and leaves the state as it was; where it allows the call no
+//! state refusal is logged (the call may still fail for its own reasons, e.g. an unsupported
+//! optional function).
+
+mod common;
+use common::*;
+
+use fmi2_export::ffi::*;
+use fmi2_export::{abi, Function, MachineState, STATE_TABLE};
+
+type S = MachineState;
+
+/// A fresh instance brought to `state` through the ABI, with logging on.
+fn reach(state: MachineState) -> Fmu {
+    let f = Fmu::new(true);
+    let init = |f: &Fmu| {
+        assert_eq!(f.setup(0.0, Some(10.0)), OK);
+        assert_eq!(f.enter(), OK);
+    };
+    match state {
+        S::Instantiated => {}
+        S::InitializationMode => init(&f),
+        S::StepComplete => {
+            init(&f);
+            assert_eq!(f.exit(), OK);
+        }
+        S::StepFailed => {
+            assert_eq!(f.set_real(VR_FAIL, 0.05), OK);
+            init(&f);
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.set_real(VR_U, 1.0), OK);
+            assert_eq!(f.step(0.0, 1.0), ERROR);
+        }
+        S::Terminated => {
+            init(&f);
+            assert_eq!(f.exit(), OK);
+            assert_eq!(unsafe { abi::terminate::<Lag>(f.c) }, OK);
+        }
+        S::Fatal => {
+            init(&f);
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.set_real(VR_U, PANIC_INPUT), OK);
+            assert_eq!(f.step(0.0, 0.1), FATAL);
+        }
+    }
+    assert_eq!(f.instance().state(), state, "{}", f.log.dump());
+    f.log.take();
+    f
+}
+
+/// Calls `func` on `f` with arguments that are valid wherever the call is allowed.
+fn call(f: &mut Fmu, func: Function) -> u32 {
+    let c = f.c;
+    let (vr_r, vr_i, vr_b) = ([VR_U], [VR_METHOD], [VR_ENABLED]);
+    let (mut real, mut int, mut boolean) = ([0.0], [0], [0]);
+    let mut value_status = OK;
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    let mut size = 0usize;
+    let mut buf = [0 as fmi2Byte; 16];
+    let mut string: fmi2String = std::ptr::null();
+    let category = [c"logAll".as_ptr()];
+    unsafe {
+        match func {
+            Function::SetDebugLogging => abi::set_debug_logging::<Lag>(c, 1, 1, category.as_ptr()),
+            Function::FreeInstance => {
+                abi::free_instance::<Lag>(c);
+                f.c = std::ptr::null_mut(); // freed: the harness must not free it again
+                OK
+            }
+            Function::SetupExperiment => abi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0),
+            Function::EnterInitializationMode => abi::enter_initialization_mode::<Lag>(c),
+            Function::ExitInitializationMode => abi::exit_initialization_mode::<Lag>(c),
+            Function::Terminate => abi::terminate::<Lag>(c),
+            Function::Reset => abi::reset::<Lag>(c),
+            Function::GetReal => abi::get_real::<Lag>(c, vr_r.as_ptr(), 1, real.as_mut_ptr()),
+            Function::GetInteger => abi::get_integer::<Lag>(c, vr_i.as_ptr(), 1, int.as_mut_ptr()),
+            Function::GetBoolean => abi::get_boolean::<Lag>(c, vr_b.as_ptr(), 1, boolean.as_mut_ptr()),
+            Function::GetString => abi::get_string::<Lag>(c, std::ptr::null(), 0, &mut string),
+            Function::SetReal => abi::set_real::<Lag>(c, vr_r.as_ptr(), 1, [0.5].as_ptr()),
+            Function::SetInteger => abi::set_integer::<Lag>(c, vr_i.as_ptr(), 1, [1].as_ptr()),
+            Function::SetBoolean => abi::set_boolean::<Lag>(c, vr_b.as_ptr(), 1, [1].as_ptr()),
+            Function::SetString => abi::set_string::<Lag>(c, std::ptr::null(), 0, std::ptr::null()),
+            Function::GetFMUstate => abi::get_fmu_state::<Lag>(c, &mut state),
+            Function::SetFMUstate | Function::SerializedFMUstateSize | Function::SerializeFMUstate => {
+                // A state of this instance, taken where taking one is allowed (not in Fatal).
+                let taken = abi::get_fmu_state::<Lag>(c, &mut state);
+                f.log.take();
+                if taken != OK {
+                    state = 1usize as fmi2FMUstate; // never dereferenced: refused by the table or the registry
+                }
+                match func {
+                    Function::SetFMUstate => abi::set_fmu_state::<Lag>(c, state),
+                    Function::SerializedFMUstateSize => {
+                        abi::serialized_fmu_state_size::<Lag>(c, state, &mut size)
+                    }
+                    _ => {
+                        let mut needed = 0;
+                        abi::serialized_fmu_state_size::<Lag>(c, state, &mut needed);
+                        let mut big = vec![0 as fmi2Byte; needed.max(1)];
+                        f.log.take();
+                        abi::serialize_fmu_state::<Lag>(c, state, big.as_mut_ptr(), big.len())
+                    }
+                }
+            }
+            Function::FreeFMUstate => abi::free_fmu_state::<Lag>(c, &mut state),
+            Function::DeSerializeFMUstate => {
+                abi::de_serialize_fmu_state::<Lag>(c, buf.as_mut_ptr(), 16, &mut state)
+            }
+            Function::GetDirectionalDerivative => abi::get_directional_derivative::<Lag>(
+                c,
+                vr_r.as_ptr(),
+                1,
+                vr_r.as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                real.as_mut_ptr(),
+            ),
+            Function::SetRealInputDerivatives => {
+                abi::set_real_input_derivatives::<Lag>(c, vr_r.as_ptr(), 1, [1].as_ptr(), [0.0].as_ptr())
+            }
+            Function::GetRealOutputDerivatives => {
+                abi::get_real_output_derivatives::<Lag>(c, vr_r.as_ptr(), 1, [1].as_ptr(), real.as_mut_ptr())
+            }
+            Function::DoStep => abi::do_step::<Lag>(c, f.instance().time(), 0.01, 0),
+            Function::CancelStep => abi::cancel_step::<Lag>(c),
+            Function::GetStatus => {
+                abi::get_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status)
+            }
+            Function::GetRealStatus => {
+                abi::get_real_status::<Lag>(c, fmi2StatusKind_fmi2LastSuccessfulTime, real.as_mut_ptr())
+            }
+            Function::GetIntegerStatus => {
+                abi::get_integer_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, int.as_mut_ptr())
+            }
+            Function::GetBooleanStatus => {
+                abi::get_boolean_status::<Lag>(c, fmi2StatusKind_fmi2Terminated, boolean.as_mut_ptr())
+            }
+            Function::GetStringStatus => {
+                abi::get_string_status::<Lag>(c, fmi2StatusKind_fmi2PendingStatus, &mut string)
+            }
+        }
+    }
+}
+
+#[test]
+fn every_function_in_every_state_follows_the_table() {
+    let states = fmi2_export::rules::STATES;
+    let mut checked = 0;
+    for rule in &STATE_TABLE {
+        for (column, &state) in states.iter().enumerate() {
+            let mut f = reach(state);
+            let status = call(&mut f, rule.function);
+            let log = f.log.dump();
+            let refusal = format!("{}: not allowed in state {state:?}", rule.name);
+            if rule.states[column] {
+                assert!(
+                    !log.contains("not allowed in state"),
+                    "{} in {state:?} is allowed, yet:\n{log}",
+                    rule.name
+                );
+            } else {
+                assert_eq!(status, ERROR, "{} in {state:?} must be refused", rule.name);
+                assert!(
+                    log.contains(&refusal),
+                    "{} in {state:?}: no '{refusal}' in\n{log}",
+                    rule.name
+                );
+                if !f.c.is_null() {
+                    assert_eq!(
+                        f.instance().state(),
+                        state,
+                        "{} refused in {state:?} changed the state",
+                        rule.name
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 31 * 6);
+}
+
+/// The table agrees with the standard where it matters most to a master (FMI 2.0 §4.2.4).
+#[test]
+fn table_spot_checks_against_the_standard() {
+    assert!(Function::DoStep.allowed_in(S::StepComplete) && !Function::DoStep.allowed_in(S::StepFailed));
+    assert!(Function::GetReal.allowed_in(S::StepFailed) && !Function::GetReal.allowed_in(S::Instantiated));
+    assert!(Function::SetReal.allowed_in(S::Instantiated) && !Function::SetReal.allowed_in(S::Terminated));
+    assert!(Function::Terminate.allowed_in(S::StepFailed) && !Function::Terminate.allowed_in(S::Terminated));
+    assert!(
+        Function::SetupExperiment.allowed_in(S::Instantiated)
+            && !Function::SetupExperiment.allowed_in(S::InitializationMode)
+    );
+    assert!(Function::FreeInstance.allowed_in(S::Fatal) && !Function::Reset.allowed_in(S::Fatal));
+    assert!(Function::GetStatus.allowed_from_logger() && !Function::DoStep.allowed_from_logger());
+}
