@@ -12,7 +12,6 @@
 //! (a component from [`instantiate`] of the same `M`, arrays of the stated length, ...).
 //! The component handed out by [`instantiate`] is a `Box<Instance<M>>` turned raw.
 #![allow(clippy::missing_safety_doc)]
-#![deny(unsafe_op_in_unsafe_fn)]
 
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};

@@ -31,6 +31,7 @@ macro_rules! export_fmi2 {
                 nCategories: usize,
                 categories: *const fmi2String,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_debug_logging::<M>(c, loggingOn, nCategories, categories) }
             }
             #[unsafe(no_mangle)]
@@ -44,6 +45,7 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 loggingOn: fmi2Boolean,
             ) -> fmi2Component {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe {
                     abi::instantiate::<M>(
                         instanceName,
@@ -59,6 +61,7 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -71,6 +74,7 @@ macro_rules! export_fmi2 {
                 stopTimeDefined: fmi2Boolean,
                 stopTime: fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe {
                     abi::setup_experiment::<M>(
                         c,
@@ -85,21 +89,25 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::enter_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::exit_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::terminate::<M>(c) }
             }
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -110,6 +118,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_real::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -120,6 +129,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_integer::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -130,6 +140,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2Boolean,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_boolean::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -140,6 +151,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2String,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_string::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -150,6 +162,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_real::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -160,6 +173,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2Integer,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_integer::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -170,6 +184,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2Boolean,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_boolean::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -180,6 +195,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2String,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_string::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -188,11 +204,13 @@ macro_rules! export_fmi2 {
                 c: fmi2Component,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -201,6 +219,7 @@ macro_rules! export_fmi2 {
                 c: fmi2Component,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::free_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -210,6 +229,7 @@ macro_rules! export_fmi2 {
                 FMUstate: fmi2FMUstate,
                 size: *mut usize,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::serialized_fmu_state_size::<M>(c, FMUstate, size) }
             }
             #[unsafe(no_mangle)]
@@ -220,6 +240,7 @@ macro_rules! export_fmi2 {
                 serializedState: *mut fmi2Byte,
                 size: usize,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::serialize_fmu_state::<M>(c, FMUstate, serializedState, size) }
             }
             #[unsafe(no_mangle)]
@@ -230,6 +251,7 @@ macro_rules! export_fmi2 {
                 size: usize,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::de_serialize_fmu_state::<M>(c, serializedState, size, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -243,6 +265,7 @@ macro_rules! export_fmi2 {
                 dvKnown: *const fmi2Real,
                 dvUnknown: *mut fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe {
                     abi::get_directional_derivative::<M>(
                         c,
@@ -264,6 +287,7 @@ macro_rules! export_fmi2 {
                 order: *const fmi2Integer,
                 value: *const fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::set_real_input_derivatives::<M>(c, vr, nvr, order, value) }
             }
             #[unsafe(no_mangle)]
@@ -275,6 +299,7 @@ macro_rules! export_fmi2 {
                 order: *const fmi2Integer,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_real_output_derivatives::<M>(c, vr, nvr, order, value) }
             }
             #[unsafe(no_mangle)]
@@ -285,6 +310,7 @@ macro_rules! export_fmi2 {
                 communicationStepSize: fmi2Real,
                 noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe {
                     abi::do_step::<M>(
                         c,
@@ -297,6 +323,7 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -306,6 +333,7 @@ macro_rules! export_fmi2 {
                 s: fmi2StatusKind,
                 value: *mut fmi2Status,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -315,6 +343,7 @@ macro_rules! export_fmi2 {
                 s: fmi2StatusKind,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_real_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -324,6 +353,7 @@ macro_rules! export_fmi2 {
                 s: fmi2StatusKind,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_integer_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -333,6 +363,7 @@ macro_rules! export_fmi2 {
                 s: fmi2StatusKind,
                 value: *mut fmi2Boolean,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_boolean_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -342,6 +373,7 @@ macro_rules! export_fmi2 {
                 s: fmi2StatusKind,
                 value: *mut fmi2String,
             ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
                 unsafe { abi::get_string_status::<M>(c, s, value) }
             }
 
