@@ -46,29 +46,19 @@ fn forbidden(func: Function, state: MachineState, outer: Option<&str>) -> Option
     if func.allowed_in(state) {
         return None;
     }
-    let allowed: Vec<String> = rules::STATES
-        .iter()
-        .filter(|s| func.allowed_in(**s))
-        .map(|s| format!("{s:?}"))
-        .collect();
+    let allowed: Vec<String> =
+        rules::STATES.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
     Some(if allowed.is_empty() {
         format!("not allowed in state {state:?} (in no state of this FMU: steps are synchronous)")
     } else {
-        format!(
-            "not allowed in state {state:?} (allowed in {})",
-            allowed.join(", ")
-        )
+        format!("not allowed in state {state:?} (allowed in {})", allowed.join(", "))
     })
 }
 
 /// Run `f` on the instance behind `c` if the state rules allow `func` now, catching panics;
 /// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
 /// log messages (and carry out an fmi2FreeInstance the logger asked for).
-unsafe fn with<M: Model>(
-    c: fmi2Component,
-    func: Function,
-    f: impl FnOnce(&mut Instance<M>) -> Outcome,
-) -> fmi2Status {
+unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
     let p = c as *mut Instance<M>;
     // SAFETY: FMI 2.0 §2.1.5: `c` is NULL or a component returned by fmi2Instantiate of this
     // library (a `Box<Instance<M>>`) that has not been freed; the magic field catches the
@@ -85,14 +75,11 @@ unsafe fn with<M: Model>(
         None => match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
             Ok(Ok(())) => Status::Ok as fmi2Status,
             Ok(Err(r)) => {
-                inst.logger()
-                    .log(r.status, format_args!("{}: {}", func.name(), r.message));
+                inst.logger().log(r.status, format_args!("{}: {}", func.name(), r.message));
                 r.status as fmi2Status
             }
             Err(payload) => {
-                let _ = catch_unwind(AssertUnwindSafe(|| {
-                    inst.mark_fatal(func.name(), panic_text(&*payload))
-                }));
+                let _ = catch_unwind(AssertUnwindSafe(|| inst.mark_fatal(func.name(), panic_text(&*payload))));
                 Status::Fatal as fmi2Status
             }
         },
@@ -231,18 +218,10 @@ pub unsafe fn instantiate<M: Model>(
         None => (None, std::ptr::null_mut()),
     };
     // SAFETY: as above.
-    let (name_c, guid_c, resources_c) =
-        unsafe { (c_str(instance_name), c_str(guid), c_str(resource_location)) };
+    let (name_c, guid_c, resources_c) = unsafe { (c_str(instance_name), c_str(guid), c_str(resource_location)) };
     let fail = |msg: &str| {
         let name = name_c.unwrap_or(c"");
-        emit(
-            logger,
-            env,
-            name,
-            Status::Error,
-            Category::StatusError,
-            format_args!("fmi2Instantiate: {msg}"),
-        );
+        emit(logger, env, name, Status::Error, Category::StatusError, format_args!("fmi2Instantiate: {msg}"));
         std::ptr::null_mut()
     };
     let r = catch_unwind(AssertUnwindSafe(|| {
@@ -250,42 +229,26 @@ pub unsafe fn instantiate<M: Model>(
             return fail("instanceName is NULL");
         };
         if fmu_type != fmi2Type_fmi2CoSimulation {
-            return fail(&format!(
-                "fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"
-            ));
+            return fail(&format!("fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"));
         }
         let Some(g) = guid_c else {
             return fail("fmuGUID is NULL");
         };
         if g.to_bytes() != M::GUID.as_bytes() {
-            return fail(&format!(
-                "GUID '{}' does not match '{}'",
-                g.to_string_lossy(),
-                M::GUID
-            ));
+            return fail(&format!("GUID '{}' does not match '{}'", g.to_string_lossy(), M::GUID));
         }
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
         let resources = match resources_c {
             None => Err("fmuResourceLocation is NULL".to_string()),
-            Some(r) => r
-                .to_str()
-                .map_err(|_| "fmuResourceLocation is not UTF-8".to_string())
-                .and_then(file_uri_to_path),
+            Some(r) => {
+                r.to_str().map_err(|_| "fmuResourceLocation is not UTF-8".to_string()).and_then(file_uri_to_path)
+            }
         };
-        let inst = Instance::<M>::new(
-            name.to_owned(),
-            logger,
-            env,
-            logging_on != 0,
-            resources.as_ref().ok().cloned(),
-        );
+        let inst = Instance::<M>::new(name.to_owned(), logger, env, logging_on != 0, resources.as_ref().ok().cloned());
         if let Err(e) = &resources {
-            inst.logger().log(
-                Status::Warning,
-                format_args!("fmi2Instantiate: resources unavailable: {e}"),
-            );
+            inst.logger().log(Status::Warning, format_args!("fmi2Instantiate: resources unavailable: {e}"));
         }
         let p = Box::into_raw(Box::new(inst));
         // SAFETY: `p` was just made and nothing else refers to it.
@@ -323,8 +286,8 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: FMI 2.0 §2.1.5: `categories` holds `n` strings (NULL or NUL-terminated).
-    let cats = unsafe { slice(categories, n) }
-        .map(|cats| cats.iter().map(|&p| unsafe { c_str(p) }).collect::<Vec<_>>());
+    let cats =
+        unsafe { slice(categories, n) }.map(|cats| cats.iter().map(|&p| unsafe { c_str(p) }).collect::<Vec<_>>());
     // SAFETY: `with` checks `c` (see there).
     unsafe {
         with::<M>(c, Function::SetDebugLogging, |inst| {
@@ -345,31 +308,19 @@ pub unsafe fn setup_experiment<M: Model>(
     let tolerance = (tolerance_defined != 0).then_some(tolerance);
     let stop = (stop_time_defined != 0).then_some(stop_time);
     // SAFETY: `with` checks `c`.
-    unsafe {
-        with::<M>(c, Function::SetupExperiment, |inst| {
-            inst.setup_experiment(tolerance, start_time, stop)
-        })
-    }
+    unsafe { with::<M>(c, Function::SetupExperiment, |inst| inst.setup_experiment(tolerance, start_time, stop)) }
 }
 
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `with` checks `c`.
-    unsafe {
-        with::<M>(c, Function::EnterInitializationMode, |i| {
-            i.enter_initialization_mode()
-        })
-    }
+    unsafe { with::<M>(c, Function::EnterInitializationMode, |i| i.enter_initialization_mode()) }
 }
 
 /// `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `with` checks `c`.
-    unsafe {
-        with::<M>(c, Function::ExitInitializationMode, |i| {
-            i.exit_initialization_mode()
-        })
-    }
+    unsafe { with::<M>(c, Function::ExitInitializationMode, |i| i.exit_initialization_mode()) }
 }
 
 /// `fmi2Terminate`.
@@ -451,9 +402,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     // `with` checks `c`.
     unsafe {
         let slot = state.as_mut();
-        with::<M>(c, Function::GetFMUstate, |inst| {
-            inst.get_fmu_state(slot.ok_or_else(|| null("FMUstate"))?)
-        })
+        with::<M>(c, Function::GetFMUstate, |inst| inst.get_fmu_state(slot.ok_or_else(|| null("FMUstate"))?))
     }
 }
 
@@ -509,9 +458,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     // SAFETY: FMI 2.0 §2.1.8: `buf` holds `size` bytes; `with` checks `c`.
     unsafe {
         let buf = slice_mut(buf as *mut u8, size);
-        with::<M>(c, Function::SerializeFMUstate, |inst| {
-            inst.serialize_fmu_state(state, buf)
-        })
+        with::<M>(c, Function::SerializeFMUstate, |inst| inst.serialize_fmu_state(state, buf))
     }
 }
 
@@ -585,9 +532,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `with` checks `c`; the arrays are not touched.
     unsafe {
-        with::<M>(c, Function::GetRealOutputDerivatives, |_| {
-            Instance::<M>::unsupported("maxOutputDerivativeOrder=0")
-        })
+        with::<M>(c, Function::GetRealOutputDerivatives, |_| Instance::<M>::unsupported("maxOutputDerivativeOrder=0"))
     }
 }
 
@@ -599,21 +544,13 @@ pub unsafe fn do_step<M: Model>(
     _no_set_fmu_state_prior: fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: `with` checks `c`.
-    unsafe {
-        with::<M>(c, Function::DoStep, |i| {
-            i.do_step(current_communication_point, step)
-        })
-    }
+    unsafe { with::<M>(c, Function::DoStep, |i| i.do_step(current_communication_point, step)) }
 }
 
 /// `fmi2CancelStep`: always fmi2Error (steps are synchronous: the state table allows it nowhere).
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `with` checks `c`.
-    unsafe {
-        with::<M>(c, Function::CancelStep, |_| {
-            unreachable!("fmi2CancelStep is allowed in no state")
-        })
-    }
+    unsafe { with::<M>(c, Function::CancelStep, |_| unreachable!("fmi2CancelStep is allowed in no state")) }
 }
 
 /// The shared shape of the fmi2Get*Status functions: check `value`, ask the instance, write the
@@ -640,39 +577,15 @@ unsafe fn status_into<M: Model, T, C>(
 }
 
 /// `fmi2GetStatus`: no kind can be delivered (there is never a pending step).
-pub unsafe fn get_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     // SAFETY: FMI 2.0 §4.2.3: `value` points to the master's variable.
-    unsafe {
-        status_into::<M, _, _>(
-            c,
-            Function::GetStatus,
-            value,
-            |i| i.get_status(kind),
-            |s| s as fmi2Status,
-        )
-    }
+    unsafe { status_into::<M, _, _>(c, Function::GetStatus, value, |i| i.get_status(kind), |s| s as fmi2Status) }
 }
 
 /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
-pub unsafe fn get_real_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     // SAFETY: as `get_status`.
-    unsafe {
-        status_into::<M, _, _>(
-            c,
-            Function::GetRealStatus,
-            value,
-            |i| i.get_real_status(kind),
-            |t| t,
-        )
-    }
+    unsafe { status_into::<M, _, _>(c, Function::GetRealStatus, value, |i| i.get_real_status(kind), |t| t) }
 }
 
 /// `fmi2GetIntegerStatus`: no kind applies.
@@ -682,15 +595,7 @@ pub unsafe fn get_integer_status<M: Model>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: as `get_status`.
-    unsafe {
-        status_into::<M, _, _>(
-            c,
-            Function::GetIntegerStatus,
-            value,
-            |i| i.get_integer_status(kind),
-            |v| v,
-        )
-    }
+    unsafe { status_into::<M, _, _>(c, Function::GetIntegerStatus, value, |i| i.get_integer_status(kind), |v| v) }
 }
 
 /// `fmi2GetBooleanStatus`: fmi2Terminated (always false).

@@ -42,11 +42,7 @@ struct Index {
 
 impl Index {
     fn new<M: Model>() -> Index {
-        let mut ix = Index {
-            real: Vec::new(),
-            integer: Vec::new(),
-            boolean: Vec::new(),
-        };
+        let mut ix = Index { real: Vec::new(), integer: Vec::new(), boolean: Vec::new() };
         for (i, v) in M::VARIABLES.iter().enumerate() {
             ix.table_mut(v.base_type()).push((v.value_reference, i));
         }
@@ -122,17 +118,11 @@ pub struct Refusal {
 impl Refusal {
     /// fmi2Error with `message`.
     pub fn error(message: impl Into<String>) -> Self {
-        Refusal {
-            status: Status::Error,
-            message: message.into(),
-        }
+        Refusal { status: Status::Error, message: message.into() }
     }
     /// fmi2Discard with `message` (a status the slave cannot deliver, FMI 2.0 §4.2.3).
     pub fn discard(message: impl Into<String>) -> Self {
-        Refusal {
-            status: Status::Discard,
-            message: message.into(),
-        }
+        Refusal { status: Status::Discard, message: message.into() }
     }
 }
 
@@ -251,10 +241,7 @@ impl<M: Model> Instance<M> {
     /// After a caught panic: enter the Fatal state and log.
     pub fn mark_fatal(&mut self, func: &str, what: &str) {
         self.state = S::Fatal;
-        self.logger.log(
-            Status::Fatal,
-            format_args!("{func}: panic: {what}; the instance is unusable"),
-        );
+        self.logger.log(Status::Fatal, format_args!("{func}: panic: {what}; the instance is unusable"));
     }
 
     /// `fmi2SetDebugLogging`. `categories` empty = all categories. Unknown or NULL names are
@@ -299,9 +286,7 @@ impl<M: Model> Instance<M> {
         self.start_time = start;
         self.stop_time = stop;
         self.time = start;
-        self.trace(format_args!(
-            "fmi2SetupExperiment: start {start}, stop {stop:?}, tolerance {tolerance:?}"
-        ));
+        self.trace(format_args!("fmi2SetupExperiment: start {start}, stop {stop:?}, tolerance {tolerance:?}"));
         Ok(())
     }
 
@@ -361,12 +346,7 @@ impl<M: Model> Instance<M> {
             .into_iter()
             .find_map(|o| self.variable(o, vr).filter(|_| o != t));
         refuse(match other {
-            Some(v) => format!(
-                "vr {vr} ('{}') has type {}, not {}",
-                v.name,
-                v.access.element_name(),
-                type_name(t)
-            ),
+            Some(v) => format!("vr {vr} ('{}') has type {}, not {}", v.name, v.access.element_name(), type_name(t)),
             None => format!("unknown {} value reference {vr}", type_name(t)),
         })
     }
@@ -375,12 +355,7 @@ impl<M: Model> Instance<M> {
     fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
-        if self.stale
-            && matches!(
-                self.state,
-                S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated
-            )
-        {
+        if self.stale && matches!(self.state, S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated) {
             if let Err(msg) = self.model.update_outputs(self.time) {
                 return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
             }
@@ -389,13 +364,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn get_values<T>(
-        &mut self,
-        t: BaseType,
-        vrs: &[u32],
-        out: &mut [T],
-        read: fn(&Access<M>, &M) -> T,
-    ) -> Outcome {
+    fn get_values<T>(&mut self, t: BaseType, vrs: &[u32], out: &mut [T], read: fn(&Access<M>, &M) -> T) -> Outcome {
         for &vr in vrs {
             self.lookup(t, vr)?;
         }
@@ -516,18 +485,14 @@ impl<M: Model> Instance<M> {
             vrs,
             vals,
             |v, x| match v.access {
-                Access::Enumeration { type_name, .. } => {
-                    match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
-                        Some(e) if e.contains(x) => Ok(()),
-                        _ => Err(format!("{x} is not an item of enumeration '{type_name}'")),
-                    }
-                }
+                Access::Enumeration { type_name, .. } => match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
+                    Some(e) if e.contains(x) => Ok(()),
+                    _ => Err(format!("{x} is not an item of enumeration '{type_name}'")),
+                },
                 _ => Ok(()),
             },
             |a, m, x| match a {
-                Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => {
-                    set(m, x)
-                }
+                Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
                 _ => {}
             },
         )
@@ -559,15 +524,10 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
         if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return refuse(format!(
-                "need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"
-            ));
+            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
         }
         if (tc - self.time).abs() > time_tol(self.time) {
-            return refuse(format!(
-                "currentCommunicationPoint {tc} does not match the instance time {}",
-                self.time
-            ));
+            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
         }
         // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
@@ -673,9 +633,7 @@ impl<M: Model> Instance<M> {
         const TERMINATED: u32 = f::fmi2StatusKind_fmi2Terminated;
         match kind {
             // FMI 2.0 §4.2.3: a status the slave cannot deliver is answered with fmi2Discard.
-            DO_STEP | PENDING => {
-                Refusal::discard("no asynchronous step (fmi2DoStep never returns fmi2Pending)")
-            }
+            DO_STEP | PENDING => Refusal::discard("no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
             LAST_TIME | TERMINATED => Refusal::discard(format!("status kind {kind} is not of this type")),
             _ => Refusal::error(format!("invalid status kind {kind}")),
         }
@@ -716,10 +674,7 @@ impl<M: Model> Instance<M> {
         self.tolerance = snap.tolerance;
         self.state = snap.state;
         self.stale = true;
-        self.event(format_args!(
-            "FMU state restored (t={}, {:?})",
-            self.time, self.state
-        ));
+        self.event(format_args!("FMU state restored (t={}, {:?})", self.time, self.state));
         Ok(())
     }
 
@@ -763,8 +718,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetFMUstate`: only a state of this instance, checked again before it is restored.
     pub fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Outcome {
         let snap = self.registered(handle)?.clone();
-        self.restore(snap)
-            .map_err(|e| Refusal::error(format!("FMU state refused, instance unchanged: {e}")))
+        self.restore(snap).map_err(|e| Refusal::error(format!("FMU state refused, instance unchanged: {e}")))
     }
 
     /// `fmi2FreeFMUstate`: frees `*slot` and sets it to NULL (NULL is ignored).
@@ -791,11 +745,7 @@ impl<M: Model> Instance<M> {
             return refuse("argument 'serializedState' is NULL".into());
         };
         if out.len() < bytes.len() {
-            return refuse(format!(
-                "buffer of {} bytes is too small, {} needed",
-                out.len(),
-                bytes.len()
-            ));
+            return refuse(format!("buffer of {} bytes is too small, {} needed", out.len(), bytes.len()));
         }
         out[..bytes.len()].copy_from_slice(&bytes);
         Ok(())

@@ -29,14 +29,8 @@ const N: usize = 6;
 /// `(name, description)` of every category, indexed by `Category as usize`.
 pub const LOG_CATEGORIES: [(&str, &str); N] = [
     ("logStatusWarning", "Messages returned with status fmi2Warning"),
-    (
-        "logStatusError",
-        "Messages returned with status fmi2Error (always logged)",
-    ),
-    (
-        "logStatusFatal",
-        "Messages returned with status fmi2Fatal (always logged)",
-    ),
+    ("logStatusError", "Messages returned with status fmi2Error (always logged)"),
+    ("logStatusFatal", "Messages returned with status fmi2Fatal (always logged)"),
     ("logAll", "All messages, including call traces"),
     ("logEvents", "State-machine transitions and step results"),
     ("logStatusDiscard", "Messages returned with status fmi2Discard"),
@@ -59,14 +53,8 @@ impl Category {
 
     /// Name as a C string, for the logger callback.
     pub fn c_name(self) -> &'static CStr {
-        [
-            c"logStatusWarning",
-            c"logStatusError",
-            c"logStatusFatal",
-            c"logAll",
-            c"logEvents",
-            c"logStatusDiscard",
-        ][self as usize]
+        [c"logStatusWarning", c"logStatusError", c"logStatusFatal", c"logAll", c"logEvents", c"logStatusDiscard"]
+            [self as usize]
     }
 
     /// Look a category up by its name.
@@ -115,13 +103,7 @@ impl Logger {
         instance_name: CString,
         logging_on: bool,
     ) -> Self {
-        Logger {
-            callback,
-            env,
-            instance_name,
-            enabled: [logging_on; N],
-            queued: RefCell::new(Vec::new()),
-        }
+        Logger { callback, env, instance_name, enabled: [logging_on; N], queued: RefCell::new(Vec::new()) }
     }
 
     /// The callback and its environment.
@@ -171,11 +153,7 @@ impl Logger {
         let always = matches!(status, Status::Error | Status::Fatal);
         if always && self.callback.is_some() || self.is_enabled(category) {
             let text = c_text(args);
-            self.queued.borrow_mut().push(Message {
-                status,
-                category,
-                text,
-            });
+            self.queued.borrow_mut().push(Message { status, category, text });
         }
     }
 }
@@ -212,13 +190,6 @@ pub(crate) fn emit_text(
     // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
     // message is passed as a "%s" argument, never as the format.
     unsafe {
-        cb(
-            env,
-            instance_name.as_ptr(),
-            status as u32,
-            category.c_name().as_ptr(),
-            c"%s".as_ptr(),
-            text.as_ptr(),
-        );
+        cb(env, instance_name.as_ptr(), status as u32, category.c_name().as_ptr(), c"%s".as_ptr(), text.as_ptr());
     }
 }

@@ -100,14 +100,8 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             return Err(format!("enumeration type '{}' has no items", e.name));
         }
         for (j, it) in e.items.iter().enumerate() {
-            if e.items[..j]
-                .iter()
-                .any(|o| o.value == it.value || o.name == it.name)
-            {
-                return Err(format!(
-                    "enumeration type '{}': duplicate item '{}'",
-                    e.name, it.name
-                ));
+            if e.items[..j].iter().any(|o| o.value == it.value || o.name == it.name) {
+                return Err(format!("enumeration type '{}': duplicate item '{}'", e.name, it.name));
             }
         }
     }
@@ -120,10 +114,7 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
         if vars[..i].iter().any(|o| o.name == v.name) {
             return err("duplicate name");
         }
-        if vars[..i]
-            .iter()
-            .any(|o| o.value_reference == v.value_reference && o.base_type() == v.base_type())
-        {
+        if vars[..i].iter().any(|o| o.value_reference == v.value_reference && o.base_type() == v.base_type()) {
             return err("duplicate value reference for this base type");
         }
         use Causality as C;
@@ -167,12 +158,10 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             }
         }
         let enum_type = match v.access {
-            Access::Enumeration { type_name, .. } => {
-                match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
-                    Some(e) => Some(e),
-                    None => return err(&format!("unknown enumeration type '{type_name}'")),
-                }
-            }
+            Access::Enumeration { type_name, .. } => match M::ENUMERATIONS.iter().find(|e| e.name == type_name) {
+                Some(e) => Some(e),
+                None => return err(&format!("unknown enumeration type '{type_name}'")),
+            },
             _ => None,
         };
         for b in [v.min, v.max].into_iter().flatten() {
@@ -230,9 +219,7 @@ pub(crate) fn input_index<M: Model>(vr: u32) -> Result<usize, String> {
     for (i, v) in M::VARIABLES.iter().enumerate() {
         if v.value_reference == vr && v.causality == Causality::Input {
             if found.is_some() {
-                return Err(format!(
-                    "depends_on vr {vr} is ambiguous (several inputs with that vr)"
-                ));
+                return Err(format!("depends_on vr {vr} is ambiguous (several inputs with that vr)"));
             }
             found = Some(i);
         }

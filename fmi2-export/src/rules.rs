@@ -60,12 +60,7 @@ pub struct Rule {
 }
 
 const fn rule(function: Function, name: &'static str, states: [bool; 6], from_logger: bool) -> Rule {
-    Rule {
-        function,
-        name,
-        states,
-        from_logger,
-    }
+    Rule { function, name, states, from_logger }
 }
 
 use Function as F;

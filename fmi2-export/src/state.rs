@@ -48,10 +48,7 @@ impl<M: Model> Snapshot<M> {
             }
         }
         if self.time < self.start_time {
-            return Err(format!(
-                "time {} is before the start time {}",
-                self.time, self.start_time
-            ));
+            return Err(format!("time {} is before the start time {}", self.time, self.start_time));
         }
         if let Some(stop) = self.stop_time {
             if !(stop.is_finite() && stop >= self.start_time) {
@@ -66,34 +63,19 @@ impl<M: Model> Snapshot<M> {
                 return Err(format!("tolerance {tol} is not finite and > 0"));
             }
         }
-        let initialized = matches!(
-            self.state,
-            MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated
-        );
+        let initialized =
+            matches!(self.state, MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated);
         // The model first: it checks the shapes the variable getters rely on.
         self.model.restored(initialized)?;
-        for v in M::VARIABLES
-            .iter()
-            .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
-        {
+        for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {
             match v.access {
                 Access::Real { get, .. } if !get(&self.model).is_finite() => {
-                    return Err(format!(
-                        "variable '{}' = {} is not finite",
-                        v.name,
-                        get(&self.model)
-                    ));
+                    return Err(format!("variable '{}' = {} is not finite", v.name, get(&self.model)));
                 }
                 Access::Enumeration { get, type_name, .. } => {
                     let k = get(&self.model);
-                    if !M::ENUMERATIONS
-                        .iter()
-                        .any(|e| e.name == type_name && e.contains(k))
-                    {
-                        return Err(format!(
-                            "variable '{}' = {k} is not an item of '{type_name}'",
-                            v.name
-                        ));
+                    if !M::ENUMERATIONS.iter().any(|e| e.name == type_name && e.contains(k)) {
+                        return Err(format!("variable '{}' = {k} is not an item of '{type_name}'", v.name));
                     }
                 }
                 _ => {}
@@ -113,10 +95,7 @@ pub(crate) struct Registry<M> {
 
 impl<M> Default for Registry<M> {
     fn default() -> Self {
-        Registry {
-            live: HashSet::new(),
-            _model: std::marker::PhantomData,
-        }
+        Registry { live: HashSet::new(), _model: std::marker::PhantomData }
     }
 }
 
@@ -131,17 +110,13 @@ impl<M> Registry<M> {
     /// The snapshot behind `handle`, if this registry handed it out and it was not freed.
     pub(crate) fn get(&self, handle: *mut c_void) -> Option<&Snapshot<M>> {
         // SAFETY: every member is a live `Box<Snapshot<M>>` owned by this registry.
-        self.live
-            .contains(&(handle as usize))
-            .then(|| unsafe { &*(handle as *const Snapshot<M>) })
+        self.live.contains(&(handle as usize)).then(|| unsafe { &*(handle as *const Snapshot<M>) })
     }
 
     /// [`Registry::get`], mutably.
     pub(crate) fn get_mut(&mut self, handle: *mut c_void) -> Option<&mut Snapshot<M>> {
         // SAFETY: as in `get`; `&mut self` makes the borrow exclusive.
-        self.live
-            .contains(&(handle as usize))
-            .then(|| unsafe { &mut *(handle as *mut Snapshot<M>) })
+        self.live.contains(&(handle as usize)).then(|| unsafe { &mut *(handle as *mut Snapshot<M>) })
     }
 
     /// Free the snapshot behind `handle`; false (nothing touched) if it is not a member.
@@ -170,9 +145,7 @@ impl<M> Drop for Registry<M> {
 }
 
 fn options() -> impl Options {
-    bincode::DefaultOptions::new()
-        .with_fixint_encoding()
-        .with_little_endian()
+    bincode::DefaultOptions::new().with_fixint_encoding().with_little_endian()
 }
 
 fn header_len<M: Model>() -> usize {
@@ -181,9 +154,7 @@ fn header_len<M: Model>() -> usize {
 
 /// Exact size of the serialized form of `snap`.
 pub fn serialized_size<M: Model>(snap: &Snapshot<M>) -> Result<usize, String> {
-    let payload = options()
-        .serialized_size(snap)
-        .map_err(|e| format!("cannot size FMU state: {e}"))?;
+    let payload = options().serialized_size(snap).map_err(|e| format!("cannot size FMU state: {e}"))?;
     Ok(header_len::<M>() + payload as usize + 4)
 }
 
@@ -194,9 +165,7 @@ pub fn serialize<M: Model>(snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
 
 /// The bincode payload of `snap` alone (what [`seal`] wraps).
 pub fn serialize_payload<M: Model>(snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    options()
-        .serialize(snap)
-        .map_err(|e| format!("cannot serialize FMU state: {e}"))
+    options().serialize(snap).map_err(|e| format!("cannot serialize FMU state: {e}"))
 }
 
 /// Wrap a payload in the header and checksum of the serialized layout (also lets a fuzzer reach
@@ -233,12 +202,9 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     }
     let version = u32::from_le_bytes(take(&mut b, 4, "version")?.try_into().unwrap_or_default());
     if version != STATE_FORMAT_VERSION {
-        return Err(format!(
-            "unsupported FMU state format version {version} (expected {STATE_FORMAT_VERSION})"
-        ));
+        return Err(format!("unsupported FMU state format version {version} (expected {STATE_FORMAT_VERSION})"));
     }
-    let guid_len =
-        u32::from_le_bytes(take(&mut b, 4, "GUID length")?.try_into().unwrap_or_default()) as usize;
+    let guid_len = u32::from_le_bytes(take(&mut b, 4, "GUID length")?.try_into().unwrap_or_default()) as usize;
     let guid = take(&mut b, guid_len, "GUID")?;
     if guid != M::GUID.as_bytes() {
         return Err(format!(
@@ -265,7 +231,6 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         .deserialize(payload)
         .map_err(|e| format!("serialized FMU state payload is invalid: {e}"))?;
     let mut snap = snap;
-    snap.validate()
-        .map_err(|e| format!("serialized FMU state is inconsistent: {e}"))?;
+    snap.validate().map_err(|e| format!("serialized FMU state is inconsistent: {e}"))?;
     Ok(snap)
 }

@@ -57,36 +57,18 @@ mod tests {
 
     #[test]
     fn forms() {
-        for u in [
-            "file:/tmp/r",
-            "file:///tmp/r",
-            "file://localhost/tmp/r",
-            "FILE:///tmp/r",
-        ] {
+        for u in ["file:/tmp/r", "file:///tmp/r", "file://localhost/tmp/r", "FILE:///tmp/r"] {
             assert_eq!(file_uri_to_path(u).unwrap(), PathBuf::from("/tmp/r"), "{u}");
         }
-        assert_eq!(
-            file_uri_to_path("file:///a%20b/c%2Fd").unwrap(),
-            PathBuf::from("/a b/c/d")
-        );
-        assert_eq!(
-            file_uri_to_path("file:///tmp/r/").unwrap(),
-            PathBuf::from("/tmp/r/")
-        );
+        assert_eq!(file_uri_to_path("file:///a%20b/c%2Fd").unwrap(), PathBuf::from("/a b/c/d"));
+        assert_eq!(file_uri_to_path("file:///tmp/r/").unwrap(), PathBuf::from("/tmp/r/"));
     }
 
     #[test]
     fn refused() {
-        for u in [
-            "",
-            "http://x/y",
-            "file:",
-            "file:rel/path",
-            "file://host/p",
-            "file:///a%00b",
-            "file:///a?q",
-            "file://",
-        ] {
+        for u in
+            ["", "http://x/y", "file:", "file:rel/path", "file://host/p", "file:///a%00b", "file:///a?q", "file://"]
+        {
             assert!(file_uri_to_path(u).is_err(), "{u}");
         }
     }

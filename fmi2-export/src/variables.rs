@@ -187,40 +187,17 @@ impl<M> Variable<M> {
 
     /// A read-only continuous Real local; refine with the builder methods.
     pub const fn real(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> f64) -> Self {
-        Self::new(
-            name,
-            vr,
-            description,
-            Variability::Continuous,
-            Access::Real { get, set: None },
-        )
+        Self::new(name, vr, description, Variability::Continuous, Access::Real { get, set: None })
     }
 
     /// A read-only discrete Integer local.
     pub const fn integer(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> i32) -> Self {
-        Self::new(
-            name,
-            vr,
-            description,
-            Variability::Discrete,
-            Access::Integer { get, set: None },
-        )
+        Self::new(name, vr, description, Variability::Discrete, Access::Integer { get, set: None })
     }
 
     /// A read-only discrete Boolean local.
-    pub const fn boolean(
-        name: &'static str,
-        vr: u32,
-        description: &'static str,
-        get: fn(&M) -> bool,
-    ) -> Self {
-        Self::new(
-            name,
-            vr,
-            description,
-            Variability::Discrete,
-            Access::Boolean { get, set: None },
-        )
+    pub const fn boolean(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> bool) -> Self {
+        Self::new(name, vr, description, Variability::Discrete, Access::Boolean { get, set: None })
     }
 
     /// A read-only discrete Enumeration local of type `type_name` (an entry of `Model::ENUMERATIONS`).
@@ -231,17 +208,7 @@ impl<M> Variable<M> {
         type_name: &'static str,
         get: fn(&M) -> i32,
     ) -> Self {
-        Self::new(
-            name,
-            vr,
-            description,
-            Variability::Discrete,
-            Access::Enumeration {
-                type_name,
-                get,
-                set: None,
-            },
-        )
+        Self::new(name, vr, description, Variability::Discrete, Access::Enumeration { type_name, get, set: None })
     }
 
     /// Attach a setter to a Real variable (compile-time panic on other types when used in a const).
@@ -414,24 +381,10 @@ macro_rules! base_unit_setters {
 impl Unit {
     /// A dimensionless unit with factor 1 and offset 0 until the setters say otherwise.
     pub const fn new(name: &'static str) -> Self {
-        Unit {
-            name,
-            exponents: [0; 8],
-            factor: 1.0,
-            offset: 0.0,
-        }
+        Unit { name, exponents: [0; 8], factor: 1.0, offset: 0.0 }
     }
 
-    base_unit_setters!(
-        kg = 0,
-        m = 1,
-        s = 2,
-        ampere = 3,
-        kelvin = 4,
-        mol = 5,
-        cd = 6,
-        rad = 7
-    );
+    base_unit_setters!(kg = 0, m = 1, s = 2, ampere = 3, kelvin = 4, mol = 5, cd = 6, rad = 7);
 
     pub const fn factor(mut self, factor: f64) -> Self {
         self.factor = factor;
@@ -446,12 +399,8 @@ impl Unit {
     /// The attributes of its `BaseUnit` element (FMI 2.0 and SSP alike): non-zero exponents, a
     /// factor other than 1 and an offset other than 0, Reals in shortest round-trip form.
     pub fn base_unit_attributes(&self) -> Vec<(&'static str, String)> {
-        let mut base: Vec<_> = BASE_UNITS
-            .iter()
-            .zip(self.exponents)
-            .filter(|(_, e)| *e != 0)
-            .map(|(u, e)| (*u, e.to_string()))
-            .collect();
+        let mut base: Vec<_> =
+            BASE_UNITS.iter().zip(self.exponents).filter(|(_, e)| *e != 0).map(|(u, e)| (*u, e.to_string())).collect();
         if self.factor != 1.0 {
             base.push(("factor", crate::xml::format_real(self.factor)));
         }

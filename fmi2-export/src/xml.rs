@@ -42,19 +42,13 @@ impl Xml {
         e
     }
     fn start(&mut self, name: &str, attrs: Attrs<'_>) -> Result<(), String> {
-        self.0
-            .write_event(Event::Start(Self::tag(name, attrs)))
-            .map_err(|e| e.to_string())
+        self.0.write_event(Event::Start(Self::tag(name, attrs))).map_err(|e| e.to_string())
     }
     fn empty(&mut self, name: &str, attrs: Attrs<'_>) -> Result<(), String> {
-        self.0
-            .write_event(Event::Empty(Self::tag(name, attrs)))
-            .map_err(|e| e.to_string())
+        self.0.write_event(Event::Empty(Self::tag(name, attrs))).map_err(|e| e.to_string())
     }
     fn end(&mut self, name: &str) -> Result<(), String> {
-        self.0
-            .write_event(Event::End(BytesEnd::new(name)))
-            .map_err(|e| e.to_string())
+        self.0.write_event(Event::End(BytesEnd::new(name))).map_err(|e| e.to_string())
     }
 }
 
@@ -68,8 +62,7 @@ pub fn model_description<M: Model>(generation_date_and_time: &str) -> String {
 pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result<String, String> {
     validate_table::<M>()?;
     let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(|e| e.to_string())?;
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).map_err(|e| e.to_string())?;
     let mut root = vec![
         ("fmiVersion", "2.0".to_string()),
         ("modelName", M::MODEL_NAME.to_string()),
@@ -137,21 +130,12 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
 
     x.start("LogCategories", &[])?;
     for (name, description) in LOG_CATEGORIES {
-        x.empty(
-            "Category",
-            &[
-                ("name", name.to_string()),
-                ("description", description.to_string()),
-            ],
-        )?;
+        x.empty("Category", &[("name", name.to_string()), ("description", description.to_string())])?;
     }
     x.end("LogCategories")?;
 
     let de = M::DEFAULT_EXPERIMENT;
-    let mut attrs = vec![
-        ("startTime", format_real(de.start_time)),
-        ("stopTime", format_real(de.stop_time)),
-    ];
+    let mut attrs = vec![("startTime", format_real(de.start_time)), ("stopTime", format_real(de.stop_time))];
     if let Some(tol) = de.tolerance {
         attrs.push(("tolerance", format_real(tol)));
     }
@@ -161,10 +145,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
     let default = M::default();
     x.start("ModelVariables", &[])?;
     for (i, v) in M::VARIABLES.iter().enumerate() {
-        let mut attrs = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.value_reference.to_string()),
-        ];
+        let mut attrs = vec![("name", v.name.to_string()), ("valueReference", v.value_reference.to_string())];
         if !v.description.is_empty() {
             attrs.push(("description", v.description.to_string()));
         }
@@ -173,11 +154,8 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         if let Some(init) = v.initial {
             attrs.push(("initial", init.as_str().to_string()));
         }
-        x.0.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
-            " index {} ",
-            i + 1
-        ))))
-        .map_err(|e| e.to_string())?;
+        x.0.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(" index {} ", i + 1))))
+            .map_err(|e| e.to_string())?;
         x.start("ScalarVariable", &attrs)?;
         let mut t = Vec::new();
         if let Access::Enumeration { type_name, .. } = v.access {
@@ -215,9 +193,8 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
     }
     x.end("ModelVariables")?;
 
-    let outputs: Vec<usize> = (0..M::VARIABLES.len())
-        .filter(|&i| M::VARIABLES[i].causality == Causality::Output)
-        .collect();
+    let outputs: Vec<usize> =
+        (0..M::VARIABLES.len()).filter(|&i| M::VARIABLES[i].causality == Causality::Output).collect();
     let initial_unknowns: Vec<usize> = (0..M::VARIABLES.len())
         .filter(|&i| {
             let v = &M::VARIABLES[i];
@@ -243,13 +220,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         if !outputs.is_empty() {
             x.start("Outputs", &[])?;
             for &i in &outputs {
-                x.empty(
-                    "Unknown",
-                    &[
-                        ("index", (i + 1).to_string()),
-                        ("dependencies", joined(&direct(i)?)),
-                    ],
-                )?;
+                x.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", joined(&direct(i)?))])?;
             }
             x.end("Outputs")?;
         }
@@ -269,10 +240,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
                 let mut deps = direct(i)?;
                 deps.extend(&parameters);
                 deps.sort_unstable();
-                x.empty(
-                    "Unknown",
-                    &[("index", (i + 1).to_string()), ("dependencies", joined(&deps))],
-                )?;
+                x.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", joined(&deps))])?;
             }
             x.end("InitialUnknowns")?;
         }

@@ -8,12 +8,7 @@ use common::*;
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, MachineState, Model};
 
-fn instantiate(
-    ty: fmi2Type,
-    guid: &str,
-    name: Option<&str>,
-    cb: Option<&fmi2CallbackFunctions>,
-) -> fmi2Component {
+fn instantiate(ty: fmi2Type, guid: &str, name: Option<&str>, cb: Option<&fmi2CallbackFunctions>) -> fmi2Component {
     let name = name.map(|n| CString::new(n).unwrap());
     let guid = CString::new(guid).unwrap();
     unsafe {
@@ -43,17 +38,7 @@ fn instantiate_checks_type_guid_and_name() {
         assert_eq!(status, ERROR);
     }
     // NULL guid
-    let c = unsafe {
-        abi::instantiate::<Lag>(
-            c"a".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            null(),
-            null(),
-            &cb,
-            0,
-            0,
-        )
-    };
+    let c = unsafe { abi::instantiate::<Lag>(c"a".as_ptr(), fmi2Type_fmi2CoSimulation, null(), null(), &cb, 0, 0) };
     assert!(c.is_null());
     assert!(log.contains("fmuGUID is NULL"));
 }
@@ -90,10 +75,7 @@ fn missing_callbacks_or_logger_are_tolerated() {
 #[test]
 fn resource_location_is_parsed() {
     let f = Fmu::new(true);
-    assert_eq!(
-        f.instance().resource_dir().unwrap(),
-        std::path::Path::new("/tmp/lag resources")
-    );
+    assert_eq!(f.instance().resource_dir().unwrap(), std::path::Path::new("/tmp/lag resources"));
     assert_eq!(f.instance().instance_name().to_str().unwrap(), "inst");
     let log = Log::default();
     let cb = callbacks(&log);
@@ -112,9 +94,7 @@ fn resource_location_is_parsed() {
     let inst = unsafe { &*(c as *const fmi2_export::Instance<Lag>) };
     assert!(inst.resource_dir().is_none());
     let msgs = log.take();
-    assert!(msgs
-        .iter()
-        .any(|(s, cat, m)| *s == WARNING && cat == "logStatusWarning" && m.contains("resources")));
+    assert!(msgs.iter().any(|(s, cat, m)| *s == WARNING && cat == "logStatusWarning" && m.contains("resources")));
     unsafe { abi::free_instance::<Lag>(c) };
 }
 
@@ -122,29 +102,18 @@ fn resource_location_is_parsed() {
 fn wrong_state_calls_are_refused_and_named() {
     let f = Fmu::new(false);
     assert_eq!(f.step(0.0, 0.1), ERROR);
-    assert!(
-        f.log.contains("fmi2DoStep: not allowed in state Instantiated"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("fmi2DoStep: not allowed in state Instantiated"), "{}", f.log.dump());
     assert_eq!(f.exit(), ERROR);
-    assert!(f
-        .log
-        .contains("fmi2ExitInitializationMode: not allowed in state Instantiated"));
+    assert!(f.log.contains("fmi2ExitInitializationMode: not allowed in state Instantiated"));
     assert_eq!(f.get_real(VR_Y).0, ERROR);
     assert_eq!(unsafe { abi::terminate::<Lag>(f.c) }, ERROR);
-    assert_eq!(
-        unsafe { abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut 0.0) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut 0.0) }, ERROR);
     assert_eq!(f.instance().state(), MachineState::Instantiated);
 
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.setup(0.0, None), ERROR);
-    assert!(f
-        .log
-        .contains("fmi2SetupExperiment: not allowed in state InitializationMode"));
+    assert!(f.log.contains("fmi2SetupExperiment: not allowed in state InitializationMode"));
     assert_eq!(f.enter(), ERROR);
     assert_eq!(f.step(0.0, 0.1), ERROR);
     assert_eq!(f.instance().state(), MachineState::InitializationMode);
@@ -168,10 +137,7 @@ fn setup_experiment_validates_and_stop_time_is_enforced() {
     let f = Fmu::new(false);
     assert_eq!(f.setup(f64::NAN, None), ERROR);
     assert_eq!(f.setup(1.0, Some(0.5)), ERROR);
-    assert_eq!(
-        unsafe { abi::setup_experiment::<Lag>(f.c, 1, -1.0, 0.0, 0, 0.0) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::setup_experiment::<Lag>(f.c, 1, -1.0, 0.0, 0, 0.0) }, ERROR);
     assert_eq!(f.setup(1.0, Some(1.3)), OK);
     assert_eq!(f.instance().start_time(), 1.0);
     assert_eq!(f.enter(), OK);
@@ -247,15 +213,9 @@ fn null_arrays_and_empty_calls() {
         assert_eq!(abi::free_fmu_state::<Lag>(f.c, null_mut()), OK);
         let mut st: fmi2FMUstate = null_mut();
         assert_eq!(abi::free_fmu_state::<Lag>(f.c, &mut st), OK);
-        assert_eq!(
-            abi::serialized_fmu_state_size::<Lag>(f.c, null_mut(), &mut 0),
-            ERROR
-        );
+        assert_eq!(abi::serialized_fmu_state_size::<Lag>(f.c, null_mut(), &mut 0), ERROR);
         assert_eq!(abi::de_serialize_fmu_state::<Lag>(f.c, null(), 5, &mut st), ERROR);
-        assert_eq!(
-            abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut()),
-            ERROR
-        );
+        assert_eq!(abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut()), ERROR);
         assert_eq!(abi::set_debug_logging::<Lag>(f.c, 1, 2, null()), ERROR);
         assert!(f.log.contains("argument 'categories' is NULL"));
     }
@@ -268,25 +228,14 @@ fn unknown_vr_and_type_mismatch() {
     assert_eq!((s, v.is_nan()), (ERROR, true));
     assert!(f.log.contains("unknown Real value reference 42"));
     assert_eq!(f.get_int(VR_Y).0, ERROR); // vr 3 exists only as a Real
-    assert!(
-        f.log.contains("vr 3 ('y') has type Real, not Integer"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("vr 3 ('y') has type Real, not Integer"), "{}", f.log.dump());
     assert_eq!(f.get_bool(VR_STEPS).0, ERROR);
-    assert!(
-        f.log.contains("vr 1 ('K') has type Real, not Boolean"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("vr 1 ('K') has type Real, not Boolean"), "{}", f.log.dump());
     assert_eq!(f.set_bool(VR_U, 1), ERROR);
     // valid vrs are fine, one bad vr in an array fails the whole call without writing
     let vrs = [VR_T, VR_Y, 42];
     let mut out = [-1.0; 3];
-    assert_eq!(
-        unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 3, out.as_mut_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 3, out.as_mut_ptr()) }, ERROR);
     assert_eq!(out, [-1.0; 3]);
 }
 
@@ -295,11 +244,7 @@ fn typed_get_set_and_enumeration_and_boolean() {
     let f = Fmu::new(false);
     assert_eq!(f.set_int(VR_METHOD, 1), OK);
     assert_eq!(f.set_int(VR_METHOD, 3), ERROR);
-    assert!(
-        f.log.contains("3 is not an item of enumeration 'Lag.Method'"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("3 is not an item of enumeration 'Lag.Method'"), "{}", f.log.dump());
     assert_eq!(f.set_bool(VR_ENABLED, 42), OK); // nonzero = true
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
@@ -329,7 +274,13 @@ fn set_rules_by_causality_and_state() {
     assert_eq!(f.set_real(VR_T, 2.0), OK);
     assert_eq!(f.set_real(VR_U, 0.5), OK);
     assert_eq!(f.set_real(VR_Y, 1.0), ERROR);
-    assert!(f.log.contains("variable 'y' (vr 3, causality output, variability continuous) cannot be set in state Instantiated"), "{}", f.log.dump());
+    assert!(
+        f.log.contains(
+            "variable 'y' (vr 3, causality output, variability continuous) cannot be set in state Instantiated"
+        ),
+        "{}",
+        f.log.dump()
+    );
     assert_eq!(f.set_real(VR_RATE, 1.0), ERROR); // calculated parameter
     assert_eq!(f.setup(0.0, None), OK);
     assert_eq!(f.enter(), OK);
@@ -338,9 +289,9 @@ fn set_rules_by_causality_and_state() {
     assert_eq!(f.exit(), OK);
     assert_eq!(f.real(VR_RATE), 0.25);
     assert_eq!(f.set_real(VR_T, 3.0), ERROR);
-    assert!(f.log.contains(
-        "variable 'T' (vr 0, causality parameter, variability fixed) cannot be set in state StepComplete"
-    ));
+    assert!(f
+        .log
+        .contains("variable 'T' (vr 0, causality parameter, variability fixed) cannot be set in state StepComplete"));
     assert_eq!(f.real(VR_T), 4.0);
     assert_eq!(f.set_real(VR_K, 3.0), OK); // tunable
     assert_eq!(f.set_real(VR_U, 1.0), OK);
@@ -355,11 +306,7 @@ fn non_finite_reals_are_refused_all_or_nothing() {
         assert_eq!(f.set_reals(&[VR_U, VR_K], &[1.0, bad]), ERROR);
         assert_eq!(f.real(VR_U), 0.25, "first element must not be applied");
     }
-    assert!(
-        f.log.contains("variable 'K' (vr 1): value NaN is not finite"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("variable 'K' (vr 1): value NaN is not finite"), "{}", f.log.dump());
     assert!(f.log.contains("value inf is not finite"));
     assert_eq!(f.set_reals(&[VR_U, VR_Y], &[1.0, 1.0]), ERROR);
     assert_eq!(f.real(VR_U), 0.25);
@@ -372,17 +319,12 @@ fn initialization_failure_keeps_initialization_mode() {
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), ERROR);
     assert!(
-        f.log
-            .contains("fmi2ExitInitializationMode: initialization failed: parameter T must be > 0, got -1"),
+        f.log.contains("fmi2ExitInitializationMode: initialization failed: parameter T must be > 0, got -1"),
         "{}",
         f.log.dump()
     );
     assert_eq!(f.instance().state(), MachineState::InitializationMode);
-    assert_eq!(
-        f.real(VR_RATE),
-        0.0,
-        "a refused initialization leaves the model unchanged"
-    );
+    assert_eq!(f.real(VR_RATE), 0.0, "a refused initialization leaves the model unchanged");
     assert_eq!(f.step(0.0, 0.1), ERROR);
     assert_eq!(f.set_real(VR_T, 0.5), OK);
     assert_eq!(f.exit(), OK);
@@ -407,22 +349,10 @@ fn stale_outputs_are_recomputed_before_reading() {
 #[test]
 fn do_step_argument_checks() {
     let f = Fmu::initialized();
-    for (t, h) in [
-        (0.0, 0.0),
-        (0.0, -0.1),
-        (0.0, f64::NAN),
-        (0.0, f64::INFINITY),
-        (f64::NAN, 0.1),
-        (0.1, 0.1),
-    ] {
+    for (t, h) in [(0.0, 0.0), (0.0, -0.1), (0.0, f64::NAN), (0.0, f64::INFINITY), (f64::NAN, 0.1), (0.1, 0.1)] {
         assert_eq!(f.step(t, h), ERROR, "t={t} h={h}");
     }
-    assert!(
-        f.log
-            .contains("currentCommunicationPoint 0.1 does not match the instance time 0"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("currentCommunicationPoint 0.1 does not match the instance time 0"), "{}", f.log.dump());
     assert!(f.log.contains("got t=0, h=-0.1"));
     assert_eq!(f.instance().state(), MachineState::StepComplete);
     assert_eq!(f.instance().time(), 0.0);
@@ -434,10 +364,7 @@ fn do_step_argument_checks() {
     assert_eq!(f.step(t + 1e-12, 0.1), OK);
     assert!((f.instance().time() - 1.1).abs() < 1e-9);
     let mut last = 0.0;
-    assert_eq!(
-        unsafe { abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) },
-        OK
-    );
+    assert_eq!(unsafe { abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) }, OK);
     assert_eq!(last, f.instance().time());
 }
 
@@ -471,10 +398,7 @@ fn model_error_enters_step_failed() {
     assert_eq!(g.set_real(VR_U, 0.0), ERROR);
     assert!(g.get_real(VR_Y).1 > 0.5, "values after the failure are readable");
     let mut last = 0.0;
-    assert_eq!(
-        unsafe { abi::get_real_status::<Lag>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) },
-        OK
-    );
+    assert_eq!(unsafe { abi::get_real_status::<Lag>(g.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) }, OK);
     assert!((last - t).abs() < 1e-12);
     assert_eq!(unsafe { abi::reset::<Lag>(g.c) }, OK);
     assert_eq!(g.instance().state(), MachineState::Instantiated);
@@ -490,8 +414,7 @@ fn panics_are_contained_and_fatal() {
     assert_eq!(f.instance().state(), MachineState::Fatal);
     let msgs = f.log.take();
     assert!(
-        msgs.iter()
-            .any(|(s, c, m)| *s == FATAL && c == "logStatusFatal" && m.contains("test panic inside do_step")),
+        msgs.iter().any(|(s, c, m)| *s == FATAL && c == "logStatusFatal" && m.contains("test panic inside do_step")),
         "{msgs:?}"
     );
     assert_eq!(f.get_real(VR_Y).0, ERROR);
@@ -568,8 +491,7 @@ fn serialization_round_trip_across_instances() {
     assert_eq!(g.serialize(st2), bytes);
     // too-small buffer
     let mut small = vec![0u8; bytes.len() - 1];
-    let s =
-        unsafe { abi::serialize_fmu_state::<Lag>(g.c, st2, small.as_mut_ptr() as *mut c_char, small.len()) };
+    let s = unsafe { abi::serialize_fmu_state::<Lag>(g.c, st2, small.as_mut_ptr() as *mut c_char, small.len()) };
     assert_eq!(s, ERROR);
     assert!(g.log.contains("too small"));
     assert_eq!(g.free_state(&mut st2), OK);
@@ -624,46 +546,27 @@ fn debug_logging_categories() {
     assert_eq!(f.setup(0.0, None), OK);
     assert!(f.log.take().is_empty(), "logging off: no trace messages");
     let cats = [c"logEvents".as_ptr()];
-    assert_eq!(
-        unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 1, cats.as_ptr()) },
-        OK
-    );
+    assert_eq!(unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 1, cats.as_ptr()) }, OK);
     assert_eq!(f.enter(), OK);
     assert_eq!(f.exit(), OK);
     assert_eq!(f.step(0.0, 0.1), OK); // traced in logAll only
     let msgs = f.log.take();
-    assert!(
-        msgs.iter().all(|(s, c, _)| *s == OK && c == "logEvents"),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter().any(|(_, _, m)| m.contains("initialized at t=0")),
-        "{msgs:?}"
-    );
+    assert!(msgs.iter().all(|(s, c, _)| *s == OK && c == "logEvents"), "{msgs:?}");
+    assert!(msgs.iter().any(|(_, _, m)| m.contains("initialized at t=0")), "{msgs:?}");
     // unknown category: error, nothing changes
     let evil = CString::new("logNope%s%n").unwrap();
     let cats = [c"logAll".as_ptr(), evil.as_ptr()];
-    assert_eq!(
-        unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 2, cats.as_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 2, cats.as_ptr()) }, ERROR);
     assert!(f.log.contains("unknown log category 'logNope%s%n'"));
     let null_cat = [null::<c_char>()];
-    assert_eq!(
-        unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 1, null_cat.as_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 1, null_cat.as_ptr()) }, ERROR);
     f.log.take();
     assert_eq!(f.step(0.1, 0.1), OK);
     assert!(f.log.take().is_empty(), "logAll must still be off");
     // all categories on
     assert_eq!(unsafe { abi::set_debug_logging::<Lag>(f.c, 1, 0, null()) }, OK);
     assert_eq!(f.step(0.2, 0.1), OK);
-    assert!(f
-        .log
-        .take()
-        .iter()
-        .any(|(_, c, m)| c == "logAll" && m.contains("fmi2DoStep: t=0.2")));
+    assert!(f.log.take().iter().any(|(_, c, m)| c == "logAll" && m.contains("fmi2DoStep: t=0.2")));
     // all off: errors are still logged
     assert_eq!(unsafe { abi::set_debug_logging::<Lag>(f.c, 0, 0, null()) }, OK);
     assert_eq!(f.step(0.3, 0.1), OK);
@@ -709,47 +612,20 @@ fn status_queries_and_unsupported_functions() {
     let mut p: fmi2String = null();
     unsafe {
         assert_eq!(abi::set_debug_logging::<Lag>(f.c, 1, 0, null()), OK);
-        assert_eq!(
-            abi::get_status::<Lag>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s),
-            DISCARD
-        );
+        assert_eq!(abi::get_status::<Lag>(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut s), DISCARD);
         assert!(f.log.contains("no asynchronous step"));
-        assert_eq!(
-            abi::get_string_status::<Lag>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut p),
-            DISCARD
-        );
-        assert_eq!(
-            abi::get_boolean_status::<Lag>(f.c, fmi2StatusKind_fmi2Terminated, &mut b),
-            OK
-        );
+        assert_eq!(abi::get_string_status::<Lag>(f.c, fmi2StatusKind_fmi2PendingStatus, &mut p), DISCARD);
+        assert_eq!(abi::get_boolean_status::<Lag>(f.c, fmi2StatusKind_fmi2Terminated, &mut b), OK);
         assert_eq!(b, 0);
-        assert_eq!(
-            abi::get_boolean_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut b),
-            DISCARD
-        );
-        assert_eq!(
-            abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2Terminated, &mut 0.0),
-            DISCARD
-        );
-        assert_eq!(
-            abi::get_integer_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut i),
-            DISCARD
-        );
+        assert_eq!(abi::get_boolean_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut b), DISCARD);
+        assert_eq!(abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2Terminated, &mut 0.0), DISCARD);
+        assert_eq!(abi::get_integer_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut i), DISCARD);
         assert_eq!(abi::get_real_status::<Lag>(f.c, 77, &mut 0.0), ERROR);
         assert_eq!(abi::cancel_step::<Lag>(f.c), ERROR);
-        assert_eq!(
-            abi::get_directional_derivative::<Lag>(f.c, &VR_Y, 1, &VR_U, 1, &1.0, &mut 0.0),
-            ERROR
-        );
+        assert_eq!(abi::get_directional_derivative::<Lag>(f.c, &VR_Y, 1, &VR_U, 1, &1.0, &mut 0.0), ERROR);
         assert!(f.log.contains("fmi2GetDirectionalDerivative: not supported"));
-        assert_eq!(
-            abi::set_real_input_derivatives::<Lag>(f.c, &VR_U, 1, &1, &1.0),
-            ERROR
-        );
-        assert_eq!(
-            abi::get_real_output_derivatives::<Lag>(f.c, &VR_Y, 1, &1, &mut 0.0),
-            ERROR
-        );
+        assert_eq!(abi::set_real_input_derivatives::<Lag>(f.c, &VR_U, 1, &1, &1.0), ERROR);
+        assert_eq!(abi::get_real_output_derivatives::<Lag>(f.c, &VR_Y, 1, &1, &mut 0.0), ERROR);
         assert!(f.log.contains("fmi2GetRealOutputDerivatives: not supported"));
     }
     assert_eq!(f.instance().state(), MachineState::StepComplete);
@@ -816,10 +692,7 @@ fn outputs_the_model_cannot_compute_are_refused_not_returned() {
     // K·u overflows: the model's update_outputs reports it and the get fails with a message.
     assert_eq!(f.set_reals(&[VR_K, VR_U], &[1e300, 1e300]), OK);
     let mut z = [0.0];
-    assert_eq!(
-        unsafe { abi::get_real::<Lag>(f.c, &VR_Z, 1, z.as_mut_ptr()) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::get_real::<Lag>(f.c, &VR_Z, 1, z.as_mut_ptr()) }, ERROR);
     assert!(f.log.contains("cannot be computed"));
     assert_eq!(z, [0.0], "nothing written on a refused get");
     // Back to sane inputs, the same instance answers again.

@@ -49,23 +49,11 @@ fn step_get_set_do_not_allocate() {
     for k in 5..500 {
         let t = f.instance().time();
         assert_eq!(f.set_reals(&[VR_U, VR_K], &[(k as f64).sin(), 2.0]), OK);
-        assert_eq!(
-            unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 4, out.as_mut_ptr()) },
-            OK
-        ); // stale refresh
+        assert_eq!(unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 4, out.as_mut_ptr()) }, OK); // stale refresh
         assert_eq!(f.step(t, 0.01), OK);
-        assert_eq!(
-            unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 4, out.as_mut_ptr()) },
-            OK
-        );
-        assert_eq!(
-            unsafe { abi::get_integer::<Lag>(f.c, &VR_STEPS, 1, ints.as_mut_ptr()) },
-            OK
-        );
-        assert_eq!(
-            unsafe { abi::get_boolean::<Lag>(f.c, &VR_ENABLED, 1, bools.as_mut_ptr()) },
-            OK
-        );
+        assert_eq!(unsafe { abi::get_real::<Lag>(f.c, vrs.as_ptr(), 4, out.as_mut_ptr()) }, OK);
+        assert_eq!(unsafe { abi::get_integer::<Lag>(f.c, &VR_STEPS, 1, ints.as_mut_ptr()) }, OK);
+        assert_eq!(unsafe { abi::get_boolean::<Lag>(f.c, &VR_ENABLED, 1, bools.as_mut_ptr()) }, OK);
     }
     assert_eq!(allocations() - before, 0, "allocations on the per-step path");
     // sanity: the counter does count (an error message is formatted for the logger)

@@ -40,23 +40,12 @@ extern "C" {
 fn exported_entry_points_run_a_simulation() {
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
-        assert_eq!(
-            CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
-            "default"
-        );
+        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
         let log = Box::new(Log::default());
         let cb = callbacks(&log);
         let name = CString::new("x").unwrap();
         let guid = CString::new(<Lag as fmi2_export::Model>::GUID).unwrap();
-        let c = fmi2Instantiate(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            1,
-        );
+        let c = fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 1);
         assert!(!c.is_null());
         assert!(log.contains("resources unavailable"), "{}", log.dump());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
@@ -86,34 +75,18 @@ fn callback_struct_has_the_header_layout() {
     use std::mem::{align_of, offset_of, size_of};
     type Ours = fmi2_export::ffi::fmi2CallbackFunctions;
     type Header = fmi_sys::fmi2::fmi2CallbackFunctions;
-    assert_eq!(
-        (size_of::<Ours>(), align_of::<Ours>()),
-        (size_of::<Header>(), align_of::<Header>())
-    );
+    assert_eq!((size_of::<Ours>(), align_of::<Ours>()), (size_of::<Header>(), align_of::<Header>()));
     assert_eq!(offset_of!(Ours, logger), offset_of!(Header, logger));
-    assert_eq!(
-        offset_of!(Ours, allocateMemory),
-        offset_of!(Header, allocateMemory)
-    );
+    assert_eq!(offset_of!(Ours, allocateMemory), offset_of!(Header, allocateMemory));
     assert_eq!(offset_of!(Ours, freeMemory), offset_of!(Header, freeMemory));
     assert_eq!(offset_of!(Ours, stepFinished), offset_of!(Header, stepFinished));
-    assert_eq!(
-        offset_of!(Ours, componentEnvironment),
-        offset_of!(Header, componentEnvironment)
-    );
+    assert_eq!(offset_of!(Ours, componentEnvironment), offset_of!(Header, componentEnvironment));
     use fmi2_export::ffi as o;
     use fmi_sys::fmi2 as h;
     // Same types, or this does not compile.
     let logger: o::fmi2CallbackLogger = None;
     let _: h::fmi2CallbackLogger = logger;
-    let _: (
-        h::fmi2Component,
-        h::fmi2FMUstate,
-        h::fmi2String,
-        h::fmi2Real,
-        h::fmi2Integer,
-        h::fmi2Byte,
-    ) = (
+    let _: (h::fmi2Component, h::fmi2FMUstate, h::fmi2String, h::fmi2Real, h::fmi2Integer, h::fmi2Byte) = (
         std::ptr::null_mut() as o::fmi2Component,
         std::ptr::null_mut() as o::fmi2FMUstate,
         std::ptr::null() as o::fmi2String,
@@ -121,18 +94,8 @@ fn callback_struct_has_the_header_layout() {
         0 as o::fmi2Integer,
         0 as o::fmi2Byte,
     );
-    let ours = [
-        o::fmi2Status_fmi2OK,
-        o::fmi2Status_fmi2Warning,
-        o::fmi2Status_fmi2Discard,
-        o::fmi2Status_fmi2Error,
-    ];
-    let header = [
-        h::fmi2Status_fmi2OK,
-        h::fmi2Status_fmi2Warning,
-        h::fmi2Status_fmi2Discard,
-        h::fmi2Status_fmi2Error,
-    ];
+    let ours = [o::fmi2Status_fmi2OK, o::fmi2Status_fmi2Warning, o::fmi2Status_fmi2Discard, o::fmi2Status_fmi2Error];
+    let header = [h::fmi2Status_fmi2OK, h::fmi2Status_fmi2Warning, h::fmi2Status_fmi2Discard, h::fmi2Status_fmi2Error];
     assert_eq!(ours, header);
     assert_eq!(
         (o::fmi2Status_fmi2Fatal, o::fmi2Status_fmi2Pending),
@@ -155,8 +118,5 @@ fn callback_struct_has_the_header_layout() {
         h::fmi2StatusKind_fmi2Terminated,
     ];
     assert_eq!(kinds, header_kinds);
-    assert_eq!(
-        (o::fmi2True as i64, o::fmi2False as i64),
-        (h::fmi2True as i64, h::fmi2False as i64)
-    );
+    assert_eq!((o::fmi2True as i64, o::fmi2False as i64), (h::fmi2True as i64, h::fmi2False as i64));
 }

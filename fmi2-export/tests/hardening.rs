@@ -42,11 +42,7 @@ fn freed_and_foreign_states_are_refused() {
     assert_eq!(f.free_state(&mut copy), ERROR, "double free accepted");
     assert!(!copy.is_null(), "a refused free must leave the slot alone");
     assert_eq!(f.set_state(copy), ERROR);
-    assert!(
-        f.log.contains("not an FMU state of this instance"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("not an FMU state of this instance"), "{}", f.log.dump());
     let mut reused = copy;
     assert_eq!(f.get_state(&mut reused), ERROR, "a freed state was written to");
     assert_eq!(f.deserialize(&f.serialize_current(), &mut reused), ERROR);
@@ -57,10 +53,7 @@ fn freed_and_foreign_states_are_refused() {
     let small = Box::into_raw(Box::new(0u64)); // smaller than any state: reading it would overrun
     assert_eq!(f.set_state(small as fmi2FMUstate), ERROR);
     let mut n = 0usize;
-    assert_eq!(
-        unsafe { abi::serialized_fmu_state_size::<Lag>(f.c, small as fmi2FMUstate, &mut n) },
-        ERROR
-    );
+    assert_eq!(unsafe { abi::serialized_fmu_state_size::<Lag>(f.c, small as fmi2FMUstate, &mut n) }, ERROR);
     drop(unsafe { Box::from_raw(small) });
     // the instance is still usable
     assert_eq!(f.step(0.0, 0.1), OK);
@@ -93,10 +86,7 @@ fn restored_states_are_validated_and_outputs_recomputed() {
     for (what, bytes) in [
         ("NaN input", forged(|s| s.model.u = f64::NAN)),
         ("infinite parameter", forged(|s| s.model.k = f64::INFINITY)),
-        (
-            "enumeration value outside the items",
-            forged(|s| s.model.method = 7),
-        ),
+        ("enumeration value outside the items", forged(|s| s.model.method = 7)),
         ("time past the stop time", forged(|s| s.time = 11.0)),
         ("time before the start time", forged(|s| s.time = -1.0)),
         ("Fatal machine state", forged(|s| s.state = MachineState::Fatal)),
@@ -106,11 +96,7 @@ fn restored_states_are_validated_and_outputs_recomputed() {
         assert_eq!(f.deserialize(&bytes, &mut st), ERROR, "{what} accepted");
         assert!(st.is_null());
     }
-    assert!(
-        f.log.contains("serialized FMU state is inconsistent"),
-        "{}",
-        f.log.dump()
-    );
+    assert!(f.log.contains("serialized FMU state is inconsistent"), "{}", f.log.dump());
     // Stored outputs are not trusted: z is recomputed from u and y after the restore.
     let lying = forged(|s| {
         s.model.z = 12345.0;
@@ -192,9 +178,7 @@ extern "C" fn reentrant_logger(
     msg: *const c_char,
 ) {
     let r = unsafe { &*(env as *const Reentrant) };
-    r.messages
-        .borrow_mut()
-        .push(unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned());
+    r.messages.borrow_mut().push(unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned());
     let action = r.action.replace(Action::Nothing);
     let c = r.c.get();
     let s = unsafe {
@@ -216,8 +200,7 @@ extern "C" fn reentrant_logger(
 }
 
 type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-type Variadic =
-    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 
 fn reentrant() -> Box<Reentrant> {
     let r = Box::new(Reentrant {
@@ -265,16 +248,8 @@ fn reentrant_calls_from_the_logger() {
     // A refused step logs an error; the logger tries to step the instance again.
     r.action.set(Action::Step);
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, -1.0, 1) }, ERROR);
-    assert_eq!(
-        r.results.borrow_mut().pop(),
-        Some((Action::Step, ERROR)),
-        "re-entrant fmi2DoStep not refused"
-    );
-    assert!(r
-        .messages
-        .borrow()
-        .iter()
-        .any(|m| m.contains("called from the logger during fmi2DoStep")));
+    assert_eq!(r.results.borrow_mut().pop(), Some((Action::Step, ERROR)), "re-entrant fmi2DoStep not refused");
+    assert!(r.messages.borrow().iter().any(|m| m.contains("called from the logger during fmi2DoStep")));
     assert_eq!(last_time_of(c), 0.0, "the nested step moved the clock");
     r.action.set(Action::SetU);
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, f64::NAN, 1) }, ERROR);
@@ -296,9 +271,6 @@ fn reentrant_calls_from_the_logger() {
 
 fn last_time_of(c: fmi2Component) -> f64 {
     let mut t = f64::NAN;
-    assert_eq!(
-        unsafe { abi::get_real_status::<Lag>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) },
-        OK
-    );
+    assert_eq!(unsafe { abi::get_real_status::<Lag>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) }, OK);
     t
 }

@@ -47,11 +47,7 @@ fn fmu_states_do_not_leak() {
         for _ in 0..100 {
             assert_eq!(f.deserialize(&bytes, &mut st), OK);
         }
-        assert_eq!(
-            live(),
-            after_first,
-            "fmi2DeSerializeFMUstate into an occupied slot leaked"
-        );
+        assert_eq!(live(), after_first, "fmi2DeSerializeFMUstate into an occupied slot leaked");
         // States outstanding at fmi2FreeInstance: a fresh one, one in use, a deserialized one.
         let (mut a, mut b): (fmi2FMUstate, fmi2FMUstate) = (null_mut(), null_mut());
         assert_eq!(f.get_state(&mut a), OK);

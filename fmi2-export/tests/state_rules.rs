@@ -92,9 +92,7 @@ fn call(f: &mut Fmu, func: Function) -> u32 {
                 }
                 match func {
                     Function::SetFMUstate => abi::set_fmu_state::<Lag>(c, state),
-                    Function::SerializedFMUstateSize => {
-                        abi::serialized_fmu_state_size::<Lag>(c, state, &mut size)
-                    }
+                    Function::SerializedFMUstateSize => abi::serialized_fmu_state_size::<Lag>(c, state, &mut size),
                     _ => {
                         let mut needed = 0;
                         abi::serialized_fmu_state_size::<Lag>(c, state, &mut needed);
@@ -105,9 +103,7 @@ fn call(f: &mut Fmu, func: Function) -> u32 {
                 }
             }
             Function::FreeFMUstate => abi::free_fmu_state::<Lag>(c, &mut state),
-            Function::DeSerializeFMUstate => {
-                abi::de_serialize_fmu_state::<Lag>(c, buf.as_mut_ptr(), 16, &mut state)
-            }
+            Function::DeSerializeFMUstate => abi::de_serialize_fmu_state::<Lag>(c, buf.as_mut_ptr(), 16, &mut state),
             Function::GetDirectionalDerivative => abi::get_directional_derivative::<Lag>(
                 c,
                 vr_r.as_ptr(),
@@ -125,9 +121,7 @@ fn call(f: &mut Fmu, func: Function) -> u32 {
             }
             Function::DoStep => abi::do_step::<Lag>(c, f.instance().time(), 0.01, 0),
             Function::CancelStep => abi::cancel_step::<Lag>(c),
-            Function::GetStatus => {
-                abi::get_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status)
-            }
+            Function::GetStatus => abi::get_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status),
             Function::GetRealStatus => {
                 abi::get_real_status::<Lag>(c, fmi2StatusKind_fmi2LastSuccessfulTime, real.as_mut_ptr())
             }
@@ -155,25 +149,12 @@ fn every_function_in_every_state_follows_the_table() {
             let log = f.log.dump();
             let refusal = format!("{}: not allowed in state {state:?}", rule.name);
             if rule.states[column] {
-                assert!(
-                    !log.contains("not allowed in state"),
-                    "{} in {state:?} is allowed, yet:\n{log}",
-                    rule.name
-                );
+                assert!(!log.contains("not allowed in state"), "{} in {state:?} is allowed, yet:\n{log}", rule.name);
             } else {
                 assert_eq!(status, ERROR, "{} in {state:?} must be refused", rule.name);
-                assert!(
-                    log.contains(&refusal),
-                    "{} in {state:?}: no '{refusal}' in\n{log}",
-                    rule.name
-                );
+                assert!(log.contains(&refusal), "{} in {state:?}: no '{refusal}' in\n{log}", rule.name);
                 if !f.c.is_null() {
-                    assert_eq!(
-                        f.instance().state(),
-                        state,
-                        "{} refused in {state:?} changed the state",
-                        rule.name
-                    );
+                    assert_eq!(f.instance().state(), state, "{} refused in {state:?} changed the state", rule.name);
                 }
             }
             checked += 1;

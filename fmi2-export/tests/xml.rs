@@ -17,10 +17,7 @@ fn elements(xml: &str) -> Vec<(usize, String, Attrs)> {
         e.attributes()
             .map(|a| {
                 let a = a.expect("valid attribute");
-                (
-                    String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
-                    a.unescape_value().unwrap().into_owned(),
-                )
+                (String::from_utf8(a.key.as_ref().to_vec()).unwrap(), a.unescape_value().unwrap().into_owned())
             })
             .collect()
     }
@@ -31,18 +28,10 @@ fn elements(xml: &str) -> Vec<(usize, String, Attrs)> {
     loop {
         match r.read_event().expect("well-formed XML") {
             Event::Start(e) => {
-                out.push((
-                    depth,
-                    String::from_utf8(e.name().as_ref().to_vec()).unwrap(),
-                    attrs(&e),
-                ));
+                out.push((depth, String::from_utf8(e.name().as_ref().to_vec()).unwrap(), attrs(&e)));
                 depth += 1;
             }
-            Event::Empty(e) => out.push((
-                depth,
-                String::from_utf8(e.name().as_ref().to_vec()).unwrap(),
-                attrs(&e),
-            )),
+            Event::Empty(e) => out.push((depth, String::from_utf8(e.name().as_ref().to_vec()).unwrap(), attrs(&e))),
             Event::End(_) => depth -= 1,
             Event::Eof => break,
             _ => {}
@@ -69,10 +58,7 @@ fn root_and_capabilities() {
     assert_eq!(root["modelName"], "Lag");
     assert_eq!(root["description"], "First-order lag <test> & \"quotes\"");
     assert_eq!(root["generationDateAndTime"], "2024-01-01T00:00:00Z");
-    assert!(
-        root["generationTool"].starts_with("fmi2-export "),
-        "the model did not set one: the layer's own"
-    );
+    assert!(root["generationTool"].starts_with("fmi2-export "), "the model did not set one: the layer's own");
     assert_eq!(root["variableNamingConvention"], "structured");
     assert_eq!(root["numberOfEventIndicators"], "0");
     let cs = &e.iter().find(|x| x.1 == "CoSimulation").unwrap().2;
@@ -127,44 +113,21 @@ fn units_types_categories_experiment() {
     assert!(!base[0].contains_key("rad") && !base[0].contains_key("factor"));
     assert_eq!(base[1]["s"], "-1");
     assert_eq!(base[2]["rad"], "1");
-    assert_eq!(
-        base[2]["factor"].parse::<f64>().unwrap(),
-        std::f64::consts::PI / 180.0
-    );
+    assert_eq!(base[2]["factor"].parse::<f64>().unwrap(), std::f64::consts::PI / 180.0);
     let st = &e.iter().find(|x| x.1 == "SimpleType").unwrap().2;
     assert_eq!(st["name"], "Lag.Method");
-    let items: Vec<(&str, &str)> = e
-        .iter()
-        .filter(|x| x.1 == "Item")
-        .map(|x| (x.2["name"].as_str(), x.2["value"].as_str()))
-        .collect();
+    let items: Vec<(&str, &str)> =
+        e.iter().filter(|x| x.1 == "Item").map(|x| (x.2["name"].as_str(), x.2["value"].as_str())).collect();
     assert_eq!(items, [("euler", "1"), ("exact", "2")]);
-    let cats: Vec<&str> = e
-        .iter()
-        .filter(|x| x.1 == "Category")
-        .map(|x| x.2["name"].as_str())
-        .collect();
+    let cats: Vec<&str> = e.iter().filter(|x| x.1 == "Category").map(|x| x.2["name"].as_str()).collect();
     assert_eq!(
         cats,
-        [
-            "logStatusWarning",
-            "logStatusError",
-            "logStatusFatal",
-            "logAll",
-            "logEvents",
-            "logStatusDiscard"
-        ]
+        ["logStatusWarning", "logStatusError", "logStatusFatal", "logAll", "logEvents", "logStatusDiscard"]
     );
-    assert!(e
-        .iter()
-        .filter(|x| x.1 == "Category")
-        .all(|x| !x.2["description"].is_empty()));
+    assert!(e.iter().filter(|x| x.1 == "Category").all(|x| !x.2["description"].is_empty()));
     let de = &e.iter().find(|x| x.1 == "DefaultExperiment").unwrap().2;
     assert_eq!((de["startTime"].as_str(), de["stopTime"].as_str()), ("0", "10"));
-    assert_eq!(
-        (de["stepSize"].as_str(), de["tolerance"].as_str()),
-        ("0.01", "1e-6")
-    );
+    assert_eq!((de["stepSize"].as_str(), de["tolerance"].as_str()), ("0.01", "1e-6"));
 }
 
 #[test]
@@ -180,30 +143,14 @@ fn scalar_variables_and_start_values() {
     let by_name: HashMap<&str, _> = vars.iter().map(|v| (v.0["name"].as_str(), *v)).collect();
     let (sv, ty, t) = by_name["T"];
     assert_eq!(
-        (
-            sv["valueReference"].as_str(),
-            sv["causality"].as_str(),
-            sv["variability"].as_str()
-        ),
+        (sv["valueReference"].as_str(), sv["causality"].as_str(), sv["variability"].as_str()),
         ("0", "parameter", "fixed")
     );
     assert!(!sv.contains_key("initial"));
-    assert_eq!(
-        (
-            ty.as_str(),
-            t["start"].as_str(),
-            t["unit"].as_str(),
-            t["min"].as_str()
-        ),
-        ("Real", "1", "s", "0")
-    );
+    assert_eq!((ty.as_str(), t["start"].as_str(), t["unit"].as_str(), t["min"].as_str()), ("Real", "1", "s", "0"));
     let (sv, _, t) = by_name["u"];
     assert_eq!(
-        (
-            sv["causality"].as_str(),
-            sv["variability"].as_str(),
-            t["start"].as_str()
-        ),
+        (sv["causality"].as_str(), sv["variability"].as_str(), t["start"].as_str()),
         ("input", "continuous", "0")
     );
     let (sv, _, t) = by_name["y"];
@@ -213,10 +160,7 @@ fn scalar_variables_and_start_values() {
     assert!(!t.contains_key("start"));
     assert_eq!(t["unit"], "1/s");
     let (sv, ty, t) = by_name["method"];
-    assert_eq!(
-        (ty.as_str(), t["declaredType"].as_str(), t["start"].as_str()),
-        ("Enumeration", "Lag.Method", "2")
-    );
+    assert_eq!((ty.as_str(), t["declaredType"].as_str(), t["start"].as_str()), ("Enumeration", "Lag.Method", "2"));
     assert_eq!(sv["valueReference"], "0");
     let (_, ty, t) = by_name["enabled"];
     assert_eq!((ty.as_str(), t["start"].as_str()), ("Boolean", "true"));
@@ -237,10 +181,7 @@ fn model_structure_dependencies() {
     let outs: Vec<&Attrs> = e[outputs_at + 1..init_at].iter().map(|x| &x.2).collect();
     assert_eq!(outs.len(), 3);
     assert_eq!(outs[0]["index"], pos("y").to_string());
-    assert_eq!(
-        outs[0]["dependencies"], "",
-        "no direct feedthrough must be explicit"
-    );
+    assert_eq!(outs[0]["dependencies"], "", "no direct feedthrough must be explicit");
     assert_eq!(outs[1]["index"], pos("z[1]").to_string());
     assert_eq!(outs[1]["dependencies"], pos("u").to_string());
     assert_eq!(outs[2]["index"], pos("steps").to_string());
@@ -257,13 +198,8 @@ fn model_structure_dependencies() {
         .map(|k| k + 1)
         .collect();
     let join = |v: &[usize]| v.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" ");
-    let deps_of = |name: &str| {
-        inits
-            .iter()
-            .find(|a| a["index"] == pos(name).to_string())
-            .unwrap()["dependencies"]
-            .clone()
-    };
+    let deps_of =
+        |name: &str| inits.iter().find(|a| a["index"] == pos(name).to_string()).unwrap()["dependencies"].clone();
     assert_eq!(deps_of("y"), join(&params));
     params.push(pos("u"));
     params.sort();
@@ -272,18 +208,7 @@ fn model_structure_dependencies() {
 
 #[test]
 fn real_formatting_round_trips() {
-    for x in [
-        0.0,
-        1.0,
-        -2.5,
-        0.1,
-        1e-7,
-        6.02214076e23,
-        std::f64::consts::PI,
-        f64::MIN_POSITIVE,
-        f64::MAX,
-        123456.789,
-    ] {
+    for x in [0.0, 1.0, -2.5, 0.1, 1e-7, 6.02214076e23, std::f64::consts::PI, f64::MIN_POSITIVE, f64::MAX, 123456.789] {
         let s = format_real(x);
         assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
     }
@@ -307,12 +232,8 @@ macro_rules! bad_model {
             const VARIABLES: &'static [Variable<Self>] = $vars;
             const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s").s(1)];
             const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
-            const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                step_size: 0.1,
-                tolerance: None,
-            };
+            const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
+                fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
             fn initialize(&mut self, _: f64) -> Result<(), String> {
                 Ok(())
             }
@@ -330,10 +251,7 @@ macro_rules! bad_model {
 fn invalid_tables_are_rejected() {
     bad_model!(
         DupVr,
-        &[
-            Variable::real("a", 1, "", |m: &DupVr| m.a).output(),
-            Variable::real("b", 1, "", |m: &DupVr| m.b).output(),
-        ]
+        &[Variable::real("a", 1, "", |m: &DupVr| m.a).output(), Variable::real("b", 1, "", |m: &DupVr| m.b).output(),]
     );
     bad_model!(
         DupName,
@@ -342,32 +260,19 @@ fn invalid_tables_are_rejected() {
             Variable::real("a", 2, "", |m: &DupName| m.b).output(),
         ]
     );
-    bad_model!(
-        NoUnit,
-        &[Variable::real("a", 1, "", |m: &NoUnit| m.a).output().unit("m")]
-    );
-    bad_model!(
-        NoEnum,
-        &[Variable::enumeration("i", 1, "", "E", |m: &NoEnum| m.i).output()]
-    );
+    bad_model!(NoUnit, &[Variable::real("a", 1, "", |m: &NoUnit| m.a).output().unit("m")]);
+    bad_model!(NoEnum, &[Variable::enumeration("i", 1, "", "E", |m: &NoEnum| m.i).output()]);
     bad_model!(
         DepNotInput,
         &[
-            Variable::real("a", 1, "", |m: &DepNotInput| m.a)
-                .output()
-                .depends_on(&[2]),
+            Variable::real("a", 1, "", |m: &DepNotInput| m.a).output().depends_on(&[2]),
             Variable::real("b", 2, "", |m: &DepNotInput| m.b).output(),
         ]
     );
-    bad_model!(
-        NoSetter,
-        &[Variable::real("a", 1, "", |m: &NoSetter| m.a).input()]
-    );
+    bad_model!(NoSetter, &[Variable::real("a", 1, "", |m: &NoSetter| m.a).input()]);
     bad_model!(
         ContInt,
-        &[Variable::integer("i", 1, "", |m: &ContInt| m.i)
-            .output()
-            .variability(fmi2_export::Variability::Continuous)]
+        &[Variable::integer("i", 1, "", |m: &ContInt| m.i).output().variability(fmi2_export::Variability::Continuous)]
     );
     bad_model!(
         BadInitial,
@@ -378,23 +283,15 @@ fn invalid_tables_are_rejected() {
     );
     bad_model!(
         StartOutOfRange,
-        &[Variable::real("a", 1, "", |m: &StartOutOfRange| m.a)
-            .set_real(|m, v| m.a = v)
-            .parameter()
-            .min(1.0)]
+        &[Variable::real("a", 1, "", |m: &StartOutOfRange| m.a).set_real(|m, v| m.a = v).parameter().min(1.0)]
     );
     // same vr for different base types is fine
     bad_model!(
         Fine,
         &[
-            Variable::real("a", 1, "", |m: &Fine| m.a)
-                .set_real(|m, v| m.a = v)
-                .input()
-                .unit("s"),
+            Variable::real("a", 1, "", |m: &Fine| m.a).set_real(|m, v| m.a = v).input().unit("s"),
             Variable::integer("i", 1, "", |m: &Fine| m.i).output(),
-            Variable::real("b", 2, "", |m: &Fine| m.b)
-                .output()
-                .depends_on(&[1]),
+            Variable::real("b", 2, "", |m: &Fine| m.b).output().depends_on(&[1]),
         ]
     );
     let cases = [
@@ -440,20 +337,8 @@ fn print_xml() {
 fn base_units_cover_every_fmi_exponent_factor_and_offset() {
     use fmi2_export::Unit;
     let celsius = Unit::new("degC").kelvin(1).offset(273.15);
-    assert_eq!(
-        celsius.base_unit_attributes(),
-        [("K", "1".to_string()), ("offset", "273.15".to_string())]
-    );
-    let all = Unit::new("x")
-        .kg(1)
-        .m(2)
-        .s(-3)
-        .ampere(-1)
-        .kelvin(4)
-        .mol(5)
-        .cd(6)
-        .rad(7)
-        .factor(0.5);
+    assert_eq!(celsius.base_unit_attributes(), [("K", "1".to_string()), ("offset", "273.15".to_string())]);
+    let all = Unit::new("x").kg(1).m(2).s(-3).ampere(-1).kelvin(4).mol(5).cd(6).rad(7).factor(0.5);
     let names: Vec<_> = all.base_unit_attributes().into_iter().map(|(n, _)| n).collect();
     assert_eq!(names, ["kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor"]);
     assert!(Unit::new("1").base_unit_attributes().is_empty());

@@ -67,68 +67,34 @@ impl Model for Lag {
             .parameter()
             .unit("s")
             .min(0.0),
-        Variable::real("K", VR_K, "Feedthrough gain", |m: &Lag| m.k)
-            .set_real(|m, v| m.k = v)
-            .tunable_parameter(),
-        Variable::real("u", VR_U, "Input", |m: &Lag| m.u)
-            .set_real(|m, v| m.u = v)
-            .input(),
+        Variable::real("K", VR_K, "Feedthrough gain", |m: &Lag| m.k).set_real(|m, v| m.k = v).tunable_parameter(),
+        Variable::real("u", VR_U, "Input", |m: &Lag| m.u).set_real(|m, v| m.u = v).input(),
         Variable::real("y", VR_Y, "Lag output", |m: &Lag| m.y).output(),
-        Variable::real("z[1]", VR_Z, "K*u + y", |m: &Lag| m.z)
-            .output()
-            .depends_on(&[VR_U]),
-        Variable::real(
-            "fail_above",
-            VR_FAIL,
-            "Refuse steps when |y| exceeds this",
-            |m: &Lag| m.fail_above,
-        )
-        .set_real(|m, v| m.fail_above = v)
-        .parameter(),
-        Variable::real("rate", VR_RATE, "1/T", |m: &Lag| m.rate)
-            .calculated_parameter()
-            .unit("1/s"),
-        Variable::enumeration(
-            "method",
-            VR_METHOD,
-            "Integration method",
-            "Lag.Method",
-            |m: &Lag| m.method,
-        )
-        .set_integer(|m, v| m.method = v)
-        .parameter(),
+        Variable::real("z[1]", VR_Z, "K*u + y", |m: &Lag| m.z).output().depends_on(&[VR_U]),
+        Variable::real("fail_above", VR_FAIL, "Refuse steps when |y| exceeds this", |m: &Lag| m.fail_above)
+            .set_real(|m, v| m.fail_above = v)
+            .parameter(),
+        Variable::real("rate", VR_RATE, "1/T", |m: &Lag| m.rate).calculated_parameter().unit("1/s"),
+        Variable::enumeration("method", VR_METHOD, "Integration method", "Lag.Method", |m: &Lag| m.method)
+            .set_integer(|m, v| m.method = v)
+            .parameter(),
         Variable::boolean("enabled", VR_ENABLED, "Integrate when true", |m: &Lag| m.enabled)
             .set_boolean(|m, v| m.enabled = v)
             .parameter(),
         Variable::integer("steps", VR_STEPS, "Number of steps taken", |m: &Lag| m.steps).output(),
     ];
-    const UNITS: &'static [Unit] = &[
-        Unit::new("s").s(1),
-        Unit::new("1/s").s(-1),
-        Unit::new("deg").rad(1).factor(std::f64::consts::PI / 180.0),
-    ];
+    const UNITS: &'static [Unit] =
+        &[Unit::new("s").s(1), Unit::new("1/s").s(-1), Unit::new("deg").rad(1).factor(std::f64::consts::PI / 180.0)];
     const ENUMERATIONS: &'static [EnumerationType] = &[EnumerationType {
         name: "Lag.Method",
         description: "Integration method",
         items: &[
-            EnumerationItem {
-                name: "euler",
-                value: 1,
-                description: "Explicit Euler",
-            },
-            EnumerationItem {
-                name: "exact",
-                value: 2,
-                description: "Exact discretization",
-            },
+            EnumerationItem { name: "euler", value: 1, description: "Explicit Euler" },
+            EnumerationItem { name: "exact", value: 2, description: "Exact discretization" },
         ],
     }];
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 10.0,
-        step_size: 0.01,
-        tolerance: Some(1e-6),
-    };
+    const DEFAULT_EXPERIMENT: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: Some(1e-6) };
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         if self.t.is_nan() || self.t <= 0.0 {
@@ -162,11 +128,7 @@ impl Model for Lag {
             self.history.push(self.y); // exercises non-Copy state in snapshots
         }
         if self.y.abs() > self.fail_above {
-            return Err(format!(
-                "|y| = {} exceeds fail_above = {}",
-                self.y.abs(),
-                self.fail_above
-            ));
+            return Err(format!("|y| = {} exceeds fail_above = {}", self.y.abs(), self.fail_above));
         }
         Ok(())
     }
@@ -199,11 +161,7 @@ extern "C" fn test_logger(
     msg: *const c_char,
 ) {
     unsafe {
-        assert_eq!(
-            CStr::from_ptr(fmt).to_bytes(),
-            b"%s",
-            "message must not be passed as the format"
-        );
+        assert_eq!(CStr::from_ptr(fmt).to_bytes(), b"%s", "message must not be passed as the format");
         assert!(!name.is_null());
         let log = &*(env as *const Log);
         log.0.lock().unwrap().push((
@@ -220,14 +178,7 @@ pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     let logger: fmi2CallbackLogger = Some(unsafe {
         std::mem::transmute::<
             Fixed6,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
+            unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
         >(test_logger)
     });
     fmi2CallbackFunctions {
@@ -286,9 +237,7 @@ impl Fmu {
     }
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
-        unsafe {
-            abi::setup_experiment::<Lag>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0))
-        }
+        unsafe { abi::setup_experiment::<Lag>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
     }
     pub fn enter(&self) -> u32 {
         unsafe { abi::enter_initialization_mode::<Lag>(self.c) }
@@ -342,20 +291,14 @@ impl Fmu {
     }
     pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(
-            unsafe { abi::serialized_fmu_state_size::<Lag>(self.c, state, &mut n) },
-            OK
-        );
+        assert_eq!(unsafe { abi::serialized_fmu_state_size::<Lag>(self.c, state, &mut n) }, OK);
         let mut buf = vec![0u8; n];
-        let s =
-            unsafe { abi::serialize_fmu_state::<Lag>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
+        let s = unsafe { abi::serialize_fmu_state::<Lag>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
         assert_eq!(s, OK, "{}", self.log.dump());
         buf
     }
     pub fn deserialize(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> u32 {
-        unsafe {
-            abi::de_serialize_fmu_state::<Lag>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state)
-        }
+        unsafe { abi::de_serialize_fmu_state::<Lag>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
     }
     pub fn instance(&self) -> &fmi2_export::Instance<Lag> {
         unsafe { &*(self.c as *const fmi2_export::Instance<Lag>) }
