@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-f79a49744e7f}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-f22034c74d94}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WingRockController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -153,19 +153,19 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="gamma_f" valueReference="103" description="Adaptation gain of theta" causality="parameter" variability="fixed">
-      <Real start="10"/>
+      <Real min="0" start="10"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="gamma_c" valueReference="104" description="Adaptation gain of the centres" causality="parameter" variability="fixed">
-      <Real start="0.5"/>
+      <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="gamma_sigma" valueReference="105" description="Adaptation gain of the widths" causality="parameter" variability="fixed">
-      <Real start="0.5"/>
+      <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="gamma_pi" valueReference="106" description="Adaptation gain of kp and ki" causality="parameter" variability="fixed">
-      <Real start="0.3"/>
+      <Real min="0" start="0.3"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="M_f" valueReference="107" description="Projection bound on the norm of theta" causality="parameter" variability="fixed">
@@ -225,15 +225,15 @@
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="K" valueReference="121" description="Linear reaching gain of smc and afsmc" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="20"/>
+      <Real unit="1/s" min="0" start="20"/>
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="eta" valueReference="122" description="Switching gain of smc and afsmc" causality="parameter" variability="fixed">
-      <Real unit="rad/s2" start="1.5"/>
+      <Real unit="rad/s2" min="0" start="1.5"/>
     </ScalarVariable>
     <!-- index 48 -->
     <ScalarVariable name="Phi" valueReference="123" description="Boundary layer of sat(s/Phi); 0 = sign(s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.05"/>
+      <Real unit="rad/s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="u_max" valueReference="124" description="Actuator limit on |u|; 0 = none" causality="parameter" variability="fixed">
@@ -256,39 +256,39 @@
       <Real unit="rad" start="0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="model_alpha" valueReference="129" description="Angle of attack of the model smc cancels" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_alpha" valueReference="129" description="smc model: Angle of attack: 15, 21.5, 25 are table rows, linear in between" causality="parameter" variability="fixed">
       <Real unit="deg" min="15" max="25" start="25"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="model_custom_coefficients" valueReference="130" description="smc model uses model_a1..a5 instead of the table" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_custom_coefficients" valueReference="130" description="smc model: Use model_a1..model_a5 instead of the alpha table" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="model_a1" valueReference="131" description="smc model coefficient a1 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_a1" valueReference="131" description="smc model: Aerodynamic coefficient a1 (omega^2 = -C*a1), if model_custom_coefficients" causality="parameter" variability="fixed">
       <Real start="-0.05686"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="model_a2" valueReference="132" description="smc model coefficient a2 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_a2" valueReference="132" description="smc model: Aerodynamic coefficient a2 (mu1 = C*a2 - D), if model_custom_coefficients" causality="parameter" variability="fixed">
       <Real start="0.03254"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="model_a3" valueReference="133" description="smc model coefficient a3 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_a3" valueReference="133" description="smc model: Aerodynamic coefficient a3 (b1 = C*a3), if model_custom_coefficients" causality="parameter" variability="fixed">
       <Real start="0.07334"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="model_a4" valueReference="134" description="smc model coefficient a4 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_a4" valueReference="134" description="smc model: Aerodynamic coefficient a4 (mu2 = C*a4), if model_custom_coefficients" causality="parameter" variability="fixed">
       <Real start="-0.3597"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="model_a5" valueReference="135" description="smc model coefficient a5 (if model_custom_coefficients)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_a5" valueReference="135" description="smc model: Aerodynamic coefficient a5 (b2 = C*a5), if model_custom_coefficients" causality="parameter" variability="fixed">
       <Real start="1.4681"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="model_C" valueReference="136" description="smc model C" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_C" valueReference="136" description="smc model: C = rho*U*S*b/(2*Ixx)" causality="parameter" variability="fixed">
       <Real start="0.354"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="model_D" valueReference="137" description="smc model D" causality="parameter" variability="fixed">
+    <ScalarVariable name="model_D" valueReference="137" description="smc model: Damping D in mu1 = C*a2 - D" causality="parameter" variability="fixed">
       <Real start="0.001"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-303e7bb7afa0}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-763c780dc517}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -96,15 +96,15 @@
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="omega_d" valueReference="30" description="Disturbance frequency" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="10"/>
+      <Real unit="rad/s" min="-10000" max="10000" start="10"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="phi0" valueReference="31" description="Initial roll angle" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.2"/>
+      <Real unit="rad" min="-10000" max="10000" start="0.2"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="p0" valueReference="32" description="Initial roll rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.05"/>
+      <Real unit="rad/s" min="-10000" max="10000" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

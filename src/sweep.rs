@@ -2,54 +2,49 @@
 //! the FMUs name them, run in parallel, one [`Outcome`] (SPEC §4 figures or the failure) per case.
 //!
 //! A case is a list of assignments `name = value` applied to the defaults of [`PlantParams`] and
-//! [`ControllerParams`]. Besides the FMU parameters two names are the sweep's own:
+//! [`ControllerParams`]: any declared Real parameter of either (not the groups `c0`, `sigma0`)
+//! and `algorithm`, by its declared name. The controller's model (used by `smc`) takes the
+//! plant's α, `C` and `D` and the table unless a case sets `model_alpha`, `model_C`, ...: without
+//! them and without model error, `smc` cancels the true f. Two names are the sweep's own:
 //! - `model_error`: factor f on the plant's coefficients, which run as `custom_coefficients`
-//!   f·(table row at α), while the controller's model (used by `smc`) keeps the nominal row;
-//! - `model_alpha`: the angle of attack of that model (default: the plant's α).
-//!
-//! The controller's model always takes the plant's `C` and `D`: with `model_error = 1` and no
-//! `model_alpha`, `smc` cancels the true f.
+//!   f·(table row at α), while the controller's model keeps the nominal row;
+//! - `sets`: Gaussian sets per input (the initial centres and widths follow the defaults).
 
 use rayon::prelude::*;
 use std::fmt;
 
 use crate::controller::{Algorithm, ControllerParams};
 use crate::metrics::RunMetrics;
-use crate::params::ParamError;
+use crate::params::{self, Access, Param, ParamError};
 use crate::plant::{table_coefficients, Aero, PlantFailure, PlantParams};
 use crate::sim::{simulate, Grid, SimError};
 
-/// Plant parameters a case may set.
-pub const PLANT_PARAMETERS: [&str; 7] = ["alpha", "phi0", "p0", "Ad", "omega_d", "C", "D"];
-/// Controller parameters a case may set (`algorithm` takes an algorithm's name).
-pub const CONTROLLER_PARAMETERS: [&str; 20] = [
-    "algorithm",
-    "k1",
-    "k2",
-    "gamma_f",
-    "gamma_c",
-    "gamma_sigma",
-    "gamma_pi",
-    "M_f",
-    "M_c",
-    "sigma_min",
-    "sigma_max",
-    "sets",
-    "kp0",
-    "ki0",
-    "K",
-    "eta",
-    "Phi",
-    "u_max",
-    "ref_amplitude",
-    "ref_omega",
-];
-/// The sweep's own names (see the module documentation), plus `ref_phase`.
-pub const OTHER_PARAMETERS: [&str; 3] = ["ref_phase", "model_error", "model_alpha"];
+/// The sweep's own names (see the module documentation).
+pub const OWN_PARAMETERS: [&str; 2] = ["sets", "model_error"];
+
+/// Declarations a case may set: Real parameters (not groups) and choices.
+fn sweepable<H>(d: &&Param<H>) -> bool {
+    d.group.is_none() && !matches!(d.access, Access::Boolean { .. })
+}
+
+fn plant_parameter(name: &str) -> Option<&'static Param<PlantParams>> {
+    params::find(PlantParams::declarations(), name).filter(sweepable)
+}
+
+fn controller_parameter(name: &str) -> Option<&'static Param<ControllerParams>> {
+    params::find(ControllerParams::declarations(), name).filter(sweepable)
+}
+
+/// Every name a case may set, in declaration order, then the sweep's own.
+pub fn parameter_names() -> Vec<&'static str> {
+    let plant = params::each(PlantParams::declarations()).filter(sweepable).map(|d| d.name);
+    let ctrl = params::each(ControllerParams::declarations()).filter(sweepable).map(|d| d.name);
+    plant.chain(ctrl).chain(OWN_PARAMETERS).collect()
+}
 
 /// Whether `name` can be swept.
 pub fn is_parameter(name: &str) -> bool {
-    PLANT_PARAMETERS.iter().chain(&CONTROLLER_PARAMETERS).chain(&OTHER_PARAMETERS).any(|n| *n == name)
+    plant_parameter(name).is_some() || controller_parameter(name).is_some() || OWN_PARAMETERS.contains(&name)
 }
 
 /// A parameter value: a number, or an algorithm for `algorithm`.
@@ -73,7 +68,7 @@ impl Value {
     /// `text` as a value of parameter `name`.
     pub fn parse(name: &str, text: &str) -> Result<Self, ParamError> {
         let text = text.trim();
-        if name == "algorithm" {
+        if controller_parameter(name).is_some_and(|d| matches!(d.access, Access::Choice { .. })) {
             return text.parse().map(Value::Algorithm).map_err(|e| ParamError::new(name, e));
         }
         text.parse::<f64>().map(Value::Real).map_err(|_| ParamError::new(name, format!("`{text}` is not a number")))
@@ -317,58 +312,32 @@ impl Case {
     pub fn params(&self) -> Result<(PlantParams, ControllerParams), ParamError> {
         let mut plant = PlantParams::default();
         let mut ctrl = ControllerParams::default();
-        let (mut model_error, mut model_alpha) = (1.0, None);
+        let mut model_error = 1.0;
+        // The plant first: the controller's model follows it unless a case sets `model_…`.
         for (name, value) in &self.values {
-            let name = name.as_str();
-            if name == "algorithm" {
-                match value {
-                    Value::Algorithm(a) => ctrl.algorithm = *a,
-                    Value::Real(v) => return Err(ParamError::new(name, format!("takes mfsmc, afsmc or smc, not {v}"))),
-                }
-                continue;
-            }
-            let v = value.real(name)?;
-            match name {
-                "alpha" => plant.aero.alpha = v,
-                "phi0" => plant.phi0 = v,
-                "p0" => plant.p0 = v,
-                "Ad" => plant.ad = v,
-                "omega_d" => plant.omega_d = v,
-                "C" => plant.aero.c = v,
-                "D" => plant.aero.d = v,
-                "model_error" => model_error = v,
-                "model_alpha" => model_alpha = Some(v),
-                "k1" => ctrl.k1 = v,
-                "k2" => ctrl.k2 = v,
-                "gamma_f" => ctrl.gamma_f = v,
-                "gamma_c" => ctrl.gamma_c = v,
-                "gamma_sigma" => ctrl.gamma_sigma = v,
-                "gamma_pi" => ctrl.gamma_pi = v,
-                "M_f" => ctrl.m_f = v,
-                "M_c" => ctrl.m_c = v,
-                "sigma_min" => ctrl.sigma_min = v,
-                "sigma_max" => ctrl.sigma_max = v,
-                "sets" => {
-                    if !(v.fract() == 0.0 && (2.0..=64.0).contains(&v)) {
-                        return Err(ParamError::new(name, format!("must be a whole number in 2..=64 (got {v})")));
-                    }
-                    let m = ControllerParams::with_sets(v as usize);
-                    (ctrl.sets, ctrl.c0, ctrl.sigma0) = (m.sets, m.c0, m.sigma0);
-                }
-                "kp0" => ctrl.kp0 = v,
-                "ki0" => ctrl.ki0 = v,
-                "K" => ctrl.k_gain = v,
-                "eta" => ctrl.eta = v,
-                "Phi" => ctrl.phi_boundary = v,
-                "u_max" => ctrl.u_max = v,
-                "ref_amplitude" => ctrl.ref_amplitude = v,
-                "ref_omega" => ctrl.ref_omega = v,
-                "ref_phase" => ctrl.ref_phase = v,
-                _ => return Err(ParamError::new(name, "is not a sweep parameter")),
+            if let Some(d) = plant_parameter(name) {
+                assign(d, &mut plant, *value)?;
             }
         }
         let aero = &mut plant.aero;
-        ctrl.model = Aero { alpha: model_alpha.unwrap_or(aero.alpha), c: aero.c, d: aero.d, ..Aero::default() };
+        ctrl.model = Aero { alpha: aero.alpha, c: aero.c, d: aero.d, ..Aero::default() };
+        for (name, value) in &self.values {
+            let name = name.as_str();
+            if let Some(d) = controller_parameter(name) {
+                assign(d, &mut ctrl, *value)?;
+            } else if name == "sets" {
+                let v = value.real(name)?;
+                if !(v.fract() == 0.0 && (2.0..=64.0).contains(&v)) {
+                    return Err(ParamError::new(name, format!("must be a whole number in 2..=64 (got {v})")));
+                }
+                let m = ControllerParams::with_sets(v as usize);
+                (ctrl.sets, ctrl.c0, ctrl.sigma0) = (m.sets, m.c0, m.sigma0);
+            } else if name == "model_error" {
+                model_error = value.real(name)?;
+            } else if plant_parameter(name).is_none() {
+                return Err(ParamError::new(name, "is not a sweep parameter"));
+            }
+        }
         if model_error != 1.0 {
             if !model_error.is_finite() {
                 return Err(ParamError::new("model_error", format!("must be finite (got {model_error})")));
@@ -378,6 +347,19 @@ impl Case {
         }
         Ok((plant, ctrl))
     }
+}
+
+/// Sets the declared parameter `d` of `host` to `value`.
+fn assign<H>(d: &Param<H>, host: &mut H, value: Value) -> Result<(), ParamError> {
+    match (d.access, value) {
+        (Access::Real { set, .. }, Value::Real(v)) => set(host, v),
+        (Access::Choice { set, .. }, Value::Algorithm(a)) => set(host, a as i32),
+        (Access::Choice { .. }, Value::Real(v)) => {
+            return Err(ParamError::new(d.name, format!("takes mfsmc, afsmc or smc, not {v}")))
+        }
+        (_, v) => return Err(ParamError::new(d.name, format!("takes a number, not {v}"))),
+    }
+    Ok(())
 }
 
 /// How a case ended.

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use std::{fmt, str::FromStr};
 
 use crate::fuzzy::{default_centres, INPUTS, SETS};
-use crate::params::{finite, non_negative, positive, ParamError};
+use crate::params::{check_all, Declarations, Declared, Host, Item, Param, ParamError, Rule};
 use crate::plant::Aero;
 
 /// Which control law runs (the FMU's `Algorithm` enumeration, items numbered from 1).
@@ -21,12 +21,15 @@ pub enum Algorithm {
 impl Algorithm {
     pub const ALL: [Algorithm; 3] = [Algorithm::Mfsmc, Algorithm::Afsmc, Algorithm::Smc];
 
+    /// The items of the `algorithm` parameter, in [`Self::ALL`]'s order.
+    pub const ITEMS: &'static [Item] = &[
+        Item { name: "mfsmc", value: 1, description: "Moving-fuzzy SMC (adapted theta, centres, widths; adaptive PI)" },
+        Item { name: "afsmc", value: 2, description: "Adaptive fuzzy SMC with fixed membership functions" },
+        Item { name: "smc", value: 3, description: "Classical SMC with the true model" },
+    ];
+
     pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Mfsmc => "mfsmc",
-            Algorithm::Afsmc => "afsmc",
-            Algorithm::Smc => "smc",
-        }
+        Self::ITEMS[self as usize - 1].name
     }
 
     /// The algorithm with FMI enumeration value `value` (1, 2, 3).
@@ -129,31 +132,13 @@ impl ControllerParams {
         }
     }
 
+    /// The declarations with the struct as its own host (CLI, sweep, README).
+    pub fn declarations() -> Declarations<Self> {
+        <Self as Declared<Self>>::DECLARATIONS
+    }
+
+    /// The shapes, every declaration's rule, then the cross-parameter rules.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("k1", self.k1)?;
-        positive("k2", self.k2)?;
-        for (name, v) in [
-            ("gamma_f", self.gamma_f),
-            ("gamma_c", self.gamma_c),
-            ("gamma_sigma", self.gamma_sigma),
-            ("gamma_pi", self.gamma_pi),
-            ("K", self.k_gain),
-            ("eta", self.eta),
-            ("Phi", self.phi_boundary),
-            ("u_max", self.u_max),
-        ] {
-            non_negative(name, v)?;
-        }
-        positive("M_f", self.m_f)?;
-        positive("M_c", self.m_c)?;
-        positive("sigma_min", self.sigma_min)?;
-        positive("sigma_max", self.sigma_max)?;
-        if self.sigma_min >= self.sigma_max {
-            return Err(ParamError::new(
-                "sigma_min",
-                format!("must be below sigma_max (got {} >= {})", self.sigma_min, self.sigma_max),
-            ));
-        }
         if !SETS.contains(&self.sets) {
             let (lo, hi) = (SETS.start(), SETS.end());
             return Err(ParamError::new(
@@ -170,14 +155,18 @@ impl ControllerParams {
                 ));
             }
         }
+        check_all(Self::declarations(), self)?;
+        if self.sigma_min >= self.sigma_max {
+            return Err(ParamError::new(
+                "sigma_min",
+                format!("must be below sigma_max (got {} >= {})", self.sigma_min, self.sigma_max),
+            ));
+        }
         for k in 0..n {
             let name = |base: &str| format!("{base}[{},{}]", k / self.sets + 1, k % self.sets + 1);
             let (c, s) = (self.c0[k], self.sigma0[k]);
-            if !c.is_finite() || c.abs() > self.m_c {
-                return Err(ParamError::new(
-                    name("c0"),
-                    format!("must be finite with |c| <= M_c = {} (got {c})", self.m_c),
-                ));
+            if c.abs() > self.m_c {
+                return Err(ParamError::new(name("c0"), format!("must satisfy |c| <= M_c = {} (got {c})", self.m_c)));
             }
             if !(self.sigma_min..=self.sigma_max).contains(&s) {
                 return Err(ParamError::new(
@@ -186,15 +175,67 @@ impl ControllerParams {
                 ));
             }
         }
-        finite("kp0", self.kp0)?;
-        finite("ki0", self.ki0)?;
-        finite("ref_amplitude", self.ref_amplitude)?;
-        finite("ref_omega", self.ref_omega)?;
-        finite("ref_phase", self.ref_phase)?;
-        // Checked whatever the algorithm: an invalid value is refused even where it is unused.
-        self.model.coefficients_named("model_")?;
         Ok(())
     }
+}
+
+/// A Real controller parameter at `host.params().<field>`.
+macro_rules! real {
+    ($name:literal, $desc:literal, $field:ident) => {
+        Param::<H>::real($name, $desc, |h| h.params().$field, |h, v| h.params_mut().$field = v)
+    };
+}
+
+/// Append-only (the FMU's value references follow the order, see [`crate::params`]).
+impl<H: Host<ControllerParams>> Declared<H> for ControllerParams {
+    const DECLARATIONS: Declarations<H> = &[
+        &[
+            Param::<H>::choice(
+                "algorithm",
+                "Control law",
+                "Algorithm",
+                Algorithm::ITEMS,
+                |h| h.params().algorithm as i32,
+                |h, v| {
+                    if let Some(a) = Algorithm::from_value(v) {
+                        h.params_mut().algorithm = a
+                    }
+                },
+            ),
+            real!("k1", "Surface gain on e2 (k1 > 0)", k1).rule(Rule::Positive),
+            real!("k2", "Surface gain on e1 (k2 > 0)", k2).unit("1/s").rule(Rule::Positive),
+            real!("gamma_f", "Adaptation gain of theta", gamma_f).rule(Rule::NonNegative),
+            real!("gamma_c", "Adaptation gain of the centres", gamma_c).rule(Rule::NonNegative),
+            real!("gamma_sigma", "Adaptation gain of the widths", gamma_sigma).rule(Rule::NonNegative),
+            real!("gamma_pi", "Adaptation gain of kp and ki", gamma_pi).rule(Rule::NonNegative),
+            real!("M_f", "Projection bound on the norm of theta", m_f).rule(Rule::Positive),
+            real!("M_c", "Projection bound on the centres", m_c).rule(Rule::Positive),
+            real!("sigma_min", "Lower bound of the widths", sigma_min).rule(Rule::Positive),
+            real!("sigma_max", "Upper bound of the widths", sigma_max).rule(Rule::Positive),
+        ],
+        &crate::grid_group!(ControllerParams, "c0", "Initial centre", Rule::Finite, c0),
+        &crate::grid_group!(ControllerParams, "sigma0", "Initial width", Rule::Positive, sigma0),
+        &[
+            real!("kp0", "Initial kp", kp0).unit("1/s"),
+            real!("ki0", "Initial ki", ki0).unit("1/s2"),
+            real!("K", "Linear reaching gain of smc and afsmc", k_gain).unit("1/s").rule(Rule::NonNegative),
+            real!("eta", "Switching gain of smc and afsmc", eta).unit("rad/s2").rule(Rule::NonNegative),
+            real!("Phi", "Boundary layer of sat(s/Phi); 0 = sign(s)", phi_boundary)
+                .unit("rad/s")
+                .rule(Rule::NonNegative),
+            real!("u_max", "Actuator limit on |u|; 0 = none", u_max).unit("rad/s2").rule(Rule::NonNegative),
+            Param::<H>::boolean(
+                "external_reference",
+                "Track phi_ref, p_ref, pdot_ref instead of the internal sine",
+                |h| h.params().external_reference,
+                |h, v| h.params_mut().external_reference = v,
+            ),
+            real!("ref_amplitude", "Internal reference amplitude A of A*sin(Omega*t + psi)", ref_amplitude).unit("rad"),
+            real!("ref_omega", "Internal reference frequency Omega", ref_omega).unit("rad/s"),
+            real!("ref_phase", "Internal reference phase psi", ref_phase).unit("rad"),
+        ],
+        &crate::aero_params!(ControllerParams, "model_", "smc model: ", model),
+    ];
 }
 
 #[cfg(test)]

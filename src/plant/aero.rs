@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{finite, ParamError};
+use crate::params::{check_all, finite, Declarations, Declared, Host, ParamError};
 
 /// Nayfeh–Elzebda–Mook delta-wing table (SPEC §1): α in degrees, then a1…a5.
 pub const TABLE: [(f64, [f64; 5]); 3] = [
@@ -83,6 +83,12 @@ fn tabulated(prefix: &str, alpha: f64) -> Result<[f64; 5], ParamError> {
     Ok(std::array::from_fn(|i| c0[i] + s * (c1[i] - c0[i])))
 }
 
+/// The rules of an `Aero` on its own (the plant and the controller declare theirs with the same
+/// macro, under their names).
+impl<H: Host<Aero>> Declared<H> for Aero {
+    const DECLARATIONS: Declarations<H> = &[&crate::aero_params!(Aero, "", "")];
+}
+
 impl Aero {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.coefficients().map(|_| ())
@@ -95,16 +101,9 @@ impl Aero {
 
     /// [`Self::coefficients`] with parameter names prefixed (the controller's `model_…`).
     pub fn coefficients_named(&self, prefix: &str) -> Result<RollCoefficients, ParamError> {
-        finite(&format!("{prefix}C"), self.c)?;
-        finite(&format!("{prefix}D"), self.d)?;
-        let a = if self.custom_coefficients {
-            for (i, v) in self.a.iter().enumerate() {
-                finite(&format!("{prefix}a{}", i + 1), *v)?;
-            }
-            self.a
-        } else {
-            tabulated(prefix, self.alpha)?
-        };
+        check_all(<Self as Declared<Self>>::DECLARATIONS, self)
+            .map_err(|e| ParamError::new(format!("{prefix}{}", e.name), e.message))?;
+        let a = if self.custom_coefficients { self.a } else { tabulated(prefix, self.alpha)? };
         let c = self.c;
         Ok(RollCoefficients { omega2: -c * a[0], mu1: c * a[1] - self.d, b1: c * a[2], mu2: c * a[3], b2: c * a[4] })
     }

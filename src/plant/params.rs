@@ -1,9 +1,9 @@
-//! Plant parameters (SPEC §5) and their validation.
+//! Plant parameters (SPEC §5): the struct, its declarations and their validation.
 
 use serde::{Deserialize, Serialize};
 
 use super::{Aero, OMEGA_D_MAX, RUNAWAY_LIMIT};
-use crate::params::{finite, ParamError};
+use crate::params::{check_all, Declarations, Declared, Host, Param, ParamError, Rule};
 
 /// Plant parameters with SPEC §5's defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,27 +25,48 @@ impl Default for PlantParams {
     }
 }
 
-impl PlantParams {
-    pub fn validate(&self) -> Result<(), ParamError> {
-        self.aero.validate()?;
-        finite("Ad", self.ad)?;
-        finite("omega_d", self.omega_d)?;
-        if self.omega_d.abs() > OMEGA_D_MAX {
-            return Err(ParamError::new(
+const RUNAWAY: Rule = Rule::Magnitude { max: RUNAWAY_LIMIT, reason: "the runaway limit" };
+
+/// Append-only (the FMU's value references follow the order, see [`crate::params`]).
+impl<H: Host<PlantParams>> Declared<H> for PlantParams {
+    const DECLARATIONS: Declarations<H> = &[
+        &crate::aero_params!(PlantParams, "", "", aero),
+        &[
+            Param::<H>::real(
+                "Ad",
+                "Disturbance amplitude of Ad*cos(omega_d*t)",
+                |h| h.params().ad,
+                |h, v| h.params_mut().ad = v,
+            )
+            .unit("rad/s2"),
+            Param::<H>::real(
                 "omega_d",
-                format!(
-                    "|{}| rad/s exceeds {OMEGA_D_MAX:e} rad/s: the disturbance could not be resolved by the integrator",
-                    self.omega_d
-                ),
-            ));
-        }
-        finite("phi0", self.phi0)?;
-        finite("p0", self.p0)?;
-        for (name, v) in [("phi0", self.phi0), ("p0", self.p0)] {
-            if v.abs() > RUNAWAY_LIMIT {
-                return Err(ParamError::new(name, format!("|{v}| exceeds the runaway limit {RUNAWAY_LIMIT}")));
-            }
-        }
-        Ok(())
+                "Disturbance frequency",
+                |h| h.params().omega_d,
+                |h, v| h.params_mut().omega_d = v,
+            )
+            .unit("rad/s")
+            .rule(Rule::Magnitude {
+                max: OMEGA_D_MAX,
+                reason: "the disturbance could not be resolved by the integrator",
+            }),
+            Param::<H>::real("phi0", "Initial roll angle", |h| h.params().phi0, |h, v| h.params_mut().phi0 = v)
+                .unit("rad")
+                .rule(RUNAWAY),
+            Param::<H>::real("p0", "Initial roll rate", |h| h.params().p0, |h, v| h.params_mut().p0 = v)
+                .unit("rad/s")
+                .rule(RUNAWAY),
+        ],
+    ];
+}
+
+impl PlantParams {
+    /// The declarations with the struct as its own host (CLI, sweep, README).
+    pub fn declarations() -> Declarations<Self> {
+        <Self as Declared<Self>>::DECLARATIONS
+    }
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_all(Self::declarations(), self)
     }
 }

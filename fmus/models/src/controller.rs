@@ -1,9 +1,12 @@
 //! `WingRockController`: MF-SMC and the baselines of SPEC §2 as an FMU model (m = 2 sets per input).
 
-use fmi2_export::{EnumerationItem, EnumerationType, Model, Variable};
+use fmi2_export::{EnumerationType, Model, Variable};
 use serde::{Deserialize, Serialize};
 use wingrock::fuzzy::INPUTS;
+use wingrock::params::{Declarations, Declared, Host};
 use wingrock::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
+
+use crate::{enumeration_items, table, table_len};
 
 /// Gaussian sets per input: the variable table has `c[i,j]`, `sigma[i,j]` for j = 1, 2.
 const SETS: usize = 2;
@@ -52,10 +55,25 @@ const PHI_REF: u32 = 2;
 const P_REF: u32 = 3;
 const PDOT_REF: u32 = 4;
 
-/// A real parameter bound to a field of `ControllerParams`.
-macro_rules! param {
-    ($name:literal, $vr:literal, $desc:literal, $($field:tt)+) => {
-        V::real($name, $vr, $desc, |m| m.params.$($field)+).set_real(|m, v| m.params.$($field)+ = v).parameter()
+/// The four outputs `theta[k]`, the consequents of rules (j1, j2) (set j1 of phi, set j2 of p).
+macro_rules! theta {
+    ($vr:literal) => {
+        [
+            theta!(@one 1, $vr, "(1,1)"),
+            theta!(@one 2, $vr + 1, "(1,2)"),
+            theta!(@one 3, $vr + 2, "(2,1)"),
+            theta!(@one 4, $vr + 3, "(2,2)"),
+        ]
+    };
+    (@one $k:literal, $vr:expr, $rule:literal) => {
+        V::real(
+            concat!("theta[", $k, "]"),
+            $vr,
+            concat!("Fuzzy consequent of rule ", $rule, " (set j1 of phi, set j2 of p)"),
+            |m| m.theta($k - 1),
+        )
+        .output()
+        .unit("rad/s2")
     };
 }
 
@@ -74,22 +92,7 @@ macro_rules! grid4 {
     };
 }
 
-const fn cat<const A: usize, const B: usize, const N: usize>(a: [V; A], b: [V; B]) -> [V; N] {
-    assert!(A + B == N);
-    let mut out = [a[0]; N];
-    let mut i = 0;
-    while i < A {
-        out[i] = a[i];
-        i += 1;
-    }
-    while i < N {
-        out[i] = b[i - A];
-        i += 1;
-    }
-    out
-}
-
-const SIGNALS: [V; 12] = [
+const SIGNALS: &[V] = &[
     V::real("phi", PHI, "Measured roll angle (from the plant)", |m| m.phi)
         .set_real(|m, v| m.set_input(|m| m.phi = v))
         .input()
@@ -128,96 +131,31 @@ const SIGNALS: [V; 12] = [
     V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki()).output().unit("1/s2"),
 ];
 
-const ADAPTED: [V; 12] = {
-    let theta = [
-        V::real("theta[1]", 20, "Fuzzy consequent of rule (1,1) (set j1 of phi, set j2 of p)", |m| m.theta(0))
-            .output()
-            .unit("rad/s2"),
-        V::real("theta[2]", 21, "Fuzzy consequent of rule (1,2) (set j1 of phi, set j2 of p)", |m| m.theta(1))
-            .output()
-            .unit("rad/s2"),
-        V::real("theta[3]", 22, "Fuzzy consequent of rule (2,1) (set j1 of phi, set j2 of p)", |m| m.theta(2))
-            .output()
-            .unit("rad/s2"),
-        V::real("theta[4]", 23, "Fuzzy consequent of rule (2,2) (set j1 of phi, set j2 of p)", |m| m.theta(3))
-            .output()
-            .unit("rad/s2"),
-    ];
-    let c = grid4!("c", 24, "Adapted centre", centre);
-    let sigma = grid4!("sigma", 28, "Adapted width", width);
-    cat::<8, 4, 12>(cat::<4, 4, 8>(theta, c), sigma)
-};
+/// The adapted parameters, value references 20–31.
+const THETA: [V; 4] = theta!(20);
+const C: [V; 4] = grid4!("c", 24, "Adapted centre", centre);
+const SIGMA: [V; 4] = grid4!("sigma", 28, "Adapted width", width);
 
-const PARAMETERS: [V; 38] = [
-    V::enumeration("algorithm", 100, "Control law", "Algorithm", |m| m.params.algorithm as i32)
-        .set_integer(|m, v| {
-            if let Some(a) = Algorithm::from_value(v) {
-                m.params.algorithm = a
-            }
-        })
-        .parameter(),
-    param!("k1", 101, "Surface gain on e2 (k1 > 0)", k1),
-    param!("k2", 102, "Surface gain on e1 (k2 > 0)", k2).unit("1/s"),
-    param!("gamma_f", 103, "Adaptation gain of theta", gamma_f),
-    param!("gamma_c", 104, "Adaptation gain of the centres", gamma_c),
-    param!("gamma_sigma", 105, "Adaptation gain of the widths", gamma_sigma),
-    param!("gamma_pi", 106, "Adaptation gain of kp and ki", gamma_pi),
-    param!("M_f", 107, "Projection bound on the norm of theta", m_f),
-    param!("M_c", 108, "Projection bound on the centres", m_c),
-    param!("sigma_min", 109, "Lower bound of the widths", sigma_min),
-    param!("sigma_max", 110, "Upper bound of the widths", sigma_max),
-    param!("c0[1,1]", 111, "Initial centre of set 1 of phi", c0[0]).unit("rad"),
-    param!("c0[1,2]", 112, "Initial centre of set 2 of phi", c0[1]).unit("rad"),
-    param!("c0[2,1]", 113, "Initial centre of set 1 of p", c0[2]).unit("rad/s"),
-    param!("c0[2,2]", 114, "Initial centre of set 2 of p", c0[3]).unit("rad/s"),
-    param!("sigma0[1,1]", 115, "Initial width of set 1 of phi", sigma0[0]).unit("rad"),
-    param!("sigma0[1,2]", 116, "Initial width of set 2 of phi", sigma0[1]).unit("rad"),
-    param!("sigma0[2,1]", 117, "Initial width of set 1 of p", sigma0[2]).unit("rad/s"),
-    param!("sigma0[2,2]", 118, "Initial width of set 2 of p", sigma0[3]).unit("rad/s"),
-    param!("kp0", 119, "Initial kp", kp0).unit("1/s"),
-    param!("ki0", 120, "Initial ki", ki0).unit("1/s2"),
-    param!("K", 121, "Linear reaching gain of smc and afsmc", k_gain).unit("1/s"),
-    param!("eta", 122, "Switching gain of smc and afsmc", eta).unit("rad/s2"),
-    param!("Phi", 123, "Boundary layer of sat(s/Phi); 0 = sign(s)", phi_boundary).unit("rad/s"),
-    param!("u_max", 124, "Actuator limit on |u|; 0 = none", u_max).unit("rad/s2").min(0.0),
-    V::boolean("external_reference", 125, "Track phi_ref, p_ref, pdot_ref instead of the internal sine", |m| {
-        m.params.external_reference
-    })
-    .set_boolean(|m, v| m.params.external_reference = v)
-    .parameter(),
-    param!("ref_amplitude", 126, "Internal reference amplitude A of A*sin(Omega*t + psi)", ref_amplitude).unit("rad"),
-    param!("ref_omega", 127, "Internal reference frequency Omega", ref_omega).unit("rad/s"),
-    param!("ref_phase", 128, "Internal reference phase psi", ref_phase).unit("rad"),
-    param!("model_alpha", 129, "Angle of attack of the model smc cancels", model.alpha).unit("deg").min(15.0).max(25.0),
-    V::boolean("model_custom_coefficients", 130, "smc model uses model_a1..a5 instead of the table", |m| {
-        m.params.model.custom_coefficients
-    })
-    .set_boolean(|m, v| m.params.model.custom_coefficients = v)
-    .parameter(),
-    param!("model_a1", 131, "smc model coefficient a1 (if model_custom_coefficients)", model.a[0]),
-    param!("model_a2", 132, "smc model coefficient a2 (if model_custom_coefficients)", model.a[1]),
-    param!("model_a3", 133, "smc model coefficient a3 (if model_custom_coefficients)", model.a[2]),
-    param!("model_a4", 134, "smc model coefficient a4 (if model_custom_coefficients)", model.a[3]),
-    param!("model_a5", 135, "smc model coefficient a5 (if model_custom_coefficients)", model.a[4]),
-    param!("model_C", 136, "smc model C", model.c),
-    param!("model_D", 137, "smc model D", model.d),
-];
+/// Parameters: value reference 100 + position in `ControllerParams`' declarations (append-only).
+const PARAMETERS: Declarations<ControllerFmu> = <ControllerParams as Declared<ControllerFmu>>::DECLARATIONS;
 
-const TABLE: [V; 62] = cat::<24, 38, 62>(cat::<12, 12, 24>(SIGNALS, ADAPTED), PARAMETERS);
+const SECTIONS: &[&[V]] = &[SIGNALS, &THETA, &C, &SIGMA];
+const TABLE: [V; table_len(SECTIONS, PARAMETERS)] = table(SECTIONS, PARAMETERS, 100);
 
 const ALGORITHM: EnumerationType = EnumerationType {
     name: "Algorithm",
     description: "Control law of WingRockController",
-    items: &[
-        EnumerationItem {
-            name: "mfsmc",
-            value: 1,
-            description: "Moving-fuzzy SMC (adapted theta, centres, widths; adaptive PI)",
-        },
-        EnumerationItem { name: "afsmc", value: 2, description: "Adaptive fuzzy SMC with fixed membership functions" },
-        EnumerationItem { name: "smc", value: 3, description: "Classical SMC with the true model" },
-    ],
+    items: &enumeration_items::<{ Algorithm::ITEMS.len() }>(Algorithm::ITEMS),
 };
+
+impl Host<ControllerParams> for ControllerFmu {
+    fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+    fn params_mut(&mut self) -> &mut ControllerParams {
+        &mut self.params
+    }
+}
 
 impl ControllerFmu {
     /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite,
@@ -241,7 +179,7 @@ impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockController";
     const MODEL_NAME: &'static str = "WingRockController";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-f79a49744e7f}";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-f22034c74d94}";
     const DESCRIPTION: &'static str =
         "Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)";
     const VARIABLES: &'static [Variable<Self>] = &TABLE;

@@ -1,5 +1,7 @@
 //! The two FMUs' models: each a small struct over the core types, with one variable table that
-//! is the single source of truth for value references, get/set and `modelDescription.xml`.
+//! is the single source of truth for value references, get/set and `modelDescription.xml`. The
+//! parameters in it come from the core's declarations ([`wingrock::params`]); inputs and outputs
+//! are declared here.
 
 pub mod controller;
 pub mod plant;
@@ -8,7 +10,8 @@ mod units;
 pub use controller::ControllerFmu;
 pub use plant::PlantFmu;
 
-use fmi2_export::DefaultExperiment;
+use fmi2_export::{DefaultExperiment, EnumerationItem, Variable};
+use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 
 /// SPEC §5: 0–20 s at a 1 ms communication step.
 pub const DEFAULT_EXPERIMENT: DefaultExperiment =
@@ -20,3 +23,78 @@ pub const GENERATION_DATE: &str = "2026-12-14T00:00:00Z";
 
 /// `generationTool` of both model descriptions.
 pub const GENERATION_TOOL: &str = concat!("wingrock-fmu fmi2-export ", env!("CARGO_PKG_VERSION"));
+
+/// The FMU variable of a parameter declaration: a fixed parameter with value reference `vr`, its
+/// unit, and the bounds of its rule as `min`/`max`.
+const fn parameter<M>(d: &Param<M>, vr: u32) -> Variable<M> {
+    let mut v = match d.access {
+        Access::Real { get, set } => Variable::real(d.name, vr, d.description, get).set_real(set),
+        Access::Boolean { get, set } => Variable::boolean(d.name, vr, d.description, get).set_boolean(set),
+        Access::Choice { type_name, get, set, .. } => {
+            Variable::enumeration(d.name, vr, d.description, type_name, get).set_integer(set)
+        }
+    }
+    .parameter();
+    if let Some(unit) = d.unit {
+        v = v.unit(unit);
+    }
+    let (min, max) = d.rule.bounds();
+    if let Some(min) = min {
+        v = v.min(min);
+    }
+    if let Some(max) = max {
+        v = v.max(max);
+    }
+    v
+}
+
+/// The length of [`table`]'s result.
+pub const fn table_len<M>(signals: &[&[Variable<M>]], params: Declarations<M>) -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < signals.len() {
+        n += signals[i].len();
+        i += 1;
+    }
+    n + count(params)
+}
+
+/// A variable table: the hand-declared `signals` (inputs, outputs), then one parameter per
+/// declaration, the k-th with value reference `base + k` (declarations are append-only, so every
+/// parameter keeps its value reference).
+pub const fn table<M, const N: usize>(
+    signals: &[&[Variable<M>]],
+    params: Declarations<M>,
+    base: u32,
+) -> [Variable<M>; N] {
+    assert!(N == table_len(signals, params), "N must be table_len(signals, params)");
+    let mut out = [parameter(nth(params, 0), base); N];
+    let (mut n, mut i) = (0, 0);
+    while i < signals.len() {
+        let mut j = 0;
+        while j < signals[i].len() {
+            out[n] = signals[i][j];
+            n += 1;
+            j += 1;
+        }
+        i += 1;
+    }
+    let mut k = 0;
+    while n < N {
+        out[n] = parameter(nth(params, k), base + k as u32);
+        n += 1;
+        k += 1;
+    }
+    out
+}
+
+/// The enumeration items of a choice parameter's items.
+pub const fn enumeration_items<const N: usize>(items: &[Item]) -> [EnumerationItem; N] {
+    assert!(N == items.len());
+    let mut out = [EnumerationItem { name: "", value: 0, description: "" }; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = EnumerationItem { name: items[i].name, value: items[i].value, description: items[i].description };
+        i += 1;
+    }
+    out
+}

@@ -2,7 +2,10 @@
 
 use fmi2_export::{Model, Variable};
 use serde::{Deserialize, Serialize};
+use wingrock::params::{Declarations, Declared, Host};
 use wingrock::{Input, Plant, PlantParams};
+
+use crate::{table, table_len};
 
 /// Parameters and inputs as set by the master; the plant itself exists from initialization on.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -29,8 +32,8 @@ type V = Variable<PlantFmu>;
 const VR_U: u32 = 10;
 const VR_D_EXT: u32 = 11;
 
-/// Value references: outputs 0–2, inputs 10–11, parameters from 20.
-const VARIABLES: &[V] = &[
+/// Outputs (value references 0–2) and inputs (10–11).
+const SIGNALS: &[V] = &[
     V::real("phi", 0, "Roll angle", |m| m.phi()).output().unit("rad"),
     V::real("p", 1, "Roll rate", |m| m.p()).output().unit("rad/s"),
     V::real("f", 2, "True roll moment f(phi, p) without control and disturbance", |m| m.f).output().unit("rad/s2"),
@@ -42,59 +45,30 @@ const VARIABLES: &[V] = &[
         .set_real(|m, v| m.d_ext.value = v)
         .input()
         .unit("rad/s2"),
-    V::real("alpha", 20, "Angle of attack: 15, 21.5, 25 are table rows, linear in between", |m| m.params.aero.alpha)
-        .set_real(|m, v| m.params.aero.alpha = v)
-        .parameter()
-        .unit("deg")
-        .min(15.0)
-        .max(25.0),
-    V::boolean("custom_coefficients", 21, "Use a1..a5 instead of the alpha table", |m| {
-        m.params.aero.custom_coefficients
-    })
-    .set_boolean(|m, v| m.params.aero.custom_coefficients = v)
-    .parameter(),
-    V::real("a1", 22, "Aerodynamic coefficient a1 (omega^2 = -C*a1), if custom_coefficients", |m| m.params.aero.a[0])
-        .set_real(|m, v| m.params.aero.a[0] = v)
-        .parameter(),
-    V::real("a2", 23, "Aerodynamic coefficient a2 (mu1 = C*a2 - D), if custom_coefficients", |m| m.params.aero.a[1])
-        .set_real(|m, v| m.params.aero.a[1] = v)
-        .parameter(),
-    V::real("a3", 24, "Aerodynamic coefficient a3 (b1 = C*a3), if custom_coefficients", |m| m.params.aero.a[2])
-        .set_real(|m, v| m.params.aero.a[2] = v)
-        .parameter(),
-    V::real("a4", 25, "Aerodynamic coefficient a4 (mu2 = C*a4), if custom_coefficients", |m| m.params.aero.a[3])
-        .set_real(|m, v| m.params.aero.a[3] = v)
-        .parameter(),
-    V::real("a5", 26, "Aerodynamic coefficient a5 (b2 = C*a5), if custom_coefficients", |m| m.params.aero.a[4])
-        .set_real(|m, v| m.params.aero.a[4] = v)
-        .parameter(),
-    V::real("C", 27, "C = rho*U*S*b/(2*Ixx)", |m| m.params.aero.c).set_real(|m, v| m.params.aero.c = v).parameter(),
-    V::real("D", 28, "Damping D in mu1 = C*a2 - D", |m| m.params.aero.d)
-        .set_real(|m, v| m.params.aero.d = v)
-        .parameter(),
-    V::real("Ad", 29, "Disturbance amplitude of Ad*cos(omega_d*t)", |m| m.params.ad)
-        .set_real(|m, v| m.params.ad = v)
-        .parameter()
-        .unit("rad/s2"),
-    V::real("omega_d", 30, "Disturbance frequency", |m| m.params.omega_d)
-        .set_real(|m, v| m.params.omega_d = v)
-        .parameter()
-        .unit("rad/s"),
-    V::real("phi0", 31, "Initial roll angle", |m| m.params.phi0)
-        .set_real(|m, v| m.params.phi0 = v)
-        .parameter()
-        .unit("rad"),
-    V::real("p0", 32, "Initial roll rate", |m| m.params.p0).set_real(|m, v| m.params.p0 = v).parameter().unit("rad/s"),
 ];
+
+/// Parameters: value reference 20 + position in `PlantParams`' declarations (append-only).
+const PARAMETERS: Declarations<PlantFmu> = <PlantParams as Declared<PlantFmu>>::DECLARATIONS;
+
+const VARIABLES: [V; table_len(&[SIGNALS], PARAMETERS)] = table(&[SIGNALS], PARAMETERS, 20);
+
+impl Host<PlantParams> for PlantFmu {
+    fn params(&self) -> &PlantParams {
+        &self.params
+    }
+    fn params_mut(&mut self) -> &mut PlantParams {
+        &mut self.params
+    }
+}
 
 impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-303e7bb7afa0}";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-763c780dc517}";
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
-    const VARIABLES: &'static [Variable<Self>] = VARIABLES;
+    const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
     const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
     const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
     const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;

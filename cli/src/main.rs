@@ -11,12 +11,14 @@ use std::{
 use clap::{Args, Parser, Subcommand};
 use wingrock::{
     cases::paper_cases,
-    fuzzy::default_centres,
     metrics::RunMetrics,
     sim::{run_closed_loop, run_open_loop, simulate, Grid, Sample},
     sweep::{self, Sweep},
-    Aero, Algorithm, Controller, ControllerParams, Plant, PlantParams, Reference,
+    Algorithm, Controller, ControllerParams, Plant, PlantParams, Reference,
 };
+
+mod declared;
+use declared::{Declared, Heading};
 
 #[derive(Parser)]
 #[command(version, about = "Wing-rock roll plant and moving-fuzzy sliding-mode control (no FMI involved)")]
@@ -60,12 +62,11 @@ enum Command {
     },
 }
 
-/// Parameters are named as the FMUs name them (alpha, phi0, p0, Ad, omega_d, C, D, algorithm,
-/// k1, k2, gamma_f, gamma_c, gamma_sigma, gamma_pi, M_f, M_c, sigma_min, sigma_max, sets, kp0,
-/// ki0, K, eta, Phi, u_max, ref_amplitude, ref_omega, ref_phase), plus model_error (the plant runs
-/// model_error x the table row at alpha; the smc model keeps the row) and model_alpha (the smc
-/// model's alpha, default the plant's).
+/// Parameters are named as the FMUs name them, plus `sets` and `model_error` (the plant runs
+/// model_error x the table row at alpha; the smc model keeps the row, at the plant's alpha unless
+/// model_alpha is set).
 #[derive(Args)]
+#[command(after_help = format!("Parameters: {}.", sweep::parameter_names().join(", ")))]
 struct SweepArgs {
     /// Grid axis, repeatable (first slowest): name=v1,v2,... or name=lo:hi:n[:log].
     #[arg(long, allow_hyphen_values = true)]
@@ -142,218 +143,33 @@ struct RunArgs {
     out: PathBuf,
 }
 
-#[derive(Args)]
-#[command(next_help_heading = "Plant (SPEC §1)")]
-struct PlantArgs {
-    /// Angle of attack (deg): 15, 21.5, 25 are the table rows, linear in between.
-    #[arg(long, default_value_t = Aero::default().alpha)]
-    alpha: f64,
-    /// Use --a1..--a5 instead of the table.
-    #[arg(long)]
-    custom_coefficients: bool,
-    /// Aerodynamic coefficient a1 (used with --custom-coefficients).
-    #[arg(long, default_value_t = Aero::default().a[0], allow_negative_numbers = true)]
-    a1: f64,
-    /// Aerodynamic coefficient a2 (used with --custom-coefficients).
-    #[arg(long, default_value_t = Aero::default().a[1], allow_negative_numbers = true)]
-    a2: f64,
-    /// Aerodynamic coefficient a3 (used with --custom-coefficients).
-    #[arg(long, default_value_t = Aero::default().a[2], allow_negative_numbers = true)]
-    a3: f64,
-    /// Aerodynamic coefficient a4 (used with --custom-coefficients).
-    #[arg(long, default_value_t = Aero::default().a[3], allow_negative_numbers = true)]
-    a4: f64,
-    /// Aerodynamic coefficient a5 (used with --custom-coefficients).
-    #[arg(long, default_value_t = Aero::default().a[4], allow_negative_numbers = true)]
-    a5: f64,
-    /// C = rho U S b / 2 Ixx.
-    #[arg(long = "C", default_value_t = Aero::default().c)]
-    c: f64,
-    /// Damping D in mu1 = C a2 - D.
-    #[arg(long = "D", default_value_t = Aero::default().d, allow_negative_numbers = true)]
-    d: f64,
-    /// Disturbance amplitude (rad/s^2) of Ad cos(omega_d t).
-    #[arg(long = "Ad", default_value_t = PlantParams::default().ad, allow_negative_numbers = true)]
-    ad: f64,
-    /// Disturbance frequency (rad/s).
-    #[arg(long, default_value_t = PlantParams::default().omega_d, allow_negative_numbers = true)]
-    omega_d: f64,
-    /// Initial roll angle (rad).
-    #[arg(long, default_value_t = PlantParams::default().phi0, allow_negative_numbers = true)]
-    phi0: f64,
-    /// Initial roll rate (rad/s).
-    #[arg(long, default_value_t = PlantParams::default().p0, allow_negative_numbers = true)]
-    p0: f64,
-}
-
-impl PlantArgs {
-    fn params(&self) -> PlantParams {
-        PlantParams {
-            aero: Aero {
-                alpha: self.alpha,
-                custom_coefficients: self.custom_coefficients,
-                a: [self.a1, self.a2, self.a3, self.a4, self.a5],
-                c: self.c,
-                d: self.d,
-            },
-            ad: self.ad,
-            omega_d: self.omega_d,
-            phi0: self.phi0,
-            p0: self.p0,
-        }
-    }
-}
-
-fn defaults() -> ControllerParams {
-    ControllerParams::default()
-}
+/// Plant flags, one per declared parameter (SPEC §1).
+type PlantArgs = Declared<PlantParams>;
 
 #[derive(Args)]
-#[command(next_help_heading = "Controller (SPEC §2)")]
 struct ControllerArgs {
-    /// mfsmc (moving-fuzzy SMC), afsmc (fixed fuzzy sets), smc (true model).
-    #[arg(long, default_value_t = defaults().algorithm)]
-    algorithm: Algorithm,
-    /// Surface s = k1 e2 + k2 e1.
-    #[arg(long, default_value_t = defaults().k1, allow_negative_numbers = true)]
-    k1: f64,
-    #[arg(long, default_value_t = defaults().k2, allow_negative_numbers = true)]
-    k2: f64,
-    /// Adaptation gain of theta.
-    #[arg(long, default_value_t = defaults().gamma_f, allow_negative_numbers = true)]
-    gamma_f: f64,
-    /// Adaptation gain of the centres.
-    #[arg(long, default_value_t = defaults().gamma_c, allow_negative_numbers = true)]
-    gamma_c: f64,
-    /// Adaptation gain of the widths.
-    #[arg(long, default_value_t = defaults().gamma_sigma, allow_negative_numbers = true)]
-    gamma_sigma: f64,
-    /// Adaptation gain of kp, ki.
-    #[arg(long, default_value_t = defaults().gamma_pi, allow_negative_numbers = true)]
-    gamma_pi: f64,
-    /// Projection bound on |theta|.
-    #[arg(long = "M-f", alias = "m-f", default_value_t = defaults().m_f, allow_negative_numbers = true)]
-    m_f: f64,
-    /// Projection bound on |c|.
-    #[arg(long = "M-c", alias = "m-c", default_value_t = defaults().m_c, allow_negative_numbers = true)]
-    m_c: f64,
-    /// Lower bound of the widths.
-    #[arg(long, default_value_t = defaults().sigma_min, allow_negative_numbers = true)]
-    sigma_min: f64,
-    /// Upper bound of the widths.
-    #[arg(long, default_value_t = defaults().sigma_max, allow_negative_numbers = true)]
-    sigma_max: f64,
+    #[command(flatten)]
+    declared: Declared<ControllerParams>,
     /// Gaussian sets per input (m; m^2 rules). The FMU uses 2.
-    #[arg(long, default_value_t = defaults().sets)]
+    #[arg(long, default_value_t = ControllerParams::default().sets, help_heading = ControllerParams::HEADING)]
     sets: usize,
-    /// Initial centres, 2m comma-separated values: phi's sets, then p's [default: evenly on -1..1].
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    c0: Option<Vec<f64>>,
-    /// Initial widths, 2m comma-separated values [default: all 1].
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    sigma0: Option<Vec<f64>>,
-    /// Initial PI gains.
-    #[arg(long, default_value_t = defaults().kp0, allow_negative_numbers = true)]
-    kp0: f64,
-    #[arg(long, default_value_t = defaults().ki0, allow_negative_numbers = true)]
-    ki0: f64,
-    /// Linear reaching gain of smc/afsmc.
-    #[arg(long = "K", default_value_t = defaults().k_gain, allow_negative_numbers = true)]
-    k_gain: f64,
-    /// Switching gain of smc/afsmc.
-    #[arg(long, default_value_t = defaults().eta, allow_negative_numbers = true)]
-    eta: f64,
-    /// Boundary layer of sat(s/Phi); 0 = sign.
-    #[arg(long = "Phi", default_value_t = defaults().phi_boundary, allow_negative_numbers = true)]
-    phi_boundary: f64,
-    /// Actuator limit |u| <= u_max (rad/s^2); 0 = none.
-    #[arg(long, default_value_t = defaults().u_max, allow_negative_numbers = true)]
-    u_max: f64,
-    /// Angle of attack (deg) of the model smc cancels [default: the plant's, i.e. the true model;
-    /// the FMU's default is 25].
-    #[arg(long)]
-    model_alpha: Option<f64>,
-    /// The smc model uses --model-a1..--model-a5 [default: as the plant].
-    #[arg(long)]
-    model_custom_coefficients: Option<bool>,
-    /// smc model coefficients a1..a5, C and D [default: the plant's].
-    #[arg(long, allow_negative_numbers = true)]
-    model_a1: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    model_a2: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    model_a3: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    model_a4: Option<f64>,
-    #[arg(long, allow_negative_numbers = true)]
-    model_a5: Option<f64>,
-    #[arg(long = "model-C", allow_negative_numbers = true)]
-    model_c: Option<f64>,
-    #[arg(long = "model-D", allow_negative_numbers = true)]
-    model_d: Option<f64>,
-    /// Track the constant external reference --phi-ref, --p-ref, --pdot-ref instead of the sine.
-    #[arg(long)]
-    external_reference: bool,
     /// External reference roll angle (rad), with --external-reference.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help_heading = ControllerParams::HEADING)]
     phi_ref: f64,
     /// External reference roll rate (rad/s), with --external-reference.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help_heading = ControllerParams::HEADING)]
     p_ref: f64,
     /// External reference roll acceleration (rad/s^2), with --external-reference.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help_heading = ControllerParams::HEADING)]
     pdot_ref: f64,
-    /// Reference amplitude A (rad) of phi_d = A sin(Omega t + psi).
-    #[arg(long, default_value_t = defaults().ref_amplitude, allow_negative_numbers = true)]
-    ref_amplitude: f64,
-    /// Reference frequency Omega (rad/s).
-    #[arg(long, default_value_t = defaults().ref_omega, allow_negative_numbers = true)]
-    ref_omega: f64,
-    /// Reference phase psi (rad).
-    #[arg(long, default_value_t = defaults().ref_phase, allow_negative_numbers = true)]
-    ref_phase: f64,
 }
 
 impl ControllerArgs {
+    /// The defaults for `--sets`, the smc model as the plant's, then the flags given.
     fn params(&self, plant: &PlantParams) -> ControllerParams {
-        let base = ControllerParams::with_sets(self.sets);
-        ControllerParams {
-            algorithm: self.algorithm,
-            k1: self.k1,
-            k2: self.k2,
-            gamma_f: self.gamma_f,
-            gamma_c: self.gamma_c,
-            gamma_sigma: self.gamma_sigma,
-            gamma_pi: self.gamma_pi,
-            m_f: self.m_f,
-            m_c: self.m_c,
-            sigma_min: self.sigma_min,
-            sigma_max: self.sigma_max,
-            sets: self.sets,
-            c0: self.c0.clone().unwrap_or_else(|| default_centres(self.sets.max(2))),
-            sigma0: self.sigma0.clone().unwrap_or(base.sigma0),
-            kp0: self.kp0,
-            ki0: self.ki0,
-            k_gain: self.k_gain,
-            eta: self.eta,
-            phi_boundary: self.phi_boundary,
-            u_max: self.u_max,
-            model: {
-                let p = &plant.aero;
-                let a = [self.model_a1, self.model_a2, self.model_a3, self.model_a4, self.model_a5];
-                Aero {
-                    alpha: self.model_alpha.unwrap_or(p.alpha),
-                    custom_coefficients: self.model_custom_coefficients.unwrap_or(p.custom_coefficients),
-                    a: std::array::from_fn(|i| a[i].unwrap_or(p.a[i])),
-                    c: self.model_c.unwrap_or(p.c),
-                    d: self.model_d.unwrap_or(p.d),
-                }
-            },
-            external_reference: self.external_reference,
-            ref_amplitude: self.ref_amplitude,
-            ref_omega: self.ref_omega,
-            ref_phase: self.ref_phase,
-        }
+        let mut params = ControllerParams { model: plant.aero.clone(), ..ControllerParams::with_sets(self.sets) };
+        self.declared.apply(&mut params);
+        params
     }
 }
 

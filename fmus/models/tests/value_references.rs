@@ -1,0 +1,32 @@
+//! Value references are stable: every variable of the released interface
+//! (`released_interface.txt`) keeps its value reference, type, causality and unit in the tables
+//! (the parameters get theirs from their position in the core's append-only declarations).
+
+use fmi2_export::{Model, Variable};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+fn check<M: Model>(released: &str) -> usize {
+    let mut n = 0;
+    for row in released.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<&str> = row.split(' ').collect();
+        let [model, name, vr, ty, causality, unit] = f[..] else { panic!("bad row `{row}`") };
+        if model != M::MODEL_IDENTIFIER {
+            continue;
+        }
+        let v: &Variable<M> = M::VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{model}: released variable {name} is gone"));
+        let got = (v.value_reference.to_string(), v.access.element_name(), v.causality.as_str(), v.unit.unwrap_or("-"));
+        assert_eq!(got, (vr.to_string(), ty, causality, unit), "{model}: {name} changed");
+        n += 1;
+    }
+    n
+}
+
+#[test]
+fn released_variables_keep_their_value_references() {
+    let released = include_str!("released_interface.txt");
+    assert_eq!(check::<PlantFmu>(released), 18);
+    assert_eq!(check::<ControllerFmu>(released), 62);
+}
