@@ -327,8 +327,9 @@ impl Case {
                 assign(d, &mut ctrl, *value)?;
             } else if name == "sets" {
                 let v = value.real(name)?;
-                if !(v.fract() == 0.0 && (2.0..=64.0).contains(&v)) {
-                    return Err(ParamError::new(name, format!("must be a whole number in 2..=64 (got {v})")));
+                let (lo, hi) = (*crate::fuzzy::SETS.start(), *crate::fuzzy::SETS.end());
+                if !(v.fract() == 0.0 && (lo as f64..=hi as f64).contains(&v)) {
+                    return Err(ParamError::new(name, format!("must be a whole number in {lo}..={hi} (got {v})")));
                 }
                 let m = ControllerParams::with_sets(v as usize);
                 (ctrl.sets, ctrl.c0, ctrl.sigma0) = (m.sets, m.c0, m.sigma0);
