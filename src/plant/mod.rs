@@ -60,7 +60,8 @@ impl fmt::Display for PlantError {
             }
             PlantFailure::TooManySubsteps => write!(
                 f,
-                "plant integration stopped at t = {} s after {} internal steps; use a shorter communication step",
+                "plant integration stopped at t = {} s after {} internal steps (the state is escaping to infinity, or \
+                 the communication step is too long for the dynamics)",
                 self.time,
                 Tolerances::default().max_substeps
             ),
