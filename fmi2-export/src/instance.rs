@@ -543,7 +543,11 @@ impl<M: Model> Instance<M> {
             }
         }
         self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
-        match self.model.do_step(tc, h) {
+        // The one notion of stale outputs: the model steps from outputs computed at `tc` from the
+        // current inputs (Model::do_step's contract).
+        let outputs = if self.stale { self.model.update_outputs(tc) } else { Ok(()) };
+        self.stale = outputs.is_err();
+        match outputs.and_then(|()| self.model.do_step(tc, h)) {
             Ok(()) => {
                 // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new
                 // inputs first, so computing them here would be wasted work.

@@ -17,8 +17,9 @@ use crate::variables::{Access, Causality};
 
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
-/// Version of the serialized layout.
-pub const STATE_FORMAT_VERSION: u32 = 1;
+/// Version of the serialized layout (2: the layer alone tracks stale outputs; models carry no
+/// flag of their own).
+pub const STATE_FORMAT_VERSION: u32 = 2;
 
 /// Everything that evolves during a simulation, as a value.
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -19,16 +19,11 @@ pub struct ControllerFmu {
     p: f64,
     reference: Reference,
     ctrl: Option<Controller>,
+    /// Computed from the inputs at the instance time (the layer says when: `update_outputs`).
     out: ControllerOutput,
-    /// `out` was computed from the current inputs at the current time.
-    sampled: bool,
 }
 
 impl ControllerFmu {
-    fn set_input(&mut self, set: impl FnOnce(&mut Self)) {
-        set(self);
-        self.sampled = false;
-    }
     fn theta(&self, k: usize) -> f64 {
         self.ctrl.as_ref().map_or(0.0, |c| c.fuzzy().theta[k])
     }
@@ -94,23 +89,20 @@ macro_rules! grid4 {
 
 const SIGNALS: &[V] = &[
     V::real("phi", PHI, "Measured roll angle (from the plant)", |m| m.phi)
-        .set_real(|m, v| m.set_input(|m| m.phi = v))
+        .set_real(|m, v| m.phi = v)
         .input()
         .unit("rad"),
-    V::real("p", P, "Measured roll rate (from the plant)", |m| m.p)
-        .set_real(|m, v| m.set_input(|m| m.p = v))
-        .input()
-        .unit("rad/s"),
+    V::real("p", P, "Measured roll rate (from the plant)", |m| m.p).set_real(|m, v| m.p = v).input().unit("rad/s"),
     V::real("phi_ref", PHI_REF, "External reference roll angle (if external_reference)", |m| m.reference.phi)
-        .set_real(|m, v| m.set_input(|m| m.reference.phi = v))
+        .set_real(|m, v| m.reference.phi = v)
         .input()
         .unit("rad"),
     V::real("p_ref", P_REF, "External reference roll rate (if external_reference)", |m| m.reference.p)
-        .set_real(|m, v| m.set_input(|m| m.reference.p = v))
+        .set_real(|m, v| m.reference.p = v)
         .input()
         .unit("rad/s"),
     V::real("pdot_ref", PDOT_REF, "External reference roll acceleration (if external_reference)", |m| m.reference.pdot)
-        .set_real(|m, v| m.set_input(|m| m.reference.pdot = v))
+        .set_real(|m, v| m.reference.pdot = v)
         .input()
         .unit("rad/s2"),
     V::real("u", 10, "Control input to the plant", |m| m.out.u)
@@ -162,7 +154,6 @@ impl ControllerFmu {
     /// so no NaN reaches the master.
     fn sample(&mut self, time: f64) -> Result<(), String> {
         let (phi, p, r) = (self.phi, self.p, self.reference);
-        self.sampled = false;
         let out = match &mut self.ctrl {
             Some(c) => c.checked_sample(time, phi, p, r),
             // Before initialization: what the controller would answer with the current parameters.
@@ -170,7 +161,6 @@ impl ControllerFmu {
                 .map_or(Ok(ControllerOutput::default()), |mut c| c.checked_sample(time, phi, p, r)),
         };
         self.out = out.map_err(|e| format!("{e}; inputs phi = {phi}, p = {p}"))?;
-        self.sampled = self.ctrl.is_some();
         Ok(())
     }
 }
@@ -190,7 +180,6 @@ impl Model for ControllerFmu {
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
-        self.sampled = false;
         Ok(())
     }
 
@@ -216,21 +205,16 @@ impl Model for ControllerFmu {
                 ))
             }
         };
-        self.sampled = false; // sample again from the restored inputs and states
-        Ok(())
+        Ok(()) // the layer samples again from the restored inputs and states
     }
 
     fn update_outputs(&mut self, time: f64) -> Result<(), String> {
         self.sample(time)
     }
 
+    /// Advances the adaptive states from the outputs the layer had sampled at `time`.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
-        if !self.sampled {
-            self.sample(time)?;
-        }
         let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
-        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept"))?;
-        self.sampled = false;
-        Ok(())
+        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept"))
     }
 }
