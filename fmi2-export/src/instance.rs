@@ -543,10 +543,15 @@ impl<M: Model> Instance<M> {
             }
         }
         self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
-        // The one notion of stale outputs: the model steps from outputs computed at `tc` from the
-        // current inputs (Model::do_step's contract).
-        let outputs = if self.stale { self.model.update_outputs(tc) } else { Ok(()) };
-        self.stale = outputs.is_err();
+        // The one notion of stale outputs: a model that steps from its outputs gets them computed
+        // at `tc` from the current inputs (Model::do_step's contract).
+        let outputs = if M::STEP_USES_OUTPUTS && self.stale {
+            let r = self.model.update_outputs(tc);
+            self.stale = r.is_err();
+            r
+        } else {
+            Ok(())
+        };
         match outputs.and_then(|()| self.model.do_step(tc, h)) {
             Ok(()) => {
                 // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new

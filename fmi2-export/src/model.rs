@@ -22,6 +22,9 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     const UNITS: &'static [Unit];
     const ENUMERATIONS: &'static [EnumerationType];
     const DEFAULT_EXPERIMENT: DefaultExperiment;
+    /// Whether [`Model::do_step`] starts from the outputs (see there); false spares a model
+    /// whose step needs only its state an output evaluation per step.
+    const STEP_USES_OUTPUTS: bool = false;
     /// `generationTool` of the model description.
     const GENERATION_TOOL: &'static str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
 
@@ -35,10 +38,10 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     fn update_outputs(&mut self, time: f64) -> Result<(), String>;
 
     /// Advance from `time` to `time + step` with inputs held (or extrapolated with the rates of
-    /// [`Model::set_input_derivative`]). The layer calls it with the outputs up to date at `time`
-    /// ([`Model::update_outputs`] has run since the inputs last changed), so a model whose step
-    /// starts from its outputs (a sampled controller) need not track that itself. `Err(message)`
-    /// refuses the step. Must not allocate.
+    /// [`Model::set_input_derivative`]). With [`Model::STEP_USES_OUTPUTS`] the layer calls it
+    /// with the outputs up to date at `time` ([`Model::update_outputs`] has run since the inputs
+    /// last changed), so a model whose step starts from its outputs (a sampled controller) need
+    /// not track that itself. `Err(message)` refuses the step. Must not allocate.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
 
     /// Check a model value restored from an FMU state (fmi2SetFMUstate, fmi2DeSerializeFMUstate)

@@ -177,6 +177,8 @@ impl Model for ControllerFmu {
     const ENUMERATIONS: &'static [EnumerationType] = &[ALGORITHM];
     const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
     const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
+    /// The step integrates the adaptive laws from the sample at its start.
+    const STEP_USES_OUTPUTS: bool = true;
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
