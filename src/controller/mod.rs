@@ -106,34 +106,17 @@ macro_rules! each_core {
 /// `Some` [`Cores`] holding `$body`, built with the const `$m` set to the run-time `$sets`;
 /// None for a number of sets outside [`SETS`].
 macro_rules! build_core {
-    ($sets:expr, $m:ident => $body:expr) => {
+    (@arms $sets:expr, $m:ident, $body:expr, $($n:literal => $variant:ident),+) => {
         match $sets {
-            2 => Some(Cores::M2({
-                const $m: usize = 2;
+            $($n => Some(Cores::$variant({
+                const $m: usize = $n;
                 $body
-            })),
-            3 => Some(Cores::M3({
-                const $m: usize = 3;
-                $body
-            })),
-            4 => Some(Cores::M4({
-                const $m: usize = 4;
-                $body
-            })),
-            5 => Some(Cores::M5({
-                const $m: usize = 5;
-                $body
-            })),
-            6 => Some(Cores::M6({
-                const $m: usize = 6;
-                $body
-            })),
-            7 => Some(Cores::M7({
-                const $m: usize = 7;
-                $body
-            })),
+            })),)+
             _ => None,
         }
+    };
+    ($sets:expr, $m:ident => $body:expr) => {
+        build_core!(@arms $sets, $m, $body, 2 => M2, 3 => M3, 4 => M4, 5 => M5, 6 => M6, 7 => M7)
     };
 }
 
