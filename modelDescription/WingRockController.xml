@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-f22034c74d94}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-51412b0f7e12}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WingRockController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">

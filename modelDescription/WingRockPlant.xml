@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-763c780dc517}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-54b74999513d}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">

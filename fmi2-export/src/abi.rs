@@ -17,7 +17,7 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::ffi::*;
-
+use crate::guid;
 use crate::instance::{Instance, MachineState, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
 use crate::model::{validate_table, Model};
@@ -234,11 +234,12 @@ pub unsafe fn instantiate<M: Model>(
         let Some(g) = guid_c else {
             return fail("fmuGUID is NULL");
         };
-        if g.to_bytes() != M::GUID.as_bytes() {
-            return fail(&format!("GUID '{}' does not match '{}'", g.to_string_lossy(), M::GUID));
-        }
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
+        }
+        let expected = guid::guid::<M>();
+        if g.to_bytes() != expected.as_bytes() {
+            return fail(&format!("GUID '{}' does not match '{expected}'", g.to_string_lossy()));
         }
         let resources = match resources_c {
             None => Err("fmuResourceLocation is NULL".to_string()),

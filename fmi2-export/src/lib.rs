@@ -7,7 +7,7 @@
 //! value dispatch), generic over the model.
 //!
 //! ```
-//! use fmi2_export::{DefaultExperiment, Model, Unit, Variable};
+//! use fmi2_export::{DefaultExperiment, Guid, Model, Unit, Variable};
 //!
 //! #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
 //! pub struct Lag { t: f64, u: f64, y: f64 }
@@ -15,7 +15,7 @@
 //! impl Model for Lag {
 //!     const MODEL_IDENTIFIER: &'static str = "Lag";
 //!     const MODEL_NAME: &'static str = "Lag";
-//!     const GUID: &'static str = "{0b4e6c2a-0000-4000-8000-000000000001}";
+//!     const GUID: Guid = Guid::Fingerprinted("0b4e6c2a-0000-4000-8000");
 //!     const DESCRIPTION: &'static str = "y' = (u - y)/T";
 //!     const VARIABLES: &'static [Variable<Self>] = &[
 //!         Variable::real("T", 0, "Time constant", |m: &Lag| m.t).set_real(|m, v| m.t = v).parameter().unit("s"),
@@ -57,7 +57,9 @@ pub mod variables;
 pub mod xml;
 
 pub mod ffi;
+pub mod guid;
 
+pub use guid::{guid, Guid};
 pub use instance::{status_of, Instance, MachineState, Outcome, Refusal};
 pub use logging::{Category, LOG_CATEGORIES};
 pub use model::{validate_table, DefaultExperiment, Model};

@@ -1,5 +1,6 @@
 //! The trait a model implements to be exported as an FMI 2.0 co-simulation slave.
 
+use crate::guid::Guid;
 use crate::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};
 
 /// `DefaultExperiment` of the model description.
@@ -15,8 +16,9 @@ pub struct DefaultExperiment {
 pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     const MODEL_NAME: &'static str;
-    /// Checked at fmi2Instantiate and written to the XML.
-    const GUID: &'static str;
+    /// Fixed, or fingerprinted from the model description; [`crate::guid()`] gives the text
+    /// (checked at fmi2Instantiate, written to the XML and to serialized FMU states).
+    const GUID: Guid;
     const DESCRIPTION: &'static str;
     const VARIABLES: &'static [Variable<Self>];
     const UNITS: &'static [Unit];
@@ -87,7 +89,7 @@ pub fn value_of<M>(v: &Variable<M>, model: &M) -> Value {
 /// values inside `[min, max]` and among the enumeration items.
 pub fn validate_table<M: Model>() -> Result<(), String> {
     let vars = M::VARIABLES;
-    if M::MODEL_IDENTIFIER.is_empty() || M::GUID.is_empty() {
+    if M::MODEL_IDENTIFIER.is_empty() || M::GUID.text().is_empty() {
         return Err("MODEL_IDENTIFIER and GUID must not be empty".into());
     }
     for (i, u) in M::UNITS.iter().enumerate() {

@@ -11,6 +11,7 @@ use std::ffi::c_void;
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 
+use crate::guid::guid;
 use crate::instance::MachineState;
 use crate::model::Model;
 use crate::variables::{Access, Causality};
@@ -150,7 +151,7 @@ fn options() -> impl Options {
 }
 
 fn header_len<M: Model>() -> usize {
-    8 + 4 + 4 + M::GUID.len() + 8
+    8 + 4 + 4 + guid::<M>().len() + 8
 }
 
 /// Exact size of the serialized form of `snap`.
@@ -175,8 +176,8 @@ pub fn seal<M: Model>(payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(header_len::<M>() + payload.len() + 4);
     out.extend_from_slice(STATE_MAGIC);
     out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(M::GUID.len() as u32).to_le_bytes());
-    out.extend_from_slice(M::GUID.as_bytes());
+    out.extend_from_slice(&(guid::<M>().len() as u32).to_le_bytes());
+    out.extend_from_slice(guid::<M>().as_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(payload);
     let crc = crc32fast::hash(&out);
@@ -206,12 +207,12 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         return Err(format!("unsupported FMU state format version {version} (expected {STATE_FORMAT_VERSION})"));
     }
     let guid_len = u32::from_le_bytes(take(&mut b, 4, "GUID length")?.try_into().unwrap_or_default()) as usize;
-    let guid = take(&mut b, guid_len, "GUID")?;
-    if guid != M::GUID.as_bytes() {
+    let found = take(&mut b, guid_len, "GUID")?;
+    if found != guid::<M>().as_bytes() {
         return Err(format!(
             "FMU state belongs to another model (GUID '{}', expected '{}')",
-            String::from_utf8_lossy(guid),
-            M::GUID
+            String::from_utf8_lossy(found),
+            guid::<M>()
         ));
     }
     let len = u64::from_le_bytes(take(&mut b, 8, "payload length")?.try_into().unwrap_or_default());

@@ -3,6 +3,7 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
+use crate::guid::guid;
 use crate::logging::LOG_CATEGORIES;
 use crate::model::{input_index, validate_table, value_of, Model, Value};
 use crate::variables::{Access, BaseType, Causality, Initial};
@@ -60,14 +61,17 @@ pub fn model_description<M: Model>(generation_date_and_time: &str) -> String {
 
 /// The model description of `M`, after [`validate_table`].
 pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result<String, String> {
+    describe::<M>(guid::<M>(), generation_date_and_time)
+}
+
+/// The model description of `M` with the given `guid` attribute (also what a fingerprinted GUID
+/// hashes, with both strings empty).
+pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> Result<String, String> {
     validate_table::<M>()?;
     let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
     x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).map_err(|e| e.to_string())?;
-    let mut root = vec![
-        ("fmiVersion", "2.0".to_string()),
-        ("modelName", M::MODEL_NAME.to_string()),
-        ("guid", M::GUID.to_string()),
-    ];
+    let mut root =
+        vec![("fmiVersion", "2.0".to_string()), ("modelName", M::MODEL_NAME.to_string()), ("guid", guid.to_string())];
     if !M::DESCRIPTION.is_empty() {
         root.push(("description", M::DESCRIPTION.to_string()));
     }

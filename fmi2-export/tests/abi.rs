@@ -30,9 +30,9 @@ fn instantiate_checks_type_guid_and_name() {
     let cb = callbacks(&log);
     assert!(instantiate(fmi2Type_fmi2CoSimulation, "{wrong}", Some("a"), Some(&cb)).is_null());
     assert!(log.contains("GUID '{wrong}' does not match"), "{}", log.dump());
-    assert!(instantiate(fmi2Type_fmi2ModelExchange, Lag::GUID, Some("a"), Some(&cb)).is_null());
+    assert!(instantiate(fmi2Type_fmi2ModelExchange, fmi2_export::guid::<Lag>(), Some("a"), Some(&cb)).is_null());
     assert!(log.contains("not fmi2CoSimulation"), "{}", log.dump());
-    assert!(instantiate(fmi2Type_fmi2CoSimulation, Lag::GUID, None, Some(&cb)).is_null());
+    assert!(instantiate(fmi2Type_fmi2CoSimulation, fmi2_export::guid::<Lag>(), None, Some(&cb)).is_null());
     assert!(log.contains("instanceName is NULL"), "{}", log.dump());
     for (status, _, _) in log.take() {
         assert_eq!(status, ERROR);
@@ -46,7 +46,7 @@ fn instantiate_checks_type_guid_and_name() {
 #[test]
 fn missing_callbacks_or_logger_are_tolerated() {
     // NULL functions struct
-    let c = instantiate(fmi2Type_fmi2CoSimulation, Lag::GUID, Some("a"), None);
+    let c = instantiate(fmi2Type_fmi2CoSimulation, fmi2_export::guid::<Lag>(), Some("a"), None);
     assert!(!c.is_null());
     unsafe {
         assert_eq!(abi::do_step::<Lag>(c, 0.0, 1.0, 0), ERROR); // wrong state, nothing to log to
@@ -61,7 +61,7 @@ fn missing_callbacks_or_logger_are_tolerated() {
         stepFinished: None,
         componentEnvironment: null_mut(),
     };
-    let c = instantiate(fmi2Type_fmi2CoSimulation, Lag::GUID, Some("a"), Some(&cb));
+    let c = instantiate(fmi2Type_fmi2CoSimulation, fmi2_export::guid::<Lag>(), Some("a"), Some(&cb));
     assert!(!c.is_null());
     unsafe {
         assert_eq!(abi::set_debug_logging::<Lag>(c, 1, 0, null()), OK);
@@ -590,7 +590,7 @@ fn real_variadic_logger_gets_percent_s() {
         stepFinished: None,
         componentEnvironment: null_mut(),
     };
-    let c = instantiate(fmi2Type_fmi2CoSimulation, Lag::GUID, Some("%n%n%s"), Some(&cb));
+    let c = instantiate(fmi2Type_fmi2CoSimulation, fmi2_export::guid::<Lag>(), Some("%n%n%s"), Some(&cb));
     assert!(!c.is_null());
     let evil = CString::new("%n%s%s%n").unwrap();
     let cats = [evil.as_ptr()];

@@ -44,7 +44,7 @@ fn exported_entry_points_run_a_simulation() {
         let log = Box::new(Log::default());
         let cb = callbacks(&log);
         let name = CString::new("x").unwrap();
-        let guid = CString::new(<Lag as fmi2_export::Model>::GUID).unwrap();
+        let guid = CString::new(fmi2_export::guid::<Lag>()).unwrap();
         let c = fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 1);
         assert!(!c.is_null());
         assert!(log.contains("resources unavailable"), "{}", log.dump());

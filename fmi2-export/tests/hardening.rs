@@ -217,7 +217,7 @@ fn reentrant() -> Box<Reentrant> {
         componentEnvironment: &*r as *const Reentrant as *mut c_void,
     };
     let name = CString::new("reentrant").unwrap();
-    let guid = CString::new(Lag::GUID).unwrap();
+    let guid = CString::new(fmi2_export::guid::<Lag>()).unwrap();
     let c = unsafe {
         abi::instantiate::<Lag>(
             name.as_ptr(),

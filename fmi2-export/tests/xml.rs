@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use common::Lag;
 use fmi2_export::xml::format_real;
-use fmi2_export::{model_description, try_model_description, validate_table, Model, Variable};
+use fmi2_export::{guid, model_description, try_model_description, validate_table, Model, Variable};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
@@ -54,7 +54,7 @@ fn root_and_capabilities() {
     let (d, name, root) = &e[0];
     assert_eq!((*d, name.as_str()), (0, "fmiModelDescription"));
     assert_eq!(root["fmiVersion"], "2.0");
-    assert_eq!(root["guid"], Lag::GUID);
+    assert_eq!(root["guid"], fmi2_export::guid::<Lag>());
     assert_eq!(root["modelName"], "Lag");
     assert_eq!(root["description"], "First-order lag <test> & \"quotes\"");
     assert_eq!(root["generationDateAndTime"], "2024-01-01T00:00:00Z");
@@ -218,6 +218,9 @@ fn real_formatting_round_trips() {
 
 macro_rules! bad_model {
     ($name:ident, $vars:expr) => {
+        bad_model!($name, $vars, fmi2_export::Guid::Fixed("{bad}"));
+    };
+    ($name:ident, $vars:expr, $guid:expr) => {
         #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
         struct $name {
             a: f64,
@@ -227,7 +230,7 @@ macro_rules! bad_model {
         impl Model for $name {
             const MODEL_IDENTIFIER: &'static str = "Bad";
             const MODEL_NAME: &'static str = "Bad";
-            const GUID: &'static str = "{bad}";
+            const GUID: fmi2_export::Guid = $guid;
             const DESCRIPTION: &'static str = "";
             const VARIABLES: &'static [Variable<Self>] = $vars;
             const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s").s(1)];
@@ -245,6 +248,29 @@ macro_rules! bad_model {
             }
         }
     };
+}
+
+/// A fingerprinted GUID follows the description: one more variable, another start value, another
+/// description text each give another GUID under the same prefix; the XML carries it.
+#[test]
+fn fingerprinted_guids_follow_the_description() {
+    const G: fmi2_export::Guid = fmi2_export::Guid::Fingerprinted("0b4e6c2a-0000-4000-8000");
+    bad_model!(One, &[Variable::real("a", 1, "", |m: &One| m.a).output()], G);
+    bad_model!(
+        Two,
+        &[Variable::real("a", 1, "", |m: &Two| m.a).output(), Variable::real("b", 2, "", |m: &Two| m.b).output()],
+        G
+    );
+    bad_model!(Described, &[Variable::real("a", 1, "the a", |m: &Described| m.a).output()], G);
+    bad_model!(Again, &[Variable::real("a", 1, "", |m: &Again| m.a).output()], G);
+    let guids = [guid::<One>(), guid::<Two>(), guid::<Described>()];
+    for (k, g) in guids.iter().enumerate() {
+        assert!(g.starts_with("{0b4e6c2a-0000-4000-8000-") && g.len() == 38, "{g}");
+        assert!(!guids[..k].contains(g), "{g} repeats");
+    }
+    assert_eq!(guid::<Again>(), guid::<One>(), "the same description must give the same GUID");
+    assert!(model_description::<Two>("2024-01-01T00:00:00Z").contains(&format!("guid=\"{}\"", guid::<Two>())));
+    assert_eq!(guid::<One>(), guid::<One>());
 }
 
 #[test]

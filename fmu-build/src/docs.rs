@@ -60,7 +60,7 @@ plant model after Nayfeh, Elzebda &amp; Mook (1989). Built by wingrock-fmu.</p>
 "#,
         id = M::MODEL_IDENTIFIER,
         description = escape(M::DESCRIPTION),
-        guid = M::GUID,
+        guid = fmi2_export::guid::<M>(),
         start = M::DEFAULT_EXPERIMENT.start_time,
         stop = M::DEFAULT_EXPERIMENT.stop_time,
         step = M::DEFAULT_EXPERIMENT.step_size,

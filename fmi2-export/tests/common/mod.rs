@@ -59,7 +59,7 @@ pub const PANIC_INPUT: f64 = 999.0;
 impl Model for Lag {
     const MODEL_IDENTIFIER: &'static str = "Lag";
     const MODEL_NAME: &'static str = "Lag";
-    const GUID: &'static str = "{5d0c2b6e-lag-test}";
+    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fixed("{5d0c2b6e-lag-test}");
     const DESCRIPTION: &'static str = "First-order lag <test> & \"quotes\"";
     const VARIABLES: &'static [Variable<Self>] = &[
         Variable::real("T", VR_T, "Time constant", |m: &Lag| m.t)
@@ -210,7 +210,7 @@ impl Fmu {
         let log = Box::new(Log::default());
         let cb = callbacks(&log);
         let name = CString::new("inst").unwrap();
-        let guid = CString::new(Lag::GUID).unwrap();
+        let guid = CString::new(fmi2_export::guid::<Lag>()).unwrap();
         let res = CString::new("file:///tmp/lag%20resources").unwrap();
         let c = unsafe {
             abi::instantiate::<Lag>(

@@ -169,7 +169,7 @@ impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockController";
     const MODEL_NAME: &'static str = "WingRockController";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a22-f22034c74d94}";
+    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a22");
     const DESCRIPTION: &'static str =
         "Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)";
     const VARIABLES: &'static [Variable<Self>] = &TABLE;

@@ -65,7 +65,7 @@ impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-763c780dc517}";
+    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a21");
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
     const VARIABLES: &'static [Variable<Self>] = &VARIABLES;

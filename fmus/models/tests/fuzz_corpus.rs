@@ -47,7 +47,7 @@ fn forged_states_are_refused() {
     }
 }
 
-/// The committed corpus contains the generated inputs (`WINGROCK_WRITE_FUZZ_CORPUS=1` rewrites
+/// The committed corpus contains the generated inputs (`WINGROCK_BLESS=1` rewrites
 /// them after a change of the harness or of the state layout).
 #[test]
 fn corpus_holds_the_generated_inputs() {
@@ -56,7 +56,7 @@ fn corpus_holds_the_generated_inputs() {
     let forged = fuzz_harness::forged_blobs().into_iter().map(|(n, d)| (n.to_string(), d));
     let calls = fuzz_harness::call_inputs().into_iter().map(|(n, d)| (n.to_string(), d));
     let sets = [("state_blob", blobs.chain(forged).collect::<Vec<_>>()), ("call_sequence", calls.collect())];
-    let write = std::env::var_os("WINGROCK_WRITE_FUZZ_CORPUS").is_some();
+    let write = std::env::var_os("WINGROCK_BLESS").is_some();
     for (target, inputs) in sets {
         for (name, data) in inputs {
             let path = dir.join(target).join(&name);

@@ -1,7 +1,8 @@
 //! The variable tables are consistent, the committed `modelDescription/*.xml` is what they
-//! generate, and each GUID changes with its model description (an importer pairs an XML with a
+//! generate, and each GUID is derived from its model description (an importer pairs an XML with a
 //! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
+use fmi2_export::guid::{fingerprint, guid, Guid};
 use fmi2_export::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
@@ -19,21 +20,15 @@ fn check<M: Model>() {
     );
 }
 
-/// 48-bit FNV-1a fingerprint of the model description without its GUID.
-fn fingerprint<M: Model>() -> String {
-    let xml = model_description::<M>(GENERATION_DATE).replace(M::GUID, "");
-    let hash = xml.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3));
-    format!("{:012x}", hash & 0xffff_ffff_ffff)
-}
-
+/// The GUID is the model's prefix plus the fingerprint of its description without GUID and
+/// date, so a change of the description (a parameter added, a unit, a start value) changes it.
 fn check_guid<M: Model>() {
-    let want = fingerprint::<M>();
-    assert!(
-        M::GUID.trim_end_matches('}').ends_with(&want),
-        "{}: the model description changed; end its GUID with {want} (now {})",
-        M::MODEL_IDENTIFIER,
-        M::GUID
-    );
+    let guid = guid::<M>();
+    let Guid::Fingerprinted(prefix) = M::GUID else { panic!("{}: GUID is not derived", M::MODEL_IDENTIFIER) };
+    let xml = model_description::<M>(GENERATION_DATE).replace(guid, "").replace(GENERATION_DATE, "");
+    assert_eq!(guid, format!("{{{prefix}-{}}}", fingerprint(&xml)));
+    let groups: Vec<usize> = guid.trim_matches(['{', '}']).split('-').map(str::len).collect();
+    assert_eq!(groups, [8, 4, 4, 4, 12], "{guid} is not in UUID form");
 }
 
 #[test]
@@ -46,4 +41,9 @@ fn plant_description_matches_the_table() {
 fn controller_description_matches_the_table() {
     check::<ControllerFmu>();
     check_guid::<ControllerFmu>();
+}
+
+#[test]
+fn the_two_models_have_different_guids() {
+    assert_ne!(guid::<PlantFmu>(), guid::<ControllerFmu>());
 }

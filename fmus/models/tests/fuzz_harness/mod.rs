@@ -385,7 +385,7 @@ impl<M: Model> Fmu<M> {
             componentEnvironment: &*ctx as *const Ctx as *mut c_void,
         };
         let name = CString::new("fuzz").unwrap();
-        let guid = CString::new(M::GUID).unwrap();
+        let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
         let res = CString::new("file:///nonexistent").unwrap();
         let c = unsafe {
             abi::instantiate::<M>(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), res.as_ptr(), &cb, 0, 0)
