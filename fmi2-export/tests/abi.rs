@@ -6,7 +6,7 @@ use std::ptr::{null, null_mut};
 
 use common::*;
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, MachineState, Model};
+use fmi2_export::{abi, MachineState};
 
 fn instantiate(ty: fmi2Type, guid: &str, name: Option<&str>, cb: Option<&fmi2CallbackFunctions>) -> fmi2Component {
     let name = name.map(|n| CString::new(n).unwrap());

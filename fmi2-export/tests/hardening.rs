@@ -8,7 +8,7 @@ use std::ptr::null_mut;
 
 use common::*;
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, state, MachineState, Model};
+use fmi2_export::{abi, state, MachineState};
 
 /// Defect 1: fmi2DeSerializeFMUstate into an existing state reuses it, as fmi2GetFMUstate does.
 #[test]
