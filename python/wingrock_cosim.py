@@ -10,6 +10,9 @@ Wiring (SPEC §5): plant.phi -> controller.phi, plant.p -> controller.p, control
 
 For step-by-step control (interleaving loops, FMU state) use `ClosedLoop`; `fmi2_callbacks(logger)`
 captures the FMUs' log messages instead of printing them.
+
+`plant_interface="model-exchange"` integrates the plant's Model Exchange interface with FMPy's
+CVode between communication points (u held) instead of stepping its Co-Simulation interface.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from typing import Callable
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+from fmpy.fmi2 import (FMU2Model, FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
 
 #: Columns of a run, the same as the Rust CLI's CSV.
@@ -197,6 +200,115 @@ class Slave:
                 shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
+class Terminated(RuntimeError):
+    """A Model Exchange FMU ended the simulation (terminateSimulation) at `time`."""
+
+    def __init__(self, time: float):
+        super().__init__(f"the FMU requested termination at t = {time}")
+        self.time = time
+
+
+class _HeldInputs:
+    """Inputs for FMPy's CVodeSolver: none of its own (the master sets u at communication points)."""
+
+    def apply(self, *args, **kwargs):
+        pass
+
+    def nextEvent(self, time):
+        return float("inf")
+
+
+@dataclass
+class MePlant(Slave):
+    """One Model Exchange FMU integrated by FMPy's CVode between communication points; `step(h)`
+    behaves like a co-simulation step with the inputs held (CVode restarts after each input
+    change, the events of the FMU are handled as FMI 2.0 §3.2 says; a terminateSimulation raises
+    `Terminated`)."""
+
+    solver: object = None
+    relative_tolerance: float = 1e-10
+
+    @classmethod
+    def load(cls, path: str, instance_name: str, start_values: dict | None = None,
+             start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
+             unzipdir: str | None = None, relative_tolerance: float = 1e-10) -> "MePlant":
+        from fmpy.sundials import CVodeSolver
+
+        md = read_model_description(unzipdir or path)
+        if md.modelExchange is None:
+            raise ValueError(f"{path} has no Model Exchange interface")
+        owns = unzipdir is None
+        if owns:
+            unzipdir = extract(path, unzipdir=tempfile.mkdtemp(prefix=instance_name + "-"))
+        fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir,
+                        modelIdentifier=md.modelExchange.modelIdentifier, instanceName=instance_name)
+        callbacks = fmi2_callbacks(logger) if logger is not None else None
+        instantiated = False
+        try:
+            fmu.instantiate(callbacks=callbacks)
+            instantiated = True
+            enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
+            plant = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
+                        owns_unzipdir=owns, callbacks=callbacks, relative_tolerance=relative_tolerance)
+            fmu.setupExperiment(tolerance=relative_tolerance, startTime=start_time, stopTime=stop_time)
+            plant.set(**(start_values or {}))
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            plant._event_iteration()
+            fmu.enterContinuousTimeMode()
+            plant.solver = CVodeSolver(
+                nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
+                get_x=fmu.getContinuousStates, set_x=fmu.setContinuousStates, get_dx=fmu.getDerivatives,
+                get_z=fmu.getEventIndicators, get_nominals=fmu.getNominalsOfContinuousStates,
+                set_time=fmu.setTime, input=_HeldInputs(), startTime=start_time,
+                relativeTolerance=relative_tolerance, maxNumSteps=100_000)
+            return plant
+        except BaseException:
+            if instantiated:
+                fmu.freeInstance()
+            if owns:
+                shutil.rmtree(unzipdir, ignore_errors=True)
+            raise
+
+    def _event_iteration(self):
+        """fmi2NewDiscreteStates until the FMU is done; `Terminated` if it ends the simulation."""
+        while True:
+            needed, terminate, *_ = self.fmu.newDiscreteStates()
+            if terminate:
+                raise Terminated(self.time)
+            if not needed:
+                return
+
+    def step(self, h: float):
+        """Integrate from self.time to self.time + h with the inputs as set now."""
+        t_end = self.time + h
+        self.solver.reset(self.time)  # the inputs may have jumped at this communication point
+        t = self.time
+        while t < t_end and not np.isclose(t, t_end, rtol=0.0, atol=1e-12):
+            state_event, _, t = self.solver.step(t, t_end)
+            self.fmu.setTime(t)
+            step_event, terminate = self.fmu.completedIntegratorStep()
+            if terminate:
+                self.time = t
+                raise Terminated(t)
+            if state_event or step_event:
+                self.fmu.enterEventMode()
+                self.time = t
+                self._event_iteration()
+                self.fmu.enterContinuousTimeMode()
+                self.solver.reset(t)
+        self.time = t_end
+        self.fmu.setTime(t_end)
+
+    def set_state(self, state):
+        super().set_state(state)
+        self.solver.reset(self.time)
+
+    def deserialize(self, saved: tuple[float, bytes]):
+        super().deserialize(saved)
+        self.solver.reset(self.time)
+
+
 def step_sizes(step, stop: float) -> np.ndarray:
     """Communication steps: a given sequence, or `step` repeated up to `stop` (the last one
     shortened only when `step` does not divide `stop`), the clock of `wingrock::sim::Grid`."""
@@ -229,14 +341,21 @@ class ClosedLoop:
     def __init__(self, plant_fmu: str, controller_fmu: str, plant: dict | None = None,
                  controller: dict | None = None, ordering: str = "gauss-seidel", extra=(),
                  logger: Logger | None = None, unzipdirs: tuple[str, str] | None = None,
-                 names: tuple[str, str] = ("plant", "controller")):
+                 names: tuple[str, str] = ("plant", "controller"), plant_interface: str = "co-simulation",
+                 relative_tolerance: float = 1e-10):
         if ordering not in ("gauss-seidel", "jacobi"):
             raise ValueError(f"unknown ordering {ordering!r}")
+        if plant_interface not in ("co-simulation", "model-exchange"):
+            raise ValueError(f"unknown plant_interface {plant_interface!r}")
         self.ordering = ordering
         self.extra = tuple(extra)
         self.names = list(COLUMNS) + [_field(x) for x in self.extra]
         pdir, cdir = unzipdirs or (None, None)
-        self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir)
+        if plant_interface == "model-exchange":
+            self.plant = MePlant.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir,
+                                      relative_tolerance=relative_tolerance)
+        else:
+            self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir)
         try:
             self.controller = Slave.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir)
         except BaseException:
@@ -323,13 +442,17 @@ def to_records(rows: np.ndarray, names) -> np.ndarray:
 
 def cosimulate(plant_fmu: str, controller_fmu: str, plant: dict | None = None, controller: dict | None = None,
                step=1e-3, stop: float = 20.0, ordering: str = "gauss-seidel", extra=(),
-               logger: Logger | None = None) -> np.ndarray:
+               logger: Logger | None = None, plant_interface: str = "co-simulation",
+               relative_tolerance: float = 1e-10) -> np.ndarray:
     """Run the closed loop; returns a structured array with COLUMNS (+ `extra` controller outputs).
 
     ordering="gauss-seidel": plant outputs -> controller inputs, then u is read at the same point.
     ordering="jacobi": all outputs are read first, then all inputs are set, then all FMUs step.
+    plant_interface="model-exchange": the plant's ME interface, integrated by FMPy's CVode with
+    `relative_tolerance` (absolute tolerance: that times the states' nominals) between the points.
     """
     if ordering not in ("gauss-seidel", "jacobi"):
         raise ValueError(f"unknown ordering {ordering!r}")
-    with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger) as loop:
+    with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger,
+                    plant_interface=plant_interface, relative_tolerance=relative_tolerance) as loop:
         return loop.run(step_sizes(step, stop))

@@ -9,5 +9,6 @@ scripts/setup.sh
 export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
 cargo run --release -q -p fmu-build -- --dist "$WINGROCK_DIST"
 .venv/bin/python python/study.py
+.venv/bin/python python/linearization.py
 .venv/bin/python python/robustness.py --run
 echo "study.sh: done in $((SECONDS - start)) s (setup, FMU build, study)"
