@@ -1,9 +1,11 @@
 //! The wing-rock roll plant (SPEC §1): φ̇ = p, ṗ = f(φ, p) + u + d(t).
 
 mod aero;
+mod linear;
 mod params;
 
 pub use aero::{table_coefficients, Aero, RollCoefficients, TABLE};
+pub use linear::{admissible, admissible_indicators, Jacobian};
 pub use params::PlantParams;
 
 use serde::{Deserialize, Serialize};

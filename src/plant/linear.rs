@@ -1,0 +1,165 @@
+//! The plant's right-hand side as a plain function of (t, φ, p, u, d_ext), its exact Jacobian
+//! and the admissible region, for the Model Exchange interface (SPEC §1).
+
+use nalgebra::{SMatrix, SVector};
+
+use super::{Plant, RollCoefficients, RUNAWAY_LIMIT};
+
+/// ∂(φ̇, ṗ)/∂(φ, p, u, d_ext): rows φ̇, ṗ; columns φ, p, u, d_ext.
+pub type Jacobian = SMatrix<f64, 2, 4>;
+
+impl RollCoefficients {
+    /// ∂f/∂φ = −ω² + 2μ2·φ·p + b2·p².
+    #[inline]
+    pub fn df_dphi(&self, phi: f64, p: f64) -> f64 {
+        -self.omega2 + 2.0 * self.mu2 * phi * p + self.b2 * p * p
+    }
+
+    /// ∂f/∂p = μ1 + 3b1·p² + μ2·φ² + 2b2·φ·p.
+    #[inline]
+    pub fn df_dp(&self, phi: f64, p: f64) -> f64 {
+        self.mu1 + 3.0 * self.b1 * p * p + self.mu2 * phi * phi + 2.0 * self.b2 * phi * p
+    }
+
+    /// The exact Jacobian of (φ̇, ṗ) = (p, f(φ, p) + u + d(t) + d_ext) with respect to
+    /// (φ, p, u, d_ext); it does not depend on t, u or d_ext.
+    pub fn jacobian(&self, phi: f64, p: f64) -> Jacobian {
+        Jacobian::new(
+            0.0,
+            1.0,
+            0.0,
+            0.0, //
+            self.df_dphi(phi, p),
+            self.df_dp(phi, p),
+            1.0,
+            1.0,
+        )
+    }
+
+    /// The linearisation at the origin, ∂(φ̇, ṗ)/∂(φ, p) = [[0, 1], [−ω², μ1]].
+    pub fn state_matrix_at_origin(&self) -> SMatrix<f64, 2, 2> {
+        self.jacobian(0.0, 0.0).fixed_columns::<2>(0).into_owned()
+    }
+
+    /// The eigenvalues of [`Self::state_matrix_at_origin`], (μ1 ± √(μ1² − 4ω²))/2, as
+    /// (re, im) pairs, the one with the non-negative imaginary part (or the larger real part) first.
+    pub fn eigenvalues_at_origin(&self) -> [(f64, f64); 2] {
+        let disc = self.mu1 * self.mu1 - 4.0 * self.omega2;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            [((self.mu1 + r) / 2.0, 0.0), ((self.mu1 - r) / 2.0, 0.0)]
+        } else {
+            let i = (-disc).sqrt() / 2.0;
+            [(self.mu1 / 2.0, i), (self.mu1 / 2.0, -i)]
+        }
+    }
+}
+
+impl Plant {
+    /// (φ̇, ṗ) at time `t` for the state (φ, p) and the inputs `u`, `d_ext` (SPEC §1).
+    #[inline]
+    pub fn derivatives(&self, t: f64, phi: f64, p: f64, u: f64, d_ext: f64) -> SVector<f64, 2> {
+        SVector::<f64, 2>::new(p, self.coefficients.f(phi, p) + u + self.disturbance(t) + d_ext)
+    }
+
+    /// [`RollCoefficients::jacobian`] of this plant's coefficients.
+    pub fn jacobian(&self, phi: f64, p: f64) -> Jacobian {
+        self.coefficients.jacobian(phi, p)
+    }
+}
+
+/// The admissible region's event indicators: `RUNAWAY_LIMIT − |φ|` and `RUNAWAY_LIMIT − |p|`,
+/// positive inside, zero on the boundary, negative outside (NaN for a non-finite state).
+pub fn admissible_indicators(phi: f64, p: f64) -> [f64; 2] {
+    [RUNAWAY_LIMIT - phi.abs(), RUNAWAY_LIMIT - p.abs()]
+}
+
+/// Whether (φ, p) is finite and inside the admissible region (`|φ|, |p| ≤ RUNAWAY_LIMIT`).
+pub fn admissible(phi: f64, p: f64) -> bool {
+    admissible_indicators(phi, p).iter().all(|z| *z >= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::{Aero, PlantParams};
+
+    fn plant(alpha: f64) -> Plant {
+        Plant::new(&PlantParams { aero: Aero { alpha, ..Aero::default() }, ..PlantParams::default() }).unwrap()
+    }
+
+    /// Central finite differences of `derivatives` in (φ, p, u, d_ext).
+    fn finite_differences(pl: &Plant, t: f64, x: [f64; 4]) -> Jacobian {
+        let mut j = Jacobian::zeros();
+        for k in 0..4 {
+            let h = 1e-6 * x[k].abs().max(1.0);
+            let (mut hi, mut lo) = (x, x);
+            hi[k] += h;
+            lo[k] -= h;
+            let d = (pl.derivatives(t, hi[0], hi[1], hi[2], hi[3]) - pl.derivatives(t, lo[0], lo[1], lo[2], lo[3]))
+                / (2.0 * h);
+            j.set_column(k, &d);
+        }
+        j
+    }
+
+    #[test]
+    fn derivatives_are_the_spec_right_hand_side() {
+        let pl = plant(25.0);
+        let (t, phi, p, u, d) = (0.7, 0.3, -0.4, 0.25, -0.1);
+        let x = pl.derivatives(t, phi, p, u, d);
+        assert_eq!(x[0], p);
+        assert_eq!(x[1], pl.coefficients.f(phi, p) + u + pl.ad * (pl.omega_d * t).cos() + d);
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        for alpha in [15.0, 21.5, 25.0] {
+            let pl = plant(alpha);
+            for x in [[0.0, 0.0, 0.0, 0.0], [0.3, -0.4, 1.0, 0.2], [1.8, 1.0, -3.0, 0.0], [-2.5, 7.0, 0.0, 5.0]] {
+                let exact = pl.jacobian(x[0], x[1]);
+                let fd = finite_differences(&pl, 1.3, x);
+                let scale = exact.amax().max(1.0);
+                assert!((exact - fd).amax() <= 1e-7 * scale, "alpha {alpha}, x {x:?}: {exact} vs {fd}");
+            }
+        }
+    }
+
+    #[test]
+    fn eigenvalues_at_origin_are_the_analytic_ones() {
+        for alpha in [15.0, 21.5, 25.0] {
+            let pl = plant(alpha);
+            let a1 = crate::plant::table_coefficients(alpha).unwrap()[0];
+            let a2 = crate::plant::table_coefficients(alpha).unwrap()[1];
+            let (c, d) = (0.354, 0.001);
+            let (omega2, mu1) = (-c * a1, c * a2 - d);
+            let a = pl.coefficients.state_matrix_at_origin();
+            assert_eq!(a, SMatrix::<f64, 2, 2>::new(0.0, 1.0, -omega2, mu1));
+            // (μ1 ± √(μ1² − 4ω²))/2: complex for all three rows (ω² ≫ μ1²).
+            let disc = mu1 * mu1 - 4.0 * omega2;
+            assert!(disc < 0.0);
+            let expected = [(mu1 / 2.0, (-disc).sqrt() / 2.0), (mu1 / 2.0, -(-disc).sqrt() / 2.0)];
+            let ours = pl.coefficients.eigenvalues_at_origin();
+            let numeric = a.complex_eigenvalues();
+            for (k, (re, im)) in expected.into_iter().enumerate() {
+                assert!((ours[k].0 - re).abs() < 1e-15 && (ours[k].1 - im).abs() < 1e-15, "alpha {alpha}");
+                assert!(
+                    numeric.iter().any(|z| (z.re - re).abs() < 1e-12 && (z.im - im).abs() < 1e-12),
+                    "alpha {alpha}: {numeric} lacks {re} + {im}i"
+                );
+            }
+            // Stability of the origin as in SPEC §1's table: stable at 15 deg, unstable at 21.5 and 25.
+            assert_eq!(mu1 < 0.0, alpha == 15.0, "alpha {alpha}: mu1 = {mu1}");
+        }
+    }
+
+    #[test]
+    fn admissible_region() {
+        assert!(admissible(0.0, 0.0));
+        assert!(admissible(RUNAWAY_LIMIT, -RUNAWAY_LIMIT));
+        assert!(!admissible(RUNAWAY_LIMIT * 1.0001, 0.0));
+        assert!(!admissible(0.0, f64::NAN));
+        assert!(!admissible(f64::INFINITY, 0.0));
+        assert_eq!(admissible_indicators(3.0, -4.0), [RUNAWAY_LIMIT - 3.0, RUNAWAY_LIMIT - 4.0]);
+    }
+}
