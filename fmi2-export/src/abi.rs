@@ -21,7 +21,7 @@ use crate::ffi::*;
 use crate::instance::{Instance, MachineState, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
 use crate::model::{validate_table, Model};
-use crate::rules::{self, Function};
+use crate::rules::{self, Function, Interface};
 use crate::uri::file_uri_to_path;
 use crate::Status;
 
@@ -36,7 +36,16 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
 
 /// Why `func` may not run now, if it may not: the state table ([`crate::rules`]) and the
 /// logger re-entrancy rule. `outer` is the call whose log messages are being delivered.
-fn forbidden(func: Function, state: MachineState, outer: Option<&str>) -> Option<String> {
+fn forbidden(func: Function, interface: Interface, state: MachineState, outer: Option<&str>) -> Option<String> {
+    if !func.available_in(interface) {
+        return Some(format!(
+            "refused: not a function of the {} interface this instance was instantiated for",
+            match interface {
+                Interface::ModelExchange => "Model Exchange",
+                Interface::CoSimulation => "Co-Simulation",
+            }
+        ));
+    }
     if let Some(o) = outer.filter(|_| !func.allowed_from_logger()) {
         return Some(format!(
             "refused: called from the logger during {o} on the same instance (only gets and status queries may be \
@@ -70,7 +79,7 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
     // not concurrent, FMI 2.0 §2.1.5, and none is held across the logger's callbacks).
     let inst = unsafe { &mut *p };
     let outer = inst.calls.delivering;
-    let status = match forbidden(func, inst.state(), outer) {
+    let status = match forbidden(func, inst.interface(), inst.state(), outer) {
         Some(why) => inst.error(func.name(), format_args!("{why}")) as fmi2Status,
         None => match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
             Ok(Ok(())) => Status::Ok as fmi2Status,
@@ -228,9 +237,16 @@ pub unsafe fn instantiate<M: Model>(
         let Some(name) = name_c else {
             return fail("instanceName is NULL");
         };
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return fail(&format!("fmuType {fmu_type} is not fmi2CoSimulation; only Co-Simulation is supported"));
-        }
+        const CO_SIMULATION: fmi2Type = fmi2Type_fmi2CoSimulation;
+        const MODEL_EXCHANGE: fmi2Type = fmi2Type_fmi2ModelExchange;
+        let interface = match fmu_type {
+            CO_SIMULATION => Interface::CoSimulation,
+            MODEL_EXCHANGE if M::MODEL_EXCHANGE => Interface::ModelExchange,
+            MODEL_EXCHANGE => {
+                return fail("fmuType fmi2ModelExchange: this FMU implements Co-Simulation only");
+            }
+            _ => return fail(&format!("fmuType {fmu_type} is neither fmi2ModelExchange nor fmi2CoSimulation")),
+        };
         let Some(g) = guid_c else {
             return fail("fmuGUID is NULL");
         };
@@ -246,7 +262,14 @@ pub unsafe fn instantiate<M: Model>(
                 r.to_str().map_err(|_| "fmuResourceLocation is not UTF-8".to_string()).and_then(file_uri_to_path)
             }
         };
-        let inst = Instance::<M>::new(name.to_owned(), logger, env, logging_on != 0, resources.as_ref().ok().cloned());
+        let inst = Instance::<M>::new_for(
+            interface,
+            name.to_owned(),
+            logger,
+            env,
+            logging_on != 0,
+            resources.as_ref().ok().cloned(),
+        );
         if let Err(e) = &resources {
             inst.logger().log(Status::Warning, format_args!("fmi2Instantiate: resources unavailable: {e}"));
         }
@@ -482,20 +505,29 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     }
 }
 
-/// `fmi2GetDirectionalDerivative`: unsupported (providesDirectionalDerivative=false).
+/// `fmi2GetDirectionalDerivative` (both interfaces; unsupported without
+/// `providesDirectionalDerivative`).
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
-    _unknown: *const fmi2ValueReference,
-    _n_unknown: usize,
-    _known: *const fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
+    unknown: *const fmi2ValueReference,
+    n_unknown: usize,
+    known: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: `with` checks `c`; the arrays are not touched.
+    // SAFETY: FMI 2.0 §2.1.9: `unknown` and `dv_unknown` hold `n_unknown` elements, `known` and
+    // `dv_known` `n_known`; `with` checks `c`.
     unsafe {
-        with::<M>(c, Function::GetDirectionalDerivative, |_| {
-            Instance::<M>::unsupported("providesDirectionalDerivative=false")
+        let (unknown, dv_unknown) = (slice(unknown, n_unknown), slice_mut(dv_unknown, n_unknown));
+        let (known, dv_known) = (slice(known, n_known), slice(dv_known, n_known));
+        with::<M>(c, Function::GetDirectionalDerivative, |inst| {
+            inst.get_directional_derivative(
+                unknown.ok_or_else(|| null("vUnknown_ref"))?,
+                known.ok_or_else(|| null("vKnown_ref"))?,
+                dv_known.ok_or_else(|| null("dvKnown"))?,
+                dv_unknown.ok_or_else(|| null("dvUnknown"))?,
+            )
         })
     }
 }
@@ -633,3 +665,99 @@ pub unsafe fn get_string_status<M: Model>(
         )
     }
 }
+
+// ---- Model Exchange ---------------------------------------------------------------------
+
+/// `fmi2EnterEventMode`.
+pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `with` checks `c`.
+    unsafe { with::<M>(c, Function::EnterEventMode, |i| i.enter_event_mode()) }
+}
+
+/// `fmi2NewDiscreteStates`: the model's event update into `*event_info`.
+pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+    // SAFETY: FMI 2.0 §3.2.2: `event_info` is NULL or points to the master's fmi2EventInfo;
+    // `with` checks `c`.
+    unsafe {
+        let out = event_info.as_mut();
+        with::<M>(c, Function::NewDiscreteStates, |inst| {
+            let out = out.ok_or_else(|| null("fmi2eventInfo"))?;
+            let mut info = crate::instance::EventInfo::default();
+            let r = inst.new_discrete_states(&mut info);
+            *out = fmi2EventInfo {
+                newDiscreteStatesNeeded: fmi2False,
+                terminateSimulation: info.terminate_simulation as fmi2Boolean,
+                nominalsOfContinuousStatesChanged: fmi2False,
+                valuesOfContinuousStatesChanged: fmi2False,
+                nextEventTimeDefined: fmi2False,
+                nextEventTime: 0.0,
+            };
+            r
+        })
+    }
+}
+
+/// `fmi2EnterContinuousTimeMode`.
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `with` checks `c`.
+    unsafe { with::<M>(c, Function::EnterContinuousTimeMode, |i| i.enter_continuous_time_mode()) }
+}
+
+/// `fmi2CompletedIntegratorStep` (`noSetFMUStatePriorToCurrentPoint` is ignored).
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    _no_set_fmu_state_prior: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: FMI 2.0 §3.2.2: both are NULL or point to the master's fmi2Boolean; `with` checks `c`.
+    unsafe {
+        let (enter, terminate) = (enter_event_mode.as_mut(), terminate_simulation.as_mut());
+        with::<M>(c, Function::CompletedIntegratorStep, |inst| {
+            let enter = enter.ok_or_else(|| null("enterEventMode"))?;
+            let terminate = terminate.ok_or_else(|| null("terminateSimulation"))?;
+            let mut flags = (false, false);
+            let r = inst.completed_integrator_step(&mut flags);
+            *enter = flags.0 as fmi2Boolean;
+            *terminate = flags.1 as fmi2Boolean;
+            r
+        })
+    }
+}
+
+/// `fmi2SetTime`.
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: `with` checks `c`.
+    unsafe { with::<M>(c, Function::SetTime, |i| i.set_time(time)) }
+}
+
+/// `fmi2SetContinuousStates`.
+pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: FMI 2.0 §3.2.2: `x` holds `nx` elements; `with` checks `c`.
+    unsafe {
+        let x = slice(x, nx);
+        with::<M>(c, Function::SetContinuousStates, |i| i.set_continuous_states(x.ok_or_else(|| null("x"))?))
+    }
+}
+
+macro_rules! me_vector {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $arg:literal) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(c: fmi2Component, out: *mut fmi2Real, n: usize) -> fmi2Status {
+            // SAFETY: FMI 2.0 §3.2.2: `out` holds `n` elements; `with` checks `c`.
+            unsafe {
+                let out = slice_mut(out, n);
+                with::<M>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
+            }
+        }
+    };
+}
+
+me_vector!(/// `fmi2GetEventIndicators`.
+    get_event_indicators, GetEventIndicators, get_event_indicators, "eventIndicators");
+me_vector!(/// `fmi2GetContinuousStates`.
+    get_continuous_states, GetContinuousStates, get_continuous_states, "x");
+me_vector!(/// `fmi2GetDerivatives`.
+    get_derivatives, GetDerivatives, get_derivatives, "derivatives");
+me_vector!(/// `fmi2GetNominalsOfContinuousStates`.
+    get_nominals_of_continuous_states, GetNominalsOfContinuousStates, get_nominals, "x_nominal");

@@ -1,7 +1,7 @@
 //! The `export_fmi2!` macro emitting the C entry points of a cdylib.
 
-/// Emit `#[no_mangle] extern "C"` definitions of every FMI 2.0 common and co-simulation function
-/// for the model type, each delegating to [`crate::abi`]. Invoke once per cdylib:
+/// Emit `#[no_mangle] extern "C"` definitions of all 44 FMI 2.0 functions (common, co-simulation
+/// and Model Exchange) for the model type, each delegating to [`crate::abi`]. Invoke once per cdylib:
 /// `fmi2_export::export_fmi2!(MyModel);`. `export_fmi2!(MyModel, check_signatures: fmi_sys::fmi2)`
 /// also checks each signature at compile time against the `fmi2*TYPE` definitions of a bindgen
 /// crate made from the official headers (the tests do; the cdylibs do not link `fmi-sys`).
@@ -377,6 +377,102 @@ macro_rules! export_fmi2 {
                 unsafe { abi::get_string_status::<M>(c, s, value) }
             }
 
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::enter_event_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: fmi2Component,
+                fmi2eventInfo: *mut fmi2EventInfo,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::new_discrete_states::<M>(c, fmi2eventInfo) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::enter_continuous_time_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+                enterEventMode: *mut fmi2Boolean,
+                terminateSimulation: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe {
+                    abi::completed_integrator_step::<M>(
+                        c,
+                        noSetFMUStatePriorToCurrentPoint,
+                        enterEventMode,
+                        terminateSimulation,
+                    )
+                }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::set_time::<M>(c, time) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                x: *const fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::set_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: fmi2Component,
+                derivatives: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::get_derivatives::<M>(c, derivatives, nx) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                eventIndicators: *mut fmi2Real,
+                ni: usize,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::get_event_indicators::<M>(c, eventIndicators, ni) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::get_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            #[allow(non_snake_case)]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                x_nominal: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                // SAFETY: the master keeps FMI 2.0's rules for these arguments (§2.1); abi checks what it can.
+                unsafe { abi::get_nominals_of_continuous_states::<M>(c, x_nominal, nx) }
+            }
+
             $crate::__fmi2_signature_checks!($($sys)::*);
         };
     };
@@ -389,8 +485,9 @@ macro_rules! export_fmi2 {
 }
 
 /// The compile-time checks of [`export_fmi2!`]'s `check_signatures:` form: each exported function
-/// coerces to the `fmi2*TYPE` of the given bindgen module. `fmi2Instantiate` is left out: its
-/// `fmi2CallbackFunctions` is a struct of each crate's own; `tests/export.rs` compares the layouts.
+/// coerces to the `fmi2*TYPE` of the given bindgen module. `fmi2Instantiate` and
+/// `fmi2NewDiscreteStates` are left out: their `fmi2CallbackFunctions` and `fmi2EventInfo` are
+/// structs of each crate's own; `tests/export.rs` compares the layouts.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_signature_checks {
@@ -429,5 +526,14 @@ macro_rules! __fmi2_signature_checks {
         const _: $($sys)::+::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
         const _: $($sys)::+::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
         const _: $($sys)::+::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+        const _: $($sys)::+::fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+        const _: $($sys)::+::fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+        const _: $($sys)::+::fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+        const _: $($sys)::+::fmi2SetTimeTYPE = Some(fmi2SetTime);
+        const _: $($sys)::+::fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+        const _: $($sys)::+::fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+        const _: $($sys)::+::fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+        const _: $($sys)::+::fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+        const _: $($sys)::+::fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
     };
 }

@@ -2,7 +2,7 @@
 //! bindgen spells them (`fmi2Status_fmi2OK`, ...).
 //!
 //! Declared here rather than taken from `fmi-sys`: that crate also defines a `#[no_mangle]`
-//! logger callback, which every cdylib linking it would export beside the 34 `fmi2*` functions.
+//! logger callback, which every cdylib linking it would export beside the 44 `fmi2*` functions.
 //! `tests/export.rs` checks every exported signature against `fmi-sys`'s `fmi2*TYPE` definitions
 //! (generated from the official headers), so these aliases cannot drift from the standard.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
@@ -64,4 +64,16 @@ pub struct fmi2CallbackFunctions {
     pub freeMemory: fmi2CallbackFreeMemory,
     pub stepFinished: fmi2StepFinished,
     pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+/// `fmi2EventInfo` (fmi2FunctionTypes.h), filled by fmi2NewDiscreteStates.
+#[repr(C)]
+#[derive(Debug, Copy, Clone, Default)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
 }

@@ -11,11 +11,13 @@ use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
 use crate::model::Model;
+use crate::rules::Interface;
 use crate::state::{self, Registry, Snapshot};
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
 use crate::Status;
 
-/// Co-simulation state-machine states (FMI 2.0, section 4.2.4).
+/// State-machine states: co-simulation (FMI 2.0, section 4.2.4) and Model Exchange (section
+/// 3.2.3); an instance reaches only those of its interface and the ones they share.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum MachineState {
     Instantiated,
@@ -27,9 +29,17 @@ pub enum MachineState {
     Terminated,
     /// A panic was caught: only FreeInstance is allowed.
     Fatal,
+    /// Model Exchange: event mode (after initialization, fmi2EnterEventMode).
+    EventMode,
+    /// Model Exchange: continuous-time mode (fmi2EnterContinuousTimeMode).
+    ContinuousTimeMode,
 }
 
 use MachineState as S;
+
+mod me;
+
+pub use me::EventInfo;
 
 const MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
@@ -74,9 +84,10 @@ impl Index {
     }
 }
 
-/// A co-simulation slave instance of model `M`.
+/// An instance of model `M`: a co-simulation slave, or a Model Exchange FMU (see `me.rs`).
 pub struct Instance<M: Model> {
     magic: u64,
+    interface: Interface,
     logger: Logger,
     state: MachineState,
     time: f64,
@@ -150,9 +161,22 @@ fn type_name(t: BaseType) -> &'static str {
 }
 
 impl<M: Model> Instance<M> {
-    /// A fresh instance in state Instantiated holding `M::default()`. Log messages are queued
-    /// for the ABI layer, which delivers them after each call (see [`crate::abi`]).
+    /// A fresh co-simulation instance in state Instantiated holding `M::default()`. Log messages
+    /// are queued for the ABI layer, which delivers them after each call (see [`crate::abi`]).
     pub fn new(
+        instance_name: CString,
+        logger: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+        resource_dir: Option<PathBuf>,
+    ) -> Self {
+        Self::new_for(Interface::CoSimulation, instance_name, logger, env, logging_on, resource_dir)
+    }
+
+    /// [`Instance::new`] for `interface` (Model Exchange only for a model with
+    /// [`Model::MODEL_EXCHANGE`]; [`crate::abi::instantiate`] checks that).
+    pub fn new_for(
+        interface: Interface,
         instance_name: CString,
         logger: fmi2CallbackLogger,
         env: fmi2ComponentEnvironment,
@@ -161,6 +185,7 @@ impl<M: Model> Instance<M> {
     ) -> Self {
         Instance {
             magic: MAGIC,
+            interface,
             logger: Logger::new(logger, env, instance_name, logging_on),
             state: S::Instantiated,
             time: 0.0,
@@ -308,7 +333,10 @@ impl<M: Model> Instance<M> {
         }
         self.model = m;
         self.stale = true; // outputs are computed at the first get
-        self.state = S::StepComplete;
+        self.state = match self.interface {
+            Interface::CoSimulation => S::StepComplete,
+            Interface::ModelExchange => S::EventMode,
+        };
         self.event(format_args!("initialized at t={}", self.time));
         Ok(())
     }
@@ -355,7 +383,17 @@ impl<M: Model> Instance<M> {
     fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
-        if self.stale && matches!(self.state, S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated) {
+        if self.stale
+            && matches!(
+                self.state,
+                S::InitializationMode
+                    | S::StepComplete
+                    | S::StepFailed
+                    | S::Terminated
+                    | S::EventMode
+                    | S::ContinuousTimeMode
+            )
+        {
             if let Err(msg) = self.model.update_outputs(self.time) {
                 return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
             }
@@ -391,10 +429,12 @@ impl<M: Model> Instance<M> {
                     || init == Some(Initial::Exact)
                     || (self.state == S::Instantiated && init == Some(Initial::Approx))
             }
-            S::StepComplete => {
+            S::StepComplete | S::EventMode => {
                 v.causality == Causality::Input
                     || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
             }
+            // FMI 2.0 ME: only continuous inputs between events.
+            S::ContinuousTimeMode => v.causality == Causality::Input && v.variability == Variability::Continuous,
             _ => false,
         }
     }
@@ -676,6 +716,7 @@ impl<M: Model> Instance<M> {
     /// was. Outputs are recomputed before they are read.
     pub fn restore(&mut self, mut snap: Snapshot<M>) -> Result<(), String> {
         snap.validate()?;
+        self.check_interface_of(snap.state)?;
         self.model = snap.model;
         self.time = snap.time;
         self.start_time = snap.start_time;

@@ -1,8 +1,8 @@
-//! Generic FMI 2.0 Co-Simulation slave layer.
+//! Generic FMI 2.0 layer: Co-Simulation slaves, and Model Exchange for models that opt in.
 //!
 //! A model implements [`Model`] (plain data + a static [`Variable`] table); a thin cdylib
-//! crate calls [`export_fmi2!`] once to emit every FMI 2.0 common and co-simulation C entry
-//! point, and a build tool writes [`model_description`] into the FMU. The C-facing logic lives
+//! crate calls [`export_fmi2!`] once to emit all 44 FMI 2.0 C entry points
+//! (Model Exchange ones refuse a co-simulation-only model), and a build tool writes [`model_description`] into the FMU. The C-facing logic lives
 //! in [`abi`] (pointer checks, panic catching) over the safe [`Instance`] (state machine,
 //! value dispatch), generic over the model.
 //!
@@ -58,10 +58,10 @@ pub mod xml;
 
 pub mod ffi;
 
-pub use instance::{status_of, Instance, MachineState, Outcome, Refusal};
+pub use instance::{status_of, EventInfo, Instance, MachineState, Outcome, Refusal};
 pub use logging::{Category, LOG_CATEGORIES};
-pub use model::{validate_table, DefaultExperiment, Model};
-pub use rules::{Function, STATE_TABLE};
+pub use model::{continuous_states, number_of_states, validate_table, DefaultExperiment, Model};
+pub use rules::{Function, Interface, STATE_TABLE};
 pub use state::Snapshot;
 pub use variables::{
     Access, BaseType, Causality, EnumerationItem, EnumerationType, Initial, Unit, Variability, Variable,

@@ -11,7 +11,9 @@ pub struct DefaultExperiment {
     pub tolerance: Option<f64>,
 }
 
-/// A co-simulation model: plain data plus a static variable table.
+/// A model: plain data plus a static variable table. Every model is a co-simulation slave; one
+/// with [`Model::MODEL_EXCHANGE`] is also a Model Exchange FMU (the `fmi2*` ME functions below,
+/// whose defaults describe a model without continuous states or event indicators).
 pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     const MODEL_NAME: &'static str;
@@ -62,6 +64,86 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// The first time derivative of the Real input `vr` (validated by the layer: an input, order 1,
     /// finite), for the next `do_step` only: the model drops it after that step.
     fn set_input_derivative(&mut self, _vr: u32, _rate: f64) {}
+
+    // ---- Model Exchange (optional) -------------------------------------------------------
+    //
+    // The continuous states are the variables named by the `derivative_of` of the state
+    // derivatives in `VARIABLES`, in the order of those derivatives (see [`continuous_states`]);
+    // every slice below has that length, or `NUMBER_OF_EVENT_INDICATORS`, checked by the layer.
+
+    /// The FMU also implements Model Exchange (`<ModelExchange>` in the XML, fmi2Instantiate with
+    /// fmi2ModelExchange accepted). A co-simulation-only model refuses ME instantiation.
+    const MODEL_EXCHANGE: bool = false;
+
+    /// `numberOfEventIndicators`.
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    /// `providesDirectionalDerivative` (both interfaces): [`Model::partial_derivative`] is exact.
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+
+    /// fmi2GetContinuousStates: the current state vector.
+    fn get_continuous_states(&self, _x: &mut [f64]) {}
+
+    /// fmi2SetContinuousStates: a new state vector (finite, checked by the layer). `Err(message)`
+    /// refuses it and leaves the state unchanged.
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// fmi2GetDerivatives at `time` for the current state and inputs. `Err(message)` when they
+    /// cannot be computed (not finite, state outside the model's domain).
+    fn get_derivatives(&mut self, _time: f64, _dx: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// fmi2GetNominalsOfContinuousStates (1 by default).
+    fn get_nominals(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
+    }
+
+    /// fmi2GetEventIndicators at `time`: a sign change of one of them is a state event.
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates at `time` (an event: a crossing of an event indicator, or the
+    /// first event iteration after initialization). `Ok(Some(reason))` ends the simulation:
+    /// terminateSimulation = fmi2True, and `reason` (naming time and state) is logged.
+    fn event_update(&mut self, _time: f64) -> Result<Option<String>, String> {
+        Ok(None)
+    }
+
+    /// fmi2CompletedIntegratorStep at `time`: `Ok(Some(reason))` ends the simulation as in
+    /// [`Model::event_update`].
+    fn completed_integrator_step(&mut self, _time: f64) -> Result<Option<String>, String> {
+        Ok(None)
+    }
+
+    /// ∂`unknown`/∂`known` at `time` and the current point, for fmi2GetDirectionalDerivative
+    /// (with [`Model::PROVIDES_DIRECTIONAL_DERIVATIVE`]). The layer has checked that `unknown`
+    /// is a Real output or state derivative and `known` a Real input or continuous state.
+    fn partial_derivative(&mut self, _time: f64, _unknown: u32, _known: u32) -> Result<f64, String> {
+        Err("providesDirectionalDerivative=false".into())
+    }
+}
+
+/// The continuous states of `M`: `(index of the state derivative, index of its state)` in
+/// `M::VARIABLES`, in the order of the derivatives (the order of every ME state vector).
+pub fn continuous_states<M: Model>() -> impl Iterator<Item = (usize, usize)> {
+    M::VARIABLES.iter().enumerate().filter_map(|(i, v)| {
+        let state = v.derivative_of?;
+        M::VARIABLES.iter().position(|s| s.value_reference == state && s.base_type() == BaseType::Real).map(|k| (i, k))
+    })
+}
+
+/// The number of continuous states of `M`.
+pub fn number_of_states<M: Model>() -> usize {
+    M::VARIABLES.iter().filter(|v| v.is_derivative()).count()
+}
+
+/// Whether the Real value reference `vr` is a continuous state of `M`.
+pub(crate) fn is_state<M: Model>(vr: u32) -> bool {
+    M::VARIABLES.iter().any(|v| v.derivative_of == Some(vr))
 }
 
 /// Start value of a variable read from `M::default()`, for the XML.
@@ -206,17 +288,52 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
                 }
             }
         }
-        if !v.depends_on.is_empty() && v.causality != C::Output {
-            return err("depends_on is only meaningful for outputs");
+        if !v.depends_on.is_empty() && v.causality != C::Output && !v.is_derivative() {
+            return err("depends_on is only meaningful for outputs and state derivatives");
         }
         for (k, &d) in v.depends_on.iter().enumerate() {
             if v.depends_on[..k].contains(&d) {
                 return err(&format!("depends_on lists vr {d} twice"));
             }
-            input_index::<M>(d).map_err(|m| format!("variable '{}': {m}", v.name))?;
+            known_index::<M>(d).map_err(|m| format!("variable '{}': {m}", v.name))?;
+        }
+        if let Some(state) = v.derivative_of {
+            if v.base_type() != BaseType::Real || v.variability != V::Continuous || v.causality != C::Local {
+                return err("a state derivative must be a continuous Real local");
+            }
+            if vars[..i].iter().any(|o| o.derivative_of == Some(state)) {
+                return err(&format!("a second derivative of the state vr {state}"));
+            }
+            match vars.iter().find(|s| s.value_reference == state && s.base_type() == BaseType::Real) {
+                None => return err(&format!("derivative_of vr {state}: no Real variable has it")),
+                Some(s) if s.variability != V::Continuous || !matches!(s.causality, C::Output | C::Local) => {
+                    return err(&format!(
+                        "derivative_of '{}': a continuous state must be a continuous Real output or local",
+                        s.name
+                    ))
+                }
+                Some(s) if s.is_derivative() => {
+                    return err(&format!("derivative_of '{}': second derivatives are not supported", s.name))
+                }
+                Some(_) => {}
+            }
         }
     }
+    if !M::MODEL_EXCHANGE && (number_of_states::<M>() > 0 || M::NUMBER_OF_EVENT_INDICATORS > 0) {
+        return Err("continuous states or event indicators need MODEL_EXCHANGE".into());
+    }
     Ok(())
+}
+
+/// 0-based index in `M::VARIABLES` of the unique known (input or continuous state) with the Real
+/// or other value reference `vr` a `depends_on` names.
+pub(crate) fn known_index<M: Model>(vr: u32) -> Result<usize, String> {
+    if is_state::<M>(vr) {
+        if let Some(k) = M::VARIABLES.iter().position(|s| s.value_reference == vr && s.base_type() == BaseType::Real) {
+            return Ok(k);
+        }
+    }
+    input_index::<M>(vr).map_err(|_| format!("depends_on vr {vr} is not an input or a continuous state"))
 }
 
 /// 0-based index in `M::VARIABLES` of the unique input with value reference `vr`.

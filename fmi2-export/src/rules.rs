@@ -1,14 +1,25 @@
-//! Which FMI 2.0 function may be called in which state: one table, laid out like the state
-//! table of the standard (FMI 2.0.x §4.2.4, Co-Simulation) and enforced in one place,
-//! [`crate::abi`]'s call wrapper, before any instance code runs.
+//! Which FMI 2.0 function may be called in which state: one table for both interfaces, laid out
+//! like the state tables of the standard (FMI 2.0.x §4.2.4, Co-Simulation; §3.2.3, Model
+//! Exchange) and enforced in one place, [`crate::abi`]'s call wrapper, before any instance code
+//! runs. A co-simulation instance only ever reaches the CS states (StepComplete, StepFailed), a
+//! Model Exchange instance only the ME states (EventMode, ContinuousTimeMode); the `only` column
+//! refuses a function of the other interface in the states the two share.
 //!
-//! Departures from the standard's table, on purpose: `StepInProgress` and `StepCanceled` never
+//! Departures from the standard's tables, on purpose: `StepInProgress` and `StepCanceled` never
 //! occur (steps are synchronous), so `fmi2CancelStep` is allowed nowhere; `fmi2FreeInstance`
-//! is also allowed in `Fatal`, so a host can release an instance whose call panicked.
+//! is also allowed in `Fatal`, so a host can release an instance whose call panicked. An ME
+//! instance has no separate error state: a refused call leaves it where it was.
 //! The last column says which functions a logger may call on the instance whose message it is
 //! handling (reads only; see [`crate::abi`]).
 
 use crate::instance::MachineState;
+
+/// The interface of an instance (the `fmuType` of fmi2Instantiate).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
 
 /// The FMI 2.0 functions that take an instance (all but `fmi2GetTypesPlatform`,
 /// `fmi2GetVersion` and `fmi2Instantiate`).
@@ -45,71 +56,106 @@ pub enum Function {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
 }
 
 const Y: bool = true;
 const N: bool = false;
+const CS: Option<Interface> = Some(Interface::CoSimulation);
+const ME: Option<Interface> = Some(Interface::ModelExchange);
+const BOTH: Option<Interface> = None;
 
 /// A row of [`STATE_TABLE`]: may `function` be called in each state, and from the logger.
 pub struct Rule {
     pub function: Function,
     pub name: &'static str,
-    /// Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Fatal.
-    pub states: [bool; 6],
+    /// Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Fatal, EventMode,
+    /// ContinuousTimeMode (the order of [`STATES`]).
+    pub states: [bool; 8],
+    /// The interface the function belongs to (`None`: both).
+    pub only: Option<Interface>,
     pub from_logger: bool,
 }
 
-const fn rule(function: Function, name: &'static str, states: [bool; 6], from_logger: bool) -> Rule {
-    Rule { function, name, states, from_logger }
+const fn rule(
+    function: Function,
+    name: &'static str,
+    states: [bool; 8],
+    only: Option<Interface>,
+    from_logger: bool,
+) -> Rule {
+    Rule { function, name, states, only, from_logger }
 }
 
 use Function as F;
 
 /// The state rules of every function, in the order of [`Function`].
 #[rustfmt::skip]
-pub const STATE_TABLE: [Rule; 31] = [
-    //                                                             Inst Init Step Fail Term Fatal  logger
-    rule(F::SetDebugLogging,          "fmi2SetDebugLogging",          [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::FreeInstance,             "fmi2FreeInstance",             [Y,   Y,   Y,   Y,   Y,   Y],  N),
-    rule(F::SetupExperiment,          "fmi2SetupExperiment",          [Y,   N,   N,   N,   N,   N],  N),
-    rule(F::EnterInitializationMode,  "fmi2EnterInitializationMode",  [Y,   N,   N,   N,   N,   N],  N),
-    rule(F::ExitInitializationMode,   "fmi2ExitInitializationMode",   [N,   Y,   N,   N,   N,   N],  N),
-    rule(F::Terminate,                "fmi2Terminate",                [N,   N,   Y,   Y,   N,   N],  N),
-    rule(F::Reset,                    "fmi2Reset",                    [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::GetReal,                  "fmi2GetReal",                  [N,   Y,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetInteger,               "fmi2GetInteger",               [N,   Y,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetBoolean,               "fmi2GetBoolean",               [N,   Y,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetString,                "fmi2GetString",                [N,   Y,   Y,   Y,   Y,   N],  Y),
-    rule(F::SetReal,                  "fmi2SetReal",                  [Y,   Y,   Y,   N,   N,   N],  N),
-    rule(F::SetInteger,               "fmi2SetInteger",               [Y,   Y,   Y,   N,   N,   N],  N),
-    rule(F::SetBoolean,               "fmi2SetBoolean",               [Y,   Y,   Y,   N,   N,   N],  N),
-    rule(F::SetString,                "fmi2SetString",                [Y,   Y,   Y,   N,   N,   N],  N),
-    rule(F::GetFMUstate,              "fmi2GetFMUstate",              [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::SetFMUstate,              "fmi2SetFMUstate",              [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::FreeFMUstate,             "fmi2FreeFMUstate",             [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::SerializedFMUstateSize,   "fmi2SerializedFMUstateSize",   [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::SerializeFMUstate,        "fmi2SerializeFMUstate",        [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::DeSerializeFMUstate,      "fmi2DeSerializeFMUstate",      [Y,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", [N,   Y,   Y,   Y,   Y,   N],  N),
-    rule(F::SetRealInputDerivatives,  "fmi2SetRealInputDerivatives",  [Y,   Y,   Y,   N,   N,   N],  N),
-    rule(F::GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives", [N,   N,   Y,   Y,   Y,   N],  N),
-    rule(F::DoStep,                   "fmi2DoStep",                   [N,   N,   Y,   N,   N,   N],  N),
-    rule(F::CancelStep,               "fmi2CancelStep",               [N,   N,   N,   N,   N,   N],  N),
-    rule(F::GetStatus,                "fmi2GetStatus",                [N,   N,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetRealStatus,            "fmi2GetRealStatus",            [N,   N,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetIntegerStatus,         "fmi2GetIntegerStatus",         [N,   N,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetBooleanStatus,         "fmi2GetBooleanStatus",         [N,   N,   Y,   Y,   Y,   N],  Y),
-    rule(F::GetStringStatus,          "fmi2GetStringStatus",          [N,   N,   Y,   Y,   Y,   N],  Y),
+pub const STATE_TABLE: [Rule; 41] = [
+    //                                                                       co-simulation          |  model exchange
+    //                                                                  Inst Init Step Fail Term Fatal Event Cont  only  logger
+    rule(F::SetDebugLogging,               "fmi2SetDebugLogging",               [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::FreeInstance,                  "fmi2FreeInstance",                  [Y,   Y,   Y,   Y,   Y,   Y,   Y,   Y], BOTH, N),
+    rule(F::SetupExperiment,               "fmi2SetupExperiment",               [Y,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::EnterInitializationMode,       "fmi2EnterInitializationMode",       [Y,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::ExitInitializationMode,        "fmi2ExitInitializationMode",        [N,   Y,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::Terminate,                     "fmi2Terminate",                     [N,   N,   Y,   Y,   N,   N,   Y,   Y], BOTH, N),
+    rule(F::Reset,                         "fmi2Reset",                         [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::GetReal,                       "fmi2GetReal",                       [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::GetInteger,                    "fmi2GetInteger",                    [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::GetBoolean,                    "fmi2GetBoolean",                    [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::GetString,                     "fmi2GetString",                     [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::SetReal,                       "fmi2SetReal",                       [Y,   Y,   Y,   N,   N,   N,   Y,   Y], BOTH, N),
+    rule(F::SetInteger,                    "fmi2SetInteger",                    [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::SetBoolean,                    "fmi2SetBoolean",                    [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::SetString,                     "fmi2SetString",                     [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::GetFMUstate,                   "fmi2GetFMUstate",                   [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::SetFMUstate,                   "fmi2SetFMUstate",                   [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::FreeFMUstate,                  "fmi2FreeFMUstate",                  [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::SerializedFMUstateSize,        "fmi2SerializedFMUstateSize",        [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::SerializeFMUstate,             "fmi2SerializeFMUstate",             [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::DeSerializeFMUstate,           "fmi2DeSerializeFMUstate",           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::GetDirectionalDerivative,      "fmi2GetDirectionalDerivative",      [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::SetRealInputDerivatives,       "fmi2SetRealInputDerivatives",       [Y,   Y,   Y,   N,   N,   N,   N,   N], CS,   N),
+    rule(F::GetRealOutputDerivatives,      "fmi2GetRealOutputDerivatives",      [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   N),
+    rule(F::DoStep,                        "fmi2DoStep",                        [N,   N,   Y,   N,   N,   N,   N,   N], CS,   N),
+    rule(F::CancelStep,                    "fmi2CancelStep",                    [N,   N,   N,   N,   N,   N,   N,   N], CS,   N),
+    rule(F::GetStatus,                     "fmi2GetStatus",                     [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   Y),
+    rule(F::GetRealStatus,                 "fmi2GetRealStatus",                 [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   Y),
+    rule(F::GetIntegerStatus,              "fmi2GetIntegerStatus",              [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   Y),
+    rule(F::GetBooleanStatus,              "fmi2GetBooleanStatus",              [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   Y),
+    rule(F::GetStringStatus,               "fmi2GetStringStatus",               [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   Y),
+    rule(F::EnterEventMode,                "fmi2EnterEventMode",                [N,   N,   N,   N,   N,   N,   Y,   Y], ME,   N),
+    rule(F::NewDiscreteStates,             "fmi2NewDiscreteStates",             [N,   N,   N,   N,   N,   N,   Y,   N], ME,   N),
+    rule(F::EnterContinuousTimeMode,       "fmi2EnterContinuousTimeMode",       [N,   N,   N,   N,   N,   N,   Y,   N], ME,   N),
+    rule(F::CompletedIntegratorStep,       "fmi2CompletedIntegratorStep",       [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
+    rule(F::SetTime,                       "fmi2SetTime",                       [N,   N,   N,   N,   N,   N,   Y,   Y], ME,   N),
+    rule(F::SetContinuousStates,           "fmi2SetContinuousStates",           [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
+    rule(F::GetEventIndicators,            "fmi2GetEventIndicators",            [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::GetContinuousStates,           "fmi2GetContinuousStates",           [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::GetDerivatives,                "fmi2GetDerivatives",                [N,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", [Y,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
 ];
 
 /// The states in the column order of [`STATE_TABLE`].
-pub const STATES: [MachineState; 6] = [
+pub const STATES: [MachineState; 8] = [
     MachineState::Instantiated,
     MachineState::InitializationMode,
     MachineState::StepComplete,
     MachineState::StepFailed,
     MachineState::Terminated,
     MachineState::Fatal,
+    MachineState::EventMode,
+    MachineState::ContinuousTimeMode,
 ];
 
 impl Function {
@@ -132,8 +178,19 @@ impl Function {
             MachineState::StepFailed => 3,
             MachineState::Terminated => 4,
             MachineState::Fatal => 5,
+            MachineState::EventMode => 6,
+            MachineState::ContinuousTimeMode => 7,
         };
         self.rule().states[column]
+    }
+
+    /// May this function be called on an instance of `interface`?
+    pub const fn available_in(self, interface: Interface) -> bool {
+        match self.rule().only {
+            None => true,
+            Some(Interface::ModelExchange) => matches!(interface, Interface::ModelExchange),
+            Some(Interface::CoSimulation) => matches!(interface, Interface::CoSimulation),
+        }
     }
 
     /// May a logger call it on the instance whose message it is handling?
@@ -160,6 +217,24 @@ mod tests {
             let column: Vec<bool> = STATE_TABLE.iter().map(|r| r.states[k]).collect();
             let asked: Vec<bool> = STATE_TABLE.iter().map(|r| r.function.allowed_in(*s)).collect();
             assert_eq!(column, asked, "column {k} is not {s:?}");
+        }
+    }
+
+    #[test]
+    fn functions_of_one_interface_are_refused_in_the_states_of_the_other() {
+        use MachineState as S;
+        for r in &STATE_TABLE {
+            let cs_states = [S::StepComplete, S::StepFailed];
+            let me_states = [S::EventMode, S::ContinuousTimeMode];
+            match r.only {
+                Some(Interface::CoSimulation) => {
+                    assert!(me_states.iter().all(|s| !r.function.allowed_in(*s)), "{}", r.name)
+                }
+                Some(Interface::ModelExchange) => {
+                    assert!(cs_states.iter().all(|s| !r.function.allowed_in(*s)), "{}", r.name)
+                }
+                None => {}
+            }
         }
     }
 }

@@ -18,8 +18,8 @@ use crate::variables::{Access, Causality};
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
 /// Version of the serialized layout (2: the layer alone tracks stale outputs; models carry no
-/// flag of their own).
-pub const STATE_FORMAT_VERSION: u32 = 2;
+/// flag of their own; 3: the Model Exchange machine states, and the plant's state derivatives).
+pub const STATE_FORMAT_VERSION: u32 = 3;
 
 /// Everything that evolves during a simulation, as a value.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -64,8 +64,14 @@ impl<M: Model> Snapshot<M> {
                 return Err(format!("tolerance {tol} is not finite and > 0"));
             }
         }
-        let initialized =
-            matches!(self.state, MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated);
+        let initialized = matches!(
+            self.state,
+            MachineState::StepComplete
+                | MachineState::StepFailed
+                | MachineState::Terminated
+                | MachineState::EventMode
+                | MachineState::ContinuousTimeMode
+        );
         // The model first: it checks the shapes the variable getters rely on.
         self.model.restored(initialized)?;
         for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {

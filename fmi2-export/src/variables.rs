@@ -149,9 +149,12 @@ pub struct Variable<M: 'static> {
     pub unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// For outputs: value references of the inputs this output depends on directly.
-    /// Empty = no direct feedthrough.
+    /// For outputs and state derivatives: value references of the knowns (inputs, continuous
+    /// states) this variable depends on directly. Empty = none.
     pub depends_on: &'static [u32],
+    /// For a state derivative (Model Exchange): the value reference of the Real continuous state
+    /// it is the derivative of (`derivative="…"` in the XML).
+    pub derivative_of: Option<u32>,
     pub access: Access<M>,
 }
 
@@ -181,6 +184,7 @@ impl<M> Variable<M> {
             min: None,
             max: None,
             depends_on: &[],
+            derivative_of: None,
             access,
         }
     }
@@ -314,10 +318,23 @@ impl<M> Variable<M> {
         self
     }
 
-    /// Outputs: value references of the inputs this output depends on directly.
+    /// Outputs and state derivatives: value references of the inputs and continuous states this
+    /// variable depends on directly.
     pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
         self.depends_on = vrs;
         self
+    }
+
+    /// A state derivative: the time derivative of the Real continuous variable `state_vr` (a local
+    /// continuous Real, computed by the model; see [`crate::Model::get_derivatives`]).
+    pub const fn derivative_of(mut self, state_vr: u32) -> Self {
+        self.derivative_of = Some(state_vr);
+        self
+    }
+
+    /// Whether this is a state derivative.
+    pub const fn is_derivative(&self) -> bool {
+        self.derivative_of.is_some()
     }
 
     /// The base type used by fmi2Get/Set.

@@ -1,10 +1,11 @@
-//! modelDescription.xml generation (FMI 2.0 Co-Simulation), written with quick-xml.
+//! modelDescription.xml generation (FMI 2.0 Co-Simulation, and Model Exchange for models with
+//! [`Model::MODEL_EXCHANGE`]), written with quick-xml.
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
 use crate::logging::LOG_CATEGORIES;
-use crate::model::{input_index, validate_table, value_of, Model, Value};
+use crate::model::{known_index, validate_table, value_of, Model, Value};
 use crate::variables::{Access, BaseType, Causality, Initial};
 
 /// Text of a Real attribute: shortest round-trip form; exponent notation for very large or
@@ -75,9 +76,25 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         ("generationTool", M::GENERATION_TOOL.to_string()),
         ("generationDateAndTime", generation_date_and_time.to_string()),
         ("variableNamingConvention", "structured".to_string()),
-        ("numberOfEventIndicators", "0".to_string()),
+        ("numberOfEventIndicators", M::NUMBER_OF_EVENT_INDICATORS.to_string()),
     ]);
     x.start("fmiModelDescription", &root)?;
+
+    if M::MODEL_EXCHANGE {
+        x.empty(
+            "ModelExchange",
+            &[
+                ("modelIdentifier", M::MODEL_IDENTIFIER.to_string()),
+                ("needsExecutionTool", b(false)),
+                ("completedIntegratorStepNotNeeded", b(false)),
+                ("canBeInstantiatedOnlyOncePerProcess", b(false)),
+                ("canNotUseMemoryManagementFunctions", b(true)),
+                ("canGetAndSetFMUstate", b(true)),
+                ("canSerializeFMUstate", b(true)),
+                ("providesDirectionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
+            ],
+        )?;
+    }
 
     x.empty(
         "CoSimulation",
@@ -92,7 +109,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
             ("canNotUseMemoryManagementFunctions", b(true)),
             ("canGetAndSetFMUstate", b(true)),
             ("canSerializeFMUstate", b(true)),
-            ("providesDirectionalDerivative", b(false)),
+            ("providesDirectionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
         ],
     )?;
 
@@ -164,6 +181,10 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
         if let Some(u) = v.unit {
             t.push(("unit", u.to_string()));
         }
+        if let Some(state) = v.derivative_of {
+            let k = known_index::<M>(state)?;
+            t.push(("derivative", (k + 1).to_string()));
+        }
         let int = v.base_type() == BaseType::Integer;
         let bound = |y: f64| {
             if int {
@@ -195,23 +216,31 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
 
     let outputs: Vec<usize> =
         (0..M::VARIABLES.len()).filter(|&i| M::VARIABLES[i].causality == Causality::Output).collect();
+    let derivatives: Vec<usize> = (0..M::VARIABLES.len()).filter(|&i| M::VARIABLES[i].is_derivative()).collect();
+    let is_state = |i: usize| {
+        M::VARIABLES.iter().any(|d| d.derivative_of == Some(M::VARIABLES[i].value_reference))
+            && M::VARIABLES[i].base_type() == BaseType::Real
+    };
+    // FMI 2.0 §2.2.8: outputs, calculated parameters, continuous states and state derivatives
+    // whose initial value is approx or calculated, in index order.
     let initial_unknowns: Vec<usize> = (0..M::VARIABLES.len())
         .filter(|&i| {
             let v = &M::VARIABLES[i];
-            (v.causality == Causality::Output && v.effective_initial() != Some(Initial::Exact))
+            let computed = v.effective_initial() != Some(Initial::Exact);
+            ((v.causality == Causality::Output || v.is_derivative() || is_state(i)) && computed)
                 || v.causality == Causality::CalculatedParameter
         })
         .collect();
-    if outputs.is_empty() && initial_unknowns.is_empty() {
+    if outputs.is_empty() && derivatives.is_empty() && initial_unknowns.is_empty() {
         x.empty("ModelStructure", &[])?;
     } else {
         x.start("ModelStructure", &[])?;
-        // 1-based indices of the inputs an output depends on directly.
+        // 1-based indices of the knowns (inputs, continuous states) an unknown depends on directly.
         let direct = |i: usize| -> Result<Vec<usize>, String> {
             let mut deps = M::VARIABLES[i]
                 .depends_on
                 .iter()
-                .map(|&d| input_index::<M>(d).map(|k| k + 1))
+                .map(|&d| known_index::<M>(d).map(|k| k + 1))
                 .collect::<Result<Vec<_>, _>>()?;
             deps.sort_unstable();
             Ok(deps)
@@ -223,6 +252,13 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
                 x.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", joined(&direct(i)?))])?;
             }
             x.end("Outputs")?;
+        }
+        if !derivatives.is_empty() {
+            x.start("Derivatives", &[])?;
+            for &i in &derivatives {
+                x.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", joined(&direct(i)?))])?;
+            }
+            x.end("Derivatives")?;
         }
         if !initial_unknowns.is_empty() {
             // At initialization an unknown depends on its direct inputs and on the exact-initial
@@ -237,7 +273,9 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
                 .collect();
             x.start("InitialUnknowns", &[])?;
             for &i in &initial_unknowns {
-                let mut deps = direct(i)?;
+                // States are unknowns themselves at initialization: only the direct inputs stay.
+                let mut deps: Vec<usize> =
+                    direct(i)?.into_iter().filter(|&d| M::VARIABLES[d - 1].causality == Causality::Input).collect();
                 deps.extend(&parameters);
                 deps.sort_unstable();
                 x.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", joined(&deps))])?;

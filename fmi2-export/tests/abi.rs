@@ -31,7 +31,9 @@ fn instantiate_checks_type_guid_and_name() {
     assert!(instantiate(fmi2Type_fmi2CoSimulation, "{wrong}", Some("a"), Some(&cb)).is_null());
     assert!(log.contains("GUID '{wrong}' does not match"), "{}", log.dump());
     assert!(instantiate(fmi2Type_fmi2ModelExchange, Lag::GUID, Some("a"), Some(&cb)).is_null());
-    assert!(log.contains("not fmi2CoSimulation"), "{}", log.dump());
+    assert!(log.contains("fmuType fmi2ModelExchange: this FMU implements Co-Simulation only"), "{}", log.dump());
+    assert!(instantiate(7, Lag::GUID, Some("a"), Some(&cb)).is_null());
+    assert!(log.contains("fmuType 7 is neither"), "{}", log.dump());
     assert!(instantiate(fmi2Type_fmi2CoSimulation, Lag::GUID, None, Some(&cb)).is_null());
     assert!(log.contains("instanceName is NULL"), "{}", log.dump());
     for (status, _, _) in log.take() {

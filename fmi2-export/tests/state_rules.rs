@@ -1,18 +1,55 @@
-//! Every FMI 2.0 function that takes an instance, called in every state, against the one state
-//! table (`fmi2_export::STATE_TABLE`): where the table forbids the call it returns fmi2Error
-//! with "not allowed in state ..." and leaves the state as it was; where it allows the call no
-//! state refusal is logged (the call may still fail for its own reasons, e.g. an unsupported
-//! optional function).
+//! Every FMI 2.0 function that takes an instance, called in every state of both interfaces
+//! (co-simulation on `Lag`, Model Exchange on `Decay`), against the one state table
+//! (`fmi2_export::STATE_TABLE`): where the table forbids the call it returns fmi2Error with
+//! "not allowed in state ..." and leaves the state as it was; where it allows the call no state
+//! refusal is logged (the call may still fail for its own reasons, e.g. an unsupported optional
+//! function). A function of the other interface is refused in every state.
 
 mod common;
 use common::*;
 
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, Function, MachineState, STATE_TABLE};
+use fmi2_export::{abi, number_of_states, Function, Interface, MachineState, Model, STATE_TABLE};
 
 type S = MachineState;
 
-/// A fresh instance brought to `state` through the ABI, with logging on.
+/// A fresh Model Exchange instance brought to `state` through the ABI, with logging on.
+fn reach_me(state: MachineState) -> Fmu<Decay> {
+    let f = Fmu::<Decay>::instantiate(fmi2Type_fmi2ModelExchange, true);
+    let init = |f: &Fmu<Decay>| {
+        assert_eq!(f.setup(0.0, Some(10.0)), OK);
+        assert_eq!(f.enter(), OK);
+    };
+    let event_mode = |f: &Fmu<Decay>| {
+        init(f);
+        assert_eq!(f.exit(), OK);
+    };
+    match state {
+        S::Instantiated => {}
+        S::InitializationMode => init(&f),
+        S::EventMode => event_mode(&f),
+        S::ContinuousTimeMode => {
+            event_mode(&f);
+            assert_eq!(f.enter_continuous_time_mode(), OK);
+        }
+        S::Terminated => {
+            event_mode(&f);
+            assert_eq!(unsafe { abi::terminate::<Decay>(f.c) }, OK);
+        }
+        S::Fatal => {
+            event_mode(&f);
+            assert_eq!(f.enter_continuous_time_mode(), OK);
+            assert_eq!(f.set_real(DVR_U, PANIC_INPUT), OK);
+            assert_eq!(f.derivatives(1).0, FATAL);
+        }
+        S::StepComplete | S::StepFailed => unreachable!("not a Model Exchange state"),
+    }
+    assert_eq!(f.instance().state(), state, "{}", f.log.dump());
+    f.log.take();
+    f
+}
+
+/// A fresh co-simulation instance brought to `state` through the ABI, with logging on.
 fn reach(state: MachineState) -> Fmu {
     let f = Fmu::new(true);
     let init = |f: &Fmu| {
@@ -44,6 +81,7 @@ fn reach(state: MachineState) -> Fmu {
             assert_eq!(f.set_real(VR_U, PANIC_INPUT), OK);
             assert_eq!(f.step(0.0, 0.1), FATAL);
         }
+        S::EventMode | S::ContinuousTimeMode => unreachable!("not a co-simulation state"),
     }
     assert_eq!(f.instance().state(), state, "{}", f.log.dump());
     f.log.take();
@@ -51,8 +89,12 @@ fn reach(state: MachineState) -> Fmu {
 }
 
 /// Calls `func` on `f` with arguments that are valid wherever the call is allowed.
-fn call(f: &mut Fmu, func: Function) -> u32 {
+fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
     let c = f.c;
+    let (nx, ni) = (number_of_states::<M>(), M::NUMBER_OF_EVENT_INDICATORS);
+    let mut vector = vec![0.0; nx.max(ni).max(1)];
+    let mut info = fmi2EventInfo::default();
+    let (mut enter, mut terminate) = (0, 0);
     let (vr_r, vr_i, vr_b) = ([VR_U], [VR_METHOD], [VR_ENABLED]);
     let (mut real, mut int, mut boolean) = ([0.0], [0], [0]);
     let mut value_status = OK;
@@ -63,48 +105,48 @@ fn call(f: &mut Fmu, func: Function) -> u32 {
     let category = [c"logAll".as_ptr()];
     unsafe {
         match func {
-            Function::SetDebugLogging => abi::set_debug_logging::<Lag>(c, 1, 1, category.as_ptr()),
+            Function::SetDebugLogging => abi::set_debug_logging::<M>(c, 1, 1, category.as_ptr()),
             Function::FreeInstance => {
-                abi::free_instance::<Lag>(c);
+                abi::free_instance::<M>(c);
                 f.c = std::ptr::null_mut(); // freed: the harness must not free it again
                 OK
             }
-            Function::SetupExperiment => abi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0),
-            Function::EnterInitializationMode => abi::enter_initialization_mode::<Lag>(c),
-            Function::ExitInitializationMode => abi::exit_initialization_mode::<Lag>(c),
-            Function::Terminate => abi::terminate::<Lag>(c),
-            Function::Reset => abi::reset::<Lag>(c),
-            Function::GetReal => abi::get_real::<Lag>(c, vr_r.as_ptr(), 1, real.as_mut_ptr()),
-            Function::GetInteger => abi::get_integer::<Lag>(c, vr_i.as_ptr(), 1, int.as_mut_ptr()),
-            Function::GetBoolean => abi::get_boolean::<Lag>(c, vr_b.as_ptr(), 1, boolean.as_mut_ptr()),
-            Function::GetString => abi::get_string::<Lag>(c, std::ptr::null(), 0, &mut string),
-            Function::SetReal => abi::set_real::<Lag>(c, vr_r.as_ptr(), 1, [0.5].as_ptr()),
-            Function::SetInteger => abi::set_integer::<Lag>(c, vr_i.as_ptr(), 1, [1].as_ptr()),
-            Function::SetBoolean => abi::set_boolean::<Lag>(c, vr_b.as_ptr(), 1, [1].as_ptr()),
-            Function::SetString => abi::set_string::<Lag>(c, std::ptr::null(), 0, std::ptr::null()),
-            Function::GetFMUstate => abi::get_fmu_state::<Lag>(c, &mut state),
+            Function::SetupExperiment => abi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
+            Function::EnterInitializationMode => abi::enter_initialization_mode::<M>(c),
+            Function::ExitInitializationMode => abi::exit_initialization_mode::<M>(c),
+            Function::Terminate => abi::terminate::<M>(c),
+            Function::Reset => abi::reset::<M>(c),
+            Function::GetReal => abi::get_real::<M>(c, vr_r.as_ptr(), 1, real.as_mut_ptr()),
+            Function::GetInteger => abi::get_integer::<M>(c, vr_i.as_ptr(), 1, int.as_mut_ptr()),
+            Function::GetBoolean => abi::get_boolean::<M>(c, vr_b.as_ptr(), 1, boolean.as_mut_ptr()),
+            Function::GetString => abi::get_string::<M>(c, std::ptr::null(), 0, &mut string),
+            Function::SetReal => abi::set_real::<M>(c, vr_r.as_ptr(), 1, [0.5].as_ptr()),
+            Function::SetInteger => abi::set_integer::<M>(c, vr_i.as_ptr(), 1, [1].as_ptr()),
+            Function::SetBoolean => abi::set_boolean::<M>(c, vr_b.as_ptr(), 1, [1].as_ptr()),
+            Function::SetString => abi::set_string::<M>(c, std::ptr::null(), 0, std::ptr::null()),
+            Function::GetFMUstate => abi::get_fmu_state::<M>(c, &mut state),
             Function::SetFMUstate | Function::SerializedFMUstateSize | Function::SerializeFMUstate => {
                 // A state of this instance, taken where taking one is allowed (not in Fatal).
-                let taken = abi::get_fmu_state::<Lag>(c, &mut state);
+                let taken = abi::get_fmu_state::<M>(c, &mut state);
                 f.log.take();
                 if taken != OK {
                     state = 1usize as fmi2FMUstate; // never dereferenced: refused by the table or the registry
                 }
                 match func {
-                    Function::SetFMUstate => abi::set_fmu_state::<Lag>(c, state),
-                    Function::SerializedFMUstateSize => abi::serialized_fmu_state_size::<Lag>(c, state, &mut size),
+                    Function::SetFMUstate => abi::set_fmu_state::<M>(c, state),
+                    Function::SerializedFMUstateSize => abi::serialized_fmu_state_size::<M>(c, state, &mut size),
                     _ => {
                         let mut needed = 0;
-                        abi::serialized_fmu_state_size::<Lag>(c, state, &mut needed);
+                        abi::serialized_fmu_state_size::<M>(c, state, &mut needed);
                         let mut big = vec![0 as fmi2Byte; needed.max(1)];
                         f.log.take();
-                        abi::serialize_fmu_state::<Lag>(c, state, big.as_mut_ptr(), big.len())
+                        abi::serialize_fmu_state::<M>(c, state, big.as_mut_ptr(), big.len())
                     }
                 }
             }
-            Function::FreeFMUstate => abi::free_fmu_state::<Lag>(c, &mut state),
-            Function::DeSerializeFMUstate => abi::de_serialize_fmu_state::<Lag>(c, buf.as_mut_ptr(), 16, &mut state),
-            Function::GetDirectionalDerivative => abi::get_directional_derivative::<Lag>(
+            Function::FreeFMUstate => abi::free_fmu_state::<M>(c, &mut state),
+            Function::DeSerializeFMUstate => abi::de_serialize_fmu_state::<M>(c, buf.as_mut_ptr(), 16, &mut state),
+            Function::GetDirectionalDerivative => abi::get_directional_derivative::<M>(
                 c,
                 vr_r.as_ptr(),
                 1,
@@ -114,53 +156,81 @@ fn call(f: &mut Fmu, func: Function) -> u32 {
                 real.as_mut_ptr(),
             ),
             Function::SetRealInputDerivatives => {
-                abi::set_real_input_derivatives::<Lag>(c, vr_r.as_ptr(), 1, [1].as_ptr(), [0.0].as_ptr())
+                abi::set_real_input_derivatives::<M>(c, vr_r.as_ptr(), 1, [1].as_ptr(), [0.0].as_ptr())
             }
             Function::GetRealOutputDerivatives => {
-                abi::get_real_output_derivatives::<Lag>(c, vr_r.as_ptr(), 1, [1].as_ptr(), real.as_mut_ptr())
+                abi::get_real_output_derivatives::<M>(c, vr_r.as_ptr(), 1, [1].as_ptr(), real.as_mut_ptr())
             }
-            Function::DoStep => abi::do_step::<Lag>(c, f.instance().time(), 0.01, 0),
-            Function::CancelStep => abi::cancel_step::<Lag>(c),
-            Function::GetStatus => abi::get_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status),
+            Function::DoStep => abi::do_step::<M>(c, f.instance().time(), 0.01, 0),
+            Function::CancelStep => abi::cancel_step::<M>(c),
+            Function::GetStatus => abi::get_status::<M>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status),
             Function::GetRealStatus => {
-                abi::get_real_status::<Lag>(c, fmi2StatusKind_fmi2LastSuccessfulTime, real.as_mut_ptr())
+                abi::get_real_status::<M>(c, fmi2StatusKind_fmi2LastSuccessfulTime, real.as_mut_ptr())
             }
             Function::GetIntegerStatus => {
-                abi::get_integer_status::<Lag>(c, fmi2StatusKind_fmi2DoStepStatus, int.as_mut_ptr())
+                abi::get_integer_status::<M>(c, fmi2StatusKind_fmi2DoStepStatus, int.as_mut_ptr())
             }
             Function::GetBooleanStatus => {
-                abi::get_boolean_status::<Lag>(c, fmi2StatusKind_fmi2Terminated, boolean.as_mut_ptr())
+                abi::get_boolean_status::<M>(c, fmi2StatusKind_fmi2Terminated, boolean.as_mut_ptr())
             }
-            Function::GetStringStatus => {
-                abi::get_string_status::<Lag>(c, fmi2StatusKind_fmi2PendingStatus, &mut string)
+            Function::GetStringStatus => abi::get_string_status::<M>(c, fmi2StatusKind_fmi2PendingStatus, &mut string),
+            Function::EnterEventMode => abi::enter_event_mode::<M>(c),
+            Function::NewDiscreteStates => abi::new_discrete_states::<M>(c, &mut info),
+            Function::EnterContinuousTimeMode => abi::enter_continuous_time_mode::<M>(c),
+            Function::CompletedIntegratorStep => abi::completed_integrator_step::<M>(c, 1, &mut enter, &mut terminate),
+            Function::SetTime => abi::set_time::<M>(c, f.instance().time()),
+            Function::SetContinuousStates => abi::set_continuous_states::<M>(c, vector.as_ptr(), nx),
+            Function::GetEventIndicators => abi::get_event_indicators::<M>(c, vector.as_mut_ptr(), ni),
+            Function::GetContinuousStates => abi::get_continuous_states::<M>(c, vector.as_mut_ptr(), nx),
+            Function::GetDerivatives => abi::get_derivatives::<M>(c, vector.as_mut_ptr(), nx),
+            Function::GetNominalsOfContinuousStates => {
+                abi::get_nominals_of_continuous_states::<M>(c, vector.as_mut_ptr(), nx)
             }
         }
     }
 }
 
-#[test]
-fn every_function_in_every_state_follows_the_table() {
-    let states = fmi2_export::rules::STATES;
+/// Every function in each state `reach` can bring an instance of `interface` to; the number of
+/// calls checked.
+fn check_interface<M: Model>(
+    interface: Interface,
+    states: &[MachineState],
+    reach: fn(MachineState) -> Fmu<M>,
+) -> usize {
     let mut checked = 0;
     for rule in &STATE_TABLE {
-        for (column, &state) in states.iter().enumerate() {
+        for &state in states {
+            let column = fmi2_export::rules::STATES.iter().position(|s| *s == state).unwrap();
             let mut f = reach(state);
             let status = call(&mut f, rule.function);
             let log = f.log.dump();
             let refusal = format!("{}: not allowed in state {state:?}", rule.name);
-            if rule.states[column] {
+            if !rule.function.available_in(interface) {
+                assert_eq!(status, ERROR, "{} on a {interface:?} instance must be refused", rule.name);
+                assert!(log.contains("not a function of the"), "{} in {state:?}: {log}", rule.name);
+            } else if rule.states[column] {
                 assert!(!log.contains("not allowed in state"), "{} in {state:?} is allowed, yet:\n{log}", rule.name);
+                assert!(!log.contains("not a function of the"), "{} in {state:?}: {log}", rule.name);
             } else {
                 assert_eq!(status, ERROR, "{} in {state:?} must be refused", rule.name);
                 assert!(log.contains(&refusal), "{} in {state:?}: no '{refusal}' in\n{log}", rule.name);
-                if !f.c.is_null() {
-                    assert_eq!(f.instance().state(), state, "{} refused in {state:?} changed the state", rule.name);
-                }
+            }
+            if status == ERROR && !f.c.is_null() {
+                assert_eq!(f.instance().state(), state, "{} refused in {state:?} changed the state", rule.name);
             }
             checked += 1;
         }
     }
-    assert_eq!(checked, 31 * 6);
+    checked
+}
+
+#[test]
+fn every_function_in_every_state_follows_the_table() {
+    let cs = [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Fatal];
+    let me = [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Fatal];
+    let checked =
+        check_interface(Interface::CoSimulation, &cs, reach) + check_interface(Interface::ModelExchange, &me, reach_me);
+    assert_eq!(checked, 41 * 12);
 }
 
 /// The table agrees with the standard where it matters most to a master (FMI 2.0 §4.2.4).
@@ -176,4 +246,22 @@ fn table_spot_checks_against_the_standard() {
     );
     assert!(Function::FreeInstance.allowed_in(S::Fatal) && !Function::Reset.allowed_in(S::Fatal));
     assert!(Function::GetStatus.allowed_from_logger() && !Function::DoStep.allowed_from_logger());
+    // Model Exchange (FMI 2.0 §3.2.3).
+    assert!(
+        Function::SetContinuousStates.allowed_in(S::ContinuousTimeMode)
+            && !Function::SetContinuousStates.allowed_in(S::EventMode)
+    );
+    assert!(
+        Function::NewDiscreteStates.allowed_in(S::EventMode)
+            && !Function::NewDiscreteStates.allowed_in(S::ContinuousTimeMode)
+    );
+    assert!(Function::SetInteger.allowed_in(S::EventMode) && !Function::SetInteger.allowed_in(S::ContinuousTimeMode));
+    assert!(
+        Function::GetDirectionalDerivative.allowed_in(S::ContinuousTimeMode)
+            && Function::Terminate.allowed_in(S::EventMode)
+    );
+    assert!(
+        !Function::DoStep.available_in(Interface::ModelExchange)
+            && !Function::SetTime.available_in(Interface::CoSimulation)
+    );
 }

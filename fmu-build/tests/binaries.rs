@@ -1,5 +1,5 @@
 //! The shipped binaries, read with the `object` crate: each archive carries linux64, win64 and
-//! darwin64 libraries; each exports exactly the 34 FMI 2.0 common and co-simulation functions;
+//! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange);
 //! linux64 needs at most GLIBC 2.17 and no libgcc_s; win64 imports only system DLLs; darwin64 is
 //! a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install name and only
 //! libSystem as dependency. The darwin64 dylibs are inspected here but not run (no Mac here).
@@ -19,7 +19,7 @@ use object::{
 };
 
 fn fmi2_functions() -> BTreeSet<String> {
-    common::FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect()
+    common::FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect()
 }
 
 fn utf8(b: &[u8]) -> String {
@@ -266,6 +266,6 @@ fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
             assert_eq!(trie.as_ref(), Some(&want), "{id} {cpu}: export trie");
         }
         assert_eq!(arches, BTreeSet::from(["x86_64", "arm64"]), "{id}: universal slices");
-        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 34 fmi2 functions");
+        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 functions");
     }
 }

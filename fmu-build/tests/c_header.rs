@@ -1,5 +1,5 @@
 //! `include/wingrock_fmi2.h`, the C header of the cdylibs' exported API, and its checks:
-//! regeneration with cbindgen reproduces it, it declares every FMI 2.0 CS function, and it
+//! regeneration with cbindgen reproduces it, it declares every FMI 2.0 function (CS and ME), and it
 //! compiles in one translation unit with the official `fmi2Functions.h`, so a prototype that
 //! drifts from the standard fails.
 //!
@@ -92,8 +92,10 @@ fn cbindgen_config() -> cbindgen::Config {
     let mut config = cbindgen::Config {
         language: cbindgen::Language::C,
         header: Some(
-            "/* The C API of WingRockPlant.so and WingRockController.so: the FMI 2.0 common and\n \
-             * co-simulation functions. The types are those of the official FMI 2.0 headers. */"
+            "/* The C API of WingRockPlant.so and WingRockController.so: the FMI 2.0 common,\n \
+             * co-simulation and Model Exchange functions (the controller, a co-simulation-only\n \
+             * model, refuses Model Exchange at fmi2Instantiate). The types are those of the\n \
+             * official FMI 2.0 headers. */"
                 .into(),
         ),
         autogen_warning: Some(
@@ -163,10 +165,10 @@ fn declared_functions(header: &str) -> Vec<String> {
 }
 
 #[test]
-fn header_declares_every_fmi2_cs_function() {
+fn header_declares_every_fmi2_function() {
     let header = std::fs::read_to_string(header_path()).expect("include/wingrock_fmi2.h is committed");
     let declared = declared_functions(&header);
-    assert_eq!(declared, common::FMI2_CS_FUNCTIONS, "the header's functions");
+    assert_eq!(declared, common::FMI2_FUNCTIONS, "the header's functions");
 }
 
 /// Compiles `tests/c/header_check.c` (the official headers and ours in one translation unit)

@@ -134,6 +134,125 @@ impl Model for Lag {
     }
 }
 
+/// A Model Exchange toy: x' = -k*x + u, one event indicator x - level (the simulation ends when x
+/// reaches level), an Integer and a Boolean parameter with the value references of Lag's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Decay {
+    pub k: f64,
+    pub level: f64,
+    pub u: f64,
+    pub x0: f64,
+    pub x: f64,
+    pub mode: i32,
+    pub enabled: bool,
+    pub events: i32,
+}
+
+impl Default for Decay {
+    fn default() -> Self {
+        Decay { k: 1.0, level: 0.5, u: 0.0, x0: 1.0, x: 1.0, mode: 1, enabled: true, events: 0 }
+    }
+}
+
+pub const DVR_K: u32 = 0;
+pub const DVR_LEVEL: u32 = 1;
+pub const DVR_U: u32 = 2; // = VR_U
+pub const DVR_X: u32 = 3;
+pub const DVR_DER_X: u32 = 4;
+pub const DVR_X0: u32 = 5;
+pub const DVR_EVENTS: u32 = 1; // Integer space
+
+impl Decay {
+    fn reached(&self, time: f64) -> Option<String> {
+        (self.x <= self.level).then(|| format!("x = {} reached level {} at t = {time}", self.x, self.level))
+    }
+}
+
+impl Model for Decay {
+    const MODEL_IDENTIFIER: &'static str = "Decay";
+    const MODEL_NAME: &'static str = "Decay";
+    const GUID: &'static str = "{decay-me-test}";
+    const DESCRIPTION: &'static str = "x' = -k*x + u";
+    const VARIABLES: &'static [Variable<Self>] = &[
+        Variable::real("k", DVR_K, "Rate", |m: &Decay| m.k).set_real(|m, v| m.k = v).parameter(),
+        Variable::real("level", DVR_LEVEL, "Terminate at x = level", |m: &Decay| m.level)
+            .set_real(|m, v| m.level = v)
+            .parameter(),
+        Variable::real("u", DVR_U, "Input", |m: &Decay| m.u).set_real(|m, v| m.u = v).input(),
+        Variable::real("x", DVR_X, "State", |m: &Decay| m.x).output().depends_on(&[DVR_X]),
+        Variable::real("der(x)", DVR_DER_X, "x'", |m: &Decay| -m.k * m.x + m.u)
+            .derivative_of(DVR_X)
+            .depends_on(&[DVR_X, DVR_U]),
+        Variable::real("x0", DVR_X0, "Initial x", |m: &Decay| m.x0).set_real(|m, v| m.x0 = v).parameter(),
+        Variable::integer("mode", VR_METHOD, "A fixed Integer", |m: &Decay| m.mode)
+            .set_integer(|m, v| m.mode = v)
+            .parameter(),
+        Variable::boolean("enabled", VR_ENABLED, "A fixed Boolean", |m: &Decay| m.enabled)
+            .set_boolean(|m, v| m.enabled = v)
+            .parameter(),
+        Variable::integer("events", DVR_EVENTS, "Event updates so far", |m: &Decay| m.events).output(),
+    ];
+    const UNITS: &'static [Unit] = &[];
+    const ENUMERATIONS: &'static [EnumerationType] = &[];
+    const DEFAULT_EXPERIMENT: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: None };
+    const MODEL_EXCHANGE: bool = true;
+    const NUMBER_OF_EVENT_INDICATORS: usize = 1;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+        self.x = self.x0;
+        Ok(())
+    }
+    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+        Ok(())
+    }
+    fn do_step(&mut self, _time: f64, h: f64) -> Result<(), String> {
+        let steady = self.u / self.k;
+        self.x = steady + (self.x - steady) * (-self.k * h).exp();
+        Ok(())
+    }
+    fn get_continuous_states(&self, x: &mut [f64]) {
+        x[0] = self.x;
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        if x[0].abs() > 1e6 {
+            return Err(format!("x = {} is beyond 1e6", x[0]));
+        }
+        self.x = x[0];
+        Ok(())
+    }
+    fn get_derivatives(&mut self, _time: f64, dx: &mut [f64]) -> Result<(), String> {
+        if self.u == PANIC_INPUT {
+            panic!("test panic inside get_derivatives");
+        }
+        dx[0] = -self.k * self.x + self.u;
+        Ok(())
+    }
+    fn get_nominals(&self, n: &mut [f64]) {
+        n[0] = 2.0;
+    }
+    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
+        z[0] = self.x - self.level;
+        Ok(())
+    }
+    fn event_update(&mut self, time: f64) -> Result<Option<String>, String> {
+        self.events += 1;
+        Ok(self.reached(time))
+    }
+    fn completed_integrator_step(&mut self, time: f64) -> Result<Option<String>, String> {
+        Ok(self.reached(time))
+    }
+    fn partial_derivative(&mut self, _time: f64, unknown: u32, known: u32) -> Result<f64, String> {
+        Ok(match (unknown, known) {
+            (DVR_DER_X, DVR_X) => -self.k,
+            (DVR_DER_X, DVR_U) => 1.0,
+            (DVR_X, DVR_X) => 1.0,
+            _ => 0.0,
+        })
+    }
+}
+
 /// Messages received by the test logger: (status, category, message).
 #[derive(Default)]
 pub struct Log(pub Mutex<Vec<(u32, String, String)>>);
@@ -197,39 +316,44 @@ pub const ERROR: u32 = fmi2Status_fmi2Error;
 pub const FATAL: u32 = fmi2Status_fmi2Fatal;
 
 /// An instance with a capturing logger; frees itself on drop.
-pub struct Fmu {
+pub struct Fmu<M: Model = Lag> {
     pub c: fmi2Component,
     pub log: Box<Log>,
+    _model: std::marker::PhantomData<fn() -> M>,
 }
 
 // The component is only used by one thread at a time.
-unsafe impl Send for Fmu {}
+unsafe impl<M: Model> Send for Fmu<M> {}
 
-impl Fmu {
+impl Fmu<Lag> {
     pub fn new(logging_on: bool) -> Fmu {
-        let log = Box::new(Log::default());
-        let cb = callbacks(&log);
-        let name = CString::new("inst").unwrap();
-        let guid = CString::new(Lag::GUID).unwrap();
-        let res = CString::new("file:///tmp/lag%20resources").unwrap();
-        let c = unsafe {
-            abi::instantiate::<Lag>(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                res.as_ptr(),
-                &cb,
-                0,
-                logging_on as i32,
-            )
-        };
-        assert!(!c.is_null(), "{}", log.dump());
-        Fmu { c, log }
+        Fmu::instantiate(fmi2Type_fmi2CoSimulation, logging_on)
     }
 
     /// Instantiated → StepComplete at t = 0 with stop time 10.
     pub fn initialized() -> Fmu {
-        let f = Fmu::new(false);
+        Fmu::initialized_as(fmi2Type_fmi2CoSimulation)
+    }
+}
+
+impl<M: Model> Fmu<M> {
+    /// A new instance of `M` for `fmu_type`; panics if fmi2Instantiate fails.
+    pub fn instantiate(fmu_type: fmi2Type, logging_on: bool) -> Fmu<M> {
+        let log = Box::new(Log::default());
+        let cb = callbacks(&log);
+        let name = CString::new("inst").unwrap();
+        let guid = CString::new(M::GUID).unwrap();
+        let res = CString::new("file:///tmp/lag%20resources").unwrap();
+        let c = unsafe {
+            abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, logging_on as i32)
+        };
+        assert!(!c.is_null(), "{}", log.dump());
+        Fmu { c, log, _model: std::marker::PhantomData }
+    }
+
+    /// Instantiated → StepComplete (ME: EventMode) at t = 0 with stop time 10.
+    pub fn initialized_as(fmu_type: fmi2Type) -> Fmu<M> {
+        let f = Fmu::instantiate(fmu_type, false);
         assert_eq!(f.setup(0.0, Some(10.0)), OK);
         assert_eq!(f.enter(), OK);
         assert_eq!(f.exit(), OK, "{}", f.log.dump());
@@ -237,20 +361,20 @@ impl Fmu {
     }
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
-        unsafe { abi::setup_experiment::<Lag>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
+        unsafe { abi::setup_experiment::<M>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
     }
     pub fn enter(&self) -> u32 {
-        unsafe { abi::enter_initialization_mode::<Lag>(self.c) }
+        unsafe { abi::enter_initialization_mode::<M>(self.c) }
     }
     pub fn exit(&self) -> u32 {
-        unsafe { abi::exit_initialization_mode::<Lag>(self.c) }
+        unsafe { abi::exit_initialization_mode::<M>(self.c) }
     }
     pub fn step(&self, t: f64, h: f64) -> u32 {
-        unsafe { abi::do_step::<Lag>(self.c, t, h, 1) }
+        unsafe { abi::do_step::<M>(self.c, t, h, 1) }
     }
     pub fn get_real(&self, vr: u32) -> (u32, f64) {
         let mut v = f64::NAN;
-        let s = unsafe { abi::get_real::<Lag>(self.c, &vr, 1, &mut v) };
+        let s = unsafe { abi::get_real::<M>(self.c, &vr, 1, &mut v) };
         (s, v)
     }
     pub fn real(&self, vr: u32) -> f64 {
@@ -259,54 +383,114 @@ impl Fmu {
         v
     }
     pub fn set_real(&self, vr: u32, v: f64) -> u32 {
-        unsafe { abi::set_real::<Lag>(self.c, &vr, 1, &v) }
+        unsafe { abi::set_real::<M>(self.c, &vr, 1, &v) }
     }
     pub fn set_reals(&self, vrs: &[u32], vs: &[f64]) -> u32 {
-        unsafe { abi::set_real::<Lag>(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr()) }
+        unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr()) }
     }
     pub fn get_int(&self, vr: u32) -> (u32, i32) {
         let mut v = -7;
-        let s = unsafe { abi::get_integer::<Lag>(self.c, &vr, 1, &mut v) };
+        let s = unsafe { abi::get_integer::<M>(self.c, &vr, 1, &mut v) };
         (s, v)
     }
     pub fn set_int(&self, vr: u32, v: i32) -> u32 {
-        unsafe { abi::set_integer::<Lag>(self.c, &vr, 1, &v) }
+        unsafe { abi::set_integer::<M>(self.c, &vr, 1, &v) }
     }
     pub fn get_bool(&self, vr: u32) -> (u32, i32) {
         let mut v = -7;
-        let s = unsafe { abi::get_boolean::<Lag>(self.c, &vr, 1, &mut v) };
+        let s = unsafe { abi::get_boolean::<M>(self.c, &vr, 1, &mut v) };
         (s, v)
     }
     pub fn set_bool(&self, vr: u32, v: i32) -> u32 {
-        unsafe { abi::set_boolean::<Lag>(self.c, &vr, 1, &v) }
+        unsafe { abi::set_boolean::<M>(self.c, &vr, 1, &v) }
     }
     pub fn get_state(&self, state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::get_fmu_state::<Lag>(self.c, state) }
+        unsafe { abi::get_fmu_state::<M>(self.c, state) }
     }
     pub fn set_state(&self, state: fmi2FMUstate) -> u32 {
-        unsafe { abi::set_fmu_state::<Lag>(self.c, state) }
+        unsafe { abi::set_fmu_state::<M>(self.c, state) }
     }
     pub fn free_state(&self, state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::free_fmu_state::<Lag>(self.c, state) }
+        unsafe { abi::free_fmu_state::<M>(self.c, state) }
     }
     pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(unsafe { abi::serialized_fmu_state_size::<Lag>(self.c, state, &mut n) }, OK);
+        assert_eq!(unsafe { abi::serialized_fmu_state_size::<M>(self.c, state, &mut n) }, OK);
         let mut buf = vec![0u8; n];
-        let s = unsafe { abi::serialize_fmu_state::<Lag>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
+        let s = unsafe { abi::serialize_fmu_state::<M>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
         assert_eq!(s, OK, "{}", self.log.dump());
         buf
     }
     pub fn deserialize(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::de_serialize_fmu_state::<Lag>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
+        unsafe { abi::de_serialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
     }
-    pub fn instance(&self) -> &fmi2_export::Instance<Lag> {
-        unsafe { &*(self.c as *const fmi2_export::Instance<Lag>) }
+    pub fn set_time(&self, t: f64) -> u32 {
+        unsafe { abi::set_time::<M>(self.c, t) }
+    }
+    pub fn set_states(&self, x: &[f64]) -> u32 {
+        unsafe { abi::set_continuous_states::<M>(self.c, x.as_ptr(), x.len()) }
+    }
+    pub fn states(&self, nx: usize) -> (u32, Vec<f64>) {
+        let mut x = vec![f64::NAN; nx];
+        let s = unsafe { abi::get_continuous_states::<M>(self.c, x.as_mut_ptr(), nx) };
+        (s, x)
+    }
+    pub fn derivatives(&self, nx: usize) -> (u32, Vec<f64>) {
+        let mut x = vec![f64::NAN; nx];
+        let s = unsafe { abi::get_derivatives::<M>(self.c, x.as_mut_ptr(), nx) };
+        (s, x)
+    }
+    pub fn indicators(&self, ni: usize) -> (u32, Vec<f64>) {
+        let mut z = vec![f64::NAN; ni];
+        let s = unsafe { abi::get_event_indicators::<M>(self.c, z.as_mut_ptr(), ni) };
+        (s, z)
+    }
+    pub fn nominals(&self, nx: usize) -> (u32, Vec<f64>) {
+        let mut x = vec![f64::NAN; nx];
+        let s = unsafe { abi::get_nominals_of_continuous_states::<M>(self.c, x.as_mut_ptr(), nx) };
+        (s, x)
+    }
+    pub fn enter_event_mode(&self) -> u32 {
+        unsafe { abi::enter_event_mode::<M>(self.c) }
+    }
+    pub fn enter_continuous_time_mode(&self) -> u32 {
+        unsafe { abi::enter_continuous_time_mode::<M>(self.c) }
+    }
+    /// fmi2NewDiscreteStates: (status, event info).
+    pub fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
+        let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 7, terminateSimulation: 7, ..Default::default() };
+        let s = unsafe { abi::new_discrete_states::<M>(self.c, &mut info) };
+        (s, info)
+    }
+    /// fmi2CompletedIntegratorStep: (status, enterEventMode, terminateSimulation).
+    pub fn completed_integrator_step(&self) -> (u32, i32, i32) {
+        let (mut enter, mut terminate) = (7, 7);
+        let s = unsafe { abi::completed_integrator_step::<M>(self.c, 1, &mut enter, &mut terminate) };
+        (s, enter, terminate)
+    }
+    /// fmi2GetDirectionalDerivative.
+    pub fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> (u32, Vec<f64>) {
+        let mut out = vec![f64::NAN; unknowns.len()];
+        let s = unsafe {
+            abi::get_directional_derivative::<M>(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        (s, out)
+    }
+    pub fn instance(&self) -> &fmi2_export::Instance<M> {
+        unsafe { &*(self.c as *const fmi2_export::Instance<M>) }
     }
 }
 
-impl Drop for Fmu {
+impl<M: Model> Drop for Fmu<M> {
     fn drop(&mut self) {
-        unsafe { abi::free_instance::<Lag>(self.c) }
+        unsafe { abi::free_instance::<M>(self.c) }
     }
 }

@@ -1,5 +1,5 @@
 //! Helpers shared by the fmu-build integration tests: where the packaged FMUs are, unpacking them,
-//! the official FMI 2.0 headers shipped in `fmi-sys`, and the list of FMI 2.0 CS functions.
+//! the official FMI 2.0 headers shipped in `fmi-sys`, and the list of all FMI 2.0 functions.
 #![allow(dead_code)]
 
 pub mod wine;
@@ -13,8 +13,9 @@ use std::{
 /// The model identifiers of the two FMUs.
 pub const MODELS: [&str; 2] = ["WingRockPlant", "WingRockController"];
 
-/// Every function of the FMI 2.0 common and co-simulation sets (FMI 2.0.x, §2.1 and §4.2).
-pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
+/// Every FMI 2.0 function: the common and co-simulation sets (FMI 2.0.x, §2.1 and §4.2), then
+/// the Model Exchange set (§3.2), in the order `export_fmi2!` emits them.
+pub const FMI2_FUNCTIONS: [&str; 44] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
     "fmi2SetDebugLogging",
@@ -49,6 +50,16 @@ pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
 ];
 
 pub fn workspace_root() -> PathBuf {

@@ -3,6 +3,7 @@
 use fmi2_export::{Model, Variable};
 use serde::{Deserialize, Serialize};
 use wingrock::params::{Declarations, Declared, Host};
+use wingrock::plant::{admissible, admissible_indicators, RollCoefficients, RUNAWAY_LIMIT};
 use wingrock::{Input, Plant, PlantParams};
 
 use crate::{table, table_len};
@@ -16,6 +17,8 @@ pub struct PlantFmu {
     d_ext: Input,
     plant: Option<Plant>,
     f: f64,
+    /// The time of the outputs (the last update_outputs), for der(p)'s disturbance term.
+    time: f64,
 }
 
 impl PlantFmu {
@@ -25,18 +28,48 @@ impl PlantFmu {
     fn p(&self) -> f64 {
         self.plant.as_ref().map_or(self.params.p0, |p| p.p)
     }
+
+    /// The roll coefficients: the plant's, or before initialization those of the parameters.
+    fn coefficients(&self) -> Result<RollCoefficients, String> {
+        match &self.plant {
+            Some(plant) => Ok(plant.coefficients),
+            None => self.params.aero.coefficients().map_err(|e| e.to_string()),
+        }
+    }
+
+    /// Ad·cos(ωd·t), with the plant's or (before initialization) the parameters' disturbance.
+    fn disturbance(&self, t: f64) -> f64 {
+        match &self.plant {
+            Some(plant) => plant.disturbance(t),
+            None => self.params.ad * (self.params.omega_d * t).cos(),
+        }
+    }
+
+    /// der(p) = f(phi, p) + u + Ad·cos(ωd·t) + d_ext at the outputs' time (f as last computed).
+    fn der_p(&self) -> f64 {
+        self.f + self.u.value + self.disturbance(self.time) + self.d_ext.value
+    }
 }
 
 type V = Variable<PlantFmu>;
 
+const VR_PHI: u32 = 0;
+const VR_P: u32 = 1;
+const VR_F: u32 = 2;
+const VR_DER_PHI: u32 = 3;
+const VR_DER_P: u32 = 4;
 const VR_U: u32 = 10;
 const VR_D_EXT: u32 = 11;
 
-/// Outputs (value references 0–2) and inputs (10–11).
+/// Outputs (value references 0–2), the state derivatives (3–4, appended for Model Exchange) and
+/// inputs (10–11).
 const SIGNALS: &[V] = &[
-    V::real("phi", 0, "Roll angle", |m| m.phi()).output().unit("rad"),
-    V::real("p", 1, "Roll rate", |m| m.p()).output().unit("rad/s"),
-    V::real("f", 2, "True roll moment f(phi, p) without control and disturbance", |m| m.f).output().unit("rad/s2"),
+    V::real("phi", VR_PHI, "Roll angle", |m| m.phi()).output().unit("rad").depends_on(&[VR_PHI]),
+    V::real("p", VR_P, "Roll rate", |m| m.p()).output().unit("rad/s").depends_on(&[VR_P]),
+    V::real("f", VR_F, "True roll moment f(phi, p) without control and disturbance", |m| m.f)
+        .output()
+        .unit("rad/s2")
+        .depends_on(&[VR_PHI, VR_P]),
     V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
         .input()
@@ -45,6 +78,14 @@ const SIGNALS: &[V] = &[
         .set_real(|m, v| m.d_ext.value = v)
         .input()
         .unit("rad/s2"),
+    V::real("der(phi)", VR_DER_PHI, "Roll rate as the derivative of phi (Model Exchange state derivative)", |m| m.p())
+        .derivative_of(VR_PHI)
+        .unit("rad/s")
+        .depends_on(&[VR_P]),
+    V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.der_p())
+        .derivative_of(VR_P)
+        .unit("rad/s2")
+        .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT]),
 ];
 
 /// Parameters: value reference 20 + position in `PlantParams`' declarations (append-only).
@@ -65,7 +106,7 @@ impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-763c780dc517}";
+    const GUID: &'static str = "{6f1c2a4e-9b3d-4e57-8a21-9a315de18e6d}";
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
     const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
@@ -99,7 +140,8 @@ impl Model for PlantFmu {
         Ok(())
     }
 
-    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, time: f64) -> Result<(), String> {
+        self.time = time;
         let (phi, p) = (self.phi(), self.p());
         self.f = match &self.plant {
             Some(plant) => plant.f(),
@@ -130,5 +172,85 @@ impl Model for PlantFmu {
             VR_D_EXT => self.d_ext.rate = rate,
             _ => {}
         }
+    }
+
+    const MODEL_EXCHANGE: bool = true;
+    /// RUNAWAY_LIMIT − |phi| and RUNAWAY_LIMIT − |p|: the admissible region.
+    const NUMBER_OF_EVENT_INDICATORS: usize = 2;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn get_continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[self.phi(), self.p()]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let plant = self.plant.as_mut().ok_or("plant not initialized")?;
+        [plant.phi, plant.p] = [x[0], x[1]];
+        Ok(())
+    }
+
+    fn get_derivatives(&mut self, time: f64, dx: &mut [f64]) -> Result<(), String> {
+        let plant = self.plant.as_ref().ok_or("plant not initialized")?;
+        let d = plant.derivatives(time, plant.phi, plant.p, self.u.value, self.d_ext.value);
+        dx.copy_from_slice(d.as_slice());
+        Ok(())
+    }
+
+    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
+        z.copy_from_slice(&admissible_indicators(self.phi(), self.p()));
+        Ok(())
+    }
+
+    /// Events come only from the admissible region's indicators (and the event mode after
+    /// initialization): at or within 0.1 % of the runaway limit the simulation ends, since the
+    /// state escapes in finite time beyond it (a located crossing lies on the boundary).
+    fn event_update(&mut self, time: f64) -> Result<Option<String>, String> {
+        Ok(self.runaway(time, 0.999 * RUNAWAY_LIMIT))
+    }
+
+    /// A master that does not watch the event indicators is stopped after the step that left
+    /// the admissible region.
+    fn completed_integrator_step(&mut self, time: f64) -> Result<Option<String>, String> {
+        Ok(if admissible(self.phi(), self.p()) { None } else { self.runaway(time, RUNAWAY_LIMIT) })
+    }
+
+    fn partial_derivative(&mut self, _time: f64, unknown: u32, known: u32) -> Result<f64, String> {
+        let k = self.coefficients()?;
+        let j = k.jacobian(self.phi(), self.p());
+        let column = match known {
+            VR_PHI => 0,
+            VR_P => 1,
+            VR_U => 2,
+            VR_D_EXT => 3,
+            _ => return Err(format!("vr {known} is not a known of the plant")),
+        };
+        Ok(match unknown {
+            VR_DER_PHI => j[(0, column)],
+            VR_DER_P => j[(1, column)],
+            VR_F => {
+                if column < 2 {
+                    j[(1, column)]
+                } else {
+                    0.0
+                }
+            }
+            VR_PHI => (column == 0) as u8 as f64,
+            VR_P => (column == 1) as u8 as f64,
+            _ => return Err(format!("vr {unknown} is not an unknown of the plant")),
+        })
+    }
+}
+
+impl PlantFmu {
+    /// The reason to end the simulation when |phi| or |p| reached `limit` (or is not finite).
+    fn runaway(&self, time: f64, limit: f64) -> Option<String> {
+        let (phi, p) = (self.phi(), self.p());
+        let inside = phi.abs() < limit && p.abs() < limit;
+        (!inside).then(|| {
+            format!(
+                "the plant state left the admissible region |phi|, |p| < {RUNAWAY_LIMIT:e} at t = {time} s: phi = \
+                 {phi} rad, p = {p} rad/s (the cubic terms escape in finite time); simulation ended"
+            )
+        })
     }
 }

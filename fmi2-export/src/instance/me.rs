@@ -1,0 +1,226 @@
+//! The Model Exchange side of [`Instance`] (FMI 2.0 §3): time and continuous states set by the
+//! master's integrator, derivatives, event indicators, event mode, and the directional
+//! derivative of both interfaces. Each operation assumes its call-state rule holds
+//! ([`crate::rules`]); the lengths and values of its arrays are checked here.
+
+use super::{refuse, time_tol, Instance, MachineState as S, Outcome, Refusal};
+use crate::model::{continuous_states, is_state, number_of_states, Model};
+use crate::rules::Interface;
+use crate::variables::{BaseType, Causality, Variable};
+use crate::Status;
+
+/// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): no discrete states or time events here,
+/// only the model's request to end the simulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub terminate_simulation: bool,
+}
+
+impl<M: Model> Instance<M> {
+    /// The interface the instance was instantiated for.
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+
+    /// A snapshot taken in `state` may be restored into this instance: the states of one
+    /// interface (StepComplete and StepFailed, EventMode and ContinuousTimeMode) not into the other.
+    pub(crate) fn check_interface_of(&self, state: S) -> Result<(), String> {
+        let ok = match state {
+            S::StepComplete | S::StepFailed => self.interface == Interface::CoSimulation,
+            S::EventMode | S::ContinuousTimeMode => self.interface == Interface::ModelExchange,
+            _ => true,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("the state was taken in {state:?}, which a {:?} instance never reaches", self.interface))
+        }
+    }
+
+    fn check_len(what: &str, n: usize, expected: usize) -> Outcome {
+        if n == expected {
+            Ok(())
+        } else {
+            refuse(format!("{what} = {n}, but the model has {expected}"))
+        }
+    }
+
+    /// The name of the k-th continuous state (for messages).
+    fn state_name(k: usize) -> &'static str {
+        continuous_states::<M>().nth(k).map_or("?", |(_, s)| M::VARIABLES[s].name)
+    }
+
+    /// `fmi2SetTime`: finite, not before the start time, not past the stop time.
+    pub fn set_time(&mut self, time: f64) -> Outcome {
+        if !time.is_finite() {
+            return refuse(format!("time {time} is not finite"));
+        }
+        if time < self.start_time - time_tol(self.start_time) {
+            return refuse(format!("time {time} is before the start time {}", self.start_time));
+        }
+        if let Some(stop) = self.stop_time {
+            if time > stop + time_tol(stop) {
+                return refuse(format!("time {time} is past the stop time {stop}"));
+            }
+        }
+        self.time = time;
+        self.stale = true;
+        Ok(())
+    }
+
+    /// `fmi2SetContinuousStates`: `x` in the order of the state derivatives, every value finite;
+    /// a refused vector leaves the state as it was.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
+        Self::check_len("nx", x.len(), number_of_states::<M>())?;
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return refuse(format!(
+                "state x[{k}] ('{}') = {} is not finite at t = {}; states unchanged",
+                Self::state_name(k),
+                x[k],
+                self.time
+            ));
+        }
+        self.model
+            .set_continuous_states(x)
+            .map_err(|m| Refusal::error(format!("states refused at t = {}: {m}", self.time)))?;
+        self.stale = true;
+        Ok(())
+    }
+
+    /// `fmi2GetContinuousStates`.
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Outcome {
+        Self::check_len("nx", x.len(), number_of_states::<M>())?;
+        self.model.get_continuous_states(x);
+        Ok(())
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`.
+    pub fn get_nominals(&mut self, x: &mut [f64]) -> Outcome {
+        Self::check_len("nx", x.len(), number_of_states::<M>())?;
+        self.model.get_nominals(x);
+        Ok(())
+    }
+
+    /// `fmi2GetDerivatives` at the instance time; a non-finite derivative refuses the call.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
+        Self::check_len("nx", dx.len(), number_of_states::<M>())?;
+        let t = self.time;
+        self.model.get_derivatives(t, dx).map_err(|m| Refusal::error(format!("derivatives at t = {t}: {m}")))?;
+        if let Some(k) = dx.iter().position(|v| !v.is_finite()) {
+            return refuse(format!("the derivative of '{}' at t = {t} is {}, not finite", Self::state_name(k), dx[k]));
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetEventIndicators` at the instance time.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Outcome {
+        Self::check_len("ni", z.len(), M::NUMBER_OF_EVENT_INDICATORS)?;
+        let t = self.time;
+        self.model.get_event_indicators(t, z).map_err(|m| Refusal::error(format!("event indicators at t = {t}: {m}")))
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event_mode(&mut self) -> Outcome {
+        self.state = S::EventMode;
+        self.event(format_args!("entered event mode at t={}", self.time));
+        Ok(())
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> Outcome {
+        self.state = S::ContinuousTimeMode;
+        self.event(format_args!("entered continuous-time mode at t={}", self.time));
+        Ok(())
+    }
+
+    /// The answer of the model at an event or after an integrator step: `Ok(true)` asks the master
+    /// to end the simulation. The reason comes back as an fmi2Warning (so the call's status says
+    /// that the simulation cannot go on) after `write` has stored the flags.
+    fn verdict(&mut self, asked: Result<Option<String>, String>, write: impl FnOnce(bool)) -> Outcome {
+        match asked {
+            Ok(None) => {
+                write(false);
+                self.stale = true;
+                Ok(())
+            }
+            Ok(Some(reason)) => {
+                write(true);
+                self.stale = true;
+                Err(Refusal { status: Status::Warning, message: format!("terminateSimulation: {reason}") })
+            }
+            Err(m) => refuse(format!("at t = {}: {m}", self.time)),
+        }
+    }
+
+    /// `fmi2NewDiscreteStates`: the model's event update; no further event iteration, no time
+    /// events, states and nominals unchanged.
+    pub fn new_discrete_states(&mut self, out: &mut EventInfo) -> Outcome {
+        let asked = self.model.event_update(self.time);
+        self.verdict(asked, |terminate| *out = EventInfo { terminate_simulation: terminate })
+    }
+
+    /// `fmi2CompletedIntegratorStep`: `(enterEventMode, terminateSimulation)`; the model never asks
+    /// for step events.
+    pub fn completed_integrator_step(&mut self, out: &mut (bool, bool)) -> Outcome {
+        let asked = self.model.completed_integrator_step(self.time);
+        self.verdict(asked, |terminate| *out = (false, terminate))
+    }
+
+    fn real_variable(&self, vr: u32, role: &str) -> Outcome<&'static Variable<M>> {
+        self.lookup(BaseType::Real, vr).map_err(|r| Refusal::error(format!("{role}: {}", r.message)))
+    }
+
+    /// `fmi2GetDirectionalDerivative` (both interfaces): `dv_unknown = J · dv_known` with
+    /// J = ∂unknowns/∂knowns at the current point; unknowns must be Real outputs or state
+    /// derivatives, knowns Real inputs or continuous states, the seed finite.
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Outcome {
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return Self::unsupported("providesDirectionalDerivative=false");
+        }
+        for &vr in unknowns {
+            let v = self.real_variable(vr, "vUnknown_ref")?;
+            if !(v.causality == Causality::Output || v.is_derivative()) {
+                return refuse(format!(
+                    "vUnknown_ref: '{}' (vr {vr}, causality {}) is neither an output nor a state derivative",
+                    v.name,
+                    v.causality.as_str()
+                ));
+            }
+        }
+        for (&vr, &seed) in knowns.iter().zip(dv_known) {
+            let v = self.real_variable(vr, "vKnown_ref")?;
+            if !(v.causality == Causality::Input || is_state::<M>(vr)) {
+                return refuse(format!(
+                    "vKnown_ref: '{}' (vr {vr}, causality {}) is neither an input nor a continuous state",
+                    v.name,
+                    v.causality.as_str()
+                ));
+            }
+            if !seed.is_finite() {
+                return refuse(format!("dvKnown for '{}' (vr {vr}) is {seed}, not finite", v.name));
+            }
+        }
+        let t = self.time;
+        for (&u, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
+            let mut sum = 0.0;
+            for (&k, &seed) in knowns.iter().zip(dv_known) {
+                let d = self
+                    .model
+                    .partial_derivative(t, u, k)
+                    .map_err(|m| Refusal::error(format!("d(vr {u})/d(vr {k}) at t = {t} cannot be computed: {m}")))?;
+                sum += d * seed;
+            }
+            if !sum.is_finite() {
+                return refuse(format!("the directional derivative of vr {u} at t = {t} is {sum}, not finite"));
+            }
+            *out = sum;
+        }
+        Ok(())
+    }
+}
