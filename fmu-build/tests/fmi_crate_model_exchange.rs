@@ -1,0 +1,183 @@
+//! The packaged plant as Model Exchange under a Rust importer we did not write, the `fmi` crate
+//! (0.8, FMI 2): its ME instance of `WingRockPlant.fmu` integrated by a master-side RK4 agrees
+//! with the core's Dormand–Prince plant, the runaway crossing found through the event indicators
+//! ends the simulation with terminateSimulation, and the directional derivative is the exact
+//! Jacobian (against finite differences of the FMU's own derivatives).
+
+mod common;
+
+use fmi::{
+    fmi2::{
+        import::Fmi2Import,
+        instance::{Common, InstanceME, ModelExchange},
+    },
+    traits::{FmiImport, FmiInstance},
+    EventFlags,
+};
+use wingrock::plant::RUNAWAY_LIMIT;
+use wingrock::{Aero, Input, Plant, PlantParams};
+
+struct Me {
+    import: Fmi2Import,
+    inst: InstanceME,
+}
+
+impl Me {
+    /// An ME instance with `start` set, initialized, after the first event update, in
+    /// continuous-time mode.
+    fn load(start: &[(&str, f64)]) -> Self {
+        let path = common::fmu_path("WingRockPlant");
+        let import: Fmi2Import = fmi::import::from_path(&path).unwrap_or_else(|e| panic!("cannot import: {e}"));
+        let md = import.model_description();
+        assert!(md.model_exchange.is_some() && md.co_simulation.is_some(), "both interfaces are declared");
+        assert_eq!((md.num_states(), md.num_event_indicators()), (2, 2));
+        let mut inst = import.instantiate_me("plant", false, false).unwrap_or_else(|e| panic!("ME instantiate: {e}"));
+        let vrs: Vec<u32> = start.iter().map(|(n, _)| vr(&import, n)).collect();
+        let values: Vec<f64> = start.iter().map(|(_, v)| *v).collect();
+        inst.set_real(&vrs, &values).unwrap_or_else(|e| panic!("setting {start:?}: {e}"));
+        FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).expect("enter init");
+        FmiInstance::exit_initialization_mode(&mut inst).expect("exit init");
+        let mut flags = EventFlags::default();
+        ModelExchange::new_discrete_states(&mut inst, &mut flags).expect("first event update");
+        assert!(!flags.terminate_simulation && !flags.discrete_states_need_update);
+        ModelExchange::enter_continuous_time_mode(&mut inst).expect("continuous-time mode");
+        Me { import, inst }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        vr(&self.import, name)
+    }
+
+    fn derivatives(&mut self, t: f64, x: [f64; 2]) -> [f64; 2] {
+        ModelExchange::set_time(&mut self.inst, t).expect("set time");
+        ModelExchange::set_continuous_states(&mut self.inst, &x).expect("set states");
+        let mut dx = [0.0; 2];
+        ModelExchange::get_derivatives(&mut self.inst, &mut dx).expect("derivatives");
+        dx
+    }
+
+    fn rk4(&mut self, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
+        let k1 = self.derivatives(t, x);
+        let k2 = self.derivatives(t + h / 2.0, [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]]);
+        let k3 = self.derivatives(t + h / 2.0, [x[0] + h / 2.0 * k2[0], x[1] + h / 2.0 * k2[1]]);
+        let k4 = self.derivatives(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
+        [0, 1].map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    }
+
+    /// Accept the state (t, x): set it, complete the step; terminateSimulation.
+    fn accept(&mut self, t: f64, x: [f64; 2]) -> bool {
+        ModelExchange::set_time(&mut self.inst, t).expect("set time");
+        ModelExchange::set_continuous_states(&mut self.inst, &x).expect("set states");
+        let (mut enter, mut terminate) = (false, false);
+        ModelExchange::completed_integrator_step(&mut self.inst, true, &mut enter, &mut terminate)
+            .expect("completed integrator step");
+        assert!(!enter);
+        terminate
+    }
+
+    fn indicators(&mut self) -> [f64; 2] {
+        let mut z = [0.0; 2];
+        assert!(ModelExchange::get_event_indicators(&mut self.inst, &mut z).expect("event indicators"));
+        z
+    }
+}
+
+fn vr(import: &Fmi2Import, name: &str) -> u32 {
+    import.model_description().model_variable_by_name(name).unwrap_or_else(|e| panic!("{name}: {e}")).value_reference
+}
+
+#[test]
+fn rk4_through_model_exchange_matches_the_core_plant() {
+    let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("u", 0.1), ("d_ext", -0.2)];
+    let mut me = Me::load(&start);
+    let mut core = Plant::new(&PlantParams {
+        aero: Aero { alpha: 25.0, ..Aero::default() },
+        phi0: 0.2,
+        p0: 0.05,
+        ..PlantParams::default()
+    })
+    .unwrap();
+    let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
+    let mut worst: f64 = 0.0;
+    for k in 1..=5000 {
+        x = me.rk4(t, x, h);
+        core.step(t, h, Input::held(0.1), Input::held(-0.2)).unwrap();
+        t = k as f64 * h;
+        assert!(!me.accept(t, x));
+        worst = worst.max((x[0] - core.phi).abs()).max((x[1] - core.p).abs());
+    }
+    assert!(worst < 1e-8, "ME + RK4 departs from the core by {worst:e}");
+    let mut out = [0.0; 2];
+    me.inst.get_real(&[me.vr("phi"), me.vr("p")], &mut out).unwrap();
+    assert_eq!(out, x);
+    FmiInstance::terminate(&mut me.inst).unwrap();
+}
+
+#[test]
+fn the_runaway_crossing_ends_the_simulation() {
+    // The paper's large start, open loop: finite-time escape.
+    let mut me = Me::load(&[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
+    let (mut t, mut x, mut h) = (0.0, [1.8, 1.0], 1e-3);
+    let mut z = me.indicators();
+    assert!(z.iter().all(|z| *z > 0.0));
+    loop {
+        let y = me.rk4(t, x, h);
+        let finite = y.iter().all(|v| v.is_finite());
+        // The master's zero-crossing search: halve the step across a sign change.
+        if finite {
+            ModelExchange::set_continuous_states(&mut me.inst, &y).unwrap();
+            let zy = me.indicators();
+            if zy.iter().all(|v| *v > 0.0) {
+                t += h;
+                x = y;
+                z = zy;
+                assert!(!me.accept(t, x), "terminated inside the admissible region at t = {t}");
+                if h < 1e-14 {
+                    break;
+                }
+                continue;
+            }
+        }
+        h /= 2.0;
+        assert!(t < 10.0, "no escape");
+    }
+    assert!(z.iter().any(|z| *z < 1e-3 * RUNAWAY_LIMIT), "located at {x:?}");
+    ModelExchange::enter_event_mode(&mut me.inst).unwrap();
+    let mut flags = EventFlags::default();
+    let status = ModelExchange::new_discrete_states(&mut me.inst, &mut flags).unwrap();
+    assert!(flags.terminate_simulation, "no terminateSimulation at the crossing t = {t}, x = {x:?}");
+    assert_eq!(format!("{status:?}"), "Warning");
+    FmiInstance::terminate(&mut me.inst).unwrap();
+}
+
+#[test]
+fn directional_derivative_matches_finite_differences() {
+    let mut me = Me::load(&[("alpha", 21.5)]);
+    let (unknowns, knowns) = ([me.vr("der(phi)"), me.vr("der(p)")], [me.vr("phi"), me.vr("p")]);
+    let (t, x) = (0.9, [0.6, -1.4]);
+    let _ = me.derivatives(t, x);
+    // fmi 0.8 asserts as many knowns as unknowns, so each column is asked with a unit seed over
+    // both knowns.
+    for k in 0..2 {
+        let mut column = [0.0; 2];
+        let seed = [(k == 0) as u8 as f64, (k == 1) as u8 as f64];
+        me.inst.get_directional_derivative(&unknowns, &knowns, &seed, &mut column).unwrap();
+        let eps = 1e-6;
+        let (mut hi, mut lo) = (x, x);
+        hi[k] += eps;
+        lo[k] -= eps;
+        let (a, b) = (me.derivatives(t, hi), me.derivatives(t, lo));
+        for i in 0..2 {
+            let fd = (a[i] - b[i]) / (2.0 * eps);
+            assert!((column[i] - fd).abs() < 1e-7 * fd.abs().max(1.0), "J[{i}][{k}] = {} vs {fd}", column[i]);
+        }
+        let _ = me.derivatives(t, x);
+    }
+    // Inputs: d der(p) / d u = d der(p) / d d_ext = 1.
+    let inputs = [me.vr("u"), me.vr("d_ext")];
+    let mut column = [0.0; 2];
+    me.inst.get_directional_derivative(&unknowns, &inputs, &[1.0, 0.0], &mut column).unwrap();
+    assert_eq!(column, [0.0, 1.0]);
+    me.inst.get_directional_derivative(&unknowns, &inputs, &[0.0, 2.0], &mut column).unwrap();
+    assert_eq!(column, [0.0, 2.0]);
+}

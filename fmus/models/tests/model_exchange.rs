@@ -1,0 +1,600 @@
+//! The plant as a Model Exchange FMU, driven through the C ABI exactly as a master drives the
+//! cdylib (`fmi2_export::abi::*::<PlantFmu>`, which `export_fmi2!` forwards to): the ME
+//! lifecycle, derivatives equal to the numerics, a master's own integrator agreeing with the
+//! co-simulation step, the event indicators and the end of the simulation at the runaway
+//! crossing, misuse, and the exact directional derivative (finite differences, the analytic
+//! linearisation at the origin).
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use fmi2_export::ffi::*;
+use fmi2_export::{abi, Model};
+use wingrock::plant::RUNAWAY_LIMIT;
+use wingrock::{Aero, Plant, PlantParams};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+type P = PlantFmu;
+
+const OK: u32 = fmi2Status_fmi2OK;
+const WARNING: u32 = fmi2Status_fmi2Warning;
+const ERROR: u32 = fmi2Status_fmi2Error;
+
+fn vr(name: &str) -> u32 {
+    P::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
+}
+
+#[derive(Default)]
+struct Log(Mutex<Vec<(u32, String)>>);
+
+impl Log {
+    fn take(&self) -> Vec<(u32, String)> {
+        std::mem::take(&mut *self.0.lock().unwrap())
+    }
+    fn contains(&self, needle: &str) -> bool {
+        self.0.lock().unwrap().iter().any(|(_, m)| m.contains(needle))
+    }
+    fn dump(&self) -> String {
+        format!("{:#?}", self.0.lock().unwrap())
+    }
+}
+
+/// Non-variadic stand-in for the variadic logger (on x86_64 SysV and aarch64 Linux the first
+/// variadic pointer arrives like a sixth fixed argument).
+extern "C" fn test_logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: u32,
+    _category: *const c_char,
+    _fmt: *const c_char,
+    msg: *const c_char,
+) {
+    // SAFETY: `env` is the `Log` of `Fmu::new`; `msg` is a C string living across the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.0.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
+    }
+}
+
+type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+
+/// A plant instance of either interface with a capturing logger; freed on drop.
+struct Fmu {
+    c: fmi2Component,
+    log: Box<Log>,
+}
+
+impl Fmu {
+    fn new(fmu_type: fmi2Type) -> Fmu {
+        let log = Box::new(Log::default());
+        let c = instantiate::<P>(fmu_type, &log);
+        assert!(!c.is_null(), "{}", log.dump());
+        Fmu { c, log }
+    }
+
+    /// Instantiated with `reals` set, initialized at t = 0 (ME: in event mode after the first
+    /// event update, then in continuous-time mode).
+    fn initialized(fmu_type: fmi2Type, reals: &[(&str, f64)]) -> Fmu {
+        let f = Fmu::new(fmu_type);
+        for (name, v) in reals {
+            assert_eq!(f.set_real(vr(name), *v), OK, "{name}: {}", f.log.dump());
+        }
+        // SAFETY: `f.c` is a live instance of `P`.
+        unsafe {
+            assert_eq!(abi::setup_experiment::<P>(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(abi::enter_initialization_mode::<P>(f.c), OK);
+            assert_eq!(abi::exit_initialization_mode::<P>(f.c), OK, "{}", f.log.dump());
+        }
+        if fmu_type == fmi2Type_fmi2ModelExchange {
+            let (s, info) = f.new_discrete_states();
+            assert_eq!((s, info.terminateSimulation, info.newDiscreteStatesNeeded), (OK, 0, 0), "{}", f.log.dump());
+            // SAFETY: as above.
+            assert_eq!(unsafe { abi::enter_continuous_time_mode::<P>(f.c) }, OK);
+        }
+        f
+    }
+
+    fn set_real(&self, vr: u32, v: f64) -> u32 {
+        // SAFETY: one element each.
+        unsafe { abi::set_real::<P>(self.c, &vr, 1, &v) }
+    }
+    fn real(&self, vr: u32) -> f64 {
+        let mut v = f64::NAN;
+        // SAFETY: one element each.
+        assert_eq!(unsafe { abi::get_real::<P>(self.c, &vr, 1, &mut v) }, OK, "{}", self.log.dump());
+        v
+    }
+    fn set_time(&self, t: f64) -> u32 {
+        // SAFETY: live instance.
+        unsafe { abi::set_time::<P>(self.c, t) }
+    }
+    fn set_states(&self, x: &[f64]) -> u32 {
+        // SAFETY: `x` holds `x.len()` elements.
+        unsafe { abi::set_continuous_states::<P>(self.c, x.as_ptr(), x.len()) }
+    }
+    fn derivatives(&self) -> [f64; 2] {
+        let mut dx = [f64::NAN; 2];
+        // SAFETY: two elements.
+        assert_eq!(unsafe { abi::get_derivatives::<P>(self.c, dx.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
+        dx
+    }
+    fn indicators(&self) -> [f64; 2] {
+        let mut z = [f64::NAN; 2];
+        // SAFETY: two elements.
+        assert_eq!(unsafe { abi::get_event_indicators::<P>(self.c, z.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
+        z
+    }
+    fn states(&self) -> [f64; 2] {
+        let mut x = [f64::NAN; 2];
+        // SAFETY: two elements.
+        assert_eq!(unsafe { abi::get_continuous_states::<P>(self.c, x.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
+        x
+    }
+    fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
+        let mut info = fmi2EventInfo { terminateSimulation: 7, newDiscreteStatesNeeded: 7, ..Default::default() };
+        // SAFETY: a live fmi2EventInfo.
+        let s = unsafe { abi::new_discrete_states::<P>(self.c, &mut info) };
+        (s, info)
+    }
+    fn completed_integrator_step(&self) -> (u32, i32, i32) {
+        let (mut enter, mut terminate) = (7, 7);
+        // SAFETY: live fmi2Booleans.
+        let s = unsafe { abi::completed_integrator_step::<P>(self.c, 1, &mut enter, &mut terminate) };
+        (s, enter, terminate)
+    }
+    fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> (u32, Vec<f64>) {
+        assert_eq!(knowns.len(), seed.len());
+        let mut out = vec![f64::NAN; unknowns.len()];
+        // SAFETY: the arrays hold the stated numbers of elements.
+        let s = unsafe {
+            abi::get_directional_derivative::<P>(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        (s, out)
+    }
+    fn state(&self) -> fmi2_export::MachineState {
+        // SAFETY: the component is a `Box<Instance<P>>` turned raw, alive until drop.
+        unsafe { (*(self.c as *const fmi2_export::Instance<P>)).state() }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: freed once, here.
+        unsafe { abi::free_instance::<P>(self.c) }
+    }
+}
+
+fn instantiate<M: Model>(fmu_type: fmi2Type, log: &Log) -> fmi2Component {
+    let logger: fmi2CallbackLogger = Some(
+        // SAFETY: see `test_logger`.
+        unsafe {
+            std::mem::transmute::<
+                Fixed6,
+                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+            >(test_logger)
+        },
+    );
+    let cb = fmi2CallbackFunctions {
+        logger,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    };
+    let (name, guid, res) = (CString::new("me").unwrap(), CString::new(M::GUID).unwrap(), c"file:///tmp");
+    // SAFETY: valid strings and callbacks living across the call (the callbacks are copied).
+    unsafe { abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, 1) }
+}
+
+const ME: fmi2Type = fmi2Type_fmi2ModelExchange;
+const CS: fmi2Type = fmi2Type_fmi2CoSimulation;
+
+fn plant(alpha: f64) -> Plant {
+    Plant::new(&PlantParams { aero: Aero { alpha, ..Aero::default() }, ..PlantParams::default() }).unwrap()
+}
+
+#[test]
+fn lifecycle_derivatives_are_the_numerics() {
+    let f = Fmu::initialized(ME, &[("alpha", 21.5), ("phi0", 0.3), ("p0", -0.2), ("u", 0.5), ("d_ext", 0.1)]);
+    assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
+    assert_eq!(f.states(), [0.3, -0.2]);
+    let pl = plant(21.5);
+    for (t, x) in [(0.0, [0.3, -0.2]), (0.7, [0.4, -0.3]), (3.25, [-1.1, 2.0])] {
+        assert_eq!(f.set_time(t), OK);
+        assert_eq!(f.set_states(&x), OK);
+        assert_eq!(f.states(), x);
+        let want = pl.derivatives(t, x[0], x[1], 0.5, 0.1);
+        assert_eq!(f.derivatives(), [want[0], want[1]], "t = {t}");
+        assert_eq!([f.real(vr("der(phi)")), f.real(vr("der(p)"))], [want[0], want[1]]);
+        assert_eq!([f.real(vr("phi")), f.real(vr("p"))], x);
+        assert_eq!(f.indicators(), [RUNAWAY_LIMIT - x[0].abs(), RUNAWAY_LIMIT - x[1].abs()]);
+        assert_eq!(f.completed_integrator_step(), (OK, 0, 0));
+    }
+    // d_ext and u are continuous inputs: settable between events.
+    assert_eq!(f.set_real(vr("d_ext"), -0.4), OK);
+    let want = pl.derivatives(3.25, -1.1, 2.0, 0.5, -0.4);
+    assert_eq!(f.derivatives()[1], want[1]);
+    let mut nominals = [0.0; 2];
+    // SAFETY: two elements.
+    assert_eq!(unsafe { abi::get_nominals_of_continuous_states::<P>(f.c, nominals.as_mut_ptr(), 2) }, OK);
+    assert_eq!(nominals, [1.0, 1.0]);
+    // An event without a crossing changes nothing and does not end the simulation.
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(abi::enter_event_mode::<P>(f.c), OK);
+        assert_eq!(abi::new_discrete_states::<P>(f.c, std::ptr::null_mut()), ERROR);
+        assert!(f.log.contains("fmi2NewDiscreteStates: argument 'fmi2eventInfo' is NULL"), "{}", f.log.dump());
+        let (s, info) = f.new_discrete_states();
+        assert_eq!((s, info.terminateSimulation, info.valuesOfContinuousStatesChanged), (OK, 0, 0));
+        assert_eq!(abi::enter_continuous_time_mode::<P>(f.c), OK);
+        assert_eq!(abi::terminate::<P>(f.c), OK);
+    }
+    assert_eq!(f.real(vr("phi")), -1.1); // final values readable after fmi2Terminate
+}
+
+/// RK4 over `[t, t + h]` through the FMU's derivatives (a master's own integrator).
+fn rk4(f: &Fmu, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
+    let eval = |tau: f64, y: [f64; 2]| {
+        assert_eq!(f.set_time(tau), OK);
+        assert_eq!(f.set_states(&y), OK, "{}", f.log.dump());
+        f.derivatives()
+    };
+    let k1 = eval(t, x);
+    let k2 = eval(t + h / 2.0, [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]]);
+    let k3 = eval(t + h / 2.0, [x[0] + h / 2.0 * k2[0], x[1] + h / 2.0 * k2[1]]);
+    let k4 = eval(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
+    [0, 1].map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+}
+
+#[test]
+fn a_masters_integrator_agrees_with_the_co_simulation_step() {
+    // Disturbance Ad*cos(omega_d*t) and d_ext act in ME as in CS.
+    let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("d_ext", 0.3), ("u", -0.2)];
+    let me = Fmu::initialized(ME, &start);
+    let cs = Fmu::initialized(CS, &start);
+    let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
+    for _ in 0..2000 {
+        x = rk4(&me, t, x, h);
+        t += h;
+        assert_eq!(me.set_time(t), OK);
+        assert_eq!(me.set_states(&x), OK);
+        assert_eq!(me.completed_integrator_step(), (OK, 0, 0));
+    }
+    // SAFETY: live instance.
+    assert_eq!(unsafe { abi::do_step::<P>(cs.c, 0.0, 2.0, 1) }, OK, "{}", cs.log.dump());
+    let y = [cs.real(vr("phi")), cs.real(vr("p"))];
+    for i in 0..2 {
+        assert!((x[i] - y[i]).abs() < 1e-8, "ME {x:?} vs CS {y:?}");
+    }
+}
+
+#[test]
+fn the_simulation_ends_at_the_runaway_crossing() {
+    // The paper's large start, open loop: the cubic terms escape in finite time.
+    let f = Fmu::initialized(ME, &[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
+    let (mut t, mut x, mut h) = (0.0, [1.8, 1.0], 1e-3);
+    let inside = |x: [f64; 2]| x.iter().all(|v| v.is_finite() && RUNAWAY_LIMIT - v.abs() > 0.0);
+    let mut steps = 0;
+    // Step until the indicators change sign; then halve the step until the crossing is located.
+    loop {
+        let y = rk4(&f, t, x, h);
+        if inside(y) {
+            if h < 1e-13 {
+                x = y;
+                t += h;
+                break; // located: y lies within a tiny step of the boundary
+            }
+            x = y;
+            t += h;
+            assert_eq!(f.set_time(t), OK);
+            assert_eq!(f.set_states(&x), OK);
+            assert_eq!(f.completed_integrator_step(), (OK, 0, 0), "t = {t}");
+            assert!(f.indicators().iter().all(|z| *z > 0.0));
+        } else {
+            h /= 2.0;
+        }
+        steps += 1;
+        assert!(steps < 100_000 && t < 10.0, "no escape found: t = {t}, x = {x:?}");
+    }
+    // Step once more past the boundary with a master that ignores the indicators: the step
+    // completes with terminateSimulation.
+    let beyond = [x[0], x[1] * 1.01];
+    assert_eq!(f.set_states(&beyond), OK);
+    assert!(f.indicators().iter().any(|z| *z < 0.0));
+    f.log.take();
+    let (s, enter, terminate) = f.completed_integrator_step();
+    assert_eq!((s, enter, terminate), (WARNING, 0, 1), "{}", f.log.dump());
+    assert!(f.log.contains("fmi2CompletedIntegratorStep: terminateSimulation"), "{}", f.log.dump());
+    // A master that located the crossing enters event mode there: the event update ends the run.
+    assert_eq!(f.set_states(&x), OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { abi::enter_event_mode::<P>(f.c) }, OK);
+    f.log.take();
+    let (s, info) = f.new_discrete_states();
+    assert_eq!((s, info.terminateSimulation), (WARNING, 1), "{}", f.log.dump());
+    let log = f.log.take();
+    assert_eq!(log.len(), 1, "{log:?}");
+    let (status, message) = &log[0];
+    assert_eq!(*status, WARNING);
+    for needle in [
+        "fmi2NewDiscreteStates: terminateSimulation",
+        &format!("t = {t} s"),
+        &format!("phi = {} rad", x[0]),
+        &format!("p = {} rad/s", x[1]),
+    ] {
+        assert!(message.contains(needle), "'{needle}' missing in: {message}");
+    }
+    assert!(t > 0.5 && t < 10.0, "escape at t = {t}");
+    // SAFETY: live instance.
+    assert_eq!(unsafe { abi::terminate::<P>(f.c) }, OK);
+}
+
+#[test]
+fn misuse_is_refused_with_a_log() {
+    let f = Fmu::initialized(ME, &[]);
+    let mut buf = [0.0; 3];
+    let cases: Vec<(&str, u32, &str)> = unsafe {
+        // SAFETY: every pointer is valid for the stated length or NULL where the case says so.
+        vec![
+            (
+                "wrong nx",
+                abi::get_derivatives::<P>(f.c, buf.as_mut_ptr(), 3),
+                "fmi2GetDerivatives: nx = 3, but the model has 2",
+            ),
+            (
+                "wrong nx",
+                abi::set_continuous_states::<P>(f.c, buf.as_ptr(), 1),
+                "fmi2SetContinuousStates: nx = 1, but the model has 2",
+            ),
+            (
+                "wrong ni",
+                abi::get_event_indicators::<P>(f.c, buf.as_mut_ptr(), 1),
+                "fmi2GetEventIndicators: ni = 1, but the model has 2",
+            ),
+            ("null x", abi::set_continuous_states::<P>(f.c, std::ptr::null(), 2), "argument 'x' is NULL"),
+            (
+                "null derivatives",
+                abi::get_derivatives::<P>(f.c, std::ptr::null_mut(), 2),
+                "argument 'derivatives' is NULL",
+            ),
+            (
+                "event update between events",
+                abi::new_discrete_states::<P>(f.c, &mut fmi2EventInfo::default()),
+                "fmi2NewDiscreteStates: not allowed in state ContinuousTimeMode",
+            ),
+            (
+                "null flags",
+                abi::completed_integrator_step::<P>(f.c, 1, std::ptr::null_mut(), &mut 0),
+                "argument 'enterEventMode' is NULL",
+            ),
+            (
+                "NaN state",
+                abi::set_continuous_states::<P>(f.c, [0.1, f64::NAN].as_ptr(), 2),
+                "state x[1] ('p') = NaN is not finite",
+            ),
+            ("infinite time", abi::set_time::<P>(f.c, f64::INFINITY), "fmi2SetTime: time inf is not finite"),
+            ("time before start", abi::set_time::<P>(f.c, -1.0), "before the start time"),
+            (
+                "CS in ME",
+                abi::do_step::<P>(f.c, 0.0, 0.1, 1),
+                "fmi2DoStep: refused: not a function of the Model Exchange interface",
+            ),
+            (
+                "CS in ME",
+                abi::set_real_input_derivatives::<P>(f.c, &10, 1, &1, &1.0),
+                "fmi2SetRealInputDerivatives: refused",
+            ),
+            (
+                "wrong state",
+                abi::enter_continuous_time_mode::<P>(f.c),
+                "fmi2EnterContinuousTimeMode: not allowed in state ContinuousTimeMode",
+            ),
+        ]
+    };
+    for (what, status, needle) in cases {
+        assert_eq!(status, ERROR, "{what}");
+        assert!(f.log.contains(needle), "{what}: no '{needle}' in {}", f.log.dump());
+    }
+    assert_eq!(f.states(), [0.2, 0.05], "refused calls changed the state");
+    assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
+    // Parameters are fixed: not settable between events.
+    assert_eq!(f.set_real(vr("alpha"), 21.5), ERROR);
+    // ME calls on a co-simulation instance, and an ME instance of the co-simulation-only controller.
+    let cs = Fmu::initialized(CS, &[]);
+    // SAFETY: live instance; two elements.
+    assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), 2) }, ERROR);
+    assert!(cs.log.contains("fmi2GetDerivatives: refused: not a function of the Co-Simulation interface"));
+    let log = Log::default();
+    assert!(instantiate::<ControllerFmu>(ME, &log).is_null());
+    assert!(log.contains("fmuType fmi2ModelExchange: this FMU implements Co-Simulation only"), "{}", log.dump());
+    // ME functions of the controller refuse a NULL component like every other call.
+    // SAFETY: NULL is checked before use.
+    assert_eq!(unsafe { abi::set_time::<ControllerFmu>(std::ptr::null_mut(), 0.0) }, ERROR);
+}
+
+/// Central differences of the FMU's derivatives in (phi, p, u, d_ext) at (t, x, u, d).
+fn fd_jacobian(f: &Fmu, t: f64, x: [f64; 2], inputs: [f64; 2]) -> [[f64; 4]; 2] {
+    let mut j = [[0.0; 4]; 2];
+    let eval = |z: [f64; 4]| {
+        assert_eq!(f.set_time(t), OK);
+        assert_eq!(f.set_states(&[z[0], z[1]]), OK);
+        assert_eq!(f.set_real(vr("u"), z[2]), OK);
+        assert_eq!(f.set_real(vr("d_ext"), z[3]), OK);
+        f.derivatives()
+    };
+    let z = [x[0], x[1], inputs[0], inputs[1]];
+    for k in 0..4 {
+        let h = 1e-6 * z[k].abs().max(1.0);
+        let (mut hi, mut lo) = (z, z);
+        hi[k] += h;
+        lo[k] -= h;
+        let (a, b) = (eval(hi), eval(lo));
+        for i in 0..2 {
+            j[i][k] = (a[i] - b[i]) / (2.0 * h);
+        }
+    }
+    eval(z);
+    j
+}
+
+#[test]
+fn directional_derivative_is_the_exact_jacobian() {
+    let (unknowns, knowns) = ([vr("der(phi)"), vr("der(p)")], [vr("phi"), vr("p"), vr("u"), vr("d_ext")]);
+    for alpha in [15.0, 21.5, 25.0] {
+        let f = Fmu::initialized(ME, &[("alpha", alpha)]);
+        for (t, x, inputs) in
+            [(0.0, [0.0, 0.0], [0.0, 0.0]), (1.3, [0.3, -0.4], [1.0, 0.2]), (4.0, [1.8, 1.0], [-3.0, 0.5])]
+        {
+            let fd = fd_jacobian(&f, t, x, inputs);
+            for (k, &known) in knowns.iter().enumerate() {
+                let (s, column) = f.directional(&unknowns, &[known], &[1.0]);
+                assert_eq!(s, OK, "{}", f.log.dump());
+                for i in 0..2 {
+                    let scale = fd[i][k].abs().max(1.0);
+                    assert!(
+                        (column[i] - fd[i][k]).abs() <= 1e-7 * scale,
+                        "alpha {alpha}, x {x:?}: J[{i}][{k}] = {} vs {}",
+                        column[i],
+                        fd[i][k]
+                    );
+                }
+            }
+            // A combined seed is J times the seed.
+            let seed = [0.5, -2.0, 1.5, 3.0];
+            let (s, v) = f.directional(&unknowns, &knowns, &seed);
+            assert_eq!(s, OK);
+            for i in 0..2 {
+                let want: f64 = (0..4).map(|k| fd[i][k] * seed[k]).sum();
+                assert!((v[i] - want).abs() <= 1e-6 * want.abs().max(1.0), "{v:?} vs {want}");
+            }
+        }
+        // The outputs too: d f / d(phi, p), and the states themselves.
+        let (s, v) = f.directional(&[vr("phi"), vr("p"), vr("f")], &[vr("p")], &[1.0]);
+        assert_eq!(s, OK);
+        let k = plant(alpha).coefficients;
+        assert_eq!(v, vec![0.0, 1.0, k.df_dp(1.8, 1.0)]);
+    }
+}
+
+#[test]
+fn linearisation_at_the_origin_has_the_analytic_eigenvalues() {
+    for alpha in [15.0, 21.5, 25.0] {
+        for fmu_type in [ME, CS] {
+            let f = Fmu::initialized(fmu_type, &[("alpha", alpha), ("phi0", 0.0), ("p0", 0.0)]);
+            let (unknowns, states) = ([vr("der(phi)"), vr("der(p)")], [vr("phi"), vr("p")]);
+            let (s0, c0) = f.directional(&unknowns, &states[..1], &[1.0]);
+            let (s1, c1) = f.directional(&unknowns, &states[1..], &[1.0]);
+            assert_eq!((s0, s1), (OK, OK), "{}", f.log.dump());
+            // A = [[a, b], [c, d]]: eigenvalues (tr ± sqrt(tr² − 4 det))/2.
+            let (a, b, c, d) = (c0[0], c1[0], c0[1], c1[1]);
+            let a1 = wingrock::plant::table_coefficients(alpha).unwrap()[0];
+            let a2 = wingrock::plant::table_coefficients(alpha).unwrap()[1];
+            let (omega2, mu1) = (-0.354 * a1, 0.354 * a2 - 0.001);
+            assert_eq!((a, b), (0.0, 1.0));
+            assert!((c + omega2).abs() < 1e-15 && (d - mu1).abs() < 1e-15, "alpha {alpha}: {c0:?} {c1:?}");
+            let (tr, det) = (a + d, a * d - b * c);
+            let (re, im) = (tr / 2.0, (4.0 * det - tr * tr).sqrt() / 2.0);
+            let want = (mu1 / 2.0, (4.0 * omega2 - mu1 * mu1).sqrt() / 2.0);
+            assert!(
+                (re - want.0).abs() < 1e-15 && (im - want.1).abs() < 1e-12,
+                "alpha {alpha}: {re} ± {im}i vs {want:?}"
+            );
+            assert_eq!(plant(alpha).coefficients.eigenvalues_at_origin()[0].0, want.0);
+        }
+    }
+}
+
+#[test]
+fn directional_derivative_arguments_are_validated() {
+    for fmu_type in [ME, CS] {
+        let f = Fmu::initialized(fmu_type, &[]);
+        let (der_p, phi, u, fo) = (vr("der(p)"), vr("phi"), vr("u"), vr("f"));
+        let cases = [
+            (
+                vec![u],
+                vec![phi],
+                vec![1.0],
+                "vUnknown_ref: 'u' (vr 10, causality input) is neither an output nor a state derivative",
+            ),
+            (vec![vr("alpha")], vec![phi], vec![1.0], "vUnknown_ref: 'alpha'"),
+            (
+                vec![der_p],
+                vec![fo],
+                vec![1.0],
+                "vKnown_ref: 'f' (vr 2, causality output) is neither an input nor a continuous state",
+            ),
+            (vec![der_p], vec![vr("phi0")], vec![1.0], "vKnown_ref: 'phi0'"),
+            (vec![999], vec![phi], vec![1.0], "vUnknown_ref: unknown Real value reference 999"),
+            (vec![der_p], vec![phi], vec![f64::NAN], "dvKnown for 'phi' (vr 0) is NaN, not finite"),
+        ];
+        for (unknowns, knowns, seed, needle) in cases {
+            let (s, out) = f.directional(&unknowns, &knowns, &seed);
+            assert_eq!(s, ERROR, "{needle}");
+            assert!(out.iter().all(|v| v.is_nan()), "a refused call wrote {out:?}");
+            assert!(
+                f.log.contains(&format!("fmi2GetDirectionalDerivative: {needle}")),
+                "no '{needle}' in {}",
+                f.log.dump()
+            );
+        }
+        // NULL arrays with a nonzero length; empty calls are fine.
+        // SAFETY: NULL where stated, else valid one-element arrays.
+        unsafe {
+            let mut out = 0.0;
+            let s = abi::get_directional_derivative::<P>(f.c, std::ptr::null(), 1, &phi, 1, &1.0, &mut out);
+            assert_eq!(s, ERROR);
+            assert!(f.log.contains("argument 'vUnknown_ref' is NULL"));
+            let s = abi::get_directional_derivative::<P>(f.c, &der_p, 1, &phi, 1, std::ptr::null(), &mut out);
+            assert_eq!(s, ERROR);
+            assert!(f.log.contains("argument 'dvKnown' is NULL"));
+            let s = abi::get_directional_derivative::<P>(f.c, &der_p, 1, &phi, 1, &1.0, std::ptr::null_mut());
+            assert_eq!(s, ERROR);
+            assert!(f.log.contains("argument 'dvUnknown' is NULL"));
+            let s = abi::get_directional_derivative::<P>(
+                f.c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                std::ptr::null_mut(),
+            );
+            assert_eq!(s, OK);
+        }
+    }
+}
+
+#[test]
+fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
+    let me = Fmu::initialized(ME, &[]);
+    let cs = Fmu::initialized(CS, &[]);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instances; `state` is the ME instance's, serialized and read by the CS one.
+    unsafe {
+        assert_eq!(abi::get_fmu_state::<P>(me.c, &mut state), OK);
+        let mut n = 0;
+        assert_eq!(abi::serialized_fmu_state_size::<P>(me.c, state, &mut n), OK);
+        let mut bytes = vec![0 as fmi2Byte; n];
+        assert_eq!(abi::serialize_fmu_state::<P>(me.c, state, bytes.as_mut_ptr(), n), OK);
+        let mut into_cs: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(abi::de_serialize_fmu_state::<P>(cs.c, bytes.as_ptr(), n, &mut into_cs), OK);
+        assert_eq!(abi::set_fmu_state::<P>(cs.c, into_cs), ERROR);
+        assert!(
+            cs.log.contains("ContinuousTimeMode, which a CoSimulation instance never reaches"),
+            "{}",
+            cs.log.dump()
+        );
+        // Into an ME instance it restores, states and all.
+        assert_eq!(me.set_states(&[0.7, 0.8]), OK);
+        assert_eq!(abi::set_fmu_state::<P>(me.c, state), OK, "{}", me.log.dump());
+        assert_eq!(me.states(), [0.2, 0.05]);
+    }
+}
