@@ -152,6 +152,14 @@ impl Logger {
     pub fn log_in(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         let always = matches!(status, Status::Error | Status::Fatal);
         if always && self.callback.is_some() || self.is_enabled(category) {
+            self.log_always(status, category, args);
+        }
+    }
+
+    /// Log whatever the category switches say (for the reason a call returned a non-OK status
+    /// that the master must act on, e.g. terminateSimulation).
+    pub fn log_always(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
+        if self.callback.is_some() {
             let text = c_text(args);
             self.queued.borrow_mut().push(Message { status, category, text });
         }

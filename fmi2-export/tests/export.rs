@@ -68,6 +68,35 @@ fn exported_entry_points_run_a_simulation() {
     }
 }
 
+/// `ffi::fmi2EventInfo` (fmi2NewDiscreteStates, left out of the compile-time checks like the
+/// callbacks) has the layout of the official header's struct.
+#[test]
+fn event_info_has_the_header_layout() {
+    use std::mem::{align_of, offset_of, size_of};
+    type Ours = fmi2_export::ffi::fmi2EventInfo;
+    type Header = fmi_sys::fmi2::fmi2EventInfo;
+    assert_eq!((size_of::<Ours>(), align_of::<Ours>()), (size_of::<Header>(), align_of::<Header>()));
+    assert_eq!(offset_of!(Ours, newDiscreteStatesNeeded), offset_of!(Header, newDiscreteStatesNeeded));
+    assert_eq!(offset_of!(Ours, terminateSimulation), offset_of!(Header, terminateSimulation));
+    assert_eq!(
+        offset_of!(Ours, nominalsOfContinuousStatesChanged),
+        offset_of!(Header, nominalsOfContinuousStatesChanged)
+    );
+    assert_eq!(offset_of!(Ours, valuesOfContinuousStatesChanged), offset_of!(Header, valuesOfContinuousStatesChanged));
+    assert_eq!(offset_of!(Ours, nextEventTimeDefined), offset_of!(Header, nextEventTimeDefined));
+    assert_eq!(offset_of!(Ours, nextEventTime), offset_of!(Header, nextEventTime));
+    // Same field types, or this does not compile.
+    let h = Header::default();
+    let _ = Ours {
+        newDiscreteStatesNeeded: h.newDiscreteStatesNeeded,
+        terminateSimulation: h.terminateSimulation,
+        nominalsOfContinuousStatesChanged: h.nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged: h.valuesOfContinuousStatesChanged,
+        nextEventTimeDefined: h.nextEventTimeDefined,
+        nextEventTime: h.nextEventTime,
+    };
+}
+
 /// `ffi::fmi2CallbackFunctions` has the layout of the official header's struct (bindgen's, in
 /// `fmi-sys`); the other exported signatures are checked at compile time by the macro above.
 #[test]

@@ -217,7 +217,7 @@ fn real_formatting_round_trips() {
 }
 
 macro_rules! bad_model {
-    ($name:ident, $vars:expr) => {
+    ($name:ident, $vars:expr $(, model_exchange: $me:expr)?) => {
         #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
         struct $name {
             a: f64,
@@ -234,6 +234,7 @@ macro_rules! bad_model {
             const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
             const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
                 fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
+            const MODEL_EXCHANGE: bool = false $(|| $me)?;
             fn initialize(&mut self, _: f64) -> Result<(), String> {
                 Ok(())
             }
@@ -294,7 +295,60 @@ fn invalid_tables_are_rejected() {
             Variable::real("b", 2, "", |m: &Fine| m.b).output().depends_on(&[1]),
         ]
     );
+    // State derivatives (Model Exchange).
+    bad_model!(
+        DerOfNothing,
+        &[Variable::real("der(a)", 1, "", |m: &DerOfNothing| m.a).derivative_of(9)],
+        model_exchange: true
+    );
+    bad_model!(
+        DerOutput,
+        &[
+            Variable::real("a", 1, "", |m: &DerOutput| m.a).output(),
+            Variable::real("der(a)", 2, "", |m: &DerOutput| m.b).output().derivative_of(1),
+        ],
+        model_exchange: true
+    );
+    bad_model!(
+        TwoDers,
+        &[
+            Variable::real("a", 1, "", |m: &TwoDers| m.a).output(),
+            Variable::real("der(a)", 2, "", |m: &TwoDers| m.b).derivative_of(1),
+            Variable::real("der2(a)", 3, "", |m: &TwoDers| m.b).derivative_of(1),
+        ],
+        model_exchange: true
+    );
+    bad_model!(
+        StateIsInput,
+        &[
+            Variable::real("a", 1, "", |m: &StateIsInput| m.a).set_real(|m, v| m.a = v).input(),
+            Variable::real("der(a)", 2, "", |m: &StateIsInput| m.b).derivative_of(1),
+        ],
+        model_exchange: true
+    );
+    bad_model!(
+        StatesWithoutMe,
+        &[
+            Variable::real("a", 1, "", |m: &StatesWithoutMe| m.a).output(),
+            Variable::real("der(a)", 2, "", |m: &StatesWithoutMe| m.b).derivative_of(1),
+        ]
+    );
+    bad_model!(
+        DependsOnOutput,
+        &[
+            Variable::real("a", 1, "", |m: &DependsOnOutput| m.a).output(),
+            Variable::real("der(a)", 2, "", |m: &DependsOnOutput| m.b).derivative_of(1).depends_on(&[3]),
+            Variable::real("c", 3, "", |m: &DependsOnOutput| m.b).output(),
+        ],
+        model_exchange: true
+    );
     let cases = [
+        (validate_table::<DerOfNothing>(), "derivative_of vr 9: no Real variable has it"),
+        (validate_table::<DerOutput>(), "a state derivative must be a continuous Real local"),
+        (validate_table::<TwoDers>(), "a second derivative of the state vr 1"),
+        (validate_table::<StateIsInput>(), "a continuous state must be a continuous Real output or local"),
+        (validate_table::<StatesWithoutMe>(), "continuous states or event indicators need MODEL_EXCHANGE"),
+        (validate_table::<DependsOnOutput>(), "depends_on vr 3 is not an input or a continuous state"),
         (validate_table::<DupVr>(), "duplicate value reference"),
         (validate_table::<DupName>(), "duplicate name"),
         (validate_table::<NoUnit>(), "unknown unit 'm'"),
@@ -342,4 +396,50 @@ fn base_units_cover_every_fmi_exponent_factor_and_offset() {
     let names: Vec<_> = all.base_unit_attributes().into_iter().map(|(n, _)| n).collect();
     assert_eq!(names, ["kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor"]);
     assert!(Unit::new("1").base_unit_attributes().is_empty());
+}
+
+/// A Model Exchange model: `<ModelExchange>` before `<CoSimulation>`, the `derivative`
+/// attribute, `ModelStructure/Derivatives` with dependencies on states and inputs, the state
+/// derivative among the initial unknowns, the event indicators and directional derivatives.
+#[test]
+fn model_exchange_description() {
+    use common::Decay;
+    validate_table::<Decay>().unwrap();
+    let x = model_description::<Decay>("2024-01-01T00:00:00Z");
+    let e = elements(&x);
+    assert_eq!(e[0].2["numberOfEventIndicators"], "1");
+    assert_eq!((e[1].1.as_str(), e[2].1.as_str()), ("ModelExchange", "CoSimulation"));
+    assert_eq!(e[1].2["modelIdentifier"], "Decay");
+    assert_eq!(e[1].2["providesDirectionalDerivative"], "true");
+    assert_eq!(e[2].2["providesDirectionalDerivative"], "true");
+    assert!(!e[1].2.contains_key("canHandleVariableCommunicationStepSize"));
+    let index = |name: &str| Decay::VARIABLES.iter().position(|v| v.name == name).unwrap() + 1;
+    let (x_i, der_i, u_i) = (index("x"), index("der(x)"), index("u"));
+    let reals: Vec<&Attrs> = e.iter().filter(|(_, n, _)| n == "Real").map(|(_, _, a)| a).collect();
+    assert_eq!(reals[der_i - 1]["derivative"], x_i.to_string());
+    assert_eq!(reals.iter().filter(|a| a.contains_key("derivative")).count(), 1);
+    let section = |name: &str| -> Vec<Attrs> {
+        let start = e.iter().position(|(_, n, _)| n == name).unwrap_or_else(|| panic!("no {name}"));
+        e[start + 1..].iter().take_while(|(d, n, _)| *d == 3 && n == "Unknown").map(|(_, _, a)| a.clone()).collect()
+    };
+    let derivatives = section("Derivatives");
+    assert_eq!(derivatives.len(), 1);
+    assert_eq!(derivatives[0]["index"], der_i.to_string());
+    assert_eq!(derivatives[0]["dependencies"], format!("{} {}", x_i.min(u_i), x_i.max(u_i)));
+    let outputs = section("Outputs");
+    assert_eq!(outputs[0]["index"], x_i.to_string());
+    assert_eq!(outputs[0]["dependencies"], x_i.to_string());
+    let initial = section("InitialUnknowns");
+    let indices: Vec<&str> = initial.iter().map(|a| a["index"].as_str()).collect();
+    assert!(indices.contains(&der_i.to_string().as_str()), "{indices:?}");
+    // At initialization the state is itself unknown: der(x) depends on u and the parameters only.
+    let der_deps = &initial.iter().find(|a| a["index"] == der_i.to_string()).unwrap()["dependencies"];
+    assert!(der_deps.split(' ').any(|d| d == u_i.to_string()) && !der_deps.split(' ').any(|d| d == x_i.to_string()));
+    // Schema order in ModelStructure: Outputs, Derivatives, InitialUnknowns.
+    let order: Vec<&str> = e.iter().filter(|(d, _, _)| *d == 2).map(|(_, n, _)| n.as_str()).collect();
+    let pos = |n: &str| order.iter().position(|o| *o == n).unwrap();
+    assert!(pos("Outputs") < pos("Derivatives") && pos("Derivatives") < pos("InitialUnknowns"));
+    // A co-simulation-only model has no ModelExchange element and no Derivatives.
+    let (lag, _) = xml();
+    assert!(!lag.contains("<ModelExchange") && !lag.contains("<Derivatives"));
 }

@@ -25,6 +25,43 @@ fn start_text<M: Model>(v: &fmi2_export::Variable<M>, default: &M) -> String {
     }
 }
 
+/// What the Model Exchange interface offers, from the model's capabilities (empty without it).
+fn model_exchange_text<M: Model>() -> String {
+    if !M::MODEL_EXCHANGE {
+        return String::new();
+    }
+    let states: Vec<String> = fmi2_export::continuous_states::<M>()
+        .map(|(d, s)| {
+            format!(
+                "<code>{}</code> (derivative <code>{}</code>)",
+                escape(M::VARIABLES[s].name),
+                escape(M::VARIABLES[d].name)
+            )
+        })
+        .collect();
+    format!(
+        "<p>Model Exchange: continuous states {}; {} event indicator(s){}. {}</p>\n",
+        states.join(", "),
+        M::NUMBER_OF_EVENT_INDICATORS,
+        if M::MODEL_IDENTIFIER == <wingrock_fmus::PlantFmu as Model>::MODEL_IDENTIFIER {
+            format!(
+                " (<code>{limit:e} &minus; |phi|</code> and <code>{limit:e} &minus; |p|</code>: the admissible \
+                 region; at their crossing the FMU ends the simulation with terminateSimulation and a log message \
+                 naming the time and state)",
+                limit = wingrock::plant::RUNAWAY_LIMIT
+            )
+        } else {
+            String::new()
+        },
+        if M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            "fmi2GetDirectionalDerivative gives the exact Jacobian of the state derivatives and outputs with respect \
+             to the states and inputs, in both interfaces."
+        } else {
+            ""
+        }
+    )
+}
+
 pub fn index_html<M: Model>() -> String {
     let default = M::default();
     let mut rows = String::new();
@@ -46,8 +83,9 @@ pub fn index_html<M: Model>() -> String {
 </head><body>
 <h1>{id}</h1>
 <p>{description}</p>
-<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code>. Variable step sizes, FMU state get/set and serialization are supported.
+<p>{interfaces}, GUID <code>{guid}</code>. Variable step sizes, FMU state get/set and serialization are supported.
 Default experiment: {start} to {stop} s, communication step {step} s.</p>
+{model_exchange}
 <p>Wiring with its counterpart: <code>WingRockPlant.phi &rarr; WingRockController.phi</code>,
 <code>WingRockPlant.p &rarr; WingRockController.p</code>, <code>WingRockController.u &rarr; WingRockPlant.u</code>.</p>
 <h2>Variables</h2>
@@ -60,6 +98,12 @@ plant model after Nayfeh, Elzebda &amp; Mook (1989). Built by wingrock-fmu.</p>
 "#,
         id = M::MODEL_IDENTIFIER,
         description = escape(M::DESCRIPTION),
+        interfaces = if M::MODEL_EXCHANGE {
+            "FMI 2.0 Model Exchange and Co-Simulation (one binary, one GUID)"
+        } else {
+            "FMI 2.0 Co-Simulation only"
+        },
+        model_exchange = model_exchange_text::<M>(),
         guid = M::GUID,
         start = M::DEFAULT_EXPERIMENT.start_time,
         stop = M::DEFAULT_EXPERIMENT.stop_time,

@@ -27,6 +27,6 @@ fn check<M: Model>(released: &str) -> usize {
 #[test]
 fn released_variables_keep_their_value_references() {
     let released = include_str!("released_interface.txt");
-    assert_eq!(check::<PlantFmu>(released), 18);
+    assert_eq!(check::<PlantFmu>(released), 20);
     assert_eq!(check::<ControllerFmu>(released), 62);
 }
