@@ -55,7 +55,9 @@ impl<M: Model> Snapshot<M> {
             if !(stop.is_finite() && stop >= self.start_time) {
                 return Err(format!("stop time {stop} is not finite or before the start time"));
             }
-            if self.time > stop + crate::instance::time_tol(stop) {
+            // A Model Exchange integrator may have evaluated past the stop time (see set_time).
+            let model_exchange = matches!(self.state, MachineState::EventMode | MachineState::ContinuousTimeMode);
+            if !model_exchange && self.time > stop + crate::instance::time_tol(stop) {
                 return Err(format!("time {} is past the stop time {stop}", self.time));
             }
         }

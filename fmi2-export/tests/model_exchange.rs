@@ -48,9 +48,12 @@ fn event_and_continuous_time_modes() {
     assert!(f.log.contains("states refused at t = 0.5: x = 2000000 is beyond 1e6"));
     assert_eq!(f.states(1), (OK, vec![0.8]));
     assert_eq!(f.set_time(f64::NAN), ERROR);
-    assert_eq!(f.set_time(11.0), ERROR);
-    assert!(f.log.contains("time 11 is past the stop time 10"));
+    assert_eq!(f.set_time(-1.0), ERROR);
+    assert!(f.log.contains("time -1 is before the start time 0"));
     assert_eq!(f.instance().time(), 0.5);
+    // Past the stop time is fine: integrators evaluate beyond their output point.
+    assert_eq!(f.set_time(10.5), OK);
+    assert_eq!(f.set_time(0.5), OK);
     // Fixed parameters and discrete variables are not settable between events.
     assert_eq!(f.set_int(VR_METHOD, 2), ERROR);
     assert_eq!(f.set_real(DVR_K, 2.0), ERROR);

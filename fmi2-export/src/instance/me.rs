@@ -50,18 +50,15 @@ impl<M: Model> Instance<M> {
         continuous_states::<M>().nth(k).map_or("?", |(_, s)| M::VARIABLES[s].name)
     }
 
-    /// `fmi2SetTime`: finite, not before the start time, not past the stop time.
+    /// `fmi2SetTime`: finite and not before the start time. Past the stop time is fine: an
+    /// integrator with error control evaluates the derivatives beyond its output point and
+    /// interpolates back (CVODE does).
     pub fn set_time(&mut self, time: f64) -> Outcome {
         if !time.is_finite() {
             return refuse(format!("time {time} is not finite"));
         }
         if time < self.start_time - time_tol(self.start_time) {
             return refuse(format!("time {time} is before the start time {}", self.start_time));
-        }
-        if let Some(stop) = self.stop_time {
-            if time > stop + time_tol(stop) {
-                return refuse(format!("time {time} is past the stop time {stop}"));
-            }
         }
         self.time = time;
         self.stale = true;
