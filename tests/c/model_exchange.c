@@ -1,0 +1,311 @@
+/* A minimal FMI 2.0 Model Exchange master in C for WingRockPlant (dlopen/dlsym on POSIX,
+ * LoadLibrary/GetProcAddress on Windows; official headers only): integrates the plant with its
+ * own fixed-step RK4 for 1 s at 1 ms, reads the exact Jacobian, runs the open-loop large start
+ * into the runaway limit (locating the crossing of the event indicators by halving the step) and
+ * checks that the FMU ends the simulation there, and checks that misuse returns fmi2Error. The
+ * same source builds natively and with x86_64-w64-mingw32-gcc.
+ *
+ * usage: model_exchange PLANT_LIB PLANT_GUID PLANT_RESOURCES
+ * Prints "RESULT rk4 t=... phi=... p=...", "JACOBIAN dphi=... dp=...", "TERMINATED t=... phi=...
+ * p=..." and "OK: <n> check(s) failed"; exit 0 when every check passed. */
+#ifdef _WIN32
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#else
+#define _POSIX_C_SOURCE 200809L
+#include <dlfcn.h>
+#endif
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+
+#ifdef _WIN32
+typedef HMODULE Library;
+static Library library_open(const char *path) { return LoadLibraryA(path); }
+static void library_close(Library lib) { FreeLibrary(lib); }
+static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
+  FARPROC sym = GetProcAddress(lib, name);
+  if (!sym || size != sizeof sym) return 0;
+  memcpy(slot, &sym, size);
+  return 1;
+}
+#else
+typedef void *Library;
+static Library library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void library_close(Library lib) { dlclose(lib); }
+static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
+  void *sym = dlsym(lib, name);
+  if (!sym || size != sizeof sym) return 0;
+  memcpy(slot, &sym, size);
+  return 1;
+}
+#endif
+
+/* Value references from modelDescription/WingRockPlant.xml (the Rust test checks them). */
+#define VR_PLANT_PHI 0u /* WingRockPlant.phi */
+#define VR_PLANT_P 1u /* WingRockPlant.p */
+#define VR_PLANT_DER_P 4u /* WingRockPlant.der(p) */
+#define VR_PLANT_U 10u /* WingRockPlant.u */
+#define VR_PLANT_ALPHA 20u /* WingRockPlant.alpha */
+#define VR_PLANT_PHI0 31u /* WingRockPlant.phi0 */
+#define VR_PLANT_P0 32u /* WingRockPlant.p0 */
+
+#define NX 2
+#define NZ 2
+
+static int failures = 0;
+
+#define CHECK(cond, ...)                                             \
+  do {                                                               \
+    if (!(cond)) {                                                   \
+      fprintf(stderr, "CHECK FAILED (%s:%d): ", __FILE__, __LINE__); \
+      fprintf(stderr, __VA_ARGS__);                                  \
+      fputc('\n', stderr);                                           \
+      failures++;                                                    \
+    }                                                                \
+  } while (0)
+
+typedef struct {
+  int messages, warnings, errors;
+  char last[512];
+} LogState;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
+  LogState *log = (LogState *)env;
+  va_list args;
+  va_start(args, message);
+  vsnprintf(log->last, sizeof log->last, message, args);
+  va_end(args);
+  log->messages++;
+  if (status == fmi2Warning) log->warnings++;
+  if (status == fmi2Error || status == fmi2Fatal) log->errors++;
+  fprintf(stderr, "  [%s|%s|status %d] %s\n", instance ? instance : "?", category ? category : "?",
+          (int)status, log->last);
+}
+
+typedef struct {
+  Library lib;
+  const char *guid, *resources;
+  fmi2InstantiateTYPE *Instantiate;
+  fmi2FreeInstanceTYPE *FreeInstance;
+  fmi2SetupExperimentTYPE *SetupExperiment;
+  fmi2EnterInitializationModeTYPE *EnterInitializationMode;
+  fmi2ExitInitializationModeTYPE *ExitInitializationMode;
+  fmi2TerminateTYPE *Terminate;
+  fmi2GetRealTYPE *GetReal;
+  fmi2SetRealTYPE *SetReal;
+  fmi2DoStepTYPE *DoStep;
+  fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
+  fmi2EnterEventModeTYPE *EnterEventMode;
+  fmi2NewDiscreteStatesTYPE *NewDiscreteStates;
+  fmi2EnterContinuousTimeModeTYPE *EnterContinuousTimeMode;
+  fmi2CompletedIntegratorStepTYPE *CompletedIntegratorStep;
+  fmi2SetTimeTYPE *SetTime;
+  fmi2SetContinuousStatesTYPE *SetContinuousStates;
+  fmi2GetDerivativesTYPE *GetDerivatives;
+  fmi2GetEventIndicatorsTYPE *GetEventIndicators;
+  fmi2GetContinuousStatesTYPE *GetContinuousStates;
+  fmi2GetNominalsOfContinuousStatesTYPE *GetNominalsOfContinuousStates;
+} Fmu;
+
+#define LOAD(f, name)                                                              \
+  do {                                                                             \
+    if (!library_symbol((f)->lib, "fmi2" #name, &(f)->name, sizeof(f)->name)) {    \
+      fprintf(stderr, "missing symbol fmi2%s\n", #name);                           \
+      ok = 0;                                                                      \
+    }                                                                              \
+  } while (0)
+
+static int load_fmu(Fmu *f, const char *path, const char *guid, const char *resources) {
+  int ok = 1;
+  memset(f, 0, sizeof *f);
+  f->guid = guid;
+  f->resources = resources;
+  f->lib = library_open(path);
+  if (!f->lib) {
+    fprintf(stderr, "cannot load %s\n", path);
+    return 0;
+  }
+  LOAD(f, Instantiate);
+  LOAD(f, FreeInstance);
+  LOAD(f, SetupExperiment);
+  LOAD(f, EnterInitializationMode);
+  LOAD(f, ExitInitializationMode);
+  LOAD(f, Terminate);
+  LOAD(f, GetReal);
+  LOAD(f, SetReal);
+  LOAD(f, DoStep);
+  LOAD(f, GetDirectionalDerivative);
+  LOAD(f, EnterEventMode);
+  LOAD(f, NewDiscreteStates);
+  LOAD(f, EnterContinuousTimeMode);
+  LOAD(f, CompletedIntegratorStep);
+  LOAD(f, SetTime);
+  LOAD(f, SetContinuousStates);
+  LOAD(f, GetDerivatives);
+  LOAD(f, GetEventIndicators);
+  LOAD(f, GetContinuousStates);
+  LOAD(f, GetNominalsOfContinuousStates);
+  return ok;
+}
+
+/* An ME instance with alpha, phi0, p0, u set, initialized, after the first event update, in
+ * continuous-time mode; NULL on failure. */
+static fmi2Component start(const Fmu *f, const fmi2CallbackFunctions *cb, double phi0, double p0, double u) {
+  const fmi2ValueReference vrs[] = {VR_PLANT_ALPHA, VR_PLANT_PHI0, VR_PLANT_P0, VR_PLANT_U};
+  const fmi2Real values[] = {25.0, phi0, p0, u};
+  fmi2EventInfo info;
+  fmi2Component c = f->Instantiate("plant", fmi2ModelExchange, f->guid, f->resources, cb, fmi2False, fmi2False);
+  CHECK(c != NULL, "fmi2Instantiate(fmi2ModelExchange) returned NULL");
+  if (!c) return NULL;
+  CHECK(f->SetReal(c, vrs, 4, values) == fmi2OK, "fmi2SetReal");
+  CHECK(f->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK, "fmi2SetupExperiment");
+  CHECK(f->EnterInitializationMode(c) == fmi2OK, "fmi2EnterInitializationMode");
+  CHECK(f->ExitInitializationMode(c) == fmi2OK, "fmi2ExitInitializationMode");
+  memset(&info, 0, sizeof info);
+  CHECK(f->NewDiscreteStates(c, &info) == fmi2OK && !info.terminateSimulation && !info.newDiscreteStatesNeeded,
+        "first fmi2NewDiscreteStates");
+  CHECK(f->EnterContinuousTimeMode(c) == fmi2OK, "fmi2EnterContinuousTimeMode");
+  return c;
+}
+
+/* dx at (t, x) through the FMU. */
+static int derivatives(const Fmu *f, fmi2Component c, double t, const double *x, double *dx) {
+  return f->SetTime(c, t) == fmi2OK && f->SetContinuousStates(c, x, NX) == fmi2OK &&
+         f->GetDerivatives(c, dx, NX) == fmi2OK;
+}
+
+/* One RK4 step of size h from (t, x) into y; 0 if a call failed. */
+static int rk4(const Fmu *f, fmi2Component c, double t, const double *x, double h, double *y) {
+  double k1[NX], k2[NX], k3[NX], k4[NX], z[NX];
+  int i, ok = derivatives(f, c, t, x, k1);
+  for (i = 0; i < NX; i++) z[i] = x[i] + h / 2 * k1[i];
+  ok = ok && derivatives(f, c, t + h / 2, z, k2);
+  for (i = 0; i < NX; i++) z[i] = x[i] + h / 2 * k2[i];
+  ok = ok && derivatives(f, c, t + h / 2, z, k3);
+  for (i = 0; i < NX; i++) z[i] = x[i] + h * k3[i];
+  ok = ok && derivatives(f, c, t + h, z, k4);
+  for (i = 0; i < NX; i++) y[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  return ok;
+}
+
+/* Accept (t, x): set it and complete the integrator step; the terminateSimulation flag. */
+static int accept(const Fmu *f, fmi2Component c, double t, const double *x) {
+  fmi2Boolean enter = fmi2True, terminate = fmi2True;
+  CHECK(f->SetTime(c, t) == fmi2OK && f->SetContinuousStates(c, x, NX) == fmi2OK, "set t = %g", t);
+  CHECK(f->CompletedIntegratorStep(c, fmi2True, &enter, &terminate) == fmi2OK, "fmi2CompletedIntegratorStep");
+  CHECK(!enter, "enterEventMode requested");
+  return terminate;
+}
+
+static void nominal_run(const Fmu *f) {
+  LogState log = {0};
+  const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, &log};
+  double t = 0.0, x[NX] = {0.2, 0.05}, y[NX], nominal[NX], a[NX], out[NX];
+  const fmi2ValueReference der[] = {VR_PLANT_DER_P}, states[] = {VR_PLANT_PHI, VR_PLANT_P};
+  const fmi2Real seed_phi[] = {1.0, 0.0}, seed_p[] = {0.0, 1.0};
+  int k;
+  fmi2Component c = start(f, &cb, 0.2, 0.05, 0.1);
+  if (!c) return;
+  CHECK(f->GetNominalsOfContinuousStates(c, nominal, NX) == fmi2OK && nominal[0] == 1.0, "nominals");
+  for (k = 1; k <= 1000; k++) {
+    CHECK(rk4(f, c, t, x, 1e-3, y), "RK4 step %d", k);
+    t = k * 1e-3;
+    memcpy(x, y, sizeof x);
+    CHECK(!accept(f, c, t, x), "terminated at t = %g", t);
+  }
+  CHECK(f->GetReal(c, states, 2, out) == fmi2OK && out[0] == x[0] && out[1] == x[1], "outputs = states");
+  printf("RESULT rk4 t=%.17g phi=%.17g p=%.17g\n", t, x[0], x[1]);
+  CHECK(f->GetDirectionalDerivative(c, der, 1, states, 2, seed_phi, &a[0]) == fmi2OK &&
+            f->GetDirectionalDerivative(c, der, 1, states, 2, seed_p, &a[1]) == fmi2OK,
+        "fmi2GetDirectionalDerivative");
+  printf("JACOBIAN dphi=%.17g dp=%.17g\n", a[0], a[1]);
+  CHECK(f->Terminate(c) == fmi2OK, "fmi2Terminate");
+  CHECK(log.errors == 0, "%d error(s) logged", log.errors);
+  f->FreeInstance(c);
+}
+
+static void runaway_run(const Fmu *f) {
+  LogState log = {0};
+  const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, &log};
+  double t = 0.0, h = 1e-3, x[NX] = {1.8, 1.0}, y[NX], z[NZ];
+  fmi2EventInfo info;
+  fmi2Status status;
+  int steps = 0;
+  fmi2Component c = start(f, &cb, 1.8, 1.0, 0.0);
+  if (!c) return;
+  /* Step; across a sign change of an indicator (or a non-finite state) halve the step. */
+  while (h > 1e-14 && t < 10.0 && steps++ < 100000) {
+    int inside = rk4(f, c, t, x, h, y) && isfinite(y[0]) && isfinite(y[1]);
+    if (inside) {
+      CHECK(f->SetContinuousStates(c, y, NX) == fmi2OK, "set states");
+      CHECK(f->GetEventIndicators(c, z, NZ) == fmi2OK, "fmi2GetEventIndicators");
+      inside = z[0] > 0 && z[1] > 0;
+    }
+    if (inside) {
+      t += h;
+      memcpy(x, y, sizeof x);
+      CHECK(!accept(f, c, t, x), "terminated inside the region at t = %g", t);
+    } else {
+      h /= 2;
+    }
+  }
+  CHECK(h <= 1e-14, "no escape found: t = %g", t);
+  CHECK(f->SetContinuousStates(c, x, NX) == fmi2OK, "set located state");
+  CHECK(f->EnterEventMode(c) == fmi2OK, "fmi2EnterEventMode");
+  memset(&info, 0, sizeof info);
+  log.warnings = 0;
+  status = f->NewDiscreteStates(c, &info);
+  CHECK(status == fmi2Warning && info.terminateSimulation == fmi2True,
+        "fmi2NewDiscreteStates at the crossing: status %d, terminateSimulation %d", (int)status,
+        (int)info.terminateSimulation);
+  CHECK(log.warnings == 1 && strstr(log.last, "terminateSimulation") && strstr(log.last, "phi = "),
+        "no terminateSimulation message: %s", log.last);
+  printf("TERMINATED t=%.17g phi=%.17g p=%.17g\n", t, x[0], x[1]);
+  CHECK(f->Terminate(c) == fmi2OK, "fmi2Terminate");
+  f->FreeInstance(c);
+}
+
+static void error_paths(const Fmu *f) {
+  LogState log = {0};
+  const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, &log};
+  double x[3] = {0.0, 0.0, 0.0}, nan_state[NX];
+  fmi2EventInfo info;
+  int before;
+  fmi2Component c = start(f, &cb, 0.2, 0.05, 0.0);
+  if (!c) return;
+  nan_state[0] = 0.1;
+  nan_state[1] = strtod("nan", NULL);
+  before = log.errors;
+  CHECK(f->GetDerivatives(c, x, 3) == fmi2Error, "wrong nx accepted");
+  CHECK(f->GetEventIndicators(c, x, 1) == fmi2Error, "wrong ni accepted");
+  CHECK(f->SetContinuousStates(c, nan_state, NX) == fmi2Error, "NaN state accepted");
+  CHECK(f->SetContinuousStates(c, NULL, NX) == fmi2Error, "NULL states accepted");
+  CHECK(f->NewDiscreteStates(c, &info) == fmi2Error, "fmi2NewDiscreteStates in continuous-time mode");
+  CHECK(f->DoStep(c, 0.0, 1e-3, fmi2True) == fmi2Error, "fmi2DoStep on an ME instance");
+  CHECK(log.errors - before == 6, "%d error(s) logged for 6 refused calls", log.errors - before);
+  CHECK(f->GetContinuousStates(c, x, NX) == fmi2OK && x[0] == 0.2 && x[1] == 0.05, "state changed");
+  printf("error paths: %d refused with a log message\n", log.errors - before);
+  f->FreeInstance(c);
+}
+
+int main(int argc, char **argv) {
+  Fmu plant;
+  if (argc != 4) {
+    fprintf(stderr, "usage: %s PLANT_LIB PLANT_GUID PLANT_RESOURCES\n", argv[0]);
+    return 2;
+  }
+  if (!load_fmu(&plant, argv[1], argv[2], argv[3])) return 1;
+  nominal_run(&plant);
+  runaway_run(&plant);
+  error_paths(&plant);
+  library_close(plant.lib);
+  printf("%s: %d check(s) failed\n", failures ? "FAILED" : "OK", failures);
+  return failures ? 1 : 0;
+}
