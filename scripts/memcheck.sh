@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Valgrind memcheck (issue 9) of the shipped libraries driven from C, and of the logger
-# re-entrancy test: the C master's closed loop (tests/c/closed_loop.c), the FMU-state functions
-# (tests/c/fmu_state_memcheck.c) and fmi2-export's tests/hardening.rs. Fails on any memcheck
+# re-entrancy test: the C master's closed loop (tests/c/closed_loop.c), the plant as Model
+# Exchange (tests/c/model_exchange.c), the FMU-state functions (tests/c/fmu_state_memcheck.c)
+# and fmi2-export's tests/hardening.rs. Fails on any memcheck
 # error or definitely lost byte. Skipped (exit 0) when valgrind is not installed.
 # usage: scripts/memcheck.sh   (honours CARGO_TARGET_DIR and CC)
 set -euo pipefail
@@ -22,7 +23,7 @@ headers=$(cargo metadata --format-version 1 | python3 -c '
 import json, os, sys
 pkg = next(p for p in json.load(sys.stdin)["packages"] if p["name"] == "fmi-sys")
 print(os.path.join(os.path.dirname(pkg["manifest_path"]), "fmi-standard2", "headers"))')
-for prog in closed_loop fmu_state_memcheck; do
+for prog in closed_loop model_exchange fmu_state_memcheck; do
     "${CC:-cc}" -std=c99 -pedantic -Wall -Wextra -Werror -O1 -g -I "$headers" \
         "tests/c/$prog.c" -o "$out/$prog" -ldl -lm
 done
@@ -33,6 +34,9 @@ res="file://$out/resources"
 
 echo "== memcheck: C master, closed loop"
 "${vg[@]}" "$out/closed_loop" "$plant" "$(guid WingRockPlant)" "$res" "$ctrl" "$(guid WingRockController)" "$res" >/dev/null
+echo "== memcheck: C master, plant as Model Exchange"
+"${vg[@]}" "$out/model_exchange" "$plant" "$(guid WingRockPlant)" "$res" >/dev/null 2>"$out/model_exchange.log" ||
+    { cat "$out/model_exchange.log" >&2; exit 1; }
 echo "== memcheck: FMU-state functions"
 "${vg[@]}" "$out/fmu_state_memcheck" "$plant" "$(guid WingRockPlant)" "$ctrl" "$(guid WingRockController)"
 echo "== memcheck: logger re-entrancy (fmi2-export tests/hardening.rs)"
