@@ -149,10 +149,18 @@ impl Model for PlantFmu {
         };
         // The state is bounded by the runaway limit, but absurd custom coefficients can still
         // overflow f: refuse rather than hand a non-finite value to the master.
-        if self.f.is_finite() {
+        if !self.f.is_finite() {
+            return Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f));
+        }
+        // der(p) adds the inputs and the disturbance: it overflows too, or omega_d*t does.
+        let der_p = self.der_p();
+        if der_p.is_finite() {
             Ok(())
         } else {
-            Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f))
+            Err(format!(
+                "der(p) at t = {time} = {der_p} is not finite (f = {}, u = {}, d_ext = {})",
+                self.f, self.u.value, self.d_ext.value
+            ))
         }
     }
 

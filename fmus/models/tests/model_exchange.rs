@@ -403,6 +403,16 @@ fn misuse_is_refused_with_a_log() {
         assert_eq!(status, ERROR, "{what}");
         assert!(f.log.contains(needle), "{what}: no '{needle}' in {}", f.log.dump());
     }
+    // A time so large that omega_d*t overflows: der(p) is refused, never NaN with fmi2OK.
+    assert_eq!(f.set_time(1.7e308), OK);
+    let (der_p, mut v) = (vr("der(p)"), 0.0);
+    // SAFETY: one element each.
+    assert_eq!(unsafe { abi::get_real::<P>(f.c, &der_p, 1, &mut v) }, ERROR);
+    assert!(f.log.contains("der(p) at t = 170000000000000000"), "{}", f.log.dump());
+    let mut dx = [0.0; 2];
+    // SAFETY: two elements.
+    assert_eq!(unsafe { abi::get_derivatives::<P>(f.c, dx.as_mut_ptr(), 2) }, ERROR);
+    assert_eq!(f.set_time(0.0), OK);
     assert_eq!(f.states(), [0.2, 0.05], "refused calls changed the state");
     assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
     // Parameters are fixed: not settable between events.

@@ -161,7 +161,23 @@ pub mod op {
     pub const INPUT_DERIVATIVE: u8 = 16;
     /// Free the instance with its states outstanding and instantiate a new one.
     pub const RENEW: u8 = 17;
-    pub const COUNT: u8 = 18;
+    /// As RENEW, as a Model Exchange instance (a co-simulation-only model refuses: RENEW then).
+    pub const RENEW_ME: u8 = 18;
+    /// `fmi2SetTime(REALS[a])`.
+    pub const SET_TIME: u8 = 19;
+    /// `fmi2SetContinuousStates(REALS[a], REALS[b], ...)`; one state too many if `a ^ b` is odd.
+    pub const SET_STATES: u8 = 20;
+    /// States, derivatives, event indicators and nominals, with the right lengths (`a` odd: one
+    /// too many); checks that OK values are finite.
+    pub const ME_GET_ALL: u8 = 21;
+    /// `fmi2EnterEventMode` (`a` odd), `fmi2NewDiscreteStates`, `fmi2EnterContinuousTimeMode` (`b` odd).
+    pub const EVENT: u8 = 22;
+    /// `fmi2CompletedIntegratorStep`.
+    pub const COMPLETED_STEP: u8 = 23;
+    /// `fmi2GetDirectionalDerivative(VARIABLES[a], VARIABLES[b], seed REALS[a ^ b])`; checks
+    /// that an OK value is finite.
+    pub const DIRECTIONAL: u8 = 24;
+    pub const COUNT: u8 = 25;
 }
 
 /// What an armed logger does on the instance whose message it receives.
@@ -274,12 +290,60 @@ fn calls<M: Model>(ops: &[u8]) {
                 let (order, x) = (1, real(b));
                 unsafe { abi::set_real_input_derivatives::<M>(f.c(), &v.value_reference, 1, &order, &x) }
             }
-            op::RENEW => {
+            op::RENEW | op::RENEW_ME => {
                 // The states still held are freed with the instance (checked by the leak checkers).
                 slots = [null_mut(); 3];
                 graveyard.clear();
-                f = Fmu::<M>::new();
+                let me = code == op::RENEW_ME && M::MODEL_EXCHANGE;
+                f = Fmu::<M>::new_as(if me { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation });
                 OK
+            }
+            op::SET_TIME => unsafe { abi::set_time::<M>(f.c(), real(a)) },
+            op::SET_STATES => {
+                let n = fmi2_export::number_of_states::<M>() + ((a ^ b) % 2) as usize;
+                let x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { real(a) } else { real(b) }).collect();
+                unsafe { abi::set_continuous_states::<M>(f.c(), x.as_ptr(), n) }
+            }
+            op::ME_GET_ALL => {
+                f.check_model_exchange(a % 2 == 1);
+                OK
+            }
+            op::EVENT => {
+                let c = f.c();
+                let mut info = fmi2EventInfo::default();
+                unsafe {
+                    if a % 2 == 1 {
+                        let _ = abi::enter_event_mode::<M>(c);
+                    }
+                    let s = abi::new_discrete_states::<M>(c, &mut info);
+                    if b % 2 == 1 {
+                        abi::enter_continuous_time_mode::<M>(c)
+                    } else {
+                        s
+                    }
+                }
+            }
+            op::COMPLETED_STEP => {
+                let (mut enter, mut terminate) = (0, 0);
+                unsafe { abi::completed_integrator_step::<M>(f.c(), 1, &mut enter, &mut terminate) }
+            }
+            op::DIRECTIONAL => {
+                let (u, k) =
+                    (&M::VARIABLES[a as usize % M::VARIABLES.len()], &M::VARIABLES[b as usize % M::VARIABLES.len()]);
+                let (seed, mut out) = (real(a ^ b), f64::NAN);
+                let s = unsafe {
+                    abi::get_directional_derivative::<M>(
+                        f.c(),
+                        &u.value_reference,
+                        1,
+                        &k.value_reference,
+                        1,
+                        &seed,
+                        &mut out,
+                    )
+                };
+                assert!(s != OK || out.is_finite(), "fmi2GetDirectionalDerivative answered fmi2OK with {out}");
+                s
             }
             _ => unreachable!(),
         };
@@ -368,6 +432,11 @@ type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2S
 
 impl<M: Model> Fmu<M> {
     pub fn new() -> Self {
+        Self::new_as(fmi2Type_fmi2CoSimulation)
+    }
+
+    /// An instance for `fmu_type` (a co-simulation-only model gets a co-simulation instance).
+    pub fn new_as(fmu_type: fmi2Type) -> Self {
         let ctx = Box::new(Ctx {
             c: Cell::new(null_mut()),
             armed: Cell::new(None),
@@ -387,9 +456,7 @@ impl<M: Model> Fmu<M> {
         let name = CString::new("fuzz").unwrap();
         let guid = CString::new(M::GUID).unwrap();
         let res = CString::new("file:///nonexistent").unwrap();
-        let c = unsafe {
-            abi::instantiate::<M>(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), res.as_ptr(), &cb, 0, 0)
-        };
+        let c = unsafe { abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, 0) };
         assert!(!c.is_null());
         ctx.c.set(c);
         Fmu { ctx, _m: std::marker::PhantomData }
@@ -448,6 +515,29 @@ impl<M: Model> Fmu<M> {
     }
 
     /// Every variable read one by one: an OK answer is finite.
+    /// The ME vectors with the model's lengths (or one more): an fmi2OK answer is finite.
+    fn check_model_exchange(&self, one_too_many: bool) {
+        let extra = one_too_many as usize;
+        let nx = fmi2_export::number_of_states::<M>() + extra;
+        let ni = M::NUMBER_OF_EVENT_INDICATORS + extra;
+        type Get = unsafe fn(fmi2Component, *mut f64, usize) -> u32;
+        let getters: [(&str, Get, usize); 4] = [
+            ("fmi2GetContinuousStates", abi::get_continuous_states::<M>, nx),
+            ("fmi2GetDerivatives", abi::get_derivatives::<M>, nx),
+            ("fmi2GetEventIndicators", abi::get_event_indicators::<M>, ni),
+            ("fmi2GetNominalsOfContinuousStates", abi::get_nominals_of_continuous_states::<M>, nx),
+        ];
+        for (name, get, n) in getters {
+            let mut v = vec![f64::NAN; n];
+            let s = unsafe { get(self.c(), v.as_mut_ptr(), n) };
+            assert_ne!(s, FATAL, "{name}: {}", self.log());
+            if s == OK {
+                assert!(!one_too_many || n == 0, "{name} accepted a wrong length");
+                assert!(v.iter().all(|x| x.is_finite()), "{name} answered fmi2OK with {v:?}");
+            }
+        }
+    }
+
     pub fn check_outputs(&self) {
         for v in M::VARIABLES {
             let vr = v.value_reference;
@@ -632,6 +722,34 @@ pub fn call_inputs() -> Vec<(&'static str, Vec<u8>)> {
         // 8: an unresolvable disturbance or a very long step stalled the master for seconds.
         ("defect8-omega-d", plant([vec![op::SET, omega_d, r(1e300)], start(0.0), steps(1, 1e-3)].concat())),
         ("defect8-long-step", plant([start(0.0), steps(1, 1e4)].concat())),
+        // Model Exchange: der(p) overflowed (omega_d*t at t = 1.7e308) and came back NaN with fmi2OK.
+        (
+            "defect-me-der-p-nan",
+            plant(
+                [
+                    vec![op::RENEW_ME, 0, 0],
+                    start(0.0),
+                    vec![op::EVENT, 0, 1, op::SET_TIME, r(1.7e308), 0, op::GET_ALL, 0, 0],
+                ]
+                .concat(),
+            ),
+        ),
+        // Model Exchange: event mode, continuous-time mode, states at and past the runaway limit.
+        (
+            "seed-plant-model-exchange",
+            plant(
+                [
+                    vec![op::RENEW_ME, 0, 0],
+                    start(0.0),
+                    vec![op::EVENT, 0, 1, op::SET_TIME, r(0.5), 0, op::SET_STATES, r(1.8), r(1.0)],
+                    vec![op::ME_GET_ALL, 0, 0, op::COMPLETED_STEP, 0, 0, op::DIRECTIONAL, 0, 1],
+                    vec![op::SET_STATES, r(1e4), r(1e300), op::ME_GET_ALL, 1, 0, op::COMPLETED_STEP, 0, 0],
+                    vec![op::EVENT, 1, 0, op::GET_STATE, 0, 0, op::SET_STATES, r(f64::NAN), r(0.0)],
+                    vec![op::GET_ALL, 0, 0, op::SET_STATE, 0, 0, op::TERMINATE, 0, 0, op::ME_GET_ALL, 0, 0],
+                ]
+                .concat(),
+            ),
+        ),
     ]
 }
 
