@@ -383,17 +383,7 @@ impl<M: Model> Instance<M> {
     fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
-        if self.stale
-            && matches!(
-                self.state,
-                S::InitializationMode
-                    | S::StepComplete
-                    | S::StepFailed
-                    | S::Terminated
-                    | S::EventMode
-                    | S::ContinuousTimeMode
-            )
-        {
+        if self.stale && !matches!(self.state, S::Instantiated | S::Fatal) {
             if let Err(msg) = self.model.update_outputs(self.time) {
                 return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
             }
