@@ -152,14 +152,22 @@ impl Model for PlantFmu {
         if !self.f.is_finite() {
             return Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f));
         }
-        // der(p) adds the inputs and the disturbance: it overflows too, or omega_d*t does.
-        let der_p = self.der_p();
-        if der_p.is_finite() {
+        // der(p) adds the inputs and the disturbance: it overflows too, or omega_d*t does. The
+        // bound spares the co-simulation get path a cosine; only extreme values evaluate der(p).
+        let (ad, omega_d) = match &self.plant {
+            Some(plant) => (plant.ad, plant.omega_d),
+            None => (self.params.ad, self.params.omega_d),
+        };
+        let bound = self.f.abs() + self.u.value.abs() + self.d_ext.value.abs() + ad.abs();
+        if ((omega_d * time).is_finite() && bound < f64::MAX / 2.0) || self.der_p().is_finite() {
             Ok(())
         } else {
             Err(format!(
-                "der(p) at t = {time} = {der_p} is not finite (f = {}, u = {}, d_ext = {})",
-                self.f, self.u.value, self.d_ext.value
+                "der(p) at t = {time} = {} is not finite (f = {}, u = {}, d_ext = {})",
+                self.der_p(),
+                self.f,
+                self.u.value,
+                self.d_ext.value
             ))
         }
     }
