@@ -19,8 +19,8 @@ use crate::variables::{Access, Causality};
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
 /// Version of the serialized layout (2: the layer alone tracks stale outputs; models carry no
-/// flag of their own).
-pub const STATE_FORMAT_VERSION: u32 = 2;
+/// flag of their own; 3: the Model Exchange machine states, and the plant's state derivatives).
+pub const STATE_FORMAT_VERSION: u32 = 3;
 
 /// Everything that evolves during a simulation, as a value.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,7 +56,9 @@ impl<M: Model> Snapshot<M> {
             if !(stop.is_finite() && stop >= self.start_time) {
                 return Err(format!("stop time {stop} is not finite or before the start time"));
             }
-            if self.time > stop + crate::instance::time_tol(stop) {
+            // A Model Exchange integrator may have evaluated past the stop time (see set_time).
+            let model_exchange = matches!(self.state, MachineState::EventMode | MachineState::ContinuousTimeMode);
+            if !model_exchange && self.time > stop + crate::instance::time_tol(stop) {
                 return Err(format!("time {} is past the stop time {stop}", self.time));
             }
         }
@@ -65,8 +67,14 @@ impl<M: Model> Snapshot<M> {
                 return Err(format!("tolerance {tol} is not finite and > 0"));
             }
         }
-        let initialized =
-            matches!(self.state, MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated);
+        let initialized = matches!(
+            self.state,
+            MachineState::StepComplete
+                | MachineState::StepFailed
+                | MachineState::Terminated
+                | MachineState::EventMode
+                | MachineState::ContinuousTimeMode
+        );
         // The model first: it checks the shapes the variable getters rely on.
         self.model.restored(initialized)?;
         for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {
