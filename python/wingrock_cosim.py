@@ -100,18 +100,29 @@ class Slave:
     owns_unzipdir: bool = True
     callbacks: object = None
 
+    #: The FMPy class of the interface, and how to find that interface in a model description.
+    FMU_CLASS = FMU2Slave
+
+    @staticmethod
+    def interface(md):
+        return md.coSimulation
+
     @classmethod
     def load(cls, path: str, instance_name: str, start_values: dict | None = None,
              start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
-             unzipdir: str | None = None) -> "Slave":
+             unzipdir: str | None = None, **options) -> "Slave":
         """Instantiate and initialize `path` (.fmu); `unzipdir`: an already extracted copy to share
-        (instances then share one loaded library; it is not deleted on close)."""
+        (instances then share one loaded library; it is not deleted on close). `options`: fields
+        of a subclass (e.g. MePlant's relative_tolerance)."""
         md = read_model_description(unzipdir or path)
+        interface = cls.interface(md)
+        if interface is None:
+            raise ValueError(f"{path} has no {cls.FMU_CLASS.__name__} interface")
         owns = unzipdir is None
         if owns:
             unzipdir = extract(path, unzipdir=tempfile.mkdtemp(prefix=instance_name + "-"))
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
+        fmu = cls.FMU_CLASS(guid=md.guid, unzipDirectory=unzipdir,
+                            modelIdentifier=interface.modelIdentifier, instanceName=instance_name)
         callbacks = fmi2_callbacks(logger) if logger is not None else None
         instantiated = False
         try:
@@ -119,11 +130,12 @@ class Slave:
             instantiated = True
             enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
             slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
-                        owns_unzipdir=owns, callbacks=callbacks)
-            fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+                        owns_unzipdir=owns, callbacks=callbacks, **options)
+            slave.setup_experiment(start_time, stop_time)
             slave.set(**(start_values or {}))
             fmu.enterInitializationMode()
             fmu.exitInitializationMode()
+            slave.initialized(md)
             return slave
         except BaseException:
             # A refused parameter or start value: free what was made before re-raising.
@@ -132,6 +144,12 @@ class Slave:
             if owns:
                 shutil.rmtree(unzipdir, ignore_errors=True)
             raise
+
+    def setup_experiment(self, start_time: float, stop_time: float | None):
+        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+
+    def initialized(self, md):
+        """Called after fmi2ExitInitializationMode."""
 
     def variable(self, name: str):
         """The model variable `name`, or a KeyError that lists the valid names."""
@@ -228,47 +246,28 @@ class MePlant(Slave):
     solver: object = None
     relative_tolerance: float = 1e-10
 
-    @classmethod
-    def load(cls, path: str, instance_name: str, start_values: dict | None = None,
-             start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
-             unzipdir: str | None = None, relative_tolerance: float = 1e-10) -> "MePlant":
+    FMU_CLASS = FMU2Model
+
+    @staticmethod
+    def interface(md):
+        return md.modelExchange
+
+    def setup_experiment(self, start_time: float, stop_time: float | None):
+        self.fmu.setupExperiment(tolerance=self.relative_tolerance, startTime=start_time, stopTime=stop_time)
+
+    def initialized(self, md):
+        """The initial event iteration, continuous-time mode, and CVode from the initial state."""
         from fmpy.sundials import CVodeSolver
 
-        md = read_model_description(unzipdir or path)
-        if md.modelExchange is None:
-            raise ValueError(f"{path} has no Model Exchange interface")
-        owns = unzipdir is None
-        if owns:
-            unzipdir = extract(path, unzipdir=tempfile.mkdtemp(prefix=instance_name + "-"))
-        fmu = FMU2Model(guid=md.guid, unzipDirectory=unzipdir,
-                        modelIdentifier=md.modelExchange.modelIdentifier, instanceName=instance_name)
-        callbacks = fmi2_callbacks(logger) if logger is not None else None
-        instantiated = False
-        try:
-            fmu.instantiate(callbacks=callbacks)
-            instantiated = True
-            enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
-            plant = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, unzipdir, start_time,
-                        owns_unzipdir=owns, callbacks=callbacks, relative_tolerance=relative_tolerance)
-            fmu.setupExperiment(tolerance=relative_tolerance, startTime=start_time, stopTime=stop_time)
-            plant.set(**(start_values or {}))
-            fmu.enterInitializationMode()
-            fmu.exitInitializationMode()
-            plant._event_iteration()
-            fmu.enterContinuousTimeMode()
-            plant.solver = CVodeSolver(
-                nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
-                get_x=fmu.getContinuousStates, set_x=fmu.setContinuousStates, get_dx=fmu.getDerivatives,
-                get_z=fmu.getEventIndicators, get_nominals=fmu.getNominalsOfContinuousStates,
-                set_time=fmu.setTime, input=_HeldInputs(), startTime=start_time,
-                relativeTolerance=relative_tolerance, maxNumSteps=100_000)
-            return plant
-        except BaseException:
-            if instantiated:
-                fmu.freeInstance()
-            if owns:
-                shutil.rmtree(unzipdir, ignore_errors=True)
-            raise
+        self._event_iteration()
+        self.fmu.enterContinuousTimeMode()
+        f = self.fmu
+        self.solver = CVodeSolver(
+            nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
+            get_x=f.getContinuousStates, set_x=f.setContinuousStates, get_dx=f.getDerivatives,
+            get_z=f.getEventIndicators, get_nominals=f.getNominalsOfContinuousStates,
+            set_time=f.setTime, input=_HeldInputs(), startTime=self.time,
+            relativeTolerance=self.relative_tolerance, maxNumSteps=100_000)
 
     def _event_iteration(self):
         """fmi2NewDiscreteStates until the FMU is done; `Terminated` if it ends the simulation."""
