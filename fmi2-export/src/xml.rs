@@ -60,6 +60,21 @@ pub fn model_description<M: Model>(generation_date_and_time: &str) -> String {
     try_model_description::<M>(generation_date_and_time).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The attributes of `<ModelExchange>` or `<CoSimulation>`: the common ones around the
+/// interface's `specific` ones, in the schema's order.
+fn interface_attributes<M: Model>(specific: &[(&'static str, String)]) -> Vec<(&'static str, String)> {
+    let mut attrs = vec![("modelIdentifier", M::MODEL_IDENTIFIER.to_string()), ("needsExecutionTool", b(false))];
+    attrs.extend_from_slice(specific);
+    attrs.extend([
+        ("canBeInstantiatedOnlyOncePerProcess", b(false)),
+        ("canNotUseMemoryManagementFunctions", b(true)),
+        ("canGetAndSetFMUstate", b(true)),
+        ("canSerializeFMUstate", b(true)),
+        ("providesDirectionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
+    ]);
+    attrs
+}
+
 /// The model description of `M`, after [`validate_table`].
 pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result<String, String> {
     describe::<M>(guid::<M>(), generation_date_and_time)
@@ -85,37 +100,16 @@ pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> 
     x.start("fmiModelDescription", &root)?;
 
     if M::MODEL_EXCHANGE {
-        x.empty(
-            "ModelExchange",
-            &[
-                ("modelIdentifier", M::MODEL_IDENTIFIER.to_string()),
-                ("needsExecutionTool", b(false)),
-                ("completedIntegratorStepNotNeeded", b(false)),
-                ("canBeInstantiatedOnlyOncePerProcess", b(false)),
-                ("canNotUseMemoryManagementFunctions", b(true)),
-                ("canGetAndSetFMUstate", b(true)),
-                ("canSerializeFMUstate", b(true)),
-                ("providesDirectionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
-            ],
-        )?;
+        let specific = [("completedIntegratorStepNotNeeded", b(false))];
+        x.empty("ModelExchange", &interface_attributes::<M>(&specific))?;
     }
-
-    x.empty(
-        "CoSimulation",
-        &[
-            ("modelIdentifier", M::MODEL_IDENTIFIER.to_string()),
-            ("needsExecutionTool", b(false)),
-            ("canHandleVariableCommunicationStepSize", b(true)),
-            ("canInterpolateInputs", b(M::CAN_INTERPOLATE_INPUTS)),
-            ("maxOutputDerivativeOrder", "0".to_string()),
-            ("canRunAsynchronuously", b(false)),
-            ("canBeInstantiatedOnlyOncePerProcess", b(false)),
-            ("canNotUseMemoryManagementFunctions", b(true)),
-            ("canGetAndSetFMUstate", b(true)),
-            ("canSerializeFMUstate", b(true)),
-            ("providesDirectionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
-        ],
-    )?;
+    let specific = [
+        ("canHandleVariableCommunicationStepSize", b(true)),
+        ("canInterpolateInputs", b(M::CAN_INTERPOLATE_INPUTS)),
+        ("maxOutputDerivativeOrder", "0".to_string()),
+        ("canRunAsynchronuously", b(false)),
+    ];
+    x.empty("CoSimulation", &interface_attributes::<M>(&specific))?;
 
     if !M::UNITS.is_empty() {
         x.start("UnitDefinitions", &[])?;
