@@ -3,7 +3,7 @@
 //! importer never pairs a new binary with an old `modelDescription.xml`.
 
 use std::any::TypeId;
-use std::sync::Mutex;
+use std::sync::OnceLock;
 
 use crate::model::Model;
 use crate::xml::describe;
@@ -33,24 +33,60 @@ pub fn fingerprint(text: &str) -> String {
     format!("{:012x}", hash & 0xffff_ffff_ffff)
 }
 
-/// Derived GUIDs, computed once per model type (writing the description takes a while).
-static DERIVED: Mutex<Vec<(TypeId, &'static str)>> = Mutex::new(Vec::new());
+/// Longest derived GUID kept in static storage (a UUID-shaped one takes 38 bytes).
+const MAX_LEN: usize = 64;
+
+/// Derived GUIDs, one slot per model type, in static memory: nothing on the heap, so a host that
+/// unloads the library (dlclose, FreeLibrary) leaves no orphaned allocation behind.
+static DERIVED: [OnceLock<(TypeId, [u8; MAX_LEN], usize)>; 16] = [const { OnceLock::new() }; 16];
 
 /// The GUID of `M`: checked by fmi2Instantiate, written to the XML and to serialized FMU states.
 ///
 /// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
 /// (such a model can be neither described nor instantiated, so the value only has to be stable).
+/// Computed once per model type (writing the description takes a while); beyond 16 model types
+/// in one binary, or a prefix longer than 49 bytes, it is computed anew and leaked per call.
 pub fn guid<M: Model>() -> &'static str {
     let prefix = match M::GUID {
         Guid::Fixed(s) => return s,
         Guid::Fingerprinted(prefix) => prefix,
     };
-    let mut derived = DERIVED.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some((_, g)) = derived.iter().find(|(t, _)| *t == TypeId::of::<M>()) {
-        return g;
+    let id = TypeId::of::<M>();
+    let text = |slot: &'static (TypeId, [u8; MAX_LEN], usize)| std::str::from_utf8(&slot.1[..slot.2]).ok();
+    for slot in &DERIVED {
+        match slot.get() {
+            Some(entry) if entry.0 == id => {
+                if let Some(g) = text(entry) {
+                    return g;
+                }
+            }
+            Some(_) => continue,
+            None => {
+                let g = derive::<M>(prefix);
+                if g.len() > MAX_LEN {
+                    return Box::leak(g.into_boxed_str());
+                }
+                let mut bytes = [0; MAX_LEN];
+                bytes[..g.len()].copy_from_slice(g.as_bytes());
+                // Another thread may fill this slot first (with this or another model): then
+                // look on from it.
+                if slot.set((id, bytes, g.len())).is_ok() {
+                    if let Some(g) = slot.get().and_then(text) {
+                        return g;
+                    }
+                }
+                if let Some(entry) = slot.get().filter(|e| e.0 == id) {
+                    if let Some(g) = text(entry) {
+                        return g;
+                    }
+                }
+            }
+        }
     }
+    Box::leak(derive::<M>(prefix).into_boxed_str())
+}
+
+fn derive<M: Model>(prefix: &str) -> String {
     let description = describe::<M>("", "").unwrap_or_else(|e| e);
-    let g: &'static str = Box::leak(format!("{{{prefix}-{}}}", fingerprint(&description)).into_boxed_str());
-    derived.push((TypeId::of::<M>(), g));
-    g
+    format!("{{{prefix}-{}}}", fingerprint(&description))
 }
