@@ -12,95 +12,34 @@ use std::{
     time::Instant,
 };
 
-use common::wine;
+use common::{c, wine};
 
 use wingrock::{
     sim::{simulate, Grid},
-    Aero, ControllerParams, PlantParams,
+    ControllerParams,
 };
 
-/// The flags of every C compile here, native and MinGW-w64.
-const C_FLAGS: [&str; 6] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2"];
+const PROGRAM: &str = "closed_loop";
 
 /// Compiles the C client (once per test that needs it).
 fn build_client() -> PathBuf {
-    let root = common::workspace_root();
-    let exe = common::scratch_dir("c-client").join("closed_loop");
-    common::run_ok(
-        Command::new(common::c_compiler())
-            .args(C_FLAGS)
-            .arg("-I")
-            .arg(common::fmi2_headers_dir())
-            .arg(root.join("tests/c/closed_loop.c"))
-            .arg("-o")
-            .arg(&exe)
-            .args(["-ldl", "-lm"]),
-    );
-    exe
+    c::build(PROGRAM, "c-client")
 }
 
 /// `PLANT_SO PLANT_GUID PLANT_RESOURCES CONTROLLER_SO CONTROLLER_GUID CONTROLLER_RESOURCES`.
 fn client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
-    [plant, ctrl].iter().flat_map(|f| [f.library.display().to_string(), f.guid(), f.resources_uri.clone()]).collect()
+    [plant, ctrl].into_iter().flat_map(c::args).collect()
 }
 
-/// The client cross-compiled for win64 (`closed_loop.exe`), with the test-only
-/// `bcryptprimitives.dll` from `tests/c/bcryptprimitives.c` beside it: Wine 8 has none, and the
-/// application folder comes first in the DLL search order. The archives' DLLs stay untouched.
-fn build_win64_client() -> PathBuf {
-    let root = common::workspace_root();
-    let dir = common::scratch_dir("c-client-win64");
-    let exe = dir.join("closed_loop.exe");
-    common::run_ok(
-        wine::mingw_cc()
-            .args(C_FLAGS)
-            .arg("-I")
-            .arg(common::fmi2_headers_dir())
-            .arg(root.join("tests/c/closed_loop.c"))
-            .arg("-o")
-            .arg(&exe),
-    );
-    common::run_ok(
-        wine::mingw_cc()
-            .args(C_FLAGS)
-            .arg("-shared")
-            .arg(root.join("tests/c/bcryptprimitives.c"))
-            .arg("-o")
-            .arg(dir.join("bcryptprimitives.dll"))
-            .arg("-lbcrypt"),
-    );
-    exe
-}
-
-/// [`client_args`] for the win64 client: the archives' `binaries/win64` DLLs and `file:///Z:/...`
-/// resource URIs, as Wine sees the Linux paths.
+/// [`client_args`] for the win64 client `closed_loop.exe` (see [`c::build_win64`]): the archives'
+/// `binaries/win64` DLLs and `file:///Z:/...` resource URIs, as Wine sees the Linux paths.
 fn win64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
-    [plant, ctrl]
-        .iter()
-        .flat_map(|f| [wine::windows_path(&f.binary("win64")), f.guid(), wine::file_uri(&f.dir.join("resources"))])
-        .collect()
-}
-
-/// The `#define VR_... <n>u /* <Model>.<variable> */` lines of the C source.
-fn c_value_references() -> Vec<(String, String, u32)> {
-    let src = std::fs::read_to_string(common::workspace_root().join("tests/c/closed_loop.c")).unwrap();
-    src.lines()
-        .filter_map(|l| {
-            let cols: Vec<&str> = l.split_whitespace().collect();
-            match cols.as_slice() {
-                ["#define", name, vr, "/*", var, "*/"] if name.starts_with("VR_") => {
-                    let (model, var) = var.split_once('.')?;
-                    Some((model.to_string(), var.to_string(), vr.trim_end_matches('u').parse().ok()?))
-                }
-                _ => None,
-            }
-        })
-        .collect()
+    [plant, ctrl].into_iter().flat_map(c::win64_args).collect()
 }
 
 #[test]
 fn hard_coded_value_references_match_the_model_descriptions() {
-    let vrs = c_value_references();
+    let vrs = c::value_references(PROGRAM);
     assert!(vrs.len() >= 10, "found only {} VR_ defines in closed_loop.c", vrs.len());
     for id in common::MODELS {
         let fmu = common::unpack(id, "c-vrs");
@@ -112,13 +51,7 @@ fn hard_coded_value_references_match_the_model_descriptions() {
 
 /// Parses `RESULT <ordering> t=.. phi=.. p=.. u=.. e1=..`.
 fn result(stdout: &str, ordering: &str) -> [f64; 5] {
-    let line = stdout
-        .lines()
-        .find(|l| l.starts_with(&format!("RESULT {ordering} ")))
-        .unwrap_or_else(|| panic!("no RESULT {ordering} line in:\n{stdout}"));
-    let v: Vec<f64> =
-        line.split_whitespace().skip(2).map(|kv| kv.split_once('=').unwrap().1.parse().unwrap()).collect();
-    v.try_into().unwrap()
+    c::tagged_numbers(stdout, &format!("RESULT {ordering} ")).try_into().unwrap()
 }
 
 #[test]
@@ -136,8 +69,7 @@ fn c_client_runs_both_orderings_and_the_error_paths() {
     );
 
     // Same large case, same clock (t += h): the C Gauss–Seidel run is the core's loop.
-    let params =
-        PlantParams { aero: Aero { alpha: 25.0, ..Aero::default() }, phi0: 1.8, p0: 1.0, ..PlantParams::default() };
+    let params = common::plant_params(25.0, 1.8, 1.0);
     let core = simulate(&params, &ControllerParams::default(), Grid { step: 1e-3, stop: 1.0 }).unwrap();
     let last = core.last().unwrap();
     let [t, phi, p, u, e1] = result(&stdout, "gauss-seidel");
@@ -184,7 +116,7 @@ fn win64_dlls_under_wine_agree_with_linux() {
     let start = Instant::now();
     let (plant, ctrl) = (common::unpack("WingRockPlant", "c-wine"), common::unpack("WingRockController", "c-wine"));
     let win_args = win64_client_args(&plant, &ctrl);
-    let exe = build_win64_client();
+    let exe = c::build_win64(PROGRAM, "c-client-win64");
 
     let linux = Command::new(build_client()).args(client_args(&plant, &ctrl)).output().unwrap();
     let (linux_out, linux_err) = (String::from_utf8_lossy(&linux.stdout), String::from_utf8_lossy(&linux.stderr));
@@ -207,8 +139,7 @@ fn win64_dlls_under_wine_agree_with_linux() {
     let names = ["t", "phi", "p", "u", "e1"];
     for ordering in ["gauss-seidel", "jacobi"] {
         let (w, l) = (result(&stdout, ordering), result(&linux_out, ordering));
-        let rel: Vec<f64> =
-            w.iter().zip(&l).map(|(w, l)| if w == l { 0.0 } else { (w - l).abs() / l.abs().max(w.abs()) }).collect();
+        let rel: Vec<f64> = w.iter().zip(&l).map(|(w, l)| c::rel_diff(*w, *l)).collect();
         let shown: Vec<String> = names.iter().zip(&rel).map(|(n, r)| format!("{n} {r:.1e}")).collect();
         println!("Wine vs Linux, {ordering}: relative difference {}", shown.join(", "));
         for ((n, r), (w, l)) in names.iter().zip(&rel).zip(w.iter().zip(&l)) {

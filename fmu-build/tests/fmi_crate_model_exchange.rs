@@ -14,8 +14,7 @@ use fmi::{
     traits::{FmiImport, FmiInstance},
     EventFlags,
 };
-use wingrock::plant::RUNAWAY_LIMIT;
-use wingrock::{Aero, Input, Plant, PlantParams};
+use wingrock::{plant::RUNAWAY_LIMIT, Input};
 
 struct Me {
     import: Fmi2Import,
@@ -90,13 +89,7 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
 fn rk4_through_model_exchange_matches_the_core_plant() {
     let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("u", 0.1), ("d_ext", -0.2)];
     let mut me = Me::load(&start);
-    let mut core = Plant::new(&PlantParams {
-        aero: Aero { alpha: 25.0, ..Aero::default() },
-        phi0: 0.2,
-        p0: 0.05,
-        ..PlantParams::default()
-    })
-    .unwrap();
+    let mut core = common::core_plant(25.0, 0.2, 0.05);
     let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
     let mut worst: f64 = 0.0;
     for k in 1..=5000 {

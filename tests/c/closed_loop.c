@@ -6,62 +6,13 @@
  * usage: closed_loop PLANT_LIB PLANT_GUID PLANT_RESOURCES CONTROLLER_LIB CONTROLLER_GUID CONTROLLER_RESOURCES
  * Prints one "RESULT <ordering> t=... phi=... p=... u=... e1=..." line per run; exit 0 when every
  * check passed. */
-#ifdef _WIN32
-#define WIN32_LEAN_AND_MEAN
-#include <windows.h>
-#else
-#define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
-#endif
 
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#include "fmi2Functions.h"
-
-/* The platform's shared-library loader behind one small interface. Symbols are copied into the
- * typed function-pointer slots with memcpy: no object-to-function pointer cast. */
-#ifdef _WIN32
-typedef HMODULE Library;
-
-static Library library_open(const char *path) { return LoadLibraryA(path); }
-
-static void library_close(Library lib) { FreeLibrary(lib); }
-
-static const char *library_error(void) {
-  static char text[64];
-  snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
-  return text;
-}
-
-static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
-  FARPROC sym = GetProcAddress(lib, name);
-  if (!sym || size != sizeof sym) return 0;
-  memcpy(slot, &sym, size);
-  return 1;
-}
-#else
-typedef void *Library;
-
-static Library library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-
-static void library_close(Library lib) { dlclose(lib); }
-
-static const char *library_error(void) {
-  const char *e = dlerror();
-  return e ? e : "unknown error";
-}
-
-static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
-  void *sym = dlsym(lib, name);
-  if (!sym || size != sizeof sym) return 0;
-  memcpy(slot, &sym, size);
-  return 1;
-}
-#endif
+/* The entry points this master uses: the fields of Fmu (tests/c/fmi2_loader.h). */
+#define FMU_FUNCTIONS(X)                                                                     \
+  X(GetVersion) X(GetTypesPlatform) X(SetDebugLogging) X(Instantiate) X(FreeInstance)       \
+  X(SetupExperiment) X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate)      \
+  X(Reset) X(GetReal) X(SetReal) X(DoStep) X(GetDirectionalDerivative)
+#include "fmi2_loader.h"
 
 /* Value references from modelDescription/WingRock{Plant,Controller}.xml (the Rust test checks
  * them against the packaged FMUs). */
@@ -83,97 +34,6 @@ static int library_symbol(Library lib, const char *name, void *slot, size_t size
 #define N_STEPS 1000
 /* SPEC section 4: position tolerance on e1. */
 #define E1_TOL 0.01
-
-static int failures = 0;
-
-#define CHECK(cond, ...)                          \
-  do {                                            \
-    if (!(cond)) {                                \
-      fprintf(stderr, "CHECK FAILED (%s:%d): ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);               \
-      fputc('\n', stderr);                        \
-      failures++;                                 \
-    }                                             \
-  } while (0)
-
-/* What the logger saw for one instance (its componentEnvironment). */
-typedef struct {
-  int messages;
-  int errors;
-  char last[512];
-} LogState;
-
-/* A genuinely variadic logger: the message is a printf format with its arguments. */
-static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status,
-                   fmi2String category, fmi2String message, ...) {
-  LogState *log = (LogState *)env;
-  va_list args;
-  va_start(args, message);
-  vsnprintf(log->last, sizeof log->last, message, args);
-  va_end(args);
-  log->messages++;
-  if (status == fmi2Error || status == fmi2Fatal) log->errors++;
-  fprintf(stderr, "  [%s|%s|status %d] %s\n", instance ? instance : "?", category ? category : "?",
-          (int)status, log->last);
-}
-
-/* The entry points this master uses, typed with the standard's fmi2...TYPE. */
-typedef struct {
-  Library lib;
-  const char *guid;
-  const char *resources;
-  fmi2GetVersionTYPE *GetVersion;
-  fmi2GetTypesPlatformTYPE *GetTypesPlatform;
-  fmi2SetDebugLoggingTYPE *SetDebugLogging;
-  fmi2InstantiateTYPE *Instantiate;
-  fmi2FreeInstanceTYPE *FreeInstance;
-  fmi2SetupExperimentTYPE *SetupExperiment;
-  fmi2EnterInitializationModeTYPE *EnterInitializationMode;
-  fmi2ExitInitializationModeTYPE *ExitInitializationMode;
-  fmi2TerminateTYPE *Terminate;
-  fmi2ResetTYPE *Reset;
-  fmi2GetRealTYPE *GetReal;
-  fmi2SetRealTYPE *SetReal;
-  fmi2DoStepTYPE *DoStep;
-  fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
-} Fmu;
-
-static int load_symbol(Library lib, const char *name, void *slot, size_t size) {
-  if (!library_symbol(lib, name, slot, size)) {
-    fprintf(stderr, "missing symbol %s: %s\n", name, library_error());
-    return 0;
-  }
-  return 1;
-}
-
-#define LOAD(f, name) ok &= load_symbol((f)->lib, "fmi2" #name, &(f)->name, sizeof (f)->name)
-
-static int load_fmu(Fmu *f, const char *path, const char *guid, const char *resources) {
-  int ok = 1;
-  memset(f, 0, sizeof *f);
-  f->guid = guid;
-  f->resources = resources;
-  f->lib = library_open(path);
-  if (!f->lib) {
-    fprintf(stderr, "cannot load %s: %s\n", path, library_error());
-    return 0;
-  }
-  LOAD(f, GetVersion);
-  LOAD(f, GetTypesPlatform);
-  LOAD(f, SetDebugLogging);
-  LOAD(f, Instantiate);
-  LOAD(f, FreeInstance);
-  LOAD(f, SetupExperiment);
-  LOAD(f, EnterInitializationMode);
-  LOAD(f, ExitInitializationMode);
-  LOAD(f, Terminate);
-  LOAD(f, Reset);
-  LOAD(f, GetReal);
-  LOAD(f, SetReal);
-  LOAD(f, DoStep);
-  LOAD(f, GetDirectionalDerivative);
-  return ok;
-}
 
 static fmi2Component instantiate(const Fmu *f, const char *name, const fmi2CallbackFunctions *cb) {
   return f->Instantiate(name, fmi2CoSimulation, f->guid, f->resources, cb, fmi2False, fmi2False);

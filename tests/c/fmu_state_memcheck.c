@@ -3,79 +3,19 @@
  * (scripts/memcheck.sh): get/set/free, slot reuse by fmi2GetFMUstate and fmi2DeSerializeFMUstate,
  * serialize/deserialize, freed and foreign state pointers (refused, never dereferenced), a state
  * of the other model, fmi2FreeInstance with states outstanding, and a logger that frees the
- * instance during fmi2DoStep. Official FMI 2.0 headers only; POSIX dlopen.
+ * instance during fmi2DoStep. Official FMI 2.0 headers only; the loader of fmi2_loader.h.
  *
  * usage: fmu_state_memcheck PLANT_LIB PLANT_GUID CONTROLLER_LIB CONTROLLER_GUID
  * Exit status 0 when every call answered as expected.
  */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+/* The entry points this program uses: the fields of Fmu (tests/c/fmi2_loader.h). */
+#define FMU_FUNCTIONS(X)                                                                           \
+    X(Instantiate) X(FreeInstance) X(SetupExperiment) X(EnterInitializationMode)                   \
+    X(ExitInitializationMode) X(DoStep) X(GetReal) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)   \
+    X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)
+#include "fmi2_loader.h"
 
-#include "fmi2Functions.h"
-
-typedef struct {
-    void *lib;
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2DoStepTYPE *do_step;
-    fmi2GetRealTYPE *get_real;
-    fmi2GetFMUstateTYPE *get_state;
-    fmi2SetFMUstateTYPE *set_state;
-    fmi2FreeFMUstateTYPE *free_state;
-    fmi2SerializedFMUstateSizeTYPE *size;
-    fmi2SerializeFMUstateTYPE *serialize;
-    fmi2DeSerializeFMUstateTYPE *deserialize;
-    const char *guid;
-} Fmu;
-
-static int failures = 0;
-
-#define EXPECT(cond)                                                                               \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            fprintf(stderr, "%s:%d: expected %s\n", __FILE__, __LINE__, #cond);                    \
-            failures++;                                                                            \
-        }                                                                                          \
-    } while (0)
-
-static void *sym(void *lib, const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(2);
-    }
-    return p;
-}
-
-static Fmu load(const char *path, const char *guid) {
-    Fmu f;
-    f.lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!f.lib) {
-        fprintf(stderr, "cannot load %s: %s\n", path, dlerror());
-        exit(2);
-    }
-    *(void **)&f.instantiate = sym(f.lib, "fmi2Instantiate");
-    *(void **)&f.free_instance = sym(f.lib, "fmi2FreeInstance");
-    *(void **)&f.setup = sym(f.lib, "fmi2SetupExperiment");
-    *(void **)&f.enter = sym(f.lib, "fmi2EnterInitializationMode");
-    *(void **)&f.exit_init = sym(f.lib, "fmi2ExitInitializationMode");
-    *(void **)&f.do_step = sym(f.lib, "fmi2DoStep");
-    *(void **)&f.get_real = sym(f.lib, "fmi2GetReal");
-    *(void **)&f.get_state = sym(f.lib, "fmi2GetFMUstate");
-    *(void **)&f.set_state = sym(f.lib, "fmi2SetFMUstate");
-    *(void **)&f.free_state = sym(f.lib, "fmi2FreeFMUstate");
-    *(void **)&f.size = sym(f.lib, "fmi2SerializedFMUstateSize");
-    *(void **)&f.serialize = sym(f.lib, "fmi2SerializeFMUstate");
-    *(void **)&f.deserialize = sym(f.lib, "fmi2DeSerializeFMUstate");
-    f.guid = guid;
-    return f;
-}
+#define EXPECT(cond) CHECK(cond, "expected %s", #cond)
 
 /* The logger's environment: when `free_on_next` is set, the next message frees the instance. */
 typedef struct {
@@ -86,8 +26,8 @@ typedef struct {
     int messages;
 } Env;
 
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                   fmi2String message, ...) {
+static void freeing_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                           fmi2String message, ...) {
     Env *e = (Env *)env;
     char text[512];
     va_list ap;
@@ -101,7 +41,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     if (e->free_on_next) {
         e->free_on_next = 0;
         e->freed = 1;
-        e->fmu->free_instance(e->c);
+        e->fmu->FreeInstance(e->c);
     }
 }
 
@@ -109,17 +49,17 @@ static fmi2Component start(const Fmu *f, Env *env, fmi2CallbackFunctions *cb) {
     fmi2Component c;
     memset(env, 0, sizeof *env);
     env->fmu = f;
-    cb->logger = logger;
+    cb->logger = freeing_logger;
     cb->allocateMemory = calloc;
     cb->freeMemory = free;
     cb->stepFinished = NULL;
     cb->componentEnvironment = env;
-    c = f->instantiate("memcheck", fmi2CoSimulation, f->guid, "file:///nonexistent", cb, fmi2False, fmi2False);
+    c = f->Instantiate("memcheck", fmi2CoSimulation, f->guid, f->resources, cb, fmi2False, fmi2False);
     EXPECT(c != NULL);
     env->c = c;
-    EXPECT(f->setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
-    EXPECT(f->enter(c) == fmi2OK);
-    EXPECT(f->exit_init(c) == fmi2OK);
+    EXPECT(f->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
+    EXPECT(f->EnterInitializationMode(c) == fmi2OK);
+    EXPECT(f->ExitInitializationMode(c) == fmi2OK);
     return c;
 }
 
@@ -128,7 +68,7 @@ static double t_now = 0.0;
 static void steps(const Fmu *f, fmi2Component c, int n) {
     int k;
     for (k = 0; k < n; k++) {
-        EXPECT(f->do_step(c, t_now, 1e-3, fmi2True) == fmi2OK);
+        EXPECT(f->DoStep(c, t_now, 1e-3, fmi2True) == fmi2OK);
         t_now += 1e-3;
     }
 }
@@ -136,9 +76,9 @@ static void steps(const Fmu *f, fmi2Component c, int n) {
 /* Serialize `s` into a fresh malloc'd buffer of *n bytes. */
 static fmi2Byte *serialize(const Fmu *f, fmi2Component c, fmi2FMUstate s, size_t *n) {
     fmi2Byte *buf;
-    EXPECT(f->size(c, s, n) == fmi2OK);
+    EXPECT(f->SerializedFMUstateSize(c, s, n) == fmi2OK);
     buf = malloc(*n);
-    EXPECT(f->serialize(c, s, buf, *n) == fmi2OK);
+    EXPECT(f->SerializeFMUstate(c, s, buf, *n) == fmi2OK);
     return buf;
 }
 
@@ -158,52 +98,52 @@ static void exercise(const Fmu *f, const Fmu *other) {
     t_now = 0.0;
     c = start(f, &env, &cb);
     steps(f, c, 10);
-    EXPECT(f->get_state(c, &s1) == fmi2OK && s1 != NULL);
+    EXPECT(f->GetFMUstate(c, &s1) == fmi2OK && s1 != NULL);
     reused = s1;
     steps(f, c, 5);
-    EXPECT(f->get_state(c, &s1) == fmi2OK && s1 == reused); /* overwritten in place */
-    EXPECT(f->get_state(c, &s2) == fmi2OK && s2 != NULL);
-    EXPECT(f->set_state(c, s1) == fmi2OK);
-    EXPECT(f->get_real(c, &vr0, 1, &v) == fmi2OK);
+    EXPECT(f->GetFMUstate(c, &s1) == fmi2OK && s1 == reused); /* overwritten in place */
+    EXPECT(f->GetFMUstate(c, &s2) == fmi2OK && s2 != NULL);
+    EXPECT(f->SetFMUstate(c, s1) == fmi2OK);
+    EXPECT(f->GetReal(c, &vr0, 1, &v) == fmi2OK);
 
     blob = serialize(f, c, s1, &n);
-    EXPECT(f->deserialize(c, blob, n, &s3) == fmi2OK && s3 != NULL);
+    EXPECT(f->DeSerializeFMUstate(c, blob, n, &s3) == fmi2OK && s3 != NULL);
     reused = s3;
     for (k = 0; k < 100; k++) /* the slot is reused: no allocation left behind */
-        EXPECT(f->deserialize(c, blob, n, &s3) == fmi2OK && s3 == reused);
-    EXPECT(f->deserialize(c, blob, n, &s1) == fmi2OK);
+        EXPECT(f->DeSerializeFMUstate(c, blob, n, &s3) == fmi2OK && s3 == reused);
+    EXPECT(f->DeSerializeFMUstate(c, blob, n, &s1) == fmi2OK);
     blob[n / 2] ^= 0x55; /* corrupted: refused, the slot is left alone */
-    EXPECT(f->deserialize(c, blob, n, &s3) == fmi2Error && s3 == reused);
+    EXPECT(f->DeSerializeFMUstate(c, blob, n, &s3) == fmi2Error && s3 == reused);
     free(blob);
 
     /* A freed state through a copy of its pointer: refused, not a double free. */
     copy = s2;
-    EXPECT(f->free_state(c, &s2) == fmi2OK && s2 == NULL);
-    EXPECT(f->free_state(c, &copy) == fmi2Error);
-    EXPECT(f->set_state(c, copy) == fmi2Error);
-    EXPECT(f->size(c, copy, &n) == fmi2Error);
-    EXPECT(f->get_state(c, &copy) == fmi2Error);
+    EXPECT(f->FreeFMUstate(c, &s2) == fmi2OK && s2 == NULL);
+    EXPECT(f->FreeFMUstate(c, &copy) == fmi2Error);
+    EXPECT(f->SetFMUstate(c, copy) == fmi2Error);
+    EXPECT(f->SerializedFMUstateSize(c, copy, &n) == fmi2Error);
+    EXPECT(f->GetFMUstate(c, &copy) == fmi2Error);
 
     /* Foreign pointers: a small heap block, a state of the other model. */
     junk = malloc(8);
-    EXPECT(f->set_state(c, (fmi2FMUstate)junk) == fmi2Error);
+    EXPECT(f->SetFMUstate(c, (fmi2FMUstate)junk) == fmi2Error);
     free(junk);
     d = start(other, &env2, &cb2);
-    EXPECT(other->get_state(d, &theirs) == fmi2OK);
-    EXPECT(f->set_state(c, theirs) == fmi2Error);
-    EXPECT(other->free_state(d, &theirs) == fmi2OK);
-    other->free_instance(d);
+    EXPECT(other->GetFMUstate(d, &theirs) == fmi2OK);
+    EXPECT(f->SetFMUstate(c, theirs) == fmi2Error);
+    EXPECT(other->FreeFMUstate(d, &theirs) == fmi2OK);
+    other->FreeInstance(d);
 
     /* Freed with s1 and s3 outstanding: the instance frees them (the pointers are now dead). */
-    f->free_instance(c);
+    f->FreeInstance(c);
     s1 = s3 = NULL;
 
     /* A logger that frees the instance while fmi2DoStep reports an error. */
     t_now = 0.0;
     c = start(f, &env, &cb);
-    EXPECT(f->get_state(c, &s1) == fmi2OK);
+    EXPECT(f->GetFMUstate(c, &s1) == fmi2OK);
     env.free_on_next = 1;
-    EXPECT(f->do_step(c, 0.0, -1.0, fmi2True) == fmi2Error);
+    EXPECT(f->DoStep(c, 0.0, -1.0, fmi2True) == fmi2Error);
     EXPECT(env.freed == 1);
     EXPECT(env.messages >= 1);
 }
@@ -214,12 +154,13 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: %s PLANT_LIB PLANT_GUID CONTROLLER_LIB CONTROLLER_GUID\n", argv[0]);
         return 2;
     }
-    plant = load(argv[1], argv[2]);
-    ctrl = load(argv[3], argv[4]);
+    if (!load_fmu(&plant, argv[1], argv[2], "file:///nonexistent") ||
+        !load_fmu(&ctrl, argv[3], argv[4], "file:///nonexistent"))
+        return 2;
     exercise(&plant, &ctrl);
     exercise(&ctrl, &plant);
-    dlclose(plant.lib);
-    dlclose(ctrl.lib);
+    library_close(plant.lib);
+    library_close(ctrl.lib);
     if (failures) {
         fprintf(stderr, "%d unexpected results\n", failures);
         return 1;

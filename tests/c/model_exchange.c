@@ -8,43 +8,15 @@
  * usage: model_exchange PLANT_LIB PLANT_GUID PLANT_RESOURCES
  * Prints "RESULT rk4 t=... phi=... p=...", "JACOBIAN dphi=... dp=...", "TERMINATED t=... phi=...
  * p=..." and "OK: <n> check(s) failed"; exit 0 when every check passed. */
-#ifdef _WIN32
-#define WIN32_LEAN_AND_MEAN
-#include <windows.h>
-#else
-#define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
-#endif
 
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#include "fmi2Functions.h"
-
-#ifdef _WIN32
-typedef HMODULE Library;
-static Library library_open(const char *path) { return LoadLibraryA(path); }
-static void library_close(Library lib) { FreeLibrary(lib); }
-static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
-  FARPROC sym = GetProcAddress(lib, name);
-  if (!sym || size != sizeof sym) return 0;
-  memcpy(slot, &sym, size);
-  return 1;
-}
-#else
-typedef void *Library;
-static Library library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void library_close(Library lib) { dlclose(lib); }
-static int library_symbol(Library lib, const char *name, void *slot, size_t size) {
-  void *sym = dlsym(lib, name);
-  if (!sym || size != sizeof sym) return 0;
-  memcpy(slot, &sym, size);
-  return 1;
-}
-#endif
+/* The entry points this master uses: the fields of Fmu (tests/c/fmi2_loader.h). */
+#define FMU_FUNCTIONS(X)                                                                      \
+  X(Instantiate) X(FreeInstance) X(SetupExperiment) X(EnterInitializationMode)               \
+  X(ExitInitializationMode) X(Terminate) X(GetReal) X(SetReal) X(DoStep)                     \
+  X(GetDirectionalDerivative) X(EnterEventMode) X(NewDiscreteStates) X(EnterContinuousTimeMode) \
+  X(CompletedIntegratorStep) X(SetTime) X(SetContinuousStates) X(GetDerivatives)              \
+  X(GetEventIndicators) X(GetContinuousStates) X(GetNominalsOfContinuousStates)
+#include "fmi2_loader.h"
 
 /* Value references from modelDescription/WingRockPlant.xml (the Rust test checks them). */
 #define VR_PLANT_PHI 0u /* WingRockPlant.phi */
@@ -57,103 +29,6 @@ static int library_symbol(Library lib, const char *name, void *slot, size_t size
 
 #define NX 2
 #define NZ 2
-
-static int failures = 0;
-
-#define CHECK(cond, ...)                                             \
-  do {                                                               \
-    if (!(cond)) {                                                   \
-      fprintf(stderr, "CHECK FAILED (%s:%d): ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                                  \
-      fputc('\n', stderr);                                           \
-      failures++;                                                    \
-    }                                                                \
-  } while (0)
-
-typedef struct {
-  int messages, warnings, errors;
-  char last[512];
-} LogState;
-
-static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status,
-                   fmi2String category, fmi2String message, ...) {
-  LogState *log = (LogState *)env;
-  va_list args;
-  va_start(args, message);
-  vsnprintf(log->last, sizeof log->last, message, args);
-  va_end(args);
-  log->messages++;
-  if (status == fmi2Warning) log->warnings++;
-  if (status == fmi2Error || status == fmi2Fatal) log->errors++;
-  fprintf(stderr, "  [%s|%s|status %d] %s\n", instance ? instance : "?", category ? category : "?",
-          (int)status, log->last);
-}
-
-typedef struct {
-  Library lib;
-  const char *guid, *resources;
-  fmi2InstantiateTYPE *Instantiate;
-  fmi2FreeInstanceTYPE *FreeInstance;
-  fmi2SetupExperimentTYPE *SetupExperiment;
-  fmi2EnterInitializationModeTYPE *EnterInitializationMode;
-  fmi2ExitInitializationModeTYPE *ExitInitializationMode;
-  fmi2TerminateTYPE *Terminate;
-  fmi2GetRealTYPE *GetReal;
-  fmi2SetRealTYPE *SetReal;
-  fmi2DoStepTYPE *DoStep;
-  fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
-  fmi2EnterEventModeTYPE *EnterEventMode;
-  fmi2NewDiscreteStatesTYPE *NewDiscreteStates;
-  fmi2EnterContinuousTimeModeTYPE *EnterContinuousTimeMode;
-  fmi2CompletedIntegratorStepTYPE *CompletedIntegratorStep;
-  fmi2SetTimeTYPE *SetTime;
-  fmi2SetContinuousStatesTYPE *SetContinuousStates;
-  fmi2GetDerivativesTYPE *GetDerivatives;
-  fmi2GetEventIndicatorsTYPE *GetEventIndicators;
-  fmi2GetContinuousStatesTYPE *GetContinuousStates;
-  fmi2GetNominalsOfContinuousStatesTYPE *GetNominalsOfContinuousStates;
-} Fmu;
-
-#define LOAD(f, name)                                                              \
-  do {                                                                             \
-    if (!library_symbol((f)->lib, "fmi2" #name, &(f)->name, sizeof(f)->name)) {    \
-      fprintf(stderr, "missing symbol fmi2%s\n", #name);                           \
-      ok = 0;                                                                      \
-    }                                                                              \
-  } while (0)
-
-static int load_fmu(Fmu *f, const char *path, const char *guid, const char *resources) {
-  int ok = 1;
-  memset(f, 0, sizeof *f);
-  f->guid = guid;
-  f->resources = resources;
-  f->lib = library_open(path);
-  if (!f->lib) {
-    fprintf(stderr, "cannot load %s\n", path);
-    return 0;
-  }
-  LOAD(f, Instantiate);
-  LOAD(f, FreeInstance);
-  LOAD(f, SetupExperiment);
-  LOAD(f, EnterInitializationMode);
-  LOAD(f, ExitInitializationMode);
-  LOAD(f, Terminate);
-  LOAD(f, GetReal);
-  LOAD(f, SetReal);
-  LOAD(f, DoStep);
-  LOAD(f, GetDirectionalDerivative);
-  LOAD(f, EnterEventMode);
-  LOAD(f, NewDiscreteStates);
-  LOAD(f, EnterContinuousTimeMode);
-  LOAD(f, CompletedIntegratorStep);
-  LOAD(f, SetTime);
-  LOAD(f, SetContinuousStates);
-  LOAD(f, GetDerivatives);
-  LOAD(f, GetEventIndicators);
-  LOAD(f, GetContinuousStates);
-  LOAD(f, GetNominalsOfContinuousStates);
-  return ok;
-}
 
 /* An ME instance with alpha, phi0, p0, u set, initialized, after the first event update, in
  * continuous-time mode; NULL on failure. */

@@ -1,7 +1,9 @@
 //! Helpers shared by the fmu-build integration tests: where the packaged FMUs are, unpacking them,
-//! the official FMI 2.0 headers shipped in `fmi-sys`, and the list of all FMI 2.0 functions.
+//! the official FMI 2.0 headers shipped in `fmi-sys`, the list of all FMI 2.0 functions, the C
+//! programs of `tests/c` ([`c`]), Wine ([`wine`]) and the core plant the FMUs are checked against.
 #![allow(dead_code)]
 
+pub mod c;
 pub mod wine;
 
 use std::{
@@ -9,6 +11,8 @@ use std::{
     path::{Path, PathBuf},
     process::Command,
 };
+
+use wingrock::{Aero, Plant, PlantParams};
 
 /// The model identifiers of the two FMUs.
 pub const MODELS: [&str; 2] = ["WingRockPlant", "WingRockController"];
@@ -209,4 +213,14 @@ pub fn run_ok(cmd: &mut Command) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The core plant's parameters at angle of attack `alpha` (deg) from `(phi0, p0)`, all else default.
+pub fn plant_params(alpha: f64, phi0: f64, p0: f64) -> PlantParams {
+    PlantParams { aero: Aero { alpha, ..Aero::default() }, phi0, p0, ..PlantParams::default() }
+}
+
+/// The core plant for [`plant_params`].
+pub fn core_plant(alpha: f64, phi0: f64, p0: f64) -> Plant {
+    Plant::new(&plant_params(alpha, phi0, p0)).unwrap()
 }
