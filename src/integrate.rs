@@ -69,6 +69,10 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// An error norm at or below this grows the step by the cap 5: 0.9·(1.8e-4)^(−1/5) ≈ 5.05 > 5,
+/// a margin far above the rounding of `powf`, so skipping it changes no result.
+const GROWTH_CAPPED: f64 = 1.8e-4;
+
 /// y + h·Σ aⱼ·kⱼ: a stage's argument, or the solution.
 fn comb<const N: usize>(y: &State<N>, h: f64, terms: &[(f64, &State<N>)]) -> State<N> {
     y + terms.iter().fold(State::zeros(), |acc, &(a, k)| acc + k * a) * h
@@ -149,7 +153,8 @@ pub fn dopri5<const N: usize>(
             t = if last { t1 } else { t + h };
             *y = y_new;
             k1 = k7;
-            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+            // Below GROWTH_CAPPED the proposal 0.9·err^(−1/5) exceeds the cap 5 anyway: no pow.
+            let factor = if err <= GROWTH_CAPPED { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
             if last {
                 // The next call starts from here: a comfortable step cut short by the end of the
                 // span keeps its full length, otherwise the error-based proposal.

@@ -33,26 +33,72 @@ use MachineState as S;
 
 const MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
-/// `(value reference, index into M::VARIABLES)` sorted by value reference, per base type.
+/// Value reference → index into `M::VARIABLES`, per base type: a direct table when the value
+/// references are small (one load per lookup on the get/set path), else a sorted list searched
+/// by bisection.
 struct Index {
-    real: Vec<(u32, usize)>,
-    integer: Vec<(u32, usize)>,
-    boolean: Vec<(u32, usize)>,
+    real: Lookup,
+    integer: Lookup,
+    boolean: Lookup,
+}
+
+/// The largest value reference a direct table is built for (one `u32` per value reference up
+/// to it); above it, the sorted list alone.
+const DIRECT_MAX: u32 = 1 << 14;
+
+/// Marks a value reference that has no variable in a direct table.
+const NONE: u32 = u32::MAX;
+
+/// The variables of one base type.
+#[derive(Default)]
+struct Lookup {
+    /// `(value reference, index into M::VARIABLES)` sorted by value reference.
+    sorted: Vec<(u32, usize)>,
+    /// `direct[vr]` = the index of `vr`'s variable, or [`NONE`]; empty if a value reference
+    /// exceeds [`DIRECT_MAX`].
+    direct: Vec<u32>,
+}
+
+impl Lookup {
+    fn build(&mut self) {
+        self.sorted.sort_unstable();
+        if let Some(&(top, _)) = self.sorted.last() {
+            if top <= DIRECT_MAX && self.sorted.len() < NONE as usize {
+                self.direct = vec![NONE; top as usize + 1];
+                for &(vr, i) in &self.sorted {
+                    self.direct[vr as usize] = i as u32;
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn find(&self, vr: u32) -> Option<usize> {
+        if !self.direct.is_empty() {
+            return match self.direct.get(vr as usize) {
+                Some(&i) if i != NONE => Some(i as usize),
+                _ => None,
+            };
+        }
+        let tab = &self.sorted;
+        tab.binary_search_by_key(&vr, |e| e.0).ok().map(|k| tab[k].1)
+    }
 }
 
 impl Index {
     fn new<M: Model>() -> Index {
-        let mut ix = Index { real: Vec::new(), integer: Vec::new(), boolean: Vec::new() };
+        let mut ix = Index { real: Lookup::default(), integer: Lookup::default(), boolean: Lookup::default() };
         for (i, v) in M::VARIABLES.iter().enumerate() {
-            ix.table_mut(v.base_type()).push((v.value_reference, i));
+            ix.table_mut(v.base_type()).sorted.push((v.value_reference, i));
         }
         for t in [&mut ix.real, &mut ix.integer, &mut ix.boolean] {
-            t.sort_unstable();
+            t.build();
         }
         ix
     }
 
-    fn table(&self, t: BaseType) -> &[(u32, usize)] {
+    #[inline]
+    fn table(&self, t: BaseType) -> &Lookup {
         match t {
             BaseType::Real => &self.real,
             BaseType::Integer => &self.integer,
@@ -60,7 +106,7 @@ impl Index {
         }
     }
 
-    fn table_mut(&mut self, t: BaseType) -> &mut Vec<(u32, usize)> {
+    fn table_mut(&mut self, t: BaseType) -> &mut Lookup {
         match t {
             BaseType::Real => &mut self.real,
             BaseType::Integer => &mut self.integer,
@@ -68,9 +114,9 @@ impl Index {
         }
     }
 
+    #[inline]
     fn find(&self, t: BaseType, vr: u32) -> Option<usize> {
-        let tab = self.table(t);
-        tab.binary_search_by_key(&vr, |e| e.0).ok().map(|k| tab[k].1)
+        self.table(t).find(vr)
     }
 }
 

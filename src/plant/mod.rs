@@ -7,6 +7,7 @@ pub use aero::{table_coefficients, Aero, RollCoefficients, TABLE};
 pub use params::PlantParams;
 
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::fmt;
 
 use crate::integrate::{dopri5, IntegrationFailure, State, Tolerances};
@@ -164,10 +165,25 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        // ẋ = (p, f(φ, p) + u + d(t)).
+        // ẋ = (p, f(φ, p) + u + d(t)). The last two stages of a Dormand–Prince substep are taken
+        // at the same time, so the disturbance there is remembered (the same value, bit for
+        // bit); without a disturbance cos is not evaluated at all.
+        let last = Cell::new((f64::NAN, 0.0));
+        let disturbance = |tau: f64| {
+            if self.ad == 0.0 {
+                return 0.0;
+            }
+            let (at, value) = last.get();
+            if at == tau {
+                return value;
+            }
+            let value = self.disturbance(tau);
+            last.set((tau, value));
+            value
+        };
         let rhs = |tau: f64, x: &RollState| {
             let (phi, p) = (x[0], x[1]);
-            RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t))
+            RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + disturbance(tau) + d_ext.at(tau - t))
         };
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = self.state();
