@@ -36,7 +36,17 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
 
 /// Why `func` may not run now, if it may not: the state table ([`crate::rules`]) and the
 /// logger re-entrancy rule. `outer` is the call whose log messages are being delivered.
+#[inline]
 fn forbidden(func: Function, state: MachineState, outer: Option<&str>) -> Option<String> {
+    if outer.is_none() && func.allowed_in(state) {
+        return None; // the per-step path: no message to build
+    }
+    refusal_text(func, state, outer)
+}
+
+#[cold]
+#[inline(never)]
+fn refusal_text(func: Function, state: MachineState, outer: Option<&str>) -> Option<String> {
     if let Some(o) = outer.filter(|_| !func.allowed_from_logger()) {
         return Some(format!(
             "refused: called from the logger during {o} on the same instance (only gets and status queries may be \
@@ -104,6 +114,9 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
 unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
     // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
     unsafe {
+        if !(*p).logger().has_queued() && !(*p).calls.free_pending {
+            return true; // the per-step path: nothing to deliver
+        }
         (*p).calls.delivering = Some(func);
         deliver(p);
         (*p).calls.delivering = None;

@@ -31,6 +31,33 @@ pub enum MachineState {
 
 use MachineState as S;
 
+impl MachineState {
+    const ALL: [MachineState; 6] =
+        [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Fatal];
+}
+
+/// Whether `v` may be set in `state` (FMI 2.0 CS rules).
+fn settable_in<M>(v: &Variable<M>, state: MachineState) -> bool {
+    if !v.access.has_setter() || v.variability == Variability::Constant {
+        return false;
+    }
+    let init = v.effective_initial();
+    match state {
+        // FMI 2.0 CS calling sequence: inputs, and any variable with initial exact (or approx,
+        // before initialization mode).
+        S::Instantiated | S::InitializationMode => {
+            v.causality == Causality::Input
+                || init == Some(Initial::Exact)
+                || (state == S::Instantiated && init == Some(Initial::Approx))
+        }
+        S::StepComplete => {
+            v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+        _ => false,
+    }
+}
+
 const MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
 /// Value reference → index into `M::VARIABLES`, per base type: a direct table when the value
@@ -40,6 +67,9 @@ struct Index {
     real: Lookup,
     integer: Lookup,
     boolean: Lookup,
+    /// Per variable (in `M::VARIABLES` order): bit `state as u8` set if it may be set in that
+    /// state ([`settable_in`]), computed once.
+    settable: Vec<u8>,
 }
 
 /// The largest value reference a direct table is built for (one `u32` per value reference up
@@ -87,7 +117,15 @@ impl Lookup {
 
 impl Index {
     fn new<M: Model>() -> Index {
-        let mut ix = Index { real: Lookup::default(), integer: Lookup::default(), boolean: Lookup::default() };
+        let mut ix = Index {
+            real: Lookup::default(),
+            integer: Lookup::default(),
+            boolean: Lookup::default(),
+            settable: M::VARIABLES
+                .iter()
+                .map(|v| S::ALL.iter().filter(|&&st| settable_in(v, st)).fold(0, |bits, &st| bits | 1 << st as u8))
+                .collect(),
+        };
         for (i, v) in M::VARIABLES.iter().enumerate() {
             ix.table_mut(v.base_type()).sorted.push((v.value_reference, i));
         }
@@ -379,15 +417,29 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[inline]
     fn variable(&self, t: BaseType, vr: u32) -> Option<&'static Variable<M>> {
         self.index.find(t, vr).map(|i| &M::VARIABLES[i])
     }
 
     /// Look up `vr` of base type `t`, explaining type mismatches.
+    #[inline]
     fn lookup(&self, t: BaseType, vr: u32) -> Outcome<&'static Variable<M>> {
-        if let Some(v) = self.variable(t, vr) {
-            return Ok(v);
+        self.lookup_index(t, vr).map(|i| &M::VARIABLES[i])
+    }
+
+    /// [`Self::lookup`], giving the position in `M::VARIABLES`.
+    #[inline]
+    fn lookup_index(&self, t: BaseType, vr: u32) -> Outcome<usize> {
+        match self.index.find(t, vr) {
+            Some(i) => Ok(i),
+            None => self.unknown(t, vr),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn unknown<T>(&self, t: BaseType, vr: u32) -> Outcome<T> {
         let other = [BaseType::Real, BaseType::Integer, BaseType::Boolean]
             .into_iter()
             .find_map(|o| self.variable(o, vr).filter(|_| o != t));
@@ -410,9 +462,16 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn get_values<T>(&mut self, t: BaseType, vrs: &[u32], out: &mut [T], read: fn(&Access<M>, &M) -> T) -> Outcome {
+    #[inline]
+    fn get_values<T>(
+        &mut self,
+        t: BaseType,
+        vrs: &[u32],
+        out: &mut [T],
+        read: impl Fn(&Access<M>, &M) -> T,
+    ) -> Outcome {
         for &vr in vrs {
-            self.lookup(t, vr)?;
+            self.lookup_index(t, vr)?;
         }
         self.refresh()?;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
@@ -423,39 +482,25 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Whether `v` may be set in the current state (FMI 2.0 CS rules).
-    fn settable(&self, v: &Variable<M>) -> bool {
-        if !v.access.has_setter() || v.variability == Variability::Constant {
-            return false;
-        }
-        let init = v.effective_initial();
-        match self.state {
-            // FMI 2.0 CS calling sequence: inputs, and any variable with initial exact (or approx,
-            // before initialization mode).
-            S::Instantiated | S::InitializationMode => {
-                v.causality == Causality::Input
-                    || init == Some(Initial::Exact)
-                    || (self.state == S::Instantiated && init == Some(Initial::Approx))
-            }
-            S::StepComplete => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-            }
-            _ => false,
-        }
+    /// Whether variable `i` of `M::VARIABLES` may be set in the current state ([`settable_in`]).
+    #[inline]
+    fn settable(&self, i: usize) -> bool {
+        self.index.settable[i] & (1 << self.state as u8) != 0
     }
 
+    #[inline]
     fn set_values<T: Copy + fmt::Debug>(
         &mut self,
         t: BaseType,
         vrs: &[u32],
         vals: &[T],
-        check: fn(&Variable<M>, T) -> Result<(), String>,
-        apply: fn(&Access<M>, &mut M, T),
+        check: impl Fn(&Variable<M>, T) -> Result<(), String>,
+        apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
         for (&vr, &x) in vrs.iter().zip(vals) {
-            let v = self.lookup(t, vr)?;
-            if !self.settable(v) {
+            let i = self.lookup_index(t, vr)?;
+            let v = &M::VARIABLES[i];
+            if !self.settable(i) {
                 return refuse(format!(
                     "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
                     v.name,

@@ -111,6 +111,12 @@ impl Logger {
         (self.callback, self.env)
     }
 
+    /// Whether messages are waiting for delivery.
+    #[inline]
+    pub fn has_queued(&self) -> bool {
+        !self.queued.borrow().is_empty()
+    }
+
     /// The messages queued since the last call, oldest first.
     pub fn take_queued(&self) -> Vec<Message> {
         std::mem::take(&mut *self.queued.borrow_mut())
@@ -122,6 +128,7 @@ impl Logger {
     }
 
     /// Whether a non-error message in `category` would be forwarded.
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.callback.is_some() && (self.enabled[category as usize] || self.enabled[Category::All as usize])
     }
@@ -149,12 +156,19 @@ impl Logger {
     /// Log in an explicit category. Error and fatal messages are always forwarded; others only
     /// when their category (or logAll) is enabled. Formats (allocates) only when forwarding; the
     /// message is queued for delivery after the current call.
+    #[inline]
     pub fn log_in(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         let always = matches!(status, Status::Error | Status::Fatal);
         if always && self.callback.is_some() || self.is_enabled(category) {
-            let text = c_text(args);
-            self.queued.borrow_mut().push(Message { status, category, text });
+            self.queue(status, category, args);
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn queue(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
+        let text = c_text(args);
+        self.queued.borrow_mut().push(Message { status, category, text });
     }
 }
 

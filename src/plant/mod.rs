@@ -113,6 +113,41 @@ pub struct Plant {
     pub p: f64,
     /// Last accepted internal step size (s), carried so a restored state re-steps identically.
     h_hint: f64,
+    /// The last cosine of the disturbance, which the next step starts with.
+    #[serde(skip)]
+    cos_memo: CosMemo,
+}
+
+/// `(x, cos x)` for the last argument of the disturbance's cosine: the last stages of a
+/// Dormand–Prince substep and the first stage of the next step share their time. A cache only:
+/// not saved with the state (a restored plant computes the same bits again), ignored by `==`.
+#[derive(Clone, Copy, Debug)]
+struct CosMemo {
+    x: f64,
+    cos: f64,
+}
+
+impl Default for CosMemo {
+    fn default() -> Self {
+        CosMemo { x: f64::NAN, cos: f64::NAN }
+    }
+}
+
+impl PartialEq for CosMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl CosMemo {
+    /// cos x, from the memo when x is the last argument (NaN never matches).
+    #[inline]
+    fn cos(&mut self, x: f64) -> f64 {
+        if x != self.x {
+            *self = CosMemo { x, cos: x.cos() };
+        }
+        self.cos
+    }
 }
 
 impl Plant {
@@ -125,6 +160,7 @@ impl Plant {
             phi: params.phi0,
             p: params.p0,
             h_hint: 0.0,
+            cos_memo: CosMemo::default(),
         })
     }
 
@@ -165,30 +201,31 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        // ẋ = (p, f(φ, p) + u + d(t)). The last two stages of a Dormand–Prince substep are taken
-        // at the same time, so the disturbance there is remembered (the same value, bit for
-        // bit); without a disturbance cos is not evaluated at all.
-        let last = Cell::new((f64::NAN, 0.0));
+        // ẋ = (p, f(φ, p) + u + d(t)). The coefficients are copied out of `self`: the stages then
+        // read no memory the integrator's stores could be mistaken to alias. The cosine of the
+        // disturbance is remembered across stages and steps ([`CosMemo`]), the same bits;
+        // without a disturbance it is not evaluated.
+        let (k, ad, omega_d) = (self.coefficients, self.ad, self.omega_d);
+        let memo = Cell::new(self.cos_memo);
         let disturbance = |tau: f64| {
-            if self.ad == 0.0 {
+            if ad == 0.0 {
                 return 0.0;
             }
-            let (at, value) = last.get();
-            if at == tau {
-                return value;
-            }
-            let value = self.disturbance(tau);
-            last.set((tau, value));
-            value
+            let mut m = memo.get();
+            let cos = m.cos(omega_d * tau);
+            memo.set(m);
+            ad * cos
         };
         let rhs = |tau: f64, x: &RollState| {
             let (phi, p) = (x[0], x[1]);
-            RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + disturbance(tau) + d_ext.at(tau - t))
+            RollState::new(p, k.f(phi, p) + u.at(tau - t) + disturbance(tau) + d_ext.at(tau - t))
         };
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = self.state();
         let mut h_hint = self.h_hint;
-        match dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default()) {
+        let result = dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default());
+        self.cos_memo = memo.get();
+        match result {
             Ok(()) => {
                 [self.phi, self.p] = [x[0], x[1]];
                 self.h_hint = h_hint;

@@ -1,5 +1,6 @@
 //! Per-step cost of the FMUs against the monolithic Rust loop, every figure measured side by side
-//! in one run (the benchmarks take turns, 9 rounds; medians).
+//! in one run (the benchmarks take turns, 9 rounds; medians of the thread's CPU time, so time
+//! spent descheduled on a shared machine does not count).
 //!
 //!     cargo build --release -p wingrock-plant-fmu -p wingrock-controller-fmu   # for the C ABI rows
 //!     cargo bench -p wingrock-fmus --bench per_step
@@ -19,6 +20,7 @@
 //! `WINGROCK_PLANT_LIB` and `WINGROCK_CONTROLLER_LIB`; without them the C ABI rows are skipped.
 //! `WINGROCK_FMPY_NS` (ns per step of the FMPy-driven loop, measured by `scripts/bench.sh`) adds
 //! the FMPy row: its share inside our FMUs is the C ABI loop's time over it.
+//! `WINGROCK_PROFILE_ABI=N` runs only the C ABI closed loop, N times (for `perf record`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_char, c_void, CString};
@@ -310,6 +312,26 @@ fn abi_loop(libs: &Libs) -> f64 {
     x[0]
 }
 
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+unsafe extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
+
+/// This thread's CPU time (ns): on a machine shared with other jobs, time spent descheduled
+/// does not count.
+fn cpu_ns() -> f64 {
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid out pointer; Linux's clock id.
+    assert_eq!(unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) }, 0);
+    ts.tv_sec as f64 * 1e9 + ts.tv_nsec as f64
+}
+
 /// A benchmark: its label and a run of STEPS steps returning a value to keep.
 struct Bench<'a> {
     run: Box<dyn Fn() -> f64 + 'a>,
@@ -321,9 +343,9 @@ impl<'a> Bench<'a> {
         Bench { run: Box::new(run), ns: Vec::new() }
     }
     fn time(&mut self) {
-        let start = Instant::now();
+        let start = cpu_ns();
         black_box((self.run)());
-        self.ns.push(start.elapsed().as_nanos() as f64 / STEPS as f64);
+        self.ns.push((cpu_ns() - start) / STEPS as f64);
     }
     fn median(&self) -> f64 {
         let mut v = self.ns.clone();
@@ -333,8 +355,22 @@ impl<'a> Bench<'a> {
 }
 
 fn main() {
-    let (rec, last_phi) = record();
     let libs = libs();
+    if let (Some(rounds), Ok(l)) = (std::env::var("WINGROCK_PROFILE_ABI").ok().and_then(|v| v.parse().ok()), &libs) {
+        // Only the C ABI closed loop, `rounds` times: for `perf record` or callgrind.
+        for _ in 0..rounds {
+            let (start, cpu) = (Instant::now(), cpu_ns());
+            black_box(abi_loop(l));
+            let per_step = |ns: f64| ns / STEPS as f64;
+            eprintln!(
+                "C ABI loop: {:.0} ns/step CPU, {:.0} ns/step wall",
+                per_step(cpu_ns() - cpu),
+                per_step(start.elapsed().as_nanos() as f64)
+            );
+        }
+        return;
+    }
+    let (rec, last_phi) = record();
     // The three ways round the loop agree bit for bit.
     assert_eq!(core_loop().to_bits(), last_phi.to_bits());
     assert_eq!(layer_loop().to_bits(), last_phi.to_bits(), "the Instance loop differs from the core's");
@@ -378,7 +414,7 @@ fn main() {
     let fmpy: Option<f64> = std::env::var("WINGROCK_FMPY_NS").ok().and_then(|v| v.parse().ok());
 
     println!("Large case (alpha = 25 deg, phi0 = 1.8 rad, p0 = 1 rad/s, mfsmc), {STEPS} steps of 1 ms; ns per step,");
-    println!("median of {ROUNDS} rounds in which every row runs in turn.");
+    println!("this thread's CPU time, median of {ROUNDS} rounds in which every row runs in turn.");
     println!();
     println!("| per 1 ms step | monolithic Rust | through the FMUs | ratio |");
     println!("|---|---:|---:|---:|");
