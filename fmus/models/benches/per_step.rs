@@ -436,10 +436,14 @@ fn main() {
     for (k, (sets, _)) in sets.iter().enumerate() {
         let ns = if k == 0 { controller } else { m[3 + k] };
         let rules = sets * sets;
+        let slope = if k == 0 {
+            String::new()
+        } else {
+            format!("; +{:.1} ns per rule over m = 2", (ns - controller) / (rules - 4) as f64)
+        };
         println!(
-            "| controller alone, m = {sets} ({rules} rules) | {ns:.0} | — | {:.2}x m = 2; {:.1} ns/rule |",
-            ns / controller,
-            ns / rules as f64
+            "| controller alone, m = {sets} ({rules} rules) | {ns:.0} | — | {:.2}x m = 2{slope} |",
+            ns / controller
         );
     }
     println!(
