@@ -72,7 +72,9 @@ impl<const M: usize> Fuzzy<M> {
                 -z * z
             });
             let top = exponent.fold(f64::NEG_INFINITY, f64::max);
-            let w = exponent.map(|e| (e - top).exp());
+            // The largest exponent's weight is exp(0) = 1 exactly: one exp fewer per input.
+            let finite = top.is_finite();
+            let w = exponent.map(|e| if e == top && finite { 1.0 } else { (e - top).exp() });
             self.marginal.set_column(i, &(w / w.sum()));
         }
         self.xi = self.marginal.column(1) * self.marginal.column(0).transpose();
