@@ -115,6 +115,36 @@ fn integrator_matches_a_fine_rk4_reference_to_1e_8_over_20_s() {
 }
 
 #[test]
+fn paper_cases_in_closed_loop_match_a_fine_rk4_reference_to_1e_8_rad() {
+    // The plant as the FMU integrates it (Dormand–Prince, one substep per 1 ms step here) against
+    // RK4 with 100 substeps per step, each driven by its own MF-SMC: the plant's error inside the
+    // loop it runs in, over the paper's 20 s (measured 2e-12 rad at the default tolerances).
+    use wingrock::{cases::paper_cases, Controller, ControllerParams, Reference};
+    let h = 1e-3;
+    for case in paper_cases() {
+        let mut plant = Plant::new(&case.plant).unwrap();
+        let mut reference = [case.plant.phi0, case.plant.p0];
+        let (mut ctrl, mut ctrl_ref) = (
+            Controller::new(ControllerParams::default()).unwrap(),
+            Controller::new(ControllerParams::default()).unwrap(),
+        );
+        let mut worst = 0.0_f64;
+        for k in 0..20_000 {
+            let t = k as f64 * h;
+            let u = ctrl.checked_sample(t, plant.phi, plant.p, Reference::default()).unwrap().u;
+            ctrl.advance(t, h).unwrap();
+            let u_ref = ctrl_ref.checked_sample(t, reference[0], reference[1], Reference::default()).unwrap().u;
+            ctrl_ref.advance(t, h).unwrap();
+            plant.step(t, h, Input::held(u), Input::held(0.0)).unwrap();
+            let (ad, wd) = (case.plant.ad, case.plant.omega_d);
+            rk4_reference(plant.coefficients, ad, wd, &mut reference, t, h, Input::held(u_ref), 100);
+            worst = worst.max((plant.phi - reference[0]).abs());
+        }
+        assert!(worst <= 1e-8, "{}: max |phi - reference| = {worst:e} rad", case.name);
+    }
+}
+
+#[test]
 fn one_long_communication_step_matches_many_short_ones() {
     // A cold start over 500 s in one step must not be mistaken for a runaway.
     let params = undisturbed(25.0, 0.2, 0.05);

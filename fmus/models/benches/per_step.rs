@@ -20,7 +20,8 @@
 //! `WINGROCK_PLANT_LIB` and `WINGROCK_CONTROLLER_LIB`; without them the C ABI rows are skipped.
 //! `WINGROCK_FMPY_NS` (ns per step of the FMPy-driven loop, measured by `scripts/bench.sh`) adds
 //! the FMPy row: its share inside our FMUs is the C ABI loop's time over it.
-//! `WINGROCK_PROFILE_ABI=N` runs only the C ABI closed loop, N times (for `perf record`).
+//! `WINGROCK_PROFILE=abi:N` (or `layer:N`, `core:N`) runs only that closed loop, N times (for
+//! `perf record` or callgrind).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_char, c_void, CString};
@@ -356,14 +357,20 @@ impl<'a> Bench<'a> {
 
 fn main() {
     let libs = libs();
-    if let (Some(rounds), Ok(l)) = (std::env::var("WINGROCK_PROFILE_ABI").ok().and_then(|v| v.parse().ok()), &libs) {
-        // Only the C ABI closed loop, `rounds` times: for `perf record` or callgrind.
-        for _ in 0..rounds {
+    if let Ok(what) = std::env::var("WINGROCK_PROFILE") {
+        // One loop only, N times, for `perf record` or callgrind: `abi:N`, `layer:N` or `core:N`.
+        let (which, n) = what.split_once(':').unwrap_or((&what, "1"));
+        let n: usize = n.parse().expect("WINGROCK_PROFILE=abi|layer|core:N");
+        for _ in 0..n {
             let (start, cpu) = (Instant::now(), cpu_ns());
-            black_box(abi_loop(l));
+            black_box(match which {
+                "abi" => abi_loop(libs.as_ref().expect("the cdylibs")),
+                "layer" => layer_loop(),
+                _ => core_loop(),
+            });
             let per_step = |ns: f64| ns / STEPS as f64;
             eprintln!(
-                "C ABI loop: {:.0} ns/step CPU, {:.0} ns/step wall",
+                "{which} loop: {:.0} ns/step CPU, {:.0} ns/step wall",
                 per_step(cpu_ns() - cpu),
                 per_step(start.elapsed().as_nanos() as f64)
             );
