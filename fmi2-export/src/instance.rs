@@ -450,16 +450,41 @@ impl<M: Model> Instance<M> {
     }
 
     /// Recomputes stale outputs; an output the model cannot compute refuses the calling function.
+    #[inline]
     fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
         if self.stale && matches!(self.state, S::InitializationMode | S::StepComplete | S::StepFailed | S::Terminated) {
             if let Err(msg) = self.model.update_outputs(self.time) {
-                return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
+                return self.outputs_failed(msg);
             }
             self.stale = false;
         }
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn outputs_failed(&self, msg: String) -> Outcome {
+        refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&self, v: &Variable<M>, vr: u32) -> Outcome {
+        refuse(format!(
+            "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
+            v.name,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            self.state
+        ))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn invalid_value(v: &Variable<M>, vr: u32, msg: String) -> Outcome {
+        refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
     }
 
     #[inline]
@@ -501,16 +526,10 @@ impl<M: Model> Instance<M> {
             let i = self.lookup_index(t, vr)?;
             let v = &M::VARIABLES[i];
             if !self.settable(i) {
-                return refuse(format!(
-                    "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
-                    v.name,
-                    v.causality.as_str(),
-                    v.variability.as_str(),
-                    self.state
-                ));
+                return self.not_settable(v, vr);
             }
             if let Err(msg) = check(v, x) {
-                return refuse(format!("variable '{}' (vr {vr}): {msg}", v.name));
+                return Self::invalid_value(v, vr, msg);
             }
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
@@ -614,24 +633,18 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
-        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
-        }
-        if (tc - self.time).abs() > time_tol(self.time) {
-            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
-        }
         // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
-        if !(end.is_finite() && end > tc && end > self.time) {
-            return refuse(format!(
-                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
-                self.time
-            ));
-        }
-        if let Some(stop) = self.stop_time {
-            if end > stop + time_tol(stop) {
-                return refuse(format!("step to {end} would pass stopTime {stop}"));
-            }
+        let clock_ok = tc.is_finite()
+            && h.is_finite()
+            && h > 0.0
+            && (tc - self.time).abs() <= time_tol(self.time)
+            && end.is_finite()
+            && end > tc
+            && end > self.time
+            && self.stop_time.is_none_or(|stop| end <= stop + time_tol(stop));
+        if !clock_ok {
+            return self.clock_refusal(tc, h);
         }
         self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
@@ -651,12 +664,39 @@ impl<M: Model> Instance<M> {
                 self.stale = true;
                 Ok(())
             }
-            Err(msg) => {
-                self.time = tc;
-                self.state = S::StepFailed;
-                refuse(format!("step from t={tc} with h={h} failed: {msg}"))
-            }
+            Err(msg) => self.step_failed(tc, h, msg),
         }
+    }
+
+    /// Why `do_step(tc, h)` may not advance the clock (the first rule it breaks).
+    #[cold]
+    #[inline(never)]
+    fn clock_refusal(&self, tc: f64, h: f64) -> Outcome {
+        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
+            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
+        }
+        if (tc - self.time).abs() > time_tol(self.time) {
+            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
+        }
+        let end = tc + h;
+        if !(end.is_finite() && end > tc && end > self.time) {
+            return refuse(format!(
+                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
+                self.time
+            ));
+        }
+        match self.stop_time {
+            Some(stop) => refuse(format!("step to {end} would pass stopTime {stop}")),
+            None => refuse(format!("the clock cannot advance from t={} by h={h}", self.time)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn step_failed(&mut self, tc: f64, h: f64, msg: String) -> Outcome {
+        self.time = tc;
+        self.state = S::StepFailed;
+        refuse(format!("step from t={tc} with h={h} failed: {msg}"))
     }
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs for the next step
