@@ -1,26 +1,44 @@
 #!/usr/bin/env bash
 # Per-step cost of the FMUs against the monolithic Rust loop: prints one Markdown table.
 #
-#     scripts/bench.sh
+#     scripts/bench.sh                  # this tree
+#     scripts/bench.sh --against REV    # REV (e.g. a commit before a change) and this tree, side by side
 #
 # Builds the two cdylibs and (for the FMPy row) packs them with `fmu-build --native` into a
 # temporary folder, times the FMPy-driven closed loop (python/wingrock_cosim.py, the large case,
 # 20 s at 1 ms, CPU time of the process, median of 5), then runs the cargo bench
 # (fmus/models/benches/per_step.rs), which measures every other row side by side in one run and
 # adds the FMPy row. Without .venv (scripts/setup.sh) the FMPy row is left out.
+#
+# --against REV: REV's sources are exported to a temporary folder and measured with this tree's
+# bench (same rows, same method; built in $CARGO_TARGET_DIR/against); the two trees then run in
+# turn, 3 times each, and the table gives the median of each figure for both.
 # Uses $CARGO_TARGET_DIR if set (else target/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+here=$PWD
+target=$(realpath -m "${CARGO_TARGET_DIR:-target}")
+against=
+if [ "${1:-}" = "--against" ]; then
+  against=${2:?usage: scripts/bench.sh [--against REV]}
+fi
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
 
-target=${CARGO_TARGET_DIR:-target}
-cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu
+# build TREE TARGET: the cdylibs, the bench, and (with FMPy) the native FMUs in $scratch/<name>.
+build() {
+  (cd "$1" && CARGO_TARGET_DIR=$2 cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu &&
+    CARGO_TARGET_DIR=$2 cargo bench --quiet --no-run -p wingrock-fmus --bench per_step)
+  if [ -n "$fmpy" ]; then
+    mkdir -p "$scratch/$3"
+    (cd "$1" && CARGO_TARGET_DIR=$2 cargo run --quiet --release -p fmu-build -- --native --dist "$scratch/$3" \
+      >"$scratch/$3.log" 2>&1) || { cat "$scratch/$3.log"; exit 1; }
+  fi
+}
 
-fmpy_ns=
-if .venv/bin/python -c "import fmpy" 2>/dev/null; then
-  dist=$(mktemp -d)
-  trap 'rm -rf "$dist"' EXIT
-  cargo run --quiet --release -p fmu-build -- --native --dist "$dist" >"$dist/build.log" 2>&1 || { cat "$dist/build.log"; exit 1; }
-  fmpy_ns=$(.venv/bin/python - "$dist" <<'EOF'
+# fmpy_ns DIST: ns per step of the FMPy-driven closed loop on the FMUs in DIST.
+fmpy_ns() {
+  "$here/.venv/bin/python" - "$1" <<'EOF'
 import statistics, sys, time
 sys.path.insert(0, "python")
 from wingrock_cosim import ClosedLoop, step_sizes
@@ -36,14 +54,84 @@ for _ in range(5):
         runs.append((time.process_time() - start) / len(steps) * 1e9)
 print(f"{statistics.median(runs):.0f}")
 EOF
-)
-fi
+}
+
+# bench TREE TARGET FMPY_NS: the bench's table.
+bench() {
+  (cd "$1" && WINGROCK_FMPY_NS=$3 CARGO_TARGET_DIR=$2 cargo bench --quiet -p wingrock-fmus --bench per_step)
+}
+
+fmpy=
+if .venv/bin/python -c "import fmpy" 2>/dev/null; then fmpy=1; fi
+build "$here" "$target" after
 
 model=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
 echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(rustc --version | cut -d' ' -f1-2)."
 echo
-WINGROCK_FMPY_NS=$fmpy_ns CARGO_TARGET_DIR=$target cargo bench --quiet -p wingrock-fmus --bench per_step
-if [ -z "$fmpy_ns" ]; then
+
+if [ -z "$against" ]; then
+  bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")"
+else
+  base="$scratch/tree"
+  mkdir -p "$base"
+  git archive "$against" | tar -x -C "$base"
+  # This tree's bench measures REV's code; its dev-dependency and the lock file come along.
+  cp fmus/models/benches/per_step.rs "$base/fmus/models/benches/per_step.rs"
+  cp Cargo.lock "$base/Cargo.lock"
+  grep -q '^libloading' "$base/fmus/models/Cargo.toml" ||
+    sed -i 's/^\[\[bench\]\]/[dev-dependencies]\nlibloading = "0.8"\n\n[[bench]]/' "$base/fmus/models/Cargo.toml"
+  build "$base" "$target/against" before
+  for k in 1 2 3; do
+    bench "$base" "$target/against" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/before")" >"$scratch/before.$k"
+    bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")" >"$scratch/after.$k"
+  done
+  python3 - "$scratch" "$against" <<'EOF'
+import re, statistics, sys
+scratch, rev = sys.argv[1], sys.argv[2]
+
+def rows(path):
+    out = {}
+    for line in open(path):
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 4 and re.match(r"^\d", cells[1]):
+            num = lambda s: float(s) if re.match(r"^[\d.]+$", s) else None
+            out[cells[0]] = (num(cells[1]), num(cells[2]))
+    return out
+
+runs = {w: [rows(f"{scratch}/{w}.{k}") for k in (1, 2, 3)] for w in ("before", "after")}
+header = open(f"{scratch}/after.1").read().split("\n\n")[0]
+print(header.replace("median of 9 rounds in which every row runs in turn.",
+                     "median of 9 rounds in which every row runs in turn;\nthen the median of 3 such runs of each tree, "
+                     "the trees taken in turn."))
+print()
+print(f"| per 1 ms step | monolithic, {rev} | through the FMUs, {rev} | ratio | monolithic, now | through the FMUs, now | ratio |")
+print("|---|---:|---:|---:|---:|---:|---:|")
+med = lambda xs: statistics.median(xs) if xs and None not in xs else None
+fmt = lambda x: "—" if x is None else f"{x:.0f}"
+def figure(w, label, k):
+    found = [r[label][k] for r in runs[w] if label in r]
+    return med(found) if found else None
+
+m2 = next(l for l in runs["after"][0] if l.startswith("controller alone, m = 2"))
+abi = next(l for l in runs["after"][0] if "C ABI of both" in l)
+for label in runs["after"][0]:
+    cols = []
+    for w in ("before", "after"):
+        mono, fmu = figure(w, label, 0), figure(w, label, 1)
+        if label.startswith("controller alone"):
+            ratio = f"{mono / figure(w, m2, 0):.2f}x m = 2" if mono else "—"
+        elif "FMPy" in label:
+            a = figure(w, abi, 1)
+            ratio = f"{fmu / mono:.0f}x; {100 * a / fmu:.0f} % inside our FMUs" if mono and fmu and a else "—"
+        elif "allocations" in label or mono is None or fmu is None:
+            ratio = "—"
+        else:
+            ratio = f"{fmu / mono:.2f}x"
+        cols += [fmt(mono), fmt(fmu), ratio]
+    print(f"| {label} | " + " | ".join(cols) + " |")
+EOF
+fi
+if [ -z "$fmpy" ]; then
   echo
   echo "(FMPy row left out: no .venv with FMPy; run scripts/setup.sh)"
 fi
