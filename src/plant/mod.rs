@@ -144,10 +144,17 @@ impl CosMemo {
     #[inline]
     fn cos(&mut self, x: f64) -> f64 {
         if x != self.x {
-            *self = CosMemo { x, cos: x.cos() };
+            *self = CosMemo { x, cos: cos_call(x) };
         }
         self.cos
     }
+}
+
+/// `x.cos()` behind a call: inlined, LLVM may evaluate the cos intrinsic before the branch that
+/// should skip it (it counts as cheap and free of side effects), and the memo would save nothing.
+#[inline(never)]
+fn cos_call(x: f64) -> f64 {
+    x.cos()
 }
 
 impl Plant {
