@@ -10,9 +10,10 @@
 # (fmus/models/benches/per_step.rs), which measures every other row side by side in one run and
 # adds the FMPy row. Without .venv (scripts/setup.sh) the FMPy row is left out.
 #
-# --against REV: REV's sources are exported to a temporary folder and measured with this tree's
-# bench (same rows, same method; built in $CARGO_TARGET_DIR/against); the two trees then run in
-# turn, 3 times each, and the table gives the median of each figure for both.
+# --against REV: REV's sources are exported to $CARGO_TARGET_DIR/against-REV/src and measured
+# with this tree's bench (same rows, same method; built in $CARGO_TARGET_DIR/against-REV/target);
+# the two trees then run in turn, 3 times each, and the table gives the median of each figure
+# for both.
 # Uses $CARGO_TARGET_DIR if set (else target/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -72,17 +73,21 @@ echo
 if [ -z "$against" ]; then
   bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")"
 else
-  base="$scratch/tree"
+  # One folder per revision, kept for the next run: the build (which records its source path)
+  # is then reused, and a checkout's old file times can never pass for a fresh build.
+  rev=$(git rev-parse --short "$against^{commit}")
+  base="$target/against-$rev/src"
+  rm -rf "$base"
   mkdir -p "$base"
-  git archive "$against" | tar -x -C "$base"
+  git archive "$rev" | tar -x -C "$base"
   # This tree's bench measures REV's code; its dev-dependency and the lock file come along.
   cp fmus/models/benches/per_step.rs "$base/fmus/models/benches/per_step.rs"
   cp Cargo.lock "$base/Cargo.lock"
   grep -q '^libloading' "$base/fmus/models/Cargo.toml" ||
     sed -i 's/^\[\[bench\]\]/[dev-dependencies]\nlibloading = "0.8"\n\n[[bench]]/' "$base/fmus/models/Cargo.toml"
-  build "$base" "$target/against" before
+  build "$base" "$target/against-$rev/target" before
   for k in 1 2 3; do
-    bench "$base" "$target/against" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/before")" >"$scratch/before.$k"
+    bench "$base" "$target/against-$rev/target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/before")" >"$scratch/before.$k"
     bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")" >"$scratch/after.$k"
   done
   python3 - "$scratch" "$against" <<'EOF'
