@@ -635,9 +635,8 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
         // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
-        let clock_ok = tc.is_finite()
-            && h.is_finite()
-            && h > 0.0
+        // A finite `end` above `tc` with h > 0 implies finite `tc` and `h`.
+        let clock_ok = h > 0.0
             && (tc - self.time).abs() <= time_tol(self.time)
             && end.is_finite()
             && end > tc
