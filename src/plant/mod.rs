@@ -208,8 +208,8 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        // ẋ = (p, f(φ, p) + u + d(t)). The coefficients are copied out of `self`: the stages then
-        // read no memory the integrator's stores could be mistaken to alias. The cosine of the
+        // ẋ = (p, f(φ, p) + u + d(t)). The stages use local copies of the coefficients, not
+        // `self`'s (the instance lives on the heap inside the FMU). The cosine of the
         // disturbance is remembered across stages and steps ([`CosMemo`]), the same bits;
         // without a disturbance it is not evaluated.
         let (k, ad, omega_d) = (self.coefficients, self.ad, self.omega_d);
