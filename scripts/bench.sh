@@ -6,7 +6,7 @@
 #
 # Builds the two cdylibs and (for the FMPy row) packs them with `fmu-build --native` into a
 # temporary folder, times the FMPy-driven closed loop (python/wingrock_cosim.py, the large case,
-# 20 s at 1 ms, CPU time of the process, median of 5), then runs the cargo bench
+# 20 s at 1 ms, CPU and wall time of the process, medians of 5), then runs the cargo bench
 # (fmus/models/benches/per_step.rs), which measures every other row side by side in one run and
 # adds the FMPy row. Without .venv (scripts/setup.sh) the FMPy row is left out.
 #
@@ -37,7 +37,7 @@ build() {
   fi
 }
 
-# fmpy_ns DIST: ns per step of the FMPy-driven closed loop on the FMUs in DIST.
+# fmpy_ns DIST: ns per step of the FMPy-driven closed loop on the FMUs in DIST: "CPU WALL".
 fmpy_ns() {
   "$here/.venv/bin/python" - "$1" <<'EOF'
 import statistics, sys, time
@@ -46,14 +46,15 @@ from wingrock_cosim import ClosedLoop, step_sizes
 
 dist = sys.argv[1]
 steps = step_sizes(1e-3, 20.0)
-runs = []
+cpu, wall = [], []
 for _ in range(5):
     with ClosedLoop(f"{dist}/WingRockPlant.fmu", f"{dist}/WingRockController.fmu",
                     plant={"alpha": 25, "phi0": 1.8, "p0": 1.0}, controller={"algorithm": "mfsmc"}) as loop:
-        start = time.process_time()
+        start, start_wall = time.process_time(), time.perf_counter()
         loop.run(steps)
-        runs.append((time.process_time() - start) / len(steps) * 1e9)
-print(f"{statistics.median(runs):.0f}")
+        cpu.append((time.process_time() - start) / len(steps) * 1e9)
+        wall.append((time.perf_counter() - start_wall) / len(steps) * 1e9)
+print(f"{statistics.median(cpu):.0f} {statistics.median(wall):.0f}")
 EOF
 }
 
@@ -100,7 +101,7 @@ def rows(path):
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) == 4 and re.match(r"^\d", cells[1]):
             num = lambda s: float(s) if re.match(r"^[\d.]+$", s) else None
-            out[cells[0]] = (num(cells[1]), num(cells[2]))
+            out[cells[0]] = (num(cells[1]), num(cells[2]), cells[3])
     return out
 
 runs = {w: [rows(f"{scratch}/{w}.{k}") for k in (1, 2, 3)] for w in ("before", "after")}
@@ -128,6 +129,9 @@ for label in runs["after"][0]:
         elif "FMPy" in label:
             a = figure(w, abi, 1)
             ratio = f"{fmu / mono:.0f}x; {100 * a / fmu:.0f} % inside our FMUs" if mono and fmu and a else "—"
+            walls = [float(x) for r in runs[w] if label in r for x in re.findall(r"wall (\d+) ns", r[label][2])]
+            if walls:
+                ratio += f"; wall {statistics.median(walls):.0f} ns per step"
         elif "allocations" in label or mono is None or fmu is None:
             ratio = "—"
         else:

@@ -18,8 +18,9 @@
 //!
 //! The cdylibs are found in `$CARGO_TARGET_DIR/release` (else `target/release`), or at
 //! `WINGROCK_PLANT_LIB` and `WINGROCK_CONTROLLER_LIB`; without them the C ABI rows are skipped.
-//! `WINGROCK_FMPY_NS` (ns per step of the FMPy-driven loop, measured by `scripts/bench.sh`) adds
-//! the FMPy row: its share inside our FMUs is the C ABI loop's time over it.
+//! `WINGROCK_FMPY_NS="CPU WALL"` (ns per step of the FMPy-driven loop, CPU and wall time, measured
+//! by `scripts/bench.sh`) adds the FMPy row: its share inside our FMUs is the C ABI loop's time
+//! over its CPU time.
 //! `WINGROCK_PROFILE=abi:N` (or `layer:N`, `core:N`) runs only that closed loop, N times (for
 //! `perf record` or callgrind).
 
@@ -418,7 +419,10 @@ fn main() {
     let m: Vec<f64> = benches.iter().map(Bench::median).collect();
     let (core, plant, controller, layer) = (m[0], m[1], m[2], m[3]);
     let abi = libs.as_ref().ok().map(|_| (m[m.len() - 3], m[m.len() - 2], m[m.len() - 1]));
-    let fmpy: Option<f64> = std::env::var("WINGROCK_FMPY_NS").ok().and_then(|v| v.parse().ok());
+    // "CPU [wall]": ns per step of the FMPy-driven loop, the process's CPU time and its wall time.
+    let fmpy_var = std::env::var("WINGROCK_FMPY_NS").unwrap_or_default();
+    let mut fmpy_fields = fmpy_var.split_whitespace().map(|v| v.parse::<f64>().ok());
+    let (fmpy, fmpy_wall) = (fmpy_fields.next().flatten(), fmpy_fields.next().flatten());
 
     println!("Large case (alpha = 25 deg, phi0 = 1.8 rad, p0 = 1 rad/s, mfsmc), {STEPS} steps of 1 ms; ns per step,");
     println!("this thread's CPU time, median of {ROUNDS} rounds in which every row runs in turn.");
@@ -435,8 +439,11 @@ fn main() {
     row("closed loop, C ABI of both cdylibs (Gauss–Seidel)", core, abi.map(|a| a.2));
     if let Some(f) = fmpy {
         let share = abi.map_or("—".to_string(), |a| format!("{:.0} % inside our FMUs", 100.0 * a.2 / f));
+        let wall = fmpy_wall.map_or(String::new(), |w| {
+            format!("; wall {w:.0} ns per step, {:.2} s for the 20 s run", w * STEPS as f64 * 1e-9)
+        });
         println!(
-            "| closed loop driven by FMPy `FMU2Slave` (Python) | {core:.0} | {f:.0} | {:.1}x; {share} |",
+            "| closed loop driven by FMPy `FMU2Slave` (Python) | {core:.0} | {f:.0} | {:.1}x; {share}{wall} |",
             f / core
         );
     }
