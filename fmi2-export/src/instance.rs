@@ -487,7 +487,7 @@ impl<M: Model> Instance<M> {
         refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
     }
 
-    #[inline]
+    #[inline(always)]
     fn get_values<T>(
         &mut self,
         t: BaseType,
@@ -513,7 +513,7 @@ impl<M: Model> Instance<M> {
         self.index.settable[i] & (1 << self.state as u8) != 0
     }
 
-    #[inline]
+    #[inline(always)]
     fn set_values<T: Copy + fmt::Debug>(
         &mut self,
         t: BaseType,
@@ -544,6 +544,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
         self.get_values(BaseType::Real, vrs, out, |a, m| match a {
             Access::Real { get, .. } => get(m),
@@ -568,6 +569,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`; NaN and infinities are refused.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
         self.set_values(
             BaseType::Real,
