@@ -39,7 +39,17 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
 
 /// Why `func` may not run now, if it may not: the state table ([`crate::rules`]) and the
 /// logger re-entrancy rule. `outer` is the call whose log messages are being delivered.
+#[inline]
 fn forbidden(func: Function, interface: Interface, state: MachineState, outer: Option<&str>) -> Option<String> {
+    if outer.is_none() && func.available_in(interface) && func.allowed_in(state) {
+        return None; // the per-step path: no message to build
+    }
+    refusal_text(func, interface, state, outer)
+}
+
+#[cold]
+#[inline(never)]
+fn refusal_text(func: Function, interface: Interface, state: MachineState, outer: Option<&str>) -> Option<String> {
     if !func.available_in(interface) {
         return Some(format!(
             "refused: not a function of the {} interface this instance was instantiated for",
@@ -122,6 +132,9 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
 unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
     // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
     unsafe {
+        if !(*p).logger().has_queued() && !(*p).calls.free_pending {
+            return true; // the per-step path: nothing to deliver
+        }
         (*p).calls.delivering = Some(func);
         deliver(p);
         (*p).calls.delivering = None;

@@ -41,28 +41,123 @@ mod me;
 
 pub use me::EventInfo;
 
+impl MachineState {
+    /// Every state, in declaration order (`state as u8` is a bit position: at most 8 states).
+    const ALL: [MachineState; 8] = [
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::Terminated,
+        S::Fatal,
+        S::EventMode,
+        S::ContinuousTimeMode,
+    ];
+}
+
+/// Whether `v` may be set in `state` (FMI 2.0 CS and ME rules).
+fn settable_in<M>(v: &Variable<M>, state: MachineState) -> bool {
+    if !v.access.has_setter() || v.variability == Variability::Constant {
+        return false;
+    }
+    let init = v.effective_initial();
+    match state {
+        // FMI 2.0 CS calling sequence: inputs, and any variable with initial exact (or approx,
+        // before initialization mode).
+        S::Instantiated | S::InitializationMode => {
+            v.causality == Causality::Input
+                || init == Some(Initial::Exact)
+                || (state == S::Instantiated && init == Some(Initial::Approx))
+        }
+        S::StepComplete | S::EventMode => {
+            v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+        // FMI 2.0 ME: only continuous inputs between events.
+        S::ContinuousTimeMode => v.causality == Causality::Input && v.variability == Variability::Continuous,
+        _ => false,
+    }
+}
+
 const MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
-/// `(value reference, index into M::VARIABLES)` sorted by value reference, per base type.
+/// Value reference → index into `M::VARIABLES`, per base type: a direct table when the value
+/// references are small (one load per lookup on the get/set path), else a sorted list searched
+/// by bisection.
 struct Index {
-    real: Vec<(u32, usize)>,
-    integer: Vec<(u32, usize)>,
-    boolean: Vec<(u32, usize)>,
+    real: Lookup,
+    integer: Lookup,
+    boolean: Lookup,
+    /// Per variable (in `M::VARIABLES` order): bit `state as u8` set if it may be set in that
+    /// state ([`settable_in`]), computed once.
+    settable: Vec<u8>,
+}
+
+/// The largest value reference a direct table is built for (one `u32` per value reference up
+/// to it); above it, the sorted list alone.
+const DIRECT_MAX: u32 = 1 << 14;
+
+/// Marks a value reference that has no variable in a direct table.
+const NONE: u32 = u32::MAX;
+
+/// The variables of one base type.
+#[derive(Default)]
+struct Lookup {
+    /// `(value reference, index into M::VARIABLES)` sorted by value reference.
+    sorted: Vec<(u32, usize)>,
+    /// `direct[vr]` = the index of `vr`'s variable, or [`NONE`]; empty if a value reference
+    /// exceeds [`DIRECT_MAX`].
+    direct: Vec<u32>,
+}
+
+impl Lookup {
+    fn build(&mut self) {
+        self.sorted.sort_unstable();
+        if let Some(&(top, _)) = self.sorted.last() {
+            if top <= DIRECT_MAX && self.sorted.len() < NONE as usize {
+                self.direct = vec![NONE; top as usize + 1];
+                for &(vr, i) in &self.sorted {
+                    self.direct[vr as usize] = i as u32;
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn find(&self, vr: u32) -> Option<usize> {
+        if !self.direct.is_empty() {
+            return match self.direct.get(vr as usize) {
+                Some(&i) if i != NONE => Some(i as usize),
+                _ => None,
+            };
+        }
+        let tab = &self.sorted;
+        tab.binary_search_by_key(&vr, |e| e.0).ok().map(|k| tab[k].1)
+    }
 }
 
 impl Index {
     fn new<M: Model>() -> Index {
-        let mut ix = Index { real: Vec::new(), integer: Vec::new(), boolean: Vec::new() };
+        let mut ix = Index {
+            real: Lookup::default(),
+            integer: Lookup::default(),
+            boolean: Lookup::default(),
+            settable: M::VARIABLES
+                .iter()
+                .map(|v| S::ALL.iter().filter(|&&st| settable_in(v, st)).fold(0, |bits, &st| bits | 1 << st as u8))
+                .collect(),
+        };
         for (i, v) in M::VARIABLES.iter().enumerate() {
-            ix.table_mut(v.base_type()).push((v.value_reference, i));
+            ix.table_mut(v.base_type()).sorted.push((v.value_reference, i));
         }
         for t in [&mut ix.real, &mut ix.integer, &mut ix.boolean] {
-            t.sort_unstable();
+            t.build();
         }
         ix
     }
 
-    fn table(&self, t: BaseType) -> &[(u32, usize)] {
+    #[inline]
+    fn table(&self, t: BaseType) -> &Lookup {
         match t {
             BaseType::Real => &self.real,
             BaseType::Integer => &self.integer,
@@ -70,7 +165,7 @@ impl Index {
         }
     }
 
-    fn table_mut(&mut self, t: BaseType) -> &mut Vec<(u32, usize)> {
+    fn table_mut(&mut self, t: BaseType) -> &mut Lookup {
         match t {
             BaseType::Real => &mut self.real,
             BaseType::Integer => &mut self.integer,
@@ -78,9 +173,9 @@ impl Index {
         }
     }
 
+    #[inline]
     fn find(&self, t: BaseType, vr: u32) -> Option<usize> {
-        let tab = self.table(t);
-        tab.binary_search_by_key(&vr, |e| e.0).ok().map(|k| tab[k].1)
+        self.table(t).find(vr)
     }
 }
 
@@ -361,15 +456,29 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[inline]
     fn variable(&self, t: BaseType, vr: u32) -> Option<&'static Variable<M>> {
         self.index.find(t, vr).map(|i| &M::VARIABLES[i])
     }
 
     /// Look up `vr` of base type `t`, explaining type mismatches.
+    #[inline]
     fn lookup(&self, t: BaseType, vr: u32) -> Outcome<&'static Variable<M>> {
-        if let Some(v) = self.variable(t, vr) {
-            return Ok(v);
+        self.lookup_index(t, vr).map(|i| &M::VARIABLES[i])
+    }
+
+    /// [`Self::lookup`], giving the position in `M::VARIABLES`.
+    #[inline]
+    fn lookup_index(&self, t: BaseType, vr: u32) -> Outcome<usize> {
+        match self.index.find(t, vr) {
+            Some(i) => Ok(i),
+            None => self.unknown(t, vr),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn unknown<T>(&self, t: BaseType, vr: u32) -> Outcome<T> {
         let other = [BaseType::Real, BaseType::Integer, BaseType::Boolean]
             .into_iter()
             .find_map(|o| self.variable(o, vr).filter(|_| o != t));
@@ -380,21 +489,53 @@ impl<M: Model> Instance<M> {
     }
 
     /// Recomputes stale outputs; an output the model cannot compute refuses the calling function.
+    #[inline]
     fn refresh(&mut self) -> Outcome {
         // Also after a refused step and after fmi2Terminate: FMI lets the master read the final
         // values there, and the model still holds a consistent state at `self.time`.
         if self.stale && !matches!(self.state, S::Instantiated | S::Fatal) {
             if let Err(msg) = self.model.update_outputs(self.time) {
-                return refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time));
+                return self.outputs_failed(msg);
             }
             self.stale = false;
         }
         Ok(())
     }
 
-    fn get_values<T>(&mut self, t: BaseType, vrs: &[u32], out: &mut [T], read: fn(&Access<M>, &M) -> T) -> Outcome {
+    #[cold]
+    #[inline(never)]
+    fn outputs_failed(&self, msg: String) -> Outcome {
+        refuse(format!("outputs at t = {} cannot be computed: {msg}", self.time))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&self, v: &Variable<M>, vr: u32) -> Outcome {
+        refuse(format!(
+            "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
+            v.name,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            self.state
+        ))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn invalid_value(v: &Variable<M>, vr: u32, msg: String) -> Outcome {
+        refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
+    }
+
+    #[inline(always)]
+    fn get_values<T>(
+        &mut self,
+        t: BaseType,
+        vrs: &[u32],
+        out: &mut [T],
+        read: impl Fn(&Access<M>, &M) -> T,
+    ) -> Outcome {
         for &vr in vrs {
-            self.lookup(t, vr)?;
+            self.lookup_index(t, vr)?;
         }
         self.refresh()?;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
@@ -405,51 +546,29 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Whether `v` may be set in the current state (FMI 2.0 CS rules).
-    fn settable(&self, v: &Variable<M>) -> bool {
-        if !v.access.has_setter() || v.variability == Variability::Constant {
-            return false;
-        }
-        let init = v.effective_initial();
-        match self.state {
-            // FMI 2.0 CS calling sequence: inputs, and any variable with initial exact (or approx,
-            // before initialization mode).
-            S::Instantiated | S::InitializationMode => {
-                v.causality == Causality::Input
-                    || init == Some(Initial::Exact)
-                    || (self.state == S::Instantiated && init == Some(Initial::Approx))
-            }
-            S::StepComplete | S::EventMode => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-            }
-            // FMI 2.0 ME: only continuous inputs between events.
-            S::ContinuousTimeMode => v.causality == Causality::Input && v.variability == Variability::Continuous,
-            _ => false,
-        }
+    /// Whether variable `i` of `M::VARIABLES` may be set in the current state ([`settable_in`]).
+    #[inline]
+    fn settable(&self, i: usize) -> bool {
+        self.index.settable[i] & (1 << self.state as u8) != 0
     }
 
+    #[inline(always)]
     fn set_values<T: Copy + fmt::Debug>(
         &mut self,
         t: BaseType,
         vrs: &[u32],
         vals: &[T],
-        check: fn(&Variable<M>, T) -> Result<(), String>,
-        apply: fn(&Access<M>, &mut M, T),
+        check: impl Fn(&Variable<M>, T) -> Result<(), String>,
+        apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
         for (&vr, &x) in vrs.iter().zip(vals) {
-            let v = self.lookup(t, vr)?;
-            if !self.settable(v) {
-                return refuse(format!(
-                    "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
-                    v.name,
-                    v.causality.as_str(),
-                    v.variability.as_str(),
-                    self.state
-                ));
+            let i = self.lookup_index(t, vr)?;
+            let v = &M::VARIABLES[i];
+            if !self.settable(i) {
+                return self.not_settable(v, vr);
             }
             if let Err(msg) = check(v, x) {
-                return refuse(format!("variable '{}' (vr {vr}): {msg}", v.name));
+                return Self::invalid_value(v, vr, msg);
             }
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
@@ -464,6 +583,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
         self.get_values(BaseType::Real, vrs, out, |a, m| match a {
             Access::Real { get, .. } => get(m),
@@ -488,6 +608,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`; NaN and infinities are refused.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
         self.set_values(
             BaseType::Real,
@@ -553,24 +674,17 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
-        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
-        }
-        if (tc - self.time).abs() > time_tol(self.time) {
-            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
-        }
         // Later than the instance time too: `tc` may lie a tolerance before it.
         let end = tc + h;
-        if !(end.is_finite() && end > tc && end > self.time) {
-            return refuse(format!(
-                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
-                self.time
-            ));
-        }
-        if let Some(stop) = self.stop_time {
-            if end > stop + time_tol(stop) {
-                return refuse(format!("step to {end} would pass stopTime {stop}"));
-            }
+        // A finite `end` above `tc` with h > 0 implies finite `tc` and `h`.
+        let clock_ok = h > 0.0
+            && (tc - self.time).abs() <= time_tol(self.time)
+            && end.is_finite()
+            && end > tc
+            && end > self.time
+            && self.stop_time.is_none_or(|stop| end <= stop + time_tol(stop));
+        if !clock_ok {
+            return self.clock_refusal(tc, h);
         }
         self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
@@ -590,12 +704,39 @@ impl<M: Model> Instance<M> {
                 self.stale = true;
                 Ok(())
             }
-            Err(msg) => {
-                self.time = tc;
-                self.state = S::StepFailed;
-                refuse(format!("step from t={tc} with h={h} failed: {msg}"))
-            }
+            Err(msg) => self.step_failed(tc, h, msg),
         }
+    }
+
+    /// Why `do_step(tc, h)` may not advance the clock (the first rule it breaks).
+    #[cold]
+    #[inline(never)]
+    fn clock_refusal(&self, tc: f64, h: f64) -> Outcome {
+        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
+            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
+        }
+        if (tc - self.time).abs() > time_tol(self.time) {
+            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
+        }
+        let end = tc + h;
+        if !(end.is_finite() && end > tc && end > self.time) {
+            return refuse(format!(
+                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
+                self.time
+            ));
+        }
+        match self.stop_time {
+            Some(stop) => refuse(format!("step to {end} would pass stopTime {stop}")),
+            None => refuse(format!("the clock cannot advance from t={} by h={h}", self.time)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn step_failed(&mut self, tc: f64, h: f64, msg: String) -> Outcome {
+        self.time = tc;
+        self.state = S::StepFailed;
+        refuse(format!("step from t={tc} with h={h} failed: {msg}"))
     }
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of Real inputs for the next step

@@ -9,6 +9,7 @@ pub use linear::{admissible, admissible_indicators, Jacobian};
 pub use params::PlantParams;
 
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::fmt;
 
 use crate::integrate::{dopri5, IntegrationFailure, State, Tolerances};
@@ -114,6 +115,48 @@ pub struct Plant {
     pub p: f64,
     /// Last accepted internal step size (s), carried so a restored state re-steps identically.
     h_hint: f64,
+    /// The last cosine of the disturbance, which the next step starts with.
+    #[serde(skip)]
+    cos_memo: CosMemo,
+}
+
+/// `(x, cos x)` for the last argument of the disturbance's cosine: the last stages of a
+/// Dormand–Prince substep and the first stage of the next step share their time. A cache only:
+/// not saved with the state (a restored plant computes the same bits again), ignored by `==`.
+#[derive(Clone, Copy, Debug)]
+struct CosMemo {
+    x: f64,
+    cos: f64,
+}
+
+impl Default for CosMemo {
+    fn default() -> Self {
+        CosMemo { x: f64::NAN, cos: f64::NAN }
+    }
+}
+
+impl PartialEq for CosMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl CosMemo {
+    /// cos x, from the memo when x is the last argument (NaN never matches).
+    #[inline]
+    fn cos(&mut self, x: f64) -> f64 {
+        if x != self.x {
+            *self = CosMemo { x, cos: cos_call(x) };
+        }
+        self.cos
+    }
+}
+
+/// `x.cos()` behind a call: inlined, LLVM may evaluate the cos intrinsic before the branch that
+/// should skip it (it counts as cheap and free of side effects), and the memo would save nothing.
+#[inline(never)]
+fn cos_call(x: f64) -> f64 {
+    x.cos()
 }
 
 impl Plant {
@@ -126,6 +169,7 @@ impl Plant {
             phi: params.phi0,
             p: params.p0,
             h_hint: 0.0,
+            cos_memo: CosMemo::default(),
         })
     }
 
@@ -166,15 +210,31 @@ impl Plant {
 
     /// Advances from `t` to `t + h` under the inputs `u` and `d_ext`. On error the state is unchanged.
     pub fn step(&mut self, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), PlantError> {
-        // ẋ = (p, f(φ, p) + u + d(t)).
+        // ẋ = (p, f(φ, p) + u + d(t)). The stages use local copies of the coefficients, not
+        // `self`'s (the instance lives on the heap inside the FMU). The cosine of the
+        // disturbance is remembered across stages and steps ([`CosMemo`]), the same bits;
+        // without a disturbance it is not evaluated.
+        let (k, ad, omega_d) = (self.coefficients, self.ad, self.omega_d);
+        let memo = Cell::new(self.cos_memo);
+        let disturbance = |tau: f64| {
+            if ad == 0.0 {
+                return 0.0;
+            }
+            let mut m = memo.get();
+            let cos = m.cos(omega_d * tau);
+            memo.set(m);
+            ad * cos
+        };
         let rhs = |tau: f64, x: &RollState| {
             let (phi, p) = (x[0], x[1]);
-            RollState::new(p, self.coefficients.f(phi, p) + u.at(tau - t) + self.disturbance(tau) + d_ext.at(tau - t))
+            RollState::new(p, k.f(phi, p) + u.at(tau - t) + disturbance(tau) + d_ext.at(tau - t))
         };
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = self.state();
         let mut h_hint = self.h_hint;
-        match dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default()) {
+        let result = dopri5(rhs, admissible, t, t + h, &mut x, &mut h_hint, Tolerances::default());
+        self.cos_memo = memo.get();
+        match result {
             Ok(()) => {
                 [self.phi, self.p] = [x[0], x[1]];
                 self.h_hint = h_hint;
