@@ -212,8 +212,7 @@ impl Fmu {
 
     /// An initialized co-simulation instance of model `M` with the Real start values `reals`.
     fn instance<M: Model>(&self, reals: &[(&str, f64)]) -> fmi2Component {
-        let (name, guid) =
-            (CString::new(M::MODEL_IDENTIFIER).unwrap(), CString::new(fmi2_export::guid::<M>()).unwrap());
+        let (name, guid) = (CString::new(M::MODEL_IDENTIFIER).unwrap(), CString::new(committed_guid::<M>()).unwrap());
         let ok = |s: fmi2Status| assert_eq!(s, 0, "{} set-up", M::MODEL_IDENTIFIER);
         // SAFETY: FMI 2.0 calls in their documented order with valid arguments.
         unsafe {
@@ -229,6 +228,15 @@ impl Fmu {
             c
         }
     }
+}
+
+/// The GUID in the tree's committed model description (read, not computed, so that the bench
+/// also runs on an older tree: `scripts/bench.sh --against REV`).
+fn committed_guid<M: Model>() -> String {
+    let path = format!("{}/../../modelDescription/{}.xml", env!("CARGO_MANIFEST_DIR"), M::MODEL_IDENTIFIER);
+    let xml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let start = xml.find(" guid=\"").expect("a guid attribute") + 7;
+    xml[start..].split('"').next().unwrap_or_default().to_string()
 }
 
 /// Both cdylibs, if built.
