@@ -699,8 +699,8 @@ pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut f
                 terminateSimulation: info.terminate_simulation as fmi2Boolean,
                 nominalsOfContinuousStatesChanged: fmi2False,
                 valuesOfContinuousStatesChanged: fmi2False,
-                nextEventTimeDefined: fmi2False,
-                nextEventTime: 0.0,
+                nextEventTimeDefined: info.next_event_time.is_some() as fmi2Boolean,
+                nextEventTime: info.next_event_time.unwrap_or(0.0),
             };
             r
         })

@@ -115,6 +115,13 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
         Ok(None)
     }
 
+    /// The next time event, asked after every [`Model::event_update`] (fmi2NewDiscreteStates's
+    /// `nextEventTimeDefined`/`nextEventTime`): `Some(t)` with `t` finite and after the event's
+    /// time makes the master enter event mode at `t`; `None` (the default) means no time event.
+    fn next_event_time(&self) -> Option<f64> {
+        None
+    }
+
     /// fmi2CompletedIntegratorStep at `time`: `Ok(Some(reason))` ends the simulation as in
     /// [`Model::event_update`].
     fn completed_integrator_step(&mut self, _time: f64) -> Result<Option<String>, String> {

@@ -9,11 +9,13 @@ use crate::rules::Interface;
 use crate::variables::{BaseType, Causality, Variable};
 use crate::Status;
 
-/// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): no discrete states or time events here,
-/// only the model's request to end the simulation.
+/// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): the model's request to end the
+/// simulation and its next time event ([`Model::next_event_time`]); no further event iteration,
+/// states and nominals unchanged.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EventInfo {
     pub terminate_simulation: bool,
+    pub next_event_time: Option<f64>,
 }
 
 impl<M: Model> Instance<M> {
@@ -149,11 +151,20 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// `fmi2NewDiscreteStates`: the model's event update; no further event iteration, no time
-    /// events, states and nominals unchanged.
+    /// `fmi2NewDiscreteStates`: the model's event update and its next time event; no further
+    /// event iteration, states and nominals unchanged. A next event time that is not finite or
+    /// not after the instance time would stall the master: the call is refused instead.
     pub fn new_discrete_states(&mut self, out: &mut EventInfo) -> Outcome {
         let asked = self.model.event_update(self.time);
-        self.verdict(asked, |terminate| *out = EventInfo { terminate_simulation: terminate })
+        let next = self.model.next_event_time();
+        let t = self.time;
+        if asked.is_ok() {
+            if let Some(te) = next.filter(|te| !(te.is_finite() && *te > t)) {
+                *out = EventInfo::default();
+                return refuse(format!("the model's next time event {te} is not finite and after t = {t}"));
+            }
+        }
+        self.verdict(asked, |terminate| *out = EventInfo { terminate_simulation: terminate, next_event_time: next })
     }
 
     /// `fmi2CompletedIntegratorStep`: `(enterEventMode, terminateSimulation)`; the model never asks

@@ -11,8 +11,19 @@ use crate::{enumeration_items, table, table_len};
 /// Gaussian sets per input: the variable table has `c[i,j]`, `sigma[i,j]` for j = 1, 2.
 const SETS: usize = 2;
 
+/// Default of the FMU parameter `sample_period` (s).
+pub const DEFAULT_SAMPLE_PERIOD: f64 = 1e-3;
+
 /// Parameters and inputs as set by the master; the controller exists from initialization on.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+///
+/// As a co-simulation slave the controller samples its inputs at every communication point and
+/// adapts over the step. As a Model Exchange unit it is sampled: a time event every
+/// `sample_period` from the start time, `t_k = t0 + k·sample_period` (k = 0 at the first
+/// fmi2NewDiscreteStates after fmi2ExitInitializationMode). At the event at `t_k` (k > 0) it
+/// first adapts over `[t_{k-1}, t_k]` from the sample held since `t_{k-1}` (the co-simulation
+/// `fmi2DoStep(t_{k-1}, sample_period)`), then samples the inputs set at `t_k` (the co-simulation
+/// output at `t_k`) and holds every output until the next event.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ControllerFmu {
     params: ControllerParams,
     phi: f64,
@@ -21,6 +32,45 @@ pub struct ControllerFmu {
     ctrl: Option<Controller>,
     /// Computed from the inputs at the instance time (the layer says when: `update_outputs`).
     out: ControllerOutput,
+    /// FMU parameter: the period of the Model Exchange time events (s).
+    sample_period: f64,
+    /// The start time, from initialization on (the time events' origin).
+    start_time: f64,
+    /// Model Exchange: the sample held since the last time event; None before the first event
+    /// and always in co-simulation.
+    held: Option<Held>,
+}
+
+/// The sample of the Model Exchange controller at `t_k`: its index and the inputs it used (so a
+/// restored state recomputes exactly the held outputs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Held {
+    k: u64,
+    time: f64,
+    phi: f64,
+    p: f64,
+    reference: Reference,
+}
+
+impl Default for ControllerFmu {
+    fn default() -> Self {
+        ControllerFmu {
+            params: ControllerParams::default(),
+            phi: 0.0,
+            p: 0.0,
+            reference: Reference::default(),
+            ctrl: None,
+            out: ControllerOutput::default(),
+            sample_period: DEFAULT_SAMPLE_PERIOD,
+            start_time: 0.0,
+            held: None,
+        }
+    }
+}
+
+/// Tolerance for matching an event time to a sample time (that of the layer's communication points).
+fn time_tol(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
 }
 
 impl ControllerFmu {
@@ -132,7 +182,32 @@ const SIGMA: [V; 4] = grid4!("sigma", 28, "Adapted width", width);
 const PARAMETERS: Declarations<ControllerFmu> = <ControllerParams as Declared<ControllerFmu>>::DECLARATIONS;
 
 const SECTIONS: &[&[V]] = &[SIGNALS, &THETA, &C, &SIGMA];
-const TABLE: [V; table_len(SECTIONS, PARAMETERS)] = table(SECTIONS, PARAMETERS, 100);
+const CORE_TABLE: [V; table_len(SECTIONS, PARAMETERS)] = table(SECTIONS, PARAMETERS, 100);
+
+/// Value reference of `sample_period`: FMU-only parameters count from 200, clear of the
+/// declarations' 100 + position (append-only as well).
+const SAMPLE_PERIOD: u32 = 200;
+
+/// The parameters of the FMU only (not of the numerics), appended after the declared ones.
+const FMU_PARAMETERS: [V; 1] = [V::real(
+    "sample_period",
+    SAMPLE_PERIOD,
+    "Model Exchange only: period of the time events at which the controller samples its inputs and holds u (> 0, finite)",
+    |m| m.sample_period,
+)
+.set_real(|m, v| m.sample_period = v)
+.parameter()
+.unit("s")];
+
+const TABLE: [V; CORE_TABLE.len() + FMU_PARAMETERS.len()] = {
+    let mut out = [CORE_TABLE[0]; CORE_TABLE.len() + FMU_PARAMETERS.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = if i < CORE_TABLE.len() { CORE_TABLE[i] } else { FMU_PARAMETERS[i - CORE_TABLE.len()] };
+        i += 1;
+    }
+    out
+};
 
 const ALGORITHM: EnumerationType = EnumerationType {
     name: "Algorithm",
@@ -163,6 +238,59 @@ impl ControllerFmu {
         self.out = out.map_err(|e| format!("{e}; inputs phi = {phi}, p = {p}"))?;
         Ok(())
     }
+
+    /// The time of the k-th sample (computed from k, so no rounding accumulates).
+    fn sample_time(&self, k: u64) -> f64 {
+        self.start_time + k as f64 * self.sample_period
+    }
+
+    fn check_sample_period(&self) -> Result<(), String> {
+        let h = self.sample_period;
+        if h.is_finite() && h > 0.0 && h > 4.0 * time_tol(self.start_time) {
+            Ok(())
+        } else {
+            Err(format!(
+                "sample_period = {h} s must be finite and > 0 (and above the time resolution {} s at the start time)",
+                4.0 * time_tol(self.start_time)
+            ))
+        }
+    }
+
+    /// The Model Exchange event update at `time` (see [`ControllerFmu`]): adapt over the elapsed
+    /// period if `time` is the next sample time, sample and hold; at the held sample's time again
+    /// (event iteration) sample again with the inputs set since; between sample times (another
+    /// unit's event) keep everything held. A refused update leaves the controller as it was.
+    fn sampled_event(&mut self, time: f64) -> Result<(), String> {
+        let k = match self.held {
+            None => 0,
+            Some(held) => {
+                let next = self.sample_time(held.k + 1);
+                if (time - next).abs() <= time_tol(next) {
+                    held.k + 1
+                } else if (time - held.time).abs() <= time_tol(held.time) {
+                    held.k
+                } else if time < next {
+                    return Ok(());
+                } else {
+                    return Err(format!(
+                        "the time event at t = {next} (sample {}) was skipped: event at t = {time}",
+                        held.k + 1
+                    ));
+                }
+            }
+        };
+        let backup = (self.ctrl.clone(), self.out);
+        if let Some(held) = self.held.filter(|h| h.k < k) {
+            let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
+            ctrl.advance(held.time, self.sample_period).map_err(|e| format!("{e}; event refused, states kept"))?;
+        }
+        if let Err(m) = self.sample(time) {
+            (self.ctrl, self.out) = backup;
+            return Err(m);
+        }
+        self.held = Some(Held { k, time, phi: self.phi, p: self.p, reference: self.reference });
+        Ok(())
+    }
 }
 
 impl Model for ControllerFmu {
@@ -180,8 +308,15 @@ impl Model for ControllerFmu {
     /// The step integrates the adaptive laws from the sample at its start.
     const STEP_USES_OUTPUTS: bool = true;
 
-    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+    /// Model Exchange: a sampled unit without continuous states or event indicators (time
+    /// events only, [`Model::next_event_time`]).
+    const MODEL_EXCHANGE: bool = true;
+
+    fn initialize(&mut self, start_time: f64) -> Result<(), String> {
+        self.start_time = start_time;
+        self.check_sample_period()?;
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
+        self.held = None;
         Ok(())
     }
 
@@ -207,11 +342,37 @@ impl Model for ControllerFmu {
                 ))
             }
         };
-        Ok(()) // the layer samples again from the restored inputs and states
+        if initialized {
+            self.check_sample_period()?;
+        }
+        if let Some(held) = self.held {
+            // Model Exchange between events: the held outputs from the held inputs and states.
+            let (ctrl, t) = (self.ctrl.as_mut().ok_or("a held sample but no controller")?, held.time);
+            if !(t.is_finite() && (t - self.start_time - held.k as f64 * self.sample_period).abs() <= time_tol(t)) {
+                return Err(format!("the held sample {} at t = {t} is not a sample time", held.k));
+            }
+            self.out = ctrl
+                .checked_sample(t, held.phi, held.p, held.reference)
+                .map_err(|e| format!("the held sample cannot be recomputed: {e}"))?;
+        }
+        Ok(()) // the layer samples again from the restored inputs and states (co-simulation)
     }
 
+    /// Co-simulation (and Model Exchange before the first event): u from the inputs at `time`.
+    /// Model Exchange after the first event: the outputs are held from the last time event.
     fn update_outputs(&mut self, time: f64) -> Result<(), String> {
+        if self.held.is_some() {
+            return Ok(());
+        }
         self.sample(time)
+    }
+
+    fn event_update(&mut self, time: f64) -> Result<Option<String>, String> {
+        self.sampled_event(time).map(|()| None)
+    }
+
+    fn next_event_time(&self) -> Option<f64> {
+        self.held.map(|h| self.sample_time(h.k + 1))
     }
 
     /// Advances the adaptive states from the outputs the layer had sampled at `time`.

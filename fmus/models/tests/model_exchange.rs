@@ -418,14 +418,17 @@ fn misuse_is_refused_with_a_log() {
     assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
     // Parameters are fixed: not settable between events.
     assert_eq!(f.set_real(vr("alpha"), 21.5), ERROR);
-    // ME calls on a co-simulation instance, and an ME instance of the co-simulation-only controller.
+    // ME calls on a co-simulation instance; the controller is a sampled ME unit too
+    // (controller_model_exchange.rs).
     let cs = Fmu::initialized(CS, &[]);
     // SAFETY: live instance; two elements.
     assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), 2) }, ERROR);
     assert!(cs.log.contains("fmi2GetDerivatives: refused: not a function of the Co-Simulation interface"));
     let log = Log::default();
-    assert!(instantiate::<ControllerFmu>(ME, &log).is_null());
-    assert!(log.contains("fmuType fmi2ModelExchange: this FMU implements Co-Simulation only"), "{}", log.dump());
+    let me = instantiate::<ControllerFmu>(ME, &log);
+    assert!(!me.is_null(), "{}", log.dump());
+    // SAFETY: `me` is a live instance, freed once.
+    unsafe { abi::free_instance::<ControllerFmu>(me) };
     // ME functions of the controller refuse a NULL component like every other call.
     // SAFETY: NULL is checked before use.
     assert_eq!(unsafe { abi::set_time::<ControllerFmu>(std::ptr::null_mut(), 0.0) }, ERROR);

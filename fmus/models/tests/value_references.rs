@@ -28,5 +28,5 @@ fn check<M: Model>(released: &str) -> usize {
 fn released_variables_keep_their_value_references() {
     let released = include_str!("released_interface.txt");
     assert_eq!(check::<PlantFmu>(released), 20);
-    assert_eq!(check::<ControllerFmu>(released), 62);
+    assert_eq!(check::<ControllerFmu>(released), 63);
 }

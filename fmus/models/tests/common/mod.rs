@@ -12,8 +12,13 @@ pub fn vr<M: Model>(name: &str) -> u32 {
 
 /// An instance with the Real start values `reals`, initialized at t = 0.
 pub fn initialized<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
+    initialized_at(0.0, reals)
+}
+
+/// An instance with the Real start values `reals`, initialized at t = `t0`.
+pub fn initialized_at<M: Model>(t0: f64, reals: &[(&str, f64)]) -> Instance<M> {
     let mut i = Instance::<M>::new(CString::new(M::MODEL_IDENTIFIER).unwrap(), None, std::ptr::null_mut(), false, None);
-    assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
+    assert_eq!(status_of(&i.setup_experiment(None, t0, None)), Status::Ok);
     for (name, v) in reals {
         assert_eq!(status_of(&i.set_real(&[vr::<M>(name)], &[*v])), Status::Ok, "{name}");
     }

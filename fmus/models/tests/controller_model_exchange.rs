@@ -1,0 +1,427 @@
+//! The controller as a sampled Model Exchange unit, driven through the C ABI as a master drives
+//! the cdylib: time events every `sample_period` on the grid `t0 + k·sample_period`, the outputs
+//! held between events, the same numbers as the co-simulation controller under a Gauss–Seidel
+//! master (bit for bit for the same inputs), a whole-ME closed loop with the ME plant agreeing
+//! with the co-simulation loop, FMU states between events, and `sample_period` validation.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+mod common;
+
+use fmi2_export::ffi::*;
+use fmi2_export::{abi, status_of, Model, Status};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+const OK: u32 = fmi2Status_fmi2OK;
+const ERROR: u32 = fmi2Status_fmi2Error;
+const ME: fmi2Type = fmi2Type_fmi2ModelExchange;
+const CS: fmi2Type = fmi2Type_fmi2CoSimulation;
+
+type C = ControllerFmu;
+
+fn vr<M: Model>(name: &str) -> u32 {
+    common::vr::<M>(name)
+}
+
+#[derive(Default)]
+struct Log(Mutex<Vec<(u32, String)>>);
+
+impl Log {
+    fn contains(&self, needle: &str) -> bool {
+        self.0.lock().unwrap().iter().any(|(_, m)| m.contains(needle))
+    }
+    fn dump(&self) -> String {
+        format!("{:#?}", self.0.lock().unwrap())
+    }
+}
+
+/// Non-variadic stand-in for the variadic logger (on x86_64 SysV and aarch64 Linux the first
+/// variadic pointer arrives like a sixth fixed argument).
+extern "C" fn test_logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: u32,
+    _category: *const c_char,
+    _fmt: *const c_char,
+    msg: *const c_char,
+) {
+    // SAFETY: `env` is the `Log` of `Fmu::new`; `msg` is a C string living across the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.0.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
+    }
+}
+
+type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+
+/// An instance of `M` through the C ABI with a capturing logger; freed on drop.
+struct Fmu<M: Model> {
+    c: fmi2Component,
+    log: Box<Log>,
+    _m: std::marker::PhantomData<M>,
+}
+
+impl<M: Model> Fmu<M> {
+    fn new(fmu_type: fmi2Type) -> Self {
+        let log = Box::new(Log::default());
+        let logger: fmi2CallbackLogger = Some(
+            // SAFETY: see `test_logger`.
+            unsafe {
+                std::mem::transmute::<
+                    Fixed6,
+                    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+                >(test_logger)
+            },
+        );
+        let cb = fmi2CallbackFunctions {
+            logger,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const Log as *mut c_void,
+        };
+        let (name, guid) = (CString::new("me").unwrap(), CString::new(fmi2_export::guid::<M>()).unwrap());
+        // SAFETY: valid strings and callbacks living across the call (the callbacks are copied).
+        let c = unsafe {
+            abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), c"file:///tmp".as_ptr(), &cb, 0, 1)
+        };
+        assert!(!c.is_null(), "{}", log.dump());
+        Fmu { c, log, _m: std::marker::PhantomData }
+    }
+
+    /// Start values `reals`, setup at `t0`, through initialization (ME: left in event mode).
+    fn init(fmu_type: fmi2Type, t0: f64, reals: &[(&str, f64)]) -> (Self, u32) {
+        let f = Self::new(fmu_type);
+        for (name, v) in reals {
+            assert_eq!(f.set_real(vr::<M>(name), *v), OK, "{name}: {}", f.log.dump());
+        }
+        // SAFETY: live instance.
+        let s = unsafe {
+            assert_eq!(abi::setup_experiment::<M>(f.c, 0, 0.0, t0, 0, 0.0), OK);
+            assert_eq!(abi::enter_initialization_mode::<M>(f.c), OK);
+            abi::exit_initialization_mode::<M>(f.c)
+        };
+        (f, s)
+    }
+
+    fn initialized(fmu_type: fmi2Type, t0: f64, reals: &[(&str, f64)]) -> Self {
+        let (f, s) = Self::init(fmu_type, t0, reals);
+        assert_eq!(s, OK, "{}", f.log.dump());
+        f
+    }
+
+    fn set_real(&self, vr: u32, v: f64) -> u32 {
+        // SAFETY: one element each.
+        unsafe { abi::set_real::<M>(self.c, &vr, 1, &v) }
+    }
+    fn set_reals(&self, vrs: &[u32], v: &[f64]) {
+        // SAFETY: equal lengths.
+        assert_eq!(
+            unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) },
+            OK,
+            "{}",
+            self.log.dump()
+        );
+    }
+    fn real(&self, vr: u32) -> f64 {
+        let mut v = f64::NAN;
+        // SAFETY: one element each.
+        assert_eq!(unsafe { abi::get_real::<M>(self.c, &vr, 1, &mut v) }, OK, "{}", self.log.dump());
+        v
+    }
+    fn set_time(&self, t: f64) {
+        // SAFETY: live instance.
+        assert_eq!(unsafe { abi::set_time::<M>(self.c, t) }, OK, "{}", self.log.dump());
+    }
+    fn set_states(&self, x: &[f64]) {
+        // SAFETY: `x` holds `x.len()` elements.
+        assert_eq!(unsafe { abi::set_continuous_states::<M>(self.c, x.as_ptr(), x.len()) }, OK, "{}", self.log.dump());
+    }
+    fn derivatives(&self, dx: &mut [f64]) {
+        // SAFETY: `dx` holds `dx.len()` elements.
+        assert_eq!(unsafe { abi::get_derivatives::<M>(self.c, dx.as_mut_ptr(), dx.len()) }, OK, "{}", self.log.dump());
+    }
+    fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
+        let mut info = fmi2EventInfo { terminateSimulation: 7, newDiscreteStatesNeeded: 7, ..Default::default() };
+        // SAFETY: a live fmi2EventInfo.
+        let s = unsafe { abi::new_discrete_states::<M>(self.c, &mut info) };
+        (s, info)
+    }
+    /// One event: fmi2NewDiscreteStates must succeed and ask for nothing but a time event.
+    fn event(&self) -> Option<f64> {
+        let (s, info) = self.new_discrete_states();
+        assert_eq!(s, OK, "{}", self.log.dump());
+        assert_eq!((info.newDiscreteStatesNeeded, info.terminateSimulation), (0, 0));
+        (info.nextEventTimeDefined != 0).then_some(info.nextEventTime)
+    }
+    fn enter_event_mode(&self) {
+        // SAFETY: live instance.
+        assert_eq!(unsafe { abi::enter_event_mode::<M>(self.c) }, OK, "{}", self.log.dump());
+    }
+    fn enter_continuous_time_mode(&self) {
+        // SAFETY: live instance.
+        assert_eq!(unsafe { abi::enter_continuous_time_mode::<M>(self.c) }, OK, "{}", self.log.dump());
+    }
+    fn completed_integrator_step(&self) {
+        let (mut enter, mut terminate) = (7, 7);
+        // SAFETY: live instance and flags.
+        let s = unsafe { abi::completed_integrator_step::<M>(self.c, 1, &mut enter, &mut terminate) };
+        assert_eq!((s, enter, terminate), (OK, 0, 0), "{}", self.log.dump());
+    }
+}
+
+impl<M: Model> Drop for Fmu<M> {
+    fn drop(&mut self) {
+        // SAFETY: `c` is live and freed once.
+        unsafe { abi::free_instance::<M>(self.c) }
+    }
+}
+
+/// The inputs (phi, p) of a plausible closed loop: a decaying oscillation.
+fn inputs(t: f64) -> [f64; 2] {
+    let e = (-0.4 * t).exp();
+    [1.2 * e * (3.0 * t).cos(), e * (-0.48 * (3.0 * t).cos() - 3.6 * (3.0 * t).sin())]
+}
+
+#[test]
+fn same_inputs_give_the_co_simulation_outputs_bit_for_bit_and_events_on_the_grid() {
+    // The external reference (inputs too), so the sample times' last bits (the CS clock
+    // accumulates t += h, the ME events are t0 + k·h) do not enter the comparison.
+    for (t0, h) in [(0.0, 1e-3), (0.5, 2e-3)] {
+        let external = |ty| {
+            let f = Fmu::<C>::new(ty);
+            f.set_reals(&[vr::<C>("sample_period")], &[h]);
+            // SAFETY: live instance, one element each.
+            unsafe {
+                assert_eq!(abi::set_boolean::<C>(f.c, &vr::<C>("external_reference"), 1, &1), OK);
+                assert_eq!(abi::setup_experiment::<C>(f.c, 0, 0.0, t0, 0, 0.0), OK);
+                assert_eq!(abi::enter_initialization_mode::<C>(f.c), OK);
+                assert_eq!(abi::exit_initialization_mode::<C>(f.c), OK, "{}", f.log.dump());
+            }
+            f
+        };
+        let (cs, me) = (external(CS), external(ME));
+        let (ins, outs) = (
+            ["phi", "p", "phi_ref", "p_ref", "pdot_ref"].map(vr::<C>),
+            ["u", "s", "e1", "e2", "f_hat", "kp", "ki", "theta[1]", "c[2,1]", "sigma[1,2]"].map(vr::<C>),
+        );
+        let mut t = t0;
+        for k in 0..2000u32 {
+            let tk = t0 + f64::from(k) * h;
+            // The master's own clock: t accumulated, the event times from the FMU.
+            let [phi, p] = inputs(tk);
+            let x = [phi, p, 0.1 * tk.sin(), 0.1 * tk.cos(), -0.1 * tk.sin()];
+            cs.set_reals(&ins, &x);
+            let want = outs.map(|v| cs.real(v));
+            // SAFETY: live instance.
+            assert_eq!(unsafe { abi::do_step::<C>(cs.c, t, h, 1) }, OK, "{}", cs.log.dump());
+            me.set_reals(&ins, &x);
+            let next = me.event().expect("a time event");
+            assert_eq!(next, t0 + f64::from(k + 1) * h, "sample {k}");
+            let got = outs.map(|v| me.real(v));
+            assert_eq!(got, want, "t = {tk}: ME outputs differ from CS");
+            me.enter_continuous_time_mode();
+            // Between events: inputs change, time advances, the outputs stay held.
+            for frac in [0.25, 0.5, 0.999] {
+                me.set_time(tk + frac * h);
+                me.set_reals(&ins[..2], &inputs(tk + frac * h));
+                assert_eq!(me.real(outs[0]), want[0], "u not held at t = {}", tk + frac * h);
+                me.completed_integrator_step();
+            }
+            me.set_time(next);
+            me.enter_event_mode();
+            t += h;
+        }
+    }
+}
+
+#[test]
+fn events_between_samples_keep_the_outputs_and_a_skipped_event_is_refused() {
+    let me = Fmu::<C>::initialized(ME, 0.0, &[]);
+    // e1 = phi - phi_d: u may sit at its bound u_max.
+    let (phi, u) = (vr::<C>("phi"), vr::<C>("e1"));
+    assert_eq!(me.set_real(phi, 0.3), OK);
+    assert_eq!(me.event(), Some(1e-3));
+    let u0 = me.real(u);
+    // Event iteration at the same time: the inputs set since are sampled, no second adaptation.
+    assert_eq!(me.set_real(phi, 0.4), OK);
+    assert_eq!(me.event(), Some(1e-3));
+    let u1 = me.real(u);
+    assert_ne!(u0, u1);
+    me.enter_continuous_time_mode();
+    // Another unit's event at 0.4 ms: nothing changes, the next time event stays.
+    me.set_time(4e-4);
+    me.enter_event_mode();
+    assert_eq!(me.set_real(phi, 0.9), OK);
+    assert_eq!(me.event(), Some(1e-3));
+    assert_eq!(me.real(u), u1);
+    me.enter_continuous_time_mode();
+    // Past the next sample time without stopping there: refused, named.
+    me.set_time(2.5e-3);
+    me.enter_event_mode();
+    let (s, info) = me.new_discrete_states();
+    assert_eq!((s, info.nextEventTimeDefined), (ERROR, 0), "{}", me.log.dump());
+    assert!(me.log.contains("the time event at t = 0.001 (sample 1) was skipped"), "{}", me.log.dump());
+    assert_eq!(me.real(u), u1, "a refused event changed the outputs");
+}
+
+#[test]
+fn invalid_sample_period_is_refused_at_exit_initialization_mode() {
+    for bad in [0.0, -1e-3, 1e-12] {
+        for ty in [ME, CS] {
+            let (f, s) = Fmu::<C>::init(ty, 0.0, &[("sample_period", bad)]);
+            assert_eq!(s, ERROR, "sample_period = {bad}");
+            assert!(
+                f.log.contains("fmi2ExitInitializationMode: initialization failed: sample_period = "),
+                "{}",
+                f.log.dump()
+            );
+        }
+    }
+    // Not finite: refused already when set.
+    let f = Fmu::<C>::new(ME);
+    assert_eq!(f.set_real(vr::<C>("sample_period"), f64::INFINITY), ERROR);
+    // The default, 1 ms.
+    let f = Fmu::<C>::initialized(ME, 0.0, &[]);
+    assert_eq!(f.real(vr::<C>("sample_period")), 1e-3);
+}
+
+#[test]
+fn an_fmu_state_between_events_replays_the_same_samples() {
+    let me = Fmu::<C>::initialized(ME, 0.0, &[]);
+    let (ins, u) = ([vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
+    let run = |from: u32, n: u32| -> Vec<f64> {
+        (from..from + n)
+            .map(|k| {
+                let t = f64::from(k) * 1e-3;
+                if k > 0 {
+                    me.set_time(t);
+                    me.enter_event_mode();
+                }
+                me.set_reals(&ins, &inputs(t));
+                assert_eq!(me.event(), Some(f64::from(k + 1) * 1e-3));
+                me.enter_continuous_time_mode();
+                me.real(u)
+            })
+            .collect()
+    };
+    run(0, 50);
+    me.set_time(0.0495);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance and slot.
+    assert_eq!(unsafe { abi::get_fmu_state::<C>(me.c, &mut state) }, OK, "{}", me.log.dump());
+    let held = me.real(u);
+    let first = run(50, 30);
+    // SAFETY: the state handed out above.
+    assert_eq!(unsafe { abi::set_fmu_state::<C>(me.c, state) }, OK, "{}", me.log.dump());
+    assert_eq!(me.real(u), held, "the held output after fmi2SetFMUstate");
+    assert_eq!(run(50, 30), first);
+    // SAFETY: the state handed out above, freed once.
+    assert_eq!(unsafe { abi::free_fmu_state::<C>(me.c, &mut state) }, OK);
+}
+
+/// The co-simulation closed loop of `closed_loop_through_layer.rs` (Gauss–Seidel, h = 1 ms): (phi, u)
+/// at every communication point.
+fn cs_loop(h: f64, n: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
+    let mut plant = common::initialized::<PlantFmu>(&[("phi0", phi0), ("p0", p0)]);
+    let mut ctrl = common::initialized::<C>(&[("sample_period", h)]);
+    let (mut x, mut y) = ([0.0; 2], [0.0]);
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    for k in 0..=n {
+        assert_eq!(status_of(&plant.get_real(&[vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")], &mut x)), Status::Ok);
+        assert_eq!(status_of(&ctrl.set_real(&[vr::<C>("phi"), vr::<C>("p")], &x)), Status::Ok);
+        assert_eq!(status_of(&ctrl.get_real(&[vr::<C>("u")], &mut y)), Status::Ok);
+        assert_eq!(status_of(&plant.set_real(&[vr::<PlantFmu>("u")], &y)), Status::Ok);
+        out.push((x[0], y[0]));
+        if k < n {
+            assert_eq!(status_of(&ctrl.do_step(t, h)), Status::Ok);
+            assert_eq!(status_of(&plant.do_step(t, h)), Status::Ok);
+            t += h;
+        }
+    }
+    out
+}
+
+/// A whole-ME master: the ME controller's time events, the ME plant integrated between them by
+/// fixed-step RK4 (`sub` steps per sample period) with u held; (phi, u) at every event.
+fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
+    let plant = Fmu::<PlantFmu>::initialized(ME, 0.0, &[("phi0", phi0), ("p0", p0)]);
+    let ctrl = Fmu::<C>::initialized(ME, 0.0, &[("sample_period", h)]);
+    assert_eq!(plant.event(), None);
+    plant.enter_continuous_time_mode();
+    let (x_vr, c_in, u_vr) =
+        ([vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")], [vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
+    let mut x = x_vr.map(|v| plant.real(v));
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    for k in 0..=n {
+        // Event at t_k: the controller samples the plant's states, u goes to the plant.
+        ctrl.set_reals(&c_in, &x);
+        let next = ctrl.event().expect("a time event");
+        assert_eq!(next, f64::from(k + 1) * h);
+        let u = ctrl.real(u_vr);
+        plant.set_reals(&[vr::<PlantFmu>("u")], &[u]);
+        out.push((x[0], u));
+        if k == n {
+            break;
+        }
+        ctrl.enter_continuous_time_mode();
+        // RK4 of the plant over [t_k, t_{k+1}], u held.
+        let dt = (next - t) / f64::from(sub);
+        let f = |t: f64, x: [f64; 2]| {
+            plant.set_time(t);
+            plant.set_states(&x);
+            let mut dx = [0.0; 2];
+            plant.derivatives(&mut dx);
+            dx
+        };
+        for j in 0..sub {
+            let s = t + f64::from(j) * dt;
+            let k1 = f(s, x);
+            let k2 = f(s + dt / 2.0, [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]]);
+            let k3 = f(s + dt / 2.0, [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]]);
+            let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
+            for i in 0..2 {
+                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            plant.set_time(s + dt);
+            plant.set_states(&x);
+            plant.completed_integrator_step();
+        }
+        t = next;
+        ctrl.set_time(t);
+        ctrl.enter_event_mode();
+    }
+    out
+}
+
+#[test]
+fn whole_me_loop_with_the_me_plant_reproduces_the_co_simulation_loop() {
+    let (h, n) = (1e-3, 10_000);
+    let cs = cs_loop(h, n, 1.8, 1.0);
+    let mut err = Vec::new();
+    for sub in [1, 4] {
+        let me = me_loop(h, n, sub, 1.8, 1.0);
+        assert_eq!(me.len(), cs.len());
+        let (mut dphi, mut du) = (0.0f64, 0.0f64);
+        for ((phi_m, u_m), (phi_c, u_c)) in me.iter().zip(&cs) {
+            dphi = dphi.max((phi_m - phi_c).abs());
+            du = du.max((u_m - u_c).abs());
+        }
+        eprintln!(
+            "RK4 with {sub} substeps per sample over {} s: max |dphi| = {dphi:e} rad, max |du| = {du:e}",
+            n as f64 * h
+        );
+        err.push((dphi, du));
+    }
+    // The controllers agree bit for bit for the same inputs (test above); what is left is the
+    // master's RK4 of the plant. Measured (10 s, 10 001 events): 1 substep 3.8e-8 rad / 2.3e-4 in
+    // u, 4 substeps 1.5e-10 rad / 9.3e-7 (u amplifies phi errors through the sliding gains).
+    // A quarter of the RK4 step shrinks both by ~4^4 = 256: the difference is RK4's own error,
+    // not a difference of semantics (which would not shrink with the step).
+    let [(phi1, u1), (phi4, u4)] = err[..] else { unreachable!() };
+    assert!(phi4 < 1e-9 && u4 < 1e-5, "ME loop (RK4, h/4) vs CS loop: |dphi| {phi4:e}, |du| {u4:e}");
+    assert!(phi1 / phi4 > 100.0 && u1 / u4 > 100.0, "no 4th-order convergence: {err:?}");
+}
