@@ -150,6 +150,8 @@ fn every_fmu_parameter_has_a_flag_of_the_same_name() {
         assert!(simulate.contains(&f) && open_loop.contains(&f), "no --{f}");
     }
     for f in parameter_flags::<ControllerFmu>() {
+        // The FMU-only sample_period (the Model Exchange time events) is the CLI's --step.
+        let f = if f == "sample-period" { "step".to_string() } else { f };
         assert!(simulate.contains(&f), "no --{f}");
     }
 }

@@ -39,9 +39,17 @@ fn model_exchange_text<M: Model>() -> String {
             )
         })
         .collect();
+    let sampled = if M::MODEL_IDENTIFIER == <wingrock_fmus::ControllerFmu as Model>::MODEL_IDENTIFIER {
+        "A sampled unit: a time event every <code>sample_period</code> (s) from the start time \
+         (nextEventTime of fmi2NewDiscreteStates); at each event it adapts over the elapsed period, samples \
+         its inputs and holds <code>u</code> and the other outputs until the next event, as the Co-Simulation \
+         controller with communication step <code>sample_period</code> does."
+    } else {
+        ""
+    };
     format!(
-        "<p>Model Exchange: continuous states {}; {} event indicator(s){}. {}</p>\n",
-        states.join(", "),
+        "<p>Model Exchange: continuous states {}; {} event indicator(s){}. {}{sampled}</p>\n",
+        if states.is_empty() { "none".to_string() } else { states.join(", ") },
         M::NUMBER_OF_EVENT_INDICATORS,
         if M::MODEL_IDENTIFIER == <wingrock_fmus::PlantFmu as Model>::MODEL_IDENTIFIER {
             format!(

@@ -251,10 +251,10 @@ static void error_paths(const Fmu *ctrl) {
                         ctrl->resources, &cb, fmi2False, fmi2False);
   CHECK(c == NULL && log.errors > before, "a wrong GUID was accepted or not logged");
   if (c) ctrl->FreeInstance(c);
-  before = log.errors;
+  /* The controller is a sampled Model Exchange unit too. */
   c = ctrl->Instantiate("model-exchange", fmi2ModelExchange, ctrl->guid, ctrl->resources, &cb,
                         fmi2False, fmi2False);
-  CHECK(c == NULL && log.errors > before, "fmi2ModelExchange was accepted or not logged");
+  CHECK(c != NULL, "fmi2ModelExchange was refused");
   if (c) ctrl->FreeInstance(c);
 
   c = instantiate(ctrl, "errors", &cb);
