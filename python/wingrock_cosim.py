@@ -179,6 +179,9 @@ class Slave:
     def real_vrs(self, names) -> list:
         return [self.variable(n).valueReference for n in names]
 
+    def sample(self):
+        """Bring the outputs up to the inputs just set (a co-simulation slave does that itself)."""
+
     def step(self, h: float):
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
@@ -308,6 +311,47 @@ class MePlant(Slave):
         self.solver.reset(self.time)
 
 
+
+@dataclass
+class MeController(Slave):
+    """A sampled Model Exchange unit without continuous states (the controller's ME interface):
+    `sample()` is its time event at the current point (event mode, fmi2NewDiscreteStates with the
+    inputs just set, back to continuous-time mode), `step(h)` moves to the next point, which must
+    be the next event time the FMU reported (communication step = `sample_period`)."""
+
+    next_event: float | None = None
+    in_event_mode: bool = True  # fmi2ExitInitializationMode leaves a ME unit in event mode
+
+    FMU_CLASS = FMU2Model
+
+    @staticmethod
+    def interface(md):
+        return md.modelExchange
+
+    def sample(self):
+        f = self.fmu
+        if not self.in_event_mode:
+            f.setTime(self.time)
+            f.enterEventMode()
+        while True:
+            needed, terminate, _, _, defined, next_time = f.newDiscreteStates()
+            if terminate:
+                raise Terminated(self.time)
+            if not needed:
+                break
+        self.next_event = next_time if defined else None
+        f.enterContinuousTimeMode()
+        self.in_event_mode = False
+
+    def step(self, h: float):
+        t = self.time + h
+        if self.next_event is None or not np.isclose(t, self.next_event, rtol=0.0, atol=1e-9):
+            raise ValueError(f"the ME controller's next event is at {self.next_event}, not at {t}: "
+                             "use a communication step equal to its sample_period")
+        self.time = self.next_event
+        self.fmu.setTime(self.time)
+
+
 def step_sizes(step, stop: float) -> np.ndarray:
     """Communication steps: a given sequence, or `step` repeated up to `stop` (the last one
     shortened only when `step` does not divide `stop`), the clock of `wingrock::sim::Grid`."""
@@ -341,11 +385,14 @@ class ClosedLoop:
                  controller: dict | None = None, ordering: str = "gauss-seidel", extra=(),
                  logger: Logger | None = None, unzipdirs: tuple[str, str] | None = None,
                  names: tuple[str, str] = ("plant", "controller"), plant_interface: str = "co-simulation",
-                 relative_tolerance: float = 1e-10):
+                 relative_tolerance: float = 1e-10, controller_interface: str = "co-simulation"):
         if ordering not in ("gauss-seidel", "jacobi"):
             raise ValueError(f"unknown ordering {ordering!r}")
-        if plant_interface not in ("co-simulation", "model-exchange"):
-            raise ValueError(f"unknown plant_interface {plant_interface!r}")
+        for name, interface in (("plant", plant_interface), ("controller", controller_interface)):
+            if interface not in ("co-simulation", "model-exchange"):
+                raise ValueError(f"unknown {name}_interface {interface!r}")
+        if controller_interface == "model-exchange" and ordering != "gauss-seidel":
+            raise ValueError("the ME controller samples at its events: use ordering='gauss-seidel'")
         self.ordering = ordering
         self.extra = tuple(extra)
         self.names = list(COLUMNS) + [_field(x) for x in self.extra]
@@ -356,7 +403,8 @@ class ClosedLoop:
         else:
             self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir)
         try:
-            self.controller = Slave.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir)
+            kind = MeController if controller_interface == "model-exchange" else Slave
+            self.controller = kind.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir)
         except BaseException:
             self.plant.close()
             raise
@@ -376,6 +424,7 @@ class ClosedLoop:
         phi, rate, f = p.getReal(self._p_out)
         if self.ordering == "gauss-seidel":
             c.setReal(self._c_in, [phi, rate])
+            self.controller.sample()
             u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
         else:
             u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
@@ -442,16 +491,20 @@ def to_records(rows: np.ndarray, names) -> np.ndarray:
 def cosimulate(plant_fmu: str, controller_fmu: str, plant: dict | None = None, controller: dict | None = None,
                step=1e-3, stop: float = 20.0, ordering: str = "gauss-seidel", extra=(),
                logger: Logger | None = None, plant_interface: str = "co-simulation",
-               relative_tolerance: float = 1e-10) -> np.ndarray:
+               relative_tolerance: float = 1e-10, controller_interface: str = "co-simulation") -> np.ndarray:
     """Run the closed loop; returns a structured array with COLUMNS (+ `extra` controller outputs).
 
     ordering="gauss-seidel": plant outputs -> controller inputs, then u is read at the same point.
     ordering="jacobi": all outputs are read first, then all inputs are set, then all FMUs step.
     plant_interface="model-exchange": the plant's ME interface, integrated by FMPy's CVode with
     `relative_tolerance` (absolute tolerance: that times the states' nominals) between the points.
+    controller_interface="model-exchange": the controller's sampled ME interface, one time event
+    per point (Gauss–Seidel only; pass `controller={"sample_period": step}` for steps other than 1 ms).
+    With both in ME the whole loop is Model Exchange, as in a tool that integrates everything.
     """
     if ordering not in ("gauss-seidel", "jacobi"):
         raise ValueError(f"unknown ordering {ordering!r}")
     with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger,
-                    plant_interface=plant_interface, relative_tolerance=relative_tolerance) as loop:
+                    plant_interface=plant_interface, relative_tolerance=relative_tolerance,
+                    controller_interface=controller_interface) as loop:
         return loop.run(step_sizes(step, stop))

@@ -128,3 +128,31 @@ def test_hopf_point_from_the_fmu_jacobian(plant_fmu):
     want = 15 + 6.5 * (0.001 / 0.354 - a2_15) / (a2_215 - a2_15)
     assert abs(hopf - want) < 1e-3, (hopf, want)
     assert np.all(real[table[:, 0] < want - 0.05] < 0) and np.all(real[table[:, 0] > want + 0.05] > 0)
+
+
+@pytest.mark.parametrize("case,alpha,phi0,p0", [c for c in CASES if c[1] == 25], ids=[c[0] for c in CASES if c[1] == 25])
+def test_whole_loop_in_model_exchange_equals_the_co_simulation_loop(plant_fmu, controller_fmu, case, alpha, phi0, p0):
+    """Both FMUs through their ME interfaces: the plant integrated by CVode, the controller's time
+    event every sample_period = 1 ms handled by the master (wingrock_cosim.MeController)."""
+    plant = {"alpha": alpha, "phi0": phi0, "p0": p0}
+    cs = cosimulate(plant_fmu, controller_fmu, plant=plant, step=1e-3, stop=20.0)
+    me = cosimulate(plant_fmu, controller_fmu, plant=plant, step=1e-3, stop=20.0, plant_interface="model-exchange",
+                    controller_interface="model-exchange", relative_tolerance=RTOL)
+    assert_tracks(me)
+    gap = float(np.max(np.abs(me.phi - cs.phi)))
+    print(f"{case}: whole loop in ME, max |phi_ME - phi_CS| = {gap:.2e} rad")
+    assert gap <= 1e-6, gap
+
+
+def test_me_controller_alone_in_simulate_fmu_steps_from_event_to_event(controller_fmu):
+    r = fmpy.simulate_fmu(controller_fmu, fmi_type="ModelExchange", stop_time=0.01, output_interval=0.01,
+                          start_values={"sample_period": 2e-3}, output=["u", "kp"])
+    events = np.unique(np.round(r["time"], 12))
+    np.testing.assert_allclose(events, np.arange(0.0, 0.01 + 1e-12, 2e-3), atol=1e-12)
+    for t in events:  # u is held between events: one value per event interval
+        assert len(np.unique(r["u"][np.isclose(r["time"], t, atol=1e-12)])) <= 2
+
+
+def test_me_controller_refuses_a_step_off_its_sample_grid(plant_fmu, controller_fmu):
+    with pytest.raises(ValueError, match="sample_period"):
+        cosimulate(plant_fmu, controller_fmu, step=2e-3, stop=0.01, controller_interface="model-exchange")
