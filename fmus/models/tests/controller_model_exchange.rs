@@ -4,11 +4,12 @@
 //! master (bit for bit for the same inputs), a whole-ME closed loop with the ME plant agreeing
 //! with the co-simulation loop, FMU states between events, and `sample_period` validation.
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
-
 mod common;
 
+#[path = "common/abi_log.rs"]
+mod abi_log;
+
+use abi_log::{instantiate, Log};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, status_of, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
@@ -24,37 +25,6 @@ fn vr<M: Model>(name: &str) -> u32 {
     common::vr::<M>(name)
 }
 
-#[derive(Default)]
-struct Log(Mutex<Vec<(u32, String)>>);
-
-impl Log {
-    fn contains(&self, needle: &str) -> bool {
-        self.0.lock().unwrap().iter().any(|(_, m)| m.contains(needle))
-    }
-    fn dump(&self) -> String {
-        format!("{:#?}", self.0.lock().unwrap())
-    }
-}
-
-/// Non-variadic stand-in for the variadic logger (on x86_64 SysV and aarch64 Linux the first
-/// variadic pointer arrives like a sixth fixed argument).
-extern "C" fn test_logger(
-    env: *mut c_void,
-    _name: *const c_char,
-    status: u32,
-    _category: *const c_char,
-    _fmt: *const c_char,
-    msg: *const c_char,
-) {
-    // SAFETY: `env` is the `Log` of `Fmu::new`; `msg` is a C string living across the call.
-    unsafe {
-        let log = &*(env as *const Log);
-        log.0.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
-    }
-}
-
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-
 /// An instance of `M` through the C ABI with a capturing logger; freed on drop.
 struct Fmu<M: Model> {
     c: fmi2Component,
@@ -65,27 +35,7 @@ struct Fmu<M: Model> {
 impl<M: Model> Fmu<M> {
     fn new(fmu_type: fmi2Type) -> Self {
         let log = Box::new(Log::default());
-        let logger: fmi2CallbackLogger = Some(
-            // SAFETY: see `test_logger`.
-            unsafe {
-                std::mem::transmute::<
-                    Fixed6,
-                    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-                >(test_logger)
-            },
-        );
-        let cb = fmi2CallbackFunctions {
-            logger,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        };
-        let (name, guid) = (CString::new("me").unwrap(), CString::new(fmi2_export::guid::<M>()).unwrap());
-        // SAFETY: valid strings and callbacks living across the call (the callbacks are copied).
-        let c = unsafe {
-            abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), c"file:///tmp".as_ptr(), &cb, 0, 1)
-        };
+        let c = instantiate::<M>(fmu_type, &log);
         assert!(!c.is_null(), "{}", log.dump());
         Fmu { c, log, _m: std::marker::PhantomData }
     }

@@ -5,9 +5,10 @@
 //! crossing, misuse, and the exact directional derivative (finite differences, the analytic
 //! linearisation at the origin).
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+#[path = "common/abi_log.rs"]
+mod abi_log;
 
+use abi_log::{instantiate, Log};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, Model};
 use wingrock::plant::RUNAWAY_LIMIT;
@@ -23,40 +24,6 @@ const ERROR: u32 = fmi2Status_fmi2Error;
 fn vr(name: &str) -> u32 {
     P::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
 }
-
-#[derive(Default)]
-struct Log(Mutex<Vec<(u32, String)>>);
-
-impl Log {
-    fn take(&self) -> Vec<(u32, String)> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-    fn contains(&self, needle: &str) -> bool {
-        self.0.lock().unwrap().iter().any(|(_, m)| m.contains(needle))
-    }
-    fn dump(&self) -> String {
-        format!("{:#?}", self.0.lock().unwrap())
-    }
-}
-
-/// Non-variadic stand-in for the variadic logger (on x86_64 SysV and aarch64 Linux the first
-/// variadic pointer arrives like a sixth fixed argument).
-extern "C" fn test_logger(
-    env: *mut c_void,
-    _name: *const c_char,
-    status: u32,
-    _category: *const c_char,
-    _fmt: *const c_char,
-    msg: *const c_char,
-) {
-    // SAFETY: `env` is the `Log` of `Fmu::new`; `msg` is a C string living across the call.
-    unsafe {
-        let log = &*(env as *const Log);
-        log.0.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
-    }
-}
-
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
 
 /// A plant instance of either interface with a capturing logger; freed on drop.
 struct Fmu {
@@ -170,29 +137,6 @@ impl Drop for Fmu {
         // SAFETY: freed once, here.
         unsafe { abi::free_instance::<P>(self.c) }
     }
-}
-
-fn instantiate<M: Model>(fmu_type: fmi2Type, log: &Log) -> fmi2Component {
-    let logger: fmi2CallbackLogger = Some(
-        // SAFETY: see `test_logger`.
-        unsafe {
-            std::mem::transmute::<
-                Fixed6,
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-            >(test_logger)
-        },
-    );
-    let cb = fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    };
-    let (name, guid, res) =
-        (CString::new("me").unwrap(), CString::new(fmi2_export::guid::<M>()).unwrap(), c"file:///tmp");
-    // SAFETY: valid strings and callbacks living across the call (the callbacks are copied).
-    unsafe { abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, 1) }
 }
 
 const ME: fmi2Type = fmi2Type_fmi2ModelExchange;
