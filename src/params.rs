@@ -192,6 +192,10 @@ pub struct Param<H: 'static> {
     pub unit: Option<&'static str>,
     pub description: &'static str,
     pub rule: Rule,
+    /// May change during a run (FMI variability `tunable`): a user retunes it between steps or
+    /// at an event, and it acts from then on. Fixed otherwise (what sets up the structure or the
+    /// initial state).
+    pub tunable: bool,
     pub unless: Option<Unless<H>>,
     pub group: Option<Group<H>>,
     pub access: Access<H>,
@@ -250,7 +254,7 @@ impl<H> Param<H> {
     }
 
     const fn new(name: &'static str, description: &'static str, rule: Rule, access: Access<H>) -> Self {
-        Param { name, unit: None, description, rule, unless: None, group: None, access }
+        Param { name, unit: None, description, rule, tunable: false, unless: None, group: None, access }
     }
 
     pub const fn unit(mut self, unit: &'static str) -> Self {
@@ -266,6 +270,12 @@ impl<H> Param<H> {
 
     pub const fn rule(mut self, rule: Rule) -> Self {
         self.rule = rule;
+        self
+    }
+
+    /// Tunable: may change during a run (see [`Param::tunable`]).
+    pub const fn tunable(mut self) -> Self {
+        self.tunable = true;
         self
     }
 
@@ -354,6 +364,33 @@ impl<H> Param<H> {
     }
 }
 
+/// Checks that `next` differs from `current` in tunable declarations only: `Err` names the first
+/// fixed parameter that changed (a fixed parameter cannot change during a run).
+pub fn only_tunables_changed<H>(declarations: Declarations<H>, current: &H, next: &H) -> Result<(), ParamError> {
+    match each(declarations).find(|d| !d.tunable && d.is_entry() && d.value_text(current) != d.value_text(next)) {
+        Some(d) => Err(ParamError::new(
+            d.display_name(),
+            format!(
+                "is fixed: it cannot change during a run (from {} to {})",
+                d.value_text(current),
+                d.value_text(next)
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Copies the values of the tunable declarations from `from` to `to` (allocation-free).
+pub fn copy_tunables<H>(declarations: Declarations<H>, from: &H, to: &mut H) {
+    for d in each(declarations).filter(|d| d.tunable) {
+        match d.access {
+            Access::Real { get, set } => set(to, get(from)),
+            Access::Boolean { get, set } => set(to, get(from)),
+            Access::Choice { get, set, .. } => set(to, get(from)),
+        }
+    }
+}
+
 /// Checks every declaration's rule, in order.
 pub fn check_all<H>(declarations: Declarations<H>, host: &H) -> Result<(), ParamError> {
     each(declarations).try_for_each(|d| d.check(host))
@@ -372,6 +409,8 @@ pub struct Row {
     pub unit: String,
     pub default: String,
     pub rule: String,
+    /// `tunable` or `fixed` (see [`Param::tunable`]).
+    pub variability: &'static str,
     pub description: &'static str,
 }
 
@@ -391,22 +430,25 @@ pub fn rows<H>(declarations: Declarations<H>, defaults: &H) -> Vec<Row> {
             if let Access::Choice { items, .. } = d.access {
                 rule = items.iter().map(|i| format!("`{}` = {}", i.name, i.value)).collect::<Vec<_>>().join(", ");
             }
-            Row { name: d.display_name(), unit, default: d.value_text(defaults), rule, description }
+            let variability = if d.tunable { "tunable" } else { "fixed" };
+            Row { name: d.display_name(), unit, default: d.value_text(defaults), rule, variability, description }
         })
         .collect()
 }
 
 /// The Markdown table of `declarations` (README, docs/model.md §6).
 pub fn markdown_table<H>(declarations: Declarations<H>, defaults: &H) -> String {
-    let mut out = String::from("| name | unit | default | rule | description |\n|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| name | unit | default | rule | variability | description |\n|---|---|---|---|---|---|\n");
     let cell = |s: &str| s.replace('|', "\\|");
     for r in rows(declarations, defaults) {
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} |\n",
             r.name,
             r.unit,
             r.default,
             cell(&r.rule),
+            r.variability,
             cell(r.description)
         ));
     }

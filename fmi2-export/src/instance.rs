@@ -583,6 +583,12 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
+    fn retune_refused(msg: String) -> Outcome {
+        refuse(format!("the tunable parameters were not changed: {msg}"))
+    }
+
+    #[cold]
+    #[inline(never)]
     fn invalid_value(v: &Variable<M>, vr: u32, msg: String) -> Outcome {
         refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
     }
@@ -622,6 +628,7 @@ impl<M: Model> Instance<M> {
         check: impl Fn(&Variable<M>, T) -> Result<(), String>,
         apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
+        let mut retunes = false;
         for (&vr, &x) in vrs.iter().zip(vals) {
             let i = self.lookup_index(t, vr)?;
             let v = &M::VARIABLES[i];
@@ -631,10 +638,20 @@ impl<M: Model> Instance<M> {
             if let Err(msg) = check(v, x) {
                 return Self::invalid_value(v, vr, msg);
             }
+            retunes |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
         }
+        // A tunable parameter set during a run acts from now on: the model checks the new set of
+        // parameters, and a refusal leaves the model as it was before the call.
+        let backup = (retunes && matches!(self.state, S::StepComplete | S::EventMode)).then(|| self.model.clone());
         for (&vr, &x) in vrs.iter().zip(vals) {
             if let Some(v) = self.variable(t, vr) {
                 apply(&v.access, &mut self.model, x);
+            }
+        }
+        if let Some(backup) = backup {
+            if let Err(msg) = self.model.retune() {
+                self.model = backup;
+                return Self::retune_refused(msg);
             }
         }
         if !vrs.is_empty() {

@@ -58,6 +58,15 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// `Err(message naming the parameter)` refuses initialization.
     fn initialize(&mut self, start_time: f64) -> Result<(), String>;
 
+    /// After fmi2SetReal/Integer/Boolean changed tunable parameters in Step Complete or Event
+    /// Mode: validate every parameter (rules that tie two of them included) and make the new
+    /// values act from the next step or event on (outputs are recomputed before they are read).
+    /// `Err(message)` refuses the call with fmi2Error; the layer then puts the whole model back as
+    /// it was before the call. A model with tunable parameters must implement it.
+    fn retune(&mut self) -> Result<(), String> {
+        Err("this model has no tunable parameters".into())
+    }
+
     /// Recompute outputs that depend on inputs/state at `time`. Called lazily by the layer.
     /// `Err(message)` when they cannot be computed (e.g. not finite): the get that asked for them
     /// fails with fmi2Error instead of handing garbage to the master. Must not allocate on success.

@@ -318,6 +318,17 @@ impl Controller {
         &self.params
     }
 
+    /// Retunes the controller during a run: `next` must be valid and differ from the parameters
+    /// in effect only in tunable ones ([`crate::params::Param::tunable`]); they act from the next
+    /// sample and step on, the adaptive states carry over. Allocation-free. `Err` changes nothing.
+    pub fn retune(&mut self, next: &ControllerParams) -> Result<(), ParamError> {
+        next.validate()?;
+        let declarations = ControllerParams::declarations();
+        crate::params::only_tunables_changed(declarations, &self.params, next)?;
+        crate::params::copy_tunables(declarations, next, &mut self.params);
+        Ok(())
+    }
+
     /// A controller rebuilt from the parameters and adaptive states of `self`, which come from a
     /// saved state and are checked as construction and the adaptive laws guarantee them: valid
     /// parameters, vector lengths matching the sets, finite states inside the projection sets.

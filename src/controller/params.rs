@@ -202,12 +202,12 @@ impl<H: Host<ControllerParams>> Declared<H> for ControllerParams {
                     }
                 },
             ),
-            real!("k1", "Surface gain on e2 (k1 > 0)", k1).rule(Rule::Positive),
-            real!("k2", "Surface gain on e1 (k2 > 0)", k2).unit("1/s").rule(Rule::Positive),
-            real!("gamma_f", "Adaptation gain of theta", gamma_f).rule(Rule::NonNegative),
-            real!("gamma_c", "Adaptation gain of the centres", gamma_c).rule(Rule::NonNegative),
-            real!("gamma_sigma", "Adaptation gain of the widths", gamma_sigma).rule(Rule::NonNegative),
-            real!("gamma_pi", "Adaptation gain of kp and ki", gamma_pi).rule(Rule::NonNegative),
+            real!("k1", "Surface gain on e2 (k1 > 0)", k1).rule(Rule::Positive).tunable(),
+            real!("k2", "Surface gain on e1 (k2 > 0)", k2).unit("1/s").rule(Rule::Positive).tunable(),
+            real!("gamma_f", "Adaptation gain of theta", gamma_f).rule(Rule::NonNegative).tunable(),
+            real!("gamma_c", "Adaptation gain of the centres", gamma_c).rule(Rule::NonNegative).tunable(),
+            real!("gamma_sigma", "Adaptation gain of the widths", gamma_sigma).rule(Rule::NonNegative).tunable(),
+            real!("gamma_pi", "Adaptation gain of kp and ki", gamma_pi).rule(Rule::NonNegative).tunable(),
             real!("M_f", "Projection bound on the norm of theta", m_f).unit("rad/s2").rule(Rule::Positive),
             real!("M_c", "Projection bound on the centres", m_c).rule(Rule::Positive),
             real!("sigma_min", "Lower bound of the widths", sigma_min).rule(Rule::Positive),
@@ -218,21 +218,24 @@ impl<H: Host<ControllerParams>> Declared<H> for ControllerParams {
         &[
             real!("kp0", "Initial kp", kp0).unit("1/s"),
             real!("ki0", "Initial ki", ki0).unit("1/s2"),
-            real!("K", "Linear reaching gain of smc and afsmc", k_gain).unit("1/s").rule(Rule::NonNegative),
-            real!("eta", "Switching gain of smc and afsmc", eta).unit("rad/s2").rule(Rule::NonNegative),
+            real!("K", "Linear reaching gain of smc and afsmc", k_gain).unit("1/s").rule(Rule::NonNegative).tunable(),
+            real!("eta", "Switching gain of smc and afsmc", eta).unit("rad/s2").rule(Rule::NonNegative).tunable(),
             real!("Phi", "Boundary layer of sat(s/Phi); 0 = sign(s)", phi_boundary)
                 .unit("rad/s")
-                .rule(Rule::NonNegative),
-            real!("u_max", "Actuator limit on |u|; 0 = none", u_max).unit("rad/s2").rule(Rule::NonNegative),
+                .rule(Rule::NonNegative)
+                .tunable(),
+            real!("u_max", "Actuator limit on |u|; 0 = none", u_max).unit("rad/s2").rule(Rule::NonNegative).tunable(),
             Param::<H>::boolean(
                 "external_reference",
                 "Track phi_ref, p_ref, pdot_ref instead of the internal sine",
                 |h| h.params().external_reference,
                 |h, v| h.params_mut().external_reference = v,
             ),
-            real!("ref_amplitude", "Internal reference amplitude A of A*sin(Omega*t + psi)", ref_amplitude).unit("rad"),
-            real!("ref_omega", "Internal reference frequency Omega", ref_omega).unit("rad/s"),
-            real!("ref_phase", "Internal reference phase psi", ref_phase).unit("rad"),
+            real!("ref_amplitude", "Internal reference amplitude A of A*sin(Omega*t + psi)", ref_amplitude)
+                .unit("rad")
+                .tunable(),
+            real!("ref_omega", "Internal reference frequency Omega", ref_omega).unit("rad/s").tunable(),
+            real!("ref_phase", "Internal reference phase psi", ref_phase).unit("rad").tunable(),
         ],
         &crate::aero_params!(ControllerParams, "model_", "smc model: ", model),
     ];

@@ -229,6 +229,21 @@ impl Plant {
         Ok(())
     }
 
+    /// Retunes the disturbance during a run ([`crate::params::Param::tunable`]: `Ad`, `omega_d`):
+    /// `next` must be valid and give the same roll coefficients; it acts from the next step on,
+    /// the state carries over. `Err` changes nothing.
+    pub fn retune(&mut self, next: &PlantParams) -> Result<(), ParamError> {
+        next.validate()?;
+        if next.aero.coefficients()? != self.coefficients {
+            return Err(ParamError::new(
+                "alpha",
+                "the aerodynamic parameters are fixed: they cannot change during a run",
+            ));
+        }
+        (self.ad, self.omega_d) = (next.ad, next.omega_d);
+        Ok(())
+    }
+
     /// The state x = (φ, p).
     pub fn state(&self) -> RollState {
         RollState::new(self.phi, self.p)

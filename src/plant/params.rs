@@ -38,7 +38,8 @@ impl<H: Host<PlantParams>> Declared<H> for PlantParams {
                 |h| h.params().ad,
                 |h, v| h.params_mut().ad = v,
             )
-            .unit("rad/s2"),
+            .unit("rad/s2")
+            .tunable(),
             Param::<H>::real(
                 "omega_d",
                 "Disturbance frequency",
@@ -49,7 +50,8 @@ impl<H: Host<PlantParams>> Declared<H> for PlantParams {
             .rule(Rule::Magnitude {
                 max: OMEGA_D_MAX,
                 reason: "the disturbance could not be resolved by the integrator",
-            }),
+            })
+            .tunable(),
             Param::<H>::real("phi0", "Initial roll angle", |h| h.params().phi0, |h, v| h.params_mut().phi0 = v)
                 .unit("rad")
                 .rule(RUNAWAY),

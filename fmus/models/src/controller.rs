@@ -399,6 +399,13 @@ impl Model for ControllerFmu {
         self.check_sample_period()
     }
 
+    /// The gains, limits and reference act from the next sample and step (Model Exchange: the
+    /// held outputs stay until the next time event).
+    fn retune(&mut self) -> Result<(), String> {
+        let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
+        ctrl.retune(&self.params).map_err(|e| e.to_string())
+    }
+
     fn restored(&mut self, initialized: bool) -> Result<(), String> {
         let p = &self.params;
         if p.sets != SETS || p.c0.len() != INPUTS * SETS || p.sigma0.len() != INPUTS * SETS {

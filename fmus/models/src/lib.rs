@@ -35,7 +35,7 @@ pub const ABOUT: fmi2_export::About = fmi2_export::About {
     license: env!("CARGO_PKG_LICENSE"),
 };
 
-/// The FMU variable of a parameter declaration: a fixed parameter with value reference `vr`, its
+/// The FMU variable of a parameter declaration: a fixed or tunable parameter with value reference `vr`, its
 /// unit, and the bounds of its rule as `min`/`max`, unless the rule depends on another parameter
 /// (`alpha` is not checked with `custom_coefficients`): no static bound could say that.
 const fn parameter<M>(d: &Param<M>, vr: u32) -> Variable<M> {
@@ -45,8 +45,8 @@ const fn parameter<M>(d: &Param<M>, vr: u32) -> Variable<M> {
         Access::Choice { type_name, get, set, .. } => {
             Variable::enumeration(d.name, vr, d.description, type_name, get).set_integer(set)
         }
-    }
-    .parameter();
+    };
+    v = if d.tunable { v.tunable_parameter() } else { v.parameter() };
     if let Some(unit) = d.unit {
         v = v.unit(unit);
     }

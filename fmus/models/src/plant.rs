@@ -133,6 +133,12 @@ impl Model for PlantFmu {
         Ok(())
     }
 
+    /// `Ad` and `omega_d` act from the next step (or, in Model Exchange, at once).
+    fn retune(&mut self) -> Result<(), String> {
+        let plant = self.plant.as_mut().ok_or("plant not initialized")?;
+        plant.retune(&self.params).map_err(|e| e.to_string())
+    }
+
     fn restored(&mut self, initialized: bool) -> Result<(), String> {
         match (&self.plant, initialized) {
             (Some(plant), true) => plant.check_restored(&self.params)?,

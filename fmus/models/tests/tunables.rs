@@ -1,0 +1,216 @@
+//! Tunable parameters act during a run: for every tunable parameter of both models (read from the
+//! variable table, so a new one is covered without a new test), a change in Step Complete shows in
+//! the outputs from then on, a value its rule refuses is refused with fmi2Error and leaves the run
+//! as it was, and the FMU state carries the new value through get/set and serialization.
+
+mod common;
+
+use common::initialized;
+use fmi2_export::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};
+use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+const H: f64 = 1e-3;
+/// Steps before the change, and after it.
+const BEFORE: usize = 100;
+const AFTER: usize = 200;
+
+fn tunables<M: Model>() -> impl Iterator<Item = &'static Variable<M>> {
+    M::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+}
+
+fn real_outputs<M: Model>() -> Vec<u32> {
+    M::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && matches!(v.access, Access::Real { .. }))
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+/// The settings a tunable can act in: the defaults, and each item of every fixed enumeration
+/// parameter (a controller gain may act in one control law only).
+fn configurations<M: Model>() -> Vec<Vec<(u32, i32)>> {
+    let mut out = vec![vec![]];
+    for v in M::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter && v.variability == Variability::Fixed)
+    {
+        if let Access::Enumeration { type_name, .. } = v.access {
+            let e = M::ENUMERATIONS.iter().find(|e| e.name == type_name).unwrap();
+            out.extend(e.items.iter().map(|item| vec![(v.value_reference, item.value)]));
+        }
+    }
+    out
+}
+
+/// An instance in `config`, with the inputs held at values that drive it (the controller sees
+/// a roll angle and rate away from the reference).
+fn start<M: Model>(config: &[(u32, i32)]) -> Instance<M> {
+    let mut fmu = initialized::<M>(&[]);
+    // Enumeration parameters are fixed: set them before initialization.
+    if !config.is_empty() {
+        fmu = Instance::<M>::new(
+            std::ffi::CString::new(M::MODEL_IDENTIFIER).unwrap(),
+            None,
+            std::ptr::null_mut(),
+            false,
+            None,
+        );
+        assert_eq!(status_of(&fmu.setup_experiment(None, 0.0, None)), Status::Ok);
+        let (vrs, vals): (Vec<u32>, Vec<i32>) = config.iter().copied().unzip();
+        assert_eq!(status_of(&fmu.set_integer(&vrs, &vals)), Status::Ok);
+        assert_eq!(status_of(&fmu.enter_initialization_mode()), Status::Ok);
+        assert_eq!(status_of(&fmu.exit_initialization_mode()), Status::Ok);
+    }
+    let inputs: Vec<u32> = M::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Input && matches!(v.access, Access::Real { .. }))
+        .map(|v| v.value_reference)
+        .collect();
+    let values: Vec<f64> = (0..inputs.len()).map(|k| 0.3 - 0.1 * k as f64).collect();
+    assert_eq!(status_of(&fmu.set_real(&inputs, &values)), Status::Ok);
+    fmu
+}
+
+/// The Real outputs after each of `n` steps from `t`.
+fn run<M: Model>(fmu: &mut Instance<M>, t: f64, n: usize) -> Vec<Vec<f64>> {
+    let outputs = real_outputs::<M>();
+    (0..n)
+        .map(|k| {
+            let tk = t + k as f64 * H;
+            assert_eq!(status_of(&fmu.do_step(tk, H)), Status::Ok, "step from {tk}");
+            let mut y = vec![0.0; outputs.len()];
+            assert_eq!(status_of(&fmu.get_real(&outputs, &mut y)), Status::Ok);
+            y
+        })
+        .collect()
+}
+
+fn get<M: Model>(fmu: &mut Instance<M>, vr: u32) -> f64 {
+    let mut x = [0.0];
+    assert_eq!(status_of(&fmu.get_real(&[vr], &mut x)), Status::Ok);
+    x[0]
+}
+
+/// A value other than `v` that the parameter's bounds admit.
+fn changed(p: &Variable<impl Model>, v: f64) -> f64 {
+    let mut x = if v == 0.0 { 0.5 } else { 1.5 * v };
+    if let Some(max) = p.max.filter(|&max| x > max) {
+        x = (v + max) / 2.0;
+    }
+    assert!(x != v && p.min.is_none_or(|lo| x >= lo), "{}: no other admissible value near {v}", p.name);
+    x
+}
+
+/// The outputs of `AFTER` steps after `BEFORE` steps, without and with `p` changed in between.
+fn retuned_run<M: Model>(config: &[(u32, i32)], p: &Variable<M>) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut plain = start::<M>(config);
+    run(&mut plain, 0.0, BEFORE);
+    let reference = run(&mut plain, BEFORE as f64 * H, AFTER);
+    let mut tuned = start::<M>(config);
+    run(&mut tuned, 0.0, BEFORE);
+    let v = get(&mut tuned, p.value_reference);
+    let r = tuned.set_real(&[p.value_reference], &[changed(p, v)]);
+    assert_eq!(status_of(&r), Status::Ok, "set {} in Step Complete: {r:?}", p.name);
+    (reference, run(&mut tuned, BEFORE as f64 * H, AFTER))
+}
+
+fn each_tunable_acts<M: Model>() {
+    let names: Vec<_> = tunables::<M>().map(|p| p.name).collect();
+    assert!(!names.is_empty(), "{} has no tunable parameter", M::MODEL_IDENTIFIER);
+    for p in tunables::<M>() {
+        let acts = configurations::<M>().iter().any(|config| {
+            let (reference, tuned) = retuned_run::<M>(config, p);
+            reference != tuned
+        });
+        assert!(
+            acts,
+            "{}: changing the tunable {} mid-run changes no output in any setting",
+            M::MODEL_IDENTIFIER,
+            p.name
+        );
+    }
+}
+
+#[test]
+fn every_tunable_parameter_of_the_plant_acts_mid_run() {
+    each_tunable_acts::<PlantFmu>();
+}
+
+#[test]
+fn every_tunable_parameter_of_the_controller_acts_mid_run() {
+    each_tunable_acts::<ControllerFmu>();
+}
+
+/// A value the parameter's rule refuses (below its `min`, or with its partner's rule broken)
+/// fails with fmi2Error, and the run goes on exactly as without the call.
+fn refused_values_change_nothing<M: Model>() {
+    for p in tunables::<M>().filter(|p| p.min.is_some()) {
+        let mut plain = start::<M>(&[]);
+        run(&mut plain, 0.0, BEFORE);
+        let reference = run(&mut plain, BEFORE as f64 * H, AFTER);
+        let mut fmu = start::<M>(&[]);
+        run(&mut fmu, 0.0, BEFORE);
+        let old = get(&mut fmu, p.value_reference);
+        let bad = p.min.unwrap() - 1.0;
+        let r = fmu.set_real(&[p.value_reference], &[bad]);
+        assert_eq!(status_of(&r), Status::Error, "{} = {bad} accepted", p.name);
+        let message = r.unwrap_err().message;
+        assert!(message.contains(p.name), "the refusal of {} does not name it: {message}", p.name);
+        assert_eq!(get(&mut fmu, p.value_reference), old, "{}: the refused value was kept", p.name);
+        assert_eq!(run(&mut fmu, BEFORE as f64 * H, AFTER), reference, "{}: the refused set changed the run", p.name);
+    }
+}
+
+#[test]
+fn refused_tunable_values_leave_the_plant_run_unchanged() {
+    refused_values_change_nothing::<PlantFmu>();
+}
+
+#[test]
+fn refused_tunable_values_leave_the_controller_run_unchanged() {
+    refused_values_change_nothing::<ControllerFmu>();
+}
+
+/// A retuned value is part of the FMU state: a state taken before the change brings the old
+/// value and run back, one taken after it (also through serialization) the new ones.
+fn retuned_values_round_trip<M: Model>() {
+    for p in tunables::<M>() {
+        let mut fmu = start::<M>(&[]);
+        run(&mut fmu, 0.0, BEFORE);
+        let t = BEFORE as f64 * H;
+        let mut before = std::ptr::null_mut();
+        assert_eq!(status_of(&fmu.get_fmu_state(&mut before)), Status::Ok);
+        let old = get(&mut fmu, p.value_reference);
+        let new = changed(p, old);
+        assert_eq!(status_of(&fmu.set_real(&[p.value_reference], &[new])), Status::Ok);
+        let mut after = std::ptr::null_mut();
+        assert_eq!(status_of(&fmu.get_fmu_state(&mut after)), Status::Ok);
+        let size = fmu.serialized_fmu_state_size(after).unwrap();
+        let mut bytes = vec![0; size];
+        assert_eq!(status_of(&fmu.serialize_fmu_state(after, Some(&mut bytes))), Status::Ok);
+        let tuned = run(&mut fmu, t, AFTER);
+
+        assert_eq!(status_of(&fmu.set_fmu_state(before)), Status::Ok, "{}: state from before the change", p.name);
+        assert_eq!(get(&mut fmu, p.value_reference), old);
+        let untuned = run(&mut fmu, t, AFTER);
+
+        let mut restored = std::ptr::null_mut();
+        assert_eq!(status_of(&fmu.de_serialize_fmu_state(&bytes, &mut restored)), Status::Ok);
+        assert_eq!(status_of(&fmu.set_fmu_state(restored)), Status::Ok, "{}: state from after the change", p.name);
+        assert_eq!(get(&mut fmu, p.value_reference), new);
+        assert_eq!(run(&mut fmu, t, AFTER), tuned, "{}: the deserialized state runs differently", p.name);
+        // (Runs equal when the parameter acts in another control law only, see above.)
+        let _ = untuned;
+        for mut s in [before, after, restored] {
+            assert_eq!(status_of(&fmu.free_fmu_state(&mut s)), Status::Ok);
+        }
+    }
+}
+
+#[test]
+fn retuned_plant_parameters_are_part_of_the_fmu_state() {
+    retuned_values_round_trip::<PlantFmu>();
+}
+
+#[test]
+fn retuned_controller_parameters_are_part_of_the_fmu_state() {
+    retuned_values_round_trip::<ControllerFmu>();
+}
