@@ -626,6 +626,7 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         vals: &[T],
         check: impl Fn(&Variable<M>, T) -> Result<(), String>,
+        read: impl Fn(&Access<M>, &M) -> T,
         apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
         let mut retunes = false;
@@ -641,16 +642,32 @@ impl<M: Model> Instance<M> {
             retunes |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
         }
         // A tunable parameter set during a run acts from now on: the model checks the new set of
-        // parameters, and a refusal leaves the model as it was before the call.
-        let backup = (retunes && matches!(self.state, S::StepComplete | S::EventMode)).then(|| self.model.clone());
-        for (&vr, &x) in vrs.iter().zip(vals) {
+        // parameters, and a refusal puts back the values this call set (kept on the stack: no
+        // allocation for up to 16; a longer call keeps a copy of the model).
+        let retunes = retunes && matches!(self.state, S::StepComplete | S::EventMode);
+        let mut kept = [None; 16];
+        let copy = (retunes && vrs.len() > kept.len()).then(|| self.model.clone());
+        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
             if let Some(v) = self.variable(t, vr) {
+                if retunes && k < kept.len() {
+                    kept[k] = Some(read(&v.access, &self.model));
+                }
                 apply(&v.access, &mut self.model, x);
             }
         }
-        if let Some(backup) = backup {
+        if retunes {
             if let Err(msg) = self.model.retune() {
-                self.model = backup;
+                match copy {
+                    Some(model) => self.model = model,
+                    // In reverse: a value reference set twice gets its first old value.
+                    None => {
+                        for (&vr, old) in vrs.iter().zip(kept).rev() {
+                            if let (Some(v), Some(old)) = (self.variable(t, vr), old) {
+                                apply(&v.access, &mut self.model, old);
+                            }
+                        }
+                    }
+                }
                 return Self::retune_refused(msg);
             }
         }
@@ -660,13 +677,39 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetReal`.
+    /// `fmi2GetReal`; a value that is not finite (a getter computing it from an extreme state)
+    /// refuses the call, so no NaN or infinity reaches the master.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
-        self.get_values(BaseType::Real, vrs, out, |a, m| match a {
+        let read = |a: &Access<M>, m: &M| match a {
             Access::Real { get, .. } => get(m),
             _ => f64::NAN,
-        })
+        };
+        // Into a buffer first: a refused get writes nothing. Long requests are read twice.
+        let mut buffer = [0.0; 16];
+        if vrs.len() <= buffer.len() {
+            self.get_values(BaseType::Real, vrs, &mut buffer[..vrs.len()], read)?;
+            if let Some(k) = buffer[..vrs.len()].iter().position(|y| !y.is_finite()) {
+                return self.not_finite(vrs[k], buffer[k]);
+            }
+            out[..vrs.len()].copy_from_slice(&buffer[..vrs.len()]);
+            return Ok(());
+        }
+        self.get_values(BaseType::Real, vrs, &mut [][..], |_, _| 0.0)?;
+        for &vr in vrs {
+            let y = self.variable(BaseType::Real, vr).map_or(0.0, |v| read(&v.access, &self.model));
+            if !y.is_finite() {
+                return self.not_finite(vr, y);
+            }
+        }
+        self.get_values(BaseType::Real, vrs, out, read)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_finite(&self, vr: u32, y: f64) -> Outcome {
+        let name = self.variable(BaseType::Real, vr).map_or("?", |v| v.name);
+        self.outputs_failed(format!("'{name}' (vr {vr}) = {y} is not finite"))
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
@@ -699,6 +742,10 @@ impl<M: Model> Instance<M> {
                     Err(format!("value {x} is not finite"))
                 }
             },
+            |a, m| match a {
+                Access::Real { get, .. } => get(m),
+                _ => 0.0,
+            },
             |a, m, x| {
                 if let Access::Real { set: Some(set), .. } = a {
                     set(m, x)
@@ -720,6 +767,10 @@ impl<M: Model> Instance<M> {
                 },
                 _ => Ok(()),
             },
+            |a, m| match a {
+                Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
+                _ => 0,
+            },
             |a, m, x| match a {
                 Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
                 _ => {}
@@ -734,6 +785,10 @@ impl<M: Model> Instance<M> {
             vrs,
             vals,
             |_, _| Ok(()),
+            |a, m| match a {
+                Access::Boolean { get, .. } => get(m) as i32,
+                _ => 0,
+            },
             |a, m, x| {
                 if let Access::Boolean { set: Some(set), .. } = a {
                     set(m, x != 0)

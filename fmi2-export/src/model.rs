@@ -105,8 +105,10 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     // ---- Model Exchange (optional) -------------------------------------------------------
     //
     // The continuous states are the variables named by the `derivative_of` of the state
-    // derivatives in `VARIABLES`, in the order of those derivatives (see [`continuous_states`]);
-    // every slice below has that length, or `NUMBER_OF_EVENT_INDICATORS`, checked by the layer.
+    // derivatives in `VARIABLES`, in the order of those derivatives (see [`continuous_states`]):
+    // the layer reads them and their derivatives with the getters and writes them with the
+    // states' `set_state`; their nominals are the states' `nominal`. Every slice below has the
+    // length `NUMBER_OF_EVENT_INDICATORS`, checked by the layer.
 
     /// The FMU also implements Model Exchange (`<ModelExchange>` in the XML, fmi2Instantiate with
     /// fmi2ModelExchange accepted). A co-simulation-only model refuses ME instantiation.
@@ -115,7 +117,8 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// `numberOfEventIndicators`.
     const NUMBER_OF_EVENT_INDICATORS: usize = 0;
 
-    /// `providesDirectionalDerivative` (both interfaces): [`Model::partial_derivative`] is exact.
+    /// `providesDirectionalDerivative` (both interfaces): every output and state derivative with
+    /// dependencies declares its exact [`Variable::partials`] (checked by [`validate_table`]).
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
 
     /// At fmi2ExitInitializationMode of a Model Exchange instance, after [`Model::initialize`]:
@@ -124,25 +127,12 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
         Ok(())
     }
 
-    /// fmi2GetContinuousStates: the current state vector.
-    fn get_continuous_states(&self, _x: &mut [f64]) {}
-
-    /// fmi2SetContinuousStates: a new state vector (finite, checked by the layer). `Err(message)`
-    /// refuses it and leaves the state unchanged. Every state accepted here must be accepted by
-    /// [`Model::restored`] too (an FMU state taken afterwards is set back).
-    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), String> {
+    /// The model's rule for a continuous state vector (in the order of [`continuous_states`]),
+    /// beyond the layer's (every value finite): fmi2SetContinuousStates refuses a vector it
+    /// refuses, and so does the restore of an FMU state (one admissible set for both). Any finite
+    /// state by default.
+    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
         Ok(())
-    }
-
-    /// fmi2GetDerivatives at `time` for the current state and inputs. `Err(message)` when they
-    /// cannot be computed (not finite, state outside the model's domain).
-    fn get_derivatives(&mut self, _time: f64, _dx: &mut [f64]) -> Result<(), String> {
-        Ok(())
-    }
-
-    /// fmi2GetNominalsOfContinuousStates (1 by default).
-    fn get_nominals(&self, nominals: &mut [f64]) {
-        nominals.fill(1.0);
     }
 
     /// fmi2GetEventIndicators at `time`: a sign change of one of them is a state event.
@@ -169,13 +159,6 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     fn completed_integrator_step(&mut self, _time: f64) -> Verdict {
         Verdict::Continue
     }
-
-    /// ∂`unknown`/∂`known` at `time` and the current point, for fmi2GetDirectionalDerivative
-    /// (with [`Model::PROVIDES_DIRECTIONAL_DERIVATIVE`]). The layer has checked that `unknown`
-    /// is a Real output or state derivative and `known` a Real input or continuous state.
-    fn partial_derivative(&mut self, _time: f64, _unknown: u32, _known: u32) -> Result<f64, String> {
-        Err("providesDirectionalDerivative=false".into())
-    }
 }
 
 /// The continuous states of `M`: `(index of the state derivative, index of its state)` in
@@ -185,6 +168,22 @@ pub fn continuous_states<M: Model>() -> impl Iterator<Item = (usize, usize)> {
         let state = v.derivative_of?;
         M::VARIABLES.iter().position(|s| s.value_reference == state && s.base_type() == BaseType::Real).map(|k| (i, k))
     })
+}
+
+/// The value of a Real variable (NaN for another type: states and derivatives are Real, as
+/// [`validate_table`] checks).
+pub(crate) fn real_value<M>(v: &Variable<M>, model: &M) -> f64 {
+    match v.access {
+        Access::Real { get, .. } => get(model),
+        _ => f64::NAN,
+    }
+}
+
+/// The continuous state vector of `model` (fmi2GetContinuousStates) into `x`.
+pub(crate) fn read_states<M: Model>(model: &M, x: &mut [f64]) {
+    for ((_, s), out) in continuous_states::<M>().zip(x) {
+        *out = real_value(&M::VARIABLES[s], model);
+    }
 }
 
 /// The number of continuous states of `M`.
@@ -351,6 +350,17 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             }
             known_index::<M>(d).map_err(|m| format!("variable '{}': {m}", v.name))?;
         }
+        let unknown = v.causality == C::Output || v.is_derivative();
+        if v.partials.is_some() && !unknown {
+            return err("partials are only meaningful for outputs and state derivatives");
+        }
+        if v.partials.is_some() && v.depends_on.len() > crate::variables::MAX_DEPENDENCIES {
+            return err(&format!("more than {} dependencies", crate::variables::MAX_DEPENDENCIES));
+        }
+        if M::PROVIDES_DIRECTIONAL_DERIVATIVE && unknown && !v.depends_on.is_empty() && v.partials.is_none() {
+            return err("depends on inputs or states but declares no partial derivatives, and the model says \
+                        providesDirectionalDerivative=\"true\"");
+        }
         if v.initial_depends_on.is_some() && !crate::structure::is_initial_unknown::<M>(v) {
             return err("initial_depends_on is only meaningful for the unknowns of initialization");
         }
@@ -385,6 +395,20 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
     }
     if !M::MODEL_EXCHANGE && (number_of_states::<M>() > 0 || M::NUMBER_OF_EVENT_INDICATORS > 0) {
         return Err("continuous states or event indicators need MODEL_EXCHANGE".into());
+    }
+    for v in vars {
+        let err = |msg: &str| Err(format!("variable '{}' (vr {}): {msg}", v.name, v.value_reference));
+        let is_a_state = v.base_type() == BaseType::Real && is_state::<M>(v.value_reference);
+        if is_a_state != v.set_state.is_some() {
+            return err(if is_a_state {
+                "a continuous state needs a state setter (Variable::state)"
+            } else {
+                "a state setter on a variable that is not a continuous state"
+            });
+        }
+        if v.nominal.is_some_and(|n| !(n.is_finite() && n > 0.0)) || (v.nominal.is_some() && !is_a_state) {
+            return err("a nominal must be finite and > 0, and belongs to a continuous state");
+        }
     }
     Ok(())
 }

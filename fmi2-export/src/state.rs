@@ -81,8 +81,9 @@ impl<M: Model> Snapshot<M> {
         // The model first: it checks the shapes the variable getters rely on.
         self.model.restored(initialized)?;
         let mut x = vec![0.0; crate::model::number_of_states::<M>()];
-        self.model.get_continuous_states(&mut x);
+        crate::model::read_states(&self.model, &mut x);
         crate::instance::check_states::<M>(&x)?;
+        self.model.check_states(&x)?;
         for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {
             match v.access {
                 Access::Real { get, .. } if !get(&self.model).is_finite() => {

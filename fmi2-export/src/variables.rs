@@ -159,8 +159,22 @@ pub struct Variable<M: 'static> {
     /// For a state derivative (Model Exchange): the value reference of the Real continuous state
     /// it is the derivative of (`derivative="…"` in the XML).
     pub derivative_of: Option<u32>,
+    /// For outputs and state derivatives: their partial derivatives against `depends_on`.
+    pub partials: Option<Partials<M>>,
+    /// For a continuous state: how fmi2SetContinuousStates writes it (the getter reads it).
+    pub set_state: Option<fn(&mut M, f64)>,
+    /// For a continuous state: its nominal value (`nominal` in the XML; 1 if `None`).
+    pub nominal: Option<f64>,
     pub access: Access<M>,
 }
+
+/// The partial derivatives of an output or state derivative at `time` and the current point,
+/// one per entry of its `depends_on` in that order, written into the slice (of that length);
+/// `Err(message)` when they cannot be computed. The layer has brought the outputs up to date.
+pub type Partials<M> = fn(&M, f64, &mut [f64]) -> Result<(), String>;
+
+/// The most `depends_on` entries a variable with partial derivatives may have.
+pub const MAX_DEPENDENCIES: usize = 16;
 
 impl<M> Clone for Variable<M> {
     fn clone(&self) -> Self {
@@ -190,6 +204,9 @@ impl<M> Variable<M> {
             depends_on: &[],
             initial_depends_on: None,
             derivative_of: None,
+            partials: None,
+            set_state: None,
+            nominal: None,
             access,
         }
     }
@@ -342,6 +359,26 @@ impl<M> Variable<M> {
     /// continuous Real, computed by the model; see [`crate::Model::get_derivatives`]).
     pub const fn derivative_of(mut self, state_vr: u32) -> Self {
         self.derivative_of = Some(state_vr);
+        self
+    }
+
+    /// Outputs and state derivatives: their exact partial derivatives against
+    /// [`Self::depends_on`], for fmi2GetDirectionalDerivative (see [`Partials`]).
+    pub const fn partials(mut self, f: Partials<M>) -> Self {
+        self.partials = Some(f);
+        self
+    }
+
+    /// A continuous state (the variable a state derivative's [`Self::derivative_of`] names):
+    /// fmi2SetContinuousStates writes it with `set` (any finite value, checked by the layer).
+    pub const fn state(mut self, set: fn(&mut M, f64)) -> Self {
+        self.set_state = Some(set);
+        self
+    }
+
+    /// The nominal value of a continuous state (fmi2GetNominalsOfContinuousStates, `nominal`).
+    pub const fn nominal(mut self, nominal: f64) -> Self {
+        self.nominal = Some(nominal);
         self
     }
 

@@ -227,6 +227,9 @@ pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> 
         if let Some(hi) = v.max {
             t.push(("max", bound(hi)));
         }
+        if let Some(nominal) = v.nominal {
+            t.push(("nominal", format_real(nominal)));
+        }
         if v.has_start() {
             t.push((
                 "start",

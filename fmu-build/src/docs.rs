@@ -133,6 +133,7 @@ impl Documented for ControllerFmu {
             unit: v.unit.unwrap_or("").into(),
             default: start_text(v, &default),
             rule: "> 0".into(),
+            variability: v.variability.as_str(),
             description: v.description,
         }));
         out

@@ -4,9 +4,9 @@
 //! ([`crate::rules`]); the lengths and values of its arrays are checked here.
 
 use super::{check_clock, refuse, Instance, MachineState as S, Outcome, Refusal};
-use crate::model::{continuous_states, is_state, number_of_states, Model, Verdict};
+use crate::model::{continuous_states, is_state, number_of_states, read_states, real_value, Model, Verdict};
 use crate::rules::Interface;
-use crate::variables::{BaseType, Causality, Variable};
+use crate::variables::{BaseType, Causality, Variable, MAX_DEPENDENCIES};
 use crate::Status;
 
 /// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): the model's request to end the
@@ -76,32 +76,41 @@ impl<M: Model> Instance<M> {
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         Self::check_len("nx", x.len(), number_of_states::<M>())?;
         check_states::<M>(x).map_err(|m| Refusal::error(format!("{m} at t = {}; states unchanged", self.time)))?;
-        self.model
-            .set_continuous_states(x)
-            .map_err(|m| Refusal::error(format!("states refused at t = {}: {m}", self.time)))?;
+        self.model.check_states(x).map_err(|m| Refusal::error(format!("states refused at t = {}: {m}", self.time)))?;
+        for ((_, s), &value) in continuous_states::<M>().zip(x) {
+            if let Some(set) = M::VARIABLES[s].set_state {
+                set(&mut self.model, value);
+            }
+        }
         self.stale = true;
         Ok(())
     }
 
-    /// `fmi2GetContinuousStates`.
+    /// `fmi2GetContinuousStates`: the states' getters.
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         Self::check_len("nx", x.len(), number_of_states::<M>())?;
-        self.model.get_continuous_states(x);
+        read_states(&self.model, x);
         Ok(())
     }
 
-    /// `fmi2GetNominalsOfContinuousStates`.
+    /// `fmi2GetNominalsOfContinuousStates`: the states' `nominal` (1 if none is declared).
     pub fn get_nominals(&mut self, x: &mut [f64]) -> Outcome {
         Self::check_len("nx", x.len(), number_of_states::<M>())?;
-        self.model.get_nominals(x);
+        for ((_, s), out) in continuous_states::<M>().zip(x) {
+            *out = M::VARIABLES[s].nominal.unwrap_or(1.0);
+        }
         Ok(())
     }
 
-    /// `fmi2GetDerivatives` at the instance time; a non-finite derivative refuses the call.
+    /// `fmi2GetDerivatives` at the instance time: the state derivatives' getters, the outputs
+    /// brought up to date first; a non-finite derivative refuses the call.
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         Self::check_len("nx", dx.len(), number_of_states::<M>())?;
         let t = self.time;
-        self.model.get_derivatives(t, dx).map_err(|m| Refusal::error(format!("derivatives at t = {t}: {m}")))?;
+        self.refresh()?;
+        for ((d, _), out) in continuous_states::<M>().zip(dx.iter_mut()) {
+            *out = real_value(&M::VARIABLES[d], &self.model);
+        }
         if let Some(k) = dx.iter().position(|v| !v.is_finite()) {
             return refuse(format!("the derivative of '{}' at t = {t} is {}, not finite", state_name::<M>(k), dx[k]));
         }
@@ -217,18 +226,29 @@ impl<M: Model> Instance<M> {
                 return refuse(format!("dvKnown for '{}' (vr {vr}) is {seed}, not finite", v.name));
             }
         }
+        self.refresh()?;
         let t = self.time;
+        let mut partials = [0.0; MAX_DEPENDENCIES];
         for (&u, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
+            let v = self.real_variable(u, "vUnknown_ref")?;
+            let partials = &mut partials[..v.depends_on.len()];
+            if let Some(f) = v.partials {
+                f(&self.model, t, partials).map_err(|m| {
+                    Refusal::error(format!(
+                        "the partial derivatives of '{}' at t = {t} cannot be computed: {m}",
+                        v.name
+                    ))
+                })?;
+            }
             let mut sum = 0.0;
             for (&k, &seed) in knowns.iter().zip(dv_known) {
-                let d = self
-                    .model
-                    .partial_derivative(t, u, k)
-                    .map_err(|m| Refusal::error(format!("d(vr {u})/d(vr {k}) at t = {t} cannot be computed: {m}")))?;
-                sum += d * seed;
+                // Against a known it does not depend on, the derivative is 0.
+                if let Some(j) = v.depends_on.iter().position(|&d| d == k) {
+                    sum += partials[j] * seed;
+                }
             }
             if !sum.is_finite() {
-                return refuse(format!("the directional derivative of vr {u} at t = {t} is {sum}, not finite"));
+                return refuse(format!("the directional derivative of '{}' at t = {t} is {sum}, not finite", v.name));
             }
             *out = sum;
         }

@@ -110,6 +110,10 @@ impl Model for Lag {
         Ok(())
     }
 
+    /// K acts at once: the outputs read it.
+    fn retune(&mut self) -> Result<(), String> {
+        Ok(())
+    }
     fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
         self.z = self.k * self.u + self.y;
         if self.z.is_finite() {
@@ -192,11 +196,23 @@ impl Model for Decay {
             .set_real(|m, v| m.level = v)
             .parameter(),
         Variable::real("u", DVR_U, "Input", |m: &Decay| m.u).set_real(|m, v| m.u = v).input(),
-        Variable::real("x", DVR_X, "State", |m: &Decay| m.x).output().depends_on(&[DVR_X]).initial_depends_on(&["x0"]),
-        Variable::real("der(x)", DVR_DER_X, "x'", |m: &Decay| -m.k * m.x + m.u)
-            .derivative_of(DVR_X)
-            .depends_on(&[DVR_X, DVR_U])
-            .initial_depends_on(&["x0", "k"]),
+        Variable::real("x", DVR_X, "State", |m: &Decay| m.x)
+            .output()
+            .state(|m, v| m.x = v)
+            .nominal(2.0)
+            .depends_on(&[DVR_X])
+            .partials(|_, _, d| Ok(d[0] = 1.0))
+            .initial_depends_on(&["x0"]),
+        Variable::real("der(x)", DVR_DER_X, "x'", |m: &Decay| {
+            if m.u == PANIC_INPUT {
+                panic!("test panic inside get_derivatives");
+            }
+            -m.k * m.x + m.u
+        })
+        .derivative_of(DVR_X)
+        .depends_on(&[DVR_X, DVR_U])
+        .partials(|m, _, d| Ok(d.copy_from_slice(&[-m.k, 1.0])))
+        .initial_depends_on(&["x0", "k"]),
         Variable::real("x0", DVR_X0, "Initial x", |m: &Decay| m.x0).set_real(|m, v| m.x0 = v).parameter(),
         Variable::integer("mode", VR_METHOD, "A fixed Integer", |m: &Decay| m.mode)
             .set_integer(|m, v| m.mode = v)
@@ -226,25 +242,11 @@ impl Model for Decay {
         self.x = steady + (self.x - steady) * (-self.k * h).exp();
         Verdict::Continue
     }
-    fn get_continuous_states(&self, x: &mut [f64]) {
-        x[0] = self.x;
-    }
-    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+    fn check_states(&self, x: &[f64]) -> Result<(), String> {
         if x[0].abs() > 1e6 {
             return Err(format!("x = {} is beyond 1e6", x[0]));
         }
-        self.x = x[0];
         Ok(())
-    }
-    fn get_derivatives(&mut self, _time: f64, dx: &mut [f64]) -> Result<(), String> {
-        if self.u == PANIC_INPUT {
-            panic!("test panic inside get_derivatives");
-        }
-        dx[0] = -self.k * self.x + self.u;
-        Ok(())
-    }
-    fn get_nominals(&self, n: &mut [f64]) {
-        n[0] = 2.0;
     }
     fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
         z[0] = self.x - self.level;
@@ -256,14 +258,6 @@ impl Model for Decay {
     }
     fn completed_integrator_step(&mut self, time: f64) -> Verdict {
         self.reached(time)
-    }
-    fn partial_derivative(&mut self, _time: f64, unknown: u32, known: u32) -> Result<f64, String> {
-        Ok(match (unknown, known) {
-            (DVR_DER_X, DVR_X) => -self.k,
-            (DVR_DER_X, DVR_U) => 1.0,
-            (DVR_X, DVR_X) => 1.0,
-            _ => 0.0,
-        })
     }
 }
 

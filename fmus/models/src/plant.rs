@@ -3,12 +3,14 @@
 use fmi2_export::{Model, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 use wingrock::params::{Declarations, Declared, Host};
-use wingrock::plant::{admissible, admissible_indicators, RollCoefficients, RUNAWAY_LIMIT};
+use wingrock::plant::{admissible, admissible_indicators, RUNAWAY_LIMIT};
 use wingrock::{Input, Plant, PlantParams};
 
 use crate::{table, table_len};
 
 /// Parameters and inputs as set by the master; the plant itself exists from initialization on.
+/// Every output is computed when read, from the state and the inputs (at the time of the last
+/// [`Model::update_outputs`]): a master that reads phi and p only pays for nothing else.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PlantFmu {
     params: PlantParams,
@@ -16,8 +18,7 @@ pub struct PlantFmu {
     u: Input,
     d_ext: Input,
     plant: Option<Plant>,
-    f: f64,
-    /// The time of the outputs (the last update_outputs), for der(p)'s disturbance term.
+    /// The time of the outputs, for der(p)'s disturbance term.
     time: f64,
 }
 
@@ -29,25 +30,34 @@ impl PlantFmu {
         self.plant.as_ref().map_or(self.params.p0, |p| p.p)
     }
 
-    /// The roll coefficients: the plant's, or before initialization those of the parameters.
-    fn coefficients(&self) -> Result<RollCoefficients, String> {
+    /// `what` of the plant, or before initialization of the plant the parameters would build
+    /// (`Err` naming the parameter if they are invalid).
+    fn with_plant<R>(&self, what: impl FnOnce(&Plant) -> R) -> Result<R, String> {
         match &self.plant {
-            Some(plant) => Ok(plant.coefficients),
-            None => self.params.aero.coefficients().map_err(|e| e.to_string()),
+            Some(plant) => Ok(what(plant)),
+            None => Plant::new(&self.params).map(|plant| what(&plant)).map_err(|e| e.to_string()),
         }
     }
 
-    /// Ad·cos(ωd·t), with the plant's or (before initialization) the parameters' disturbance.
-    fn disturbance(&self, t: f64) -> f64 {
-        match &self.plant {
-            Some(plant) => plant.disturbance(t),
-            None => wingrock::plant::disturbance(self.params.ad, self.params.omega_d, t),
-        }
+    /// f(phi, p); NaN (refused by the get) before initialization with invalid parameters.
+    fn f(&self) -> f64 {
+        self.with_plant(Plant::f).unwrap_or(f64::NAN)
     }
 
-    /// der(p) = f(phi, p) + u + Ad·cos(ωd·t) + d_ext at the outputs' time (f as last computed).
-    fn der_p(&self) -> f64 {
-        self.f + self.u.value + self.disturbance(self.time) + self.d_ext.value
+    /// (der(phi), der(p)) at the outputs' time: the core's [`Plant::derivatives`].
+    fn derivatives(&self) -> [f64; 2] {
+        let (t, u, d_ext) = (self.time, self.u.value, self.d_ext.value);
+        self.with_plant(|plant| plant.derivatives(t, plant.phi, plant.p, u, d_ext).into()).unwrap_or([f64::NAN; 2])
+    }
+
+    /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext), at the
+    /// columns `columns`, into `out`.
+    fn jacobian(&self, row: usize, columns: &[usize], out: &mut [f64]) -> Result<(), String> {
+        let j = self.with_plant(|plant| plant.jacobian(plant.phi, plant.p))?;
+        for (o, &c) in out.iter_mut().zip(columns) {
+            *o = j[(row, c)];
+        }
+        Ok(())
     }
 }
 
@@ -66,19 +76,29 @@ const AERO: [&str; 9] = ["alpha", "custom_coefficients", "a1", "a2", "a3", "a4",
 const F_INITIAL: [&str; 11] = crate::concat_names(&[&AERO, &["phi0", "p0"]]);
 const DER_P_INITIAL: [&str; 13] = crate::concat_names(&[&F_INITIAL, &["Ad", "omega_d"]]);
 
-/// Outputs (value references 0–2), the state derivatives (3–4, appended for Model Exchange) and
-/// inputs (10–11).
+/// Outputs (value references 0–2; phi and p are the continuous states), the state derivatives
+/// (3–4, appended for Model Exchange) and inputs (10–11). Each output and derivative declares
+/// its partial derivatives against its `depends_on`, in that order.
 const SIGNALS: &[V] = &[
     V::real("phi", VR_PHI, "Roll angle", |m| m.phi())
         .output()
         .unit("rad")
+        .state(|m, v| m.plant.iter_mut().for_each(|p| p.phi = v))
         .depends_on(&[VR_PHI])
+        .partials(|_, _, d| Ok(d.copy_from_slice(&[1.0])))
         .initial_depends_on(&["phi0"]),
-    V::real("p", VR_P, "Roll rate", |m| m.p()).output().unit("rad/s").depends_on(&[VR_P]).initial_depends_on(&["p0"]),
-    V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f)
+    V::real("p", VR_P, "Roll rate", |m| m.p())
+        .output()
+        .unit("rad/s")
+        .state(|m, v| m.plant.iter_mut().for_each(|p| p.p = v))
+        .depends_on(&[VR_P])
+        .partials(|_, _, d| Ok(d.copy_from_slice(&[1.0])))
+        .initial_depends_on(&["p0"]),
+    V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f())
         .output()
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P])
+        .partials(|m, _, d| m.jacobian(1, &[0, 1], d))
         .initial_depends_on(&F_INITIAL),
     V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
@@ -88,15 +108,17 @@ const SIGNALS: &[V] = &[
         .set_real(|m, v| m.d_ext.value = v)
         .input()
         .unit("rad/s2"),
-    V::real("der(phi)", VR_DER_PHI, "Roll rate as the derivative of phi (Model Exchange state derivative)", |m| m.p())
+    V::real("der(phi)", VR_DER_PHI, "Roll rate as the derivative of phi (Model Exchange state derivative)", |m| m.derivatives()[0])
         .derivative_of(VR_PHI)
         .unit("rad/s")
         .depends_on(&[VR_P])
+        .partials(|m, _, d| m.jacobian(0, &[1], d))
         .initial_depends_on(&["p0"]),
-    V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.der_p())
+    V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.derivatives()[1])
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
+        .partials(|m, _, d| m.jacobian(1, &[0, 1, 2, 3], d))
         .initial_depends_on(&DER_P_INITIAL),
 ];
 
@@ -159,36 +181,10 @@ impl Model for PlantFmu {
         Ok(())
     }
 
+    /// The outputs are computed when read (a value that is not finite is refused by the get).
     fn update_outputs(&mut self, time: f64) -> Result<(), String> {
         self.time = time;
-        let (phi, p) = (self.phi(), self.p());
-        self.f = match &self.plant {
-            Some(plant) => plant.f(),
-            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(phi, p)),
-        };
-        // The state is bounded by the runaway limit, but absurd custom coefficients can still
-        // overflow f: refuse rather than hand a non-finite value to the master.
-        if !self.f.is_finite() {
-            return Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f));
-        }
-        // der(p) adds the inputs and the disturbance: it overflows too, or omega_d*t does. The
-        // bound spares the co-simulation get path a cosine; only extreme values evaluate der(p).
-        let (ad, omega_d) = match &self.plant {
-            Some(plant) => (plant.ad, plant.omega_d),
-            None => (self.params.ad, self.params.omega_d),
-        };
-        let bound = self.f.abs() + self.u.value.abs() + self.d_ext.value.abs() + ad.abs();
-        if ((omega_d * time).is_finite() && bound < f64::MAX / 2.0) || self.der_p().is_finite() {
-            Ok(())
-        } else {
-            Err(format!(
-                "der(p) at t = {time} = {} is not finite (f = {}, u = {}, d_ext = {})",
-                self.der_p(),
-                self.f,
-                self.u.value,
-                self.d_ext.value
-            ))
-        }
+        Ok(())
     }
 
     /// A refused step ends the simulation at `time` (fmi2Discard): the state escaped (the
@@ -224,26 +220,6 @@ impl Model for PlantFmu {
     const NUMBER_OF_EVENT_INDICATORS: usize = 2;
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
-    fn get_continuous_states(&self, x: &mut [f64]) {
-        x.copy_from_slice(&[self.phi(), self.p()]);
-    }
-
-    /// Any finite state (checked by the layer), also beyond the runaway limit: an integrator
-    /// steps across the admissible region's boundary before it locates the crossing. A restored
-    /// state obeys the same rule ([`wingrock::Plant::check_restored`]).
-    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let plant = self.plant.as_mut().ok_or("plant not initialized")?;
-        [plant.phi, plant.p] = [x[0], x[1]];
-        Ok(())
-    }
-
-    fn get_derivatives(&mut self, time: f64, dx: &mut [f64]) -> Result<(), String> {
-        let plant = self.plant.as_ref().ok_or("plant not initialized")?;
-        let d = plant.derivatives(time, plant.phi, plant.p, self.u.value, self.d_ext.value);
-        dx.copy_from_slice(d.as_slice());
-        Ok(())
-    }
-
     fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
         z.copy_from_slice(&admissible_indicators(self.phi(), self.p()));
         Ok(())
@@ -264,32 +240,6 @@ impl Model for PlantFmu {
         } else {
             self.runaway(time, RUNAWAY_LIMIT)
         }
-    }
-
-    fn partial_derivative(&mut self, _time: f64, unknown: u32, known: u32) -> Result<f64, String> {
-        let k = self.coefficients()?;
-        let j = k.jacobian(self.phi(), self.p());
-        let column = match known {
-            VR_PHI => 0,
-            VR_P => 1,
-            VR_U => 2,
-            VR_D_EXT => 3,
-            _ => return Err(format!("vr {known} is not a known of the plant")),
-        };
-        Ok(match unknown {
-            VR_DER_PHI => j[(0, column)],
-            VR_DER_P => j[(1, column)],
-            VR_F => {
-                if column < 2 {
-                    j[(1, column)]
-                } else {
-                    0.0
-                }
-            }
-            VR_PHI => (column == 0) as u8 as f64,
-            VR_P => (column == 1) as u8 as f64,
-            _ => return Err(format!("vr {unknown} is not an unknown of the plant")),
-        })
     }
 }
 
