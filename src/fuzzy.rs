@@ -66,6 +66,23 @@ impl<const M: usize> Fuzzy<M> {
 
     /// Evaluates ξ(x) and f̂(x) and keeps them for [`Self::xi`], [`Self::f_hat`] and the gradients.
     pub fn evaluate(&mut self, x: &Point) -> f64 {
+        (self.marginal, self.xi, self.f_hat) = self.basis(x);
+        self.f_hat
+    }
+
+    /// f̂(x) and ∂f̂/∂x at `x`, from θ, c and σ only (the kept basis is untouched):
+    /// ∂f̂/∂xi = −Σj ∂f̂/∂cij, as each membership depends on xi − cij only.
+    pub fn value_and_slope(&self, x: &Point) -> (f64, Point) {
+        let (_, xi, f_hat) = self.basis(x);
+        let r = self.shares(&xi, f_hat);
+        let d = self.offsets(x);
+        let dc = d.zip_zip_map(&self.sigma, &r, centre_slope);
+        (f_hat, -dc.row_sum_tr())
+    }
+
+    /// The per-input normalised memberships (column i: input i), ξ and f̂ = θᵀξ at `x`.
+    fn basis(&self, x: &Point) -> (SetGrid<M>, RuleGrid<M>, f64) {
+        let mut marginal = SetGrid::<M>::zeros();
         for i in 0..INPUTS {
             let exponent = self.c.column(i).zip_map(&self.sigma.column(i), |c, s| {
                 let z = (x[i] - c) / s;
@@ -75,11 +92,23 @@ impl<const M: usize> Fuzzy<M> {
             // The largest exponent's weight is exp(0) = 1 exactly: one exp fewer per input.
             let finite = top.is_finite();
             let w = exponent.map(|e| if e == top && finite { 1.0 } else { (e - top).exp() });
-            self.marginal.set_column(i, &(w / w.sum()));
+            marginal.set_column(i, &(w / w.sum()));
         }
-        self.xi = self.marginal.column(1) * self.marginal.column(0).transpose();
-        self.f_hat = self.theta.dot(&self.xi);
-        self.f_hat
+        let xi = marginal.column(1) * marginal.column(0).transpose();
+        (marginal, xi, self.theta.dot(&xi))
+    }
+
+    /// rij = Σ_{k∈Kij} ξk·(θk − f̂) for the basis `xi` with output `f_hat`, laid out like c.
+    fn shares(&self, xi: &RuleGrid<M>, f_hat: f64) -> SetGrid<M> {
+        // ξk·(θk − f̂) per rule, summed over the rules that use each set: down a column for a set
+        // of φ, along a row for a set of p.
+        let share = xi.component_mul(&self.theta.map(|t| t - f_hat));
+        SetGrid::<M>::from_columns(&[share.row_sum_tr(), share.column_sum()])
+    }
+
+    /// xi − cij, laid out like c.
+    fn offsets(&self, x: &Point) -> SetGrid<M> {
+        SetGrid::<M>::from_fn(|j, i| x[i] - self.c[(j, i)])
     }
 
     /// ξ at the last evaluated point (= ∂f̂/∂θ).
@@ -95,15 +124,17 @@ impl<const M: usize> Fuzzy<M> {
     /// ∂f̂/∂c and ∂f̂/∂σ at the last evaluated point `x`, laid out like c and σ:
     /// 2(xi − cij)/σij² · rij and 2(xi − cij)²/σij³ · rij with rij = Σ_{k∈Kij} ξk·(θk − f̂).
     pub fn gradients(&self, x: &Point) -> (SetGrid<M>, SetGrid<M>) {
-        // ξk·(θk − f̂) per rule, summed over the rules that use each set: down a column for a set
-        // of φ, along a row for a set of p.
-        let share = self.xi.component_mul(&self.theta.map(|t| t - self.f_hat));
-        let r = SetGrid::<M>::from_columns(&[share.row_sum_tr(), share.column_sum()]);
-        let d = SetGrid::<M>::from_fn(|j, i| x[i] - self.c[(j, i)]);
-        let dc = d.zip_zip_map(&self.sigma, &r, |d, s, r| 2.0 * d / (s * s) * r);
+        let r = self.shares(&self.xi, self.f_hat);
+        let d = self.offsets(x);
+        let dc = d.zip_zip_map(&self.sigma, &r, centre_slope);
         let dsigma = d.zip_zip_map(&self.sigma, &r, |d, s, r| 2.0 * d * d / (s * s * s) * r);
         (dc, dsigma)
     }
+}
+
+/// ∂f̂/∂cij = 2(xi − cij)/σij² · rij from the offset `d` = xi − cij, the width and the share rij.
+fn centre_slope(d: f64, s: f64, r: f64) -> f64 {
+    2.0 * d / (s * s) * r
 }
 
 /// A matrix from its values in storage (column-major) order; None if their number differs.
@@ -168,11 +199,11 @@ impl<const M: usize> TryFrom<FuzzyWire> for Fuzzy<M> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A small deterministic generator (xorshift) so the test needs no dependency.
-    fn rng(seed: &mut u64) -> f64 {
+    pub(crate) fn rng(seed: &mut u64) -> f64 {
         *seed ^= *seed << 13;
         *seed ^= *seed >> 7;
         *seed ^= *seed << 17;
@@ -209,6 +240,15 @@ mod tests {
             assert!((fd - dc[k]).abs() < scale(fd), "c[{k}] at {x:?}: fd {fd} vs {}", dc[k]);
             let fd = central(&f, |g| g.sigma.as_mut_slice(), k);
             assert!((fd - ds[k]).abs() < scale(fd), "sigma[{k}] at {x:?}: fd {fd} vs {}", ds[k]);
+        }
+        let (value, slope) = f.value_and_slope(&x);
+        assert_eq!(value, f.f_hat());
+        for i in 0..INPUTS {
+            let (mut plus, mut minus) = (x, x);
+            plus[i] += h;
+            minus[i] -= h;
+            let fd = (f.clone().evaluate(&plus) - f.clone().evaluate(&minus)) / (2.0 * h);
+            assert!((fd - slope[i]).abs() < scale(fd), "x[{i}] at {x:?}: fd {fd} vs {}", slope[i]);
         }
     }
 

@@ -11,6 +11,7 @@
 
 mod params;
 
+pub use jacobian::{OutputJacobian, SampleInput, SampleOutput};
 pub use params::{Algorithm, ControllerParams};
 
 use serde::{Deserialize, Serialize};
@@ -119,6 +120,9 @@ macro_rules! build_core {
         build_core!(@arms $sets, $m, $body, 2 => M2, 3 => M3, 4 => M4, 5 => M5, 6 => M6, 7 => M7)
     };
 }
+
+// After the macros, which it uses.
+mod jacobian;
 
 impl<const M: usize> Core<M> {
     fn new(fuzzy: Fuzzy<M>) -> Self {
@@ -396,33 +400,49 @@ impl Controller {
     /// Samples φ, p (and the external reference) at `t` and computes u and the surface.
     pub fn sample(&mut self, t: f64, phi: f64, p: f64, external: Reference) -> ControllerOutput {
         let r = self.reference(t, external);
+        let f_hat = match self.params.algorithm {
+            Algorithm::Mfsmc | Algorithm::Afsmc => {
+                each_core!(&mut self.core, core => core.fuzzy.evaluate(&Point::new(phi, p)))
+            }
+            Algorithm::Smc => self.model.f(phi, p),
+        };
+        let (out, _) = self.law(r, phi, p, f_hat);
+        self.x = Point::new(phi, p);
+        self.out = out;
+        out
+    }
+
+    /// The outputs of the control law (docs/model.md §2) at (φ, p) with the reference `r` and the
+    /// estimate `f_hat`, and u before the actuator limit.
+    fn law(&self, r: Reference, phi: f64, p: f64, f_hat: f64) -> (ControllerOutput, f64) {
         let prm = &self.params;
         let (e1, e2) = (phi - r.phi, p - r.p);
         let s = prm.k1 * e2 + prm.k2 * e1;
         let nominal = -(prm.k2 / prm.k1) * e2 + r.pdot;
-        let switching = || {
-            let sw =
-                if prm.phi_boundary > 0.0 { sat(s / prm.phi_boundary) } else { s.signum() * (s != 0.0) as u8 as f64 };
-            (prm.k_gain * s + prm.eta * sw) / prm.k1
+        let reaching = match prm.algorithm {
+            Algorithm::Mfsmc => self.kp * s + self.ki * self.int_s,
+            Algorithm::Afsmc | Algorithm::Smc => (prm.k_gain * s + prm.eta * self.switching(s).0) / prm.k1,
         };
-        let (f_hat, u) = match prm.algorithm {
-            Algorithm::Mfsmc => {
-                let f_hat = each_core!(&mut self.core, core => core.fuzzy.evaluate(&Point::new(phi, p)));
-                (f_hat, -f_hat + nominal - (self.kp * s + self.ki * self.int_s))
-            }
-            Algorithm::Afsmc => {
-                let f_hat = each_core!(&mut self.core, core => core.fuzzy.evaluate(&Point::new(phi, p)));
-                (f_hat, -f_hat + nominal - switching())
-            }
-            Algorithm::Smc => {
-                let f = self.model.f(phi, p);
-                (f, -f + nominal - switching())
-            }
-        };
-        let u = if prm.u_max > 0.0 { u.clamp(-prm.u_max, prm.u_max) } else { u };
-        self.x = Point::new(phi, p);
-        self.out = ControllerOutput { u, s, e1, e2, f_hat, reference: r };
-        self.out
+        let unlimited = -f_hat + nominal - reaching;
+        let u = if self.limited(unlimited) { unlimited.clamp(-prm.u_max, prm.u_max) } else { unlimited };
+        (ControllerOutput { u, s, e1, e2, f_hat, reference: r }, unlimited)
+    }
+
+    /// sat(s/Φ) (the sign of s for Φ = 0) and its derivative in s: 1/Φ strictly inside the
+    /// boundary layer, 0 outside it and for the sign.
+    fn switching(&self, s: f64) -> (f64, f64) {
+        let phi = self.params.phi_boundary;
+        if phi > 0.0 {
+            let v = s / phi;
+            (sat(v), if v.abs() < 1.0 { 1.0 / phi } else { 0.0 })
+        } else {
+            (s.signum() * (s != 0.0) as u8 as f64, 0.0)
+        }
+    }
+
+    /// Whether the actuator limit cuts u (`unlimited` strictly beyond u_max; never for u_max = 0).
+    fn limited(&self, unlimited: f64) -> bool {
+        self.params.u_max > 0.0 && unlimited.abs() > self.params.u_max
     }
 
     /// [`Controller::sample`], refusing outputs that are not finite.
