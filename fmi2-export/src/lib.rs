@@ -48,6 +48,7 @@
 pub mod abi;
 mod export;
 pub mod instance;
+pub mod jacobian;
 pub mod logging;
 pub mod model;
 pub mod registry;

@@ -168,10 +168,11 @@ pub struct Variable<M: 'static> {
     pub access: Access<M>,
 }
 
-/// The partial derivatives of an output or state derivative at `time` and the current point,
-/// one per entry of its `depends_on` in that order, written into the slice (of that length);
-/// `Err(message)` when they cannot be computed. The layer has brought the outputs up to date.
-pub type Partials<M> = fn(&M, f64, &mut [f64]) -> Result<(), String>;
+/// The partial derivatives of an output or state derivative at `time` and the current point
+/// against each of the value references `depends_on` (its own, passed along), written in that
+/// order into the slice of that length; `Err(message)` when they cannot be computed. The layer
+/// has brought the outputs up to date.
+pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> Result<(), String>;
 
 /// The most `depends_on` entries a variable with partial derivatives may have.
 pub const MAX_DEPENDENCIES: usize = 16;

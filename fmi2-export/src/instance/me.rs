@@ -233,7 +233,7 @@ impl<M: Model> Instance<M> {
             let v = self.real_variable(u, "vUnknown_ref")?;
             let partials = &mut partials[..v.depends_on.len()];
             if let Some(f) = v.partials {
-                f(&self.model, t, partials).map_err(|m| {
+                f(&self.model, t, v.depends_on, partials).map_err(|m| {
                     Refusal::error(format!(
                         "the partial derivatives of '{}' at t = {t} cannot be computed: {m}",
                         v.name

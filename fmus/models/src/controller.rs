@@ -2,6 +2,7 @@
 
 use fmi2_export::{EnumerationType, Model, Variability, Variable, Verdict};
 use serde::{Deserialize, Serialize};
+use wingrock::controller::{SampleInput, SampleOutput};
 use wingrock::fuzzy::INPUTS;
 use wingrock::params::{Declarations, Declared, Host};
 use wingrock::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
@@ -91,6 +92,29 @@ impl ControllerFmu {
     fn ki(&self) -> f64 {
         self.ctrl.as_ref().map_or(self.params.ki0, Controller::ki)
     }
+
+    /// ∂`output`/∂`inputs` (value references 0–4, the order of [`SampleInput::ALL`]) into `out`,
+    /// exact through the fuzzy system and the PI term ([`Controller::output_jacobian`]). Zero
+    /// while Model Exchange holds the outputs: they do not follow the inputs between events.
+    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        if self.held.is_some() {
+            out.fill(0.0);
+            return Ok(());
+        }
+        let (phi, p, r) = (self.phi, self.p, self.reference);
+        let j = match &self.ctrl {
+            Some(c) => c.output_jacobian(t, phi, p, r),
+            None => Controller::new(self.params.clone()).map_err(|e| e.to_string())?.output_jacobian(t, phi, p, r),
+        };
+        if !j.is_finite() {
+            return Err(format!("not finite at phi = {phi}, p = {p}"));
+        }
+        for (o, &vr) in out.iter_mut().zip(inputs) {
+            let input = SampleInput::ALL.get(vr as usize).ok_or_else(|| format!("vr {vr} is not an input"))?;
+            *o = j.get(output, *input);
+        }
+        Ok(())
+    }
 }
 
 type V = Variable<ControllerFmu>;
@@ -101,6 +125,14 @@ const P: u32 = 1;
 const PHI_REF: u32 = 2;
 const P_REF: u32 = 3;
 const PDOT_REF: u32 = 4;
+// The input value references are the columns of the core's output Jacobian.
+const _: () = assert!(
+    PHI == SampleInput::Phi as u32
+        && P == SampleInput::P as u32
+        && PHI_REF == SampleInput::PhiRef as u32
+        && P_REF == SampleInput::PRef as u32
+        && PDOT_REF == SampleInput::PdotRef as u32
+);
 
 /// The four outputs `theta[k]`, the consequents of rules (j1, j2) (set j1 of phi, set j2 of p).
 macro_rules! theta {
@@ -194,22 +226,27 @@ const SIGNALS: &[V] = &[
     held(V::real("u", 10, "Control input to the plant (roll acceleration)", |m| m.out.u))
         .unit("rad/s2")
         .depends_on(&[PHI, P, PHI_REF, P_REF, PDOT_REF])
+        .partials(|m, t, inputs, d| m.partials(t, SampleOutput::U, inputs, d))
         .initial_depends_on(&U_INITIAL),
     held(V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s))
         .unit("rad/s")
         .depends_on(&[PHI, P, PHI_REF, P_REF])
+        .partials(|m, t, inputs, d| m.partials(t, SampleOutput::S, inputs, d))
         .initial_depends_on(&S_INITIAL),
     held(V::real("e1", 12, "Roll angle error phi - phi_d", |m| m.out.e1))
         .unit("rad")
         .depends_on(&[PHI, PHI_REF])
+        .partials(|m, t, inputs, d| m.partials(t, SampleOutput::E1, inputs, d))
         .initial_depends_on(&REFERENCE),
     held(V::real("e2", 13, "Roll rate error p - p_d", |m| m.out.e2))
         .unit("rad/s")
         .depends_on(&[P, P_REF])
+        .partials(|m, t, inputs, d| m.partials(t, SampleOutput::E2, inputs, d))
         .initial_depends_on(&REFERENCE),
     held(V::real("f_hat", 14, "Estimate of f(phi, p): fuzzy output, or the model for smc", |m| m.out.f_hat))
         .unit("rad/s2")
         .depends_on(&[PHI, P])
+        .partials(|m, t, inputs, d| m.partials(t, SampleOutput::FHat, inputs, d))
         .initial_depends_on(&F_HAT_INITIAL),
     held(V::real("kp", 15, "Adaptive proportional gain of u_PI", |m| m.kp())).unit("1/s").initial_depends_on(&["kp0"]),
     held(V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki())).unit("1/s2").initial_depends_on(&["ki0"]),
@@ -386,6 +423,8 @@ impl Model for ControllerFmu {
     /// Model Exchange: a sampled unit without continuous states or event indicators (time
     /// events only, [`Model::next_event_time`]).
     const MODEL_EXCHANGE: bool = true;
+    /// u, s, e1, e2 and f_hat against phi, p and the external reference, exact.
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         self.start_time = start_time;

@@ -50,12 +50,19 @@ impl PlantFmu {
         self.with_plant(|plant| plant.derivatives(t, plant.phi, plant.p, u, d_ext).into()).unwrap_or([f64::NAN; 2])
     }
 
-    /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext), at the
-    /// columns `columns`, into `out`.
-    fn jacobian(&self, row: usize, columns: &[usize], out: &mut [f64]) -> Result<(), String> {
+    /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext) at the
+    /// knowns `knowns` (value references), into `out`: f's row is der(p)'s without u and d_ext.
+    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> Result<(), String> {
         let j = self.with_plant(|plant| plant.jacobian(plant.phi, plant.p))?;
-        for (o, &c) in out.iter_mut().zip(columns) {
-            *o = j[(row, c)];
+        for (o, &vr) in out.iter_mut().zip(knowns) {
+            let column = match vr {
+                VR_PHI => 0,
+                VR_P => 1,
+                VR_U => 2,
+                VR_D_EXT => 3,
+                _ => return Err(format!("vr {vr} is not a known of the plant")),
+            };
+            *o = j[(row, column)];
         }
         Ok(())
     }
@@ -85,20 +92,20 @@ const SIGNALS: &[V] = &[
         .unit("rad")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.phi = v))
         .depends_on(&[VR_PHI])
-        .partials(|_, _, d| Ok(d.copy_from_slice(&[1.0])))
+        .partials(|_, _, _, d| Ok(d.copy_from_slice(&[1.0])))
         .initial_depends_on(&["phi0"]),
     V::real("p", VR_P, "Roll rate", |m| m.p())
         .output()
         .unit("rad/s")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.p = v))
         .depends_on(&[VR_P])
-        .partials(|_, _, d| Ok(d.copy_from_slice(&[1.0])))
+        .partials(|_, _, _, d| Ok(d.copy_from_slice(&[1.0])))
         .initial_depends_on(&["p0"]),
     V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f())
         .output()
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P])
-        .partials(|m, _, d| m.jacobian(1, &[0, 1], d))
+        .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&F_INITIAL),
     V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
@@ -112,13 +119,13 @@ const SIGNALS: &[V] = &[
         .derivative_of(VR_PHI)
         .unit("rad/s")
         .depends_on(&[VR_P])
-        .partials(|m, _, d| m.jacobian(0, &[1], d))
+        .partials(|m, _, knowns, d| m.jacobian(0, knowns, d))
         .initial_depends_on(&["p0"]),
     V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.derivatives()[1])
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
-        .partials(|m, _, d| m.jacobian(1, &[0, 1, 2, 3], d))
+        .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&DER_P_INITIAL),
 ];
 
