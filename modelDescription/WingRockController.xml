@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-f161c4f5f834}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <ModelExchange modelIdentifier="WingRockController" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
-  <CoSimulation modelIdentifier="WingRockController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockController" guid="{6f1c2a4e-9b3d-4e57-8a22-047bf59f71c5}" description="Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="WingRockController" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="WingRockController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -156,27 +156,27 @@
       <Enumeration declaredType="Algorithm" start="1"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="k1" valueReference="101" description="Surface gain on e2 (k1 &gt; 0)" causality="parameter" variability="fixed">
+    <ScalarVariable name="k1" valueReference="101" description="Surface gain on e2 (k1 &gt; 0)" causality="parameter" variability="tunable">
       <Real min="5e-324" start="1"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="k2" valueReference="102" description="Surface gain on e1 (k2 &gt; 0)" causality="parameter" variability="fixed">
+    <ScalarVariable name="k2" valueReference="102" description="Surface gain on e1 (k2 &gt; 0)" causality="parameter" variability="tunable">
       <Real unit="1/s" min="5e-324" start="60"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="gamma_f" valueReference="103" description="Adaptation gain of theta" causality="parameter" variability="fixed">
+    <ScalarVariable name="gamma_f" valueReference="103" description="Adaptation gain of theta" causality="parameter" variability="tunable">
       <Real min="0" start="10"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="gamma_c" valueReference="104" description="Adaptation gain of the centres" causality="parameter" variability="fixed">
+    <ScalarVariable name="gamma_c" valueReference="104" description="Adaptation gain of the centres" causality="parameter" variability="tunable">
       <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="gamma_sigma" valueReference="105" description="Adaptation gain of the widths" causality="parameter" variability="fixed">
+    <ScalarVariable name="gamma_sigma" valueReference="105" description="Adaptation gain of the widths" causality="parameter" variability="tunable">
       <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="gamma_pi" valueReference="106" description="Adaptation gain of kp and ki" causality="parameter" variability="fixed">
+    <ScalarVariable name="gamma_pi" valueReference="106" description="Adaptation gain of kp and ki" causality="parameter" variability="tunable">
       <Real min="0" start="0.3"/>
     </ScalarVariable>
     <!-- index 32 -->
@@ -236,19 +236,19 @@
       <Real unit="1/s2" start="0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="K" valueReference="121" description="Linear reaching gain of smc and afsmc" causality="parameter" variability="fixed">
+    <ScalarVariable name="K" valueReference="121" description="Linear reaching gain of smc and afsmc" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0" start="20"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="eta" valueReference="122" description="Switching gain of smc and afsmc" causality="parameter" variability="fixed">
+    <ScalarVariable name="eta" valueReference="122" description="Switching gain of smc and afsmc" causality="parameter" variability="tunable">
       <Real unit="rad/s2" min="0" start="1.5"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="Phi" valueReference="123" description="Boundary layer of sat(s/Phi); 0 = sign(s)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Phi" valueReference="123" description="Boundary layer of sat(s/Phi); 0 = sign(s)" causality="parameter" variability="tunable">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="u_max" valueReference="124" description="Actuator limit on |u|; 0 = none" causality="parameter" variability="fixed">
+    <ScalarVariable name="u_max" valueReference="124" description="Actuator limit on |u|; 0 = none" causality="parameter" variability="tunable">
       <Real unit="rad/s2" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 50 -->
@@ -256,15 +256,15 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="ref_amplitude" valueReference="126" description="Internal reference amplitude A of A*sin(Omega*t + psi)" causality="parameter" variability="fixed">
+    <ScalarVariable name="ref_amplitude" valueReference="126" description="Internal reference amplitude A of A*sin(Omega*t + psi)" causality="parameter" variability="tunable">
       <Real unit="rad" displayUnit="deg" start="1"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="ref_omega" valueReference="127" description="Internal reference frequency Omega" causality="parameter" variability="fixed">
+    <ScalarVariable name="ref_omega" valueReference="127" description="Internal reference frequency Omega" causality="parameter" variability="tunable">
       <Real unit="rad/s" displayUnit="deg/s" start="1"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="ref_phase" valueReference="128" description="Internal reference phase psi" causality="parameter" variability="fixed">
+    <ScalarVariable name="ref_phase" valueReference="128" description="Internal reference phase psi" causality="parameter" variability="tunable">
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 54 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-b8cb3512fbb7}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-50289a363e1f}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="WingRockPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -111,11 +111,11 @@
       <Real unit="1/s" start="0.001"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="Ad" valueReference="29" description="Amplitude of the disturbance Ad*cos(omega_d*t), a roll acceleration" causality="parameter" variability="fixed">
+    <ScalarVariable name="Ad" valueReference="29" description="Amplitude of the disturbance Ad*cos(omega_d*t), a roll acceleration" causality="parameter" variability="tunable">
       <Real unit="rad/s2" start="1"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="omega_d" valueReference="30" description="Disturbance frequency" causality="parameter" variability="fixed">
+    <ScalarVariable name="omega_d" valueReference="30" description="Disturbance frequency" causality="parameter" variability="tunable">
       <Real unit="rad/s" displayUnit="deg/s" min="-10000" max="10000" start="10"/>
     </ScalarVariable>
     <!-- index 19 -->

@@ -59,7 +59,7 @@ impl Plant {
     /// (φ̇, ṗ) at time `t` for the state (φ, p) and the inputs `u`, `d_ext` (docs/model.md §1.1).
     #[inline]
     pub fn derivatives(&self, t: f64, phi: f64, p: f64, u: f64, d_ext: f64) -> SVector<f64, 2> {
-        SVector::<f64, 2>::new(p, self.coefficients.f(phi, p) + u + self.disturbance(t) + d_ext)
+        super::rates(&self.coefficients, phi, p, [u, self.disturbance(t), d_ext])
     }
 
     /// [`RollCoefficients::jacobian`] of this plant's coefficients.

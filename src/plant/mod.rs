@@ -286,10 +286,7 @@ impl Plant {
             let (cos, sin) = memo.borrow_mut().cos_sin(tau);
             ad * (cos0 * cos - sin0 * sin)
         };
-        let rhs = |tau: f64, x: &RollState| {
-            let (phi, p) = (x[0], x[1]);
-            RollState::new(p, k.f(phi, p) + u.at(tau) + disturbance(tau) + d_ext.at(tau))
-        };
+        let rhs = |tau: f64, x: &RollState| rates(&k, x[0], x[1], [u.at(tau), disturbance(tau), d_ext.at(tau)]);
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = RollState::new(self.phi, self.p);
         let mut h_hint = self.h_hint;
@@ -312,6 +309,14 @@ impl Plant {
             }),
         }
     }
+}
+
+/// The right-hand side ẋ = (p, f(φ, p) + u + d + d_ext) of docs/model.md §1.1, the one place it
+/// is written: `accelerations` = (u, Ad·cos(ωd·t), d_ext), added in that order.
+#[inline]
+pub fn rates(k: &RollCoefficients, phi: f64, p: f64, accelerations: [f64; 3]) -> RollState {
+    let [u, d, d_ext] = accelerations;
+    RollState::new(p, k.f(phi, p) + u + d + d_ext)
 }
 
 /// Ad·cos(ωd·t), with the phase reduced exactly ([`phase`]).

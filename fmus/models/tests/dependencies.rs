@@ -166,7 +166,14 @@ fn check_initial<M: Model>(interface: Interface, points: &[Point]) {
             &mut all,
             found::<M>(&unknowns, &knowns, point, |change| {
                 let mut i = initializing::<M>(interface, point, change)?;
-                let values = get_reals(&mut i, &unknowns);
+                // Parameters the model would refuse: no initial values (the get says so).
+                let vrs: Vec<u32> = unknowns.iter().map(|&k| M::VARIABLES[k].value_reference).collect();
+                let mut values = vec![0.0; vrs.len()];
+                if status_of(&i.get_real(&vrs, &mut values)) != Status::Ok {
+                    return (status_of(&i.exit_initialization_mode()) == Status::Ok).then(|| {
+                        panic!("{}: initial values refused for parameters initialization accepts", M::MODEL_IDENTIFIER)
+                    });
+                }
                 // A set the model refuses is no operating point; an accepted one keeps the values.
                 if status_of(&i.exit_initialization_mode()) != Status::Ok {
                     return None;

@@ -355,7 +355,7 @@ fn misuse_is_refused_with_a_log() {
     let (der_p, mut v) = (vr("der(p)"), 0.0);
     // SAFETY: one element each.
     assert_eq!(unsafe { abi::get_real::<P>(f.c, &der_p, 1, &mut v) }, ERROR);
-    assert!(f.log.contains("der(p) at t = 170000000000000000"), "{}", f.log.dump());
+    assert!(f.log.contains("cannot be computed: 'der(p)' (vr 4) = NaN is not finite"), "{}", f.log.dump());
     let mut dx = [0.0; 2];
     // SAFETY: two elements.
     assert_eq!(unsafe { abi::get_derivatives::<P>(f.c, dx.as_mut_ptr(), 2) }, ERROR);

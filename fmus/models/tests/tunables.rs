@@ -214,3 +214,84 @@ fn retuned_plant_parameters_are_part_of_the_fmu_state() {
 fn retuned_controller_parameters_are_part_of_the_fmu_state() {
     retuned_values_round_trip::<ControllerFmu>();
 }
+
+/// Model Exchange: a tunable set in Event Mode acts from then on (the plant's derivatives at
+/// once, the controller's held outputs at its next time event); between events it is refused.
+#[test]
+fn model_exchange_takes_tunables_in_event_mode_only() {
+    use fmi2_export::Interface;
+    let me = |name: &std::ffi::CStr| {
+        let mut i = Instance::<PlantFmu>::new_for(
+            Interface::ModelExchange,
+            name.into(),
+            None,
+            std::ptr::null_mut(),
+            false,
+            None,
+        );
+        assert_eq!(status_of(&i.setup_experiment(None, 0.0, None)), Status::Ok);
+        assert_eq!(status_of(&i.enter_initialization_mode()), Status::Ok);
+        assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
+        i
+    };
+    let ad = common::vr::<PlantFmu>("Ad");
+    let derivatives = |i: &mut Instance<PlantFmu>| {
+        let mut dx = [0.0; 2];
+        assert_eq!(status_of(&i.get_derivatives(&mut dx)), Status::Ok);
+        dx
+    };
+    let mut plant = me(c"plant");
+    let before = derivatives(&mut plant);
+    assert_eq!(status_of(&plant.set_real(&[ad], &[3.0])), Status::Ok, "Ad in Event Mode");
+    let after = derivatives(&mut plant);
+    assert!(
+        (after[1] - before[1] - 2.0).abs() < 1e-12,
+        "der(p) gains the new amplitude at t = 0: {before:?} -> {after:?}"
+    );
+    let mut info = Default::default();
+    assert_eq!(status_of(&plant.new_discrete_states(&mut info)), Status::Ok);
+    assert_eq!(status_of(&plant.enter_continuous_time_mode()), Status::Ok);
+    let r = plant.set_real(&[ad], &[1.0]);
+    assert_eq!(status_of(&r), Status::Error, "Ad between events: {r:?}");
+}
+
+/// The Model Exchange controller's u at its first two samples, with `k1` set to `k1` in Event Mode
+/// after the first.
+fn controller_me_samples(k1: Option<f64>) -> [f64; 3] {
+    use fmi2_export::{EventInfo, Interface};
+    let mut c = Instance::<ControllerFmu>::new_for(
+        Interface::ModelExchange,
+        c"c".into(),
+        None,
+        std::ptr::null_mut(),
+        false,
+        None,
+    );
+    assert_eq!(status_of(&c.setup_experiment(None, 0.0, None)), Status::Ok);
+    assert_eq!(status_of(&c.enter_initialization_mode()), Status::Ok);
+    let (phi, p, u) =
+        (common::vr::<ControllerFmu>("phi"), common::vr::<ControllerFmu>("p"), common::vr::<ControllerFmu>("u"));
+    assert_eq!(status_of(&c.set_real(&[phi, p], &[0.3, -0.1])), Status::Ok);
+    assert_eq!(status_of(&c.exit_initialization_mode()), Status::Ok);
+    let mut info = EventInfo::default();
+    assert_eq!(status_of(&c.new_discrete_states(&mut info)), Status::Ok);
+    let first = get(&mut c, u);
+    if let Some(k1) = k1 {
+        assert_eq!(status_of(&c.set_real(&[common::vr::<ControllerFmu>("k1")], &[k1])), Status::Ok, "k1 in Event Mode");
+    }
+    let held = get(&mut c, u);
+    assert_eq!(status_of(&c.enter_continuous_time_mode()), Status::Ok);
+    let next = info.next_event_time.expect("a time event");
+    assert_eq!(status_of(&c.set_time(next)), Status::Ok);
+    assert_eq!(status_of(&c.enter_event_mode()), Status::Ok);
+    assert_eq!(status_of(&c.new_discrete_states(&mut info)), Status::Ok);
+    [first, held, get(&mut c, u)]
+}
+
+#[test]
+fn the_model_exchange_controller_retunes_at_its_next_sample() {
+    let plain = controller_me_samples(None);
+    let tuned = controller_me_samples(Some(2.0));
+    assert_eq!(tuned[..2], plain[..2], "u stays held until the next time event");
+    assert_ne!(tuned[2], plain[2], "the new k1 acts at the next sample");
+}

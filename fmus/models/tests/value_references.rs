@@ -24,6 +24,8 @@ fn check<M: Model>(released: &str) -> usize {
             v.variability.as_str(),
             v.unit.unwrap_or("-"),
         );
+        // A released fixed parameter may become tunable: a master that never retunes it is unaffected.
+        let variability = if (variability, got.3) == ("fixed", "tunable") { "tunable" } else { variability };
         assert_eq!(got, (vr.to_string(), ty, causality, variability, unit), "{model}: {name} changed");
         n += 1;
     }
