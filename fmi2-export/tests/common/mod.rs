@@ -1,11 +1,9 @@
-//! Toy model (first-order lag) and C-style test harness shared by the integration tests.
+//! Toy models (a first-order lag, a Model Exchange decay) shared by the integration tests, and
+//! the shared C-ABI driver ([`fmi2_testing`]) for them.
 #![allow(dead_code)]
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
-
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, DefaultExperiment, EnumerationItem, EnumerationType, Model, Unit, Variable, Verdict};
+use fmi2_export::{DefaultExperiment, EnumerationItem, EnumerationType, Model, Unit, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 
 /// y' = (u - y)/T, z = K*u + y (direct feedthrough), counter of steps, enumeration method.
@@ -267,244 +265,24 @@ impl Model for Decay {
     }
 }
 
-/// Messages received by the test logger: (status, category, message).
-#[derive(Default)]
-pub struct Log(pub Mutex<Vec<(u32, String, String)>>);
+#[allow(unused_imports)] // each test binary uses a part
+pub use fmi2_testing::{callbacks, Log, DISCARD, ERROR, FATAL, OK, WARNING};
 
-impl Log {
-    pub fn take(&self) -> Vec<(u32, String, String)> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-    pub fn contains(&self, needle: &str) -> bool {
-        self.0.lock().unwrap().iter().any(|(_, _, m)| m.contains(needle))
-    }
-    pub fn dump(&self) -> String {
-        format!("{:#?}", self.0.lock().unwrap())
-    }
+/// The shared C-ABI driver, of [`Lag`] unless told otherwise.
+pub type Fmu<M = Lag> = fmi2_testing::Fmu<M>;
+
+/// The co-simulation [`Lag`] instances most tests start from.
+pub trait LagFmu {
+    fn new(logging_on: bool) -> Self;
+    /// Instantiated → StepComplete at t = 0 with stop time 10.
+    fn initialized() -> Self;
 }
 
-/// Non-variadic stand-in for the variadic logger: on x86_64 SysV (and aarch64 Linux) the
-/// first variadic pointer argument arrives exactly like a sixth fixed one.
-extern "C" fn test_logger(
-    env: *mut c_void,
-    name: *const c_char,
-    status: u32,
-    category: *const c_char,
-    fmt: *const c_char,
-    msg: *const c_char,
-) {
-    unsafe {
-        assert_eq!(CStr::from_ptr(fmt).to_bytes(), b"%s", "message must not be passed as the format");
-        assert!(!name.is_null());
-        let log = &*(env as *const Log);
-        log.0.lock().unwrap().push((
-            status,
-            CStr::from_ptr(category).to_string_lossy().into_owned(),
-            CStr::from_ptr(msg).to_string_lossy().into_owned(),
-        ));
-    }
-}
-
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-
-pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
-    let logger: fmi2CallbackLogger = Some(unsafe {
-        std::mem::transmute::<
-            Fixed6,
-            unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-        >(test_logger)
-    });
-    fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    }
-}
-
-pub const OK: u32 = fmi2Status_fmi2OK;
-pub const WARNING: u32 = fmi2Status_fmi2Warning;
-pub const DISCARD: u32 = fmi2Status_fmi2Discard;
-pub const ERROR: u32 = fmi2Status_fmi2Error;
-pub const FATAL: u32 = fmi2Status_fmi2Fatal;
-
-/// An instance with a capturing logger; frees itself on drop.
-pub struct Fmu<M: Model = Lag> {
-    pub c: fmi2Component,
-    pub log: Box<Log>,
-    _model: std::marker::PhantomData<fn() -> M>,
-}
-
-// The component is only used by one thread at a time.
-unsafe impl<M: Model> Send for Fmu<M> {}
-
-impl Fmu<Lag> {
-    pub fn new(logging_on: bool) -> Fmu {
+impl LagFmu for Fmu<Lag> {
+    fn new(logging_on: bool) -> Self {
         Fmu::instantiate(fmi2Type_fmi2CoSimulation, logging_on)
     }
-
-    /// Instantiated → StepComplete at t = 0 with stop time 10.
-    pub fn initialized() -> Fmu {
+    fn initialized() -> Self {
         Fmu::initialized_as(fmi2Type_fmi2CoSimulation)
-    }
-}
-
-impl<M: Model> Fmu<M> {
-    /// A new instance of `M` for `fmu_type`; panics if fmi2Instantiate fails.
-    pub fn instantiate(fmu_type: fmi2Type, logging_on: bool) -> Fmu<M> {
-        let log = Box::new(Log::default());
-        let cb = callbacks(&log);
-        let name = CString::new("inst").unwrap();
-        let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
-        let res = CString::new("file:///tmp/lag%20resources").unwrap();
-        let c = unsafe {
-            abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, logging_on as i32)
-        };
-        assert!(!c.is_null(), "{}", log.dump());
-        Fmu { c, log, _model: std::marker::PhantomData }
-    }
-
-    /// Instantiated → StepComplete (ME: EventMode) at t = 0 with stop time 10.
-    pub fn initialized_as(fmu_type: fmi2Type) -> Fmu<M> {
-        let f = Fmu::instantiate(fmu_type, false);
-        assert_eq!(f.setup(0.0, Some(10.0)), OK);
-        assert_eq!(f.enter(), OK);
-        assert_eq!(f.exit(), OK, "{}", f.log.dump());
-        f
-    }
-
-    pub fn setup(&self, start: f64, stop: Option<f64>) -> u32 {
-        unsafe { abi::setup_experiment::<M>(self.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
-    }
-    pub fn enter(&self) -> u32 {
-        unsafe { abi::enter_initialization_mode::<M>(self.c) }
-    }
-    pub fn exit(&self) -> u32 {
-        unsafe { abi::exit_initialization_mode::<M>(self.c) }
-    }
-    pub fn step(&self, t: f64, h: f64) -> u32 {
-        unsafe { abi::do_step::<M>(self.c, t, h, 1) }
-    }
-    pub fn get_real(&self, vr: u32) -> (u32, f64) {
-        let mut v = f64::NAN;
-        let s = unsafe { abi::get_real::<M>(self.c, &vr, 1, &mut v) };
-        (s, v)
-    }
-    pub fn real(&self, vr: u32) -> f64 {
-        let (s, v) = self.get_real(vr);
-        assert_eq!(s, OK, "{}", self.log.dump());
-        v
-    }
-    pub fn set_real(&self, vr: u32, v: f64) -> u32 {
-        unsafe { abi::set_real::<M>(self.c, &vr, 1, &v) }
-    }
-    pub fn set_reals(&self, vrs: &[u32], vs: &[f64]) -> u32 {
-        unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr()) }
-    }
-    pub fn get_int(&self, vr: u32) -> (u32, i32) {
-        let mut v = -7;
-        let s = unsafe { abi::get_integer::<M>(self.c, &vr, 1, &mut v) };
-        (s, v)
-    }
-    pub fn set_int(&self, vr: u32, v: i32) -> u32 {
-        unsafe { abi::set_integer::<M>(self.c, &vr, 1, &v) }
-    }
-    pub fn get_bool(&self, vr: u32) -> (u32, i32) {
-        let mut v = -7;
-        let s = unsafe { abi::get_boolean::<M>(self.c, &vr, 1, &mut v) };
-        (s, v)
-    }
-    pub fn set_bool(&self, vr: u32, v: i32) -> u32 {
-        unsafe { abi::set_boolean::<M>(self.c, &vr, 1, &v) }
-    }
-    pub fn get_state(&self, state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::get_fmu_state::<M>(self.c, state) }
-    }
-    pub fn set_state(&self, state: fmi2FMUstate) -> u32 {
-        unsafe { abi::set_fmu_state::<M>(self.c, state) }
-    }
-    pub fn free_state(&self, state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::free_fmu_state::<M>(self.c, state) }
-    }
-    pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(unsafe { abi::serialized_fmu_state_size::<M>(self.c, state, &mut n) }, OK);
-        let mut buf = vec![0u8; n];
-        let s = unsafe { abi::serialize_fmu_state::<M>(self.c, state, buf.as_mut_ptr() as *mut fmi2Byte, n) };
-        assert_eq!(s, OK, "{}", self.log.dump());
-        buf
-    }
-    pub fn deserialize(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::de_serialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
-    }
-    pub fn set_time(&self, t: f64) -> u32 {
-        unsafe { abi::set_time::<M>(self.c, t) }
-    }
-    pub fn set_states(&self, x: &[f64]) -> u32 {
-        unsafe { abi::set_continuous_states::<M>(self.c, x.as_ptr(), x.len()) }
-    }
-    pub fn states(&self, nx: usize) -> (u32, Vec<f64>) {
-        let mut x = vec![f64::NAN; nx];
-        let s = unsafe { abi::get_continuous_states::<M>(self.c, x.as_mut_ptr(), nx) };
-        (s, x)
-    }
-    pub fn derivatives(&self, nx: usize) -> (u32, Vec<f64>) {
-        let mut x = vec![f64::NAN; nx];
-        let s = unsafe { abi::get_derivatives::<M>(self.c, x.as_mut_ptr(), nx) };
-        (s, x)
-    }
-    pub fn indicators(&self, ni: usize) -> (u32, Vec<f64>) {
-        let mut z = vec![f64::NAN; ni];
-        let s = unsafe { abi::get_event_indicators::<M>(self.c, z.as_mut_ptr(), ni) };
-        (s, z)
-    }
-    pub fn nominals(&self, nx: usize) -> (u32, Vec<f64>) {
-        let mut x = vec![f64::NAN; nx];
-        let s = unsafe { abi::get_nominals_of_continuous_states::<M>(self.c, x.as_mut_ptr(), nx) };
-        (s, x)
-    }
-    pub fn enter_event_mode(&self) -> u32 {
-        unsafe { abi::enter_event_mode::<M>(self.c) }
-    }
-    pub fn enter_continuous_time_mode(&self) -> u32 {
-        unsafe { abi::enter_continuous_time_mode::<M>(self.c) }
-    }
-    /// fmi2NewDiscreteStates: (status, event info).
-    pub fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
-        let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 7, terminateSimulation: 7, ..Default::default() };
-        let s = unsafe { abi::new_discrete_states::<M>(self.c, &mut info) };
-        (s, info)
-    }
-    /// fmi2CompletedIntegratorStep: (status, enterEventMode, terminateSimulation).
-    pub fn completed_integrator_step(&self) -> (u32, i32, i32) {
-        let (mut enter, mut terminate) = (7, 7);
-        let s = unsafe { abi::completed_integrator_step::<M>(self.c, 1, &mut enter, &mut terminate) };
-        (s, enter, terminate)
-    }
-    /// fmi2GetDirectionalDerivative.
-    pub fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> (u32, Vec<f64>) {
-        let mut out = vec![f64::NAN; unknowns.len()];
-        let s = unsafe {
-            abi::get_directional_derivative::<M>(
-                self.c,
-                unknowns.as_ptr(),
-                unknowns.len(),
-                knowns.as_ptr(),
-                knowns.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        (s, out)
-    }
-    pub fn instance(&self) -> &fmi2_export::Instance<M> {
-        unsafe { &*(self.c as *const fmi2_export::Instance<M>) }
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        unsafe { abi::free_instance::<M>(self.c) }
     }
 }

@@ -3,7 +3,7 @@
 //! and fmi2LastSuccessfulTime the start of the step, whose state stays readable; no further step,
 //! the StepFailed functions; both flags travel with the FMU state; fmi2Reset clears them. A
 //! `Verdict::Error` stays fmi2Error with fmi2Terminated false.
-mod common;
+use crate::common;
 
 use std::ptr::null_mut;
 

@@ -2,7 +2,7 @@
 //! x - level): the mode transitions, values and lengths, the model's request to end the
 //! simulation, and the directional derivative.
 
-mod common;
+use crate::common;
 use common::*;
 
 use fmi2_export::ffi::*;

@@ -1,5 +1,5 @@
 //! The generic `abi` functions driven like a C importer would.
-mod common;
+use crate::common;
 
 use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};

@@ -1,14 +1,13 @@
 //! A master that misbehaves with FMU states, the clock and logger callbacks (issue 9): each
 //! mistake is answered with fmi2Error and a message, never with memory corruption or fmi2OK.
-mod common;
+use crate::common;
 
-use std::cell::Cell;
-use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::null_mut;
 
 use common::*;
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, state, MachineState};
+use fmi2_testing::Reentry;
 
 /// Defect 1: fmi2DeSerializeFMUstate into an existing state reuses it, as fmi2GetFMUstate does.
 #[test]
@@ -45,7 +44,7 @@ fn freed_and_foreign_states_are_refused() {
     assert!(f.log.contains("not an FMU state of this instance"), "{}", f.log.dump());
     let mut reused = copy;
     assert_eq!(f.get_state(&mut reused), ERROR, "a freed state was written to");
-    assert_eq!(f.deserialize(&f.serialize_current(), &mut reused), ERROR);
+    assert_eq!(f.deserialize(&serialize_current(&f), &mut reused), ERROR);
 
     let mut theirs: fmi2FMUstate = null_mut();
     assert_eq!(g.get_state(&mut theirs), OK);
@@ -60,14 +59,12 @@ fn freed_and_foreign_states_are_refused() {
     assert_eq!(g.free_state(&mut theirs), OK);
 }
 
-impl Fmu {
-    fn serialize_current(&self) -> Vec<u8> {
-        let mut st: fmi2FMUstate = null_mut();
-        assert_eq!(self.get_state(&mut st), OK);
-        let b = self.serialize(st);
-        assert_eq!(self.free_state(&mut st), OK);
-        b
-    }
+fn serialize_current(f: &Fmu) -> Vec<u8> {
+    let mut st: fmi2FMUstate = null_mut();
+    assert_eq!(f.get_state(&mut st), OK);
+    let b = f.serialize(st);
+    assert_eq!(f.free_state(&mut st), OK);
+    b
 }
 
 /// Defect 4 (layer): restored contents are checked like the ones a simulation produces, the
@@ -150,93 +147,18 @@ fn last_time(f: &Fmu) -> f64 {
     t
 }
 
-/// What the logger of [`Reentrant`] does with the instance when it receives a message.
-#[derive(Clone, Copy, PartialEq, Debug)]
-enum Action {
-    Nothing,
-    Free,
-    Step,
-    GetY,
-    SetU,
+/// An initialized instance (logging off: errors are still logged) for the logger to call back into.
+fn reentrant() -> Fmu {
+    let f = Fmu::new(false);
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter(), OK);
+    assert_eq!(f.exit(), OK);
+    f
 }
 
-/// An instance whose logger calls back into it.
-struct Reentrant {
-    c: Cell<fmi2Component>,
-    action: Cell<Action>,
-    /// Statuses of the calls the logger made, and the messages it received.
-    results: std::cell::RefCell<Vec<(Action, u32)>>,
-    messages: std::cell::RefCell<Vec<String>>,
-}
-
-extern "C" fn reentrant_logger(
-    env: *mut c_void,
-    _name: *const c_char,
-    _status: u32,
-    _category: *const c_char,
-    _fmt: *const c_char,
-    msg: *const c_char,
-) {
-    let r = unsafe { &*(env as *const Reentrant) };
-    r.messages.borrow_mut().push(unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned());
-    let action = r.action.replace(Action::Nothing);
-    let c = r.c.get();
-    let s = unsafe {
-        match action {
-            Action::Nothing => return,
-            Action::Free => {
-                abi::free_instance::<Lag>(c);
-                OK
-            }
-            Action::Step => abi::do_step::<Lag>(c, 0.0, 0.1, 1),
-            Action::GetY => {
-                let mut y = f64::NAN;
-                abi::get_real::<Lag>(c, &VR_Y, 1, &mut y)
-            }
-            Action::SetU => abi::set_real::<Lag>(c, &VR_U, 1, &1.0),
-        }
-    };
-    r.results.borrow_mut().push((action, s));
-}
-
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-
-fn reentrant() -> Box<Reentrant> {
-    let r = Box::new(Reentrant {
-        c: Cell::new(null_mut()),
-        action: Cell::new(Action::Nothing),
-        results: Default::default(),
-        messages: Default::default(),
-    });
-    let cb = fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(reentrant_logger as Fixed6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &*r as *const Reentrant as *mut c_void,
-    };
-    let name = CString::new("reentrant").unwrap();
-    let guid = CString::new(fmi2_export::guid::<Lag>()).unwrap();
-    let c = unsafe {
-        abi::instantiate::<Lag>(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            c"file:/tmp".as_ptr(),
-            &cb,
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    r.c.set(c);
-    unsafe {
-        assert_eq!(abi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(abi::enter_initialization_mode::<Lag>(c), OK);
-        assert_eq!(abi::exit_initialization_mode::<Lag>(c), OK);
-    }
-    r
+/// A call the logger makes on the instance.
+fn call(f: fn(fmi2Component) -> u32) -> Reentry {
+    Reentry::Call(Box::new(f))
 }
 
 /// Defect 7: a logger calling back into the instance during fmi2DoStep may read it; other calls
@@ -244,29 +166,33 @@ fn reentrant() -> Box<Reentrant> {
 #[test]
 fn reentrant_calls_from_the_logger() {
     let r = reentrant();
-    let c = r.c.get();
+    let c = r.c;
     // A refused step logs an error; the logger tries to step the instance again.
-    r.action.set(Action::Step);
+    r.log.arm(call(|c| unsafe { abi::do_step::<Lag>(c, 0.0, 0.1, 1) }));
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, -1.0, 1) }, ERROR);
-    assert_eq!(r.results.borrow_mut().pop(), Some((Action::Step, ERROR)), "re-entrant fmi2DoStep not refused");
-    assert!(r.messages.borrow().iter().any(|m| m.contains("called from the logger during fmi2DoStep")));
+    assert_eq!(r.log.reentry_status(), Some(ERROR), "re-entrant fmi2DoStep not refused");
+    assert!(r.log.contains("called from the logger during fmi2DoStep"));
     assert_eq!(last_time_of(c), 0.0, "the nested step moved the clock");
-    r.action.set(Action::SetU);
+    r.log.arm(call(|c| unsafe { abi::set_real::<Lag>(c, &VR_U, 1, &1.0) }));
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, f64::NAN, 1) }, ERROR);
-    assert_eq!(r.results.borrow_mut().pop(), Some((Action::SetU, ERROR)));
+    assert_eq!(r.log.reentry_status(), Some(ERROR));
     // Reads are what a logger may do.
-    r.action.set(Action::GetY);
+    r.log.arm(call(|c| {
+        let mut y = f64::NAN;
+        unsafe { abi::get_real::<Lag>(c, &VR_Y, 1, &mut y) }
+    }));
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, -1.0, 1) }, ERROR);
-    assert_eq!(r.results.borrow_mut().pop(), Some((Action::GetY, OK)));
+    assert_eq!(r.log.reentry_status(), Some(OK));
     // The instance is still usable, with outstanding states.
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 0.0, 0.1, 1) }, OK);
     let mut st: fmi2FMUstate = null_mut();
     assert_eq!(unsafe { abi::get_fmu_state::<Lag>(c, &mut st) }, OK);
     // Freed from the logger in the middle of a step: carried out after the step returned (a
     // use-after-free here is what valgrind and the fuzzer's sanitizer would report).
-    r.action.set(Action::Free);
+    r.log.arm(Reentry::Free);
     assert_eq!(unsafe { abi::do_step::<Lag>(c, 5.0, 0.1, 1) }, ERROR);
-    assert_eq!(r.results.borrow_mut().pop(), Some((Action::Free, OK)));
+    assert_eq!(r.log.reentry_status(), Some(OK));
+    assert!(r.freed());
 }
 
 fn last_time_of(c: fmi2Component) -> f64 {

@@ -1,5 +1,5 @@
 //! The exported C symbols exist with the standard signatures and drive a short simulation.
-mod common;
+use crate::common;
 use common::*;
 use fmi2_export::ffi::*;
 use std::ffi::{CStr, CString};

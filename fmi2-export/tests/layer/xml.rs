@@ -1,5 +1,5 @@
 //! modelDescription.xml: well-formed, schema-ordered, with the expected attributes.
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 

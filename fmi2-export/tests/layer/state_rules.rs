@@ -5,7 +5,7 @@
 //! refusal is logged (the call may still fail for its own reasons, e.g. an unsupported optional
 //! function). A function of the other interface is refused in every state.
 
-mod common;
+use crate::common;
 use common::*;
 
 use fmi2_export::ffi::*;

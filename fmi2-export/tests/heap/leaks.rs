@@ -1,39 +1,18 @@
 //! FMU states are freed: deserializing into an occupied slot reuses it (issue 9, defect 1), and
 //! fmi2FreeInstance frees the states the master still holds (defect 2). Measured with a global
-//! allocator that counts live bytes; one test in this binary, so no other thread allocates.
-mod common;
+//! allocator that counts this thread's live bytes; the tests of this binary run one at a time
+//! (the instance registry is shared).
+use crate::common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ptr::null_mut;
-use std::sync::atomic::{AtomicIsize, Ordering};
 
 use common::*;
 use fmi2_export::ffi::fmi2FMUstate;
-
-struct Counting;
-
-static LIVE: AtomicIsize = AtomicIsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        LIVE.fetch_add(layout.size() as isize, Ordering::SeqCst);
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE.fetch_sub(layout.size() as isize, Ordering::SeqCst);
-        System.dealloc(ptr, layout)
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn live() -> isize {
-    LIVE.load(Ordering::SeqCst)
-}
+use fmi2_testing::live_bytes as live;
 
 #[test]
 fn fmu_states_do_not_leak() {
+    let _serial = fmi2_testing::serial();
     // Warm up lazily allocated runtime data (thread-locals, stdout) outside the measurement.
     drop(Fmu::initialized());
     let before = live();

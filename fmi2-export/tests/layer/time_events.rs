@@ -4,7 +4,7 @@
 //! events (`Decay`) reports none, and a next event time that is not finite or not in the future
 //! is refused with a log instead of stalling the master.
 
-mod common;
+use crate::common;
 use common::*;
 
 use fmi2_export::ffi::*;

@@ -1,0 +1,18 @@
+//! The FMI layer through its C ABI on the toy models: one test binary, a module per subject.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod abi;
+mod alloc;
+mod discard;
+mod export;
+mod hardening;
+mod model_exchange;
+mod state_rules;
+mod time_events;
+mod xml;
+
+/// Counts per thread, so `alloc` sees only its own allocations among the parallel tests.
+#[global_allocator]
+static GLOBAL: fmi2_testing::Counting = fmi2_testing::Counting;
