@@ -86,6 +86,11 @@ else
   cp Cargo.lock "$base/Cargo.lock"
   grep -q '^libloading' "$base/fmus/models/Cargo.toml" ||
     sed -i 's/^\[\[bench\]\]/[dev-dependencies]\nlibloading = "0.8"\n\n[[bench]]/' "$base/fmus/models/Cargo.toml"
+  # So does the shared test support (its counting allocator), if REV predates it.
+  if [ ! -d "$base/fmi2-testing" ]; then
+    cp -r fmi2-testing "$base/fmi2-testing"
+    sed -i 's|^\[dev-dependencies\]|[dev-dependencies]\nfmi2-testing = { path = "../../fmi2-testing" }|' "$base/fmus/models/Cargo.toml"
+  fi
   build "$base" "$target/against-$rev/target" before
   for k in 1 2 3; do
     bench "$base" "$target/against-$rev/target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/before")" >"$scratch/before.$k"

@@ -8,6 +8,10 @@
 //!
 //! A dev crate rather than a feature of `fmi2-export`: nothing of it can reach the shipped
 //! libraries, and the FMI layer's sources stay free of test code.
+//!
+//! The driver hands the layer whatever pointers a test gives it (foreign FMU states, freed
+//! instances): checking them is the layer's job, and what the tests are about.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 mod alloc;
 mod fmu;

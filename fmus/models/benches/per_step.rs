@@ -24,11 +24,9 @@
 //! `WINGROCK_PROFILE=abi:N` (or `layer:N`, `core:N`) runs only that closed loop, N times (for
 //! `perf record` or callgrind).
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_char, c_void, CString};
 use std::hint::black_box;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 #[path = "../tests/common/mod.rs"]
@@ -48,26 +46,9 @@ const H: f64 = 1e-3;
 const STEPS: usize = 20_000;
 const ROUNDS: usize = 9;
 
-/// Counts allocations of this process (the Rust `Instance` loop; the cdylibs have their own allocator).
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
+/// Counts the allocations of the Rust `Instance` loop (this thread's; the cdylibs have their own allocator).
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: fmi2_testing::Counting = fmi2_testing::Counting;
 
 fn plant_params() -> PlantParams {
     PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() }
@@ -150,8 +131,9 @@ fn layer_loop() -> f64 {
     x[0]
 }
 
-/// The FMI 2.0 functions the C ABI rows call, from one loaded cdylib.
-struct Fmu {
+/// The FMI 2.0 functions the C ABI rows call, from one loaded cdylib (its own copy of the layer,
+/// so not `fmi2_testing::Fmu`, which calls this binary's).
+struct Cdylib {
     _lib: libloading::Library,
     instantiate: unsafe extern "C" fn(
         fmi2String,
@@ -185,8 +167,8 @@ const CALLBACKS: fmi2CallbackFunctions = fmi2CallbackFunctions {
     componentEnvironment: std::ptr::null_mut(),
 };
 
-impl Fmu {
-    fn load(path: &PathBuf) -> Result<Fmu, String> {
+impl Cdylib {
+    fn load(path: &PathBuf) -> Result<Cdylib, String> {
         // SAFETY: our own cdylib, whose initialisers do nothing unusual; the symbols have the
         // FMI 2.0 signatures written here (checked against the official headers by fmu-build's tests).
         unsafe {
@@ -196,7 +178,7 @@ impl Fmu {
                     *lib.get($name).map_err(|e| format!("{}: {e}", path.display()))?
                 };
             }
-            Ok(Fmu {
+            Ok(Cdylib {
                 instantiate: sym!(b"fmi2Instantiate"),
                 free_instance: sym!(b"fmi2FreeInstance"),
                 setup_experiment: sym!(b"fmi2SetupExperiment"),
@@ -241,8 +223,8 @@ fn committed_guid<M: Model>() -> String {
 
 /// Both cdylibs, if built.
 struct Libs {
-    plant: Fmu,
-    controller: Fmu,
+    plant: Cdylib,
+    controller: Cdylib,
 }
 
 fn libs() -> Result<Libs, String> {
@@ -252,8 +234,8 @@ fn libs() -> Result<Libs, String> {
         .join("release");
     let path = |var: &str, file: &str| std::env::var_os(var).map(PathBuf::from).unwrap_or_else(|| dir.join(file));
     Ok(Libs {
-        plant: Fmu::load(&path("WINGROCK_PLANT_LIB", "libwingrock_plant_fmu.so"))?,
-        controller: Fmu::load(&path("WINGROCK_CONTROLLER_LIB", "libwingrock_controller_fmu.so"))?,
+        plant: Cdylib::load(&path("WINGROCK_PLANT_LIB", "libwingrock_plant_fmu.so"))?,
+        controller: Cdylib::load(&path("WINGROCK_CONTROLLER_LIB", "libwingrock_controller_fmu.so"))?,
     })
 }
 
@@ -394,15 +376,15 @@ fn main() {
     if let Ok(l) = &libs {
         assert_eq!(abi_loop(l).to_bits(), last_phi.to_bits(), "the C ABI loop differs from the core's");
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = fmi2_testing::allocations();
     black_box(layer_loop());
-    let loop_allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let loop_allocations = fmi2_testing::allocations() - before;
     // The set-up of two instances allocates; the steps must not: compare with a run of no steps'
     // worth of set-up, measured as the same loop's allocations minus those of instantiation.
     let setup = {
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = fmi2_testing::allocations();
         black_box((initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]), initialized::<ControllerFmu>(&[])));
-        ALLOCATIONS.load(Ordering::Relaxed) - before
+        fmi2_testing::allocations() - before
     };
 
     let sets: Vec<(usize, ControllerParams)> = SETS.map(|m| (m, ControllerParams::with_sets(m))).collect();

@@ -5,10 +5,7 @@ use std::ffi::CString;
 
 use fmi2_export::{status_of, Instance, Model, Status};
 
-/// Value reference of the variable `name` of `M`.
-pub fn vr<M: Model>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
-}
+pub use fmi2_testing::vr;
 
 /// An instance with the Real start values `reals`, initialized at t = 0.
 pub fn initialized<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {

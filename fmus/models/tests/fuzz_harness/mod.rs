@@ -8,8 +8,7 @@
 //! FMU states, leaks) show up under the fuzzer's sanitizer and under valgrind.
 #![allow(dead_code)]
 
-use std::cell::{Cell, RefCell};
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_char, CString};
 use std::ptr::null_mut;
 
 use fmi2_export::ffi::*;
@@ -76,7 +75,7 @@ pub fn state_blob(data: &[u8]) -> bool {
 fn blob<M: Model>(payload: &[u8]) -> bool {
     let bytes = state::seal::<M>(payload);
     let decoded = state::deserialize::<M>(&bytes).is_ok();
-    let f = Fmu::<M>::new();
+    let f = Fuzzed::<M>::new();
     let mut slot: fmi2FMUstate = null_mut();
     let s = f.deserialize(&bytes, &mut slot);
     assert_eq!(s == OK, decoded, "the layer and the decoder disagree: {}", f.log());
@@ -213,8 +212,8 @@ pub fn call_sequence(data: &[u8]) {
 }
 
 fn calls<M: Model>(ops: &[u8]) {
-    let mut f = Fmu::<M>::new();
-    let other = Fmu::<M>::new();
+    let mut f = Fuzzed::<M>::new();
+    let other = Fuzzed::<M>::new();
     let mut foreign: fmi2FMUstate = null_mut();
     assert_eq!(other.get_state(&mut foreign), OK);
     let mut slots: [fmi2FMUstate; 3] = [null_mut(); 3];
@@ -227,10 +226,12 @@ fn calls<M: Model>(ops: &[u8]) {
             op::SETUP => {
                 let start = real(a);
                 let stop = (b % 2 == 1).then(|| start + real(b));
-                unsafe { abi::setup_experiment::<M>(f.c(), 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)) }
+                unsafe {
+                    abi::setup_experiment::<M>(f.component(), 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0))
+                }
             }
-            op::ENTER => unsafe { abi::enter_initialization_mode::<M>(f.c()) },
-            op::EXIT => unsafe { abi::exit_initialization_mode::<M>(f.c()) },
+            op::ENTER => unsafe { abi::enter_initialization_mode::<M>(f.component()) },
+            op::EXIT => unsafe { abi::exit_initialization_mode::<M>(f.component()) },
             op::SET => f.set(a, b),
             op::STEP => {
                 let h = real(b);
@@ -265,10 +266,12 @@ fn calls<M: Model>(ops: &[u8]) {
             }
             op::SERIALIZE => {
                 let mut n = 0usize;
-                let s = unsafe { abi::serialized_fmu_state_size::<M>(f.c(), slots[k], &mut n) };
+                let s = unsafe { abi::serialized_fmu_state_size::<M>(f.component(), slots[k], &mut n) };
                 if s == OK {
                     blob = vec![0; n];
-                    unsafe { abi::serialize_fmu_state::<M>(f.c(), slots[k], blob.as_mut_ptr() as *mut c_char, n) }
+                    unsafe {
+                        abi::serialize_fmu_state::<M>(f.component(), slots[k], blob.as_mut_ptr() as *mut c_char, n)
+                    }
                 } else {
                     s
                 }
@@ -280,11 +283,11 @@ fn calls<M: Model>(ops: &[u8]) {
                 }
                 f.deserialize(&bytes, &mut slots[b as usize % 3])
             }
-            op::RESET => unsafe { abi::reset::<M>(f.c()) },
-            op::TERMINATE => unsafe { abi::terminate::<M>(f.c()) },
-            op::LOGGING => unsafe { abi::set_debug_logging::<M>(f.c(), (b % 2) as i32, 0, std::ptr::null()) },
+            op::RESET => unsafe { abi::reset::<M>(f.component()) },
+            op::TERMINATE => unsafe { abi::terminate::<M>(f.component()) },
+            op::LOGGING => unsafe { abi::set_debug_logging::<M>(f.component(), (b % 2) as i32, 0, std::ptr::null()) },
             op::ARM_LOGGER => {
-                f.ctx.armed.set(Some(Reentry::from(a)));
+                f.arm(Reentry::from(a));
                 OK
             }
             op::STATUS => {
@@ -294,36 +297,36 @@ fn calls<M: Model>(ops: &[u8]) {
             op::INPUT_DERIVATIVE => {
                 let v = &M::VARIABLES[a as usize % M::VARIABLES.len()];
                 let (order, x) = (1, real(b));
-                unsafe { abi::set_real_input_derivatives::<M>(f.c(), &v.value_reference, 1, &order, &x) }
+                unsafe { abi::set_real_input_derivatives::<M>(f.component(), &v.value_reference, 1, &order, &x) }
             }
             op::RENEW | op::RENEW_ME => {
                 // The states still held are freed with the instance (checked by the leak checkers).
                 slots = [null_mut(); 3];
                 graveyard.clear();
                 let me = code == op::RENEW_ME && M::MODEL_EXCHANGE;
-                f = Fmu::<M>::new_as(if me { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation });
+                f = Fuzzed::<M>::new_as(if me { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation });
                 OK
             }
-            op::SET_TIME => unsafe { abi::set_time::<M>(f.c(), real(a)) },
+            op::SET_TIME => unsafe { abi::set_time::<M>(f.component(), real(a)) },
             op::SET_STATES => {
                 let n = fmi2_export::number_of_states::<M>() + ((a ^ b) % 2) as usize;
                 let x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { real(a) } else { real(b) }).collect();
-                unsafe { abi::set_continuous_states::<M>(f.c(), x.as_ptr(), n) }
+                unsafe { abi::set_continuous_states::<M>(f.component(), x.as_ptr(), n) }
             }
             op::ME_GET_ALL => {
                 f.check_model_exchange(a % 2 == 1);
                 OK
             }
             op::EVENT => {
-                // `f.c()` for each call: an armed logger may have freed the instance in the last.
+                // `f.component()` for each call: an armed logger may have freed the instance in the last.
                 let mut info = fmi2EventInfo::default();
                 unsafe {
                     if a % 2 == 1 {
-                        let _ = abi::enter_event_mode::<M>(f.c());
+                        let _ = abi::enter_event_mode::<M>(f.component());
                     }
-                    let s = abi::new_discrete_states::<M>(f.c(), &mut info);
+                    let s = abi::new_discrete_states::<M>(f.component(), &mut info);
                     if b % 2 == 1 && !f.freed() {
-                        abi::enter_continuous_time_mode::<M>(f.c())
+                        abi::enter_continuous_time_mode::<M>(f.component())
                     } else {
                         s
                     }
@@ -331,7 +334,7 @@ fn calls<M: Model>(ops: &[u8]) {
             }
             op::COMPLETED_STEP => {
                 let (mut enter, mut terminate) = (0, 0);
-                unsafe { abi::completed_integrator_step::<M>(f.c(), 1, &mut enter, &mut terminate) }
+                unsafe { abi::completed_integrator_step::<M>(f.component(), 1, &mut enter, &mut terminate) }
             }
             op::DIRECTIONAL => {
                 let (u, k) =
@@ -339,7 +342,7 @@ fn calls<M: Model>(ops: &[u8]) {
                 let (seed, mut out) = (real(a ^ b), f64::NAN);
                 let s = unsafe {
                     abi::get_directional_derivative::<M>(
-                        f.c(),
+                        f.component(),
                         &u.value_reference,
                         1,
                         &k.value_reference,
@@ -358,7 +361,7 @@ fn calls<M: Model>(ops: &[u8]) {
             // The armed logger freed the instance: that took effect after the call returned.
             slots = [null_mut(); 3];
             graveyard.clear();
-            f = Fmu::<M>::new();
+            f = Fuzzed::<M>::new();
         } else if [OK, WARNING, DISCARD].contains(&s) {
             f.check_round_trip(code);
         }
@@ -369,48 +372,18 @@ fn calls<M: Model>(ops: &[u8]) {
 // An instance through the C ABI with a logger that can call back into it
 // ---------------------------------------------------------------------------------------------
 
-/// The logger's environment.
-struct Ctx {
-    c: Cell<fmi2Component>,
-    armed: Cell<Option<Reentry>>,
-    freed: Cell<bool>,
-    messages: RefCell<Vec<String>>,
-    free: unsafe fn(fmi2Component),
-    reenter: unsafe fn(fmi2Component, Reentry) -> u32,
-}
-
-/// Non-variadic stand-in for the variadic logger: on x86_64 SysV (and aarch64 Linux) the first
-/// variadic pointer argument arrives exactly like a sixth fixed one.
-extern "C" fn logger(
-    env: *mut c_void,
-    _name: *const c_char,
-    _status: u32,
-    _category: *const c_char,
-    _fmt: *const c_char,
-    msg: *const c_char,
-) {
-    // SAFETY: `env` is the `Ctx` of a live `Fmu`; `msg` a C string from the layer.
-    unsafe {
-        let ctx = &*(env as *const Ctx);
-        let mut messages = ctx.messages.borrow_mut();
-        if messages.len() < 64 {
-            messages.push(std::ffi::CStr::from_ptr(msg).to_string_lossy().into_owned());
-        }
-        drop(messages);
-        if let Some(r) = ctx.armed.take() {
-            let c = ctx.c.get();
-            match r {
-                Reentry::FreeInstance => {
-                    (ctx.free)(c);
-                    ctx.freed.set(true);
-                }
-                _ => {
-                    let s = (ctx.reenter)(c, r);
-                    let allowed = matches!(r, Reentry::GetReal);
-                    assert!(allowed || s != OK, "re-entrant {r:?} from the logger was not refused");
-                }
-            }
-        }
+/// What the armed logger does on the instance: a [`Reentry`] as the shared driver carries it out
+/// (a refused call is checked to be refused).
+fn reentry<M: Model>(r: Reentry) -> fmi2_testing::Reentry {
+    match r {
+        Reentry::FreeInstance => fmi2_testing::Reentry::Free,
+        _ => fmi2_testing::Reentry::Call(Box::new(move |c| {
+            // SAFETY: `c` is the live instance whose logger runs.
+            let s = unsafe { reenter::<M>(c, r) };
+            let allowed = matches!(r, Reentry::GetReal);
+            assert!(allowed || s != OK, "re-entrant {r:?} from the logger was not refused");
+            s
+        })),
     }
 }
 
@@ -429,73 +402,46 @@ unsafe fn reenter<M: Model>(c: fmi2Component, r: Reentry) -> u32 {
     }
 }
 
-/// An instance of `M` through the C ABI; frees itself on drop (unless its logger did).
-pub struct Fmu<M: Model> {
-    ctx: Box<Ctx>,
-    _m: std::marker::PhantomData<M>,
+/// An instance of `M` through the shared C-ABI driver whose calls check the FMI guarantees.
+pub struct Fuzzed<M: Model>(fmi2_testing::Fmu<M>);
+
+impl<M: Model> std::ops::Deref for Fuzzed<M> {
+    type Target = fmi2_testing::Fmu<M>;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-
-impl<M: Model> Fmu<M> {
+impl<M: Model> Fuzzed<M> {
     pub fn new() -> Self {
         Self::new_as(fmi2Type_fmi2CoSimulation)
     }
 
-    /// An instance for `fmu_type` (a co-simulation-only model gets a co-simulation instance).
+    /// An instance for `fmu_type` (a co-simulation-only model gets a co-simulation instance),
+    /// logging off, keeping at most 64 messages.
     pub fn new_as(fmu_type: fmi2Type) -> Self {
-        let ctx = Box::new(Ctx {
-            c: Cell::new(null_mut()),
-            armed: Cell::new(None),
-            freed: Cell::new(false),
-            messages: RefCell::new(Vec::new()),
-            free: abi::free_instance::<M>,
-            reenter: reenter::<M>,
-        });
-        // SAFETY: see `logger`.
-        let cb = fmi2CallbackFunctions {
-            logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(logger as Fixed6) }),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*ctx as *const Ctx as *mut c_void,
-        };
-        let name = CString::new("fuzz").unwrap();
-        let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
-        let res = CString::new("file:///nonexistent").unwrap();
-        let c = unsafe { abi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &cb, 0, 0) };
-        assert!(!c.is_null());
-        ctx.c.set(c);
-        Fmu { ctx, _m: std::marker::PhantomData }
+        let f = fmi2_testing::Fmu::instantiate(fmu_type, false);
+        f.log.limit(64);
+        Fuzzed(f)
     }
 
-    /// The component, or NULL once the logger has freed it (every call then answers fmi2Error).
-    pub fn c(&self) -> fmi2Component {
-        if self.ctx.freed.get() {
-            null_mut()
-        } else {
-            self.ctx.c.get()
-        }
-    }
-
-    pub fn freed(&self) -> bool {
-        self.ctx.freed.get()
+    /// At the next logger message the logger does `r` on the instance.
+    fn arm(&self, r: Reentry) {
+        self.log.arm(reentry::<M>(r));
     }
 
     pub fn log(&self) -> String {
-        self.ctx.messages.borrow().join("\n")
+        self.log.lines()
     }
 
     fn time(&self) -> Option<f64> {
-        let mut t = f64::NAN;
-        (unsafe { abi::get_real_status::<M>(self.c(), fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) } == OK)
-            .then_some(t)
+        let (s, t) = self.last_successful_time();
+        (s == OK).then_some(t)
     }
 
     pub fn step(&self, t: f64, h: f64) -> u32 {
         let before = self.time();
-        let s = unsafe { abi::do_step::<M>(self.c(), t, h, 0) };
+        let s = self.0.step(t, h);
         if s == OK && !self.freed() {
             let (t0, t1) =
                 (before.expect("OK step in a state without a clock"), self.time().expect("clock after OK step"));
@@ -513,11 +459,11 @@ impl<M: Model> Fmu<M> {
         let vr = v.value_reference;
         unsafe {
             match v.access {
-                Access::Real { .. } => abi::set_real::<M>(self.c(), &vr, 1, &real(b)),
+                Access::Real { .. } => abi::set_real::<M>(self.component(), &vr, 1, &real(b)),
                 Access::Integer { .. } | Access::Enumeration { .. } => {
-                    abi::set_integer::<M>(self.c(), &vr, 1, &(b as i32 % 5))
+                    abi::set_integer::<M>(self.component(), &vr, 1, &(b as i32 % 5))
                 }
-                Access::Boolean { .. } => abi::set_boolean::<M>(self.c(), &vr, 1, &((b % 2) as i32)),
+                Access::Boolean { .. } => abi::set_boolean::<M>(self.component(), &vr, 1, &((b % 2) as i32)),
             }
         }
     }
@@ -537,7 +483,7 @@ impl<M: Model> Fmu<M> {
         ];
         for (name, get, n) in getters {
             let mut v = vec![f64::NAN; n];
-            let s = unsafe { get(self.c(), v.as_mut_ptr(), n) };
+            let s = unsafe { get(self.component(), v.as_mut_ptr(), n) };
             assert_ne!(s, FATAL, "{name}: {}", self.log());
             if s == OK {
                 assert!(!one_too_many || n == 0, "{name} accepted a wrong length");
@@ -551,7 +497,7 @@ impl<M: Model> Fmu<M> {
             let vr = v.value_reference;
             if let Access::Real { .. } = v.access {
                 let mut x = f64::NAN;
-                let s = unsafe { abi::get_real::<M>(self.c(), &vr, 1, &mut x) };
+                let s = unsafe { abi::get_real::<M>(self.component(), &vr, 1, &mut x) };
                 assert_ne!(s, FATAL, "{}", self.log());
                 assert!(s != OK || x.is_finite(), "{} = {x} with fmi2OK", v.name);
             }
@@ -563,8 +509,8 @@ impl<M: Model> Fmu<M> {
         let mut b = 0;
         for kind in 0..5 {
             unsafe {
-                assert_ne!(abi::get_status::<M>(self.c(), kind, &mut st), FATAL);
-                assert_ne!(abi::get_boolean_status::<M>(self.c(), kind, &mut b), FATAL);
+                assert_ne!(abi::get_status::<M>(self.component(), kind, &mut st), FATAL);
+                assert_ne!(abi::get_boolean_status::<M>(self.component(), kind, &mut b), FATAL);
             }
         }
         if let Some(t) = self.time() {
@@ -575,7 +521,7 @@ impl<M: Model> Fmu<M> {
     /// Issue 16: the state after a successful call (`code`) is one the FMU accepts back, as
     /// handed out and serialized (the logger disarmed meanwhile).
     fn check_round_trip(&self, code: u8) {
-        let armed = self.ctx.armed.take();
+        let armed = self.log.disarm();
         let (mut st, mut back) = (null_mut(), null_mut());
         assert_eq!(self.get_state(&mut st), OK, "fmi2GetFMUstate after opcode {code}: {}", self.log());
         assert_eq!(self.set_state(st), OK, "fmi2SetFMUstate of the state after opcode {code}: {}", self.log());
@@ -584,33 +530,9 @@ impl<M: Model> Fmu<M> {
         assert_eq!(self.set_state(back), OK, "fmi2SetFMUstate of the deserialized state: {}", self.log());
         assert_eq!(self.free_state(&mut st), OK);
         assert_eq!(self.free_state(&mut back), OK);
-        self.ctx.armed.set(armed);
-    }
-
-    pub fn get_state(&self, slot: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::get_fmu_state::<M>(self.c(), slot) }
-    }
-    pub fn set_state(&self, st: fmi2FMUstate) -> u32 {
-        unsafe { abi::set_fmu_state::<M>(self.c(), st) }
-    }
-    pub fn free_state(&self, slot: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::free_fmu_state::<M>(self.c(), slot) }
-    }
-    pub fn serialize(&self, st: fmi2FMUstate) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(unsafe { abi::serialized_fmu_state_size::<M>(self.c(), st, &mut n) }, OK);
-        let mut buf = vec![0u8; n];
-        assert_eq!(unsafe { abi::serialize_fmu_state::<M>(self.c(), st, buf.as_mut_ptr() as *mut c_char, n) }, OK);
-        buf
-    }
-    pub fn deserialize(&self, bytes: &[u8], slot: &mut fmi2FMUstate) -> u32 {
-        unsafe { abi::de_serialize_fmu_state::<M>(self.c(), bytes.as_ptr() as *const c_char, bytes.len(), slot) }
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        unsafe { abi::free_instance::<M>(self.c()) }
+        if let Some(r) = armed {
+            self.log.arm(r);
+        }
     }
 }
 

@@ -1,34 +1,16 @@
 //! Both models wired through the generic layer's `Instance` (no C, no packaging): the loop equals
 //! the core's monolithic loop bit for bit, and the per-step path allocates nothing.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-mod common;
+use crate::common;
 
 use common::{initialized, vr};
 use fmi2_export::{status_of, Status};
+use fmi2_testing::allocations; // this thread's, counted by the binary's allocator
 use wingrock::{
     sim::{simulate, simulate_ordered, Grid, Ordering},
     ControllerParams, PlantParams,
 };
 use wingrock_fmus::{ControllerFmu, PlantFmu};
-
-struct Counting;
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn gauss_seidel_loop_matches_the_core_loop_and_does_not_allocate() {
@@ -49,7 +31,7 @@ fn gauss_seidel_loop_matches_the_core_loop_and_does_not_allocate() {
     .unwrap();
     let (mut x, mut y) = ([0.0; 2], [0.0; 2]);
     let mut got = Vec::with_capacity(n + 1);
-    let before = ALLOCS.with(|c| c.get());
+    let before = allocations();
     let mut t = 0.0;
     for k in 0..=n {
         assert_eq!(status_of(&plant.get_real(&p_out, &mut x)), Status::Ok);
@@ -63,7 +45,7 @@ fn gauss_seidel_loop_matches_the_core_loop_and_does_not_allocate() {
             t += h;
         }
     }
-    assert_eq!(ALLOCS.with(|c| c.get()) - before, 0, "allocations on the per-step path");
+    assert_eq!(allocations() - before, 0, "allocations on the per-step path");
     // Same semantics and the same clock (t += h): the same numbers, bit for bit.
     for (k, ((phi, u), r)) in got.iter().zip(&reference).enumerate() {
         assert!(*phi == r.phi && *u == r.u, "step {k}: FMU ({phi}, {u}) vs core ({}, {})", r.phi, r.u);

@@ -1,7 +1,7 @@
 //! Random (often absurd) parameter values and inputs through the layer: every call answers Ok or
 //! Error, nothing panics, and whatever an Ok get returns is finite (no NaN reaches a master).
 
-mod common;
+use crate::common;
 
 use std::ffi::CString;
 

@@ -1,5 +1,5 @@
 //! Value references are stable: every variable of the released interface
-//! (`released_interface.txt`) keeps its value reference, type, causality, variability and unit in the tables
+//! (`tests/released_interface.txt`) keeps its value reference, type, causality, variability and unit in the tables
 //! (the parameters get theirs from their position in the core's append-only declarations).
 
 use fmi2_export::{Model, Variable};
@@ -32,7 +32,7 @@ fn check<M: Model>(released: &str) -> usize {
 
 #[test]
 fn released_variables_keep_their_value_references() {
-    let released = include_str!("released_interface.txt");
+    let released = include_str!("../released_interface.txt");
     assert_eq!(check::<PlantFmu>(released), 20);
     assert_eq!(check::<ControllerFmu>(released), 63);
 }

@@ -1,9 +1,9 @@
 //! The Co-Simulation plant at a UNIX-time start (issue 16, defect 4): from startTime = 1.7e9 s it
 //! steps as it does near t = 0, and a step it cannot resolve says so.
 
-mod common;
+use crate::common;
 
-#[path = "../../../tests/common/start.rs"]
+#[path = "../../../../tests/common/start.rs"]
 mod start;
 
 use std::ffi::CString;

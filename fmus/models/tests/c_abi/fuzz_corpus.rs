@@ -4,7 +4,7 @@
 //! Fuzzing itself (nightly): `cargo +nightly fuzz run state_blob -- -max_total_time=900` from
 //! the repository root (and `call_sequence`); see `fuzz/README.md`.
 
-mod fuzz_harness;
+use crate::fuzz_harness;
 
 use std::path::PathBuf;
 

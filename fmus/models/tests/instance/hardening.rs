@@ -1,6 +1,6 @@
 //! Parameters and steps at the edge of what the models can compute (issue 9): refused with a
 //! message, never answered with a non-finite value or a stall.
-mod common;
+use crate::common;
 
 use std::time::{Duration, Instant};
 

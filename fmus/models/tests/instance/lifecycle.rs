@@ -1,7 +1,7 @@
 //! Values read after the last step: FMI 2.0 lets a master read the final values after
 //! fmi2Terminate (and after a refused step), so outputs left stale by the step must be refreshed.
 
-mod common;
+use crate::common;
 
 use common::{initialized, vr};
 use fmi2_export::{status_of, Status};

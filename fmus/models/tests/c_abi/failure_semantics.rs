@@ -8,18 +8,14 @@
 //! - Every FMU state handed out after a successful call is accepted back (defect 2).
 //! - The co-simulation controller does not check the Model Exchange `sample_period` (defect 3).
 
-mod common;
+use crate::common;
 
-#[path = "common/abi_log.rs"]
-mod abi_log;
-
-use std::ffi::c_char;
 use std::ptr::null_mut;
 
-use abi_log::{instantiate_with, Log};
 use common::{initialized, initialized_at, vr};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, status_of, EventInfo, Instance, Interface, MachineState, Model, Status};
+use fmi2_testing::Fmu;
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -35,88 +31,18 @@ type C = ControllerFmu;
 /// The escaping case of the issue: open loop, alpha = 15 from (1.8, 1.0).
 const ESCAPING: [(&str, f64); 3] = [("alpha", 15.0), ("phi0", 1.8), ("p0", 1.0)];
 
-/// An instance of `M` through the C ABI with a capturing logger; freed on drop.
-struct Fmu<M: Model> {
-    c: fmi2Component,
-    log: Box<Log>,
-    _m: std::marker::PhantomData<M>,
+/// A new FMU state of `f`, asserting fmi2OK.
+fn get_state(f: &Fmu<P>) -> fmi2FMUstate {
+    let mut st = null_mut();
+    assert_eq!(f.get_state(&mut st), OK, "{}", f.log.dump());
+    st
 }
 
-impl<M: Model> Fmu<M> {
-    /// Instantiated for `fmu_type` (logging as `logging_on`), with start values `reals`, set up
-    /// at `t0` and initialized.
-    fn initialized(fmu_type: fmi2Type, logging_on: bool, t0: f64, reals: &[(&str, f64)]) -> Self {
-        let log = Box::new(Log::default());
-        let c = instantiate_with::<M>(fmu_type, &log, logging_on);
-        assert!(!c.is_null(), "{}", log.dump());
-        let f = Fmu { c, log, _m: std::marker::PhantomData };
-        for (name, v) in reals {
-            assert_eq!(f.set_real(vr::<M>(name), *v), OK, "{name}");
-        }
-        // SAFETY: live instance.
-        unsafe {
-            assert_eq!(abi::setup_experiment::<M>(f.c, 0, 0.0, t0, 0, 0.0), OK);
-            assert_eq!(abi::enter_initialization_mode::<M>(f.c), OK);
-            assert_eq!(abi::exit_initialization_mode::<M>(f.c), OK, "{}", f.log.dump());
-        }
-        f
-    }
-    fn set_real(&self, vr: u32, v: f64) -> u32 {
-        // SAFETY: one element each.
-        unsafe { abi::set_real::<M>(self.c, &vr, 1, &v) }
-    }
-    fn reals(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
-        let mut v = vec![f64::NAN; vrs.len()];
-        // SAFETY: equal lengths.
-        let s = unsafe { abi::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
-        (s, v)
-    }
-    fn step(&self, t: f64, h: f64) -> u32 {
-        // SAFETY: live instance.
-        unsafe { abi::do_step::<M>(self.c, t, h, 0) }
-    }
-    fn terminated(&self) -> (u32, bool) {
-        let mut b = 7;
-        // SAFETY: a live fmi2Boolean.
-        let s = unsafe { abi::get_boolean_status::<M>(self.c, fmi2StatusKind_fmi2Terminated, &mut b) };
-        (s, b == fmi2True)
-    }
-    fn last_successful_time(&self) -> (u32, f64) {
-        let mut t = f64::NAN;
-        // SAFETY: a live fmi2Real.
-        let s = unsafe { abi::get_real_status::<M>(self.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) };
-        (s, t)
-    }
-    fn get_state(&self) -> fmi2FMUstate {
-        let mut st = null_mut();
-        // SAFETY: a live slot.
-        assert_eq!(unsafe { abi::get_fmu_state::<M>(self.c, &mut st) }, OK, "{}", self.log.dump());
-        st
-    }
-    fn set_state(&self, st: fmi2FMUstate) -> u32 {
-        // SAFETY: a state of this instance.
-        unsafe { abi::set_fmu_state::<M>(self.c, st) }
-    }
-    /// Serialize `st` and deserialize it into a new state.
-    fn copy_serialized(&self, st: fmi2FMUstate) -> (u32, fmi2FMUstate) {
-        let mut n = 0usize;
-        let mut back = null_mut();
-        // SAFETY: a state of this instance; buffers of the sizes given.
-        unsafe {
-            assert_eq!(abi::serialized_fmu_state_size::<M>(self.c, st, &mut n), OK);
-            let mut buf = vec![0u8; n];
-            assert_eq!(abi::serialize_fmu_state::<M>(self.c, st, buf.as_mut_ptr() as *mut c_char, n), OK);
-            let s = abi::de_serialize_fmu_state::<M>(self.c, buf.as_ptr() as *const c_char, n, &mut back);
-            (s, back)
-        }
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        // SAFETY: `c` is live and freed once.
-        unsafe { abi::free_instance::<M>(self.c) }
-    }
+/// `st` serialized and deserialized into a new state.
+fn copy_serialized(f: &Fmu<P>, st: fmi2FMUstate) -> (u32, fmi2FMUstate) {
+    let mut back = null_mut();
+    let s = f.deserialize(&f.serialize(st), &mut back);
+    (s, back)
 }
 
 /// Steps the escaping plant by `h` until a step is not OK: (its status, its start, the state
@@ -124,7 +50,7 @@ impl<M: Model> Drop for Fmu<M> {
 fn step_until_escape(f: &Fmu<P>, h: f64) -> (u32, f64, Vec<f64>, fmi2FMUstate) {
     let (phi, p) = (vr::<P>("phi"), vr::<P>("p"));
     let mut t = 0.0;
-    let mut before = f.get_state();
+    let mut before = get_state(f);
     for _ in 0..100_000 {
         let (s, x) = f.reals(&[phi, p]);
         assert_eq!(s, OK);
@@ -146,14 +72,14 @@ fn step_until_escape(f: &Fmu<P>, h: f64) -> (u32, f64, Vec<f64>, fmi2FMUstate) {
 /// behave as in StepFailed after a Discard (FMI 2.0 §4.2.4).
 #[test]
 fn a_runaway_in_co_simulation_ends_the_run_with_discard() {
-    let f = Fmu::<P>::initialized(CS, false, 0.0, &ESCAPING);
+    let f = Fmu::<P>::started(CS, false, 0.0, &ESCAPING);
     let h = 1e-2;
     let (s, t, x, before) = step_until_escape(&f, h);
     assert_eq!(s, DISCARD, "{}", f.log.dump());
     assert!(t > 1.0 && t < 20.0, "escape at t = {t}");
     let log = f.log.take();
     assert_eq!(log.len(), 1, "{log:?}");
-    let (status, message) = &log[0];
+    let (status, _, message) = &log[0];
     assert_eq!(*status, DISCARD);
     for needle in [
         &format!("fmi2DoStep: step from t={t} with h={h} ended the simulation: "),
@@ -172,8 +98,8 @@ fn a_runaway_in_co_simulation_ends_the_run_with_discard() {
     assert!(f.log.contains(&format!("the simulation has terminated at t = {t}")), "{}", f.log.dump());
     assert_eq!(f.set_real(vr::<P>("u"), 1.0), ERROR);
     // FMU states of the ended run come back as they were.
-    let ended = f.get_state();
-    let (s, copy) = f.copy_serialized(ended);
+    let ended = get_state(&f);
+    let (s, copy) = copy_serialized(&f, ended);
     assert_eq!(s, OK, "{}", f.log.dump());
     for st in [ended, copy] {
         assert_eq!(f.set_state(st), OK, "{}", f.log.dump());
@@ -207,7 +133,7 @@ fn a_runaway_in_co_simulation_ends_the_run_with_discard() {
 /// escape (its message says which it may be).
 #[test]
 fn misuse_and_the_controller_keep_fmi2_error() {
-    let f = Fmu::<P>::initialized(CS, false, 0.0, &[]);
+    let f = Fmu::<P>::started(CS, false, 0.0, &[]);
     assert_eq!(f.step(1.0, 1e-3), ERROR); // not the instance time
     assert_eq!(f.step(0.0, f64::NAN), ERROR);
     assert_eq!(f.terminated(), (OK, false));
@@ -234,7 +160,7 @@ fn misuse_and_the_controller_keep_fmi2_error() {
 /// its reason once per instance, then answers with the status alone; fmi2Reset starts afresh.
 #[test]
 fn model_exchange_says_the_end_once_per_instance() {
-    let f = Fmu::<P>::initialized(ME, true, 0.0, &[]);
+    let f = Fmu::<P>::started(ME, true, 0.0, &[]);
     let mut info = fmi2EventInfo::default();
     let (mut enter, mut terminate) = (0, 0);
     // SAFETY: live instance and out-arguments.
@@ -250,9 +176,9 @@ fn model_exchange_says_the_end_once_per_instance() {
         }
     }
     let log = f.log.take();
-    let warnings: Vec<_> = log.iter().filter(|(s, _)| *s == WARNING).collect();
+    let warnings: Vec<_> = log.iter().filter(|(s, _, _)| *s == WARNING).collect();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].1.starts_with("fmi2CompletedIntegratorStep: terminateSimulation: the plant state left"));
+    assert!(warnings[0].2.starts_with("fmi2CompletedIntegratorStep: terminateSimulation: the plant state left"));
     assert!(log.len() < 10, "{} log lines for 10 000 calls", log.len());
     // SAFETY: live instance and out-arguments.
     unsafe {
@@ -266,7 +192,7 @@ fn model_exchange_says_the_end_once_per_instance() {
         assert_eq!(abi::set_continuous_states::<P>(f.c, x.as_ptr(), 2), OK);
         assert_eq!(abi::completed_integrator_step::<P>(f.c, 1, &mut enter, &mut terminate), WARNING);
     }
-    assert_eq!(f.log.take().iter().filter(|(s, _)| *s == WARNING).count(), 1, "said again after fmi2Reset");
+    assert_eq!(f.log.take().iter().filter(|(s, _, _)| *s == WARNING).count(), 1, "said again after fmi2Reset");
 }
 
 // ---- Defect 2: every state handed out is accepted back --------------------------------------

@@ -4,14 +4,11 @@
 //! master (bit for bit for the same inputs), a whole-ME closed loop with the ME plant agreeing
 //! with the co-simulation loop, FMU states between events, and `sample_period` validation.
 
-mod common;
+use crate::common;
 
-#[path = "common/abi_log.rs"]
-mod abi_log;
-
-use abi_log::{instantiate, Log};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, status_of, Model, Status};
+use fmi2_testing::Fmu;
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -25,107 +22,12 @@ fn vr<M: Model>(name: &str) -> u32 {
     common::vr::<M>(name)
 }
 
-/// An instance of `M` through the C ABI with a capturing logger; freed on drop.
-struct Fmu<M: Model> {
-    c: fmi2Component,
-    log: Box<Log>,
-    _m: std::marker::PhantomData<M>,
-}
-
-impl<M: Model> Fmu<M> {
-    fn new(fmu_type: fmi2Type) -> Self {
-        let log = Box::new(Log::default());
-        let c = instantiate::<M>(fmu_type, &log);
-        assert!(!c.is_null(), "{}", log.dump());
-        Fmu { c, log, _m: std::marker::PhantomData }
-    }
-
-    /// Start values `reals`, setup at `t0`, through initialization (ME: left in event mode).
-    fn init(fmu_type: fmi2Type, t0: f64, reals: &[(&str, f64)]) -> (Self, u32) {
-        let f = Self::new(fmu_type);
-        for (name, v) in reals {
-            assert_eq!(f.set_real(vr::<M>(name), *v), OK, "{name}: {}", f.log.dump());
-        }
-        // SAFETY: live instance.
-        let s = unsafe {
-            assert_eq!(abi::setup_experiment::<M>(f.c, 0, 0.0, t0, 0, 0.0), OK);
-            assert_eq!(abi::enter_initialization_mode::<M>(f.c), OK);
-            abi::exit_initialization_mode::<M>(f.c)
-        };
-        (f, s)
-    }
-
-    fn initialized(fmu_type: fmi2Type, t0: f64, reals: &[(&str, f64)]) -> Self {
-        let (f, s) = Self::init(fmu_type, t0, reals);
-        assert_eq!(s, OK, "{}", f.log.dump());
-        f
-    }
-
-    fn set_real(&self, vr: u32, v: f64) -> u32 {
-        // SAFETY: one element each.
-        unsafe { abi::set_real::<M>(self.c, &vr, 1, &v) }
-    }
-    fn set_reals(&self, vrs: &[u32], v: &[f64]) {
-        // SAFETY: equal lengths.
-        assert_eq!(
-            unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) },
-            OK,
-            "{}",
-            self.log.dump()
-        );
-    }
-    fn real(&self, vr: u32) -> f64 {
-        let mut v = f64::NAN;
-        // SAFETY: one element each.
-        assert_eq!(unsafe { abi::get_real::<M>(self.c, &vr, 1, &mut v) }, OK, "{}", self.log.dump());
-        v
-    }
-    fn set_time(&self, t: f64) {
-        // SAFETY: live instance.
-        assert_eq!(unsafe { abi::set_time::<M>(self.c, t) }, OK, "{}", self.log.dump());
-    }
-    fn set_states(&self, x: &[f64]) {
-        // SAFETY: `x` holds `x.len()` elements.
-        assert_eq!(unsafe { abi::set_continuous_states::<M>(self.c, x.as_ptr(), x.len()) }, OK, "{}", self.log.dump());
-    }
-    fn derivatives(&self, dx: &mut [f64]) {
-        // SAFETY: `dx` holds `dx.len()` elements.
-        assert_eq!(unsafe { abi::get_derivatives::<M>(self.c, dx.as_mut_ptr(), dx.len()) }, OK, "{}", self.log.dump());
-    }
-    fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
-        let mut info = fmi2EventInfo { terminateSimulation: 7, newDiscreteStatesNeeded: 7, ..Default::default() };
-        // SAFETY: a live fmi2EventInfo.
-        let s = unsafe { abi::new_discrete_states::<M>(self.c, &mut info) };
-        (s, info)
-    }
-    /// One event: fmi2NewDiscreteStates must succeed and ask for nothing but a time event.
-    fn event(&self) -> Option<f64> {
-        let (s, info) = self.new_discrete_states();
-        assert_eq!(s, OK, "{}", self.log.dump());
-        assert_eq!((info.newDiscreteStatesNeeded, info.terminateSimulation), (0, 0));
-        (info.nextEventTimeDefined != 0).then_some(info.nextEventTime)
-    }
-    fn enter_event_mode(&self) {
-        // SAFETY: live instance.
-        assert_eq!(unsafe { abi::enter_event_mode::<M>(self.c) }, OK, "{}", self.log.dump());
-    }
-    fn enter_continuous_time_mode(&self) {
-        // SAFETY: live instance.
-        assert_eq!(unsafe { abi::enter_continuous_time_mode::<M>(self.c) }, OK, "{}", self.log.dump());
-    }
-    fn completed_integrator_step(&self) {
-        let (mut enter, mut terminate) = (7, 7);
-        // SAFETY: live instance and flags.
-        let s = unsafe { abi::completed_integrator_step::<M>(self.c, 1, &mut enter, &mut terminate) };
-        assert_eq!((s, enter, terminate), (OK, 0, 0), "{}", self.log.dump());
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        // SAFETY: `c` is live and freed once.
-        unsafe { abi::free_instance::<M>(self.c) }
-    }
+/// One event: fmi2NewDiscreteStates must succeed and ask for nothing but a time event.
+fn event<M: Model>(f: &Fmu<M>) -> Option<f64> {
+    let (s, info) = f.new_discrete_states();
+    assert_eq!(s, OK, "{}", f.log.dump());
+    assert_eq!((info.newDiscreteStatesNeeded, info.terminateSimulation), (0, 0));
+    (info.nextEventTimeDefined != 0).then_some(info.nextEventTime)
 }
 
 /// The inputs (phi, p) of a plausible closed loop: a decaying oscillation.
@@ -140,8 +42,8 @@ fn same_inputs_give_the_co_simulation_outputs_bit_for_bit_and_events_on_the_grid
     // accumulates t += h, the ME events are t0 + k·h) do not enter the comparison.
     for (t0, h) in [(0.0, 1e-3), (0.5, 2e-3)] {
         let external = |ty| {
-            let f = Fmu::<C>::new(ty);
-            f.set_reals(&[vr::<C>("sample_period")], &[h]);
+            let f = Fmu::<C>::instantiate(ty, true);
+            f.ok(f.set_reals(&[vr::<C>("sample_period")], &[h]));
             // SAFETY: live instance, one element each.
             unsafe {
                 assert_eq!(abi::set_boolean::<C>(f.c, &vr::<C>("external_reference"), 1, &1), OK);
@@ -162,25 +64,25 @@ fn same_inputs_give_the_co_simulation_outputs_bit_for_bit_and_events_on_the_grid
             // The master's own clock: t accumulated, the event times from the FMU.
             let [phi, p] = inputs(tk);
             let x = [phi, p, 0.1 * tk.sin(), 0.1 * tk.cos(), -0.1 * tk.sin()];
-            cs.set_reals(&ins, &x);
+            cs.ok(cs.set_reals(&ins, &x));
             let want = outs.map(|v| cs.real(v));
             // SAFETY: live instance.
             assert_eq!(unsafe { abi::do_step::<C>(cs.c, t, h, 1) }, OK, "{}", cs.log.dump());
-            me.set_reals(&ins, &x);
-            let next = me.event().expect("a time event");
+            me.ok(me.set_reals(&ins, &x));
+            let next = event(&me).expect("a time event");
             assert_eq!(next, t0 + f64::from(k + 1) * h, "sample {k}");
             let got = outs.map(|v| me.real(v));
             assert_eq!(got, want, "t = {tk}: ME outputs differ from CS");
-            me.enter_continuous_time_mode();
+            me.ok(me.enter_continuous_time_mode());
             // Between events: inputs change, time advances, the outputs stay held.
             for frac in [0.25, 0.5, 0.999] {
-                me.set_time(tk + frac * h);
-                me.set_reals(&ins[..2], &inputs(tk + frac * h));
+                me.ok(me.set_time(tk + frac * h));
+                me.ok(me.set_reals(&ins[..2], &inputs(tk + frac * h)));
                 assert_eq!(me.real(outs[0]), want[0], "u not held at t = {}", tk + frac * h);
-                me.completed_integrator_step();
+                assert_eq!(me.completed_integrator_step(), (OK, 0, 0), "{}", me.log.dump());
             }
-            me.set_time(next);
-            me.enter_event_mode();
+            me.ok(me.set_time(next));
+            me.ok(me.enter_event_mode());
             t += h;
         }
     }
@@ -188,28 +90,28 @@ fn same_inputs_give_the_co_simulation_outputs_bit_for_bit_and_events_on_the_grid
 
 #[test]
 fn events_between_samples_keep_the_outputs_and_a_skipped_event_is_refused() {
-    let me = Fmu::<C>::initialized(ME, 0.0, &[]);
+    let me = Fmu::<C>::started(ME, true, 0.0, &[]);
     // e1 = phi - phi_d: u may sit at its bound u_max.
     let (phi, u) = (vr::<C>("phi"), vr::<C>("e1"));
     assert_eq!(me.set_real(phi, 0.3), OK);
-    assert_eq!(me.event(), Some(1e-3));
+    assert_eq!(event(&me), Some(1e-3));
     let u0 = me.real(u);
     // Event iteration at the same time: the inputs set since are sampled, no second adaptation.
     assert_eq!(me.set_real(phi, 0.4), OK);
-    assert_eq!(me.event(), Some(1e-3));
+    assert_eq!(event(&me), Some(1e-3));
     let u1 = me.real(u);
     assert_ne!(u0, u1);
-    me.enter_continuous_time_mode();
+    me.ok(me.enter_continuous_time_mode());
     // Another unit's event at 0.4 ms: nothing changes, the next time event stays.
-    me.set_time(4e-4);
-    me.enter_event_mode();
+    me.ok(me.set_time(4e-4));
+    me.ok(me.enter_event_mode());
     assert_eq!(me.set_real(phi, 0.9), OK);
-    assert_eq!(me.event(), Some(1e-3));
+    assert_eq!(event(&me), Some(1e-3));
     assert_eq!(me.real(u), u1);
-    me.enter_continuous_time_mode();
+    me.ok(me.enter_continuous_time_mode());
     // Past the next sample time without stopping there: refused, named.
-    me.set_time(2.5e-3);
-    me.enter_event_mode();
+    me.ok(me.set_time(2.5e-3));
+    me.ok(me.enter_event_mode());
     let (s, info) = me.new_discrete_states();
     assert_eq!((s, info.nextEventTimeDefined), (ERROR, 0), "{}", me.log.dump());
     assert!(me.log.contains("the time event at t = 0.001 (sample 1) was skipped"), "{}", me.log.dump());
@@ -221,45 +123,45 @@ fn events_between_samples_keep_the_outputs_and_a_skipped_event_is_refused() {
 #[test]
 fn invalid_sample_period_is_refused_at_exit_initialization_mode() {
     for bad in [0.0, -1e-3, 1e-12] {
-        let (f, s) = Fmu::<C>::init(ME, 0.0, &[("sample_period", bad)]);
+        let (f, s) = Fmu::<C>::start(ME, true, 0.0, &[("sample_period", bad)]);
         assert_eq!(s, ERROR, "sample_period = {bad}");
         assert!(
             f.log.contains("fmi2ExitInitializationMode: initialization failed: sample_period = "),
             "{}",
             f.log.dump()
         );
-        let (f, s) = Fmu::<C>::init(CS, 0.0, &[("sample_period", bad)]);
+        let (f, s) = Fmu::<C>::start(CS, true, 0.0, &[("sample_period", bad)]);
         assert_eq!(s, OK, "co-simulation, sample_period = {bad}: {}", f.log.dump());
     }
     // Not finite: refused already when set.
-    let f = Fmu::<C>::new(ME);
+    let f = Fmu::<C>::instantiate(ME, true);
     assert_eq!(f.set_real(vr::<C>("sample_period"), f64::INFINITY), ERROR);
     // The default, 1 ms.
-    let f = Fmu::<C>::initialized(ME, 0.0, &[]);
+    let f = Fmu::<C>::started(ME, true, 0.0, &[]);
     assert_eq!(f.real(vr::<C>("sample_period")), 1e-3);
 }
 
 #[test]
 fn an_fmu_state_between_events_replays_the_same_samples() {
-    let me = Fmu::<C>::initialized(ME, 0.0, &[]);
+    let me = Fmu::<C>::started(ME, true, 0.0, &[]);
     let (ins, u) = ([vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
     let run = |from: u32, n: u32| -> Vec<f64> {
         (from..from + n)
             .map(|k| {
                 let t = f64::from(k) * 1e-3;
                 if k > 0 {
-                    me.set_time(t);
-                    me.enter_event_mode();
+                    me.ok(me.set_time(t));
+                    me.ok(me.enter_event_mode());
                 }
-                me.set_reals(&ins, &inputs(t));
-                assert_eq!(me.event(), Some(f64::from(k + 1) * 1e-3));
-                me.enter_continuous_time_mode();
+                me.ok(me.set_reals(&ins, &inputs(t)));
+                assert_eq!(event(&me), Some(f64::from(k + 1) * 1e-3));
+                me.ok(me.enter_continuous_time_mode());
                 me.real(u)
             })
             .collect()
     };
     run(0, 50);
-    me.set_time(0.0495);
+    me.ok(me.set_time(0.0495));
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: live instance and slot.
     assert_eq!(unsafe { abi::get_fmu_state::<C>(me.c, &mut state) }, OK, "{}", me.log.dump());
@@ -299,10 +201,10 @@ fn cs_loop(h: f64, n: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
 /// A whole-ME master: the ME controller's time events, the ME plant integrated between them by
 /// fixed-step RK4 (`sub` steps per sample period) with u held; (phi, u) at every event.
 fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
-    let plant = Fmu::<PlantFmu>::initialized(ME, 0.0, &[("phi0", phi0), ("p0", p0)]);
-    let ctrl = Fmu::<C>::initialized(ME, 0.0, &[("sample_period", h)]);
-    assert_eq!(plant.event(), None);
-    plant.enter_continuous_time_mode();
+    let plant = Fmu::<PlantFmu>::started(ME, true, 0.0, &[("phi0", phi0), ("p0", p0)]);
+    let ctrl = Fmu::<C>::started(ME, true, 0.0, &[("sample_period", h)]);
+    assert_eq!(event(&plant), None);
+    plant.ok(plant.enter_continuous_time_mode());
     let (x_vr, c_in, u_vr) =
         ([vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")], [vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
     let mut x = x_vr.map(|v| plant.real(v));
@@ -310,23 +212,22 @@ fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
     let mut t = 0.0;
     for k in 0..=n {
         // Event at t_k: the controller samples the plant's states, u goes to the plant.
-        ctrl.set_reals(&c_in, &x);
-        let next = ctrl.event().expect("a time event");
+        ctrl.ok(ctrl.set_reals(&c_in, &x));
+        let next = event(&ctrl).expect("a time event");
         assert_eq!(next, f64::from(k + 1) * h);
         let u = ctrl.real(u_vr);
-        plant.set_reals(&[vr::<PlantFmu>("u")], &[u]);
+        plant.ok(plant.set_reals(&[vr::<PlantFmu>("u")], &[u]));
         out.push((x[0], u));
         if k == n {
             break;
         }
-        ctrl.enter_continuous_time_mode();
+        ctrl.ok(ctrl.enter_continuous_time_mode());
         // RK4 of the plant over [t_k, t_{k+1}], u held.
         let dt = (next - t) / f64::from(sub);
         let f = |t: f64, x: [f64; 2]| {
-            plant.set_time(t);
-            plant.set_states(&x);
-            let mut dx = [0.0; 2];
-            plant.derivatives(&mut dx);
+            plant.ok(plant.set_time(t));
+            plant.ok(plant.set_states(&x));
+            let dx: [f64; 2] = plant.value(plant.derivatives(2)).try_into().unwrap();
             dx
         };
         for j in 0..sub {
@@ -338,13 +239,13 @@ fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
             for i in 0..2 {
                 x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
-            plant.set_time(s + dt);
-            plant.set_states(&x);
-            plant.completed_integrator_step();
+            plant.ok(plant.set_time(s + dt));
+            plant.ok(plant.set_states(&x));
+            assert_eq!(plant.completed_integrator_step(), (OK, 0, 0), "{}", plant.log.dump());
         }
         t = next;
-        ctrl.set_time(t);
-        ctrl.enter_event_mode();
+        ctrl.ok(ctrl.set_time(t));
+        ctrl.ok(ctrl.enter_event_mode());
     }
     out
 }

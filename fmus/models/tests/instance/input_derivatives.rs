@@ -1,7 +1,7 @@
 //! `fmi2SetRealInputDerivatives`: the plant extrapolates u and d_ext linearly over the next step
 //! only; the controller (which samples its inputs) refuses them.
 
-mod common;
+use crate::common;
 
 use common::{initialized, vr};
 use fmi2_export::{status_of, Status};

@@ -5,10 +5,6 @@
 //! crossing, misuse, and the exact directional derivative (finite differences, the analytic
 //! linearisation at the origin).
 
-#[path = "common/abi_log.rs"]
-mod abi_log;
-
-use abi_log::{instantiate, Log};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, Model};
 use wingrock::plant::RUNAWAY_LIMIT;
@@ -25,118 +21,32 @@ fn vr(name: &str) -> u32 {
     P::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
 }
 
-/// A plant instance of either interface with a capturing logger; freed on drop.
-struct Fmu {
-    c: fmi2Component,
-    log: Box<Log>,
+/// A plant instance through the C ABI with a capturing logger.
+type Fmu = fmi2_testing::Fmu<P>;
+
+/// Instantiated with `reals` set, initialized at t = 0 (ME: in event mode after the first
+/// event update, then in continuous-time mode).
+fn initialized(fmu_type: fmi2Type, reals: &[(&str, f64)]) -> Fmu {
+    let f = Fmu::started(fmu_type, true, 0.0, reals);
+    if fmu_type == fmi2Type_fmi2ModelExchange {
+        let (s, info) = f.new_discrete_states();
+        assert_eq!((s, info.terminateSimulation, info.newDiscreteStatesNeeded), (OK, 0, 0), "{}", f.log.dump());
+        assert_eq!(f.enter_continuous_time_mode(), OK);
+    }
+    f
 }
 
-impl Fmu {
-    fn new(fmu_type: fmi2Type) -> Fmu {
-        let log = Box::new(Log::default());
-        let c = instantiate::<P>(fmu_type, &log);
-        assert!(!c.is_null(), "{}", log.dump());
-        Fmu { c, log }
-    }
-
-    /// Instantiated with `reals` set, initialized at t = 0 (ME: in event mode after the first
-    /// event update, then in continuous-time mode).
-    fn initialized(fmu_type: fmi2Type, reals: &[(&str, f64)]) -> Fmu {
-        let f = Fmu::new(fmu_type);
-        for (name, v) in reals {
-            assert_eq!(f.set_real(vr(name), *v), OK, "{name}: {}", f.log.dump());
-        }
-        // SAFETY: `f.c` is a live instance of `P`.
-        unsafe {
-            assert_eq!(abi::setup_experiment::<P>(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
-            assert_eq!(abi::enter_initialization_mode::<P>(f.c), OK);
-            assert_eq!(abi::exit_initialization_mode::<P>(f.c), OK, "{}", f.log.dump());
-        }
-        if fmu_type == fmi2Type_fmi2ModelExchange {
-            let (s, info) = f.new_discrete_states();
-            assert_eq!((s, info.terminateSimulation, info.newDiscreteStatesNeeded), (OK, 0, 0), "{}", f.log.dump());
-            // SAFETY: as above.
-            assert_eq!(unsafe { abi::enter_continuous_time_mode::<P>(f.c) }, OK);
-        }
-        f
-    }
-
-    fn set_real(&self, vr: u32, v: f64) -> u32 {
-        // SAFETY: one element each.
-        unsafe { abi::set_real::<P>(self.c, &vr, 1, &v) }
-    }
-    fn real(&self, vr: u32) -> f64 {
-        let mut v = f64::NAN;
-        // SAFETY: one element each.
-        assert_eq!(unsafe { abi::get_real::<P>(self.c, &vr, 1, &mut v) }, OK, "{}", self.log.dump());
-        v
-    }
-    fn set_time(&self, t: f64) -> u32 {
-        // SAFETY: live instance.
-        unsafe { abi::set_time::<P>(self.c, t) }
-    }
-    fn set_states(&self, x: &[f64]) -> u32 {
-        // SAFETY: `x` holds `x.len()` elements.
-        unsafe { abi::set_continuous_states::<P>(self.c, x.as_ptr(), x.len()) }
-    }
-    fn derivatives(&self) -> [f64; 2] {
-        let mut dx = [f64::NAN; 2];
-        // SAFETY: two elements.
-        assert_eq!(unsafe { abi::get_derivatives::<P>(self.c, dx.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
-        dx
-    }
-    fn indicators(&self) -> [f64; 2] {
-        let mut z = [f64::NAN; 2];
-        // SAFETY: two elements.
-        assert_eq!(unsafe { abi::get_event_indicators::<P>(self.c, z.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
-        z
-    }
-    fn states(&self) -> [f64; 2] {
-        let mut x = [f64::NAN; 2];
-        // SAFETY: two elements.
-        assert_eq!(unsafe { abi::get_continuous_states::<P>(self.c, x.as_mut_ptr(), 2) }, OK, "{}", self.log.dump());
-        x
-    }
-    fn new_discrete_states(&self) -> (u32, fmi2EventInfo) {
-        let mut info = fmi2EventInfo { terminateSimulation: 7, newDiscreteStatesNeeded: 7, ..Default::default() };
-        // SAFETY: a live fmi2EventInfo.
-        let s = unsafe { abi::new_discrete_states::<P>(self.c, &mut info) };
-        (s, info)
-    }
-    fn completed_integrator_step(&self) -> (u32, i32, i32) {
-        let (mut enter, mut terminate) = (7, 7);
-        // SAFETY: live fmi2Booleans.
-        let s = unsafe { abi::completed_integrator_step::<P>(self.c, 1, &mut enter, &mut terminate) };
-        (s, enter, terminate)
-    }
-    fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> (u32, Vec<f64>) {
-        assert_eq!(knowns.len(), seed.len());
-        let mut out = vec![f64::NAN; unknowns.len()];
-        // SAFETY: the arrays hold the stated numbers of elements.
-        let s = unsafe {
-            abi::get_directional_derivative::<P>(
-                self.c,
-                unknowns.as_ptr(),
-                unknowns.len(),
-                knowns.as_ptr(),
-                knowns.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        (s, out)
-    }
-    fn state(&self) -> fmi2_export::MachineState {
-        // SAFETY: the component is a `Box<Instance<P>>` turned raw, alive until drop.
-        unsafe { (*(self.c as *const fmi2_export::Instance<P>)).state() }
-    }
+/// The two derivatives, asserting fmi2OK.
+fn derivatives(f: &Fmu) -> [f64; 2] {
+    f.value(f.derivatives(2)).try_into().unwrap()
 }
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: freed once, here.
-        unsafe { abi::free_instance::<P>(self.c) }
-    }
+/// The two event indicators, asserting fmi2OK.
+fn indicators(f: &Fmu) -> [f64; 2] {
+    f.value(f.indicators(2)).try_into().unwrap()
+}
+/// The two states, asserting fmi2OK.
+fn states(f: &Fmu) -> [f64; 2] {
+    f.value(f.states(2)).try_into().unwrap()
 }
 
 const ME: fmi2Type = fmi2Type_fmi2ModelExchange;
@@ -148,25 +58,25 @@ fn plant(alpha: f64) -> Plant {
 
 #[test]
 fn lifecycle_derivatives_are_the_numerics() {
-    let f = Fmu::initialized(ME, &[("alpha", 21.5), ("phi0", 0.3), ("p0", -0.2), ("u", 0.5), ("d_ext", 0.1)]);
+    let f = initialized(ME, &[("alpha", 21.5), ("phi0", 0.3), ("p0", -0.2), ("u", 0.5), ("d_ext", 0.1)]);
     assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
-    assert_eq!(f.states(), [0.3, -0.2]);
+    assert_eq!(states(&f), [0.3, -0.2]);
     let pl = plant(21.5);
     for (t, x) in [(0.0, [0.3, -0.2]), (0.7, [0.4, -0.3]), (3.25, [-1.1, 2.0])] {
         assert_eq!(f.set_time(t), OK);
         assert_eq!(f.set_states(&x), OK);
-        assert_eq!(f.states(), x);
+        assert_eq!(states(&f), x);
         let want = pl.derivatives(t, x[0], x[1], 0.5, 0.1);
-        assert_eq!(f.derivatives(), [want[0], want[1]], "t = {t}");
+        assert_eq!(derivatives(&f), [want[0], want[1]], "t = {t}");
         assert_eq!([f.real(vr("der(phi)")), f.real(vr("der(p)"))], [want[0], want[1]]);
         assert_eq!([f.real(vr("phi")), f.real(vr("p"))], x);
-        assert_eq!(f.indicators(), [RUNAWAY_LIMIT - x[0].abs(), RUNAWAY_LIMIT - x[1].abs()]);
+        assert_eq!(indicators(&f), [RUNAWAY_LIMIT - x[0].abs(), RUNAWAY_LIMIT - x[1].abs()]);
         assert_eq!(f.completed_integrator_step(), (OK, 0, 0));
     }
     // d_ext and u are continuous inputs: settable between events.
     assert_eq!(f.set_real(vr("d_ext"), -0.4), OK);
     let want = pl.derivatives(3.25, -1.1, 2.0, 0.5, -0.4);
-    assert_eq!(f.derivatives()[1], want[1]);
+    assert_eq!(derivatives(&f)[1], want[1]);
     let mut nominals = [0.0; 2];
     // SAFETY: two elements.
     assert_eq!(unsafe { abi::get_nominals_of_continuous_states::<P>(f.c, nominals.as_mut_ptr(), 2) }, OK);
@@ -190,7 +100,7 @@ fn rk4(f: &Fmu, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
     let eval = |tau: f64, y: [f64; 2]| {
         assert_eq!(f.set_time(tau), OK);
         assert_eq!(f.set_states(&y), OK, "{}", f.log.dump());
-        f.derivatives()
+        derivatives(f)
     };
     let k1 = eval(t, x);
     let k2 = eval(t + h / 2.0, [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]]);
@@ -203,8 +113,8 @@ fn rk4(f: &Fmu, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
 fn a_masters_integrator_agrees_with_the_co_simulation_step() {
     // Disturbance Ad*cos(omega_d*t) and d_ext act in ME as in CS.
     let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("d_ext", 0.3), ("u", -0.2)];
-    let me = Fmu::initialized(ME, &start);
-    let cs = Fmu::initialized(CS, &start);
+    let me = initialized(ME, &start);
+    let cs = initialized(CS, &start);
     let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
     for _ in 0..2000 {
         x = rk4(&me, t, x, h);
@@ -224,7 +134,7 @@ fn a_masters_integrator_agrees_with_the_co_simulation_step() {
 #[test]
 fn the_simulation_ends_at_the_runaway_crossing() {
     // The paper's large start, open loop: the cubic terms escape in finite time.
-    let f = Fmu::initialized(ME, &[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
+    let f = initialized(ME, &[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
     let (mut t, mut x, mut h) = (0.0, [1.8, 1.0], 1e-3);
     let inside = |x: [f64; 2]| x.iter().all(|v| v.is_finite() && RUNAWAY_LIMIT - v.abs() > 0.0);
     let mut steps = 0;
@@ -242,7 +152,7 @@ fn the_simulation_ends_at_the_runaway_crossing() {
             assert_eq!(f.set_time(t), OK);
             assert_eq!(f.set_states(&x), OK);
             assert_eq!(f.completed_integrator_step(), (OK, 0, 0), "t = {t}");
-            assert!(f.indicators().iter().all(|z| *z > 0.0));
+            assert!(indicators(&f).iter().all(|z| *z > 0.0));
         } else {
             h /= 2.0;
         }
@@ -257,7 +167,7 @@ fn the_simulation_ends_at_the_runaway_crossing() {
     assert_eq!((s, info.terminateSimulation), (WARNING, 1), "{}", f.log.dump());
     let log = f.log.take();
     assert_eq!(log.len(), 1, "{log:?}");
-    let (status, message) = &log[0];
+    let (status, _, message) = &log[0];
     assert_eq!(*status, WARNING);
     for needle in [
         "fmi2NewDiscreteStates: terminateSimulation",
@@ -274,11 +184,11 @@ fn the_simulation_ends_at_the_runaway_crossing() {
     for k in 1..=100 {
         let beyond = [x[0], x[1] * (1.0 + 0.01 * k as f64)];
         assert_eq!(f.set_states(&beyond), OK);
-        assert!(f.indicators().iter().any(|z| *z < 0.0));
+        assert!(indicators(&f).iter().any(|z| *z < 0.0));
         assert_eq!(f.completed_integrator_step(), (WARNING, 0, 1), "{}", f.log.dump());
     }
     let log = f.log.take();
-    assert!(log.iter().all(|(st, m)| *st != WARNING && !m.contains("terminateSimulation")), "{log:?}");
+    assert!(log.iter().all(|(st, _, m)| *st != WARNING && !m.contains("terminateSimulation")), "{log:?}");
     assert!(t > 0.5 && t < 10.0, "escape at t = {t}");
     // SAFETY: live instance.
     assert_eq!(unsafe { abi::terminate::<P>(f.c) }, OK);
@@ -286,7 +196,7 @@ fn the_simulation_ends_at_the_runaway_crossing() {
 
 #[test]
 fn misuse_is_refused_with_a_log() {
-    let f = Fmu::initialized(ME, &[]);
+    let f = initialized(ME, &[]);
     let mut buf = [0.0; 3];
     let cases: Vec<(&str, u32, &str)> = unsafe {
         // SAFETY: every pointer is valid for the stated length or NULL where the case says so.
@@ -360,21 +270,17 @@ fn misuse_is_refused_with_a_log() {
     // SAFETY: two elements.
     assert_eq!(unsafe { abi::get_derivatives::<P>(f.c, dx.as_mut_ptr(), 2) }, ERROR);
     assert_eq!(f.set_time(0.0), OK);
-    assert_eq!(f.states(), [0.2, 0.05], "refused calls changed the state");
+    assert_eq!(states(&f), [0.2, 0.05], "refused calls changed the state");
     assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
     // Parameters are fixed: not settable between events.
     assert_eq!(f.set_real(vr("alpha"), 21.5), ERROR);
     // ME calls on a co-simulation instance; the controller is a sampled ME unit too
     // (controller_model_exchange.rs).
-    let cs = Fmu::initialized(CS, &[]);
+    let cs = initialized(CS, &[]);
     // SAFETY: live instance; two elements.
     assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), 2) }, ERROR);
     assert!(cs.log.contains("fmi2GetDerivatives: refused: not a function of the Co-Simulation interface"));
-    let log = Log::default();
-    let me = instantiate::<ControllerFmu>(ME, &log);
-    assert!(!me.is_null(), "{}", log.dump());
-    // SAFETY: `me` is a live instance, freed once.
-    unsafe { abi::free_instance::<ControllerFmu>(me) };
+    drop(fmi2_testing::Fmu::<ControllerFmu>::instantiate(ME, true));
     // ME functions of the controller refuse a NULL component like every other call.
     // SAFETY: NULL is checked before use.
     assert_eq!(unsafe { abi::set_time::<ControllerFmu>(std::ptr::null_mut(), 0.0) }, ERROR);
@@ -388,7 +294,7 @@ fn fd_jacobian(f: &Fmu, t: f64, x: [f64; 2], inputs: [f64; 2]) -> [[f64; 4]; 2] 
         assert_eq!(f.set_states(&[z[0], z[1]]), OK);
         assert_eq!(f.set_real(vr("u"), z[2]), OK);
         assert_eq!(f.set_real(vr("d_ext"), z[3]), OK);
-        f.derivatives()
+        derivatives(f)
     };
     let z = [x[0], x[1], inputs[0], inputs[1]];
     for k in 0..4 {
@@ -409,7 +315,7 @@ fn fd_jacobian(f: &Fmu, t: f64, x: [f64; 2], inputs: [f64; 2]) -> [[f64; 4]; 2] 
 fn directional_derivative_is_the_exact_jacobian() {
     let (unknowns, knowns) = ([vr("der(phi)"), vr("der(p)")], [vr("phi"), vr("p"), vr("u"), vr("d_ext")]);
     for alpha in [15.0, 21.5, 25.0] {
-        let f = Fmu::initialized(ME, &[("alpha", alpha)]);
+        let f = initialized(ME, &[("alpha", alpha)]);
         for (t, x, inputs) in
             [(0.0, [0.0, 0.0], [0.0, 0.0]), (1.3, [0.3, -0.4], [1.0, 0.2]), (4.0, [1.8, 1.0], [-3.0, 0.5])]
         {
@@ -448,7 +354,7 @@ fn directional_derivative_is_the_exact_jacobian() {
 fn linearisation_at_the_origin_has_the_analytic_eigenvalues() {
     for alpha in [15.0, 21.5, 25.0] {
         for fmu_type in [ME, CS] {
-            let f = Fmu::initialized(fmu_type, &[("alpha", alpha), ("phi0", 0.0), ("p0", 0.0)]);
+            let f = initialized(fmu_type, &[("alpha", alpha), ("phi0", 0.0), ("p0", 0.0)]);
             let (unknowns, states) = ([vr("der(phi)"), vr("der(p)")], [vr("phi"), vr("p")]);
             let (s0, c0) = f.directional(&unknowns, &states[..1], &[1.0]);
             let (s1, c1) = f.directional(&unknowns, &states[1..], &[1.0]);
@@ -475,7 +381,7 @@ fn linearisation_at_the_origin_has_the_analytic_eigenvalues() {
 #[test]
 fn directional_derivative_arguments_are_validated() {
     for fmu_type in [ME, CS] {
-        let f = Fmu::initialized(fmu_type, &[]);
+        let f = initialized(fmu_type, &[]);
         let (der_p, phi, u, fo) = (vr("der(p)"), vr("phi"), vr("u"), vr("f"));
         let cases = [
             (
@@ -534,8 +440,8 @@ fn directional_derivative_arguments_are_validated() {
 
 #[test]
 fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
-    let me = Fmu::initialized(ME, &[]);
-    let cs = Fmu::initialized(CS, &[]);
+    let me = initialized(ME, &[]);
+    let cs = initialized(CS, &[]);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: live instances; `state` is the ME instance's, serialized and read by the CS one.
     unsafe {
@@ -555,6 +461,6 @@ fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
         // Into an ME instance it restores, states and all.
         assert_eq!(me.set_states(&[0.7, 0.8]), OK);
         assert_eq!(abi::set_fmu_state::<P>(me.c, state), OK, "{}", me.log.dump());
-        assert_eq!(me.states(), [0.2, 0.05]);
+        assert_eq!(states(&me), [0.2, 0.05]);
     }
 }

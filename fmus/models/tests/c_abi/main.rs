@@ -1,0 +1,12 @@
+//! Both models driven through their C ABI as a master drives the cdylibs (`fmi2_testing::Fmu`),
+//! and the fuzz corpus replayed: one test binary, a module per subject.
+
+#[path = "../common/mod.rs"]
+mod common;
+#[path = "../fuzz_harness/mod.rs"]
+mod fuzz_harness;
+
+mod controller_model_exchange;
+mod failure_semantics;
+mod fuzz_corpus;
+mod model_exchange;
