@@ -1,5 +1,5 @@
 //! A start time near 0 with the disturbance phase of a late one, for tests of the plant's
-//! independence from the origin of the time axis (`tests/plant.rs`, the plant FMU's tests).
+//! independence from the origin of the time axis (`tests/numerics/plant.rs`, the plant FMU's tests).
 
 use std::f64::consts::TAU;
 

@@ -39,7 +39,7 @@ fn the_cs_plant_steps_from_a_unix_time_start_as_from_near_zero() {
     let (t0, omega_d, ad) = (1.7e9, 10.0, 1.0); // the defaults' disturbance
     let early = equivalent_start(omega_d, t0);
     // Steps of 2^-10 s: every communication point is exact, so the runs agree to the bound of
-    // tests/plant.rs (1e-10: the integrator's error, not the precision of t0).
+    // tests/numerics/plant.rs (1e-10: the integrator's error, not the precision of t0).
     let h = 2f64.powi(-10);
     let d = max_difference(&cs_run(t0, h, 1100), &cs_run(early, h, 1100));
     assert!(d <= 1e-10, "steps of 2^-10 s: max |x - x_early| = {d:e}");

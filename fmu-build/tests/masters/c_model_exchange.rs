@@ -5,7 +5,7 @@
 //! cross-compiled with MinGW-w64, drives the archive's win64 DLL under Wine and must agree with the
 //! Linux run: the ME interface ships and works on both platforms that can be run here.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

@@ -1,7 +1,7 @@
 //! Co-simulate WingRockPlant.fmu and WingRockController.fmu with the `fmi` crate (a Rust master).
 //!
 //!     cargo run --release -p fmu-build                 # builds dist/*.fmu
-//!     cargo run --release --example fmi_closed_loop     # this file (FMUs from $WINGROCK_DIST or dist/)
+//!     cargo run --release -p fmu-build --example fmi_closed_loop   # this file (FMUs from $WINGROCK_DIST or dist/)
 //!
 //! Gauss–Seidel at 1 ms for 20 s, the paper's large case at α = 25 deg; prints every second.
 

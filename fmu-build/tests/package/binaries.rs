@@ -4,7 +4,7 @@
 //! a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install name and only
 //! libSystem as dependency. The darwin64 dylibs are inspected here but not run (no Mac here).
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

@@ -4,7 +4,7 @@
 //! The hashes are recomputed here from the slice's bytes (an independent check of what the
 //! linker and `rust-objcopy` wrote), following Apple's `cs_blobs.h` layout (big-endian).
 
-mod common;
+use crate::common;
 
 use object::{
     macho,

@@ -8,7 +8,7 @@ use wingrock::{
     Aero, Input, Plant, PlantFailure, PlantParams,
 };
 
-#[path = "common/start.rs"]
+#[path = "../common/start.rs"]
 mod start;
 use start::equivalent_start;
 

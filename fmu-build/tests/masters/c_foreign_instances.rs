@@ -4,7 +4,7 @@
 //! be refused with fmi2Error, without a crash. On linux64, and on the win64 DLLs under Wine (where
 //! the heap decommits freed pages: a call that reads a freed instance faults there).
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 use std::time::Instant;

@@ -2,7 +2,7 @@
 //! closed loop: Gauss–Seidel at 1 ms against the core's monolithic loop (to 1e-12 at every
 //! point), Jacobi, and a variable communication step.
 
-mod common;
+use crate::common;
 
 use fmi::{
     fmi2::{

@@ -4,7 +4,7 @@
 //! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine and must agree with the
 //! Linux run.
 
-mod common;
+use crate::common;
 
 use std::{
     path::{Path, PathBuf},

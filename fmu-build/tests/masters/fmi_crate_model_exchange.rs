@@ -4,7 +4,7 @@
 //! ends the simulation with terminateSimulation, and the directional derivative is the exact
 //! Jacobian (against finite differences of the FMU's own derivatives).
 
-mod common;
+use crate::common;
 
 use fmi::{
     fmi2::{

@@ -4,7 +4,7 @@
 //! runs. Each crate's licence expression must be satisfied by the allow-list `about.toml`, and the
 //! archive must list it and carry the text of each licence it is used under.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::process::Command;

@@ -25,7 +25,7 @@ fn check_parameter_tables(file: &str) {
     }
     assert!(
         text == want,
-        "{file}'s parameter tables drifted from the declarations: WINGROCK_BLESS=1 cargo test --test readme"
+        "{file}'s parameter tables drifted from the declarations: WINGROCK_BLESS=1 cargo test --test docs"
     );
 }
 

@@ -1,0 +1,11 @@
+//! The packaged FMUs under other masters: the C programs of `tests/c` (natively and under Wine)
+//! and the `fmi` crate; one test binary, a module per master.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod c_client;
+mod c_foreign_instances;
+mod c_model_exchange;
+mod fmi_crate_master;
+mod fmi_crate_model_exchange;

@@ -1,0 +1,10 @@
+//! The packaged FMUs and the shipped files: binaries, code signatures, licences, the C header;
+//! one test binary, a module per subject.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod binaries;
+mod c_header;
+mod codesign;
+mod licenses;
