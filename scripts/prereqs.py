@@ -215,7 +215,7 @@ def prerequisites() -> list[Prereq]:
     items += [
         Prereq(
             "Wine loader /usr/lib/wine/wine64",
-            "the win64 C client test (fmu-build/tests/c_client.rs)",
+            "the win64 C client test (fmu-build/tests/masters/c_client.rs)",
             find_file(WINE_LOADER),
             ("wine64",),
             tests_only=True,
