@@ -1,0 +1,173 @@
+//! The C master `tests/c/closed_loop.c`, compiled with `cc -Wall -Wextra -Werror` against the
+//! official FMI 2.0 headers, loads the shipped libraries, runs the closed loop in both orderings
+//! and the error paths; its Gauss–Seidel result must equal the core's loop. The same source,
+//! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine and must agree with the
+//! Linux run.
+
+use crate::common;
+
+use std::{
+    path::{Path, PathBuf},
+    process::Command,
+    time::Instant,
+};
+
+use common::{c, wine};
+
+use wingrock::{
+    sim::{simulate, Grid},
+    ControllerParams,
+};
+
+const PROGRAM: &str = "closed_loop";
+
+/// Compiles the C client (once per test that needs it).
+fn build_client() -> PathBuf {
+    c::build(PROGRAM, "c-client")
+}
+
+/// `PLANT_SO PLANT_GUID PLANT_RESOURCES CONTROLLER_SO CONTROLLER_GUID CONTROLLER_RESOURCES`.
+fn client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
+    [plant, ctrl].into_iter().flat_map(c::args).collect()
+}
+
+/// [`client_args`] for the win64 client `closed_loop.exe` (see [`c::build_win64`]): the archives'
+/// `binaries/win64` DLLs and `file:///Z:/...` resource URIs, as Wine sees the Linux paths.
+fn win64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
+    [plant, ctrl].into_iter().flat_map(c::win64_args).collect()
+}
+
+#[test]
+fn hard_coded_value_references_match_the_model_descriptions() {
+    let vrs = c::value_references(PROGRAM);
+    assert!(vrs.len() >= 10, "found only {} VR_ defines in closed_loop.c", vrs.len());
+    for id in common::MODELS {
+        let fmu = common::unpack(id, "c-vrs");
+        for (_, var, vr) in vrs.iter().filter(|(m, ..)| m == id) {
+            assert_eq!(fmu.value_reference(var), *vr, "closed_loop.c: VR of {id}.{var}");
+        }
+    }
+}
+
+/// Parses `RESULT <ordering> t=.. phi=.. p=.. u=.. e1=..`.
+fn result(stdout: &str, ordering: &str) -> [f64; 5] {
+    c::tagged_numbers(stdout, &format!("RESULT {ordering} ")).try_into().unwrap()
+}
+
+#[test]
+fn c_client_runs_both_orderings_and_the_error_paths() {
+    let exe = build_client();
+    let (plant, ctrl) = (common::unpack("WingRockPlant", "c-run"), common::unpack("WingRockController", "c-run"));
+    let out = Command::new(&exe).args(client_args(&plant, &ctrl)).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    print!("{stdout}");
+    assert!(
+        out.status.success(),
+        "closed_loop failed ({}):\n{stdout}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    // Same large case, same clock (t += h): the C Gauss–Seidel run is the core's loop.
+    let params = common::plant_params(25.0, 1.8, 1.0);
+    let core = simulate(&params, &ControllerParams::default(), Grid { step: 1e-3, stop: 1.0 }).unwrap();
+    let last = core.last().unwrap();
+    let [t, phi, p, u, e1] = result(&stdout, "gauss-seidel");
+    assert!((t - last.t).abs() <= 1e-12, "C run ends at {t}, core at {}", last.t);
+    for (what, c, r) in [("phi", phi, last.phi), ("p", p, last.p), ("u", u, last.u), ("e1", e1, last.e1)] {
+        assert!((c - r).abs() <= 1e-12, "C Gauss-Seidel {what}(1 s) = {c}, core {r}");
+    }
+    let jacobi = result(&stdout, "jacobi");
+    println!("C client final e1: Gauss-Seidel {e1:.3e}, Jacobi {:.3e}", jacobi[4]);
+}
+
+/// The harness notices a failing client: with the GUIDs swapped instantiation fails.
+#[test]
+fn c_client_fails_on_a_wrong_guid() {
+    let exe = build_client();
+    let (plant, ctrl) = (common::unpack("WingRockPlant", "c-guid"), common::unpack("WingRockController", "c-guid"));
+    let mut args = client_args(&plant, &ctrl);
+    args.swap(1, 4);
+    let out = Command::new(&exe).args(&args).output().unwrap();
+    assert!(!out.status.success(), "closed_loop succeeded with swapped GUIDs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("GUID"), "no GUID complaint logged:\n{stderr}");
+}
+
+/// The lines the FMUs' logger calls printed (`  [instance|category|status] message`).
+fn logged(stderr: &str) -> Vec<&str> {
+    stderr.lines().filter(|l| l.starts_with("  [")).collect()
+}
+
+/// The `error paths: ...` summary line.
+fn error_paths_line(stdout: &str) -> &str {
+    stdout
+        .lines()
+        .find(|l| l.starts_with("error paths:"))
+        .unwrap_or_else(|| panic!("no error paths line in:\n{stdout}"))
+}
+
+/// The archives' win64 DLLs under Wine: the cross-compiled client runs both orderings and every
+/// error path, and agrees with the Linux run of the same source on the same archives' `.so` to
+/// 1e-12 relative (msvcrt's libm is not glibc's, so the last digits may differ).
+#[test]
+fn win64_dlls_under_wine_agree_with_linux() {
+    const REL_TOL: f64 = 1e-12;
+    let start = Instant::now();
+    let (plant, ctrl) = (common::unpack("WingRockPlant", "c-wine"), common::unpack("WingRockController", "c-wine"));
+    let win_args = win64_client_args(&plant, &ctrl);
+    let exe = c::build_win64(PROGRAM, "c-client-win64");
+
+    let linux = Command::new(build_client()).args(client_args(&plant, &ctrl)).output().unwrap();
+    let (linux_out, linux_err) = (String::from_utf8_lossy(&linux.stdout), String::from_utf8_lossy(&linux.stderr));
+    assert!(linux.status.success(), "Linux closed_loop failed ({}):\n{linux_out}\n{linux_err}", linux.status);
+
+    let prefix = wine::Prefix::new("c-wine-prefix");
+    let boot = prefix.boot_time;
+    let run_start = Instant::now();
+    let (out, stdout, stderr) = prefix.run(&exe, &win_args);
+    let run_time = run_start.elapsed();
+    print!("{stdout}");
+    assert!(out.status.success(), "closed_loop.exe failed under Wine ({}):\n{stdout}\n{stderr}", out.status);
+    assert!(stdout.contains("OK: 0 check(s) failed"), "no OK line from the Wine run:\n{stdout}");
+
+    // Every error path refused the call and logged the same reason as on Linux.
+    assert_eq!(error_paths_line(&stdout), error_paths_line(&linux_out), "error paths, Wine vs Linux");
+    assert_eq!(logged(&stderr), logged(&linux_err), "logged messages, Wine vs Linux");
+    assert!(!stderr.contains("resources unavailable"), "the Z: resource URIs were refused:\n{stderr}");
+
+    let names = ["t", "phi", "p", "u", "e1"];
+    for ordering in ["gauss-seidel", "jacobi"] {
+        let (w, l) = (result(&stdout, ordering), result(&linux_out, ordering));
+        let rel: Vec<f64> = w.iter().zip(&l).map(|(w, l)| c::rel_diff(*w, *l)).collect();
+        let shown: Vec<String> = names.iter().zip(&rel).map(|(n, r)| format!("{n} {r:.1e}")).collect();
+        println!("Wine vs Linux, {ordering}: relative difference {}", shown.join(", "));
+        for ((n, r), (w, l)) in names.iter().zip(&rel).zip(w.iter().zip(&l)) {
+            assert!(*r <= REL_TOL, "{ordering} {n}(1 s): Wine {w}, Linux {l}, relative difference {r:.2e}");
+        }
+    }
+
+    // The harness sees a failing client under Wine too: swapped GUIDs make instantiation fail.
+    let mut swapped = win_args.clone();
+    swapped.swap(1, 4);
+    let (out, _, stderr) = prefix.run(&exe, &swapped);
+    assert!(!out.status.success(), "closed_loop.exe succeeded under Wine with swapped GUIDs");
+    assert!(stderr.contains("GUID"), "no GUID complaint logged under Wine:\n{stderr}");
+
+    drop(prefix);
+    println!(
+        "Wine: prefix boot {:.1} s, client run {:.2} s, whole test {:.1} s",
+        boot.as_secs_f64(),
+        run_time.as_secs_f64(),
+        start.elapsed().as_secs_f64()
+    );
+}
+
+/// A missing Wine is a failure that names the set-up command, not a skip.
+#[test]
+fn missing_wine_fails_naming_the_setup_command() {
+    let err = wine::loader_from(Some("/nonexistent/wine64".into())).unwrap_err();
+    assert!(err.contains("scripts/setup.sh --tests") && err.contains("/nonexistent/wine64"), "{err}");
+    let not_executable = Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml");
+    assert!(wine::loader_from(Some(not_executable.into())).is_err(), "a plain file passed as the Wine loader");
+}
