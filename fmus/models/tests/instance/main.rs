@@ -9,10 +9,12 @@ mod closed_loop_through_layer;
 mod dependencies;
 mod hardening;
 mod input_derivatives;
+mod jacobian;
 mod lifecycle;
 mod model_description;
 mod random_parameters;
 mod start_time;
+mod tunables;
 mod value_references;
 
 /// Counts per thread, so `closed_loop_through_layer` sees only its own allocations.

@@ -3,7 +3,7 @@
 //! the outputs from then on, a value its rule refuses is refused with fmi2Error and leaves the run
 //! as it was, and the FMU state carries the new value through get/set and serialization.
 
-mod common;
+use crate::common;
 
 use common::initialized;
 use fmi2_export::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};

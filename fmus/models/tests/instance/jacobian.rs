@@ -2,7 +2,7 @@
 //! both interfaces, at operating points away from the kinks (the controller's boundary layer and
 //! actuator limit), for each control law.
 
-mod common;
+use crate::common;
 
 use std::ptr::null_mut;
 
