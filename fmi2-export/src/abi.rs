@@ -21,15 +21,15 @@
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use crate::ffi::Status;
 use crate::ffi::*;
-use crate::guid;
-use crate::instance::{Instance, MachineState, Outcome, Refusal};
+use crate::instance::{Instance, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
+use crate::machine::{Interface, MachineState};
 use crate::model::{validate_table, Model};
 use crate::registry;
-use crate::rules::{self, Function, Interface};
+use crate::rules::Function;
 use crate::uri::file_uri_to_path;
-use crate::Status;
 
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 
@@ -72,7 +72,7 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
         return None;
     }
     let allowed: Vec<String> =
-        rules::STATES.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
+        MachineState::ALL.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
     Some(if allowed.is_empty() {
         format!("not allowed in state {state:?} (in no state of this FMU: steps are synchronous)")
     } else {
@@ -271,7 +271,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let expected = guid::guid::<M>();
+        let expected = crate::xml::guid::<M>();
         if g.to_bytes() != expected.as_bytes() {
             return fail(&format!("GUID '{}' does not match '{expected}'", g.to_string_lossy()));
         }

@@ -5,10 +5,7 @@
 use std::any::TypeId;
 use std::sync::OnceLock;
 
-use crate::model::Model;
-use crate::xml::describe;
-
-/// How [`Model::GUID`] is made.
+/// How [`crate::Model::GUID`] is made ([`crate::guid()`] gives the GUID itself).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Guid {
     /// This GUID, verbatim (braces included if wanted).
@@ -40,18 +37,10 @@ const MAX_LEN: usize = 64;
 /// unloads the library (dlclose, FreeLibrary) leaves no orphaned allocation behind.
 static DERIVED: [OnceLock<(TypeId, [u8; MAX_LEN], usize)>; 16] = [const { OnceLock::new() }; 16];
 
-/// The GUID of `M`: checked by fmi2Instantiate, written to the XML and to serialized FMU states.
-///
-/// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
-/// (such a model can be neither described nor instantiated, so the value only has to be stable).
-/// Computed once per model type (writing the description takes a while); beyond 16 model types
-/// in one binary, or a prefix longer than 49 bytes, it is computed anew and leaked per call.
-pub fn guid<M: Model>() -> &'static str {
-    let prefix = match M::GUID {
-        Guid::Fixed(s) => return s,
-        Guid::Fingerprinted(prefix) => prefix,
-    };
-    let id = TypeId::of::<M>();
+/// The derived GUID of the model type `id`, made by `make` the first time (writing the
+/// description takes a while) and kept in static storage; beyond 16 model types in one binary,
+/// or a GUID longer than 64 bytes, made anew and leaked per call.
+pub(crate) fn derived(id: TypeId, make: impl Fn() -> String) -> &'static str {
     let text = |slot: &'static (TypeId, [u8; MAX_LEN], usize)| std::str::from_utf8(&slot.1[..slot.2]).ok();
     for slot in &DERIVED {
         match slot.get() {
@@ -62,7 +51,7 @@ pub fn guid<M: Model>() -> &'static str {
             }
             Some(_) => continue,
             None => {
-                let g = derive::<M>(prefix);
+                let g = make();
                 if g.len() > MAX_LEN {
                     return Box::leak(g.into_boxed_str());
                 }
@@ -83,10 +72,5 @@ pub fn guid<M: Model>() -> &'static str {
             }
         }
     }
-    Box::leak(derive::<M>(prefix).into_boxed_str())
-}
-
-fn derive<M: Model>(prefix: &str) -> String {
-    let description = describe::<M>("", "").unwrap_or_else(|e| e);
-    format!("{{{prefix}-{}}}", fingerprint(&description))
+    Box::leak(make().into_boxed_str())
 }

@@ -9,53 +9,21 @@ use std::path::{Path, PathBuf};
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
+use crate::clock::step_end;
+use crate::ffi::Status;
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
+use crate::machine::Interface;
 use crate::model::{Model, Verdict};
-use crate::rules::Interface;
 use crate::state::{self, Registry, Snapshot};
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
-use crate::Status;
 
-/// State-machine states: co-simulation (FMI 2.0, section 4.2.4) and Model Exchange (section
-/// 3.2.3); an instance reaches only those of its interface and the ones they share.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum MachineState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    /// The model refused a step (fmi2Error) or ended the simulation in it (fmi2Discard, then
-    /// fmi2Terminated is true): only Get*, status queries, FMU states, Reset, Terminate and
-    /// FreeInstance are allowed.
-    StepFailed,
-    Terminated,
-    /// A panic was caught: only FreeInstance is allowed.
-    Fatal,
-    /// Model Exchange: event mode (after initialization, fmi2EnterEventMode).
-    EventMode,
-    /// Model Exchange: continuous-time mode (fmi2EnterContinuousTimeMode).
-    ContinuousTimeMode,
-}
+pub use crate::machine::MachineState;
 
 use MachineState as S;
 
 mod me;
 
-pub(crate) use me::check_states;
 pub use me::EventInfo;
-
-impl MachineState {
-    /// Every state, in declaration order (`state as u8` is a bit position: at most 8 states).
-    const ALL: [MachineState; 8] = [
-        S::Instantiated,
-        S::InitializationMode,
-        S::StepComplete,
-        S::StepFailed,
-        S::Terminated,
-        S::Fatal,
-        S::EventMode,
-        S::ContinuousTimeMode,
-    ];
-}
 
 /// Whether `v` may be set in `state` (FMI 2.0 CS and ME rules).
 fn settable_in<M>(v: &Variable<M>, state: MachineState) -> bool {
@@ -96,6 +64,9 @@ struct Index {
 /// The largest value reference a direct table is built for (one `u32` per value reference up
 /// to it); above it, the sorted list alone.
 const DIRECT_MAX: u32 = 1 << 14;
+
+/// The values a get reads into a buffer on the stack before it writes any.
+const BUFFERED: usize = 8;
 
 /// Marks a value reference that has no variable in a direct table.
 const NONE: u32 = u32::MAX;
@@ -211,24 +182,6 @@ pub(crate) struct Calls {
     pub(crate) delivering: Option<&'static str>,
     /// fmi2FreeInstance was called from the logger: free when the outermost call returns.
     pub(crate) free_pending: bool,
-}
-
-/// Relative + absolute tolerance for comparing communication points.
-pub(crate) fn time_tol(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
-
-/// The clock rule of fmi2SetTime and of a restored FMU state (one rule, so every time a master
-/// sets is a time a state may be restored at): finite, and not before the start time beyond
-/// the tolerance of communication points.
-pub(crate) fn check_clock(time: f64, start: f64) -> Result<(), String> {
-    if !time.is_finite() {
-        Err(format!("time {time} is not finite"))
-    } else if time < start - time_tol(start) {
-        Err(format!("time {time} is before the start time {start}"))
-    } else {
-        Ok(())
-    }
 }
 
 /// Why an instance operation did not do what was asked: the status to return and the message
@@ -587,18 +540,60 @@ impl<M: Model> Instance<M> {
         refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
     }
 
+    /// A value the model computed that may not reach the master (a non-finite Real).
+    #[cold]
+    #[inline(never)]
+    fn not_finite(&self, v: &Variable<M>, vr: u32, x: &dyn fmt::Display) -> Outcome {
+        refuse(format!(
+            "outputs at t = {t} cannot be computed: {} at t = {t} = {x} is not finite (vr {vr})",
+            v.name,
+            t = self.time
+        ))
+    }
+
+    /// Look up every value reference, bring the outputs up to date, then read: the first
+    /// [`BUFFERED`] values into a buffer, so a value that fails `valid` leaves `out` untouched
+    /// (longer lists are read twice: checked, then written).
     #[inline(always)]
-    fn get_values<T>(
+    fn get_values<T: Copy + Default + fmt::Display>(
         &mut self,
         t: BaseType,
         vrs: &[u32],
         out: &mut [T],
         read: impl Fn(&Access<M>, &M) -> T,
+        valid: impl Fn(T) -> bool,
     ) -> Outcome {
-        for &vr in vrs {
-            self.lookup_index(t, vr)?;
+        let mut index = [0; BUFFERED];
+        for (k, &vr) in vrs.iter().enumerate() {
+            let i = self.lookup_index(t, vr)?;
+            if let Some(slot) = index.get_mut(k) {
+                *slot = i;
+            }
         }
         self.refresh()?;
+        if vrs.len() <= BUFFERED {
+            let mut buf = [T::default(); BUFFERED];
+            for (k, (&i, &vr)) in index.iter().zip(vrs).enumerate() {
+                let v = &M::VARIABLES[i];
+                let x = read(&v.access, &self.model);
+                if !valid(x) {
+                    return self.not_finite(v, vr, &x);
+                }
+                buf[k] = x;
+            }
+            for (o, x) in out.iter_mut().zip(&buf[..vrs.len()]) {
+                *o = *x;
+            }
+            return Ok(());
+        }
+        for &vr in vrs {
+            if let Some(v) = self.variable(t, vr) {
+                let x = read(&v.access, &self.model);
+                if !valid(x) {
+                    return self.not_finite(v, vr, &x);
+                }
+            }
+        }
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Some(v) = self.variable(t, vr) {
                 *o = read(&v.access, &self.model);
@@ -622,7 +617,9 @@ impl<M: Model> Instance<M> {
         check: impl Fn(&Variable<M>, T) -> Result<(), String>,
         apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
-        for (&vr, &x) in vrs.iter().zip(vals) {
+        // Every value is checked before any is applied; the first BUFFERED positions are kept.
+        let mut index = [0; BUFFERED];
+        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
             let i = self.lookup_index(t, vr)?;
             let v = &M::VARIABLES[i];
             if !self.settable(i) {
@@ -631,10 +628,17 @@ impl<M: Model> Instance<M> {
             if let Err(msg) = check(v, x) {
                 return Self::invalid_value(v, vr, msg);
             }
+            if let Some(slot) = index.get_mut(k) {
+                *slot = i;
+            }
         }
-        for (&vr, &x) in vrs.iter().zip(vals) {
-            if let Some(v) = self.variable(t, vr) {
-                apply(&v.access, &mut self.model, x);
+        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
+            let i = match index.get(k) {
+                Some(&i) => Some(i),
+                None => self.index.find(t, vr),
+            };
+            if let Some(i) = i {
+                apply(&M::VARIABLES[i].access, &mut self.model, x);
             }
         }
         if !vrs.is_empty() {
@@ -643,29 +647,48 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetReal`.
+    /// `fmi2GetReal`; a value that is not finite refuses the call (the model could not compute
+    /// it), and nothing is written.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
-        self.get_values(BaseType::Real, vrs, out, |a, m| match a {
-            Access::Real { get, .. } => get(m),
-            _ => f64::NAN,
-        })
+        self.get_values(
+            BaseType::Real,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Real { get, .. } => get(m),
+                _ => f64::NAN,
+            },
+            f64::is_finite,
+        )
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(BaseType::Integer, vrs, out, |a, m| match a {
-            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
-            _ => 0,
-        })
+        self.get_values(
+            BaseType::Integer,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
+                _ => 0,
+            },
+            |_| true,
+        )
     }
 
     /// `fmi2GetBoolean`; writes 1 for true and 0 for false.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(BaseType::Boolean, vrs, out, |a, m| match a {
-            Access::Boolean { get, .. } => get(m) as i32,
-            _ => 0,
-        })
+        self.get_values(
+            BaseType::Boolean,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Boolean { get, .. } => get(m) as i32,
+                _ => 0,
+            },
+            |_| true,
+        )
     }
 
     /// `fmi2SetReal`; NaN and infinities are refused.
@@ -733,20 +756,13 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
+    /// `fmi2DoStep`: advance from `tc` (the instance time, within the clock's tolerance) by
+    /// `h` > 0 ([`crate::clock::step_end`]).
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
-        // Later than the instance time too: `tc` may lie a tolerance before it.
-        let end = tc + h;
-        // A finite `end` above `tc` with h > 0 implies finite `tc` and `h`.
-        let clock_ok = h > 0.0
-            && (tc - self.time).abs() <= time_tol(self.time)
-            && end.is_finite()
-            && end > tc
-            && end > self.time
-            && self.stop_time.is_none_or(|stop| end <= stop + time_tol(stop));
-        if !clock_ok {
-            return self.clock_refusal(tc, h);
-        }
+        let end = match step_end(self.time, tc, h, self.stop_time) {
+            Ok(end) => end,
+            Err(why) => return refuse(why.message(self.time, tc, h)),
+        };
         self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
         // at `tc` from the current inputs (Model::do_step's contract).
@@ -767,29 +783,6 @@ impl<M: Model> Instance<M> {
             }
             Verdict::Terminate { reason } => self.step_ended(tc, h, reason),
             Verdict::Error(msg) => self.step_failed(tc, h, msg),
-        }
-    }
-
-    /// Why `do_step(tc, h)` may not advance the clock (the first rule it breaks).
-    #[cold]
-    #[inline(never)]
-    fn clock_refusal(&self, tc: f64, h: f64) -> Outcome {
-        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
-        }
-        if (tc - self.time).abs() > time_tol(self.time) {
-            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
-        }
-        let end = tc + h;
-        if !(end.is_finite() && end > tc && end > self.time) {
-            return refuse(format!(
-                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
-                self.time
-            ));
-        }
-        match self.stop_time {
-            Some(stop) => refuse(format!("step to {end} would pass stopTime {stop}")),
-            None => refuse(format!("the clock cannot advance from t={} by h={h}", self.time)),
         }
     }
 

@@ -46,9 +46,11 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod abi;
+pub mod clock;
 mod export;
 pub mod instance;
 pub mod logging;
+pub mod machine;
 pub mod model;
 pub mod registry;
 pub mod rules;
@@ -60,27 +62,19 @@ pub mod xml;
 pub mod ffi;
 pub mod guid;
 pub mod structure;
+mod text;
 
-pub use guid::{guid, Guid};
-pub use instance::{status_of, EventInfo, Instance, MachineState, Outcome, Refusal, Report};
+pub use clock::time_tolerance;
+pub use ffi::Status;
+pub use guid::Guid;
+pub use instance::{status_of, EventInfo, Instance, Outcome, Refusal, Report};
 pub use logging::{Category, LOG_CATEGORIES};
+pub use machine::{Interface, MachineState};
 pub use model::{continuous_states, number_of_states, validate_table, DefaultExperiment, Model, Verdict};
-pub use rules::{Function, Interface, STATE_TABLE};
+pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;
 pub use structure::{model_structure, ModelStructure, Unknown};
 pub use variables::{
     Access, BaseType, Causality, DisplayUnit, EnumerationItem, EnumerationType, Initial, Unit, Variability, Variable,
 };
-pub use xml::{model_description, try_model_description, About};
-
-/// FMI 2.0 return status (`fmi2Status`); `status as u32` is the C value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
+pub use xml::{guid, model_description, try_model_description, About};

@@ -10,7 +10,7 @@ use std::fmt;
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 
-use crate::Status;
+use crate::ffi::Status;
 
 /// The log categories declared in `LogCategories`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -52,7 +52,7 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// `generationTool` of the model description.
     const GENERATION_TOOL: &'static str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
     /// `author`, `version`, `copyright` and `license` of the model description.
-    const ABOUT: crate::xml::About = crate::xml::About::NONE;
+    const ABOUT: crate::text::About = crate::text::About::NONE;
 
     /// At fmi2ExitInitializationMode: validate parameters and set the initial state from them.
     /// `Err(message naming the parameter)` refuses initialization.
@@ -186,6 +186,25 @@ pub fn number_of_states<M: Model>() -> usize {
 /// Whether the Real value reference `vr` is a continuous state of `M`.
 pub(crate) fn is_state<M: Model>(vr: u32) -> bool {
     M::VARIABLES.iter().any(|v| v.derivative_of == Some(vr))
+}
+
+/// Whether `v` is an unknown of initialization (FMI 2.0 §2.2.8): an output, continuous state or
+/// state derivative whose initial value is approx or calculated, or a calculated parameter.
+pub fn is_initial_unknown<M: Model>(v: &Variable<M>) -> bool {
+    let state = v.base_type() == BaseType::Real && is_state::<M>(v.value_reference);
+    let computed = v.effective_initial() != Some(Initial::Exact);
+    ((v.causality == Causality::Output || v.is_derivative() || state) && computed)
+        || v.causality == Causality::CalculatedParameter
+}
+
+/// The 0-based index of the exact-initial parameter `name` of `M`.
+pub(crate) fn parameter_index<M: Model>(name: &str) -> Result<usize, String> {
+    M::VARIABLES
+        .iter()
+        .position(|p| {
+            p.name == name && p.causality == Causality::Parameter && p.effective_initial() == Some(Initial::Exact)
+        })
+        .ok_or_else(|| format!("initial_depends_on '{name}' is not an exact-initial parameter"))
 }
 
 /// Start value of a variable read from `M::default()`, for the XML.
@@ -342,7 +361,7 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             }
             known_index::<M>(d).map_err(|m| format!("variable '{}': {m}", v.name))?;
         }
-        if v.initial_depends_on.is_some() && !crate::structure::is_initial_unknown::<M>(v) {
+        if v.initial_depends_on.is_some() && !is_initial_unknown::<M>(v) {
             return err("initial_depends_on is only meaningful for the unknowns of initialization");
         }
         let initial = v.initial_depends_on.unwrap_or(&[]);
@@ -350,7 +369,7 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             if initial[..k].contains(name) {
                 return err(&format!("initial_depends_on lists '{name}' twice"));
             }
-            crate::structure::parameter_index::<M>(name).map_err(|m| format!("variable '{}': {m}", v.name))?;
+            parameter_index::<M>(name).map_err(|m| format!("variable '{}': {m}", v.name))?;
         }
         if let Some(state) = v.derivative_of {
             if v.base_type() != BaseType::Real || v.variability != V::Continuous || v.causality != C::Local {

@@ -12,14 +12,7 @@
 //! The last column says which functions a logger may call on the instance whose message it is
 //! handling (reads only; see [`crate::abi`]).
 
-use crate::instance::MachineState;
-
-/// The interface of an instance (the `fmuType` of fmi2Instantiate).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Interface {
-    ModelExchange,
-    CoSimulation,
-}
+use crate::machine::{Interface, MachineState};
 
 /// The FMI 2.0 functions that take an instance (all but `fmi2GetTypesPlatform`,
 /// `fmi2GetVersion` and `fmi2Instantiate`).
@@ -79,7 +72,7 @@ pub struct Rule {
     pub function: Function,
     pub name: &'static str,
     /// Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Fatal, EventMode,
-    /// ContinuousTimeMode (the order of [`STATES`]).
+    /// ContinuousTimeMode: indexed by `state as usize` (the order of [`MachineState::ALL`]).
     pub states: [bool; 8],
     /// The interface the function belongs to (`None`: both).
     pub only: Option<Interface>,
@@ -146,18 +139,6 @@ pub const STATE_TABLE: [Rule; 41] = [
     rule(F::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", [Y,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
 ];
 
-/// The states in the column order of [`STATE_TABLE`].
-pub const STATES: [MachineState; 8] = [
-    MachineState::Instantiated,
-    MachineState::InitializationMode,
-    MachineState::StepComplete,
-    MachineState::StepFailed,
-    MachineState::Terminated,
-    MachineState::Fatal,
-    MachineState::EventMode,
-    MachineState::ContinuousTimeMode,
-];
-
 impl Function {
     /// This function's row of [`STATE_TABLE`].
     pub const fn rule(self) -> &'static Rule {
@@ -171,17 +152,7 @@ impl Function {
 
     /// May this function be called in `state`?
     pub const fn allowed_in(self, state: MachineState) -> bool {
-        let column = match state {
-            MachineState::Instantiated => 0,
-            MachineState::InitializationMode => 1,
-            MachineState::StepComplete => 2,
-            MachineState::StepFailed => 3,
-            MachineState::Terminated => 4,
-            MachineState::Fatal => 5,
-            MachineState::EventMode => 6,
-            MachineState::ContinuousTimeMode => 7,
-        };
-        self.rule().states[column]
+        self.rule().states[state as usize]
     }
 
     /// May this function be called on an instance of `interface`?
@@ -208,15 +179,6 @@ mod tests {
         for (k, r) in STATE_TABLE.iter().enumerate() {
             assert_eq!(r.function as usize, k, "{} is out of place", r.name);
             assert_eq!(format!("fmi2{:?}", r.function), r.name);
-        }
-    }
-
-    #[test]
-    fn state_columns_follow_the_enum() {
-        for (k, s) in STATES.iter().enumerate() {
-            let column: Vec<bool> = STATE_TABLE.iter().map(|r| r.states[k]).collect();
-            let asked: Vec<bool> = STATE_TABLE.iter().map(|r| r.function.allowed_in(*s)).collect();
-            assert_eq!(column, asked, "column {k} is not {s:?}");
         }
     }
 

@@ -11,17 +11,18 @@ use std::ffi::c_void;
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 
-use crate::guid::guid;
-use crate::instance::MachineState;
-use crate::model::Model;
+use crate::clock::check_clock;
+use crate::machine::MachineState;
+use crate::model::{continuous_states, number_of_states, Model};
 use crate::variables::{Access, Causality};
+use crate::xml::guid;
 
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
 /// Version of the serialized layout (2: the layer alone tracks stale outputs; models carry no
 /// flag of their own; 3: the Model Exchange machine states, and the plant's state derivatives;
-/// 4: the reason a co-simulation ended, `ended`).
-pub const STATE_FORMAT_VERSION: u32 = 4;
+/// 4: the reason a co-simulation ended, `ended`; 5: the plant keeps no computed output).
+pub const STATE_FORMAT_VERSION: u32 = 5;
 
 /// Everything that evolves during a simulation, as a value.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -50,15 +51,15 @@ impl<M: Model> Snapshot<M> {
         if !self.start_time.is_finite() {
             return Err(format!("start time {} is not finite", self.start_time));
         }
-        crate::instance::check_clock(self.time, self.start_time)?;
+        check_clock(self.time, self.start_time)?;
         if let Some(stop) = self.stop_time {
             if !(stop.is_finite() && stop >= self.start_time) {
                 return Err(format!("stop time {stop} is not finite or before the start time"));
             }
-            // fmi2DoStep never passes the stop time; a Model Exchange integrator may have
-            // evaluated past it (see set_time), and terminated there.
-            let co_simulation = matches!(self.state, MachineState::StepComplete | MachineState::StepFailed);
-            if co_simulation && self.time > stop + crate::instance::time_tol(stop) {
+            // fmi2DoStep never passes the stop time (crate::clock::step_end); a Model Exchange
+            // integrator may have evaluated past it (see set_time), and terminated there.
+            let co_simulation = self.state.interface() == Some(crate::machine::Interface::CoSimulation);
+            if co_simulation && self.time > stop {
                 return Err(format!("time {} is past the stop time {stop}", self.time));
             }
         }
@@ -70,19 +71,11 @@ impl<M: Model> Snapshot<M> {
                 return Err(format!("tolerance {tol} is not finite and > 0"));
             }
         }
-        let initialized = matches!(
-            self.state,
-            MachineState::StepComplete
-                | MachineState::StepFailed
-                | MachineState::Terminated
-                | MachineState::EventMode
-                | MachineState::ContinuousTimeMode
-        );
         // The model first: it checks the shapes the variable getters rely on.
-        self.model.restored(initialized)?;
-        let mut x = vec![0.0; crate::model::number_of_states::<M>()];
+        self.model.restored(self.state.initialized())?;
+        let mut x = vec![0.0; number_of_states::<M>()];
         self.model.get_continuous_states(&mut x);
-        crate::instance::check_states::<M>(&x)?;
+        check_states::<M>(&x)?;
         for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {
             match v.access {
                 Access::Real { get, .. } if !get(&self.model).is_finite() => {
@@ -98,6 +91,20 @@ impl<M: Model> Snapshot<M> {
             }
         }
         Ok(())
+    }
+}
+
+/// The name of the k-th continuous state (for messages).
+pub(crate) fn state_name<M: Model>(k: usize) -> &'static str {
+    continuous_states::<M>().nth(k).map_or("?", |(_, s)| M::VARIABLES[s].name)
+}
+
+/// The layer's rule for a continuous state vector, of fmi2SetContinuousStates and of a restored
+/// FMU state alike: every value finite.
+pub(crate) fn check_states<M: Model>(x: &[f64]) -> Result<(), String> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(format!("state x[{k}] ('{}') = {} is not finite", state_name::<M>(k), x[k])),
+        None => Ok(()),
     }
 }
 

@@ -1,8 +1,8 @@
 //! The `ModelStructure` of a model (FMI 2.0 §2.2.8) from its variable table: which variables are
 //! unknowns and which knowns each depends on directly.
 
-use crate::model::{is_state, known_index, Model};
-use crate::variables::{BaseType, Causality, Initial, Variable};
+use crate::model::{is_initial_unknown, known_index, parameter_index, Model};
+use crate::variables::{Causality, Initial, Variable};
 
 /// An unknown and its direct dependencies, as 0-based indices into `Model::VARIABLES`, sorted.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -20,25 +20,6 @@ pub struct ModelStructure {
     pub derivatives: Vec<Unknown>,
     /// Unknowns of initialization on their knowns: inputs and exact-initial parameters.
     pub initial_unknowns: Vec<Unknown>,
-}
-
-/// Whether `v` is an unknown of initialization (FMI 2.0 §2.2.8): an output, continuous state or
-/// state derivative whose initial value is approx or calculated, or a calculated parameter.
-pub fn is_initial_unknown<M: Model>(v: &Variable<M>) -> bool {
-    let state = v.base_type() == BaseType::Real && is_state::<M>(v.value_reference);
-    let computed = v.effective_initial() != Some(Initial::Exact);
-    ((v.causality == Causality::Output || v.is_derivative() || state) && computed)
-        || v.causality == Causality::CalculatedParameter
-}
-
-/// The 0-based index of the exact-initial parameter `name` of `M`.
-pub(crate) fn parameter_index<M: Model>(name: &str) -> Result<usize, String> {
-    M::VARIABLES
-        .iter()
-        .position(|p| {
-            p.name == name && p.causality == Causality::Parameter && p.effective_initial() == Some(Initial::Exact)
-        })
-        .ok_or_else(|| format!("initial_depends_on '{name}' is not an exact-initial parameter"))
 }
 
 /// The model structure of `M` (its table checked by [`crate::validate_table`]).

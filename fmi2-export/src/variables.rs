@@ -447,10 +447,10 @@ impl Unit {
         let mut base: Vec<_> =
             BASE_UNITS.iter().zip(self.exponents).filter(|(_, e)| *e != 0).map(|(u, e)| (*u, e.to_string())).collect();
         if self.factor != 1.0 {
-            base.push(("factor", crate::xml::format_real(self.factor)));
+            base.push(("factor", crate::text::format_real(self.factor)));
         }
         if self.offset != 0.0 {
-            base.push(("offset", crate::xml::format_real(self.offset)));
+            base.push(("offset", crate::text::format_real(self.offset)));
         }
         base
     }

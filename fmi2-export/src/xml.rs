@@ -4,49 +4,27 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
-use crate::guid::guid;
+use std::any::TypeId;
+
+use crate::guid::{derived, fingerprint, Guid};
 use crate::logging::LOG_CATEGORIES;
 use crate::model::{known_index, validate_table, value_of, Model, Value};
 use crate::structure::model_structure;
 use crate::variables::{Access, BaseType};
 
-/// Text of a Real attribute: shortest round-trip form; exponent notation for very large or
-/// small magnitudes; xs:double spellings for non-finite values.
-pub fn format_real(x: f64) -> String {
-    if x.is_nan() {
-        "NaN".into()
-    } else if x.is_infinite() {
-        if x > 0.0 {
-            "INF".into()
-        } else {
-            "-INF".into()
-        }
-    } else if x == 0.0 || (1e-5..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
+pub use crate::text::{format_real, About};
 
-/// The package attributes of `<fmiModelDescription>` (`author`, `version`, `copyright`,
-/// `license`); an empty one is not written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct About {
-    pub author: &'static str,
-    pub version: &'static str,
-    pub copyright: &'static str,
-    pub license: &'static str,
-}
-
-impl About {
-    /// None of the four attributes.
-    pub const NONE: About = About { author: "", version: "", copyright: "", license: "" };
-
-    fn attributes(&self) -> impl Iterator<Item = (&'static str, String)> {
-        [("author", self.author), ("version", self.version), ("copyright", self.copyright), ("license", self.license)]
-            .into_iter()
-            .filter(|(_, v)| !v.is_empty())
-            .map(|(k, v)| (k, v.to_string()))
+/// The GUID of `M`: checked by fmi2Instantiate, written to the XML and to serialized FMU states.
+///
+/// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
+/// (such a model can be neither described nor instantiated, so the value only has to be stable).
+pub fn guid<M: Model>() -> &'static str {
+    match M::GUID {
+        Guid::Fixed(s) => s,
+        Guid::Fingerprinted(prefix) => derived(TypeId::of::<M>(), || {
+            let description = describe::<M>("", "").unwrap_or_else(|e| e);
+            format!("{{{prefix}-{}}}", fingerprint(&description))
+        }),
     }
 }
 

@@ -363,7 +363,9 @@ fn do_step_argument_checks() {
         assert_eq!(f.step(t, 0.1), OK);
         t += 0.1; // accumulates rounding differently from the instance: must be tolerated
     }
-    assert_eq!(f.step(t + 1e-12, 0.1), OK);
+    // A few ulps off is rounding; 1e-12 s (4500 ulps at t = 1) is another instant.
+    assert_eq!(f.step(t + 1e-12, 0.1), ERROR);
+    assert_eq!(f.step(t + 4.0 * f64::EPSILON, 0.1), OK);
     assert!((f.instance().time() - 1.1).abs() < 1e-9);
     let mut last = 0.0;
     assert_eq!(unsafe { abi::get_real_status::<Lag>(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) }, OK);

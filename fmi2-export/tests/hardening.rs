@@ -128,9 +128,10 @@ fn the_clock_never_stops_or_overflows() {
     assert_eq!(b.setup(1.0, None), OK);
     assert_eq!(b.enter(), OK);
     assert_eq!(b.exit(), OK);
-    assert_eq!(b.step(1.0 - 5e-10, 1e-10), ERROR, "the clock moved back");
+    let before = 1.0 - f64::EPSILON / 2.0; // 1 ulp before
+    assert_eq!(b.step(before, f64::EPSILON / 8.0), ERROR, "the clock moved back");
     assert_eq!(last_time(&b), 1.0);
-    assert_eq!(b.step(1.0 - 5e-10, 1e-9), OK);
+    assert_eq!(b.step(before, 1e-9), OK);
     assert!(last_time(&b) > 1.0);
 
     let g = Fmu::new(false);

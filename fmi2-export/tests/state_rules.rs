@@ -200,7 +200,7 @@ fn check_interface<M: Model>(
     let mut checked = 0;
     for rule in &STATE_TABLE {
         for &state in states {
-            let column = fmi2_export::rules::STATES.iter().position(|s| *s == state).unwrap();
+            let column = state as usize;
             let mut f = reach(state);
             let status = call(&mut f, rule.function);
             let log = f.log.dump();

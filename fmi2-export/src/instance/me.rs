@@ -3,11 +3,13 @@
 //! derivative of both interfaces. Each operation assumes its call-state rule holds
 //! ([`crate::rules`]); the lengths and values of its arrays are checked here.
 
-use super::{check_clock, refuse, Instance, MachineState as S, Outcome, Refusal};
-use crate::model::{continuous_states, is_state, number_of_states, Model, Verdict};
-use crate::rules::Interface;
+use super::{refuse, Instance, MachineState as S, Outcome, Refusal};
+use crate::clock::check_clock;
+use crate::ffi::Status;
+use crate::machine::Interface;
+use crate::model::{is_state, number_of_states, Model, Verdict};
+use crate::state::{check_states, state_name};
 use crate::variables::{BaseType, Causality, Variable};
-use crate::Status;
 
 /// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): the model's request to end the
 /// simulation and its next time event ([`Model::next_event_time`]); no further event iteration,
@@ -16,20 +18,6 @@ use crate::Status;
 pub struct EventInfo {
     pub terminate_simulation: bool,
     pub next_event_time: Option<f64>,
-}
-
-/// The name of the k-th continuous state (for messages).
-fn state_name<M: Model>(k: usize) -> &'static str {
-    continuous_states::<M>().nth(k).map_or("?", |(_, s)| M::VARIABLES[s].name)
-}
-
-/// The layer's rule for a continuous state vector, of fmi2SetContinuousStates and of a restored
-/// FMU state alike: every value finite.
-pub(crate) fn check_states<M: Model>(x: &[f64]) -> Result<(), String> {
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(k) => Err(format!("state x[{k}] ('{}') = {} is not finite", state_name::<M>(k), x[k])),
-        None => Ok(()),
-    }
 }
 
 impl<M: Model> Instance<M> {
@@ -41,11 +29,7 @@ impl<M: Model> Instance<M> {
     /// A snapshot taken in `state` may be restored into this instance: the states of one
     /// interface (StepComplete and StepFailed, EventMode and ContinuousTimeMode) not into the other.
     pub(crate) fn check_interface_of(&self, state: S) -> Result<(), String> {
-        let ok = match state {
-            S::StepComplete | S::StepFailed => self.interface == Interface::CoSimulation,
-            S::EventMode | S::ContinuousTimeMode => self.interface == Interface::ModelExchange,
-            _ => true,
-        };
+        let ok = state.interface().is_none_or(|i| i == self.interface);
         if ok {
             Ok(())
         } else {

@@ -1,6 +1,6 @@
 //! `WingRockController`: MF-SMC and the baselines of docs/model.md §2 as an FMU model (m = 2 sets per input).
 
-use fmi2_export::{EnumerationType, Model, Variability, Variable, Verdict};
+use fmi2_export::{time_tolerance, EnumerationType, Model, Variability, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 use wingrock::fuzzy::INPUTS;
 use wingrock::params::{Declarations, Declared, Host};
@@ -68,11 +68,6 @@ impl Default for ControllerFmu {
             held: None,
         }
     }
-}
-
-/// Tolerance for matching an event time to a sample time (that of the layer's communication points).
-fn time_tol(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
 }
 
 impl ControllerFmu {
@@ -289,12 +284,12 @@ impl ControllerFmu {
 
     fn check_sample_period(&self) -> Result<(), String> {
         let h = self.sample_period;
-        if h.is_finite() && h > 0.0 && h > 4.0 * time_tol(self.start_time) {
+        if h.is_finite() && h > 0.0 && h > 4.0 * time_tolerance(self.start_time, 0.0) {
             Ok(())
         } else {
             Err(format!(
                 "sample_period = {h} s must be finite and > 0 (and above the time resolution {} s at the start time)",
-                4.0 * time_tol(self.start_time)
+                4.0 * time_tolerance(self.start_time, 0.0)
             ))
         }
     }
@@ -306,21 +301,21 @@ impl ControllerFmu {
     fn period_of(&self, time: f64) -> Option<u64> {
         let (t0, h) = (self.start_time, self.sample_period);
         let x = ((time - t0) / h).floor();
-        if !(h > 0.0 && time >= t0 - time_tol(t0) && x < 2f64.powi(53)) {
+        if !(h > 0.0 && time >= t0 - time_tolerance(t0, h) && x < 2f64.powi(53)) {
             return None;
         }
         let mut k = x.max(0.0) as u64;
-        if (time - self.sample_time(k + 1)).abs() <= time_tol(time) {
+        if (time - self.sample_time(k + 1)).abs() <= time_tolerance(time, h) {
             k += 1;
         }
-        (self.sample_time(k + 1) > time + time_tol(time)).then_some(k)
+        (self.sample_time(k + 1) > time + time_tolerance(time, h)).then_some(k)
     }
 
     /// The time the adaptation runs over from `held` to the next sample: one period, or for a
     /// first sample off the grid what is left of its period.
     fn to_next_sample(&self, held: Held) -> f64 {
         let t_k = self.sample_time(held.k);
-        if (held.time - t_k).abs() <= time_tol(t_k) {
+        if (held.time - t_k).abs() <= time_tolerance(t_k, self.sample_period) {
             self.sample_period
         } else {
             self.sample_time(held.k + 1) - held.time
@@ -341,11 +336,11 @@ impl ControllerFmu {
         };
         if let Some(held) = self.held {
             let next = self.sample_time(held.k + 1);
-            if (time - held.time).abs() <= time_tol(held.time) {
+            if (time - held.time).abs() <= time_tolerance(held.time, self.sample_period) {
                 // Event iteration at the held sample: sample again below.
             } else if k <= held.k {
                 return Ok(());
-            } else if k > held.k + 1 || (time - next).abs() > time_tol(next) {
+            } else if k > held.k + 1 || (time - next).abs() > time_tolerance(next, self.sample_period) {
                 return Err(format!(
                     "the time event at t = {next} (sample {}) was skipped: event at t = {time}",
                     held.k + 1

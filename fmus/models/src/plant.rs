@@ -16,7 +16,6 @@ pub struct PlantFmu {
     u: Input,
     d_ext: Input,
     plant: Option<Plant>,
-    f: f64,
     /// The time of the outputs (the last update_outputs), for der(p)'s disturbance term.
     time: f64,
 }
@@ -45,9 +44,19 @@ impl PlantFmu {
         }
     }
 
-    /// der(p) = f(phi, p) + u + Ad·cos(ωd·t) + d_ext at the outputs' time (f as last computed).
+    /// The output f(phi, p), computed when it is read (the layer refuses a get of a value
+    /// that is not finite: absurd custom coefficients can overflow f).
+    fn f(&self) -> f64 {
+        match &self.plant {
+            Some(plant) => plant.f(),
+            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(self.phi(), self.p())),
+        }
+    }
+
+    /// der(p) = f(phi, p) + u + Ad·cos(ωd·t) + d_ext at the outputs' time, computed when read
+    /// (it overflows with f, or when omega_d*t does: refused by the layer like f).
     fn der_p(&self) -> f64 {
-        self.f + self.u.value + self.disturbance(self.time) + self.d_ext.value
+        self.f() + self.u.value + self.disturbance(self.time) + self.d_ext.value
     }
 }
 
@@ -75,7 +84,7 @@ const SIGNALS: &[V] = &[
         .depends_on(&[VR_PHI])
         .initial_depends_on(&["phi0"]),
     V::real("p", VR_P, "Roll rate", |m| m.p()).output().unit("rad/s").depends_on(&[VR_P]).initial_depends_on(&["p0"]),
-    V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f)
+    V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f())
         .output()
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P])
@@ -153,36 +162,11 @@ impl Model for PlantFmu {
         Ok(())
     }
 
+    /// Outputs are computed when read (f and der(p) from the state, the inputs and this time):
+    /// only their time is kept here.
     fn update_outputs(&mut self, time: f64) -> Result<(), String> {
         self.time = time;
-        let (phi, p) = (self.phi(), self.p());
-        self.f = match &self.plant {
-            Some(plant) => plant.f(),
-            None => self.params.aero.coefficients().map_or(0.0, |k| k.f(phi, p)),
-        };
-        // The state is bounded by the runaway limit, but absurd custom coefficients can still
-        // overflow f: refuse rather than hand a non-finite value to the master.
-        if !self.f.is_finite() {
-            return Err(format!("f(phi = {phi}, p = {p}) = {} is not finite (check a1..a5 and C)", self.f));
-        }
-        // der(p) adds the inputs and the disturbance: it overflows too, or omega_d*t does. The
-        // bound spares the co-simulation get path a cosine; only extreme values evaluate der(p).
-        let (ad, omega_d) = match &self.plant {
-            Some(plant) => (plant.ad, plant.omega_d),
-            None => (self.params.ad, self.params.omega_d),
-        };
-        let bound = self.f.abs() + self.u.value.abs() + self.d_ext.value.abs() + ad.abs();
-        if ((omega_d * time).is_finite() && bound < f64::MAX / 2.0) || self.der_p().is_finite() {
-            Ok(())
-        } else {
-            Err(format!(
-                "der(p) at t = {time} = {} is not finite (f = {}, u = {}, d_ext = {})",
-                self.der_p(),
-                self.f,
-                self.u.value,
-                self.d_ext.value
-            ))
-        }
+        Ok(())
     }
 
     /// A refused step ends the simulation at `time` (fmi2Discard): the state escaped (the

@@ -220,23 +220,26 @@ fn events_between_samples_keep_the_outputs_and_a_skipped_event_is_refused() {
 /// never uses it, does not (issue 16, defect 3).
 #[test]
 fn invalid_sample_period_is_refused_at_exit_initialization_mode() {
-    for bad in [0.0, -1e-3, 1e-12] {
-        let (f, s) = Fmu::<C>::init(ME, 0.0, &[("sample_period", bad)]);
+    // 1e-6 s lies below the time resolution at a Unix start time (2.4e-7 s between doubles).
+    for (t0, bad) in [(0.0, 0.0), (0.0, -1e-3), (1.7e9, 1e-6)] {
+        let (f, s) = Fmu::<C>::init(ME, t0, &[("sample_period", bad)]);
         assert_eq!(s, ERROR, "sample_period = {bad}");
         assert!(
             f.log.contains("fmi2ExitInitializationMode: initialization failed: sample_period = "),
             "{}",
             f.log.dump()
         );
-        let (f, s) = Fmu::<C>::init(CS, 0.0, &[("sample_period", bad)]);
+        let (f, s) = Fmu::<C>::init(CS, t0, &[("sample_period", bad)]);
         assert_eq!(s, OK, "co-simulation, sample_period = {bad}: {}", f.log.dump());
     }
     // Not finite: refused already when set.
     let f = Fmu::<C>::new(ME);
     assert_eq!(f.set_real(vr::<C>("sample_period"), f64::INFINITY), ERROR);
-    // The default, 1 ms.
-    let f = Fmu::<C>::initialized(ME, 0.0, &[]);
-    assert_eq!(f.real(vr::<C>("sample_period")), 1e-3);
+    // The default, 1 ms, also from a Unix start time.
+    for t0 in [0.0, 1.7e9] {
+        let f = Fmu::<C>::initialized(ME, t0, &[]);
+        assert_eq!(f.real(vr::<C>("sample_period")), 1e-3);
+    }
 }
 
 #[test]

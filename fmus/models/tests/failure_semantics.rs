@@ -327,8 +327,8 @@ fn defect2a_a_model_exchange_state_beyond_the_runaway_limit_comes_back() {
 /// there comes back (plant and controller; the controller's first event samples there).
 #[test]
 fn defect2bd_a_time_within_the_tolerance_before_the_start_comes_back() {
-    for t0 in [0.0, 10.0] {
-        let t = t0 - 5e-10 * f64::max(1.0, t0);
+    for t0 in [0.0, 10.0, 1.7e9] {
+        let t = t0 - 2.0 * f64::EPSILON * t0; // the rounding of t0 (fmi2_export::time_tolerance)
         let mut p = model_exchange::<P>(t0, &[]);
         assert_eq!(status_of(&p.set_time(t)), Status::Ok);
         round_trip(&mut p);
@@ -379,11 +379,11 @@ fn defect2c_a_first_event_off_the_sample_grid() {
 
 // ---- Defect 3: the co-simulation controller at late start times -----------------------------
 
-/// `sample_period` is a Model Exchange parameter: the co-simulation controller initializes and
-/// steps at start times where the default period is below the time resolution; Model Exchange
-/// still refuses them at fmi2ExitInitializationMode.
+/// The controller initializes and steps at late start times, in co-simulation and (its 1 ms
+/// sample grid resolved by the clock's tolerance, a few ulps of t rather than 1e-9·t, which
+/// was 1.7 s at a Unix start time) in Model Exchange, where the time events follow the grid.
 #[test]
-fn defect3_the_co_simulation_controller_starts_at_late_times() {
+fn defect3_the_controller_starts_at_late_times() {
     for t0 in [2.5e5, 1e7, 1.7e9] {
         let mut c = initialized_at::<C>(t0, &[("phi", 0.1)]);
         let mut t = t0;
@@ -398,8 +398,15 @@ fn defect3_the_co_simulation_controller_starts_at_late_times() {
         let mut me = Instance::<C>::new_for(Interface::ModelExchange, c"me".into(), None, null_mut(), false, None);
         assert_eq!(status_of(&me.setup_experiment(None, t0, None)), Status::Ok);
         assert_eq!(status_of(&me.enter_initialization_mode()), Status::Ok);
-        let r = me.exit_initialization_mode();
-        assert!(r.as_ref().is_err_and(|e| e.message.contains("sample_period")), "ME at t0 = {t0}: {r:?}");
+        assert_eq!(status_of(&me.exit_initialization_mode()), Status::Ok, "ME at t0 = {t0}");
+        for k in 1..=10 {
+            let te = event(&mut me).next_event_time;
+            assert_eq!(te, Some(t0 + f64::from(k) * 1e-3), "ME at t0 = {t0}, sample {k}");
+            // Another unit's event half a period later samples nothing.
+            assert_eq!(status_of(&me.set_time(te.unwrap() - 5e-4)), Status::Ok);
+            assert_eq!(event(&mut me).next_event_time, te, "ME at t0 = {t0}, between samples {k}");
+            assert_eq!(status_of(&me.set_time(te.unwrap())), Status::Ok);
+        }
     }
     // The default start time still initializes both.
     let _ = initialized::<C>(&[]);

@@ -2,7 +2,8 @@
 //! generate, and each GUID is derived from its model description (an importer pairs an XML with a
 //! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
-use fmi2_export::guid::{fingerprint, guid, Guid};
+use fmi2_export::guid;
+use fmi2_export::guid::{fingerprint, Guid};
 use fmi2_export::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
