@@ -61,7 +61,9 @@ pub(crate) fn step_end(now: f64, tc: f64, h: f64, stop: Option<f64>) -> Result<f
     if !(tc.is_finite() && h.is_finite() && h > 0.0) {
         return Err(StepRefused::NotFinite);
     }
-    if (tc - now).abs() > time_tolerance(now, h) {
+    // The tolerance only for points and ends that differ (a master adding its steps as the
+    // instance does passes its time exactly).
+    if tc != now && (tc - now).abs() > time_tolerance(now, h) {
         return Err(StepRefused::Mismatch);
     }
     let end = tc + h;
@@ -69,9 +71,14 @@ pub(crate) fn step_end(now: f64, tc: f64, h: f64, stop: Option<f64>) -> Result<f
         return Err(StepRefused::NoAdvance);
     }
     match stop {
-        Some(stop) if end > stop + time_tolerance(stop, h) => Err(StepRefused::PastStop(stop)),
-        Some(stop) => Ok(end.min(stop)),
-        None => Ok(end),
+        Some(stop) if end > stop => {
+            if end > stop + time_tolerance(stop, h) {
+                Err(StepRefused::PastStop(stop))
+            } else {
+                Ok(stop)
+            }
+        }
+        _ => Ok(end),
     }
 }
 

@@ -3,6 +3,7 @@
 //! Operations return [`Outcome`]; they assume the call-state rule of their function holds
 //! ([`crate::rules`]), which [`crate::abi`] checks before calling them.
 
+use std::any::TypeId;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -64,9 +65,6 @@ struct Index {
 /// The largest value reference a direct table is built for (one `u32` per value reference up
 /// to it); above it, the sorted list alone.
 const DIRECT_MAX: u32 = 1 << 14;
-
-/// The values a get reads into a buffer on the stack before it writes any.
-const BUFFERED: usize = 8;
 
 /// Marks a value reference that has no variable in a direct table.
 const NONE: u32 = u32::MAX;
@@ -151,7 +149,12 @@ impl Index {
 }
 
 /// An instance of model `M`: a co-simulation slave, or a Model Exchange FMU (see `me.rs`).
+///
+/// `#[repr(C)]` with the model's `TypeId` first: [`crate::registry`] reads it at the address of
+/// any live instance of this library, whatever its model.
+#[repr(C)]
 pub struct Instance<M: Model> {
+    model_type: TypeId,
     interface: Interface,
     logger: Logger,
     state: MachineState,
@@ -271,6 +274,7 @@ impl<M: Model> Instance<M> {
         resource_dir: Option<PathBuf>,
     ) -> Self {
         Instance {
+            model_type: TypeId::of::<M>(),
             interface,
             logger: Logger::new(logger, env, instance_name, logging_on),
             state: S::Instantiated,
@@ -551,11 +555,10 @@ impl<M: Model> Instance<M> {
         ))
     }
 
-    /// Look up every value reference, bring the outputs up to date, then read: the first
-    /// [`BUFFERED`] values into a buffer, so a value that fails `valid` leaves `out` untouched
-    /// (longer lists are read twice: checked, then written).
+    /// Look up every value reference, bring the outputs up to date, then read; a value that
+    /// fails `valid` refuses the call and is not written.
     #[inline(always)]
-    fn get_values<T: Copy + Default + fmt::Display>(
+    fn get_values<T: Copy + fmt::Display>(
         &mut self,
         t: BaseType,
         vrs: &[u32],
@@ -563,40 +566,17 @@ impl<M: Model> Instance<M> {
         read: impl Fn(&Access<M>, &M) -> T,
         valid: impl Fn(T) -> bool,
     ) -> Outcome {
-        let mut index = [0; BUFFERED];
-        for (k, &vr) in vrs.iter().enumerate() {
-            let i = self.lookup_index(t, vr)?;
-            if let Some(slot) = index.get_mut(k) {
-                *slot = i;
-            }
+        for &vr in vrs {
+            self.lookup_index(t, vr)?;
         }
         self.refresh()?;
-        if vrs.len() <= BUFFERED {
-            let mut buf = [T::default(); BUFFERED];
-            for (k, (&i, &vr)) in index.iter().zip(vrs).enumerate() {
-                let v = &M::VARIABLES[i];
-                let x = read(&v.access, &self.model);
-                if !valid(x) {
-                    return self.not_finite(v, vr, &x);
-                }
-                buf[k] = x;
-            }
-            for (o, x) in out.iter_mut().zip(&buf[..vrs.len()]) {
-                *o = *x;
-            }
-            return Ok(());
-        }
-        for &vr in vrs {
-            if let Some(v) = self.variable(t, vr) {
-                let x = read(&v.access, &self.model);
-                if !valid(x) {
-                    return self.not_finite(v, vr, &x);
-                }
-            }
-        }
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Some(v) = self.variable(t, vr) {
-                *o = read(&v.access, &self.model);
+                let x = read(&v.access, &self.model);
+                if !valid(x) {
+                    return self.not_finite(v, vr, &x);
+                }
+                *o = x;
             }
         }
         Ok(())
@@ -617,9 +597,7 @@ impl<M: Model> Instance<M> {
         check: impl Fn(&Variable<M>, T) -> Result<(), String>,
         apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
-        // Every value is checked before any is applied; the first BUFFERED positions are kept.
-        let mut index = [0; BUFFERED];
-        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
+        for (&vr, &x) in vrs.iter().zip(vals) {
             let i = self.lookup_index(t, vr)?;
             let v = &M::VARIABLES[i];
             if !self.settable(i) {
@@ -628,17 +606,10 @@ impl<M: Model> Instance<M> {
             if let Err(msg) = check(v, x) {
                 return Self::invalid_value(v, vr, msg);
             }
-            if let Some(slot) = index.get_mut(k) {
-                *slot = i;
-            }
         }
-        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
-            let i = match index.get(k) {
-                Some(&i) => Some(i),
-                None => self.index.find(t, vr),
-            };
-            if let Some(i) = i {
-                apply(&M::VARIABLES[i].access, &mut self.model, x);
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            if let Some(v) = self.variable(t, vr) {
+                apply(&v.access, &mut self.model, x);
             }
         }
         if !vrs.is_empty() {
@@ -648,7 +619,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`; a value that is not finite refuses the call (the model could not compute
-    /// it), and nothing is written.
+    /// it) and is not written.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
         self.get_values(
