@@ -83,6 +83,7 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
 /// Run `f` on the instance behind `c` if the state rules allow `func` now, catching panics;
 /// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
 /// log messages (and carry out an fmi2FreeInstance the logger asked for).
+#[inline(always)]
 unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
     let p = c as *mut Instance<M>;
     // Nothing behind a pointer that is not a live instance of `M` is touched, so there is no
@@ -382,6 +383,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 macro_rules! getter {
     ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
+        #[inline]
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status {
             // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
             unsafe {
@@ -395,6 +397,7 @@ macro_rules! getter {
 macro_rules! setter {
     ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
+        #[inline]
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status {
             // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
             unsafe {
@@ -590,6 +593,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 }
 
 /// `fmi2DoStep` (`noSetFMUStatePriorToCurrentPoint` is ignored).
+#[inline]
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,

@@ -155,27 +155,28 @@ impl Index {
 #[repr(C)]
 pub struct Instance<M: Model> {
     model_type: TypeId,
-    interface: Interface,
-    logger: Logger,
+    // What every call reads comes first (a few cache lines), the model last.
     state: MachineState,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    tolerance: Option<f64>,
+    interface: Interface,
     stale: bool,
-    model: M,
-    resource_dir: Option<PathBuf>,
-    index: Index,
-    /// Co-Simulation: why the model ended the simulation (fmi2DoStep answered fmi2Discard; the
-    /// state stays at `time`). Part of the FMU state; cleared by fmi2Reset.
-    ended: Option<String>,
     /// Model Exchange: the model's reason to end the simulation was logged; later requests are
     /// answered without a log line (once per instance, until fmi2Reset).
     end_told: bool,
-    /// The FMU states handed out to the master; freed with the instance.
-    states: Registry<M>,
+    time: f64,
+    stop_time: Option<f64>,
+    start_time: f64,
+    tolerance: Option<f64>,
     /// Re-entrancy bookkeeping of the ABI layer.
     pub(crate) calls: Calls,
+    index: Index,
+    logger: Logger,
+    /// Co-Simulation: why the model ended the simulation (fmi2DoStep answered fmi2Discard; the
+    /// state stays at `time`). Part of the FMU state; cleared by fmi2Reset.
+    ended: Option<String>,
+    resource_dir: Option<PathBuf>,
+    /// The FMU states handed out to the master; freed with the instance.
+    states: Registry<M>,
+    model: M,
 }
 
 /// What the ABI layer knows about the FMI call in progress on an instance.
@@ -729,12 +730,16 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: advance from `tc` (the instance time, within the clock's tolerance) by
     /// `h` > 0 ([`crate::clock::step_end`]).
+    #[inline]
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
         let end = match step_end(self.time, tc, h, self.stop_time) {
             Ok(end) => end,
             Err(why) => return refuse(why.message(self.time, tc, h)),
         };
-        self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
+        if self.logger.is_enabled(Category::All) {
+            // (The arguments are built only when they are logged.)
+            self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
+        }
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
         // at `tc` from the current inputs (Model::do_step's contract).
         let outputs = if M::STEP_USES_OUTPUTS && self.stale {

@@ -54,7 +54,9 @@ pub(crate) fn insert<M: 'static>(p: *const ()) {
 pub(crate) fn is_live<M: 'static>(p: *const ()) -> bool {
     // SAFETY: `LAST_ANY` holds only the address of a live registered value, which begins with
     // its model's TypeId (`insert`'s contract); null never matches.
-    if !p.is_null() && LAST_ANY.load(Ordering::Acquire) == p as usize && unsafe { *(p as *const TypeId) } == TypeId::of::<M>()
+    if !p.is_null()
+        && LAST_ANY.load(Ordering::Acquire) == p as usize
+        && unsafe { *(p as *const TypeId) } == TypeId::of::<M>()
     {
         return true;
     }
