@@ -164,6 +164,7 @@ impl Model for PlantFmu {
 
     /// Outputs are computed when read (f and der(p) from the state, the inputs and this time):
     /// only their time is kept here.
+    #[inline]
     fn update_outputs(&mut self, time: f64) -> Result<(), String> {
         self.time = time;
         Ok(())
