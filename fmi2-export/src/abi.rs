@@ -21,15 +21,15 @@
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use crate::ffi::Status;
 use crate::ffi::*;
-use crate::guid;
-use crate::instance::{Instance, MachineState, Outcome, Refusal};
+use crate::instance::{Instance, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
+use crate::machine::{Interface, MachineState};
 use crate::model::{validate_table, Model};
 use crate::registry;
-use crate::rules::{self, Function, Interface};
+use crate::rules::Function;
 use crate::uri::file_uri_to_path;
-use crate::Status;
 
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 
@@ -72,7 +72,7 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
         return None;
     }
     let allowed: Vec<String> =
-        rules::STATES.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
+        MachineState::ALL.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
     Some(if allowed.is_empty() {
         format!("not allowed in state {state:?} (in no state of this FMU: steps are synchronous)")
     } else {
@@ -83,6 +83,7 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
 /// Run `f` on the instance behind `c` if the state rules allow `func` now, catching panics;
 /// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
 /// log messages (and carry out an fmi2FreeInstance the logger asked for).
+#[inline(always)]
 unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
     let p = c as *mut Instance<M>;
     // Nothing behind a pointer that is not a live instance of `M` is touched, so there is no
@@ -271,7 +272,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let expected = guid::guid::<M>();
+        let expected = crate::xml::guid::<M>();
         if g.to_bytes() != expected.as_bytes() {
             return fail(&format!("GUID '{}' does not match '{expected}'", g.to_string_lossy()));
         }
@@ -382,6 +383,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 macro_rules! getter {
     ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
+        #[inline]
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status {
             // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
             unsafe {
@@ -395,6 +397,7 @@ macro_rules! getter {
 macro_rules! setter {
     ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
+        #[inline]
         pub unsafe fn $name<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status {
             // SAFETY: FMI 2.0 §2.1.7: `vr` and `value` hold `nvr` elements; `with` checks `c`.
             unsafe {
@@ -590,6 +593,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 }
 
 /// `fmi2DoStep` (`noSetFMUStatePriorToCurrentPoint` is ignored).
+#[inline]
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,

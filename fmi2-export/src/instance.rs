@@ -3,59 +3,28 @@
 //! Operations return [`Outcome`]; they assume the call-state rule of their function holds
 //! ([`crate::rules`]), which [`crate::abi`] checks before calling them.
 
+use std::any::TypeId;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
+use crate::clock::step_end;
+use crate::ffi::Status;
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
+use crate::machine::Interface;
 use crate::model::{Model, Verdict};
-use crate::rules::Interface;
 use crate::state::{self, Registry, Snapshot};
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
-use crate::Status;
 
-/// State-machine states: co-simulation (FMI 2.0, section 4.2.4) and Model Exchange (section
-/// 3.2.3); an instance reaches only those of its interface and the ones they share.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum MachineState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    /// The model refused a step (fmi2Error) or ended the simulation in it (fmi2Discard, then
-    /// fmi2Terminated is true): only Get*, status queries, FMU states, Reset, Terminate and
-    /// FreeInstance are allowed.
-    StepFailed,
-    Terminated,
-    /// A panic was caught: only FreeInstance is allowed.
-    Fatal,
-    /// Model Exchange: event mode (after initialization, fmi2EnterEventMode).
-    EventMode,
-    /// Model Exchange: continuous-time mode (fmi2EnterContinuousTimeMode).
-    ContinuousTimeMode,
-}
+pub use crate::machine::MachineState;
 
 use MachineState as S;
 
 mod me;
 
-pub(crate) use me::check_states;
 pub use me::EventInfo;
-
-impl MachineState {
-    /// Every state, in declaration order (`state as u8` is a bit position: at most 8 states).
-    const ALL: [MachineState; 8] = [
-        S::Instantiated,
-        S::InitializationMode,
-        S::StepComplete,
-        S::StepFailed,
-        S::Terminated,
-        S::Fatal,
-        S::EventMode,
-        S::ContinuousTimeMode,
-    ];
-}
 
 /// Whether `v` may be set in `state` (FMI 2.0 CS and ME rules).
 fn settable_in<M>(v: &Variable<M>, state: MachineState) -> bool {
@@ -180,28 +149,34 @@ impl Index {
 }
 
 /// An instance of model `M`: a co-simulation slave, or a Model Exchange FMU (see `me.rs`).
+///
+/// `#[repr(C)]` with the model's `TypeId` first: [`crate::registry`] reads it at the address of
+/// any live instance of this library, whatever its model.
+#[repr(C)]
 pub struct Instance<M: Model> {
-    interface: Interface,
-    logger: Logger,
+    model_type: TypeId,
+    // What every call reads comes first (a few cache lines), the model last.
     state: MachineState,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    tolerance: Option<f64>,
+    interface: Interface,
     stale: bool,
-    model: M,
-    resource_dir: Option<PathBuf>,
-    index: Index,
-    /// Co-Simulation: why the model ended the simulation (fmi2DoStep answered fmi2Discard; the
-    /// state stays at `time`). Part of the FMU state; cleared by fmi2Reset.
-    ended: Option<String>,
     /// Model Exchange: the model's reason to end the simulation was logged; later requests are
     /// answered without a log line (once per instance, until fmi2Reset).
     end_told: bool,
-    /// The FMU states handed out to the master; freed with the instance.
-    states: Registry<M>,
+    time: f64,
+    stop_time: Option<f64>,
+    start_time: f64,
+    tolerance: Option<f64>,
     /// Re-entrancy bookkeeping of the ABI layer.
     pub(crate) calls: Calls,
+    index: Index,
+    logger: Logger,
+    /// Co-Simulation: why the model ended the simulation (fmi2DoStep answered fmi2Discard; the
+    /// state stays at `time`). Part of the FMU state; cleared by fmi2Reset.
+    ended: Option<String>,
+    resource_dir: Option<PathBuf>,
+    /// The FMU states handed out to the master; freed with the instance.
+    states: Registry<M>,
+    model: M,
 }
 
 /// What the ABI layer knows about the FMI call in progress on an instance.
@@ -211,24 +186,6 @@ pub(crate) struct Calls {
     pub(crate) delivering: Option<&'static str>,
     /// fmi2FreeInstance was called from the logger: free when the outermost call returns.
     pub(crate) free_pending: bool,
-}
-
-/// Relative + absolute tolerance for comparing communication points.
-pub(crate) fn time_tol(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
-
-/// The clock rule of fmi2SetTime and of a restored FMU state (one rule, so every time a master
-/// sets is a time a state may be restored at): finite, and not before the start time beyond
-/// the tolerance of communication points.
-pub(crate) fn check_clock(time: f64, start: f64) -> Result<(), String> {
-    if !time.is_finite() {
-        Err(format!("time {time} is not finite"))
-    } else if time < start - time_tol(start) {
-        Err(format!("time {time} is before the start time {start}"))
-    } else {
-        Ok(())
-    }
 }
 
 /// Why an instance operation did not do what was asked: the status to return and the message
@@ -318,6 +275,7 @@ impl<M: Model> Instance<M> {
         resource_dir: Option<PathBuf>,
     ) -> Self {
         Instance {
+            model_type: TypeId::of::<M>(),
             interface,
             logger: Logger::new(logger, env, instance_name, logging_on),
             state: S::Instantiated,
@@ -593,13 +551,27 @@ impl<M: Model> Instance<M> {
         refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
     }
 
+    /// A value the model computed that may not reach the master (a non-finite Real).
+    #[cold]
+    #[inline(never)]
+    fn not_finite(&self, v: &Variable<M>, vr: u32, x: &dyn fmt::Display) -> Outcome {
+        refuse(format!(
+            "outputs at t = {t} cannot be computed: {} at t = {t} = {x} is not finite (vr {vr})",
+            v.name,
+            t = self.time
+        ))
+    }
+
+    /// Look up every value reference, bring the outputs up to date, then read; a value that
+    /// fails `valid` refuses the call and is not written.
     #[inline(always)]
-    fn get_values<T>(
+    fn get_values<T: Copy + fmt::Display>(
         &mut self,
         t: BaseType,
         vrs: &[u32],
         out: &mut [T],
         read: impl Fn(&Access<M>, &M) -> T,
+        valid: impl Fn(T) -> bool,
     ) -> Outcome {
         for &vr in vrs {
             self.lookup_index(t, vr)?;
@@ -607,7 +579,11 @@ impl<M: Model> Instance<M> {
         self.refresh()?;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Some(v) = self.variable(t, vr) {
-                *o = read(&v.access, &self.model);
+                let x = read(&v.access, &self.model);
+                if !valid(x) {
+                    return self.not_finite(v, vr, &x);
+                }
+                *o = x;
             }
         }
         Ok(())
@@ -677,55 +653,48 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetReal`; a value that is not finite (a getter computing it from an extreme state)
-    /// refuses the call, so no NaN or infinity reaches the master.
+    /// `fmi2GetReal`; a value that is not finite refuses the call (the model could not compute
+    /// it) and is not written.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
-        let read = |a: &Access<M>, m: &M| match a {
-            Access::Real { get, .. } => get(m),
-            _ => f64::NAN,
-        };
-        // Into a buffer first: a refused get writes nothing. Long requests are read twice.
-        let mut buffer = [0.0; 16];
-        if vrs.len() <= buffer.len() {
-            self.get_values(BaseType::Real, vrs, &mut buffer[..vrs.len()], read)?;
-            if let Some(k) = buffer[..vrs.len()].iter().position(|y| !y.is_finite()) {
-                return self.not_finite(vrs[k], buffer[k]);
-            }
-            out[..vrs.len()].copy_from_slice(&buffer[..vrs.len()]);
-            return Ok(());
-        }
-        self.get_values(BaseType::Real, vrs, &mut [][..], |_, _| 0.0)?;
-        for &vr in vrs {
-            let y = self.variable(BaseType::Real, vr).map_or(0.0, |v| read(&v.access, &self.model));
-            if !y.is_finite() {
-                return self.not_finite(vr, y);
-            }
-        }
-        self.get_values(BaseType::Real, vrs, out, read)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn not_finite(&self, vr: u32, y: f64) -> Outcome {
-        let name = self.variable(BaseType::Real, vr).map_or("?", |v| v.name);
-        self.outputs_failed(format!("'{name}' (vr {vr}) = {y} is not finite"))
+        self.get_values(
+            BaseType::Real,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Real { get, .. } => get(m),
+                _ => f64::NAN,
+            },
+            f64::is_finite,
+        )
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(BaseType::Integer, vrs, out, |a, m| match a {
-            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
-            _ => 0,
-        })
+        self.get_values(
+            BaseType::Integer,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
+                _ => 0,
+            },
+            |_| true,
+        )
     }
 
     /// `fmi2GetBoolean`; writes 1 for true and 0 for false.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(BaseType::Boolean, vrs, out, |a, m| match a {
-            Access::Boolean { get, .. } => get(m) as i32,
-            _ => 0,
-        })
+        self.get_values(
+            BaseType::Boolean,
+            vrs,
+            out,
+            |a, m| match a {
+                Access::Boolean { get, .. } => get(m) as i32,
+                _ => 0,
+            },
+            |_| true,
+        )
     }
 
     /// `fmi2SetReal`; NaN and infinities are refused.
@@ -805,21 +774,18 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`: advance from `tc` (which must equal the instance time) by `h` > 0.
+    /// `fmi2DoStep`: advance from `tc` (the instance time, within the clock's tolerance) by
+    /// `h` > 0 ([`crate::clock::step_end`]).
+    #[inline]
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
-        // Later than the instance time too: `tc` may lie a tolerance before it.
-        let end = tc + h;
-        // A finite `end` above `tc` with h > 0 implies finite `tc` and `h`.
-        let clock_ok = h > 0.0
-            && (tc - self.time).abs() <= time_tol(self.time)
-            && end.is_finite()
-            && end > tc
-            && end > self.time
-            && self.stop_time.is_none_or(|stop| end <= stop + time_tol(stop));
-        if !clock_ok {
-            return self.clock_refusal(tc, h);
+        let end = match step_end(self.time, tc, h, self.stop_time) {
+            Ok(end) => end,
+            Err(why) => return refuse(why.message(self.time, tc, h)),
+        };
+        if self.logger.is_enabled(Category::All) {
+            // (The arguments are built only when they are logged.)
+            self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         }
-        self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
         // at `tc` from the current inputs (Model::do_step's contract).
         let outputs = if M::STEP_USES_OUTPUTS && self.stale {
@@ -839,29 +805,6 @@ impl<M: Model> Instance<M> {
             }
             Verdict::Terminate { reason } => self.step_ended(tc, h, reason),
             Verdict::Error(msg) => self.step_failed(tc, h, msg),
-        }
-    }
-
-    /// Why `do_step(tc, h)` may not advance the clock (the first rule it breaks).
-    #[cold]
-    #[inline(never)]
-    fn clock_refusal(&self, tc: f64, h: f64) -> Outcome {
-        if !(tc.is_finite() && h.is_finite() && h > 0.0) {
-            return refuse(format!("need finite currentCommunicationPoint and step > 0, got t={tc}, h={h}"));
-        }
-        if (tc - self.time).abs() > time_tol(self.time) {
-            return refuse(format!("currentCommunicationPoint {tc} does not match the instance time {}", self.time));
-        }
-        let end = tc + h;
-        if !(end.is_finite() && end > tc && end > self.time) {
-            return refuse(format!(
-                "the clock cannot advance from t={} by h={h} (t+h = {end}: below the resolution of t, or overflow)",
-                self.time
-            ));
-        }
-        match self.stop_time {
-            Some(stop) => refuse(format!("step to {end} would pass stopTime {stop}")),
-            None => refuse(format!("the clock cannot advance from t={} by h={h}", self.time)),
         }
     }
 

@@ -4,12 +4,12 @@
 //! finite difference where the table declares the dependency, and is 0 (with a finite difference
 //! of 0) where it does not.
 
+use crate::ffi::Status;
 use crate::instance::{status_of, Instance};
+use crate::machine::Interface;
 use crate::model::{continuous_states, number_of_states, Model};
-use crate::rules::Interface;
 use crate::structure::model_structure;
 use crate::variables::{BaseType, Causality};
-use crate::Status;
 
 /// Relative agreement required between the exact derivative and the finite difference.
 pub const TOLERANCE: f64 = 1e-6;
