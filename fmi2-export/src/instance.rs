@@ -555,11 +555,7 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn not_finite(&self, v: &Variable<M>, vr: u32, x: &dyn fmt::Display) -> Outcome {
-        refuse(format!(
-            "outputs at t = {t} cannot be computed: {} at t = {t} = {x} is not finite (vr {vr})",
-            v.name,
-            t = self.time
-        ))
+        refuse(format!("outputs at t = {} cannot be computed: '{}' (vr {vr}) = {x} is not finite", self.time, v.name))
     }
 
     /// Look up every value reference, bring the outputs up to date, then read; a value that
