@@ -260,7 +260,7 @@ pub unsafe fn instantiate<M: Model>(
         const MODEL_EXCHANGE: fmi2Type = fmi2Type_fmi2ModelExchange;
         let interface = match fmu_type {
             CO_SIMULATION => Interface::CoSimulation,
-            MODEL_EXCHANGE if M::MODEL_EXCHANGE => Interface::ModelExchange,
+            MODEL_EXCHANGE if crate::model::has_model_exchange::<M>() => Interface::ModelExchange,
             MODEL_EXCHANGE => {
                 return fail("fmuType fmi2ModelExchange: this FMU implements Co-Simulation only");
             }

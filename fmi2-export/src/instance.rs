@@ -437,7 +437,10 @@ impl<M: Model> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         let mut m = self.model.clone();
         let checked = m.initialize(self.start_time).and_then(|()| match self.interface {
-            Interface::ModelExchange => m.initialize_model_exchange(),
+            Interface::ModelExchange => match M::MODEL_EXCHANGE {
+                Some(me) => (me.initialize)(&mut m),
+                None => Err("not a Model Exchange FMU".into()),
+            },
             Interface::CoSimulation => Ok(()),
         });
         if let Err(msg) = checked {

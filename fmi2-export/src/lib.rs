@@ -71,7 +71,10 @@ pub use guid::Guid;
 pub use instance::{status_of, EventInfo, Instance, Outcome, Refusal, Report};
 pub use logging::{Category, LOG_CATEGORIES};
 pub use machine::{Interface, MachineState};
-pub use model::{continuous_states, number_of_states, validate_table, DefaultExperiment, Model, Verdict};
+pub use model::{
+    continuous_states, has_model_exchange, number_of_event_indicators, number_of_states, validate_table,
+    DefaultExperiment, Model, ModelExchange, ModelExchangeFns, Verdict,
+};
 pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;
 pub use structure::{model_structure, ModelStructure, Unknown};

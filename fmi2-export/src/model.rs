@@ -32,9 +32,9 @@ impl From<Result<(), String>> for Verdict {
     }
 }
 
-/// A model: plain data plus a static variable table. Every model is a co-simulation slave; one
-/// with [`Model::MODEL_EXCHANGE`] is also a Model Exchange FMU (the `fmi2*` ME functions below,
-/// whose defaults describe a model without continuous states or event indicators).
+/// A model: plain data plus a static variable table. Every model is a co-simulation unit; one
+/// that implements [`ModelExchange`] too (and says so with [`Model::MODEL_EXCHANGE`]) is also a
+/// Model Exchange FMU.
 pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     const MODEL_NAME: &'static str;
@@ -102,62 +102,97 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// finite), for the next `do_step` only: the model drops it after that step.
     fn set_input_derivative(&mut self, _vr: u32, _rate: f64) {}
 
-    // ---- Model Exchange (optional) -------------------------------------------------------
-    //
-    // The continuous states are the variables named by the `derivative_of` of the state
-    // derivatives in `VARIABLES`, in the order of those derivatives (see [`continuous_states`]):
-    // the layer reads them and their derivatives with the getters and writes them with the
-    // states' `set_state`; their nominals are the states' `nominal`. Every slice below has the
-    // length `NUMBER_OF_EVENT_INDICATORS`, checked by the layer.
-
-    /// The FMU also implements Model Exchange (`<ModelExchange>` in the XML, fmi2Instantiate with
-    /// fmi2ModelExchange accepted). A co-simulation-only model refuses ME instantiation.
-    const MODEL_EXCHANGE: bool = false;
-
-    /// `numberOfEventIndicators`.
-    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
-
     /// `providesDirectionalDerivative` (both interfaces): every output and state derivative with
     /// dependencies declares its exact [`Variable::partials`] (checked by [`validate_table`]).
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
 
+    /// The model's Model Exchange side: `Some(ModelExchangeFns::of())` for a model that
+    /// implements [`ModelExchange`] (`<ModelExchange>` in the XML, fmi2Instantiate with
+    /// fmi2ModelExchange accepted); `None`, a co-simulation unit only.
+    const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = None;
+}
+
+/// A model that is also a Model Exchange FMU (FMI 2.0 §3). Its continuous states are the
+/// variables named by the `derivative_of` of the state derivatives in `VARIABLES`, in the order of
+/// those derivatives ([`continuous_states`]): the layer reads them and their derivatives with the
+/// getters, writes them with the states' `set_state`, and takes their nominals from `nominal`.
+/// Opt in with [`Model::MODEL_EXCHANGE`].
+pub trait ModelExchange: Model {
+    /// `numberOfEventIndicators`: the length of every slice of [`Self::get_event_indicators`].
+    const NUMBER_OF_EVENT_INDICATORS: usize;
+
     /// At fmi2ExitInitializationMode of a Model Exchange instance, after [`Model::initialize`]:
     /// validate what only Model Exchange uses. `Err(message)` refuses initialization.
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
-        Ok(())
-    }
+    fn initialize_model_exchange(&mut self) -> Result<(), String>;
+
+    /// fmi2GetEventIndicators at `time`: a sign change of one of them is a state event.
+    fn get_event_indicators(&mut self, time: f64, z: &mut [f64]) -> Result<(), String>;
+
+    /// fmi2NewDiscreteStates at `time` (an event: a crossing of an event indicator, a time event,
+    /// or the first event iteration after initialization). [`Verdict::Terminate`] ends the
+    /// simulation: terminateSimulation = fmi2True, and the reason is logged (once per instance).
+    fn event_update(&mut self, time: f64) -> Verdict;
+
+    /// The next time event, asked after every [`Self::event_update`] (fmi2NewDiscreteStates's
+    /// `nextEventTimeDefined`/`nextEventTime`): `Some(t)` with `t` finite and after the event's
+    /// time makes the master enter event mode at `t`; `None`, no time event.
+    fn next_event_time(&self) -> Option<f64>;
+
+    /// fmi2CompletedIntegratorStep at `time`: [`Verdict::Terminate`] ends the simulation as in
+    /// [`Self::event_update`].
+    fn completed_integrator_step(&mut self, time: f64) -> Verdict;
 
     /// The model's rule for a continuous state vector (in the order of [`continuous_states`]),
     /// beyond the layer's (every value finite): fmi2SetContinuousStates refuses a vector it
-    /// refuses, and so does the restore of an FMU state (one admissible set for both). Any finite
-    /// state by default.
-    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
+    /// refuses, and so does the restore of an FMU state (one admissible set for both).
+    fn check_states(&self, x: &[f64]) -> Result<(), String>;
+}
 
-    /// fmi2GetEventIndicators at `time`: a sign change of one of them is a state event.
-    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
-        Ok(())
-    }
+/// The Model Exchange functions of a [`ModelExchange`] model, for the layer generic over
+/// [`Model`] (the value of [`Model::MODEL_EXCHANGE`]).
+pub struct ModelExchangeFns<M> {
+    pub number_of_event_indicators: usize,
+    pub initialize: fn(&mut M) -> Result<(), String>,
+    pub event_indicators: fn(&mut M, f64, &mut [f64]) -> Result<(), String>,
+    pub event_update: fn(&mut M, f64) -> Verdict,
+    pub next_event_time: fn(&M) -> Option<f64>,
+    pub completed_integrator_step: fn(&mut M, f64) -> Verdict,
+    pub check_states: fn(&M, &[f64]) -> Result<(), String>,
+}
 
-    /// fmi2NewDiscreteStates at `time` (an event: a crossing of an event indicator, or the
-    /// first event iteration after initialization). [`Verdict::Terminate`] ends the simulation:
-    /// terminateSimulation = fmi2True, and the reason is logged (once per instance).
-    fn event_update(&mut self, _time: f64) -> Verdict {
-        Verdict::Continue
+impl<M: ModelExchange> ModelExchangeFns<M> {
+    /// The functions of `M`'s [`ModelExchange`] implementation.
+    pub const fn of() -> Self {
+        ModelExchangeFns {
+            number_of_event_indicators: M::NUMBER_OF_EVENT_INDICATORS,
+            initialize: M::initialize_model_exchange,
+            event_indicators: M::get_event_indicators,
+            event_update: M::event_update,
+            next_event_time: M::next_event_time,
+            completed_integrator_step: M::completed_integrator_step,
+            check_states: M::check_states,
+        }
     }
+}
 
-    /// The next time event, asked after every [`Model::event_update`] (fmi2NewDiscreteStates's
-    /// `nextEventTimeDefined`/`nextEventTime`): `Some(t)` with `t` finite and after the event's
-    /// time makes the master enter event mode at `t`; `None` (the default) means no time event.
-    fn next_event_time(&self) -> Option<f64> {
-        None
+// Manual impls: derives would needlessly require `M: Clone`.
+impl<M> Clone for ModelExchangeFns<M> {
+    fn clone(&self) -> Self {
+        *self
     }
+}
+impl<M> Copy for ModelExchangeFns<M> {}
 
-    /// fmi2CompletedIntegratorStep at `time`: [`Verdict::Terminate`] ends the simulation as in
-    /// [`Model::event_update`].
-    fn completed_integrator_step(&mut self, _time: f64) -> Verdict {
-        Verdict::Continue
+/// Whether `M` is also a Model Exchange FMU.
+pub const fn has_model_exchange<M: Model>() -> bool {
+    M::MODEL_EXCHANGE.is_some()
+}
+
+/// `numberOfEventIndicators` of `M` (0 without Model Exchange).
+pub const fn number_of_event_indicators<M: Model>() -> usize {
+    match M::MODEL_EXCHANGE {
+        Some(me) => me.number_of_event_indicators,
+        None => 0,
     }
 }
 
@@ -412,8 +447,8 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             }
         }
     }
-    if !M::MODEL_EXCHANGE && (number_of_states::<M>() > 0 || M::NUMBER_OF_EVENT_INDICATORS > 0) {
-        return Err("continuous states or event indicators need MODEL_EXCHANGE".into());
+    if !has_model_exchange::<M>() && number_of_states::<M>() > 0 {
+        return Err("continuous states need Model Exchange (Model::MODEL_EXCHANGE)".into());
     }
     for v in vars {
         let err = |msg: &str| Err(format!("variable '{}' (vr {}): {msg}", v.name, v.value_reference));

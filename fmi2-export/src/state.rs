@@ -76,7 +76,9 @@ impl<M: Model> Snapshot<M> {
         let mut x = vec![0.0; number_of_states::<M>()];
         crate::model::read_states(&self.model, &mut x);
         check_states::<M>(&x)?;
-        self.model.check_states(&x)?;
+        if let Some(me) = M::MODEL_EXCHANGE {
+            (me.check_states)(&self.model, &x)?;
+        }
         for v in M::VARIABLES.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter)) {
             match v.access {
                 Access::Real { get, .. } if !get(&self.model).is_finite() => {

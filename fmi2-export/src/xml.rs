@@ -97,11 +97,11 @@ pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> 
         ("generationTool", M::GENERATION_TOOL.to_string()),
         ("generationDateAndTime", generation_date_and_time.to_string()),
         ("variableNamingConvention", "structured".to_string()),
-        ("numberOfEventIndicators", M::NUMBER_OF_EVENT_INDICATORS.to_string()),
+        ("numberOfEventIndicators", crate::model::number_of_event_indicators::<M>().to_string()),
     ]);
     x.start("fmiModelDescription", &root)?;
 
-    if M::MODEL_EXCHANGE {
+    if crate::model::has_model_exchange::<M>() {
         let specific = [("completedIntegratorStepNotNeeded", b(false))];
         x.empty("ModelExchange", &interface_attributes::<M>(&specific))?;
     }

@@ -82,7 +82,7 @@ impl Documented for PlantFmu {
              <p><code>fmi2GetDirectionalDerivative</code> gives the exact Jacobian of the state derivatives and \
              outputs with respect to the states and inputs, in both interfaces (docs/model.md §1.4–§1.6, §5.1).</p>\n",
             states.join(", "),
-            Self::NUMBER_OF_EVENT_INDICATORS,
+            fmi2_export::number_of_event_indicators::<Self>(),
             limit = wingrock::plant::RUNAWAY_LIMIT,
         )
     }
@@ -315,7 +315,7 @@ paper's equations are corrected.</p>
         description = escape(M::DESCRIPTION),
         version = env!("CARGO_PKG_VERSION"),
         commit = commit(root),
-        interfaces = if M::MODEL_EXCHANGE {
+        interfaces = if fmi2_export::has_model_exchange::<M>() {
             "FMI 2.0 Co-Simulation and Model Exchange (one binary, one GUID)"
         } else {
             "FMI 2.0 Co-Simulation"

@@ -46,7 +46,7 @@ fn target<M: docs::Documented>(
         library,
         model_identifier: M::MODEL_IDENTIFIER,
         xml: model_description::<M>(GENERATION_DATE),
-        model_exchange: M::MODEL_EXCHANGE,
+        model_exchange: fmi2_export::has_model_exchange::<M>(),
         files: [
             package::Entry::new("documentation/index.html", docs::index_html::<M>(&workspace_root())?),
             package::Entry::new("model.png", docs::model_png::<M>()?),

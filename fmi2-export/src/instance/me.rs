@@ -7,7 +7,9 @@ use super::{refuse, Instance, MachineState as S, Outcome, Refusal};
 use crate::clock::check_clock;
 use crate::ffi::Status;
 use crate::machine::Interface;
-use crate::model::{continuous_states, is_state, number_of_states, read_states, real_value, Model, Verdict};
+use crate::model::{
+    continuous_states, is_state, number_of_states, read_states, real_value, Model, ModelExchangeFns, Verdict,
+};
 use crate::state::{check_states, state_name};
 use crate::variables::{BaseType, Causality, Variable, MAX_DEPENDENCIES};
 
@@ -37,6 +39,11 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The model's Model Exchange functions (an ME instance exists only for a model with them).
+    fn me() -> Outcome<ModelExchangeFns<M>> {
+        M::MODEL_EXCHANGE.ok_or_else(|| Refusal::error("not a Model Exchange FMU"))
+    }
+
     fn check_len(what: &str, n: usize, expected: usize) -> Outcome {
         if n == expected {
             Ok(())
@@ -60,7 +67,8 @@ impl<M: Model> Instance<M> {
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         Self::check_len("nx", x.len(), number_of_states::<M>())?;
         check_states::<M>(x).map_err(|m| Refusal::error(format!("{m} at t = {}; states unchanged", self.time)))?;
-        self.model.check_states(x).map_err(|m| Refusal::error(format!("states refused at t = {}: {m}", self.time)))?;
+        (Self::me()?.check_states)(&self.model, x)
+            .map_err(|m| Refusal::error(format!("states refused at t = {}: {m}", self.time)))?;
         for ((_, s), &value) in continuous_states::<M>().zip(x) {
             if let Some(set) = M::VARIABLES[s].set_state {
                 set(&mut self.model, value);
@@ -103,9 +111,11 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetEventIndicators` at the instance time.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Outcome {
-        Self::check_len("ni", z.len(), M::NUMBER_OF_EVENT_INDICATORS)?;
+        let me = Self::me()?;
+        Self::check_len("ni", z.len(), me.number_of_event_indicators)?;
         let t = self.time;
-        self.model.get_event_indicators(t, z).map_err(|m| Refusal::error(format!("event indicators at t = {t}: {m}")))
+        (me.event_indicators)(&mut self.model, t, z)
+            .map_err(|m| Refusal::error(format!("event indicators at t = {t}: {m}")))
     }
 
     /// `fmi2EnterEventMode`.
@@ -151,8 +161,9 @@ impl<M: Model> Instance<M> {
     /// event iteration, states and nominals unchanged. A next event time that is not finite or
     /// not after the instance time would stall the master: the call is refused instead.
     pub fn new_discrete_states(&mut self, out: &mut EventInfo) -> Outcome {
-        let asked = self.model.event_update(self.time);
-        let next = self.model.next_event_time();
+        let me = Self::me()?;
+        let asked = (me.event_update)(&mut self.model, self.time);
+        let next = (me.next_event_time)(&self.model);
         let t = self.time;
         if !matches!(asked, Verdict::Error(_)) {
             if let Some(te) = next.filter(|te| !(te.is_finite() && *te > t)) {
@@ -166,7 +177,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2CompletedIntegratorStep`: `(enterEventMode, terminateSimulation)`; the model never asks
     /// for step events.
     pub fn completed_integrator_step(&mut self, out: &mut (bool, bool)) -> Outcome {
-        let asked = self.model.completed_integrator_step(self.time);
+        let asked = (Self::me()?.completed_integrator_step)(&mut self.model, self.time);
         self.verdict(asked, |terminate| *out = (false, terminate))
     }
 

@@ -3,7 +3,10 @@
 #![allow(dead_code)]
 
 use fmi2_export::ffi::*;
-use fmi2_export::{DefaultExperiment, EnumerationItem, EnumerationType, Model, Unit, Variable, Verdict};
+use fmi2_export::{
+    DefaultExperiment, EnumerationItem, EnumerationType, Model, ModelExchange, ModelExchangeFns, Unit, Variable,
+    Verdict,
+};
 use serde::{Deserialize, Serialize};
 
 /// y' = (u - y)/T, z = K*u + y (direct feedthrough), counter of steps, enumeration method.
@@ -224,8 +227,7 @@ impl Model for Decay {
     const ENUMERATIONS: &'static [EnumerationType] = &[];
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: None };
-    const MODEL_EXCHANGE: bool = true;
-    const NUMBER_OF_EVENT_INDICATORS: usize = 1;
+    const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = Some(ModelExchangeFns::of());
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
@@ -239,6 +241,16 @@ impl Model for Decay {
         let steady = self.u / self.k;
         self.x = steady + (self.x - steady) * (-self.k * h).exp();
         Verdict::Continue
+    }
+}
+
+impl ModelExchange for Decay {
+    const NUMBER_OF_EVENT_INDICATORS: usize = 1;
+    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+    fn next_event_time(&self) -> Option<f64> {
+        None
     }
     fn check_states(&self, x: &[f64]) -> Result<(), String> {
         if x[0].abs() > 1e6 {

@@ -91,7 +91,7 @@ fn reach(state: MachineState) -> Fmu {
 /// Calls `func` on `f` with arguments that are valid wherever the call is allowed.
 fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
     let c = f.c;
-    let (nx, ni) = (number_of_states::<M>(), M::NUMBER_OF_EVENT_INDICATORS);
+    let (nx, ni) = (number_of_states::<M>(), fmi2_export::number_of_event_indicators::<M>());
     let mut vector = vec![0.0; nx.max(ni).max(1)];
     let mut info = fmi2EventInfo::default();
     let (mut enter, mut terminate) = (0, 0);

@@ -40,7 +40,7 @@ impl Model for Ticker {
     const ENUMERATIONS: &'static [EnumerationType] = &[];
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.25, tolerance: None };
-    const MODEL_EXCHANGE: bool = true;
+    const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> = Some(fmi2_export::ModelExchangeFns::of());
 
     fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
         Ok(())
@@ -50,6 +50,22 @@ impl Model for Ticker {
     }
     fn do_step(&mut self, _time: f64, _h: f64) -> fmi2_export::Verdict {
         fmi2_export::Verdict::Continue
+    }
+}
+
+impl fmi2_export::ModelExchange for Ticker {
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+    fn completed_integrator_step(&mut self, _time: f64) -> fmi2_export::Verdict {
+        fmi2_export::Verdict::Continue
+    }
+    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
     }
     fn event_update(&mut self, time: f64) -> fmi2_export::Verdict {
         self.next = Some(if self.bad == 1.0 {

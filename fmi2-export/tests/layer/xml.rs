@@ -250,7 +250,8 @@ macro_rules! bad_model {
             const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
             const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
                 fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
-            const MODEL_EXCHANGE: bool = false $(|| $me)?;
+            const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> =
+                if false $(|| $me)? { Some(fmi2_export::ModelExchangeFns::of()) } else { None };
             fn initialize(&mut self, _: f64) -> Result<(), String> {
                 Ok(())
             }
@@ -259,6 +260,27 @@ macro_rules! bad_model {
             }
             fn do_step(&mut self, _: f64, _: f64) -> fmi2_export::Verdict {
                 fmi2_export::Verdict::Continue
+            }
+        }
+        impl fmi2_export::ModelExchange for $name {
+            const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+            fn initialize_model_exchange(&mut self) -> Result<(), String> {
+                Ok(())
+            }
+            fn get_event_indicators(&mut self, _: f64, _: &mut [f64]) -> Result<(), String> {
+                Ok(())
+            }
+            fn event_update(&mut self, _: f64) -> fmi2_export::Verdict {
+                fmi2_export::Verdict::Continue
+            }
+            fn next_event_time(&self) -> Option<f64> {
+                None
+            }
+            fn completed_integrator_step(&mut self, _: f64) -> fmi2_export::Verdict {
+                fmi2_export::Verdict::Continue
+            }
+            fn check_states(&self, _: &[f64]) -> Result<(), String> {
+                Ok(())
             }
         }
     };
@@ -386,7 +408,7 @@ fn invalid_tables_are_rejected() {
         (validate_table::<DerOutput>(), "a state derivative must be a continuous Real local"),
         (validate_table::<TwoDers>(), "a second derivative of the state vr 1"),
         (validate_table::<StateIsInput>(), "a continuous state must be a continuous Real output or local"),
-        (validate_table::<StatesWithoutMe>(), "continuous states or event indicators need MODEL_EXCHANGE"),
+        (validate_table::<StatesWithoutMe>(), "continuous states need Model Exchange"),
         (validate_table::<DependsOnOutput>(), "depends_on vr 3 is not an input or a continuous state"),
         (validate_table::<DupVr>(), "duplicate value reference"),
         (validate_table::<DupName>(), "duplicate name"),

@@ -1,6 +1,8 @@
 //! `WingRockController`: MF-SMC and the baselines of docs/model.md §2 as an FMU model (m = 2 sets per input).
 
-use fmi2_export::{time_tolerance, EnumerationType, Model, Variability, Variable, Verdict};
+use fmi2_export::{
+    time_tolerance, EnumerationType, Model, ModelExchange, ModelExchangeFns, Variability, Variable, Verdict,
+};
 use serde::{Deserialize, Serialize};
 use wingrock::controller::{SampleInput, SampleOutput};
 use wingrock::fuzzy::INPUTS;
@@ -415,9 +417,8 @@ impl Model for ControllerFmu {
     /// The step integrates the adaptive laws from the sample at its start.
     const STEP_USES_OUTPUTS: bool = true;
 
-    /// Model Exchange: a sampled unit without continuous states or event indicators (time
-    /// events only, [`Model::next_event_time`]).
-    const MODEL_EXCHANGE: bool = true;
+    /// Model Exchange: a sampled unit (see [`ModelExchange for ControllerFmu`](ControllerFmu)).
+    const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = Some(ModelExchangeFns::of());
     /// u, s, e1, e2 and f_hat against phi, p and the external reference, exact.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
@@ -426,11 +427,6 @@ impl Model for ControllerFmu {
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
         self.held = None;
         Ok(())
-    }
-
-    /// `sample_period` is a Model Exchange parameter: co-simulation never checks it.
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
-        self.check_sample_period()
     }
 
     /// The gains, limits and reference act from the next sample and step (Model Exchange: the
@@ -488,6 +484,30 @@ impl Model for ControllerFmu {
         self.sample(time)
     }
 
+    /// Advances the adaptive states from the outputs the layer had sampled at `time`. Its
+    /// failures (outputs or states that are not finite) are errors: no end of the simulation.
+    fn do_step(&mut self, time: f64, step: f64) -> Verdict {
+        let Some(ctrl) = self.ctrl.as_mut() else {
+            return Verdict::Error("controller not initialized".into());
+        };
+        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept")).into()
+    }
+}
+
+/// A sampled unit without continuous states or event indicators: time events every
+/// `sample_period` from the start time ([`ControllerFmu`]).
+impl ModelExchange for ControllerFmu {
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+
+    /// `sample_period` is a Model Exchange parameter: co-simulation never checks it.
+    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+        self.check_sample_period()
+    }
+
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+        Ok(()) // none
+    }
+
     fn event_update(&mut self, time: f64) -> Verdict {
         self.sampled_event(time).into()
     }
@@ -496,12 +516,12 @@ impl Model for ControllerFmu {
         self.held.map(|h| self.sample_time(h.k + 1))
     }
 
-    /// Advances the adaptive states from the outputs the layer had sampled at `time`. Its
-    /// failures (outputs or states that are not finite) are errors: no end of the simulation.
-    fn do_step(&mut self, time: f64, step: f64) -> Verdict {
-        let Some(ctrl) = self.ctrl.as_mut() else {
-            return Verdict::Error("controller not initialized".into());
-        };
-        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept")).into()
+    /// Its outputs change at time events only.
+    fn completed_integrator_step(&mut self, _time: f64) -> Verdict {
+        Verdict::Continue
+    }
+
+    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(()) // no states
     }
 }

@@ -1,6 +1,6 @@
 //! `WingRockPlant`: the roll dynamics of docs/model.md §1 as an FMU model.
 
-use fmi2_export::{Model, Variable, Verdict};
+use fmi2_export::{Model, ModelExchange, ModelExchangeFns, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 use wingrock::params::{Declarations, Declared, Host};
 use wingrock::plant::{admissible, admissible_indicators, RUNAWAY_LIMIT};
@@ -222,10 +222,29 @@ impl Model for PlantFmu {
         }
     }
 
-    const MODEL_EXCHANGE: bool = true;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+    const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = Some(ModelExchangeFns::of());
+}
+
+/// The states phi and p (any finite values: an integrator steps across the admissible region's
+/// boundary before it locates the crossing), two event indicators, no time events.
+impl ModelExchange for PlantFmu {
     /// RUNAWAY_LIMIT − |phi| and RUNAWAY_LIMIT − |p|: the admissible region.
     const NUMBER_OF_EVENT_INDICATORS: usize = 2;
-    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// Nothing beyond the co-simulation parameters.
+    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Any finite state (checked by the layer), as a restored plant ([`wingrock::Plant::check_restored`]).
+    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn next_event_time(&self) -> Option<f64> {
+        None
+    }
 
     fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
         z.copy_from_slice(&admissible_indicators(self.phi(), self.p()));

@@ -303,7 +303,7 @@ fn calls<M: Model>(ops: &[u8]) {
                 // The states still held are freed with the instance (checked by the leak checkers).
                 slots = [null_mut(); 3];
                 graveyard.clear();
-                let me = code == op::RENEW_ME && M::MODEL_EXCHANGE;
+                let me = code == op::RENEW_ME && fmi2_export::has_model_exchange::<M>();
                 f = Fuzzed::<M>::new_as(if me { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation });
                 OK
             }
@@ -473,7 +473,7 @@ impl<M: Model> Fuzzed<M> {
     fn check_model_exchange(&self, one_too_many: bool) {
         let extra = one_too_many as usize;
         let nx = fmi2_export::number_of_states::<M>() + extra;
-        let ni = M::NUMBER_OF_EVENT_INDICATORS + extra;
+        let ni = fmi2_export::number_of_event_indicators::<M>() + extra;
         type Get = unsafe fn(fmi2Component, *mut f64, usize) -> u32;
         let getters: [(&str, Get, usize); 4] = [
             ("fmi2GetContinuousStates", abi::get_continuous_states::<M>, nx),
