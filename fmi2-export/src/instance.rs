@@ -517,7 +517,7 @@ impl<M: Model> Instance<M> {
         // values there, and the model still holds a consistent state at `self.time`.
         if self.stale && !matches!(self.state, S::Instantiated | S::Fatal) {
             if let Err(msg) = self.model.update_outputs(self.time) {
-                return self.outputs_failed(msg);
+                return self.outputs_failed(msg.0);
             }
             self.stale = false;
         }
@@ -643,7 +643,7 @@ impl<M: Model> Instance<M> {
                         }
                     }
                 }
-                return Self::retune_refused(msg);
+                return Self::retune_refused(msg.0);
             }
         }
         if !vrs.is_empty() {
@@ -794,7 +794,7 @@ impl<M: Model> Instance<M> {
         } else {
             Ok(())
         };
-        match outputs.map_or_else(Verdict::Error, |()| self.model.do_step(tc, h)) {
+        match outputs.map_or_else(|e| Verdict::Error(e.0), |()| self.model.do_step(tc, h)) {
             Verdict::Continue => {
                 // Outputs are refreshed lazily at the next get: a Gauss–Seidel master sets new
                 // inputs first, so computing them here would be wasted work.

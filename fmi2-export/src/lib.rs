@@ -1,4 +1,4 @@
-//! Generic FMI 2.0 layer: Co-Simulation slaves, and Model Exchange for models that opt in.
+//! Generic FMI 2.0 layer: Co-Simulation units, and Model Exchange for models that opt in ([`ModelExchange`]).
 //!
 //! A model implements [`Model`] (plain data + a static [`Variable`] table); a thin cdylib
 //! crate calls [`export_fmi2!`] once to emit all 44 FMI 2.0 C entry points
@@ -7,7 +7,7 @@
 //! value dispatch), generic over the model.
 //!
 //! ```
-//! use fmi2_export::{DefaultExperiment, Guid, Model, Unit, Variable};
+//! use fmi2_export::{DefaultExperiment, Guid, Model, ModelResult, Unit, Variable};
 //!
 //! #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
 //! pub struct Lag { t: f64, u: f64, y: f64 }
@@ -26,10 +26,10 @@
 //!     const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
 //!     const DEFAULT_EXPERIMENT: DefaultExperiment =
 //!         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.1, tolerance: None };
-//!     fn initialize(&mut self, _t0: f64) -> Result<(), String> {
-//!         if self.t > 0.0 { Ok(()) } else { Err(format!("parameter T must be > 0, got {}", self.t)) }
+//!     fn initialize(&mut self, _t0: f64) -> ModelResult {
+//!         if self.t > 0.0 { Ok(()) } else { Err(format!("parameter T must be > 0, got {}", self.t).into()) }
 //!     }
-//!     fn update_outputs(&mut self, _t: f64) -> Result<(), String> { Ok(()) }
+//!     fn update_outputs(&mut self, _t: f64) -> ModelResult { Ok(()) }
 //!     fn do_step(&mut self, _t: f64, h: f64) -> fmi2_export::Verdict {
 //!         self.y = self.u + (self.y - self.u) * (-h / self.t).exp();
 //!         fmi2_export::Verdict::Continue
@@ -73,7 +73,7 @@ pub use logging::{Category, LOG_CATEGORIES};
 pub use machine::{Interface, MachineState};
 pub use model::{
     continuous_states, has_model_exchange, number_of_event_indicators, number_of_states, validate_table,
-    DefaultExperiment, Model, ModelExchange, ModelExchangeFns, Verdict,
+    DefaultExperiment, Model, ModelExchange, ModelExchangeFns, ModelResult, Refused, Verdict,
 };
 pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;

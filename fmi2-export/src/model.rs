@@ -26,9 +26,41 @@ pub enum Verdict {
     Error(String),
 }
 
-impl From<Result<(), String>> for Verdict {
-    fn from(r: Result<(), String>) -> Self {
-        r.map_or_else(Verdict::Error, |()| Verdict::Continue)
+impl From<ModelResult> for Verdict {
+    fn from(r: ModelResult) -> Self {
+        r.map_or_else(|e| Verdict::Error(e.0), |()| Verdict::Continue)
+    }
+}
+
+/// A model's refusal of a call, in words (fmi2Error with this message; the instance stays as it
+/// was). Made from a `String` or `&str`, so `?` and `.into()` turn messages into it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refused(pub String);
+
+/// What a model's call that returns nothing gives: done, or [`Refused`].
+pub type ModelResult<T = ()> = Result<T, Refused>;
+
+impl From<String> for Refused {
+    fn from(message: String) -> Self {
+        Refused(message)
+    }
+}
+
+impl From<&str> for Refused {
+    fn from(message: &str) -> Self {
+        Refused(message.into())
+    }
+}
+
+impl From<Refused> for String {
+    fn from(r: Refused) -> Self {
+        r.0
+    }
+}
+
+impl std::fmt::Display for Refused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
     }
 }
 
@@ -56,21 +88,21 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
 
     /// At fmi2ExitInitializationMode: validate parameters and set the initial state from them.
     /// `Err(message naming the parameter)` refuses initialization.
-    fn initialize(&mut self, start_time: f64) -> Result<(), String>;
+    fn initialize(&mut self, start_time: f64) -> ModelResult;
 
     /// After fmi2SetReal/Integer/Boolean changed tunable parameters in Step Complete or Event
     /// Mode: validate every parameter (rules that tie two of them included) and make the new
     /// values act from the next step or event on (outputs are recomputed before they are read).
     /// `Err(message)` refuses the call with fmi2Error; the layer then puts the whole model back as
     /// it was before the call. A model with tunable parameters must implement it.
-    fn retune(&mut self) -> Result<(), String> {
+    fn retune(&mut self) -> ModelResult {
         Err("this model has no tunable parameters".into())
     }
 
     /// Recompute outputs that depend on inputs/state at `time`. Called lazily by the layer.
     /// `Err(message)` when they cannot be computed (e.g. not finite): the get that asked for them
     /// fails with fmi2Error instead of handing garbage to the master. Must not allocate on success.
-    fn update_outputs(&mut self, time: f64) -> Result<(), String>;
+    fn update_outputs(&mut self, time: f64) -> ModelResult;
 
     /// Advance from `time` to `time + step` with inputs held (or extrapolated with the rates of
     /// [`Model::set_input_derivative`]). With [`Model::STEP_USES_OUTPUTS`] the layer calls it
@@ -90,7 +122,7 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// data derived from the rest (caches, scratch) instead of trusting it. The layer checks
     /// afterwards that inputs and parameters are finite and enumeration values among the items,
     /// and recomputes the outputs before they are read. `Err(message)` refuses the state.
-    fn restored(&mut self, _initialized: bool) -> Result<(), String> {
+    fn restored(&mut self, _initialized: bool) -> ModelResult {
         Ok(())
     }
 
@@ -123,10 +155,10 @@ pub trait ModelExchange: Model {
 
     /// At fmi2ExitInitializationMode of a Model Exchange instance, after [`Model::initialize`]:
     /// validate what only Model Exchange uses. `Err(message)` refuses initialization.
-    fn initialize_model_exchange(&mut self) -> Result<(), String>;
+    fn initialize_model_exchange(&mut self) -> ModelResult;
 
     /// fmi2GetEventIndicators at `time`: a sign change of one of them is a state event.
-    fn get_event_indicators(&mut self, time: f64, z: &mut [f64]) -> Result<(), String>;
+    fn get_event_indicators(&mut self, time: f64, z: &mut [f64]) -> ModelResult;
 
     /// fmi2NewDiscreteStates at `time` (an event: a crossing of an event indicator, a time event,
     /// or the first event iteration after initialization). [`Verdict::Terminate`] ends the
@@ -145,19 +177,19 @@ pub trait ModelExchange: Model {
     /// The model's rule for a continuous state vector (in the order of [`continuous_states`]),
     /// beyond the layer's (every value finite): fmi2SetContinuousStates refuses a vector it
     /// refuses, and so does the restore of an FMU state (one admissible set for both).
-    fn check_states(&self, x: &[f64]) -> Result<(), String>;
+    fn check_states(&self, x: &[f64]) -> ModelResult;
 }
 
 /// The Model Exchange functions of a [`ModelExchange`] model, for the layer generic over
 /// [`Model`] (the value of [`Model::MODEL_EXCHANGE`]).
 pub struct ModelExchangeFns<M> {
     pub number_of_event_indicators: usize,
-    pub initialize: fn(&mut M) -> Result<(), String>,
-    pub event_indicators: fn(&mut M, f64, &mut [f64]) -> Result<(), String>,
+    pub initialize: fn(&mut M) -> ModelResult,
+    pub event_indicators: fn(&mut M, f64, &mut [f64]) -> ModelResult,
     pub event_update: fn(&mut M, f64) -> Verdict,
     pub next_event_time: fn(&M) -> Option<f64>,
     pub completed_integrator_step: fn(&mut M, f64) -> Verdict,
-    pub check_states: fn(&M, &[f64]) -> Result<(), String>,
+    pub check_states: fn(&M, &[f64]) -> ModelResult,
 }
 
 impl<M: ModelExchange> ModelExchangeFns<M> {

@@ -172,7 +172,7 @@ pub struct Variable<M: 'static> {
 /// against each of the value references `depends_on` (its own, passed along), written in that
 /// order into the slice of that length; `Err(message)` when they cannot be computed. The layer
 /// has brought the outputs up to date.
-pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> Result<(), String>;
+pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> crate::model::ModelResult;
 
 /// The most `depends_on` entries a variable with partial derivatives may have.
 pub const MAX_DEPENDENCIES: usize = 16;

@@ -44,10 +44,10 @@ impl Model for Big {
     const ENUMERATIONS: &'static [EnumerationType] = &[];
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
-    fn initialize(&mut self, _t0: f64) -> Result<(), String> {
+    fn initialize(&mut self, _t0: f64) -> fmi2_export::ModelResult {
         Ok(())
     }
-    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _t: f64) -> fmi2_export::ModelResult {
         self.y = self.u * self.table[19][31];
         Ok(())
     }

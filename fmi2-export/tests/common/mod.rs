@@ -103,24 +103,24 @@ impl Model for Lag {
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: Some(1e-6) };
 
-    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, _start_time: f64) -> fmi2_export::ModelResult {
         if self.t.is_nan() || self.t <= 0.0 {
-            return Err(format!("parameter T must be > 0, got {}", self.t));
+            return Err(format!("parameter T must be > 0, got {}", self.t).into());
         }
         self.rate = 1.0 / self.t;
         Ok(())
     }
 
     /// K acts at once: the outputs read it.
-    fn retune(&mut self) -> Result<(), String> {
+    fn retune(&mut self) -> fmi2_export::ModelResult {
         Ok(())
     }
-    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _time: f64) -> fmi2_export::ModelResult {
         self.z = self.k * self.u + self.y;
         if self.z.is_finite() {
             Ok(())
         } else {
-            Err(format!("z = K*u + y = {} is not finite", self.z))
+            Err(format!("z = K*u + y = {} is not finite", self.z).into())
         }
     }
 
@@ -230,11 +230,11 @@ impl Model for Decay {
     const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = Some(ModelExchangeFns::of());
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
-    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, _start_time: f64) -> fmi2_export::ModelResult {
         self.x = self.x0;
         Ok(())
     }
-    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _time: f64) -> fmi2_export::ModelResult {
         Ok(())
     }
     fn do_step(&mut self, _time: f64, h: f64) -> Verdict {
@@ -246,19 +246,19 @@ impl Model for Decay {
 
 impl ModelExchange for Decay {
     const NUMBER_OF_EVENT_INDICATORS: usize = 1;
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
         Ok(())
     }
     fn next_event_time(&self) -> Option<f64> {
         None
     }
-    fn check_states(&self, x: &[f64]) -> Result<(), String> {
+    fn check_states(&self, x: &[f64]) -> fmi2_export::ModelResult {
         if x[0].abs() > 1e6 {
-            return Err(format!("x = {} is beyond 1e6", x[0]));
+            return Err(format!("x = {} is beyond 1e6", x[0]).into());
         }
         Ok(())
     }
-    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
+    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> fmi2_export::ModelResult {
         z[0] = self.x - self.level;
         Ok(())
     }

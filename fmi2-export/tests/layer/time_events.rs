@@ -42,10 +42,10 @@ impl Model for Ticker {
         DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.25, tolerance: None };
     const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> = Some(fmi2_export::ModelExchangeFns::of());
 
-    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, _start_time: f64) -> fmi2_export::ModelResult {
         Ok(())
     }
-    fn update_outputs(&mut self, _time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _time: f64) -> fmi2_export::ModelResult {
         Ok(())
     }
     fn do_step(&mut self, _time: f64, _h: f64) -> fmi2_export::Verdict {
@@ -55,16 +55,16 @@ impl Model for Ticker {
 
 impl fmi2_export::ModelExchange for Ticker {
     const NUMBER_OF_EVENT_INDICATORS: usize = 0;
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
         Ok(())
     }
-    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> fmi2_export::ModelResult {
         Ok(())
     }
     fn completed_integrator_step(&mut self, _time: f64) -> fmi2_export::Verdict {
         fmi2_export::Verdict::Continue
     }
-    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+    fn check_states(&self, _x: &[f64]) -> fmi2_export::ModelResult {
         Ok(())
     }
     fn event_update(&mut self, time: f64) -> fmi2_export::Verdict {

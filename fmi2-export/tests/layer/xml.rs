@@ -252,10 +252,10 @@ macro_rules! bad_model {
                 fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
             const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> =
                 if false $(|| $me)? { Some(fmi2_export::ModelExchangeFns::of()) } else { None };
-            fn initialize(&mut self, _: f64) -> Result<(), String> {
+            fn initialize(&mut self, _: f64) -> fmi2_export::ModelResult {
                 Ok(())
             }
-            fn update_outputs(&mut self, _: f64) -> Result<(), String> {
+            fn update_outputs(&mut self, _: f64) -> fmi2_export::ModelResult {
                 Ok(())
             }
             fn do_step(&mut self, _: f64, _: f64) -> fmi2_export::Verdict {
@@ -264,10 +264,10 @@ macro_rules! bad_model {
         }
         impl fmi2_export::ModelExchange for $name {
             const NUMBER_OF_EVENT_INDICATORS: usize = 0;
-            fn initialize_model_exchange(&mut self) -> Result<(), String> {
+            fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
                 Ok(())
             }
-            fn get_event_indicators(&mut self, _: f64, _: &mut [f64]) -> Result<(), String> {
+            fn get_event_indicators(&mut self, _: f64, _: &mut [f64]) -> fmi2_export::ModelResult {
                 Ok(())
             }
             fn event_update(&mut self, _: f64) -> fmi2_export::Verdict {
@@ -279,7 +279,7 @@ macro_rules! bad_model {
             fn completed_integrator_step(&mut self, _: f64) -> fmi2_export::Verdict {
                 fmi2_export::Verdict::Continue
             }
-            fn check_states(&self, _: &[f64]) -> Result<(), String> {
+            fn check_states(&self, _: &[f64]) -> fmi2_export::ModelResult {
                 Ok(())
             }
         }

@@ -93,7 +93,7 @@ impl ControllerFmu {
     /// ∂`output`/∂`inputs` (value references 0–4, the order of [`SampleInput::ALL`]) into `out`,
     /// exact through the fuzzy system and the PI term ([`Controller::output_jacobian`]). Zero
     /// while Model Exchange holds the outputs: they do not follow the inputs between events.
-    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> Result<(), String> {
+    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> fmi2_export::ModelResult {
         if self.held.is_some() {
             out.fill(0.0);
             return Ok(());
@@ -104,7 +104,7 @@ impl ControllerFmu {
             None => Controller::new(self.params.clone()).map_err(|e| e.to_string())?.output_jacobian(t, phi, p, r),
         };
         if !j.is_finite() {
-            return Err(format!("not finite at phi = {phi}, p = {p}"));
+            return Err(format!("not finite at phi = {phi}, p = {p}").into());
         }
         for (o, &vr) in out.iter_mut().zip(inputs) {
             let input = SampleInput::ALL.get(vr as usize).ok_or_else(|| format!("vr {vr} is not an input"))?;
@@ -304,7 +304,7 @@ impl Host<ControllerParams> for ControllerFmu {
 impl ControllerFmu {
     /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite,
     /// so no NaN reaches the master.
-    fn sample(&mut self, time: f64) -> Result<(), String> {
+    fn sample(&mut self, time: f64) -> fmi2_export::ModelResult {
         let (phi, p, r) = (self.phi, self.p, self.reference);
         let out = match &mut self.ctrl {
             Some(c) => c.checked_sample(time, phi, p, r),
@@ -321,7 +321,7 @@ impl ControllerFmu {
         self.start_time + k as f64 * self.sample_period
     }
 
-    fn check_sample_period(&self) -> Result<(), String> {
+    fn check_sample_period(&self) -> fmi2_export::ModelResult {
         let h = self.sample_period;
         if h.is_finite() && h > 0.0 && h > 4.0 * time_tolerance(self.start_time, 0.0) {
             Ok(())
@@ -329,7 +329,8 @@ impl ControllerFmu {
             Err(format!(
                 "sample_period = {h} s must be finite and > 0 (and above the time resolution {} s at the start time)",
                 4.0 * time_tolerance(self.start_time, 0.0)
-            ))
+            )
+            .into())
         }
     }
 
@@ -365,13 +366,14 @@ impl ControllerFmu {
     /// time if `time` is the next sample time, sample and hold; at the held sample's time again
     /// (event iteration) sample again with the inputs set since; between sample times (another
     /// unit's event) keep everything held. A refused update leaves the controller as it was.
-    fn sampled_event(&mut self, time: f64) -> Result<(), String> {
+    fn sampled_event(&mut self, time: f64) -> fmi2_export::ModelResult {
         let Some(k) = self.period_of(time) else {
             return Err(format!(
                 "t = {time} lies before the start time {} or beyond the resolution of the sample grid (sample_period \
                  = {} s)",
                 self.start_time, self.sample_period
-            ));
+            )
+            .into());
         };
         if let Some(held) = self.held {
             let next = self.sample_time(held.k + 1);
@@ -383,7 +385,8 @@ impl ControllerFmu {
                 return Err(format!(
                     "the time event at t = {next} (sample {}) was skipped: event at t = {time}",
                     held.k + 1
-                ));
+                )
+                .into());
             }
         }
         let backup = (self.ctrl.clone(), self.out);
@@ -422,7 +425,7 @@ impl Model for ControllerFmu {
     /// u, s, e1, e2 and f_hat against phi, p and the external reference, exact.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
-    fn initialize(&mut self, start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, start_time: f64) -> fmi2_export::ModelResult {
         self.start_time = start_time;
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
         self.held = None;
@@ -431,12 +434,12 @@ impl Model for ControllerFmu {
 
     /// The gains, limits and reference act from the next sample and step (Model Exchange: the
     /// held outputs stay until the next time event).
-    fn retune(&mut self) -> Result<(), String> {
+    fn retune(&mut self) -> fmi2_export::ModelResult {
         let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
-        ctrl.retune(&self.params).map_err(|e| e.to_string())
+        ctrl.retune(&self.params).map_err(|e| e.to_string().into())
     }
 
-    fn restored(&mut self, initialized: bool) -> Result<(), String> {
+    fn restored(&mut self, initialized: bool) -> fmi2_export::ModelResult {
         let p = &self.params;
         if p.sets != SETS || p.c0.len() != INPUTS * SETS || p.sigma0.len() != INPUTS * SETS {
             return Err(format!(
@@ -444,7 +447,8 @@ impl Model for ControllerFmu {
                 p.sets,
                 p.c0.len(),
                 p.sigma0.len()
-            ));
+            )
+            .into());
         }
         self.ctrl = match (&self.ctrl, initialized) {
             (Some(c), true) if c.params() == &self.params => Some(c.rebuilt()?),
@@ -455,7 +459,8 @@ impl Model for ControllerFmu {
                     "the controller is {} but the state was taken {} initialization",
                     if c.is_some() { "built" } else { "missing" },
                     if initialized { "after" } else { "before" }
-                ))
+                )
+                .into())
             }
         };
         if let Some(held) = self.held {
@@ -465,7 +470,8 @@ impl Model for ControllerFmu {
                     "the held sample {} at t = {} does not lie in sample period {} of the grid from t = {} by \
                      sample_period = {} s",
                     held.k, held.time, held.k, self.start_time, self.sample_period
-                ));
+                )
+                .into());
             }
             let (ctrl, t) = (self.ctrl.as_mut().ok_or("a held sample but no controller")?, held.time);
             self.out = ctrl
@@ -477,7 +483,7 @@ impl Model for ControllerFmu {
 
     /// Co-simulation (and Model Exchange before the first event): u from the inputs at `time`.
     /// Model Exchange after the first event: the outputs are held from the last time event.
-    fn update_outputs(&mut self, time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, time: f64) -> fmi2_export::ModelResult {
         if self.held.is_some() {
             return Ok(());
         }
@@ -490,7 +496,7 @@ impl Model for ControllerFmu {
         let Some(ctrl) = self.ctrl.as_mut() else {
             return Verdict::Error("controller not initialized".into());
         };
-        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept")).into()
+        ctrl.advance(time, step).map_err(|e| fmi2_export::Refused(format!("{e}; step refused, states kept"))).into()
     }
 }
 
@@ -500,11 +506,11 @@ impl ModelExchange for ControllerFmu {
     const NUMBER_OF_EVENT_INDICATORS: usize = 0;
 
     /// `sample_period` is a Model Exchange parameter: co-simulation never checks it.
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
         self.check_sample_period()
     }
 
-    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> fmi2_export::ModelResult {
         Ok(()) // none
     }
 
@@ -521,7 +527,7 @@ impl ModelExchange for ControllerFmu {
         Verdict::Continue
     }
 
-    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+    fn check_states(&self, _x: &[f64]) -> fmi2_export::ModelResult {
         Ok(()) // no states
     }
 }

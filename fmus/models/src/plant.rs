@@ -52,7 +52,7 @@ impl PlantFmu {
 
     /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext) at the
     /// knowns `knowns` (value references), into `out`: f's row is der(p)'s without u and d_ext.
-    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> Result<(), String> {
+    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> fmi2_export::ModelResult {
         let j = self.with_plant(|plant| plant.jacobian(plant.phi, plant.p))?;
         for (o, &vr) in out.iter_mut().zip(knowns) {
             let column = match vr {
@@ -60,7 +60,7 @@ impl PlantFmu {
                 VR_P => 1,
                 VR_U => 2,
                 VR_D_EXT => 3,
-                _ => return Err(format!("vr {vr} is not a known of the plant")),
+                _ => return Err(format!("vr {vr} is not a known of the plant").into()),
             };
             *o = j[(row, column)];
         }
@@ -157,18 +157,18 @@ impl Model for PlantFmu {
     const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
     const ABOUT: fmi2_export::About = crate::ABOUT;
 
-    fn initialize(&mut self, _start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, _start_time: f64) -> fmi2_export::ModelResult {
         self.plant = Some(Plant::new(&self.params).map_err(|e| e.to_string())?);
         Ok(())
     }
 
     /// `Ad` and `omega_d` act from the next step (or, in Model Exchange, at once).
-    fn retune(&mut self) -> Result<(), String> {
+    fn retune(&mut self) -> fmi2_export::ModelResult {
         let plant = self.plant.as_mut().ok_or("plant not initialized")?;
-        plant.retune(&self.params).map_err(|e| e.to_string())
+        plant.retune(&self.params).map_err(|e| e.to_string().into())
     }
 
-    fn restored(&mut self, initialized: bool) -> Result<(), String> {
+    fn restored(&mut self, initialized: bool) -> fmi2_export::ModelResult {
         match (&self.plant, initialized) {
             (Some(plant), true) => plant.check_restored(&self.params)?,
             (None, false) => {}
@@ -177,19 +177,20 @@ impl Model for PlantFmu {
                     "the plant is {} but the state was taken {} initialization",
                     if plant.is_some() { "built" } else { "missing" },
                     if initialized { "after" } else { "before" }
-                ))
+                )
+                .into())
             }
         }
         for (name, rate) in [("u", self.u.rate), ("d_ext", self.d_ext.rate)] {
             if !rate.is_finite() {
-                return Err(format!("the rate of input {name} = {rate} is not finite"));
+                return Err(format!("the rate of input {name} = {rate} is not finite").into());
             }
         }
         Ok(())
     }
 
     /// The outputs are computed when read (a value that is not finite is refused by the get).
-    fn update_outputs(&mut self, time: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, time: f64) -> fmi2_export::ModelResult {
         self.time = time;
         Ok(())
     }
@@ -233,12 +234,12 @@ impl ModelExchange for PlantFmu {
     const NUMBER_OF_EVENT_INDICATORS: usize = 2;
 
     /// Nothing beyond the co-simulation parameters.
-    fn initialize_model_exchange(&mut self) -> Result<(), String> {
+    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
         Ok(())
     }
 
     /// Any finite state (checked by the layer), as a restored plant ([`wingrock::Plant::check_restored`]).
-    fn check_states(&self, _x: &[f64]) -> Result<(), String> {
+    fn check_states(&self, _x: &[f64]) -> fmi2_export::ModelResult {
         Ok(())
     }
 
@@ -246,7 +247,7 @@ impl ModelExchange for PlantFmu {
         None
     }
 
-    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> Result<(), String> {
+    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> fmi2_export::ModelResult {
         z.copy_from_slice(&admissible_indicators(self.phi(), self.p()));
         Ok(())
     }
