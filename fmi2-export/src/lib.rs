@@ -79,6 +79,7 @@ pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;
 pub use structure::{model_structure, ModelStructure, Unknown};
 pub use variables::{
-    Access, BaseType, Causality, DisplayUnit, EnumerationItem, EnumerationType, Initial, Unit, Variability, Variable,
+    Access, BaseType, Causality, DisplayUnit, EnumerationItem, EnumerationType, Initial, InitialDependencies, Unit,
+    Variability, Variable,
 };
 pub use xml::{guid, model_description, try_model_description, About};

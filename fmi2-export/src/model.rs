@@ -450,7 +450,7 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
         if v.initial_depends_on.is_some() && !is_initial_unknown::<M>(v) {
             return err("initial_depends_on is only meaningful for the unknowns of initialization");
         }
-        let initial = v.initial_depends_on.unwrap_or(&[]);
+        let initial = v.initial_depends_on.map_or(&[][..], |d| d.names());
         for (k, name) in initial.iter().enumerate() {
             if initial[..k].contains(name) {
                 return err(&format!("initial_depends_on lists '{name}' twice"));

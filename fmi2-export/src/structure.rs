@@ -2,7 +2,7 @@
 //! unknowns and which knowns each depends on directly.
 
 use crate::model::{is_initial_unknown, known_index, parameter_index, Model};
-use crate::variables::{Causality, Initial, Variable};
+use crate::variables::{Causality, Initial, InitialDependencies, Variable};
 
 /// An unknown and its direct dependencies, as 0-based indices into `Model::VARIABLES`, sorted.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -47,15 +47,19 @@ pub fn model_structure<M: Model>() -> Result<ModelStructure, String> {
         .map(|i| {
             let mut deps: Vec<usize> =
                 direct(&vars[i])?.into_iter().filter(|&d| vars[d].causality == Causality::Input).collect();
+            let exact = |k: &usize| {
+                vars[*k].causality == Causality::Parameter && vars[*k].effective_initial() == Some(Initial::Exact)
+            };
             match vars[i].initial_depends_on {
-                Some(names) => {
+                Some(InitialDependencies::Only(names)) => {
                     for name in names {
                         deps.push(parameter_index::<M>(name)?);
                     }
                 }
-                None => deps.extend((0..vars.len()).filter(|&k| {
-                    vars[k].causality == Causality::Parameter && vars[k].effective_initial() == Some(Initial::Exact)
-                })),
+                Some(InitialDependencies::AllBut(names)) => {
+                    deps.extend((0..vars.len()).filter(exact).filter(|&k| !names.contains(&vars[k].name)))
+                }
+                None => deps.extend((0..vars.len()).filter(exact)),
             }
             deps.sort_unstable();
             Ok(Unknown { index: i, dependencies: deps })

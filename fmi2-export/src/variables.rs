@@ -152,10 +152,10 @@ pub struct Variable<M: 'static> {
     /// For outputs and state derivatives: value references of the knowns (inputs, continuous
     /// states) this variable depends on directly. Empty = none.
     pub depends_on: &'static [u32],
-    /// For the unknowns of initialization (outputs, states, state derivatives): the names of the
-    /// exact-initial parameters its initial value depends on; its inputs come from `depends_on`.
-    /// `None`: every exact-initial parameter (the conservative superset).
-    pub initial_depends_on: Option<&'static [&'static str]>,
+    /// For the unknowns of initialization (outputs, states, state derivatives): the exact-initial
+    /// parameters its initial value depends on; its inputs come from `depends_on`. `None`: every
+    /// exact-initial parameter (the conservative superset).
+    pub initial_depends_on: Option<InitialDependencies>,
     /// For a state derivative (Model Exchange): the value reference of the Real continuous state
     /// it is the derivative of (`derivative="…"` in the XML).
     pub derivative_of: Option<u32>,
@@ -166,6 +166,24 @@ pub struct Variable<M: 'static> {
     /// For a continuous state: its nominal value (`nominal` in the XML; 1 if `None`).
     pub nominal: Option<f64>,
     pub access: Access<M>,
+}
+
+/// The exact-initial parameters (by name) an unknown of initialization depends on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InitialDependencies {
+    /// These.
+    Only(&'static [&'static str]),
+    /// All but these.
+    AllBut(&'static [&'static str]),
+}
+
+impl InitialDependencies {
+    /// The names listed (the dependencies, or the exceptions).
+    pub const fn names(self) -> &'static [&'static str] {
+        match self {
+            InitialDependencies::Only(names) | InitialDependencies::AllBut(names) => names,
+        }
+    }
 }
 
 /// The partial derivatives of an output or state derivative at `time` and the current point
@@ -352,7 +370,14 @@ impl<M> Variable<M> {
     /// the inputs are those of [`Self::depends_on`] (FMI 2.0 `InitialUnknowns`). Without it, every
     /// exact-initial parameter is listed.
     pub const fn initial_depends_on(mut self, names: &'static [&'static str]) -> Self {
-        self.initial_depends_on = Some(names);
+        self.initial_depends_on = Some(InitialDependencies::Only(names));
+        self
+    }
+
+    /// Unknowns of initialization: every exact-initial parameter but `names` (for a value most
+    /// parameters act on: a parameter added later is a dependency unless it is listed here).
+    pub const fn initial_depends_on_all_but(mut self, names: &'static [&'static str]) -> Self {
+        self.initial_depends_on = Some(InitialDependencies::AllBut(names));
         self
     }
 

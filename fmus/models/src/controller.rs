@@ -197,10 +197,30 @@ const MODEL: [&str; 9] = [
 ];
 const S_INITIAL: [&str; 6] = crate::concat_names(&[&["k1", "k2"], &REFERENCE]);
 const F_HAT_INITIAL: [&str; 10] = crate::concat_names(&[&["algorithm"], &MODEL]);
-/// θ starts at zero, so neither f_hat nor u depends on c0, sigma0 at initialization, and the
-/// integral of s starts at zero, so u does not depend on ki0.
-const U_INITIAL: [&str; 21] =
-    crate::concat_names(&[&["algorithm", "k1", "k2", "kp0", "K", "eta", "Phi", "u_max"], &REFERENCE, &MODEL]);
+/// The parameters u does not depend on at initialization (every other one it does): the
+/// adaptation laws act from the first step, θ starts at zero (so neither c0 nor sigma0 enters
+/// f_hat), the integral of s starts at zero (so ki0 does not act), and sample_period sets only
+/// the time events.
+const U_INDEPENDENT: [&str; 18] = [
+    "gamma_f",
+    "gamma_c",
+    "gamma_sigma",
+    "gamma_pi",
+    "M_f",
+    "M_c",
+    "sigma_min",
+    "sigma_max",
+    "c0[1,1]",
+    "c0[1,2]",
+    "c0[2,1]",
+    "c0[2,2]",
+    "sigma0[1,1]",
+    "sigma0[1,2]",
+    "sigma0[2,1]",
+    "sigma0[2,2]",
+    "ki0",
+    "sample_period",
+];
 
 const SIGNALS: &[V] = &[
     V::real("phi", PHI, "Measured roll angle (from the plant)", |m| m.phi)
@@ -224,7 +244,7 @@ const SIGNALS: &[V] = &[
         .unit("rad/s2")
         .depends_on(&[PHI, P, PHI_REF, P_REF, PDOT_REF])
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::U, inputs, d))
-        .initial_depends_on(&U_INITIAL),
+        .initial_depends_on_all_but(&U_INDEPENDENT),
     held(V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s))
         .unit("rad/s")
         .depends_on(&[PHI, P, PHI_REF, P_REF])
