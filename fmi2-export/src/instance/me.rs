@@ -227,6 +227,9 @@ impl<M: Model> Instance<M> {
         for (&u, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
             let v = self.real_variable(u, "vUnknown_ref")?;
             let partials = &mut partials[..v.depends_on.len()];
+            if v.partials.is_none() && !v.depends_on.is_empty() {
+                return refuse(format!("'{}' declares no partial derivatives", v.name));
+            }
             if let Some(f) = v.partials {
                 f(&self.model, t, v.depends_on, partials).map_err(|m| {
                     Refusal::error(format!(
