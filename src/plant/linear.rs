@@ -1,7 +1,7 @@
 //! The plant's right-hand side as a plain function of (t, φ, p, u, d_ext), its exact Jacobian
 //! and the admissible region, for the Model Exchange interface (docs/model.md §1.1, §1.4).
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SMatrix;
 
 use super::{Plant, RollCoefficients, RUNAWAY_LIMIT};
 
@@ -58,7 +58,7 @@ impl RollCoefficients {
 impl Plant {
     /// (φ̇, ṗ) at time `t` for the state (φ, p) and the inputs `u`, `d_ext` (docs/model.md §1.1).
     #[inline]
-    pub fn derivatives(&self, t: f64, phi: f64, p: f64, u: f64, d_ext: f64) -> SVector<f64, 2> {
+    pub fn derivatives(&self, t: f64, phi: f64, p: f64, u: f64, d_ext: f64) -> super::RollState {
         super::rates(&self.coefficients, phi, p, [u, self.disturbance(t), d_ext])
     }
 
