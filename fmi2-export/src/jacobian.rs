@@ -80,7 +80,7 @@ pub fn check<M: Model>(fmu: &mut Instance<M>) -> Result<usize, String> {
                          finite difference {fd}"
                     ));
                 }
-            } else if !((exact - fd).abs() <= TOLERANCE * scale) {
+            } else if (exact - fd).is_nan() || (exact - fd).abs() > TOLERANCE * scale {
                 return Err(format!("{what}: the directional derivative is {exact}, the finite difference {fd}"));
             }
             pairs += 1;

@@ -202,7 +202,10 @@ impl Model for Decay {
             .state(|m, v| m.x = v)
             .nominal(2.0)
             .depends_on(&[DVR_X])
-            .partials(|_, _, _, d| Ok(d[0] = 1.0))
+            .partials(|_, _, _, d| {
+                d[0] = 1.0;
+                Ok(())
+            })
             .initial_depends_on(&["x0"]),
         Variable::real("der(x)", DVR_DER_X, "x'", |m: &Decay| {
             if m.u == PANIC_INPUT {
@@ -212,7 +215,10 @@ impl Model for Decay {
         })
         .derivative_of(DVR_X)
         .depends_on(&[DVR_X, DVR_U])
-        .partials(|m, _, _, d| Ok(d.copy_from_slice(&[-m.k, 1.0])))
+        .partials(|m, _, _, d| {
+            d.copy_from_slice(&[-m.k, 1.0]);
+            Ok(())
+        })
         .initial_depends_on(&["x0", "k"]),
         Variable::real("x0", DVR_X0, "Initial x", |m: &Decay| m.x0).set_real(|m, v| m.x0 = v).parameter(),
         Variable::integer("mode", VR_METHOD, "A fixed Integer", |m: &Decay| m.mode)

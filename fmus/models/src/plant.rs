@@ -92,14 +92,20 @@ const SIGNALS: &[V] = &[
         .unit("rad")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.phi = v))
         .depends_on(&[VR_PHI])
-        .partials(|_, _, _, d| Ok(d.copy_from_slice(&[1.0])))
+        .partials(|_, _, _, d| {
+            d.copy_from_slice(&[1.0]);
+            Ok(())
+        })
         .initial_depends_on(&["phi0"]),
     V::real("p", VR_P, "Roll rate", |m| m.p())
         .output()
         .unit("rad/s")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.p = v))
         .depends_on(&[VR_P])
-        .partials(|_, _, _, d| Ok(d.copy_from_slice(&[1.0])))
+        .partials(|_, _, _, d| {
+            d.copy_from_slice(&[1.0]);
+            Ok(())
+        })
         .initial_depends_on(&["p0"]),
     V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f())
         .output()
