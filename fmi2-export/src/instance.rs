@@ -148,7 +148,7 @@ impl Index {
     }
 }
 
-/// An instance of model `M`: a co-simulation slave, or a Model Exchange FMU (see `me.rs`).
+/// An instance of model `M`: a co-simulation unit, or a Model Exchange FMU (see `me.rs`).
 ///
 /// `#[repr(C)]` with the model's `TypeId` first: [`crate::registry`] reads it at the address of
 /// any live instance of this library, whatever its model.
@@ -214,7 +214,7 @@ impl Refusal {
     pub fn error(message: impl Into<String>) -> Self {
         Refusal { status: Status::Error, message: message.into(), report: Report::ByStatus }
     }
-    /// fmi2Discard with `message` (a status the slave cannot deliver, FMI 2.0 §4.2.3).
+    /// fmi2Discard with `message` (a status the FMU cannot deliver, FMI 2.0 §4.2.3).
     pub fn discard(message: impl Into<String>) -> Self {
         Refusal { status: Status::Discard, message: message.into(), report: Report::ByStatus }
     }
@@ -906,7 +906,7 @@ impl<M: Model> Instance<M> {
         const LAST_TIME: u32 = f::fmi2StatusKind_fmi2LastSuccessfulTime;
         const TERMINATED: u32 = f::fmi2StatusKind_fmi2Terminated;
         match kind {
-            // FMI 2.0 §4.2.3: a status the slave cannot deliver is answered with fmi2Discard.
+            // FMI 2.0 §4.2.3: a status the FMU cannot deliver is answered with fmi2Discard.
             DO_STEP | PENDING => Refusal::discard("no asynchronous step (fmi2DoStep never returns fmi2Pending)"),
             LAST_TIME | TERMINATED => Refusal::discard(format!("status kind {kind} is not of this type")),
             _ => Refusal::error(format!("invalid status kind {kind}")),

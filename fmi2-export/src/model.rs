@@ -1,4 +1,4 @@
-//! The trait a model implements to be exported as an FMI 2.0 co-simulation slave.
+//! The trait a model implements to be exported as an FMI 2.0 co-simulation unit (an FMU).
 
 use crate::guid::Guid;
 use crate::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};

@@ -382,7 +382,7 @@ impl<M> Variable<M> {
     }
 
     /// A state derivative: the time derivative of the Real continuous variable `state_vr` (a local
-    /// continuous Real, computed by the model; see [`crate::Model::get_derivatives`]).
+    /// continuous Real, computed by the model; fmi2GetDerivatives reads it with the getter).
     pub const fn derivative_of(mut self, state_vr: u32) -> Self {
         self.derivative_of = Some(state_vr);
         self

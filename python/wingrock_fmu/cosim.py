@@ -346,7 +346,7 @@ class Slave:
         return ""
 
     def sample(self) -> None:
-        """Bring the outputs up to the inputs just set (a co-simulation slave does that itself)."""
+        """Bring the outputs up to the inputs just set (a co-simulation FMU does that itself)."""
 
     def step(self, h: float) -> None:
         """fmi2DoStep from self.time over h; `Terminated` if the FMU ended the simulation (fmi2Discard

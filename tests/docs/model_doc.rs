@@ -3,11 +3,9 @@
 //! specification, which is not in the repository.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-/// Folders that hold no sources: build output, history, environments, the fuzz corpus.
-const SKIPPED: &[&str] = &["target", ".git", "dist", ".venv", "corpus", "__pycache__", "node_modules"];
+use crate::{text_files, ROOT};
 
 /// The section numbers of docs/model.md's headings ("## 1. Plant" is 1, "### 1.2 …" is 1.2).
 fn sections(doc: &str) -> BTreeSet<String> {
@@ -39,21 +37,6 @@ fn citations(text: &str, marker: &str) -> Vec<String> {
         }
     }
     out
-}
-
-/// Every text file under `dir` outside [`SKIPPED`].
-fn text_files(dir: &Path, out: &mut Vec<(PathBuf, String)>) {
-    for entry in std::fs::read_dir(dir).unwrap().map(Result::unwrap) {
-        let path = entry.path();
-        let name = entry.file_name();
-        if path.is_dir() {
-            if !SKIPPED.contains(&name.to_str().unwrap_or("")) {
-                text_files(&path, out);
-            }
-        } else if let Ok(text) = std::fs::read_to_string(&path) {
-            out.push((path, text));
-        }
-    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The parameter tables of README.md and docs/model.md §6 are the ones the declarations generate
-//! (`WINGROCK_BLESS=1` rewrites them).
+//! ([`crate::REGENERATE`] rewrites them).
 
 use wingrock::params::markdown_table;
 use wingrock::{ControllerParams, PlantParams};
@@ -25,7 +25,8 @@ fn check_parameter_tables(file: &str) {
     }
     assert!(
         text == want,
-        "{file}'s parameter tables drifted from the declarations: WINGROCK_BLESS=1 cargo test --test docs"
+        "{file}'s parameter tables drifted from the declarations: regenerate with `{}`",
+        crate::REGENERATE
     );
 }
 

@@ -149,7 +149,9 @@ def test_reference_case_replays(dist, model, case):
 
 #: The committed anchor: each reference's values at these times. The references are computed
 #: at build time by the same core the FMUs run, so the replay alone cannot see a change of the
-#: numerics; this file can. Regenerate with `WINGROCK_BLESS=1 pytest tests/python/test_reference_material.py`.
+#: numerics; this file can. After a deliberate change of the numerics, regenerate it from the
+#: built FMUs with `WINGROCK_BLESS_REFERENCES=1 pytest tests/python/test_reference_material.py`
+#: (its own variable: the declarations' regeneration command must not rewrite this anchor).
 SUMMARY = Path(__file__).with_name("reference_summary.json")
 SUMMARY_TIMES = (1.0, 5.0, 20.0)
 
@@ -169,7 +171,7 @@ def summary(dist) -> dict:
 
 def test_references_match_the_committed_summary(dist):
     now = summary(dist)
-    if os.environ.get("WINGROCK_BLESS"):
+    if os.environ.get("WINGROCK_BLESS_REFERENCES"):
         SUMMARY.write_text(json.dumps(now, indent=1, sort_keys=True) + "\n")
     committed = json.loads(SUMMARY.read_text())
     assert sorted(now) == sorted(committed)

@@ -19,7 +19,7 @@ pub const DEFAULT_SAMPLE_PERIOD: f64 = 1e-3;
 
 /// Parameters and inputs as set by the master; the controller exists from initialization on.
 ///
-/// As a co-simulation slave the controller samples its inputs at every communication point and
+/// As a co-simulation unit the controller samples its inputs at every communication point and
 /// adapts over the step. As a Model Exchange unit it is sampled: a time event every
 /// `sample_period` from the start time, `t_k = t0 + k·sample_period`. The first
 /// fmi2NewDiscreteStates after fmi2ExitInitializationMode samples at its time, in the sample

@@ -47,8 +47,9 @@ fn forged_states_are_refused() {
     }
 }
 
-/// The committed corpus contains the generated inputs (`WINGROCK_BLESS=1` rewrites
-/// them after a change of the harness or of the state layout).
+/// The committed corpus contains the generated inputs (rewritten by [`crate::common::REGENERATE`]
+/// after a change of the harness, of the state layout or of the parameters, which are part of the
+/// FMU state).
 #[test]
 fn corpus_holds_the_generated_inputs() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
@@ -63,8 +64,9 @@ fn corpus_holds_the_generated_inputs() {
             if write {
                 std::fs::write(&path, &data).unwrap();
             }
-            let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert_eq!(committed, data, "{} differs from the generated input", path.display());
+            let hint = format!("regenerate with `{}`", crate::common::REGENERATE);
+            let committed = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}; {hint}", path.display()));
+            assert!(committed == data, "{} differs from the generated input: {hint}", path.display());
         }
     }
 }

@@ -7,6 +7,10 @@ use fmi2_export::{status_of, Instance, Model, Status};
 
 pub use fmi2_testing::vr;
 
+/// The one command that regenerates the committed outputs (model descriptions, README and docs
+/// tables, fuzz corpus), named by every drift test's message.
+pub const REGENERATE: &str = "WINGROCK_BLESS=1 cargo test --release -p wingrock -p wingrock-fmus";
+
 /// An instance with the Real start values `reals`, initialized at t = 0.
 pub fn initialized<M: Model>(reals: &[(&str, f64)]) -> Instance<M> {
     initialized_at(0.0, reals)

@@ -17,7 +17,8 @@ fn check<M: Model>() {
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == generated,
-        "{path} is out of date with the variable table: regenerate with `cargo run --release -p fmu-build`"
+        "{path} is out of date with the variable table: regenerate with `{}`",
+        crate::common::REGENERATE
     );
 }
 
