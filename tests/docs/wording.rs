@@ -1,6 +1,6 @@
 //! The repository's texts say the same things the same way: every regeneration hint names the
-//! one command ([`REGENERATE`]), and an FMU is a co-simulation unit, not a "slave" (FMI 3.0's
-//! wording; identifiers of other tools such as FMPy's `FMU2Slave` stay as they are spelled).
+//! one command ([`REGENERATE`]), and an FMU is a co-simulation unit, not a "slave" (FMI 3.0
+//! dropped the word; identifiers of other tools such as FMPy's `FMU2Slave` stay as spelled).
 
 use std::path::{Path, PathBuf};
 
