@@ -47,7 +47,17 @@ fn the_plant_passes_in_co_simulation_and_model_exchange() {
     assert_eq!(status_of(&me.new_discrete_states(&mut info)), Status::Ok);
     assert_eq!(status_of(&me.enter_continuous_time_mode()), Status::Ok);
     assert_eq!(status_of(&me.set_time(0.25)), Status::Ok);
-    assert_eq!(status_of(&me.set_continuous_states(&[0.4, -0.7])), Status::Ok);
+    // The state vector by name (in the table's order), whatever other states the plant has.
+    let mut x = vec![0.0; fmi2_export::number_of_states::<PlantFmu>()];
+    assert_eq!(status_of(&me.get_continuous_states(&mut x)), Status::Ok);
+    for (k, (_, s)) in fmi2_export::continuous_states::<PlantFmu>().enumerate() {
+        match PlantFmu::VARIABLES[s].name {
+            "phi" => x[k] = 0.4,
+            "p" => x[k] = -0.7,
+            _ => {}
+        }
+    }
+    assert_eq!(status_of(&me.set_continuous_states(&x)), Status::Ok);
     checked(&mut me, "ME at (phi, p) = (0.4, -0.7)");
 }
 
