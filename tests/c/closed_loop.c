@@ -27,6 +27,7 @@
 #define VR_CTRL_U 10u /* WingRockController.u */
 #define VR_CTRL_E1 12u /* WingRockController.e1 */
 #define VR_CTRL_K2 102u /* WingRockController.k2 */
+#define VR_CTRL_SIGMA_MIN 109u /* WingRockController.sigma_min */
 #define VR_UNKNOWN 999999u
 
 #define STEP 1e-3
@@ -59,8 +60,13 @@ static int closed_loop(const Fmu *plant, const Fmu *ctrl, int jacobi, Run *run) 
   fmi2Component cc = instantiate(ctrl, "controller", &ctrl_cb);
   CHECK(pc && cc, "fmi2Instantiate returned NULL");
   if (!pc || !cc) return 0;
-  ok &= plant->SetupExperiment(pc, fmi2False, 0.0, 0.0, fmi2True, STOP) == fmi2OK;
-  ok &= ctrl->SetupExperiment(cc, fmi2False, 0.0, 0.0, fmi2True, STOP) == fmi2OK;
+  /* The stop time is where this clock ends (1 + 7e-16 s): an FMU ends a step that reaches a
+     stop time within its tolerance on that stop time, and the last values would be those at
+     1 s, not at the core loop's last time. */
+  fmi2Real stop = 0.0;
+  for (k = 0; k < N_STEPS; k++) stop += STEP;
+  ok &= plant->SetupExperiment(pc, fmi2False, 0.0, 0.0, fmi2True, stop) == fmi2OK;
+  ok &= ctrl->SetupExperiment(cc, fmi2False, 0.0, 0.0, fmi2True, stop) == fmi2OK;
   ok &= plant->SetReal(pc, p_params, 3, p_values) == fmi2OK;
   ok &= plant->EnterInitializationMode(pc) == fmi2OK && plant->ExitInitializationMode(pc) == fmi2OK;
   ok &= ctrl->EnterInitializationMode(cc) == fmi2OK && ctrl->ExitInitializationMode(cc) == fmi2OK;
@@ -96,9 +102,10 @@ static int closed_loop(const Fmu *plant, const Fmu *ctrl, int jacobi, Run *run) 
 static void error_paths(const Fmu *ctrl) {
   LogState log = {0};
   const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, &log};
-  const fmi2ValueReference vr_u = VR_CTRL_U, vr_unknown = VR_UNKNOWN, vr_k2 = VR_CTRL_K2;
+  const fmi2ValueReference vr_u = VR_CTRL_U, vr_unknown = VR_UNKNOWN, vr_k2 = VR_CTRL_K2,
+                           vr_sigma_min = VR_CTRL_SIGMA_MIN;
   const fmi2String bad_category[] = {"noSuchCategory"};
-  fmi2Real value = 0.0, one = 1.0, seed = 1.0;
+  fmi2Real value = 0.0, one = 1.0, minus_one = -1.0, seed = 1.0;
   fmi2Component c;
   int before;
 
@@ -150,7 +157,11 @@ static void error_paths(const Fmu *ctrl) {
   EXPECT_ERROR(ctrl->GetDirectionalDerivative(c, &vr_u, 1, &vr_k2, 1, &seed, &value),
                "fmi2GetDirectionalDerivative");
   TO_STEP_MODE();
-  EXPECT_ERROR(ctrl->SetReal(c, &vr_k2, 1, &one), "setting the fixed parameter k2 after initialization");
+  EXPECT_ERROR(ctrl->SetReal(c, &vr_sigma_min, 1, &one),
+               "setting the fixed parameter sigma_min after initialization");
+  TO_STEP_MODE();
+  CHECK(ctrl->SetReal(c, &vr_k2, 1, &one) == fmi2OK, "retuning the tunable k2 after initialization failed");
+  EXPECT_ERROR(ctrl->SetReal(c, &vr_k2, 1, &minus_one), "retuning k2 to -1 (k2 > 0)");
   TO_STEP_MODE();
   EXPECT_ERROR(ctrl->SetReal(c, &vr_u, 1, &one), "setting the output u");
   TO_STEP_MODE();

@@ -139,7 +139,7 @@ fn every_tunable_parameter_of_the_controller_acts_mid_run() {
     each_tunable_acts::<ControllerFmu>();
 }
 
-/// A value the parameter's rule refuses (below its `min`, or with its partner's rule broken)
+/// A value the parameter's rule refuses (below its `min`)
 /// fails with fmi2Error, and the run goes on exactly as without the call.
 fn refused_values_change_nothing<M: Model>() {
     for p in tunables::<M>().filter(|p| p.min.is_some()) {
