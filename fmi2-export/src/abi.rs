@@ -98,12 +98,13 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
     let outer = inst.calls.delivering;
     let status = match forbidden(func, inst.interface(), inst.state(), outer) {
         Some(why) => inst.error(func.name(), format_args!("{why}")) as fmi2Status,
-        None => match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-            Ok(Ok(())) => Status::Ok as fmi2Status,
-            Ok(Err(r)) => {
-                inst.log_refusal(func.name(), &r);
-                r.status as fmi2Status
-            }
+        // The closure answers with the status (a refusal is logged inside it), so that what
+        // crosses catch_unwind is one integer, not the whole Outcome.
+        None => match catch_unwind(AssertUnwindSafe(|| match f(&mut *inst) {
+            Ok(()) => Status::Ok as fmi2Status,
+            Err(r) => refused(inst, func, r),
+        })) {
+            Ok(status) => status,
             Err(payload) => {
                 let _ = catch_unwind(AssertUnwindSafe(|| inst.mark_fatal(func.name(), panic_text(&*payload))));
                 Status::Fatal as fmi2Status
@@ -120,6 +121,14 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
         }
     }
     status
+}
+
+/// Log the refusal `r` of `func`; its status.
+#[cold]
+#[inline(never)]
+fn refused<M: Model>(inst: &Instance<M>, func: Function, r: Refusal) -> fmi2Status {
+    inst.log_refusal(func.name(), &r);
+    r.status as fmi2Status
 }
 
 /// After the outermost call `func`: deliver its messages, then carry out an fmi2FreeInstance the

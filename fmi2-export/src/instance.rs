@@ -57,9 +57,30 @@ struct Index {
     real: Lookup,
     integer: Lookup,
     boolean: Lookup,
-    /// Per variable (in `M::VARIABLES` order): bit `state as u8` set if it may be set in that
-    /// state ([`settable_in`]), computed once.
-    settable: Vec<u8>,
+    /// Per variable (in `M::VARIABLES` order), computed once.
+    setting: Vec<Setting>,
+}
+
+/// When a variable may be set: bit `state as u8` of `settable` if in that state
+/// ([`settable_in`]), of `retunes` if setting it there retunes the model (a tunable parameter
+/// during a run, [`Model::retune`]).
+#[derive(Clone, Copy)]
+struct Setting {
+    settable: u8,
+    retunes: u8,
+}
+
+impl Setting {
+    fn of<M>(v: &Variable<M>) -> Setting {
+        let states = |rule: &dyn Fn(MachineState) -> bool| {
+            S::ALL.iter().filter(|&&st| rule(st)).fold(0, |bits, &st| bits | 1 << st as u8)
+        };
+        let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+        Setting {
+            settable: states(&|st| settable_in(v, st)),
+            retunes: states(&|st| tunable && settable_in(v, st) && matches!(st, S::StepComplete | S::EventMode)),
+        }
+    }
 }
 
 /// The largest value reference a direct table is built for (one `u32` per value reference up
@@ -111,10 +132,7 @@ impl Index {
             real: Lookup::default(),
             integer: Lookup::default(),
             boolean: Lookup::default(),
-            settable: M::VARIABLES
-                .iter()
-                .map(|v| S::ALL.iter().filter(|&&st| settable_in(v, st)).fold(0, |bits, &st| bits | 1 << st as u8))
-                .collect(),
+            setting: M::VARIABLES.iter().map(Setting::of).collect(),
         };
         for (i, v) in M::VARIABLES.iter().enumerate() {
             ix.table_mut(v.base_type()).sorted.push((v.value_reference, i));
@@ -585,12 +603,8 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Whether variable `i` of `M::VARIABLES` may be set in the current state ([`settable_in`]).
-    #[inline]
-    fn settable(&self, i: usize) -> bool {
-        self.index.settable[i] & (1 << self.state as u8) != 0
-    }
-
+    /// Check every value (the value reference, whether it may be set now, `check`), then set
+    /// them all.
     #[inline(always)]
     fn set_values<T: Copy + fmt::Debug>(
         &mut self,
@@ -601,51 +615,71 @@ impl<M: Model> Instance<M> {
         read: impl Fn(&Access<M>, &M) -> T,
         apply: impl Fn(&Access<M>, &mut M, T),
     ) -> Outcome {
-        let mut retunes = false;
+        let now = 1 << self.state as u8;
+        let mut retunes = 0;
         for (&vr, &x) in vrs.iter().zip(vals) {
             let i = self.lookup_index(t, vr)?;
-            let v = &M::VARIABLES[i];
-            if !self.settable(i) {
+            let (v, setting) = (&M::VARIABLES[i], self.index.setting[i]);
+            if setting.settable & now == 0 {
                 return self.not_settable(v, vr);
             }
             if let Err(msg) = check(v, x) {
                 return Self::invalid_value(v, vr, msg);
             }
-            retunes |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+            retunes |= setting.retunes;
         }
-        // A tunable parameter set during a run acts from now on: the model checks the new set of
-        // parameters, and a refusal puts back the values this call set (kept on the stack: no
-        // allocation for up to 16; a longer call keeps a copy of the model).
-        let retunes = retunes && matches!(self.state, S::StepComplete | S::EventMode);
-        let mut kept = [None; 16];
-        let copy = (retunes && vrs.len() > kept.len()).then(|| self.model.clone());
-        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
+        if retunes & now != 0 {
+            return self.retune_with(t, vrs, vals, read, apply);
+        }
+        for (&vr, &x) in vrs.iter().zip(vals) {
             if let Some(v) = self.variable(t, vr) {
-                if retunes && k < kept.len() {
-                    kept[k] = Some(read(&v.access, &self.model));
-                }
                 apply(&v.access, &mut self.model, x);
-            }
-        }
-        if retunes {
-            if let Err(msg) = self.model.retune() {
-                match copy {
-                    Some(model) => self.model = model,
-                    // In reverse: a value reference set twice gets its first old value.
-                    None => {
-                        for (&vr, old) in vrs.iter().zip(kept).rev() {
-                            if let (Some(v), Some(old)) = (self.variable(t, vr), old) {
-                                apply(&v.access, &mut self.model, old);
-                            }
-                        }
-                    }
-                }
-                return Self::retune_refused(msg);
             }
         }
         if !vrs.is_empty() {
             self.stale = true;
         }
+        Ok(())
+    }
+
+    /// [`Self::set_values`] of checked values that set a tunable parameter during a run: the
+    /// model checks the new set of parameters, and a refusal puts back the values this call set
+    /// (kept on the stack: no allocation for up to 16; a longer call keeps a copy of the model).
+    #[cold]
+    #[inline(never)]
+    fn retune_with<T: Copy>(
+        &mut self,
+        t: BaseType,
+        vrs: &[u32],
+        vals: &[T],
+        read: impl Fn(&Access<M>, &M) -> T,
+        apply: impl Fn(&Access<M>, &mut M, T),
+    ) -> Outcome {
+        let mut kept = [None; 16];
+        let copy = (vrs.len() > kept.len()).then(|| self.model.clone());
+        for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
+            if let Some(v) = self.variable(t, vr) {
+                if k < kept.len() {
+                    kept[k] = Some(read(&v.access, &self.model));
+                }
+                apply(&v.access, &mut self.model, x);
+            }
+        }
+        if let Err(msg) = self.model.retune() {
+            match copy {
+                Some(model) => self.model = model,
+                // In reverse: a value reference set twice gets its first old value.
+                None => {
+                    for (&vr, old) in vrs.iter().zip(kept).rev() {
+                        if let (Some(v), Some(old)) = (self.variable(t, vr), old) {
+                            apply(&v.access, &mut self.model, old);
+                        }
+                    }
+                }
+            }
+            return Self::retune_refused(msg);
+        }
+        self.stale = true;
         Ok(())
     }
 
