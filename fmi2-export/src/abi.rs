@@ -139,7 +139,8 @@ fn refused<M: Model>(inst: &Instance<M>, func: Function, r: Refusal) -> fmi2Stat
 unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
     // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
     unsafe {
-        if !(*p).logger().has_queued() && !(*p).calls.free_pending {
+        // (fmi2FreeInstance is deferred only while messages are delivered, and done then.)
+        if !(*p).logger().has_queued() {
             return true; // the per-step path: nothing to deliver
         }
         (*p).calls.delivering = Some(func);

@@ -4,7 +4,7 @@
 //! finished with the instance ([`Logger::take_queued`]), so a logger that calls back into the
 //! instance never finds it in the middle of an operation.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ffi::{CStr, CString};
 use std::fmt;
 
@@ -89,6 +89,8 @@ pub struct Logger {
     instance_name: CString,
     enabled: [bool; N],
     queued: RefCell<Vec<Message>>,
+    /// Whether `queued` holds a message: the one load the ABI layer's per-call check needs.
+    pending: Cell<bool>,
 }
 
 // SAFETY: the callback and environment belong to the importer, which must call the instance
@@ -103,7 +105,14 @@ impl Logger {
         instance_name: CString,
         logging_on: bool,
     ) -> Self {
-        Logger { callback, env, instance_name, enabled: [logging_on; N], queued: RefCell::new(Vec::new()) }
+        Logger {
+            callback,
+            env,
+            instance_name,
+            enabled: [logging_on; N],
+            queued: RefCell::new(Vec::new()),
+            pending: Cell::new(false),
+        }
     }
 
     /// The callback and its environment.
@@ -114,11 +123,12 @@ impl Logger {
     /// Whether messages are waiting for delivery.
     #[inline]
     pub fn has_queued(&self) -> bool {
-        !self.queued.borrow().is_empty()
+        self.pending.get()
     }
 
     /// The messages queued since the last call, oldest first.
     pub fn take_queued(&self) -> Vec<Message> {
+        self.pending.set(false);
         std::mem::take(&mut *self.queued.borrow_mut())
     }
 
@@ -177,6 +187,7 @@ impl Logger {
     fn queue(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         let text = c_text(args);
         self.queued.borrow_mut().push(Message { status, category, text });
+        self.pending.set(true);
     }
 }
 

@@ -23,9 +23,11 @@ pub struct PlantFmu {
 }
 
 impl PlantFmu {
+    #[inline]
     fn phi(&self) -> f64 {
         self.plant.as_ref().map_or(self.params.phi0, |p| p.phi)
     }
+    #[inline]
     fn p(&self) -> f64 {
         self.plant.as_ref().map_or(self.params.p0, |p| p.p)
     }
