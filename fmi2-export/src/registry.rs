@@ -60,6 +60,13 @@ pub(crate) fn is_live<M: 'static>(p: *const ()) -> bool {
     {
         return true;
     }
+    is_live_here::<M>(p)
+}
+
+/// [`is_live`] for another instance than the last one validated: this thread's last, else the set.
+#[cold]
+#[inline(never)]
+fn is_live_here<M: 'static>(p: *const ()) -> bool {
     let key = (p as usize, TypeId::of::<M>(), FREES.load(Ordering::Acquire));
     LAST.try_with(Cell::get).ok().flatten() == Some(key) || is_live_locked::<M>(p)
 }
