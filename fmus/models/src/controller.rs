@@ -306,12 +306,19 @@ impl ControllerFmu {
         let (phi, p, r) = (self.phi, self.p, self.reference);
         let out = match &mut self.ctrl {
             Some(c) => c.checked_sample(time, phi, p, r),
-            // Before initialization: what the controller would answer with the current parameters.
-            None => Controller::new(self.params.clone())
-                .map_or(Ok(ControllerOutput::default()), |mut c| c.checked_sample(time, phi, p, r)),
+            None => self.sample_before_initialization(time),
         };
         self.out = out.map_err(|e| format!("{e}; inputs phi = {phi}, p = {p}"))?;
         Ok(())
+    }
+
+    /// What the controller would answer with the current parameters (out of line: the
+    /// controller it builds would otherwise sit in every sample's stack frame).
+    #[cold]
+    #[inline(never)]
+    fn sample_before_initialization(&self, time: f64) -> Result<ControllerOutput, wingrock::ControllerError> {
+        Controller::new(self.params.clone())
+            .map_or(Ok(ControllerOutput::default()), |mut c| c.checked_sample(time, self.phi, self.p, self.reference))
     }
 
     /// The time of the k-th sample (computed from k, so no rounding accumulates).
