@@ -66,7 +66,8 @@ impl<const M: usize> Fuzzy<M> {
 
     /// Evaluates ξ(x) and f̂(x) and keeps them for [`Self::xi`], [`Self::f_hat`] and the gradients.
     pub fn evaluate(&mut self, x: &Point) -> f64 {
-        (self.marginal, self.xi, self.f_hat) = self.basis(x);
+        // Written in place: a returned basis would be copied (m² + 2m values) at every sample.
+        self.f_hat = basis_into(&self.c, &self.sigma, &self.theta, x, &mut self.marginal, &mut self.xi);
         self.f_hat
     }
 
@@ -82,20 +83,9 @@ impl<const M: usize> Fuzzy<M> {
 
     /// The per-input normalised memberships (column i: input i), ξ and f̂ = θᵀξ at `x`.
     fn basis(&self, x: &Point) -> (SetGrid<M>, RuleGrid<M>, f64) {
-        let mut marginal = SetGrid::<M>::zeros();
-        for i in 0..INPUTS {
-            let exponent = self.c.column(i).zip_map(&self.sigma.column(i), |c, s| {
-                let z = (x[i] - c) / s;
-                -z * z
-            });
-            let top = exponent.fold(f64::NEG_INFINITY, f64::max);
-            // The largest exponent's weight is exp(0) = 1 exactly: one exp fewer per input.
-            let finite = top.is_finite();
-            let w = exponent.map(|e| if e == top && finite { 1.0 } else { (e - top).exp() });
-            marginal.set_column(i, &(w / w.sum()));
-        }
-        let xi = marginal.column(1) * marginal.column(0).transpose();
-        (marginal, xi, self.theta.dot(&xi))
+        let (mut marginal, mut xi) = (SetGrid::<M>::zeros(), RuleGrid::<M>::zeros());
+        let f_hat = basis_into(&self.c, &self.sigma, &self.theta, x, &mut marginal, &mut xi);
+        (marginal, xi, f_hat)
     }
 
     /// rij = Σ_{k∈Kij} ξk·(θk − f̂) for the basis `xi` with output `f_hat`, laid out like c.
@@ -130,6 +120,30 @@ impl<const M: usize> Fuzzy<M> {
         let dsigma = d.zip_zip_map(&self.sigma, &r, |d, s, r| 2.0 * d * d / (s * s * s) * r);
         (dc, dsigma)
     }
+}
+
+/// [`Fuzzy::basis`] from θ, c and σ, into `marginal` and `xi`; f̂.
+fn basis_into<const M: usize>(
+    c: &SetGrid<M>,
+    sigma: &SetGrid<M>,
+    theta: &RuleGrid<M>,
+    x: &Point,
+    marginal: &mut SetGrid<M>,
+    xi: &mut RuleGrid<M>,
+) -> f64 {
+    for i in 0..INPUTS {
+        let exponent = c.column(i).zip_map(&sigma.column(i), |c, s| {
+            let z = (x[i] - c) / s;
+            -z * z
+        });
+        let top = exponent.fold(f64::NEG_INFINITY, f64::max);
+        // The largest exponent's weight is exp(0) = 1 exactly: one exp fewer per input.
+        let finite = top.is_finite();
+        let w = exponent.map(|e| if e == top && finite { 1.0 } else { (e - top).exp() });
+        marginal.set_column(i, &(w / w.sum()));
+    }
+    *xi = marginal.column(1) * marginal.column(0).transpose();
+    theta.dot(xi)
 }
 
 /// ∂f̂/∂cij = 2(xi − cij)/σij² · rij from the offset `d` = xi − cij, the width and the share rij.
