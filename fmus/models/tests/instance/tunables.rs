@@ -169,6 +169,33 @@ fn refused_tunable_values_leave_the_controller_run_unchanged() {
     refused_values_change_nothing::<ControllerFmu>();
 }
 
+/// A refused set that names a tunable parameter twice, or more times than the layer keeps old
+/// values on the stack (it then keeps a copy of the model), puts back the value from before the call.
+fn refused_repeated_sets_change_nothing<M: Model>() {
+    let p = tunables::<M>().find(|p| p.min.is_some()).expect("a tunable parameter with a minimum");
+    let mut fmu = start::<M>(&[]);
+    run(&mut fmu, 0.0, BEFORE);
+    let old = get(&mut fmu, p.value_reference);
+    let (good, bad) = (changed(p, old), p.min.unwrap() - 1.0);
+    for n in [2, 17] {
+        let mut vals = vec![good; n];
+        vals[n - 1] = bad;
+        let r = fmu.set_real(&vec![p.value_reference; n], &vals);
+        assert_eq!(status_of(&r), Status::Error, "{}: {n} values ending in {bad} accepted", p.name);
+        assert_eq!(get(&mut fmu, p.value_reference), old, "{}: a refused set of {n} values changed it", p.name);
+    }
+}
+
+#[test]
+fn refused_repeated_sets_leave_the_plant_unchanged() {
+    refused_repeated_sets_change_nothing::<PlantFmu>();
+}
+
+#[test]
+fn refused_repeated_sets_leave_the_controller_unchanged() {
+    refused_repeated_sets_change_nothing::<ControllerFmu>();
+}
+
 /// A retuned value is part of the FMU state: a state taken before the change brings the old
 /// value and run back, one taken after it (also through serialization) the new ones.
 fn retuned_values_round_trip<M: Model>() {
