@@ -509,6 +509,9 @@ impl Model for ControllerFmu {
         let Some(ctrl) = self.ctrl.as_mut() else {
             return Verdict::Error("controller not initialized".into());
         };
-        ctrl.advance(time, step).map_err(|e| format!("{e}; step refused, states kept")).into()
+        match ctrl.advance(time, step) {
+            Ok(()) => Verdict::Continue,
+            Err(e) => Verdict::Error(format!("{e}; step refused, states kept")),
+        }
     }
 }
