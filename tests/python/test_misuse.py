@@ -63,13 +63,26 @@ def test_setting_an_output_is_refused(raw, unzipped, log, key, output):
 
 
 @pytest.mark.parametrize("key,name,value", [("plant", "alpha", 21.5), ("plant", "phi0", 1.0),
-                                            ("controller", "k1", 2.0), ("controller", "u_max", 5.0)])
+                                            ("controller", "kp0", 2.0), ("controller", "sigma_min", 0.1)])
 def test_fixed_parameter_after_initialization_is_refused(raw, unzipped, log, key, name, value):
     fmu, md = _ready(raw, unzipped, key)
     before = fmu.getReal([vr(md, name)])
     _refused(log, lambda: fmu.setReal([vr(md, name)], [value]), name)
     assert fmu.getReal([vr(md, name)]) == before
     _step_works(fmu, md)
+
+
+@pytest.mark.parametrize("key,name,good,bad", [("plant", "Ad", 2.0, math.inf), ("controller", "k1", 2.0, -1.0),
+                                               ("controller", "u_max", 5.0, -1.0)])
+def test_tunable_parameter_after_initialization_is_checked_and_kept(raw, unzipped, log, key, name, good, bad):
+    fmu, md = _ready(raw, unzipped, key)
+    assert next(v for v in md.modelVariables if v.name == name).variability == "tunable"
+    _step_works(fmu, md)
+    fmu.setReal([vr(md, name)], [good])
+    assert fmu.getReal([vr(md, name)]) == [good]
+    _refused(log, lambda: fmu.setReal([vr(md, name)], [bad]), name)
+    assert fmu.getReal([vr(md, name)]) == [good], "a refused value replaced the tunable's"
+    _step_works(fmu, md, t=1e-3)
 
 
 @pytest.mark.parametrize("key,name", [("plant", "u"), ("plant", "d_ext"), ("controller", "phi"), ("controller", "p")])
