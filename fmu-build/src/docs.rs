@@ -121,7 +121,11 @@ impl Documented for ControllerFmu {
          <code>nextEventTime</code> by <code>fmi2NewDiscreteStates</code>. At each event it adapts over the elapsed \
          period, samples the inputs and holds <code>u</code> and the other outputs until the next event, which \
          reproduces the Co-Simulation controller with communication step <code>sample_period</code> \
-         (docs/model.md §2.7, §5.2).</p>\n"
+         (docs/model.md §2.7, §5.2).</p>\n\
+         <p><code>fmi2GetDirectionalDerivative</code> gives the exact derivatives of <code>u</code>, <code>s</code>, \
+         <code>e1</code>, <code>e2</code> and <code>f_hat</code> with respect to <code>phi</code>, <code>p</code> and \
+         the external reference, through the fuzzy system and the PI term (zero between Model Exchange events, \
+         where the outputs are held).</p>\n"
             .into()
     }
 
@@ -198,21 +202,24 @@ fn coefficient_table() -> String {
 
 fn parameter_table(rows: &[Row], cross_rules: &str) -> String {
     let mut t =
-        String::from("<table><tr><th>name</th><th>unit</th><th>default</th><th>rule</th><th>description</th></tr>\n");
+        String::from("<table><tr><th>name</th><th>unit</th><th>default</th><th>rule</th><th>variability</th><th>description</th></tr>\n");
     for r in rows {
         t.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&r.name),
             escape(&r.unit),
             escape(&r.default),
             code_spans(&r.rule),
+            r.variability,
             escape(r.description)
         ));
     }
     t.push_str(&format!(
         "</table>\n<p>Rules across parameters, checked at initialization: {cross_rules} A broken rule makes \
          <code>fmi2ExitInitializationMode</code> return <code>fmi2Error</code> with a message naming the \
-         parameter.</p>\n"
+         parameter. A <i>tunable</i> parameter may also be set during a run (Step Complete, Event Mode): it \
+         acts from the next step or event, and a value the rules refuse makes that <code>fmi2SetReal</code> \
+         return <code>fmi2Error</code> and leaves the parameters as they were.</p>\n"
     ));
     t
 }
