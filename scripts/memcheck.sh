@@ -29,6 +29,15 @@ for prog in closed_loop model_exchange fmu_state_memcheck foreign_instances; do
         "tests/c/$prog.c" -o "$out/$prog" -ldl -lm -pthread
 done
 guid() { sed -n 's/.* guid="\([^"]*\)".*/\1/p' "modelDescription/$1.xml" | head -1; }
+# The plant's NX, PHI_INDEX, P_INDEX for tests/c/model_exchange.c: the state vector's length and
+# where phi and p are in it (the order of ModelStructure/Derivatives).
+states() { python3 -c '
+import sys, xml.etree.ElementTree as ET
+md = ET.parse(sys.argv[1]).getroot()
+v = md.find("ModelVariables").findall("ScalarVariable")
+names = [v[int(v[int(u.get("index")) - 1].find("Real").get("derivative")) - 1].get("name")
+         for u in md.find("ModelStructure/Derivatives")]
+print(len(names), names.index("phi"), names.index("p"))' "modelDescription/$1.xml"; }
 plant="$target/release/libwingrock_plant_fmu.so"
 ctrl="$target/release/libwingrock_controller_fmu.so"
 res="file://$out/resources"
@@ -36,7 +45,8 @@ res="file://$out/resources"
 echo "== memcheck: C master, closed loop"
 "${vg[@]}" "$out/closed_loop" "$plant" "$(guid WingRockPlant)" "$res" "$ctrl" "$(guid WingRockController)" "$res" >/dev/null
 echo "== memcheck: C master, plant as Model Exchange"
-"${vg[@]}" "$out/model_exchange" "$plant" "$(guid WingRockPlant)" "$res" >/dev/null 2>"$out/model_exchange.log" ||
+read -r nx i_phi i_p < <(states WingRockPlant)
+"${vg[@]}" "$out/model_exchange" "$plant" "$(guid WingRockPlant)" "$res" "$nx" "$i_phi" "$i_p" >/dev/null 2>"$out/model_exchange.log" ||
     { cat "$out/model_exchange.log" >&2; exit 1; }
 echo "== memcheck: FMU-state functions"
 "${vg[@]}" "$out/fmu_state_memcheck" "$plant" "$(guid WingRockPlant)" "$ctrl" "$(guid WingRockController)"

@@ -192,6 +192,22 @@ impl<M: Model> Fmu<M> {
         let s = unsafe { abi::get_derivatives::<M>(self.component(), x.as_mut_ptr(), nx) };
         (s, x)
     }
+    /// One classical RK4 step of the whole state vector `x` over `[t, t + h]` through fmi2SetTime,
+    /// fmi2SetContinuousStates and fmi2GetDerivatives (a master's own integrator), asserting fmi2OK.
+    /// Leaves the instance at the last stage.
+    pub fn rk4(&self, t: f64, x: &[f64], h: f64) -> Vec<f64> {
+        let eval = |tau: f64, y: Vec<f64>| {
+            self.ok(self.set_time(tau));
+            self.ok(self.set_states(&y));
+            self.value(self.derivatives(x.len()))
+        };
+        let ahead = |a: f64, k: &[f64]| x.iter().zip(k).map(|(x, k)| x + a * k).collect::<Vec<_>>();
+        let k1 = eval(t, x.to_vec());
+        let k2 = eval(t + h / 2.0, ahead(h / 2.0, &k1));
+        let k3 = eval(t + h / 2.0, ahead(h / 2.0, &k2));
+        let k4 = eval(t + h, ahead(h, &k3));
+        (0..x.len()).map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])).collect()
+    }
     pub fn indicators(&self, ni: usize) -> (u32, Vec<f64>) {
         let mut z = vec![f64::NAN; ni];
         let s = unsafe { abi::get_event_indicators::<M>(self.component(), z.as_mut_ptr(), ni) };

@@ -4,7 +4,8 @@
 //!   functions `export_fmi2!` forwards to), with a capturing logger; freed on drop;
 //! - [`Log`]: the messages a logger received, and an optional one-shot [`Reentry`] into the
 //!   instance from inside the logger;
-//! - [`Counting`]: a global allocator counting this thread's allocations and live bytes.
+//! - [`Counting`]: a global allocator counting this thread's allocations and live bytes;
+//! - [`state_index`] and friends: a model's state vectors addressed by state name.
 //!
 //! A dev crate rather than a feature of `fmi2-export`: nothing of it can reach the shipped
 //! libraries, and the FMI layer's sources stay free of test code.
@@ -16,10 +17,12 @@
 mod alloc;
 mod fmu;
 mod log;
+mod states;
 
 pub use alloc::{allocations, live_bytes, Counting};
 pub use fmu::{vr, Fmu};
 pub use log::{callbacks, Log, Message, Reentry};
+pub use states::{pick, state_index, state_vector, with_states};
 
 use fmi2_export::ffi::*;
 

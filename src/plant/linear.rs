@@ -98,7 +98,7 @@ mod tests {
             lo[k] -= h;
             let d = (pl.derivatives(t, hi[0], hi[1], hi[2], hi[3]) - pl.derivatives(t, lo[0], lo[1], lo[2], lo[3]))
                 / (2.0 * h);
-            j.set_column(k, &d);
+            j.set_column(k, &d.fixed_rows::<2>(0));
         }
         j
     }

@@ -136,6 +136,26 @@ impl Unpacked {
             .and_then(|v| v.parse().ok())
             .unwrap_or_else(|| panic!("variable {name:?} has no valueReference"))
     }
+
+    /// The continuous states' names in the order of the state vectors, from `modelDescription.xml`:
+    /// each `ModelStructure/Derivatives` unknown's `derivative` attribute names its state.
+    pub fn state_names(&self) -> Vec<String> {
+        let md = &self.model_description;
+        // The text of each ScalarVariable (1-based `index` k is vars[k - 1]) up to the next one.
+        let vars: Vec<&str> = md.split("<ScalarVariable ").skip(1).collect();
+        let attr = |text: &str, key: &str| -> String {
+            let key = format!("{key}=\"");
+            let v = &text[text.find(&key).unwrap_or_else(|| panic!("no {key} in {text}")) + key.len()..];
+            v[..v.find('"').unwrap()].to_string()
+        };
+        let index = |text: &str, key: &str| -> usize { attr(text, key).parse().unwrap() };
+        let block = &md[md.find("<Derivatives>").expect("a Derivatives element")..md.find("</Derivatives>").unwrap()];
+        block
+            .split("<Unknown ")
+            .skip(1)
+            .map(|u| attr(vars[index(vars[index(u, "index") - 1], "derivative") - 1], "name"))
+            .collect()
+    }
 }
 
 impl Drop for Unpacked {

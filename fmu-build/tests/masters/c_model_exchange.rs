@@ -14,6 +14,23 @@ use wingrock::{plant::RUNAWAY_LIMIT, Input};
 
 const PROGRAM: &str = "model_exchange";
 
+/// The program's state-layout arguments NX, PHI_INDEX, P_INDEX, from the model description.
+fn state_layout(fmu: &common::Unpacked) -> [String; 3] {
+    let states = fmu.state_names();
+    let at =
+        |name: &str| states.iter().position(|s| s == name).unwrap_or_else(|| panic!("no state {name}: {states:?}"));
+    [states.len(), at("phi"), at("p")].map(|n| n.to_string())
+}
+
+#[test]
+fn the_state_layout_is_read_from_the_model_description() {
+    let fmu = common::unpack("WingRockPlant", "c-me-states");
+    let want: Vec<String> = fmi2_export::continuous_states::<wingrock_fmus::PlantFmu>()
+        .map(|(_, s)| <wingrock_fmus::PlantFmu as fmi2_export::Model>::VARIABLES[s].name.to_string())
+        .collect();
+    assert_eq!(fmu.state_names(), want);
+}
+
 #[test]
 fn hard_coded_value_references_match_the_model_description() {
     let fmu = common::unpack("WingRockPlant", "c-me-vrs");
@@ -28,7 +45,8 @@ fn hard_coded_value_references_match_the_model_description() {
 #[test]
 fn c_model_exchange_master_on_linux_and_under_wine() {
     let plant = common::unpack("WingRockPlant", "c-me-run");
-    let out = Command::new(c::build(PROGRAM, "c-me")).args(c::args(&plant)).output().unwrap();
+    let layout = state_layout(&plant);
+    let out = Command::new(c::build(PROGRAM, "c-me")).args(c::args(&plant)).args(&layout).output().unwrap();
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     print!("{stdout}");
     assert!(out.status.success(), "model_exchange failed ({}):\n{stdout}\n{stderr}", out.status);
@@ -49,7 +67,8 @@ fn c_model_exchange_master_on_linux_and_under_wine() {
 
     // The archive's win64 DLL under Wine, same source, same archive.
     let prefix = wine::Prefix::new("c-me-wine-prefix");
-    let (out, wstdout, wstderr) = prefix.run(&c::build_win64(PROGRAM, "c-me-win64"), &c::win64_args(&plant));
+    let args: Vec<String> = c::win64_args(&plant).into_iter().chain(layout).collect();
+    let (out, wstdout, wstderr) = prefix.run(&c::build_win64(PROGRAM, "c-me-win64"), &args);
     print!("{wstdout}");
     assert!(out.status.success(), "model_exchange.exe failed under Wine ({}):\n{wstdout}\n{wstderr}", out.status);
     assert!(wstdout.contains("OK: 0 check(s) failed"));

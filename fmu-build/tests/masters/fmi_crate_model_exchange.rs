@@ -10,6 +10,7 @@ use fmi::{
     fmi2::{
         import::Fmi2Import,
         instance::{Common, InstanceME, ModelExchange},
+        schema::{Fmi2ModelDescription, ScalarVariableElement},
     },
     traits::{FmiImport, FmiInstance},
     EventFlags,
@@ -19,6 +20,23 @@ use wingrock::{plant::RUNAWAY_LIMIT, Input};
 struct Me {
     import: Fmi2Import,
     inst: InstanceME,
+    /// The length of the state vectors and the positions of phi and p in them.
+    nx: usize,
+    phi_p: [usize; 2],
+}
+
+/// The continuous states' names in the order of the state vectors (ModelStructure/Derivatives,
+/// each derivative's `derivative` attribute naming its state), as an importer reads them.
+fn state_names(md: &Fmi2ModelDescription) -> Vec<String> {
+    let vars = &md.model_variables.variables;
+    let derivatives = &md.model_structure.derivatives.unknowns;
+    derivatives
+        .iter()
+        .map(|u| match &vars[u.index as usize - 1].elem {
+            ScalarVariableElement::Real(r) => vars[r.derivative.expect("a derivative") as usize - 1].name.clone(),
+            _ => panic!("derivative {} is not Real", u.index),
+        })
+        .collect()
 }
 
 impl Me {
@@ -29,7 +47,9 @@ impl Me {
         let import: Fmi2Import = fmi::import::from_path(&path).unwrap_or_else(|e| panic!("cannot import: {e}"));
         let md = import.model_description();
         assert!(md.model_exchange.is_some() && md.co_simulation.is_some(), "both interfaces are declared");
-        assert_eq!((md.num_states(), md.num_event_indicators()), (2, 2));
+        let states = state_names(md);
+        assert_eq!((md.num_states(), md.num_event_indicators()), (states.len(), 2));
+        let phi_p = ["phi", "p"].map(|n| states.iter().position(|s| s == n).unwrap_or_else(|| panic!("no state {n}")));
         let mut inst = import.instantiate_me("plant", false, false).unwrap_or_else(|e| panic!("ME instantiate: {e}"));
         let vrs: Vec<u32> = start.iter().map(|(n, _)| vr(&import, n)).collect();
         let values: Vec<f64> = start.iter().map(|(_, v)| *v).collect();
@@ -40,33 +60,47 @@ impl Me {
         ModelExchange::new_discrete_states(&mut inst, &mut flags).expect("first event update");
         assert!(!flags.terminate_simulation && !flags.discrete_states_need_update);
         ModelExchange::enter_continuous_time_mode(&mut inst).expect("continuous-time mode");
-        Me { import, inst }
+        Me { import, inst, nx: states.len(), phi_p }
+    }
+
+    /// (phi, p) of the state (or derivative) vector `x`.
+    fn phi_p(&self, x: &[f64]) -> [f64; 2] {
+        self.phi_p.map(|i| x[i])
+    }
+
+    /// Every state, read from the instance.
+    fn states(&mut self) -> Vec<f64> {
+        let mut x = vec![f64::NAN; self.nx];
+        ModelExchange::get_continuous_states(&mut self.inst, &mut x).expect("states");
+        x
     }
 
     fn vr(&self, name: &str) -> u32 {
         vr(&self.import, name)
     }
 
-    fn derivatives(&mut self, t: f64, x: [f64; 2]) -> [f64; 2] {
+    fn derivatives(&mut self, t: f64, x: &[f64]) -> Vec<f64> {
         ModelExchange::set_time(&mut self.inst, t).expect("set time");
-        ModelExchange::set_continuous_states(&mut self.inst, &x).expect("set states");
-        let mut dx = [0.0; 2];
+        ModelExchange::set_continuous_states(&mut self.inst, x).expect("set states");
+        let mut dx = vec![f64::NAN; self.nx];
         ModelExchange::get_derivatives(&mut self.inst, &mut dx).expect("derivatives");
         dx
     }
 
-    fn rk4(&mut self, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
+    /// RK4 of the whole state vector over `[t, t + h]`.
+    fn rk4(&mut self, t: f64, x: &[f64], h: f64) -> Vec<f64> {
+        let ahead = |a: f64, k: &[f64]| x.iter().zip(k).map(|(x, k)| x + a * k).collect::<Vec<_>>();
         let k1 = self.derivatives(t, x);
-        let k2 = self.derivatives(t + h / 2.0, [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]]);
-        let k3 = self.derivatives(t + h / 2.0, [x[0] + h / 2.0 * k2[0], x[1] + h / 2.0 * k2[1]]);
-        let k4 = self.derivatives(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
-        [0, 1].map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        let k2 = self.derivatives(t + h / 2.0, &ahead(h / 2.0, &k1));
+        let k3 = self.derivatives(t + h / 2.0, &ahead(h / 2.0, &k2));
+        let k4 = self.derivatives(t + h, &ahead(h, &k3));
+        (0..x.len()).map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])).collect()
     }
 
     /// Accept the state (t, x): set it, complete the step; terminateSimulation.
-    fn accept(&mut self, t: f64, x: [f64; 2]) -> bool {
+    fn accept(&mut self, t: f64, x: &[f64]) -> bool {
         ModelExchange::set_time(&mut self.inst, t).expect("set time");
-        ModelExchange::set_continuous_states(&mut self.inst, &x).expect("set states");
+        ModelExchange::set_continuous_states(&mut self.inst, x).expect("set states");
         let (mut enter, mut terminate) = (false, false);
         ModelExchange::completed_integrator_step(&mut self.inst, true, &mut enter, &mut terminate)
             .expect("completed integrator step");
@@ -90,19 +124,21 @@ fn rk4_through_model_exchange_matches_the_core_plant() {
     let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("u", 0.1), ("d_ext", -0.2)];
     let mut me = Me::load(&start);
     let mut core = common::core_plant(25.0, 0.2, 0.05);
-    let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
+    let (mut t, mut x, h) = (0.0, me.states(), 1e-3);
+    assert_eq!(me.phi_p(&x), [0.2, 0.05]);
     let mut worst: f64 = 0.0;
     for k in 1..=5000 {
-        x = me.rk4(t, x, h);
+        x = me.rk4(t, &x, h);
         core.step(t, h, Input::held(0.1), Input::held(-0.2)).unwrap();
         t = k as f64 * h;
-        assert!(!me.accept(t, x));
-        worst = worst.max((x[0] - core.phi).abs()).max((x[1] - core.p).abs());
+        assert!(!me.accept(t, &x));
+        let [phi, p] = me.phi_p(&x);
+        worst = worst.max((phi - core.phi).abs()).max((p - core.p).abs());
     }
     assert!(worst < 1e-8, "ME + RK4 departs from the core by {worst:e}");
     let mut out = [0.0; 2];
     me.inst.get_real(&[me.vr("phi"), me.vr("p")], &mut out).unwrap();
-    assert_eq!(out, x);
+    assert_eq!(out, me.phi_p(&x));
     FmiInstance::terminate(&mut me.inst).unwrap();
 }
 
@@ -110,12 +146,13 @@ fn rk4_through_model_exchange_matches_the_core_plant() {
 fn the_runaway_crossing_ends_the_simulation() {
     // The paper's large start, open loop: finite-time escape.
     let mut me = Me::load(&[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
-    let (mut t, mut x, mut h) = (0.0, [1.8, 1.0], 1e-3);
+    let (mut t, mut x, mut h) = (0.0, me.states(), 1e-3);
+    assert_eq!(me.phi_p(&x), [1.8, 1.0]);
     let mut z = me.indicators();
     assert!(z.iter().all(|z| *z > 0.0));
     loop {
-        let y = me.rk4(t, x, h);
-        let finite = y.iter().all(|v| v.is_finite());
+        let y = me.rk4(t, &x, h);
+        let finite = me.phi_p(&y).iter().all(|v| v.is_finite());
         // The master's zero-crossing search: halve the step across a sign change.
         if finite {
             ModelExchange::set_continuous_states(&mut me.inst, &y).unwrap();
@@ -124,7 +161,7 @@ fn the_runaway_crossing_ends_the_simulation() {
                 t += h;
                 x = y;
                 z = zy;
-                assert!(!me.accept(t, x), "terminated inside the admissible region at t = {t}");
+                assert!(!me.accept(t, &x), "terminated inside the admissible region at t = {t}");
                 if h < 1e-14 {
                     break;
                 }
@@ -147,8 +184,12 @@ fn the_runaway_crossing_ends_the_simulation() {
 fn directional_derivative_matches_finite_differences() {
     let mut me = Me::load(&[("alpha", 21.5)]);
     let (unknowns, knowns) = ([me.vr("der(phi)"), me.vr("der(p)")], [me.vr("phi"), me.vr("p")]);
-    let (t, x) = (0.9, [0.6, -1.4]);
-    let _ = me.derivatives(t, x);
+    // (phi, p) = (0.6, -1.4), any other state as it is.
+    let (t, mut x) = (0.9, me.states());
+    for (i, v) in me.phi_p.into_iter().zip([0.6, -1.4]) {
+        x[i] = v;
+    }
+    let _ = me.derivatives(t, &x);
     // fmi 0.8 asserts as many knowns as unknowns, so each column is asked with a unit seed over
     // both knowns.
     for k in 0..2 {
@@ -156,15 +197,16 @@ fn directional_derivative_matches_finite_differences() {
         let seed = [(k == 0) as u8 as f64, (k == 1) as u8 as f64];
         me.inst.get_directional_derivative(&unknowns, &knowns, &seed, &mut column).unwrap();
         let eps = 1e-6;
-        let (mut hi, mut lo) = (x, x);
-        hi[k] += eps;
-        lo[k] -= eps;
-        let (a, b) = (me.derivatives(t, hi), me.derivatives(t, lo));
+        let (mut hi, mut lo) = (x.clone(), x.clone());
+        hi[me.phi_p[k]] += eps;
+        lo[me.phi_p[k]] -= eps;
+        let (a, b) = (me.derivatives(t, &hi), me.derivatives(t, &lo));
+        let (a, b) = (me.phi_p(&a), me.phi_p(&b));
         for i in 0..2 {
             let fd = (a[i] - b[i]) / (2.0 * eps);
             assert!((column[i] - fd).abs() < 1e-7 * fd.abs().max(1.0), "J[{i}][{k}] = {} vs {fd}", column[i]);
         }
-        let _ = me.derivatives(t, x);
+        let _ = me.derivatives(t, &x);
     }
     // Inputs: d der(p) / d u = d der(p) / d d_ext = 1.
     let inputs = [me.vr("u"), me.vr("d_ext")];

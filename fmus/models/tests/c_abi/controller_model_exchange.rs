@@ -8,7 +8,7 @@ use crate::common;
 
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, status_of, Model, Status};
-use fmi2_testing::Fmu;
+use fmi2_testing::{pick, Fmu};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -208,40 +208,30 @@ fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
     let ctrl = Fmu::<C>::started(ME, true, 0.0, &[("sample_period", h)]);
     assert_eq!(event(&plant), None);
     plant.ok(plant.enter_continuous_time_mode());
-    let (x_vr, c_in, u_vr) =
-        ([vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")], [vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
-    let mut x = x_vr.map(|v| plant.real(v));
+    let (c_in, u_vr) = ([vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
+    // The plant's whole state vector; the controller samples (phi, p) from it.
+    let mut x = plant.value(plant.states(fmi2_export::number_of_states::<PlantFmu>()));
+    let phi_p = |x: &[f64]| pick::<PlantFmu, 2>(x, ["phi", "p"]);
+    assert_eq!(phi_p(&x), [vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")].map(|v| plant.real(v)));
     let mut out = Vec::new();
     let mut t = 0.0;
     for k in 0..=n {
         // Event at t_k: the controller samples the plant's states, u goes to the plant.
-        ctrl.ok(ctrl.set_reals(&c_in, &x));
+        ctrl.ok(ctrl.set_reals(&c_in, &phi_p(&x)));
         let next = event(&ctrl).expect("a time event");
         assert_eq!(next, f64::from(k + 1) * h);
         let u = ctrl.real(u_vr);
         plant.ok(plant.set_reals(&[vr::<PlantFmu>("u")], &[u]));
-        out.push((x[0], u));
+        out.push((phi_p(&x)[0], u));
         if k == n {
             break;
         }
         ctrl.ok(ctrl.enter_continuous_time_mode());
         // RK4 of the plant over [t_k, t_{k+1}], u held.
         let dt = (next - t) / f64::from(sub);
-        let f = |t: f64, x: [f64; 2]| {
-            plant.ok(plant.set_time(t));
-            plant.ok(plant.set_states(&x));
-            let dx: [f64; 2] = plant.value(plant.derivatives(2)).try_into().unwrap();
-            dx
-        };
         for j in 0..sub {
             let s = t + f64::from(j) * dt;
-            let k1 = f(s, x);
-            let k2 = f(s + dt / 2.0, [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]]);
-            let k3 = f(s + dt / 2.0, [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]]);
-            let k4 = f(s + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
-            for i in 0..2 {
-                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            x = plant.rk4(s, &x, dt);
             plant.ok(plant.set_time(s + dt));
             plant.ok(plant.set_states(&x));
             assert_eq!(plant.completed_integrator_step(), (OK, 0, 0), "{}", plant.log.dump());

@@ -15,7 +15,7 @@ use std::ptr::null_mut;
 use common::{initialized, initialized_at, vr};
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, status_of, EventInfo, Instance, Interface, MachineState, Model, Status};
-use fmi2_testing::Fmu;
+use fmi2_testing::{state_vector, Fmu};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -168,9 +168,9 @@ fn model_exchange_says_the_end_once_per_instance() {
         assert_eq!(abi::new_discrete_states::<P>(f.c, &mut info), OK);
         assert_eq!(abi::enter_continuous_time_mode::<P>(f.c), OK);
         for k in 0..10_000 {
-            let x = [2e4 + k as f64, 1.0];
+            let x = state_vector::<P>(&[("phi", 2e4 + k as f64), ("p", 1.0)], 0.0);
             assert_eq!(abi::set_time::<P>(f.c, 1e-3 * k as f64), OK);
-            assert_eq!(abi::set_continuous_states::<P>(f.c, x.as_ptr(), 2), OK);
+            assert_eq!(abi::set_continuous_states::<P>(f.c, x.as_ptr(), x.len()), OK);
             assert_eq!(abi::completed_integrator_step::<P>(f.c, 1, &mut enter, &mut terminate), WARNING);
             assert_eq!(terminate, fmi2True);
         }
@@ -188,8 +188,8 @@ fn model_exchange_says_the_end_once_per_instance() {
         assert_eq!(abi::exit_initialization_mode::<P>(f.c), OK);
         assert_eq!(abi::new_discrete_states::<P>(f.c, &mut info), OK);
         assert_eq!(abi::enter_continuous_time_mode::<P>(f.c), OK);
-        let x = [2e4, 1.0];
-        assert_eq!(abi::set_continuous_states::<P>(f.c, x.as_ptr(), 2), OK);
+        let x = state_vector::<P>(&[("phi", 2e4), ("p", 1.0)], 0.0);
+        assert_eq!(abi::set_continuous_states::<P>(f.c, x.as_ptr(), x.len()), OK);
         assert_eq!(abi::completed_integrator_step::<P>(f.c, 1, &mut enter, &mut terminate), WARNING);
     }
     assert_eq!(f.log.take().iter().filter(|(s, _, _)| *s == WARNING).count(), 1, "said again after fmi2Reset");
@@ -240,10 +240,11 @@ fn defect2a_a_model_exchange_state_beyond_the_runaway_limit_comes_back() {
     let mut i = model_exchange::<P>(0.0, &[]);
     event(&mut i);
     assert_eq!(status_of(&i.enter_continuous_time_mode()), Status::Ok);
-    for x in [[10001.0, 0.0], [0.0, -1e300]] {
+    for [phi, p] in [[10001.0, 0.0], [0.0, -1e300]] {
+        let x = state_vector::<P>(&[("phi", phi), ("p", p)], 0.0);
         assert_eq!(status_of(&i.set_continuous_states(&x)), Status::Ok);
         round_trip(&mut i);
-        let mut back = [0.0; 2];
+        let mut back = vec![f64::NAN; x.len()];
         assert_eq!(status_of(&i.get_continuous_states(&mut back)), Status::Ok);
         assert_eq!(back, x);
     }

@@ -7,6 +7,7 @@
 
 use fmi2_export::ffi::*;
 use fmi2_export::{abi, Model};
+use fmi2_testing::{pick, state_index, state_vector, with_states};
 use wingrock::plant::RUNAWAY_LIMIT;
 use wingrock::{Aero, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
@@ -36,17 +37,36 @@ fn initialized(fmu_type: fmi2Type, reals: &[(&str, f64)]) -> Fmu {
     f
 }
 
-/// The two derivatives, asserting fmi2OK.
+/// The roll states (phi, p), addressed by name in the state vectors (which may hold more states).
+const PHI_P: [&str; 2] = ["phi", "p"];
+
+/// The plant's number of continuous states.
+fn nx() -> usize {
+    fmi2_export::number_of_states::<P>()
+}
+/// Every state derivative, asserting fmi2OK.
+fn all_derivatives(f: &Fmu) -> Vec<f64> {
+    f.value(f.derivatives(nx()))
+}
+/// (der(phi), der(p)), asserting fmi2OK.
 fn derivatives(f: &Fmu) -> [f64; 2] {
-    f.value(f.derivatives(2)).try_into().unwrap()
+    pick::<P, 2>(&all_derivatives(f), PHI_P)
 }
 /// The two event indicators, asserting fmi2OK.
 fn indicators(f: &Fmu) -> [f64; 2] {
     f.value(f.indicators(2)).try_into().unwrap()
 }
-/// The two states, asserting fmi2OK.
+/// Every state, asserting fmi2OK.
+fn all_states(f: &Fmu) -> Vec<f64> {
+    f.value(f.states(nx()))
+}
+/// (phi, p), asserting fmi2OK.
 fn states(f: &Fmu) -> [f64; 2] {
-    f.value(f.states(2)).try_into().unwrap()
+    pick::<P, 2>(&all_states(f), PHI_P)
+}
+/// fmi2SetContinuousStates with (phi, p) = `x` and the other states as they are.
+fn set_phi_p(f: &Fmu, x: [f64; 2]) -> u32 {
+    f.set_states(&with_states::<P, 2>(&all_states(f), PHI_P, x))
 }
 
 const ME: fmi2Type = fmi2Type_fmi2ModelExchange;
@@ -64,7 +84,7 @@ fn lifecycle_derivatives_are_the_numerics() {
     let pl = plant(21.5);
     for (t, x) in [(0.0, [0.3, -0.2]), (0.7, [0.4, -0.3]), (3.25, [-1.1, 2.0])] {
         assert_eq!(f.set_time(t), OK);
-        assert_eq!(f.set_states(&x), OK);
+        assert_eq!(set_phi_p(&f, x), OK);
         assert_eq!(states(&f), x);
         let want = pl.derivatives(t, x[0], x[1], 0.5, 0.1);
         assert_eq!(derivatives(&f), [want[0], want[1]], "t = {t}");
@@ -77,10 +97,8 @@ fn lifecycle_derivatives_are_the_numerics() {
     assert_eq!(f.set_real(vr("d_ext"), -0.4), OK);
     let want = pl.derivatives(3.25, -1.1, 2.0, 0.5, -0.4);
     assert_eq!(derivatives(&f)[1], want[1]);
-    let mut nominals = [0.0; 2];
-    // SAFETY: two elements.
-    assert_eq!(unsafe { abi::get_nominals_of_continuous_states::<P>(f.c, nominals.as_mut_ptr(), 2) }, OK);
-    assert_eq!(nominals, [1.0, 1.0]);
+    let nominals = f.value(f.nominals(nx()));
+    assert_eq!(pick::<P, 2>(&nominals, PHI_P), [1.0, 1.0]);
     // An event without a crossing changes nothing and does not end the simulation.
     // SAFETY: live instance.
     unsafe {
@@ -95,29 +113,16 @@ fn lifecycle_derivatives_are_the_numerics() {
     assert_eq!(f.real(vr("phi")), -1.1); // final values readable after fmi2Terminate
 }
 
-/// RK4 over `[t, t + h]` through the FMU's derivatives (a master's own integrator).
-fn rk4(f: &Fmu, t: f64, x: [f64; 2], h: f64) -> [f64; 2] {
-    let eval = |tau: f64, y: [f64; 2]| {
-        assert_eq!(f.set_time(tau), OK);
-        assert_eq!(f.set_states(&y), OK, "{}", f.log.dump());
-        derivatives(f)
-    };
-    let k1 = eval(t, x);
-    let k2 = eval(t + h / 2.0, [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]]);
-    let k3 = eval(t + h / 2.0, [x[0] + h / 2.0 * k2[0], x[1] + h / 2.0 * k2[1]]);
-    let k4 = eval(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
-    [0, 1].map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
-}
-
 #[test]
 fn a_masters_integrator_agrees_with_the_co_simulation_step() {
     // Disturbance Ad*cos(omega_d*t) and d_ext act in ME as in CS.
     let start = [("alpha", 25.0), ("phi0", 0.2), ("p0", 0.05), ("d_ext", 0.3), ("u", -0.2)];
     let me = initialized(ME, &start);
     let cs = initialized(CS, &start);
-    let (mut t, mut x, h) = (0.0, [0.2, 0.05], 1e-3);
+    let (mut t, mut x, h) = (0.0, all_states(&me), 1e-3);
+    assert_eq!(pick::<P, 2>(&x, PHI_P), [0.2, 0.05]);
     for _ in 0..2000 {
-        x = rk4(&me, t, x, h);
+        x = me.rk4(t, &x, h);
         t += h;
         assert_eq!(me.set_time(t), OK);
         assert_eq!(me.set_states(&x), OK);
@@ -125,8 +130,11 @@ fn a_masters_integrator_agrees_with_the_co_simulation_step() {
     }
     // SAFETY: live instance.
     assert_eq!(unsafe { abi::do_step::<P>(cs.c, 0.0, 2.0, 1) }, OK, "{}", cs.log.dump());
-    let y = [cs.real(vr("phi")), cs.real(vr("p"))];
-    for i in 0..2 {
+    // Every state, each read from the CS instance by its value reference.
+    let y: Vec<f64> =
+        fmi2_export::continuous_states::<P>().map(|(_, s)| cs.real(P::VARIABLES[s].value_reference)).collect();
+    assert_eq!(pick::<P, 2>(&y, PHI_P), [cs.real(vr("phi")), cs.real(vr("p"))]);
+    for i in 0..nx() {
         assert!((x[i] - y[i]).abs() < 1e-8, "ME {x:?} vs CS {y:?}");
     }
 }
@@ -135,13 +143,14 @@ fn a_masters_integrator_agrees_with_the_co_simulation_step() {
 fn the_simulation_ends_at_the_runaway_crossing() {
     // The paper's large start, open loop: the cubic terms escape in finite time.
     let f = initialized(ME, &[("alpha", 25.0), ("phi0", 1.8), ("p0", 1.0)]);
-    let (mut t, mut x, mut h) = (0.0, [1.8, 1.0], 1e-3);
-    let inside = |x: [f64; 2]| x.iter().all(|v| v.is_finite() && RUNAWAY_LIMIT - v.abs() > 0.0);
+    let (mut t, mut x, mut h) = (0.0, all_states(&f), 1e-3);
+    assert_eq!(pick::<P, 2>(&x, PHI_P), [1.8, 1.0]);
+    let inside = |x: &[f64]| pick::<P, 2>(x, PHI_P).iter().all(|v| v.is_finite() && RUNAWAY_LIMIT - v.abs() > 0.0);
     let mut steps = 0;
     // Step until the indicators change sign; then halve the step until the crossing is located.
     loop {
-        let y = rk4(&f, t, x, h);
-        if inside(y) {
+        let y = f.rk4(t, &x, h);
+        if inside(&y) {
             if h < 1e-13 {
                 x = y;
                 t += h;
@@ -159,6 +168,7 @@ fn the_simulation_ends_at_the_runaway_crossing() {
         steps += 1;
         assert!(steps < 100_000 && t < 10.0, "no escape found: t = {t}, x = {x:?}");
     }
+    let [phi, p] = pick::<P, 2>(&x, PHI_P);
     // A master that located the crossing enters event mode there: the event update ends the run.
     // SAFETY: live instance.
     assert_eq!(unsafe { abi::enter_event_mode::<P>(f.c) }, OK);
@@ -172,8 +182,8 @@ fn the_simulation_ends_at_the_runaway_crossing() {
     for needle in [
         "fmi2NewDiscreteStates: terminateSimulation",
         &format!("t = {t} s"),
-        &format!("phi = {} rad", x[0]),
-        &format!("p = {} rad/s", x[1]),
+        &format!("phi = {phi} rad"),
+        &format!("p = {p} rad/s"),
     ] {
         assert!(message.contains(needle), "'{needle}' missing in: {message}");
     }
@@ -182,7 +192,7 @@ fn the_simulation_ends_at_the_runaway_crossing() {
     // SAFETY: live instance.
     assert_eq!(unsafe { abi::enter_continuous_time_mode::<P>(f.c) }, OK);
     for k in 1..=100 {
-        let beyond = [x[0], x[1] * (1.0 + 0.01 * k as f64)];
+        let beyond = with_states::<P, 1>(&x, ["p"], [p * (1.0 + 0.01 * k as f64)]);
         assert_eq!(f.set_states(&beyond), OK);
         assert!(indicators(&f).iter().any(|z| *z < 0.0));
         assert_eq!(f.completed_integrator_step(), (WARNING, 0, 1), "{}", f.log.dump());
@@ -197,68 +207,71 @@ fn the_simulation_ends_at_the_runaway_crossing() {
 #[test]
 fn misuse_is_refused_with_a_log() {
     let f = initialized(ME, &[]);
-    let mut buf = [0.0; 3];
-    let cases: Vec<(&str, u32, &str)> = unsafe {
+    let (nx, before) = (nx(), all_states(&f));
+    let mut buf = vec![0.0; nx + 1];
+    // Every state finite but p.
+    let nan_p = state_vector::<P>(&[("phi", 0.1), ("p", f64::NAN)], 0.1);
+    let cases: Vec<(&str, u32, String)> = unsafe {
         // SAFETY: every pointer is valid for the stated length or NULL where the case says so.
         vec![
             (
                 "wrong nx",
-                abi::get_derivatives::<P>(f.c, buf.as_mut_ptr(), 3),
-                "fmi2GetDerivatives: nx = 3, but the model has 2",
+                abi::get_derivatives::<P>(f.c, buf.as_mut_ptr(), nx + 1),
+                format!("fmi2GetDerivatives: nx = {}, but the model has {nx}", nx + 1),
             ),
             (
                 "wrong nx",
-                abi::set_continuous_states::<P>(f.c, buf.as_ptr(), 1),
-                "fmi2SetContinuousStates: nx = 1, but the model has 2",
+                abi::set_continuous_states::<P>(f.c, buf.as_ptr(), nx - 1),
+                format!("fmi2SetContinuousStates: nx = {}, but the model has {nx}", nx - 1),
             ),
             (
                 "wrong ni",
                 abi::get_event_indicators::<P>(f.c, buf.as_mut_ptr(), 1),
-                "fmi2GetEventIndicators: ni = 1, but the model has 2",
+                "fmi2GetEventIndicators: ni = 1, but the model has 2".into(),
             ),
-            ("null x", abi::set_continuous_states::<P>(f.c, std::ptr::null(), 2), "argument 'x' is NULL"),
+            ("null x", abi::set_continuous_states::<P>(f.c, std::ptr::null(), nx), "argument 'x' is NULL".into()),
             (
                 "null derivatives",
-                abi::get_derivatives::<P>(f.c, std::ptr::null_mut(), 2),
-                "argument 'derivatives' is NULL",
+                abi::get_derivatives::<P>(f.c, std::ptr::null_mut(), nx),
+                "argument 'derivatives' is NULL".into(),
             ),
             (
                 "event update between events",
                 abi::new_discrete_states::<P>(f.c, &mut fmi2EventInfo::default()),
-                "fmi2NewDiscreteStates: not allowed in state ContinuousTimeMode",
+                "fmi2NewDiscreteStates: not allowed in state ContinuousTimeMode".into(),
             ),
             (
                 "null flags",
                 abi::completed_integrator_step::<P>(f.c, 1, std::ptr::null_mut(), &mut 0),
-                "argument 'enterEventMode' is NULL",
+                "argument 'enterEventMode' is NULL".into(),
             ),
             (
                 "NaN state",
-                abi::set_continuous_states::<P>(f.c, [0.1, f64::NAN].as_ptr(), 2),
-                "state x[1] ('p') = NaN is not finite",
+                abi::set_continuous_states::<P>(f.c, nan_p.as_ptr(), nx),
+                format!("state x[{}] ('p') = NaN is not finite", state_index::<P>("p")),
             ),
-            ("infinite time", abi::set_time::<P>(f.c, f64::INFINITY), "fmi2SetTime: time inf is not finite"),
-            ("time before start", abi::set_time::<P>(f.c, -1.0), "before the start time"),
+            ("infinite time", abi::set_time::<P>(f.c, f64::INFINITY), "fmi2SetTime: time inf is not finite".into()),
+            ("time before start", abi::set_time::<P>(f.c, -1.0), "before the start time".into()),
             (
                 "CS in ME",
                 abi::do_step::<P>(f.c, 0.0, 0.1, 1),
-                "fmi2DoStep: refused: not a function of the Model Exchange interface",
+                "fmi2DoStep: refused: not a function of the Model Exchange interface".into(),
             ),
             (
                 "CS in ME",
                 abi::set_real_input_derivatives::<P>(f.c, &10, 1, &1, &1.0),
-                "fmi2SetRealInputDerivatives: refused",
+                "fmi2SetRealInputDerivatives: refused".into(),
             ),
             (
                 "wrong state",
                 abi::enter_continuous_time_mode::<P>(f.c),
-                "fmi2EnterContinuousTimeMode: not allowed in state ContinuousTimeMode",
+                "fmi2EnterContinuousTimeMode: not allowed in state ContinuousTimeMode".into(),
             ),
         ]
     };
     for (what, status, needle) in cases {
         assert_eq!(status, ERROR, "{what}");
-        assert!(f.log.contains(needle), "{what}: no '{needle}' in {}", f.log.dump());
+        assert!(f.log.contains(&needle), "{what}: no '{needle}' in {}", f.log.dump());
     }
     // A time so large that omega_d*t overflows: der(p) is refused, never NaN with fmi2OK.
     assert_eq!(f.set_time(1.7e308), OK);
@@ -266,19 +279,20 @@ fn misuse_is_refused_with_a_log() {
     // SAFETY: one element each.
     assert_eq!(unsafe { abi::get_real::<P>(f.c, &der_p, 1, &mut v) }, ERROR);
     assert!(f.log.contains("cannot be computed: 'der(p)' (vr 4) = NaN is not finite"), "{}", f.log.dump());
-    let mut dx = [0.0; 2];
-    // SAFETY: two elements.
-    assert_eq!(unsafe { abi::get_derivatives::<P>(f.c, dx.as_mut_ptr(), 2) }, ERROR);
+    let mut dx = vec![0.0; nx];
+    // SAFETY: nx elements.
+    assert_eq!(unsafe { abi::get_derivatives::<P>(f.c, dx.as_mut_ptr(), nx) }, ERROR);
     assert_eq!(f.set_time(0.0), OK);
     assert_eq!(states(&f), [0.2, 0.05], "refused calls changed the state");
+    assert_eq!(all_states(&f), before, "refused calls changed the state");
     assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
     // Parameters are fixed: not settable between events.
     assert_eq!(f.set_real(vr("alpha"), 21.5), ERROR);
     // ME calls on a co-simulation instance; the controller is a sampled ME unit too
     // (controller_model_exchange.rs).
     let cs = initialized(CS, &[]);
-    // SAFETY: live instance; two elements.
-    assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), 2) }, ERROR);
+    // SAFETY: live instance; nx elements.
+    assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), nx) }, ERROR);
     assert!(cs.log.contains("fmi2GetDerivatives: refused: not a function of the Co-Simulation interface"));
     drop(fmi2_testing::Fmu::<ControllerFmu>::instantiate(ME, true));
     // ME functions of the controller refuse a NULL component like every other call.
@@ -291,7 +305,7 @@ fn fd_jacobian(f: &Fmu, t: f64, x: [f64; 2], inputs: [f64; 2]) -> [[f64; 4]; 2] 
     let mut j = [[0.0; 4]; 2];
     let eval = |z: [f64; 4]| {
         assert_eq!(f.set_time(t), OK);
-        assert_eq!(f.set_states(&[z[0], z[1]]), OK);
+        assert_eq!(set_phi_p(f, [z[0], z[1]]), OK);
         assert_eq!(f.set_real(vr("u"), z[2]), OK);
         assert_eq!(f.set_real(vr("d_ext"), z[3]), OK);
         derivatives(f)
@@ -459,8 +473,10 @@ fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
             cs.log.dump()
         );
         // Into an ME instance it restores, states and all.
-        assert_eq!(me.set_states(&[0.7, 0.8]), OK);
+        let saved = all_states(&me);
+        assert_eq!(me.set_states(&state_vector::<P>(&[("phi", 0.7), ("p", 0.8)], 0.9)), OK);
         assert_eq!(abi::set_fmu_state::<P>(me.c, state), OK, "{}", me.log.dump());
         assert_eq!(states(&me), [0.2, 0.05]);
+        assert_eq!(all_states(&me), saved);
     }
 }

@@ -263,16 +263,17 @@ fn model_exchange_takes_tunables_in_event_mode_only() {
     };
     let ad = common::vr::<PlantFmu>("Ad");
     let derivatives = |i: &mut Instance<PlantFmu>| {
-        let mut dx = [0.0; 2];
+        let mut dx = vec![f64::NAN; fmi2_export::number_of_states::<PlantFmu>()];
         assert_eq!(status_of(&i.get_derivatives(&mut dx)), Status::Ok);
         dx
     };
+    let der_p = fmi2_testing::state_index::<PlantFmu>("p");
     let mut plant = me(c"plant");
     let before = derivatives(&mut plant);
     assert_eq!(status_of(&plant.set_real(&[ad], &[3.0])), Status::Ok, "Ad in Event Mode");
     let after = derivatives(&mut plant);
     assert!(
-        (after[1] - before[1] - 2.0).abs() < 1e-12,
+        (after[der_p] - before[der_p] - 2.0).abs() < 1e-12,
         "der(p) gains the new amplitude at t = 0: {before:?} -> {after:?}"
     );
     let mut info = Default::default();
