@@ -46,10 +46,12 @@ impl PlantFmu {
         self.with_plant(Plant::f).unwrap_or(f64::NAN)
     }
 
-    /// (der(phi), der(p)) at the outputs' time: the core's [`Plant::derivatives`].
-    fn derivatives(&self) -> [f64; 2] {
+    /// der(p) at the outputs' time: the core's [`Plant::derivatives`]. (der(phi) is p itself,
+    /// read directly: evaluating the right-hand side for it would cost fmi2GetDerivatives a second
+    /// f and disturbance cosine.)
+    fn der_p(&self) -> f64 {
         let (t, u, d_ext) = (self.time, self.u.value, self.d_ext.value);
-        self.with_plant(|plant| plant.derivatives(t, plant.phi, plant.p, u, d_ext).into()).unwrap_or([f64::NAN; 2])
+        self.with_plant(|plant| plant.derivatives(t, plant.phi, plant.p, u, d_ext)[1]).unwrap_or(f64::NAN)
     }
 
     /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext) at the
@@ -123,13 +125,13 @@ const SIGNALS: &[V] = &[
         .set_real(|m, v| m.d_ext.value = v)
         .input()
         .unit("rad/s2"),
-    V::real("der(phi)", VR_DER_PHI, "Roll rate as the derivative of phi (Model Exchange state derivative)", |m| m.derivatives()[0])
+    V::real("der(phi)", VR_DER_PHI, "Roll rate as the derivative of phi (Model Exchange state derivative)", |m| m.p())
         .derivative_of(VR_PHI)
         .unit("rad/s")
         .depends_on(&[VR_P])
         .partials(|m, _, knowns, d| m.jacobian(0, knowns, d))
         .initial_depends_on(&["p0"]),
-    V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.derivatives()[1])
+    V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.der_p())
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])

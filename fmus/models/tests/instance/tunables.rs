@@ -5,7 +5,6 @@
 
 use crate::common;
 
-use common::initialized;
 use fmi2_export::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -43,22 +42,14 @@ fn configurations<M: Model>() -> Vec<Vec<(u32, i32)>> {
 /// An instance in `config`, with the inputs held at values that drive it (the controller sees
 /// a roll angle and rate away from the reference).
 fn start<M: Model>(config: &[(u32, i32)]) -> Instance<M> {
-    let mut fmu = initialized::<M>(&[]);
+    let name = std::ffi::CString::new(M::MODEL_IDENTIFIER).unwrap();
+    let mut fmu = Instance::<M>::new(name, None, std::ptr::null_mut(), false, None);
+    assert_eq!(status_of(&fmu.setup_experiment(None, 0.0, None)), Status::Ok);
     // Enumeration parameters are fixed: set them before initialization.
-    if !config.is_empty() {
-        fmu = Instance::<M>::new(
-            std::ffi::CString::new(M::MODEL_IDENTIFIER).unwrap(),
-            None,
-            std::ptr::null_mut(),
-            false,
-            None,
-        );
-        assert_eq!(status_of(&fmu.setup_experiment(None, 0.0, None)), Status::Ok);
-        let (vrs, vals): (Vec<u32>, Vec<i32>) = config.iter().copied().unzip();
-        assert_eq!(status_of(&fmu.set_integer(&vrs, &vals)), Status::Ok);
-        assert_eq!(status_of(&fmu.enter_initialization_mode()), Status::Ok);
-        assert_eq!(status_of(&fmu.exit_initialization_mode()), Status::Ok);
-    }
+    let (vrs, vals): (Vec<u32>, Vec<i32>) = config.iter().copied().unzip();
+    assert_eq!(status_of(&fmu.set_integer(&vrs, &vals)), Status::Ok);
+    assert_eq!(status_of(&fmu.enter_initialization_mode()), Status::Ok);
+    assert_eq!(status_of(&fmu.exit_initialization_mode()), Status::Ok);
     let inputs: Vec<u32> = M::VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Input && matches!(v.access, Access::Real { .. }))
