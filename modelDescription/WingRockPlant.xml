@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-50289a363e1f}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="WingRockPlant" guid="{6f1c2a4e-9b3d-4e57-8a21-1ed74fbe8c0c}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="WingRockPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -47,102 +47,106 @@
   <DefaultExperiment startTime="0" stopTime="20" tolerance="1e-9" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
+    <ScalarVariable name="time" valueReference="5" description="Simulation time" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 2 -->
     <ScalarVariable name="phi" valueReference="0" description="Roll angle" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 2 -->
+    <!-- index 3 -->
     <ScalarVariable name="p" valueReference="1" description="Roll rate" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <!-- index 3 -->
+    <!-- index 4 -->
     <ScalarVariable name="f" valueReference="2" description="Aerodynamic roll acceleration f(phi, p), without control and disturbance" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <!-- index 4 -->
+    <!-- index 5 -->
     <ScalarVariable name="u" valueReference="10" description="Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
-    <!-- index 5 -->
+    <!-- index 6 -->
     <ScalarVariable name="d_ext" valueReference="11" description="External disturbance (roll acceleration) added to Ad*cos(omega_d*t); held or extrapolated like u" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
-    <!-- index 6 -->
-    <ScalarVariable name="der(phi)" valueReference="3" description="Roll rate as the derivative of phi (Model Exchange state derivative)" causality="local" variability="continuous">
-      <Real unit="rad/s" displayUnit="deg/s" derivative="1"/>
-    </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="der(p)" valueReference="4" description="Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" causality="local" variability="continuous">
-      <Real unit="rad/s2" derivative="2"/>
+    <ScalarVariable name="der(phi)" valueReference="3" description="Roll rate as the derivative of phi (Model Exchange state derivative)" causality="local" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" derivative="2"/>
     </ScalarVariable>
     <!-- index 8 -->
+    <ScalarVariable name="der(p)" valueReference="4" description="Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="3"/>
+    </ScalarVariable>
+    <!-- index 9 -->
     <ScalarVariable name="alpha" valueReference="20" description="Angle of attack: 15, 21.5, 25 are table rows, linear in between; must lie in [15, 25] unless custom_coefficients (then ignored)" causality="parameter" variability="fixed">
       <Real unit="deg" start="25"/>
     </ScalarVariable>
-    <!-- index 9 -->
+    <!-- index 10 -->
     <ScalarVariable name="custom_coefficients" valueReference="21" description="Use a1..a5 instead of the alpha table" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 10 -->
+    <!-- index 11 -->
     <ScalarVariable name="a1" valueReference="22" description="Aerodynamic coefficient a1 (omega^2 = -C*a1, the term in phi), if custom_coefficients" causality="parameter" variability="fixed">
       <Real start="-0.05686"/>
     </ScalarVariable>
-    <!-- index 11 -->
+    <!-- index 12 -->
     <ScalarVariable name="a2" valueReference="23" description="Aerodynamic coefficient a2 (mu1 = C*a2 - D, the term in p), if custom_coefficients" causality="parameter" variability="fixed">
       <Real unit="s" start="0.03254"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 13 -->
     <ScalarVariable name="a3" valueReference="24" description="Aerodynamic coefficient a3 (b1 = C*a3, the term in p^3), if custom_coefficients" causality="parameter" variability="fixed">
       <Real unit="s3/rad2" start="0.07334"/>
     </ScalarVariable>
-    <!-- index 13 -->
+    <!-- index 14 -->
     <ScalarVariable name="a4" valueReference="25" description="Aerodynamic coefficient a4 (mu2 = C*a4, the term in phi^2*p), if custom_coefficients" causality="parameter" variability="fixed">
       <Real unit="s/rad2" start="-0.3597"/>
     </ScalarVariable>
-    <!-- index 14 -->
+    <!-- index 15 -->
     <ScalarVariable name="a5" valueReference="26" description="Aerodynamic coefficient a5 (b2 = C*a5, the term in phi*p^2), if custom_coefficients" causality="parameter" variability="fixed">
       <Real unit="s2/rad2" start="1.4681"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 16 -->
     <ScalarVariable name="C" valueReference="27" description="Scale C of the aerodynamic coefficients, C = rho*U*S*b/(2*Ixx)" causality="parameter" variability="fixed">
       <Real unit="1/s2" start="0.354"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 17 -->
     <ScalarVariable name="D" valueReference="28" description="Damping D in mu1 = C*a2 - D" causality="parameter" variability="fixed">
       <Real unit="1/s" start="0.001"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 18 -->
     <ScalarVariable name="Ad" valueReference="29" description="Amplitude of the disturbance Ad*cos(omega_d*t), a roll acceleration" causality="parameter" variability="tunable">
       <Real unit="rad/s2" start="1"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 19 -->
     <ScalarVariable name="omega_d" valueReference="30" description="Disturbance frequency" causality="parameter" variability="tunable">
       <Real unit="rad/s" displayUnit="deg/s" min="-10000" max="10000" start="10"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="phi0" valueReference="31" description="Initial roll angle" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-10000" max="10000" start="0.2"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="p0" valueReference="32" description="Initial roll rate" causality="parameter" variability="fixed">
       <Real unit="rad/s" displayUnit="deg/s" min="-10000" max="10000" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="1" dependencies="1"/>
       <Unknown index="2" dependencies="2"/>
-      <Unknown index="3" dependencies="1 2"/>
+      <Unknown index="3" dependencies="3"/>
+      <Unknown index="4" dependencies="2 3"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="6" dependencies="2"/>
-      <Unknown index="7" dependencies="1 2 4 5"/>
+      <Unknown index="7" dependencies="3"/>
+      <Unknown index="8" dependencies="2 3 5 6"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="1" dependencies="19"/>
       <Unknown index="2" dependencies="20"/>
-      <Unknown index="3" dependencies="8 9 10 11 12 13 14 15 16 19 20"/>
-      <Unknown index="6" dependencies="20"/>
-      <Unknown index="7" dependencies="4 5 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="3" dependencies="21"/>
+      <Unknown index="4" dependencies="9 10 11 12 13 14 15 16 17 20 21"/>
+      <Unknown index="7" dependencies="21"/>
+      <Unknown index="8" dependencies="5 6 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -587,7 +587,7 @@ impl<M: Model> Instance<M> {
         t: BaseType,
         vrs: &[u32],
         out: &mut [T],
-        read: impl Fn(&Access<M>, &M) -> T,
+        read: impl Fn(&Variable<M>, &M) -> T,
         valid: impl Fn(T) -> bool,
     ) -> Outcome {
         for &vr in vrs {
@@ -596,7 +596,7 @@ impl<M: Model> Instance<M> {
         self.refresh()?;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Some(v) = self.variable(t, vr) {
-                let x = read(&v.access, &self.model);
+                let x = read(v, &self.model);
                 if !valid(x) {
                     return self.not_finite(v, vr, &x);
                 }
@@ -690,11 +690,13 @@ impl<M: Model> Instance<M> {
     /// it) and is not written.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        let time = self.time;
         self.get_values(
             BaseType::Real,
             vrs,
             out,
-            |a, m| match a {
+            move |v, m| match v.access {
+                _ if v.causality == Causality::Independent => time,
                 Access::Real { get, .. } => get(m),
                 _ => f64::NAN,
             },
@@ -708,7 +710,7 @@ impl<M: Model> Instance<M> {
             BaseType::Integer,
             vrs,
             out,
-            |a, m| match a {
+            |v, m| match v.access {
                 Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(m),
                 _ => 0,
             },
@@ -722,7 +724,7 @@ impl<M: Model> Instance<M> {
             BaseType::Boolean,
             vrs,
             out,
-            |a, m| match a {
+            |v, m| match v.access {
                 Access::Boolean { get, .. } => get(m) as i32,
                 _ => 0,
             },

@@ -48,6 +48,7 @@
 pub mod abi;
 pub mod clock;
 mod export;
+pub mod fmi3;
 pub mod instance;
 pub mod jacobian;
 pub mod logging;
@@ -79,7 +80,7 @@ pub use rules::{Function, STATE_TABLE};
 pub use state::Snapshot;
 pub use structure::{model_structure, ModelStructure, Unknown};
 pub use variables::{
-    Access, BaseType, Causality, DisplayUnit, EnumerationItem, EnumerationType, Initial, InitialDependencies, Unit,
-    Variability, Variable,
+    Access, BaseType, Causality, DisplayUnit, Element, EnumerationItem, EnumerationType, Initial, InitialDependencies,
+    Unit, Variability, Variable,
 };
 pub use xml::{guid, model_description, try_model_description, About};

@@ -165,7 +165,27 @@ pub struct Variable<M: 'static> {
     pub set_state: Option<fn(&mut M, f64)>,
     /// For a continuous state: its nominal value (`nominal` in the XML; 1 if `None`).
     pub nominal: Option<f64>,
+    /// An element of an array: FMI 2.0 lists it as a scalar under its structured name, FMI 3.0
+    /// joins the run of elements into one array variable ([`crate::fmi3::view`]).
+    pub element_of: Option<Element>,
     pub access: Access<M>,
+}
+
+/// The array a variable is an element of: the elements are consecutive in the table, with
+/// consecutive value references, at row-major positions `0, 1, …`; the FMI 3.0 array variable
+/// takes the first element's value reference, and the other elements' value references are
+/// FMI 2.0's only.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Element {
+    /// The array's name (FMI 3.0), e.g. `"c"` for the elements `c[1,1]` … `c[2,2]`.
+    pub array: &'static str,
+    /// The array's description (FMI 3.0).
+    pub description: &'static str,
+    /// Number of rows of a matrix (its elements' count divided by it are the columns); `None`:
+    /// a vector.
+    pub rows: Option<usize>,
+    /// Row-major position of this element (0-based).
+    pub index: usize,
 }
 
 /// The exact-initial parameters (by name) an unknown of initialization depends on.
@@ -226,6 +246,7 @@ impl<M> Variable<M> {
             partials: None,
             set_state: None,
             nominal: None,
+            element_of: None,
             access,
         }
     }
@@ -233,6 +254,14 @@ impl<M> Variable<M> {
     /// A read-only continuous Real local; refine with the builder methods.
     pub const fn real(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> f64) -> Self {
         Self::new(name, vr, description, Variability::Continuous, Access::Real { get, set: None })
+    }
+
+    /// The independent variable (FMI 3.0 requires one; FMI 2.0 allows it): the instance time, in
+    /// seconds, read by the layer (no getter of the model's).
+    pub const fn time(name: &'static str, vr: u32, description: &'static str) -> Self {
+        Self::new(name, vr, description, Variability::Continuous, Access::Real { get: |_| f64::NAN, set: None })
+            .independent()
+            .unit("s")
     }
 
     /// A read-only discrete Integer local.
@@ -405,6 +434,12 @@ impl<M> Variable<M> {
     /// The nominal value of a continuous state (fmi2GetNominalsOfContinuousStates, `nominal`).
     pub const fn nominal(mut self, nominal: f64) -> Self {
         self.nominal = Some(nominal);
+        self
+    }
+
+    /// Declare the variable an element of an array ([`Element`]).
+    pub const fn element_of(mut self, element: Element) -> Self {
+        self.element_of = Some(element);
         self
     }
 

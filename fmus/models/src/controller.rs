@@ -1,7 +1,7 @@
 //! `WingRockController`: MF-SMC and the baselines of docs/model.md §2 as an FMU model (m = 2 sets per input).
 
 use fmi2_export::{
-    time_tolerance, EnumerationType, Model, ModelExchange, ModelExchangeFns, Variability, Variable, Verdict,
+    time_tolerance, Element, EnumerationType, Model, ModelExchange, ModelExchangeFns, Variability, Variable, Verdict,
 };
 use serde::{Deserialize, Serialize};
 use wingrock::controller::{SampleInput, SampleOutput};
@@ -152,6 +152,12 @@ macro_rules! theta {
         .variability(Variability::Discrete)
         .unit("rad/s2")
         .initial_depends_on(&[]) // θ starts at zero
+        .element_of(Element {
+            array: "theta",
+            description: "Fuzzy consequents: row j1 = set of phi, column j2 = set of p",
+            rows: Some(SETS),
+            index: $k - 1,
+        })
     };
 }
 
@@ -172,6 +178,12 @@ macro_rules! grid4 {
             .variability(Variability::Discrete)
             .unit($unit)
             .initial_depends_on(&[concat!($start, $idx)])
+            .element_of(Element {
+                array: $name,
+                description: concat!($desc, ": row i = input i (phi in rad, p in rad/s), column j = its set j"),
+                rows: Some(INPUTS),
+                index: $k,
+            })
     };
 }
 
@@ -223,6 +235,7 @@ const U_INDEPENDENT: [&str; 18] = [
 ];
 
 const SIGNALS: &[V] = &[
+    V::time("time", crate::VR_TIME, "Simulation time"),
     V::real("phi", PHI, "Measured roll angle (from the plant)", |m| m.phi)
         .set_real(|m, v| m.phi = v)
         .input()

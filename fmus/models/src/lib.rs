@@ -10,7 +10,7 @@ mod units;
 pub use controller::ControllerFmu;
 pub use plant::PlantFmu;
 
-use fmi2_export::{DefaultExperiment, EnumerationItem, Variable};
+use fmi2_export::{DefaultExperiment, Element, EnumerationItem, Variable};
 use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 
 /// docs/model.md §5.3: 0–20 s at a 1 ms communication step; a Model Exchange integrator's
@@ -18,6 +18,9 @@ use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 /// not).
 pub const DEFAULT_EXPERIMENT: DefaultExperiment =
     DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 1e-3, tolerance: Some(1e-9) };
+
+/// Value reference of `time`, the independent variable of both FMUs.
+pub const VR_TIME: u32 = 5;
 
 /// `generationDateAndTime` of the model descriptions: the date of the variable tables' current
 /// revision (fixed, so regeneration is byte-for-byte reproducible).
@@ -49,6 +52,9 @@ const fn parameter<M>(d: &Param<M>, vr: u32) -> Variable<M> {
     v = if d.tunable { v.tunable_parameter() } else { v.parameter() };
     if let Some(unit) = d.unit {
         v = v.unit(unit);
+    }
+    if let Some(g) = &d.group {
+        v = v.element_of(Element { array: g.name, description: g.description, rows: Some(g.rows), index: g.index });
     }
     let (min, max) = if d.unless.is_some() { (None, None) } else { d.rule.bounds() };
     if let Some(min) = min {

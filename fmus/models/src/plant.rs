@@ -87,10 +87,11 @@ const AERO: [&str; 9] = ["alpha", "custom_coefficients", "a1", "a2", "a3", "a4",
 const F_INITIAL: [&str; 11] = crate::concat_names(&[&AERO, &["phi0", "p0"]]);
 const DER_P_INITIAL: [&str; 13] = crate::concat_names(&[&F_INITIAL, &["Ad", "omega_d"]]);
 
-/// Outputs (value references 0–2; phi and p are the continuous states), the state derivatives
+/// The independent variable (value reference 5), outputs (value references 0–2; phi and p are the continuous states), the state derivatives
 /// (3–4, appended for Model Exchange) and inputs (10–11). Each output and derivative declares
 /// its partial derivatives against its `depends_on`, in that order.
 const SIGNALS: &[V] = &[
+    V::time("time", crate::VR_TIME, "Simulation time"),
     V::real("phi", VR_PHI, "Roll angle", |m| m.phi())
         .output()
         .unit("rad")
