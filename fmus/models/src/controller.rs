@@ -291,6 +291,8 @@ const SIGMA: [V; 4] = grid4!("sigma", "sigma0", 28, "Adapted width", width);
 const PARAMETERS: Declarations<ControllerFmu> = <ControllerParams as Declared<ControllerFmu>>::DECLARATIONS;
 
 const SECTIONS: &[&[V]] = &[SIGNALS, &THETA, &C, &SIGMA];
+// Consts, not statics: the table is assembled at compile time from them.
+#[allow(clippy::large_const_arrays)]
 const CORE_TABLE: [V; table_len(SECTIONS, PARAMETERS)] = table(SECTIONS, PARAMETERS, 100);
 
 /// Value reference of `sample_period`: FMU-only parameters count from 200, clear of the
@@ -309,6 +311,7 @@ const FMU_PARAMETERS: [V; 1] = [V::real(
 .unit("s")
 .min(wingrock::params::SMALLEST_POSITIVE)];
 
+#[allow(clippy::large_const_arrays)]
 const TABLE: [V; CORE_TABLE.len() + FMU_PARAMETERS.len()] = {
     let mut out = [CORE_TABLE[0]; CORE_TABLE.len() + FMU_PARAMETERS.len()];
     let mut i = 0;
