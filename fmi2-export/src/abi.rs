@@ -25,7 +25,7 @@ use crate::ffi::Status;
 use crate::ffi::*;
 use crate::instance::{Instance, Outcome, Refusal};
 use crate::logging::{emit, emit_text, Category};
-use crate::machine::{Interface, MachineState};
+use crate::machine::{Api, Interface, MachineState};
 use crate::model::{validate_table, Model};
 use crate::registry;
 use crate::rules::Function;
@@ -33,7 +33,7 @@ use crate::uri::file_uri_to_path;
 
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 
-fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
+pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
     p.downcast_ref::<&str>()
         .copied()
         .or_else(|| p.downcast_ref::<String>().map(String::as_str))
@@ -43,16 +43,35 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> &str {
 /// Why `func` may not run now, if it may not: the state table ([`crate::rules`]) and the
 /// logger re-entrancy rule. `outer` is the call whose log messages are being delivered.
 #[inline]
-fn forbidden(func: Function, interface: Interface, state: MachineState, outer: Option<&str>) -> Option<String> {
-    if outer.is_none() && func.available_in(interface) && func.allowed_in(state) {
+fn forbidden(
+    func: Function,
+    api: Api,
+    interface: Interface,
+    state: MachineState,
+    outer: Option<&str>,
+) -> Option<String> {
+    if outer.is_none() && func.available_in(interface) && func.allowed_in(state) && func.api() == api {
         return None; // the per-step path: no message to build
     }
-    refusal_text(func, interface, state, outer)
+    refusal_text(func, api, interface, state, outer)
 }
 
 #[cold]
 #[inline(never)]
-fn refusal_text(func: Function, interface: Interface, state: MachineState, outer: Option<&str>) -> Option<String> {
+fn refusal_text(
+    func: Function,
+    api: Api,
+    interface: Interface,
+    state: MachineState,
+    outer: Option<&str>,
+) -> Option<String> {
+    if func.api() != api {
+        return Some(format!(
+            "refused: an {} function on an instance instantiated through {}",
+            func.api().as_str(),
+            api.as_str()
+        ));
+    }
     if !func.available_in(interface) {
         return Some(format!(
             "refused: not a function of the {} interface this instance was instantiated for",
@@ -73,8 +92,10 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
     }
     let allowed: Vec<String> =
         MachineState::ALL.iter().filter(|s| func.allowed_in(**s)).map(|s| format!("{s:?}")).collect();
-    Some(if allowed.is_empty() {
+    Some(if allowed.is_empty() && func == Function::CancelStep {
         format!("not allowed in state {state:?} (in no state of this FMU: steps are synchronous)")
+    } else if allowed.is_empty() {
+        format!("not allowed in state {state:?} (in no state of this FMU)")
     } else {
         format!("not allowed in state {state:?} (allowed in {})", allowed.join(", "))
     })
@@ -84,7 +105,11 @@ fn refusal_text(func: Function, interface: Interface, state: MachineState, outer
 /// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
 /// log messages (and carry out an fmi2FreeInstance the logger asked for).
 #[inline(always)]
-unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
+pub(crate) unsafe fn with<M: Model>(
+    c: fmi2Component,
+    func: Function,
+    f: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> fmi2Status {
     let p = c as *mut Instance<M>;
     // Nothing behind a pointer that is not a live instance of `M` is touched, so there is no
     // logger to tell: the status is all the master gets.
@@ -96,7 +121,7 @@ unsafe fn with<M: Model>(c: fmi2Component, func: Function, f: impl FnOnce(&mut I
     // the logger's callbacks).
     let inst = unsafe { &mut *p };
     let outer = inst.calls.delivering;
-    let status = match forbidden(func, inst.interface(), inst.state(), outer) {
+    let status = match forbidden(func, inst.api(), inst.interface(), inst.state(), outer) {
         Some(why) => inst.error(func.name(), format_args!("{why}")) as fmi2Status,
         // The closure answers with the status (a refusal is logged inside it), so that what
         // crosses catch_unwind is one integer, not the whole Outcome.
@@ -136,7 +161,7 @@ fn refused<M: Model>(inst: &Instance<M>, func: Function, r: Refusal) -> fmi2Stat
 ///
 /// # Safety
 /// `p` is a live instance of this library with no reference to it alive.
-unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
+pub(crate) unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
     // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
     unsafe {
         // (fmi2FreeInstance is deferred only while messages are delivered, and done then.)
@@ -182,7 +207,7 @@ unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
 ///
 /// # Safety
 /// `p` is a live instance from [`instantiate`] with no reference to it alive.
-unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
+pub(crate) unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
     if registry::remove::<M>(p as *const ()) {
         // SAFETY: the caller's contract; unregistered, so no later call reaches it.
         let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
@@ -193,7 +218,7 @@ unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
 ///
 /// # Safety
 /// FMI 2.0 §2.1.7: a non-NULL array argument holds the stated number of elements and outlives the call.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     match (n, p.is_null()) {
         (0, _) => Some(&[]),
         (_, true) => None,
@@ -206,7 +231,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// As [`slice`], and nothing else refers to the array during the call.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     match (n, p.is_null()) {
         (0, _) => Some(&mut []),
         (_, true) => None,
@@ -215,7 +240,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null(arg: &str) -> Refusal {
+pub(crate) fn null(arg: &str) -> Refusal {
     Refusal::error(format!("argument '{arg}' is NULL"))
 }
 
@@ -223,7 +248,7 @@ fn null(arg: &str) -> Refusal {
 ///
 /// # Safety
 /// FMI 2.0 §2.1.2: a non-NULL `fmi2String` is a NUL-terminated string that outlives the call.
-unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
     // SAFETY: the caller's contract.
     (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) })
 }
@@ -259,7 +284,7 @@ pub unsafe fn instantiate<M: Model>(
     let (name_c, guid_c, resources_c) = unsafe { (c_str(instance_name), c_str(guid), c_str(resource_location)) };
     let fail = |msg: &str| {
         let name = name_c.unwrap_or(c"");
-        emit(logger, env, name, Status::Error, Category::StatusError, format_args!("fmi2Instantiate: {msg}"));
+        emit(logger.into(), env, name, Status::Error, Category::StatusError, format_args!("fmi2Instantiate: {msg}"));
         std::ptr::null_mut()
     };
     let r = catch_unwind(AssertUnwindSafe(|| {
@@ -303,16 +328,22 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = &resources {
             inst.logger().log(Status::Warning, format_args!("fmi2Instantiate: resources unavailable: {e}"));
         }
-        let p = Box::into_raw(Box::new(inst));
-        registry::insert::<M>(p as *const ());
-        // SAFETY: `p` was just made and nothing else refers to it.
-        if unsafe { finish_outer(p, "fmi2Instantiate") } {
-            p as fmi2Component
-        } else {
-            std::ptr::null_mut()
-        }
+        register(inst, "fmi2Instantiate")
     }));
     r.unwrap_or_else(|p| fail(&format!("panic: {}", panic_text(&*p))))
+}
+
+/// Box and register a new instance, then deliver what it logged (`func` instantiated it); NULL
+/// if the logger freed it meanwhile.
+pub(crate) fn register<M: Model>(inst: Instance<M>, func: &'static str) -> fmi2Component {
+    let p = Box::into_raw(Box::new(inst));
+    registry::insert::<M>(p as *const ());
+    // SAFETY: `p` was just made and nothing else refers to it.
+    if unsafe { finish_outer(p, func) } {
+        p as fmi2Component
+    } else {
+        std::ptr::null_mut()
+    }
 }
 
 /// `fmi2FreeInstance`: frees the instance and the FMU states the master still holds. Called from
@@ -340,15 +371,26 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: FMI 2.0 §2.1.5: `categories` holds `n` strings (NULL or NUL-terminated).
+    // SAFETY: the caller's contract.
+    unsafe { set_debug_logging_as::<M>(Function::SetDebugLogging, c, logging_on != 0, n, categories) }
+}
+
+/// `fmi2SetDebugLogging` or `fmi3SetDebugLogging` (`func`).
+///
+/// # Safety
+/// `categories` holds `n` strings (NULL or NUL-terminated); `c` as in `with`.
+pub(crate) unsafe fn set_debug_logging_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    logging_on: bool,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: FMI 2.0 §2.1.5, FMI 3.0 §2.3.1: `categories` holds `n` strings (NULL or NUL-terminated).
     let cats =
         unsafe { slice(categories, n) }.map(|cats| cats.iter().map(|&p| unsafe { c_str(p) }).collect::<Vec<_>>());
     // SAFETY: `with` checks `c` (see there).
-    unsafe {
-        with::<M>(c, Function::SetDebugLogging, |inst| {
-            inst.set_debug_logging(logging_on != 0, &cats.ok_or_else(|| null("categories"))?)
-        })
-    }
+    unsafe { with::<M>(c, func, |inst| inst.set_debug_logging(logging_on, &cats.ok_or_else(|| null("categories"))?)) }
 }
 
 /// `fmi2SetupExperiment`.
@@ -455,19 +497,41 @@ pub unsafe fn set_string<M: Model>(
 
 /// `fmi2GetFMUstate`: a new state, or overwrite `*state` in place when it is one of this instance's.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { get_fmu_state_as::<M>(Function::GetFMUstate, c, state) }
+}
+
+/// [`get_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`get_fmu_state`].
+pub(crate) unsafe fn get_fmu_state_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: FMI 2.0 §2.1.8: `state` is NULL or points to the master's FMUstate variable;
     // `with` checks `c`.
     unsafe {
         let slot = state.as_mut();
-        with::<M>(c, Function::GetFMUstate, |inst| inst.get_fmu_state(slot.ok_or_else(|| null("FMUstate"))?))
+        with::<M>(c, func, |inst| inst.get_fmu_state(slot.ok_or_else(|| null("FMUstate"))?))
     }
 }
 
 /// `fmi2SetFMUstate`: only a state this instance handed out (checked before it is read).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { set_fmu_state_as::<M>(Function::SetFMUstate, c, state) }
+}
+
+/// [`set_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`set_fmu_state`].
+pub(crate) unsafe fn set_fmu_state_as<M: Model>(func: Function, c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: `with` checks `c`; `state` is only compared with the instance's registry.
     unsafe {
-        with::<M>(c, Function::SetFMUstate, |inst| {
+        with::<M>(c, func, |inst| {
             if state.is_null() {
                 return Err(null("FMUstate"));
             }
@@ -478,10 +542,23 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 
 /// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL (NULL is ignored).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { free_fmu_state_as::<M>(Function::FreeFMUstate, c, state) }
+}
+
+/// [`free_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`free_fmu_state`].
+pub(crate) unsafe fn free_fmu_state_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: as `get_fmu_state`.
     unsafe {
         let slot = state.as_mut();
-        with::<M>(c, Function::FreeFMUstate, |inst| match slot {
+        with::<M>(c, func, |inst| match slot {
             Some(slot) => inst.free_fmu_state(slot),
             None => Ok(()),
         })
@@ -494,10 +571,24 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { serialized_fmu_state_size_as::<M>(Function::SerializedFMUstateSize, c, state, size) }
+}
+
+/// [`serialized_fmu_state_size`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`serialized_fmu_state_size`].
+pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     // SAFETY: `size` is NULL or points to the master's size_t; `with` checks `c`.
     unsafe {
         let size = size.as_mut();
-        with::<M>(c, Function::SerializedFMUstateSize, |inst| {
+        with::<M>(c, func, |inst| {
             let size = size.ok_or_else(|| null("size"))?;
             *size = inst.serialized_fmu_state_size(state)?;
             Ok(())
@@ -512,10 +603,25 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     buf: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { serialize_fmu_state_as::<M>(Function::SerializeFMUstate, c, state, buf, size) }
+}
+
+/// [`serialize_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`serialize_fmu_state`].
+pub(crate) unsafe fn serialize_fmu_state_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buf: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     // SAFETY: FMI 2.0 §2.1.8: `buf` holds `size` bytes; `with` checks `c`.
     unsafe {
         let buf = slice_mut(buf as *mut u8, size);
-        with::<M>(c, Function::SerializeFMUstate, |inst| inst.serialize_fmu_state(state, buf))
+        with::<M>(c, func, |inst| inst.serialize_fmu_state(state, buf))
     }
 }
 
@@ -526,11 +632,26 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { de_serialize_fmu_state_as::<M>(Function::DeSerializeFMUstate, c, buf, size, state) }
+}
+
+/// [`de_serialize_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
+///
+/// # Safety
+/// As [`de_serialize_fmu_state`].
+pub(crate) unsafe fn de_serialize_fmu_state_as<M: Model>(
+    func: Function,
+    c: fmi2Component,
+    buf: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: FMI 2.0 §2.1.8: `buf` holds `size` bytes, `state` points to the master's
     // FMUstate variable; `with` checks `c`.
     unsafe {
         let (bytes, slot) = (slice(buf as *const u8, size), state.as_mut());
-        with::<M>(c, Function::DeSerializeFMUstate, |inst| {
+        with::<M>(c, func, |inst| {
             inst.de_serialize_fmu_state(
                 bytes.ok_or_else(|| null("serializedState"))?,
                 slot.ok_or_else(|| null("FMUstate"))?,

@@ -13,7 +13,7 @@ use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 use crate::clock::step_end;
 use crate::ffi::Status;
 use crate::logging::{Category, Logger, LOG_CATEGORIES};
-use crate::machine::Interface;
+use crate::machine::{Api, Interface};
 use crate::model::{Model, Verdict};
 use crate::state::{self, Registry, Snapshot};
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
@@ -176,6 +176,8 @@ pub struct Instance<M: Model> {
     // What every call reads comes first (a few cache lines), the model last.
     state: MachineState,
     interface: Interface,
+    /// The FMI version of the functions that may be called on it.
+    api: Api,
     stale: bool,
     /// Model Exchange: the model's reason to end the simulation was logged; later requests are
     /// answered without a log line (once per instance, until fmi2Reset).
@@ -194,6 +196,8 @@ pub struct Instance<M: Model> {
     resource_dir: Option<PathBuf>,
     /// The FMU states handed out to the master; freed with the instance.
     states: Registry<M>,
+    /// FMI 3.0: the variables by FMI 3.0 value reference (taken out during a call that uses it).
+    pub(crate) fmi3: Option<Box<crate::fmi3::values::Table<M>>>,
     model: M,
 }
 
@@ -292,10 +296,31 @@ impl<M: Model> Instance<M> {
         logging_on: bool,
         resource_dir: Option<PathBuf>,
     ) -> Self {
+        Self::with_logger(interface, Api::Fmi2, Logger::new(logger, env, instance_name, logging_on), resource_dir)
+    }
+
+    /// An FMI 3.0 instance for `interface` logging to `log_message`; Err if the table has no
+    /// FMI 3.0 view ([`crate::fmi3::view::variables`]).
+    pub fn new_fmi3(
+        interface: Interface,
+        instance_name: CString,
+        log_message: crate::fmi3::ffi::fmi3LogMessageCallback,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+        resource_dir: Option<PathBuf>,
+    ) -> Result<Self, String> {
+        let logger = Logger::new(crate::logging::Callback::Fmi3(log_message), env, instance_name, logging_on);
+        let mut inst = Self::with_logger(interface, Api::Fmi3, logger, resource_dir);
+        inst.fmi3 = Some(Box::new(crate::fmi3::values::Table::new()?));
+        Ok(inst)
+    }
+
+    fn with_logger(interface: Interface, api: Api, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
         Instance {
             model_type: TypeId::of::<M>(),
             interface,
-            logger: Logger::new(logger, env, instance_name, logging_on),
+            api,
+            logger,
             state: S::Instantiated,
             time: 0.0,
             start_time: 0.0,
@@ -308,10 +333,15 @@ impl<M: Model> Instance<M> {
             ended: None,
             end_told: false,
             states: Registry::default(),
+            fmi3: None,
             calls: Calls::default(),
         }
     }
 
+    /// The FMI version it was instantiated through.
+    pub fn api(&self) -> Api {
+        self.api
+    }
     /// Current state-machine state.
     pub fn state(&self) -> MachineState {
         self.state
@@ -357,8 +387,12 @@ impl<M: Model> Instance<M> {
             Some(_) => self.logger.log(
                 Status::Error,
                 format_args!(
-                    "{func}: {args}: the simulation has terminated at t = {} (fmi2DoStep returned fmi2Discard)",
-                    self.time
+                    "{func}: {args}: the simulation has terminated at t = {} ({})",
+                    self.time,
+                    match self.api {
+                        Api::Fmi2 => "fmi2DoStep returned fmi2Discard",
+                        Api::Fmi3 => "fmi3DoStep returned fmi3Discard with terminateSimulation",
+                    }
                 ),
             ),
             None => self.logger.log(Status::Error, format_args!("{func}: {args}")),
@@ -860,10 +894,16 @@ impl<M: Model> Instance<M> {
         self.time = tc;
         self.state = S::StepFailed;
         self.stale = true;
-        let message = format!(
-            "step from t={tc} with h={h} ended the simulation: {reason}; fmi2Terminated = fmi2True, results valid up to \
-             fmi2LastSuccessfulTime = {tc}"
-        );
+        let message = match self.api {
+            Api::Fmi2 => format!(
+                "step from t={tc} with h={h} ended the simulation: {reason}; fmi2Terminated = fmi2True, results valid \
+                 up to fmi2LastSuccessfulTime = {tc}"
+            ),
+            Api::Fmi3 => format!(
+                "step from t={tc} with h={h} ended the simulation: {reason}; terminateSimulation = fmi3True, results \
+                 valid up to lastSuccessfulTime = {tc}; call fmi3Terminate"
+            ),
+        };
         self.ended = Some(reason);
         Err(Refusal::end(Status::Discard, message))
     }

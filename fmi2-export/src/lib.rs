@@ -71,7 +71,7 @@ pub use ffi::Status;
 pub use guid::Guid;
 pub use instance::{status_of, EventInfo, Instance, Outcome, Refusal, Report};
 pub use logging::{Category, LOG_CATEGORIES};
-pub use machine::{Interface, MachineState};
+pub use machine::{Api, Interface, MachineState};
 pub use model::{
     continuous_states, has_model_exchange, number_of_event_indicators, number_of_states, validate_table,
     DefaultExperiment, Model, ModelExchange, ModelExchangeFns, ModelResult, Refused, Verdict,

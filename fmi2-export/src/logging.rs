@@ -1,4 +1,5 @@
-//! Forwarding messages to the importer's `fmi2CallbackLogger`, filtered by log category.
+//! Forwarding messages to the importer's logger (FMI 2.0 `fmi2CallbackLogger` or FMI 3.0
+//! `fmi3LogMessageCallback`), filtered by log category.
 //!
 //! Messages are queued while an FMI call runs and delivered by the ABI layer after the call has
 //! finished with the instance ([`Logger::take_queued`]), so a logger that calls back into the
@@ -9,6 +10,7 @@ use std::ffi::{CStr, CString};
 use std::fmt;
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::fmi3::ffi::fmi3LogMessageCallback;
 
 use crate::ffi::Status;
 
@@ -74,6 +76,32 @@ impl Category {
     }
 }
 
+/// The importer's logger, of either FMI version.
+#[derive(Clone, Copy)]
+pub enum Callback {
+    /// FMI 2.0: `(env, instanceName, status, category, format, ...)`.
+    Fmi2(fmi2CallbackLogger),
+    /// FMI 3.0: `(env, status, category, message)`.
+    Fmi3(fmi3LogMessageCallback),
+}
+
+impl Callback {
+    /// Whether there is a function to call.
+    #[inline]
+    pub fn is_some(&self) -> bool {
+        match self {
+            Callback::Fmi2(c) => c.is_some(),
+            Callback::Fmi3(c) => c.is_some(),
+        }
+    }
+}
+
+impl From<fmi2CallbackLogger> for Callback {
+    fn from(c: fmi2CallbackLogger) -> Self {
+        Callback::Fmi2(c)
+    }
+}
+
 /// A formatted message waiting for delivery.
 pub struct Message {
     pub status: Status,
@@ -84,7 +112,7 @@ pub struct Message {
 /// Logger callback, its environment, the instance name, the category switches and the queue of
 /// messages not yet delivered.
 pub struct Logger {
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     env: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: [bool; N],
@@ -100,13 +128,13 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// A logger for `instance_name`; all categories start as `logging_on`.
     pub fn new(
-        callback: fmi2CallbackLogger,
+        callback: impl Into<Callback>,
         env: fmi2ComponentEnvironment,
         instance_name: CString,
         logging_on: bool,
     ) -> Self {
         Logger {
-            callback,
+            callback: callback.into(),
             env,
             instance_name,
             enabled: [logging_on; N],
@@ -116,7 +144,7 @@ impl Logger {
     }
 
     /// The callback and its environment.
-    pub fn callback(&self) -> (fmi2CallbackLogger, fmi2ComponentEnvironment) {
+    pub fn callback(&self) -> (Callback, fmi2ComponentEnvironment) {
         (self.callback, self.env)
     }
 
@@ -198,7 +226,7 @@ fn c_text(args: fmt::Arguments<'_>) -> CString {
 
 /// Format `args` and call the logger at once (for messages without an instance).
 pub(crate) fn emit(
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     env: fmi2ComponentEnvironment,
     instance_name: &CStr,
     status: Status,
@@ -210,19 +238,24 @@ pub(crate) fn emit(
     }
 }
 
-/// Call the variadic logger as `logger(env, name, status, category, "%s", text)`.
+/// Call the logger: FMI 2.0's variadic one as `logger(env, name, status, category, "%s", text)`,
+/// FMI 3.0's as `logMessage(env, status, category, text)`.
 pub(crate) fn emit_text(
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     env: fmi2ComponentEnvironment,
     instance_name: &CStr,
     status: Status,
     category: Category,
     text: &CStr,
 ) {
-    let Some(cb) = callback else { return };
-    // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
-    // message is passed as a "%s" argument, never as the format.
-    unsafe {
-        cb(env, instance_name.as_ptr(), status as u32, category.c_name().as_ptr(), c"%s".as_ptr(), text.as_ptr());
+    match callback {
+        // SAFETY: all strings are valid NUL-terminated C strings living across the call; the
+        // message is passed as a "%s" argument, never as the format.
+        Callback::Fmi2(Some(cb)) => unsafe {
+            cb(env, instance_name.as_ptr(), status as u32, category.c_name().as_ptr(), c"%s".as_ptr(), text.as_ptr());
+        },
+        // SAFETY: as above; FMI 3.0 passes the message as it is.
+        Callback::Fmi3(Some(cb)) => unsafe { cb(env, status as u32, category.c_name().as_ptr(), text.as_ptr()) },
+        Callback::Fmi2(None) | Callback::Fmi3(None) => {}
     }
 }

@@ -10,6 +10,23 @@ pub enum Interface {
     CoSimulation,
 }
 
+/// The FMI version an instance was instantiated through (its functions' prefix).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Api {
+    Fmi2,
+    Fmi3,
+}
+
+impl Api {
+    /// `"FMI 2.0"` or `"FMI 3.0"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Api::Fmi2 => "FMI 2.0",
+            Api::Fmi3 => "FMI 3.0",
+        }
+    }
+}
+
 /// State-machine states: co-simulation (FMI 2.0, section 4.2.4) and Model Exchange (section
 /// 3.2.3); an instance reaches only those of its interface and the ones they share.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

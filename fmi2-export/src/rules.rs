@@ -1,4 +1,5 @@
-//! Which FMI 2.0 function may be called in which state: one table for both interfaces, laid out
+//! Which FMI 2.0 or 3.0 function may be called in which state: one table for both versions and
+//! both interfaces, laid out
 //! like the state tables of the standard (FMI 2.0.x §4.2.4, Co-Simulation; §3.2.3, Model
 //! Exchange) and enforced in one place, [`crate::abi`]'s call wrapper, before any instance code
 //! runs. A co-simulation instance only ever reaches the CS states (StepComplete, StepFailed), a
@@ -12,7 +13,7 @@
 //! The last column says which functions a logger may call on the instance whose message it is
 //! handling (reads only; see [`crate::abi`]).
 
-use crate::machine::{Interface, MachineState};
+use crate::machine::{Api, Interface, MachineState};
 
 /// The FMI 2.0 functions that take an instance (all but `fmi2GetTypesPlatform`,
 /// `fmi2GetVersion` and `fmi2Instantiate`).
@@ -59,6 +60,78 @@ pub enum Function {
     GetContinuousStates,
     GetDerivatives,
     GetNominalsOfContinuousStates,
+    // FMI 3.0 (the functions that take an instance).
+    Fmi3SetDebugLogging,
+    Fmi3FreeInstance,
+    Fmi3EnterInitializationMode,
+    Fmi3ExitInitializationMode,
+    Fmi3EnterEventMode,
+    Fmi3Terminate,
+    Fmi3Reset,
+    Fmi3GetFloat32,
+    Fmi3GetFloat64,
+    Fmi3GetInt8,
+    Fmi3GetUInt8,
+    Fmi3GetInt16,
+    Fmi3GetUInt16,
+    Fmi3GetInt32,
+    Fmi3GetUInt32,
+    Fmi3GetInt64,
+    Fmi3GetUInt64,
+    Fmi3GetBoolean,
+    Fmi3GetString,
+    Fmi3GetBinary,
+    Fmi3GetClock,
+    Fmi3SetFloat32,
+    Fmi3SetFloat64,
+    Fmi3SetInt8,
+    Fmi3SetUInt8,
+    Fmi3SetInt16,
+    Fmi3SetUInt16,
+    Fmi3SetInt32,
+    Fmi3SetUInt32,
+    Fmi3SetInt64,
+    Fmi3SetUInt64,
+    Fmi3SetBoolean,
+    Fmi3SetString,
+    Fmi3SetBinary,
+    Fmi3SetClock,
+    Fmi3GetNumberOfVariableDependencies,
+    Fmi3GetVariableDependencies,
+    Fmi3GetFMUState,
+    Fmi3SetFMUState,
+    Fmi3FreeFMUState,
+    Fmi3SerializedFMUStateSize,
+    Fmi3SerializeFMUState,
+    Fmi3DeserializeFMUState,
+    Fmi3GetDirectionalDerivative,
+    Fmi3GetAdjointDerivative,
+    Fmi3EnterConfigurationMode,
+    Fmi3ExitConfigurationMode,
+    Fmi3GetIntervalDecimal,
+    Fmi3GetIntervalFraction,
+    Fmi3GetShiftDecimal,
+    Fmi3GetShiftFraction,
+    Fmi3SetIntervalDecimal,
+    Fmi3SetIntervalFraction,
+    Fmi3SetShiftDecimal,
+    Fmi3SetShiftFraction,
+    Fmi3EvaluateDiscreteStates,
+    Fmi3UpdateDiscreteStates,
+    Fmi3EnterContinuousTimeMode,
+    Fmi3CompletedIntegratorStep,
+    Fmi3SetTime,
+    Fmi3SetContinuousStates,
+    Fmi3GetContinuousStateDerivatives,
+    Fmi3GetEventIndicators,
+    Fmi3GetContinuousStates,
+    Fmi3GetNominalsOfContinuousStates,
+    Fmi3GetNumberOfEventIndicators,
+    Fmi3GetNumberOfContinuousStates,
+    Fmi3EnterStepMode,
+    Fmi3GetOutputDerivatives,
+    Fmi3DoStep,
+    Fmi3ActivateModelPartition,
 }
 
 const Y: bool = true;
@@ -93,7 +166,7 @@ use Function as F;
 
 /// The state rules of every function, in the order of [`Function`].
 #[rustfmt::skip]
-pub const STATE_TABLE: [Rule; 41] = [
+pub const STATE_TABLE: [Rule; 41 + 71] = [
     //                                                                       co-simulation          |  model exchange
     //                                                                  Inst Init Step Fail Term Fatal Event Cont  only  logger
     rule(F::SetDebugLogging,               "fmi2SetDebugLogging",               [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
@@ -137,6 +210,81 @@ pub const STATE_TABLE: [Rule; 41] = [
     rule(F::GetContinuousStates,           "fmi2GetContinuousStates",           [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::GetDerivatives,                "fmi2GetDerivatives",                [N,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", [Y,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    // FMI 3.0 (§2.3, §3.2, §4.2): the same states (Step Mode is StepComplete, a discarded or
+    // failed step StepFailed); gets also in Instantiated (they return the start values, §2.3.2);
+    // no Configuration Mode (no structural parameters), no clocks, no event mode in
+    // Co-Simulation (so fmi3EnterStepMode is allowed nowhere).
+    rule(F::Fmi3SetDebugLogging,                    "fmi3SetDebugLogging",                     [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3FreeInstance,                       "fmi3FreeInstance",                        [Y,   Y,   Y,   Y,   Y,   Y,   Y,   Y], BOTH, N),
+    rule(F::Fmi3EnterInitializationMode,            "fmi3EnterInitializationMode",             [Y,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::Fmi3ExitInitializationMode,             "fmi3ExitInitializationMode",              [N,   Y,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::Fmi3EnterEventMode,                     "fmi3EnterEventMode",                      [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
+    rule(F::Fmi3Terminate,                          "fmi3Terminate",                           [N,   N,   Y,   Y,   N,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3Reset,                              "fmi3Reset",                               [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetFloat32,                         "fmi3GetFloat32",                          [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetFloat64,                         "fmi3GetFloat64",                          [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetInt8,                            "fmi3GetInt8",                             [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetUInt8,                           "fmi3GetUInt8",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetInt16,                           "fmi3GetInt16",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetUInt16,                          "fmi3GetUInt16",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetInt32,                           "fmi3GetInt32",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetUInt32,                          "fmi3GetUInt32",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetInt64,                           "fmi3GetInt64",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetUInt64,                          "fmi3GetUInt64",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetBoolean,                         "fmi3GetBoolean",                          [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetString,                          "fmi3GetString",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetBinary,                          "fmi3GetBinary",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetClock,                           "fmi3GetClock",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3SetFloat32,                         "fmi3SetFloat32",                          [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetFloat64,                         "fmi3SetFloat64",                          [Y,   Y,   Y,   N,   N,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetInt8,                            "fmi3SetInt8",                             [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetUInt8,                           "fmi3SetUInt8",                            [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetInt16,                           "fmi3SetInt16",                            [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetUInt16,                          "fmi3SetUInt16",                           [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetInt32,                           "fmi3SetInt32",                            [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetUInt32,                          "fmi3SetUInt32",                           [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetInt64,                           "fmi3SetInt64",                            [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetUInt64,                          "fmi3SetUInt64",                           [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetBoolean,                         "fmi3SetBoolean",                          [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetString,                          "fmi3SetString",                           [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetBinary,                          "fmi3SetBinary",                           [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetClock,                           "fmi3SetClock",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetNumberOfVariableDependencies,    "fmi3GetNumberOfVariableDependencies",     [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetVariableDependencies,            "fmi3GetVariableDependencies",             [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
+    rule(F::Fmi3GetFMUState,                        "fmi3GetFMUState",                         [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetFMUState,                        "fmi3SetFMUState",                         [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3FreeFMUState,                       "fmi3FreeFMUState",                        [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SerializedFMUStateSize,             "fmi3SerializedFMUStateSize",              [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SerializeFMUState,                  "fmi3SerializeFMUState",                   [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3DeserializeFMUState,                "fmi3DeserializeFMUState",                 [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetDirectionalDerivative,           "fmi3GetDirectionalDerivative",            [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetAdjointDerivative,               "fmi3GetAdjointDerivative",                [N,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3EnterConfigurationMode,             "fmi3EnterConfigurationMode",              [Y,   N,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3ExitConfigurationMode,              "fmi3ExitConfigurationMode",               [N,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
+    rule(F::Fmi3GetIntervalDecimal,                 "fmi3GetIntervalDecimal",                  [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetIntervalFraction,                "fmi3GetIntervalFraction",                 [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetShiftDecimal,                    "fmi3GetShiftDecimal",                     [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3GetShiftFraction,                   "fmi3GetShiftFraction",                    [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetIntervalDecimal,                 "fmi3SetIntervalDecimal",                  [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetIntervalFraction,                "fmi3SetIntervalFraction",                 [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetShiftDecimal,                    "fmi3SetShiftDecimal",                     [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3SetShiftFraction,                   "fmi3SetShiftFraction",                    [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3EvaluateDiscreteStates,             "fmi3EvaluateDiscreteStates",              [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
+    rule(F::Fmi3UpdateDiscreteStates,               "fmi3UpdateDiscreteStates",                [N,   N,   N,   N,   N,   N,   Y,   N], ME,   N),
+    rule(F::Fmi3EnterContinuousTimeMode,            "fmi3EnterContinuousTimeMode",             [N,   N,   N,   N,   N,   N,   Y,   N], ME,   N),
+    rule(F::Fmi3CompletedIntegratorStep,            "fmi3CompletedIntegratorStep",             [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
+    rule(F::Fmi3SetTime,                            "fmi3SetTime",                             [N,   N,   N,   N,   N,   N,   Y,   Y], ME,   N),
+    rule(F::Fmi3SetContinuousStates,                "fmi3SetContinuousStates",                 [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
+    rule(F::Fmi3GetContinuousStateDerivatives,      "fmi3GetContinuousStateDerivatives",       [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetEventIndicators,                 "fmi3GetEventIndicators",                  [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetContinuousStates,                "fmi3GetContinuousStates",                 [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetNominalsOfContinuousStates,      "fmi3GetNominalsOfContinuousStates",       [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetNumberOfEventIndicators,         "fmi3GetNumberOfEventIndicators",          [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetNumberOfContinuousStates,        "fmi3GetNumberOfContinuousStates",         [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3EnterStepMode,                      "fmi3EnterStepMode",                       [N,   N,   N,   N,   N,   N,   N,   N], CS,   N),
+    rule(F::Fmi3GetOutputDerivatives,               "fmi3GetOutputDerivatives",                [N,   N,   Y,   Y,   Y,   N,   N,   N], CS,   N),
+    rule(F::Fmi3DoStep,                             "fmi3DoStep",                              [N,   N,   Y,   N,   N,   N,   N,   N], CS,   N),
+    rule(F::Fmi3ActivateModelPartition,             "fmi3ActivateModelPartition",              [N,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
 ];
 
 impl Function {
@@ -164,6 +312,15 @@ impl Function {
         }
     }
 
+    /// The FMI version the function belongs to (its name's prefix).
+    pub const fn api(self) -> Api {
+        if self.name().as_bytes()[3] == b'3' {
+            Api::Fmi3
+        } else {
+            Api::Fmi2
+        }
+    }
+
     /// May a logger call it on the instance whose message it is handling?
     pub const fn allowed_from_logger(self) -> bool {
         self.rule().from_logger
@@ -178,7 +335,11 @@ mod tests {
     fn rows_are_in_enum_order_and_named_after_their_function() {
         for (k, r) in STATE_TABLE.iter().enumerate() {
             assert_eq!(r.function as usize, k, "{} is out of place", r.name);
-            assert_eq!(format!("fmi2{:?}", r.function), r.name);
+            let variant = format!("{:?}", r.function);
+            match variant.strip_prefix("Fmi3") {
+                Some(name) => assert_eq!(format!("fmi3{name}"), r.name),
+                None => assert_eq!(format!("fmi2{variant}"), r.name),
+            }
         }
     }
 

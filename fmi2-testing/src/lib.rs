@@ -16,12 +16,14 @@
 
 mod alloc;
 mod fmu;
+mod fmu3;
 mod log;
 mod states;
 
 pub use alloc::{allocations, live_bytes, Counting};
 pub use fmu::{vr, Fmu};
-pub use log::{callbacks, Log, Message, Reentry};
+pub use fmu3::{vr3, Fmu3};
+pub use log::{callbacks, log_message, Log, Message, Reentry};
 pub use states::{pick, state_index, state_vector, with_states};
 
 use fmi2_export::ffi::*;

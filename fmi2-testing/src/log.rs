@@ -114,6 +114,21 @@ extern "C" fn logger(
     }
 }
 
+/// The FMI 3.0 logger (`fmi3LogMessageCallback`): records into the `Log` at `env`.
+pub extern "C" fn log_message(env: *mut c_void, status: u32, category: *const c_char, message: *const c_char) {
+    // SAFETY: `env` is the `Log` given to fmi3Instantiate*, which outlives the instance; the
+    // strings are C strings living across the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.record(
+            status,
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(message).to_string_lossy().into_owned(),
+        );
+        log.reenter();
+    }
+}
+
 type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
 type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 

@@ -2,4 +2,8 @@
 //! [`crate::Instance`]: the table seen as FMI 3.0 variables ([`view`]; arrays from
 //! [`crate::Element`]s).
 
+pub mod abi;
+mod export;
+pub mod ffi;
+pub mod values;
 pub mod view;

@@ -9,7 +9,7 @@ use crate::common;
 use common::*;
 
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, number_of_states, Function, Interface, MachineState, Model, STATE_TABLE};
+use fmi2_export::{abi, number_of_states, Api, Function, Interface, MachineState, Model, STATE_TABLE};
 
 type S = MachineState;
 
@@ -186,6 +186,7 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
             Function::GetNominalsOfContinuousStates => {
                 abi::get_nominals_of_continuous_states::<M>(c, vector.as_mut_ptr(), nx)
             }
+            f => unreachable!("{f:?} is not an FMI 2.0 function"),
         }
     }
 }
@@ -198,7 +199,7 @@ fn check_interface<M: Model>(
     reach: fn(MachineState) -> Fmu<M>,
 ) -> usize {
     let mut checked = 0;
-    for rule in &STATE_TABLE {
+    for rule in STATE_TABLE.iter().filter(|r| r.function.api() == Api::Fmi2) {
         for &state in states {
             let column = state as usize;
             let mut f = reach(state);

@@ -1,0 +1,207 @@
+//! FMI 3.0 value access on an [`Instance`]: an FMI 3.0 value reference names a scalar or a whole
+//! array ([`super::view`]); it is expanded into the table's value references of its elements and
+//! served by the instance's FMI 2.0 get/set path (the same checks, the same model code).
+
+use std::borrow::Cow;
+
+use super::view::{variables, Type, View};
+use crate::instance::{Instance, Outcome, Refusal};
+use crate::model::Model;
+
+/// The FMI 3.0 variables of a model with a lookup by value reference.
+pub struct Table<M: 'static> {
+    views: Vec<View<M>>,
+    /// `(value reference, position in views)`, sorted.
+    by_vr: Vec<(u32, usize)>,
+    /// Whether every variable is a scalar (then a value reference is its own expansion).
+    scalars_only: bool,
+}
+
+impl<M: Model> Table<M> {
+    /// The table of `M` (Err: its arrays are not well formed, [`variables`]).
+    pub fn new() -> Result<Self, String> {
+        let views = variables::<M>()?;
+        let mut by_vr: Vec<(u32, usize)> = views.iter().enumerate().map(|(k, v)| (v.value_reference, k)).collect();
+        by_vr.sort_unstable();
+        let scalars_only = views.iter().all(|v| v.len() == 1);
+        Ok(Table { views, by_vr, scalars_only })
+    }
+
+    /// The variable with FMI 3.0 value reference `vr`.
+    pub fn find(&self, vr: u32) -> Option<&View<M>> {
+        self.by_vr.binary_search_by_key(&vr, |e| e.0).ok().map(|k| &self.views[self.by_vr[k].1])
+    }
+
+    /// The variables.
+    pub fn views(&self) -> &[View<M>] {
+        &self.views
+    }
+
+    /// `vrs` of type `ty` as the table's value references of their values, checking that the
+    /// master's array holds `n_values` values; `what` names the array argument in messages.
+    pub fn expand<'a>(&self, ty: Type, vrs: &'a [u32], n_values: usize) -> Outcome<Cow<'a, [u32]>> {
+        let mut total = 0;
+        let mut all_scalar = true;
+        for &vr in vrs {
+            let v = self.typed(ty, vr)?;
+            total += v.len();
+            all_scalar &= v.len() == 1;
+        }
+        if total != n_values {
+            return Err(Refusal::error(format!(
+                "nValues = {n_values}, but the {} value references have {total} values",
+                vrs.len()
+            )));
+        }
+        if self.scalars_only || all_scalar {
+            return Ok(Cow::Borrowed(vrs));
+        }
+        let mut out = Vec::with_capacity(total);
+        for &vr in vrs {
+            let v = self.typed(ty, vr)?;
+            out.extend(v.element_variables().iter().map(|w| w.value_reference));
+        }
+        Ok(Cow::Owned(out))
+    }
+
+    /// The variable `vr` if it has type `ty`; the refusal says what is wrong otherwise.
+    pub fn typed(&self, ty: Type, vr: u32) -> Outcome<&View<M>> {
+        match self.find(vr) {
+            Some(v) if v.ty == ty => Ok(v),
+            Some(v) => Err(Refusal::error(format!(
+                "vr {vr} ('{}') has type {}, not {} (use fmi3Get/Set{})",
+                v.name,
+                v.ty.element_name(),
+                ty.element_name(),
+                v.ty.access_name()
+            ))),
+            None => Err(Refusal::error(format!("unknown {} value reference {vr}", ty.element_name()))),
+        }
+    }
+
+    /// The refusal of a get/set of a type the model has no variables of (`type_name`, e.g.
+    /// `"Float32"`), unless there is nothing to get or set.
+    pub fn none_of(&self, type_name: &str, vrs: &[u32]) -> Outcome {
+        let Some(&vr) = vrs.first() else {
+            return Ok(());
+        };
+        Err(Refusal::error(match self.find(vr) {
+            Some(v) => format!(
+                "vr {vr} ('{}') has type {}, not {type_name} (use fmi3Get/Set{})",
+                v.name,
+                v.ty.element_name(),
+                v.ty.access_name()
+            ),
+            None => format!("the model has no {type_name} variables (vr {vr})"),
+        }))
+    }
+}
+
+impl<M: Model> Instance<M> {
+    /// `fmi3GetFloat64`.
+    pub fn fmi3_get_float64(&mut self, t: &Table<M>, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        let vrs = t.expand(Type::Float64, vrs, out.len())?;
+        self.get_real(&vrs, out)
+    }
+
+    /// `fmi3SetFloat64`.
+    pub fn fmi3_set_float64(&mut self, t: &Table<M>, vrs: &[u32], vals: &[f64]) -> Outcome {
+        let vrs = t.expand(Type::Float64, vrs, vals.len())?;
+        self.set_real(&vrs, vals)
+    }
+
+    /// `fmi3GetInt32` (Integer variables) or `fmi3GetInt64` (Enumeration variables, `ty`).
+    pub fn fmi3_get_integer<T: From<i32>>(&mut self, t: &Table<M>, ty: Type, vrs: &[u32], out: &mut [T]) -> Outcome {
+        let vrs = t.expand(ty, vrs, out.len())?;
+        let mut values = vec![0; out.len()];
+        self.get_integer(&vrs, &mut values)?;
+        for (o, v) in out.iter_mut().zip(values) {
+            *o = T::from(v);
+        }
+        Ok(())
+    }
+
+    /// `fmi3SetInt32` or `fmi3SetInt64` (`ty`); a value beyond 32 bits is refused.
+    pub fn fmi3_set_integer<T: Copy + TryInto<i32> + std::fmt::Display>(
+        &mut self,
+        t: &Table<M>,
+        ty: Type,
+        vrs: &[u32],
+        vals: &[T],
+    ) -> Outcome {
+        let vrs = t.expand(ty, vrs, vals.len())?;
+        let mut values = Vec::with_capacity(vals.len());
+        for &x in vals {
+            values.push(x.try_into().map_err(|_| Refusal::error(format!("value {x} is out of the range of Int32")))?);
+        }
+        self.set_integer(&vrs, &values)
+    }
+
+    /// `fmi3GetBoolean`.
+    pub fn fmi3_get_boolean(&mut self, t: &Table<M>, vrs: &[u32], out: &mut [bool]) -> Outcome {
+        let vrs = t.expand(Type::Boolean, vrs, out.len())?;
+        let mut values = vec![0; out.len()];
+        self.get_boolean(&vrs, &mut values)?;
+        for (o, v) in out.iter_mut().zip(values) {
+            *o = v != 0;
+        }
+        Ok(())
+    }
+
+    /// `fmi3SetBoolean`.
+    pub fn fmi3_set_boolean(&mut self, t: &Table<M>, vrs: &[u32], vals: &[bool]) -> Outcome {
+        let vrs = t.expand(Type::Boolean, vrs, vals.len())?;
+        let values: Vec<i32> = vals.iter().map(|&b| b as i32).collect();
+        self.set_boolean(&vrs, &values)
+    }
+
+    /// `fmi3GetDirectionalDerivative`: the FMI 2.0 directional derivative of the expanded value
+    /// references; `seed` has one value per value of the knowns, `sensitivity` per value of the
+    /// unknowns.
+    pub fn fmi3_directional_derivative(
+        &mut self,
+        t: &Table<M>,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome {
+        let unknowns =
+            t.expand(Type::Float64, unknowns, sensitivity.len()).map_err(|r| named("unknowns/nSensitivity", r))?;
+        let knowns = t.expand(Type::Float64, knowns, seed.len()).map_err(|r| named("knowns/nSeed", r))?;
+        self.get_directional_derivative(&unknowns, &knowns, seed, sensitivity)
+    }
+
+    /// `fmi3GetAdjointDerivative`: `sensitivity = Jᵀ · seed` with J = ∂unknowns/∂knowns; `seed`
+    /// has one value per value of the unknowns, `sensitivity` per value of the knowns. Built
+    /// column by column from the directional derivative (one per known value).
+    pub fn fmi3_adjoint_derivative(
+        &mut self,
+        t: &Table<M>,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome {
+        let unknowns = t.expand(Type::Float64, unknowns, seed.len()).map_err(|r| named("unknowns/nSeed", r))?;
+        let knowns = t.expand(Type::Float64, knowns, sensitivity.len()).map_err(|r| named("knowns/nSensitivity", r))?;
+        if let Some(k) = seed.iter().position(|s| !s.is_finite()) {
+            return Err(Refusal::error(format!("seed[{k}] = {} is not finite", seed[k])));
+        }
+        let mut unit = vec![0.0; knowns.len()];
+        let mut column = vec![0.0; unknowns.len()];
+        let mut out = vec![0.0; knowns.len()];
+        for j in 0..knowns.len() {
+            unit[j] = 1.0;
+            self.get_directional_derivative(&unknowns, &knowns, &unit, &mut column)?;
+            unit[j] = 0.0;
+            out[j] = column.iter().zip(seed).map(|(d, s)| d * s).sum();
+        }
+        sensitivity.copy_from_slice(&out);
+        Ok(())
+    }
+}
+
+fn named(what: &str, r: Refusal) -> Refusal {
+    Refusal { message: format!("{what}: {}", r.message), ..r }
+}
