@@ -47,6 +47,7 @@
 
 pub mod abi;
 pub mod clock;
+mod description;
 mod export;
 pub mod fmi3;
 pub mod instance;

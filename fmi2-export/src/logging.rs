@@ -36,6 +36,12 @@ pub const LOG_CATEGORIES: [(&str, &str); N] = [
     ("logStatusDiscard", "Messages returned with status fmi2Discard"),
 ];
 
+/// A category description of [`LOG_CATEGORIES`] (written with FMI 2.0 status names, e.g.
+/// `fmi2Warning`) with the status names of `prefix` (`"fmi3"`: `fmi3Warning`).
+pub fn with_status_prefix(description: &str, prefix: &str) -> String {
+    description.replace("fmi2", prefix)
+}
+
 impl Category {
     const ALL: [Category; N] = [
         Category::StatusWarning,

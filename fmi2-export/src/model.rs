@@ -457,6 +457,13 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
             }
             parameter_index::<M>(name).map_err(|m| format!("variable '{}': {m}", v.name))?;
         }
+        if v.event_indicator
+            && (v.base_type() != BaseType::Real
+                || v.variability != V::Continuous
+                || !matches!(v.causality, C::Local | C::Output))
+        {
+            return err("an event indicator must be a continuous Real local or output");
+        }
         if let Some(state) = v.derivative_of {
             if v.base_type() != BaseType::Real || v.variability != V::Continuous || v.causality != C::Local {
                 return err("a state derivative must be a continuous Real local");
@@ -478,6 +485,13 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
                 Some(_) => {}
             }
         }
+    }
+    let indicators = vars.iter().filter(|v| v.event_indicator).count();
+    if indicators > 0 && indicators != number_of_event_indicators::<M>() {
+        return Err(format!(
+            "{indicators} variables are declared event indicators, but the model has {} (NUMBER_OF_EVENT_INDICATORS)",
+            number_of_event_indicators::<M>()
+        ));
     }
     if !has_model_exchange::<M>() && number_of_states::<M>() > 0 {
         return Err("continuous states need Model Exchange (Model::MODEL_EXCHANGE)".into());

@@ -168,6 +168,9 @@ pub struct Variable<M: 'static> {
     /// An element of an array: FMI 2.0 lists it as a scalar under its structured name, FMI 3.0
     /// joins the run of elements into one array variable ([`crate::fmi3::view`]).
     pub element_of: Option<Element>,
+    /// Model Exchange: the variable is one of the event indicators (FMI 3.0 lists them as
+    /// `EventIndicator`s); the indicators, in table order, are what `get_event_indicators` writes.
+    pub event_indicator: bool,
     pub access: Access<M>,
 }
 
@@ -247,6 +250,7 @@ impl<M> Variable<M> {
             set_state: None,
             nominal: None,
             element_of: None,
+            event_indicator: false,
             access,
         }
     }
@@ -440,6 +444,14 @@ impl<M> Variable<M> {
     /// Declare the variable an element of an array ([`Element`]).
     pub const fn element_of(mut self, element: Element) -> Self {
         self.element_of = Some(element);
+        self
+    }
+
+    /// Declare the variable an event indicator (a continuous Real local or output whose value is
+    /// the one `ModelExchange::get_event_indicators` writes at its position among the table's
+    /// event indicators).
+    pub const fn event_indicator(mut self) -> Self {
+        self.event_indicator = true;
         self
     }
 

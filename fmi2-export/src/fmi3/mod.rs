@@ -3,3 +3,4 @@
 //! [`crate::Element`]s).
 
 pub mod view;
+pub mod xml;

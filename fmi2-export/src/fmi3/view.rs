@@ -172,6 +172,7 @@ fn check_run<M>(e: Element, run: &[Variable<M>]) -> Result<(), String> {
             && w.depends_on == first.depends_on
             && w.derivative_of.is_none()
             && w.set_state.is_none()
+            && w.event_indicator == first.event_indicator
             && we.rows == e.rows
             && we.description == e.description;
         if we.index != k || w.value_reference != first.value_reference + k as u32 {

@@ -9,10 +9,10 @@ use fmi2_export::{guid, model_description, try_model_description, validate_table
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
-type Attrs = HashMap<String, String>;
+pub type Attrs = HashMap<String, String>;
 
 /// (depth, element name, attributes) of every element, in document order.
-fn elements(xml: &str) -> Vec<(usize, String, Attrs)> {
+pub fn elements(xml: &str) -> Vec<(usize, String, Attrs)> {
     fn attrs(e: &BytesStart) -> Attrs {
         e.attributes()
             .map(|a| {
@@ -403,7 +403,20 @@ fn invalid_tables_are_rejected() {
         ],
         model_exchange: true
     );
+    // Event indicators: continuous Reals, as many as the model has (here none).
+    bad_model!(
+        IntIndicator,
+        &[Variable::integer("i", 1, "", |m: &IntIndicator| m.i).output().event_indicator()],
+        model_exchange: true
+    );
+    bad_model!(
+        ExtraIndicator,
+        &[Variable::real("a", 1, "", |m: &ExtraIndicator| m.a).event_indicator()],
+        model_exchange: true
+    );
     let cases = [
+        (validate_table::<IntIndicator>(), "an event indicator must be a continuous Real local or output"),
+        (validate_table::<ExtraIndicator>(), "1 variables are declared event indicators, but the model has 0"),
         (validate_table::<DerOfNothing>(), "derivative_of vr 9: no Real variable has it"),
         (validate_table::<DerOutput>(), "a state derivative must be a continuous Real local"),
         (validate_table::<TwoDers>(), "a second derivative of the state vr 1"),

@@ -79,6 +79,8 @@ const VR_P: u32 = 1;
 const VR_F: u32 = 2;
 const VR_DER_PHI: u32 = 3;
 const VR_DER_P: u32 = 4;
+const VR_MARGIN_PHI: u32 = 6;
+const VR_MARGIN_P: u32 = 7;
 const VR_U: u32 = 10;
 const VR_D_EXT: u32 = 11;
 
@@ -88,7 +90,8 @@ const F_INITIAL: [&str; 11] = crate::concat_names(&[&AERO, &["phi0", "p0"]]);
 const DER_P_INITIAL: [&str; 13] = crate::concat_names(&[&F_INITIAL, &["Ad", "omega_d"]]);
 
 /// The independent variable (value reference 5), outputs (value references 0–2; phi and p are the continuous states), the state derivatives
-/// (3–4, appended for Model Exchange) and inputs (10–11). Each output and derivative declares
+/// (3–4, appended for Model Exchange), inputs (10–11) and the event indicators (6–7, in the order
+/// of `get_event_indicators`). Each output and derivative declares
 /// its partial derivatives against its `depends_on`, in that order.
 const SIGNALS: &[V] = &[
     V::time("time", crate::VR_TIME, "Simulation time"),
@@ -138,6 +141,12 @@ const SIGNALS: &[V] = &[
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
         .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&DER_P_INITIAL),
+    V::real("margin_phi", VR_MARGIN_PHI, "Event indicator (Model Exchange): 1e4 - |phi|, zero where the admissible region ends", |m| admissible_indicators(m.phi(), m.p())[0])
+        .unit("rad")
+        .event_indicator(),
+    V::real("margin_p", VR_MARGIN_P, "Event indicator (Model Exchange): 1e4 - |p|, zero where the admissible region ends", |m| admissible_indicators(m.phi(), m.p())[1])
+        .unit("rad/s")
+        .event_indicator(),
 ];
 
 /// Parameters: value reference 20 + position in `PlantParams`' declarations (append-only).

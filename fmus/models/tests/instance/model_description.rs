@@ -2,17 +2,18 @@
 //! generate, and each GUID is derived from its model description (an importer pairs an XML with a
 //! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
-use fmi2_export::guid;
 use fmi2_export::guid::{fingerprint, Guid};
+use fmi2_export::{fmi3, guid};
 use fmi2_export::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
-fn check<M: Model>() {
-    validate_table::<M>().unwrap_or_else(|e| panic!("{}: {e}", M::MODEL_IDENTIFIER));
-    let generated = model_description::<M>(GENERATION_DATE);
-    let path = format!("{}/../../modelDescription/{}.xml", env!("CARGO_MANIFEST_DIR"), M::MODEL_IDENTIFIER);
+/// The committed `modelDescription/<subdirectory>/<id>.xml` is `generated` (rewritten under
+/// `WINGROCK_BLESS`).
+fn check_file<M: Model>(subdirectory: &str, generated: &str) {
+    let path =
+        format!("{}/../../modelDescription/{subdirectory}{}.xml", env!("CARGO_MANIFEST_DIR"), M::MODEL_IDENTIFIER);
     if std::env::var_os("WINGROCK_BLESS").is_some() {
-        std::fs::write(&path, &generated).unwrap();
+        std::fs::write(&path, generated).unwrap();
     }
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
@@ -20,6 +21,12 @@ fn check<M: Model>() {
         "{path} is out of date with the variable table: regenerate with `{}`",
         crate::common::REGENERATE
     );
+}
+
+fn check<M: Model>() {
+    validate_table::<M>().unwrap_or_else(|e| panic!("{}: {e}", M::MODEL_IDENTIFIER));
+    check_file::<M>("", &model_description::<M>(GENERATION_DATE));
+    check_file::<M>("fmi3/", &fmi3::xml::model_description::<M>(GENERATION_DATE));
 }
 
 /// The GUID is the model's prefix plus the fingerprint of its description without GUID and
@@ -43,6 +50,27 @@ fn plant_description_matches_the_table() {
 fn controller_description_matches_the_table() {
     check::<ControllerFmu>();
     check_guid::<ControllerFmu>();
+}
+
+/// The FMI 3.0 description carries the FMI 2.0 GUID as its instantiation token (the binary
+/// checks both alike).
+#[test]
+fn the_instantiation_token_is_the_guid() {
+    for (token, guid, xml) in [
+        (
+            fmi3::xml::instantiation_token::<PlantFmu>(),
+            guid::<PlantFmu>(),
+            fmi3::xml::model_description::<PlantFmu>(""),
+        ),
+        (
+            fmi3::xml::instantiation_token::<ControllerFmu>(),
+            guid::<ControllerFmu>(),
+            fmi3::xml::model_description::<ControllerFmu>(""),
+        ),
+    ] {
+        assert_eq!(token, guid);
+        assert!(xml.contains(&format!(" instantiationToken=\"{guid}\"")), "{guid}");
+    }
 }
 
 #[test]
@@ -72,5 +100,34 @@ fn both_descriptions_carry_version_and_licence() {
     for (file, first_line) in [("LICENSE-MIT", "MIT License"), ("LICENSE-APACHE", "Apache License")] {
         let text = std::fs::read_to_string(format!("{root}/{file}")).unwrap_or_else(|e| panic!("{file}: {e}"));
         assert_eq!(text.lines().find(|l| !l.trim().is_empty()).map(str::trim), Some(first_line), "{file}");
+    }
+}
+
+/// The plant's event-indicator variables (FMI 3.0 `EventIndicator`s) read what
+/// `get_event_indicators` writes, in its order, before and after initialization.
+#[test]
+fn the_event_indicator_variables_are_the_event_indicators() {
+    use fmi2_export::model::{value_of, Value};
+    use fmi2_export::ModelExchange;
+    let indicators: Vec<_> = PlantFmu::VARIABLES.iter().filter(|v| v.event_indicator).collect();
+    assert_eq!(indicators.len(), PlantFmu::NUMBER_OF_EVENT_INDICATORS);
+    let limit = format!("{:e}", wingrock::plant::RUNAWAY_LIMIT);
+    assert!(indicators.iter().all(|v| v.description.contains(&limit)), "the descriptions name the limit {limit}");
+    let mut m = PlantFmu::default();
+    for initialized in [false, true] {
+        if initialized {
+            m.initialize(0.0).unwrap();
+        }
+        let mut z = [f64::NAN; PlantFmu::NUMBER_OF_EVENT_INDICATORS];
+        m.get_event_indicators(0.0, &mut z).unwrap();
+        let read: Vec<f64> = indicators
+            .iter()
+            .map(|v| match value_of(v, &m) {
+                Value::Real(y) => y,
+                other => panic!("{}: {other:?}", v.name),
+            })
+            .collect();
+        assert_eq!(read, z, "initialized: {initialized}");
+        assert!(z.iter().all(|y| *y > 0.0 && *y < wingrock::plant::RUNAWAY_LIMIT), "{z:?}");
     }
 }
