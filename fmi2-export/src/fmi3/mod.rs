@@ -7,3 +7,4 @@ mod export;
 pub mod ffi;
 pub mod values;
 pub mod view;
+pub mod xml;
