@@ -7,8 +7,9 @@ cargo install) and checked again after.
     python3 scripts/prereqs.py check   [--tests]   # report; exit 1 if something is missing
     python3 scripts/prereqs.py install [--tests]   # install what is missing, then check
 
-Without --tests: what `fmu-build --platforms all` needs; with it, also what the tests run
-(Wine for the win64 client, valgrind, Chromium for the documentation page). Standard library
+Without --tests: what `fmu-build` needs for every platform; with it, also what the tests run
+(Wine for the win64 client, qemu-user and the aarch64 C runtime for the aarch64-linux client,
+valgrind, Chromium for the documentation page). Standard library
 only: this runs before the venv exists.
 Every detector takes `root`, a folder standing for `/`, so tests can run them on a fake tree.
 """
@@ -26,8 +27,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Optional
 
-# The cross targets whose standard library fmu-build links against (linux64 is the host's).
-RUST_TARGETS = ("x86_64-pc-windows-gnu", "x86_64-apple-darwin", "aarch64-apple-darwin")
+# The cross targets whose standard library fmu-build links against (x86_64 Linux is the host's).
+RUST_TARGETS = ("x86_64-pc-windows-gnu", "x86_64-apple-darwin", "aarch64-apple-darwin", "aarch64-unknown-linux-gnu")
 
 # cargo-about, pinned (the licence listing it writes is part of every archive): fmu-build runs
 # `cargo about generate` for each archive's documentation/licenses/.
@@ -39,6 +40,13 @@ CARGO_ABOUT_VERSION = "0.9.3"
 # host's class. See clang-sys build/common.rs (DIRECTORIES_LINUX) and build/dynamic.rs.
 # Debian's wine64 package puts its 64-bit loader here (not on PATH); the win64 C client test runs it.
 WINE_LOADER = "/usr/lib/wine/wine64"
+
+# The aarch64-linux C client test runs `qemu-aarch64 -L AARCH64_SYSROOT` (qemu-user, from PATH):
+# qemu maps the program's interpreter /lib/ld-linux-aarch64.so.1 into that folder, where Debian's
+# libc6-arm64-cross puts the aarch64 C runtime.
+QEMU_AARCH64 = "qemu-aarch64"
+AARCH64_SYSROOT = "/usr/aarch64-linux-gnu"
+AARCH64_LOADER = AARCH64_SYSROOT + "/lib/ld-linux-aarch64.so.1"
 
 LIBCLANG_DIRECTORIES = (
     "usr/local/llvm*/lib*",
@@ -218,6 +226,20 @@ def prerequisites() -> list[Prereq]:
             "the win64 C client test (fmu-build/tests/masters/c_client.rs)",
             find_file(WINE_LOADER),
             ("wine64",),
+            tests_only=True,
+        ),
+        Prereq(
+            f"qemu-user `{QEMU_AARCH64}`",
+            "the aarch64-linux C client test (fmu-build/tests/masters/c_client.rs)",
+            find_program(QEMU_AARCH64),
+            ("qemu-user",),
+            tests_only=True,
+        ),
+        Prereq(
+            "aarch64 C runtime (ld-linux-aarch64.so.1)",
+            "the aarch64-linux C client under qemu-user (-L " + AARCH64_SYSROOT + ")",
+            find_file(AARCH64_LOADER),
+            ("libc6-arm64-cross",),
             tests_only=True,
         ),
         Prereq("valgrind", "the memcheck test of the C client", find_program("valgrind"), ("valgrind",), tests_only=True),

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need on a fresh machine: the machine prerequisites
 # (scripts/prereqs.py: C compiler, libclang, MinGW-w64, Rust cross targets, cargo-about; with --tests also
-# Wine and valgrind), then a Python venv (.venv) with the pinned packages of
+# Wine, qemu-user with the aarch64 C runtime, valgrind and Chromium), then a Python venv (.venv) with the pinned packages of
 # tests/python/requirements.txt (FMPy, validators, zig and cargo-zigbuild for cross-linking, mypy)
 # and this repository's package wingrock_fmu (pyproject.toml).
 #   scripts/setup.sh [--tests]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: Rust (every crate of the workspace) and Python (FMPy, validators) against
-# freshly built FMUs (every platform: linux64, win64, darwin64). Installs what it needs first
+# freshly built FMUs (every platform: linux64, win64, darwin64, and aarch64-linux for FMI 3.0, whose
+# C client runs under qemu-user). Installs what it needs first
 # (scripts/setup.sh --tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,7 +1,8 @@
 //! `cargo run --release -p fmu-build [-- [--native] [--dist DIR]]`: builds both cdylibs for
-//! linux64, win64 and darwin64 (see [`platforms`]; `--native`: the host's platform only),
-//! regenerates `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu`
-//! and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`), with their `<DIR>/SHA256SUMS`.
+//! every platform (see [`platforms`]; `--native`: the host's platform only), regenerates
+//! `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu` (FMI 2.0:
+//! linux64, win64, darwin64) and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`), with their
+//! `<DIR>/SHA256SUMS`, and the FMI 3.0 binaries as `<DIR>/fmi3/binaries/<folder>/<id>.<ext>`.
 
 mod cross_check;
 mod docs;
@@ -17,7 +18,7 @@ use std::{
 };
 
 use fmi2_export::{model_description, validate_table};
-use platforms::{Library, Selection, Toolchain};
+use platforms::{FmiVersion, Library, Selection, Toolchain};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
 /// One FMU to build: its cargo package (cdylib) and its model.
@@ -90,13 +91,19 @@ fn run() -> Result<(), String> {
         target::<ControllerFmu>("wingrock-controller-fmu", "fmus/controller/Cargo.toml", "wingrock_controller_fmu")?,
     ];
     let tools = Toolchain::new(&root);
-    let rust_targets = platforms::rust_targets(selection)?;
+    let rust_targets = platforms::rust_targets(selection, FmiVersion::V2)?;
     std::fs::create_dir_all(&dist).map_err(|e| format!("{}: {e}", dist.display()))?;
+    let fmi3 = dist.join("fmi3");
+    if fmi3.join("binaries").exists() {
+        std::fs::remove_dir_all(fmi3.join("binaries")).map_err(|e| format!("{}: {e}", fmi3.display()))?;
+    }
     for t in &targets {
         let xml_path = root.join("modelDescription").join(format!("{}.xml", t.model_identifier));
         std::fs::write(&xml_path, &t.xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let library = Library { package: t.package, name: t.library, model_identifier: t.model_identifier };
-        let binaries = platforms::build(&tools, selection, &library)?;
+        let built = platforms::build(&tools, selection, &library)?;
+        let binaries = built.binaries(FmiVersion::V2)?;
+        write_binaries(&fmi3, &built.binaries(FmiVersion::V3)?)?;
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
         let licences = licenses::entries(tools.cargo_program(), &root, &root.join(t.manifest), &rust_targets)?;
         let files: Vec<_> = t.files.iter().chain(&licences).collect();
@@ -117,6 +124,17 @@ fn run() -> Result<(), String> {
     let sums = dist.join("SHA256SUMS");
     std::fs::write(&sums, sha256sums(&archives)?).map_err(|e| format!("{}: {e}", sums.display()))?;
     println!("wrote {}", sums.display());
+    Ok(())
+}
+
+/// Writes each binary to `<dir>/<its archive path>`.
+fn write_binaries(dir: &Path, binaries: &[platforms::Binary]) -> Result<(), String> {
+    for b in binaries {
+        let path = dir.join(&b.archive_path);
+        let parent = path.parent().expect("binaries/<folder>/<file>");
+        std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+        std::fs::write(&path, &b.bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     Ok(())
 }
 

@@ -1,14 +1,18 @@
-//! The binaries an archive carries, one per FMI 2.0 platform folder, all built on this Linux host:
+//! The binaries of the archives, all built on this Linux host, each Rust target once; an FMI
+//! version's archive takes them in its own platform folders ([`Built::binaries`]):
 //!
-//! | folder | target | linker | floor |
-//! |---|---|---|---|
-//! | `linux64` | `x86_64-unknown-linux-gnu` | zig (cargo-zigbuild) against glibc 2.17 stubs | GLIBC 2.17 |
-//! | `win64` | `x86_64-pc-windows-gnu` | MinGW-w64 | Windows 10 (std's `ProcessPrng`) |
-//! | `darwin64` | `x86_64-` and `aarch64-apple-darwin`, one universal dylib | rust-lld (ld64) against zig's libSystem stubs | macOS 11.0 |
+//! | target | FMI 3.0 folder | FMI 2.0 folder | linker | floor |
+//! |---|---|---|---|---|
+//! | `x86_64-unknown-linux-gnu` | `x86_64-linux` | `linux64` | zig (cargo-zigbuild) against glibc 2.17 stubs | GLIBC 2.17 |
+//! | `aarch64-unknown-linux-gnu` | `aarch64-linux` | none (FMI 2.0 names no ARM folder) | zig (cargo-zigbuild) against glibc 2.17 stubs | GLIBC 2.17 |
+//! | `x86_64-pc-windows-gnu` | `x86_64-windows` | `win64` | MinGW-w64 | Windows 10 (std's `ProcessPrng`) |
+//! | `x86_64-apple-darwin` | `x86_64-darwin` | `darwin64`: one universal dylib of both darwin targets | rust-lld (ld64) against zig's libSystem stubs | macOS 11.0 |
+//! | `aarch64-apple-darwin` | `aarch64-darwin` | `darwin64` (as above) | rust-lld (ld64) against zig's libSystem stubs | macOS 11.0 |
 //!
 //! rust-lld rather than zig links the dylibs because zig's Mach-O linker ignores
 //! `-exported_symbols_list`, which would export every Rust symbol. `--native` builds only the
-//! host's library (quick, for development; the `.so` then needs the host's glibc).
+//! host's library (quick, for development; the `.so` then needs the host's glibc) and names it
+//! with the host's folder of each version.
 
 use std::{
     path::{Path, PathBuf},
@@ -18,35 +22,125 @@ use std::{
 /// Which binaries to build.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
-    /// linux64, win64 and darwin64 (the shipped set).
+    /// Every target of the table above (the shipped set).
     All,
     /// The host's platform only, with the host's toolchain.
     Native,
 }
 
-/// glibc version whose symbol set the linux64 libraries are linked against (manylinux2014's).
-pub const GLIBC_FLOOR: &str = "2.17";
-/// `MACOSX_DEPLOYMENT_TARGET` of the darwin64 dylibs.
-pub const MACOS_FLOOR: &str = "11.0";
-const LINUX_TARGET: &str = "x86_64-unknown-linux-gnu";
-const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
-const DARWIN_TARGETS: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
+/// The FMI version of an archive: it decides the names of the binary folders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
 
-/// Each platform folder of `selection` with the Rust targets its binary is built for.
-pub fn rust_targets(selection: Selection) -> Result<Vec<(&'static str, Vec<String>)>, String> {
-    match selection {
-        Selection::All => Ok(vec![
-            ("linux64", vec![LINUX_TARGET.into()]),
-            ("win64", vec![WINDOWS_TARGET.into()]),
-            ("darwin64", DARWIN_TARGETS.map(String::from).to_vec()),
-        ]),
-        Selection::Native => {
-            let out = Command::new("rustc").arg("-vV").output().map_err(|e| format!("cannot run rustc -vV: {e}"))?;
-            let text = String::from_utf8_lossy(&out.stdout);
-            let host = text.lines().find_map(|l| l.strip_prefix("host: ")).ok_or("rustc -vV names no host")?;
-            Ok(vec![(host_platform("").0, vec![host.to_string()])])
+/// glibc version whose symbol set the Linux libraries are linked against (manylinux2014's).
+pub const GLIBC_FLOOR: &str = "2.17";
+/// `MACOSX_DEPLOYMENT_TARGET` of the darwin dylibs.
+pub const MACOS_FLOOR: &str = "11.0";
+
+/// How a target's library is linked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Linker {
+    /// cargo-zigbuild against the glibc [`GLIBC_FLOOR`] stubs.
+    Zig,
+    MinGw,
+    /// rust-lld (ld64) against zig's libSystem stubs.
+    Lld,
+}
+
+/// The platform folders of one binary: FMI 3.0's `<arch>-<os>`, and FMI 2.0's where it has one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Folders {
+    fmi2: Option<&'static str>,
+    fmi3: &'static str,
+}
+
+impl Folders {
+    fn of(self, version: FmiVersion) -> Option<&'static str> {
+        match version {
+            FmiVersion::V2 => self.fmi2,
+            FmiVersion::V3 => Some(self.fmi3),
         }
     }
+}
+
+/// A Rust target of the shipped set.
+struct Target {
+    triple: &'static str,
+    folders: Folders,
+    linker: Linker,
+}
+
+const fn target(triple: &'static str, fmi3: &'static str, fmi2: Option<&'static str>, linker: Linker) -> Target {
+    Target { triple, folders: Folders { fmi2, fmi3 }, linker }
+}
+
+/// The table above, in archive order; targets sharing an FMI 2.0 folder make one universal dylib.
+const TARGETS: [Target; 5] = [
+    target("x86_64-unknown-linux-gnu", "x86_64-linux", Some("linux64"), Linker::Zig),
+    target("aarch64-unknown-linux-gnu", "aarch64-linux", None, Linker::Zig),
+    target("x86_64-pc-windows-gnu", "x86_64-windows", Some("win64"), Linker::MinGw),
+    target("x86_64-apple-darwin", "x86_64-darwin", Some("darwin64"), Linker::Lld),
+    target("aarch64-apple-darwin", "aarch64-darwin", Some("darwin64"), Linker::Lld),
+];
+
+/// `items` grouped by their folder for `version`, in first-seen order; items without one left out.
+fn by_folder<T>(items: impl IntoIterator<Item = (Folders, T)>, version: FmiVersion) -> Vec<(&'static str, Vec<T>)> {
+    let mut groups: Vec<(&'static str, Vec<T>)> = Vec::new();
+    for (folders, item) in items {
+        let Some(folder) = folders.of(version) else { continue };
+        match groups.iter_mut().find(|(f, _)| *f == folder) {
+            Some((_, group)) => group.push(item),
+            None => groups.push((folder, vec![item])),
+        }
+    }
+    groups
+}
+
+/// The host's Rust target (`rustc -vV`).
+fn host_triple() -> Result<String, String> {
+    let out = Command::new("rustc").arg("-vV").output().map_err(|e| format!("cannot run rustc -vV: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines()
+        .find_map(|l| l.strip_prefix("host: "))
+        .map(String::from)
+        .ok_or_else(|| "rustc -vV names no host".into())
+}
+
+/// The host's platform folders: FMI 2.0's by operating system (`linux64` on any 64-bit Linux, as
+/// importers look it up there), FMI 3.0's `<arch>-<os>`.
+fn host_folders() -> Result<Folders, String> {
+    let (fmi2, os) = if cfg!(target_os = "windows") {
+        ("win64", "windows")
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", "darwin")
+    } else if cfg!(target_os = "linux") {
+        ("linux64", "linux")
+    } else {
+        return Err(format!("no FMI platform folder for the host's system {}", std::env::consts::OS));
+    };
+    let fmi3 = match (std::env::consts::ARCH, os) {
+        ("x86_64", "linux") => "x86_64-linux",
+        ("aarch64", "linux") => "aarch64-linux",
+        ("x86_64", "windows") => "x86_64-windows",
+        ("aarch64", "windows") => "aarch64-windows",
+        ("x86_64", "darwin") => "x86_64-darwin",
+        ("aarch64", "darwin") => "aarch64-darwin",
+        (arch, _) => return Err(format!("no FMI 3.0 platform folder for the host's architecture {arch}")),
+    };
+    Ok(Folders { fmi2: Some(fmi2), fmi3 })
+}
+
+/// Each platform folder of `selection` in `version`'s archive with the Rust targets its binary is
+/// built for.
+pub fn rust_targets(selection: Selection, version: FmiVersion) -> Result<Vec<(&'static str, Vec<String>)>, String> {
+    let targets: Vec<(Folders, String)> = match selection {
+        Selection::All => TARGETS.iter().map(|t| (t.folders, t.triple.to_string())).collect(),
+        Selection::Native => vec![(host_folders()?, host_triple()?)],
+    };
+    Ok(by_folder(targets, version))
 }
 
 /// One FMU's cdylib: the cargo package, its library name and the FMU's model identifier.
@@ -197,78 +291,221 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
     std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The host's FMI platform folder and library file name of cdylib `name`.
-fn host_platform(name: &str) -> (&'static str, String) {
-    if cfg!(target_os = "windows") {
-        ("win64", format!("{name}.dll"))
-    } else if cfg!(target_os = "macos") {
-        ("darwin64", format!("lib{name}.dylib"))
+/// The file cargo writes for cdylib `name` on target `triple`, and its extension in an archive.
+fn library_file(triple: &str, name: &str) -> (String, &'static str) {
+    if triple.contains("-windows") {
+        (format!("{name}.dll"), "dll")
+    } else if triple.contains("-apple-") {
+        (format!("lib{name}.dylib"), "dylib")
     } else {
-        ("linux64", format!("lib{name}.so"))
+        (format!("lib{name}.so"), "so")
     }
 }
 
-fn entry(folder: &str, lib: &Library, ext: &str, bytes: Vec<u8>) -> Binary {
-    Binary { archive_path: format!("binaries/{folder}/{}.{ext}", lib.model_identifier), bytes }
+/// One cdylib built for each target of a selection; [`Built::binaries`] lays it out for an FMI
+/// version.
+pub struct Built {
+    model_identifier: String,
+    slices: Vec<Slice>,
 }
 
-/// Builds `lib` for every platform of `selection`.
-pub fn build(tools: &Toolchain, selection: Selection, lib: &Library) -> Result<Vec<Binary>, String> {
-    match selection {
+/// The library built for one Rust target.
+struct Slice {
+    folders: Folders,
+    ext: &'static str,
+    bytes: Vec<u8>,
+}
+
+impl Built {
+    /// The binaries of `version`'s archive, one per platform folder of that version in the order
+    /// of the table; the slices sharing an FMI 2.0 folder (darwin64) make one universal dylib.
+    pub fn binaries(&self, version: FmiVersion) -> Result<Vec<Binary>, String> {
+        let id = &self.model_identifier;
+        by_folder(self.slices.iter().map(|s| (s.folders, s)), version)
+            .into_iter()
+            .map(|(folder, slices)| {
+                let bytes = match slices.as_slice() {
+                    [one] => one.bytes.clone(),
+                    many => universal(many).map_err(|e| format!("universal dylib {folder} of {id}: {e}"))?,
+                };
+                Ok(Binary { archive_path: format!("binaries/{folder}/{id}.{}", slices[0].ext), bytes })
+            })
+            .collect()
+    }
+}
+
+/// A universal (fat) Mach-O of the slices, each kept byte for byte.
+fn universal(slices: &[&Slice]) -> Result<Vec<u8>, String> {
+    let mut fat = fat_macho::FatWriter::new();
+    for slice in slices {
+        fat.add(slice.bytes.clone()).map_err(|e| e.to_string())?;
+    }
+    let mut bytes = Vec::new();
+    fat.write_to(&mut bytes).map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+/// Builds `lib` for every target of `selection`, each once.
+pub fn build(tools: &Toolchain, selection: Selection, lib: &Library) -> Result<Built, String> {
+    let slices = match selection {
         Selection::Native => {
             let mut cmd = tools.cargo();
             cmd.args(["build", "--release", "-p", lib.package]);
             run(cmd, "native build")?;
-            let (folder, file) = host_platform(lib.name);
-            let ext = file.rsplit('.').next().unwrap_or_default().to_string();
-            Ok(vec![entry(folder, lib, &ext, read(&tools.target_dir.join("release").join(file))?)])
+            let (file, ext) = library_file(&host_triple()?, lib.name);
+            vec![Slice { folders: host_folders()?, ext, bytes: read(&tools.target_dir.join("release").join(file))? }]
         }
-        Selection::All => Ok(vec![linux64(tools, lib)?, win64(tools, lib)?, darwin64(tools, lib)?]),
+        Selection::All => {
+            let mut sdk = None;
+            let mut slices = Vec::new();
+            for target in &TARGETS {
+                slices.push(build_target(tools, lib, target, &mut sdk)?);
+            }
+            slices
+        }
+    };
+    Ok(Built { model_identifier: lib.model_identifier.to_string(), slices })
+}
+
+/// Builds `lib` for `target`; `sdk` holds the macOS SDK once a darwin target made it.
+fn build_target(tools: &Toolchain, lib: &Library, target: &Target, sdk: &mut Option<PathBuf>) -> Result<Slice, String> {
+    let triple = target.triple;
+    let (cmd, how) = match target.linker {
+        Linker::Zig => {
+            let mut cmd = tools.zig_cargo()?;
+            cmd.args(["zigbuild", "--release", "-p", lib.package, "--target", &format!("{triple}.{GLIBC_FLOOR}")]);
+            (cmd, "cargo zigbuild")
+        }
+        Linker::MinGw => {
+            let mut cmd = tools.cross_cargo();
+            cmd.args(["rustc", "--release", "-p", lib.package, "--target", triple, "--"]);
+            // GNU ld writes the link time into the PE header unless told not to.
+            cmd.args(["-C", "link-arg=-Wl,--no-insert-timestamp"]);
+            (cmd, "MinGW-w64")
+        }
+        Linker::Lld => {
+            let sdk = match sdk {
+                Some(sdk) => sdk,
+                None => sdk.insert(tools.macos_sdk()?),
+            };
+            let mut cmd = tools.cross_cargo();
+            cmd.env("MACOSX_DEPLOYMENT_TARGET", MACOS_FLOOR).env("SDKROOT", &*sdk);
+            cmd.args(["rustc", "--release", "-p", lib.package, "--target", triple, "--"]);
+            let install_name = format!("@rpath/{}.dylib", lib.model_identifier);
+            for arg in ["-C", "linker=rust-lld", "-C", "linker-flavor=ld64.lld"] {
+                cmd.arg(arg);
+            }
+            // `-adhoc_codesign`: ld64.lld signs only arm64 by default; rustc's strip
+            // (`rust-objcopy`) re-signs a linker-signed file, and lipo keeps slices byte for byte.
+            let syslibroot = sdk.display().to_string();
+            for link_arg in ["-syslibroot", &syslibroot, "-install_name", &install_name, "-adhoc_codesign"] {
+                cmd.arg("-C").arg(format!("link-arg={link_arg}"));
+            }
+            (cmd, "rust-lld")
+        }
+    };
+    run(cmd, &format!("{} ({triple}, {how})", target.folders.fmi3))?;
+    let (file, ext) = library_file(triple, lib.name);
+    Ok(Slice { folders: target.folders, ext, bytes: read(&tools.target_dir.join(triple).join("release").join(file))? })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn owned(groups: Vec<(&str, Vec<String>)>) -> Vec<(String, Vec<String>)> {
+        groups.into_iter().map(|(f, t)| (f.to_string(), t)).collect()
     }
-}
 
-fn linux64(tools: &Toolchain, lib: &Library) -> Result<Binary, String> {
-    let target = LINUX_TARGET;
-    let mut cmd = tools.zig_cargo()?;
-    cmd.args(["zigbuild", "--release", "-p", lib.package, "--target", &format!("{target}.{GLIBC_FLOOR}")]);
-    run(cmd, "linux64 (cargo zigbuild)")?;
-    let file = tools.target_dir.join(target).join("release").join(format!("lib{}.so", lib.name));
-    Ok(entry("linux64", lib, "so", read(&file)?))
-}
-
-fn win64(tools: &Toolchain, lib: &Library) -> Result<Binary, String> {
-    let target = WINDOWS_TARGET;
-    let mut cmd = tools.cross_cargo();
-    cmd.args(["rustc", "--release", "-p", lib.package, "--target", target, "--"]);
-    // GNU ld writes the link time into the PE header unless told not to.
-    cmd.args(["-C", "link-arg=-Wl,--no-insert-timestamp"]);
-    run(cmd, "win64 (MinGW-w64)")?;
-    let file = tools.target_dir.join(target).join("release").join(format!("{}.dll", lib.name));
-    Ok(entry("win64", lib, "dll", read(&file)?))
-}
-
-fn darwin64(tools: &Toolchain, lib: &Library) -> Result<Binary, String> {
-    let sdk = tools.macos_sdk()?;
-    let mut fat = fat_macho::FatWriter::new();
-    for target in DARWIN_TARGETS {
-        let mut cmd = tools.cross_cargo();
-        cmd.env("MACOSX_DEPLOYMENT_TARGET", MACOS_FLOOR).env("SDKROOT", &sdk);
-        cmd.args(["rustc", "--release", "-p", lib.package, "--target", target, "--"]);
-        let install_name = format!("@rpath/{}.dylib", lib.model_identifier);
-        for arg in ["-C", "linker=rust-lld", "-C", "linker-flavor=ld64.lld"] {
-            cmd.arg(arg);
-        }
-        // `-adhoc_codesign`: ld64.lld signs only arm64 by default; rustc's strip
-        // (`rust-objcopy`) re-signs a linker-signed file, and lipo keeps slices byte for byte.
-        let syslibroot = sdk.display().to_string();
-        for link_arg in ["-syslibroot", &syslibroot, "-install_name", &install_name, "-adhoc_codesign"] {
-            cmd.arg("-C").arg(format!("link-arg={link_arg}"));
-        }
-        run(cmd, &format!("darwin64 ({target}, rust-lld)"))?;
-        let file = tools.target_dir.join(target).join("release").join(format!("lib{}.dylib", lib.name));
-        fat.add(read(&file)?).map_err(|e| format!("{}: {e}", file.display()))?;
+    fn pairs(list: &[(&str, &[&str])]) -> Vec<(String, Vec<String>)> {
+        list.iter().map(|(f, t)| (f.to_string(), t.iter().map(|s| s.to_string()).collect())).collect()
     }
-    let mut bytes = Vec::new();
-    fat.write_to(&mut bytes).map_err(|e| format!("universal dylib of {}: {e}", lib.name))?;
-    Ok(entry("darwin64", lib, "dylib", bytes))
+
+    /// FMI 2.0 keeps its three folders (darwin64 of both darwin targets); FMI 3.0 has one folder
+    /// per target, aarch64-linux among them.
+    #[test]
+    fn each_version_names_its_folders_from_one_target_set() {
+        let v2 = owned(rust_targets(Selection::All, FmiVersion::V2).unwrap());
+        assert_eq!(
+            v2,
+            pairs(&[
+                ("linux64", &["x86_64-unknown-linux-gnu"]),
+                ("win64", &["x86_64-pc-windows-gnu"]),
+                ("darwin64", &["x86_64-apple-darwin", "aarch64-apple-darwin"]),
+            ])
+        );
+        let v3 = owned(rust_targets(Selection::All, FmiVersion::V3).unwrap());
+        assert_eq!(
+            v3,
+            pairs(&[
+                ("x86_64-linux", &["x86_64-unknown-linux-gnu"]),
+                ("aarch64-linux", &["aarch64-unknown-linux-gnu"]),
+                ("x86_64-windows", &["x86_64-pc-windows-gnu"]),
+                ("x86_64-darwin", &["x86_64-apple-darwin"]),
+                ("aarch64-darwin", &["aarch64-apple-darwin"]),
+            ])
+        );
+    }
+
+    #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+    #[test]
+    fn native_is_the_hosts_folder_of_each_version() {
+        let host = vec!["x86_64-unknown-linux-gnu".to_string()];
+        assert_eq!(rust_targets(Selection::Native, FmiVersion::V2).unwrap(), vec![("linux64", host.clone())]);
+        assert_eq!(rust_targets(Selection::Native, FmiVersion::V3).unwrap(), vec![("x86_64-linux", host)]);
+    }
+
+    fn slice(folders: Folders, ext: &'static str, bytes: &[u8]) -> Slice {
+        Slice { folders, ext, bytes: bytes.to_vec() }
+    }
+
+    /// One slice per target: FMI 3.0 takes each as it is; FMI 2.0 leaves out the one it has no
+    /// folder for and keeps the others' bytes.
+    #[test]
+    fn binaries_lay_the_slices_out_per_version() {
+        let folders = |i: usize| TARGETS[i].folders;
+        let built = Built {
+            model_identifier: "M".into(),
+            slices: vec![
+                slice(folders(0), "so", b"x86"),
+                slice(folders(1), "so", b"arm"),
+                slice(folders(2), "dll", b"win"),
+            ],
+        };
+        let paths = |version| -> Vec<(String, Vec<u8>)> {
+            built.binaries(version).unwrap().into_iter().map(|b| (b.archive_path, b.bytes)).collect()
+        };
+        assert_eq!(
+            paths(FmiVersion::V2),
+            [("binaries/linux64/M.so".into(), b"x86".to_vec()), ("binaries/win64/M.dll".into(), b"win".to_vec())]
+        );
+        assert_eq!(
+            paths(FmiVersion::V3),
+            [
+                ("binaries/x86_64-linux/M.so".into(), b"x86".to_vec()),
+                ("binaries/aarch64-linux/M.so".into(), b"arm".to_vec()),
+                ("binaries/x86_64-windows/M.dll".into(), b"win".to_vec()),
+            ]
+        );
+    }
+
+    /// Slices sharing an FMI 2.0 folder must be Mach-O to be merged: anything else is an error
+    /// naming the folder, not a file of one slice.
+    #[test]
+    fn slices_sharing_a_folder_are_merged_or_refused() {
+        let built = Built {
+            model_identifier: "M".into(),
+            slices: vec![slice(TARGETS[3].folders, "dylib", b"not"), slice(TARGETS[4].folders, "dylib", b"macho")],
+        };
+        let err = built.binaries(FmiVersion::V2).err().expect("not Mach-O slices merged");
+        assert!(err.contains("universal dylib darwin64 of M"), "{err}");
+        assert_eq!(built.binaries(FmiVersion::V3).unwrap().len(), 2);
+    }
+
+    #[test]
+    fn library_files_follow_the_targets_conventions() {
+        assert_eq!(library_file("aarch64-unknown-linux-gnu", "x"), ("libx.so".into(), "so"));
+        assert_eq!(library_file("x86_64-pc-windows-gnu", "x"), ("x.dll".into(), "dll"));
+        assert_eq!(library_file("aarch64-apple-darwin", "x"), ("libx.dylib".into(), "dylib"));
+    }
 }

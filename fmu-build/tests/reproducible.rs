@@ -2,8 +2,9 @@
 //! cargo home: fmu-build runs here (the checkout, its target folder, the caller's cargo home) and
 //! in a copy of the checkout under a scratch folder, with its own target folder and a cargo home
 //! that reaches the same registry cache through a symlink (no network), then every file of both
-//! `dist/` folders is compared. The copy's binaries must name none of its folders (nor `/root`,
-//! `/work`, `/home`, `.cargo/registry`). One full build of every platform: a few minutes.
+//! `dist/` folders is compared (the FMI 3.0 binaries too). The copy's binaries must name none of
+//! its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). One full build of every
+//! platform: a few minutes.
 
 mod common;
 
@@ -123,14 +124,20 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
         }
         assert!(a == b, "{name} differs between the two builds");
     }
+    let folders = [copy.to_str().unwrap(), home.to_str().unwrap(), "/root", "/work", "/home", ".cargo/registry"];
+    let names_none = |what: &str, bytes: &[u8]| {
+        for folder in folders {
+            assert!(!contains(bytes, folder), "{what} names the build folder {folder}");
+        }
+    };
     for id in common::MODELS {
         for (file, bytes) in entries(&dist_copy.join(format!("{id}.fmu"))) {
-            let folders =
-                [copy.to_str().unwrap(), home.to_str().unwrap(), "/root", "/work", "/home", ".cargo/registry"];
-            for folder in folders {
-                assert!(!contains(&bytes, folder), "{id}.fmu {file} names the build folder {folder}");
-            }
+            names_none(&format!("{id}.fmu {file}"), &bytes);
         }
+    }
+    // The FMI 3.0 binaries (aarch64-linux and the single-arch darwin slices among them).
+    for name in names(&dist_copy).iter().filter(|n| n.starts_with("fmi3/binaries/")) {
+        names_none(name, &std::fs::read(dist_copy.join(name)).unwrap());
     }
     let sums = std::fs::read_to_string(dist_copy.join("SHA256SUMS")).unwrap();
     let check =

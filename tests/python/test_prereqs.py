@@ -83,6 +83,26 @@ def test_wine_loader_is_the_file_the_test_runs(tmp_path):
     assert wine.detect(tmp_path, {"PATH": "/usr/bin"}) is not None
 
 
+def test_qemu_is_the_program_the_test_runs(tmp_path):
+    qemu = next(p for p in prereqs.prerequisites() if p.name.startswith("qemu-user"))
+    env = {"PATH": "/usr/bin"}
+    put(tmp_path, "/usr/bin/qemu-aarch64-static", b"#!/bin/sh\n", mode=0o755)  # qemu-user-static's name
+    put(tmp_path, "/usr/bin/qemu-img", b"#!/bin/sh\n", mode=0o755)  # qemu-utils, on the base image
+    assert qemu.detect(tmp_path, env) is None
+    put(tmp_path, "/usr/bin/qemu-aarch64", b"#!/bin/sh\n", mode=0o755)
+    assert qemu.detect(tmp_path, env) == tmp_path / "usr/bin/qemu-aarch64"
+
+
+def test_aarch64_runtime_is_the_loader_qemu_maps_into_its_sysroot(tmp_path):
+    runtime = next(p for p in prereqs.prerequisites() if p.name.startswith("aarch64 C runtime"))
+    # The host's own loader and an aarch64 libc without its loader do not run the client.
+    put(tmp_path, "/lib64/ld-linux-x86-64.so.2")
+    put(tmp_path, "/usr/aarch64-linux-gnu/lib/libc.so.6")
+    assert runtime.detect(tmp_path, {}) is None
+    loader = put(tmp_path, "/usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1")
+    assert runtime.detect(tmp_path, {}) == loader
+
+
 def test_rust_std_is_the_rlib_in_the_sysroot(tmp_path):
     find = prereqs.find_rust_std("x86_64-pc-windows-gnu")
     env = {"RUST_SYSROOT": "/toolchain"}

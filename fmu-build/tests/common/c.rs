@@ -1,16 +1,19 @@
-//! The C programs of `tests/c` for the tests: compiling one natively (`$CC`) or for win64
-//! (MinGW-w64, with the test-only `bcryptprimitives.dll` beside it), against the official FMI 2.0
-//! headers; the arguments naming an unpacked FMU; reading back what the programs print.
+//! The C programs of `tests/c` for the tests: compiling one natively (`$CC`), for aarch64 Linux
+//! (zig) or for win64 (MinGW-w64, with the test-only `bcryptprimitives.dll` beside it), against
+//! the official FMI 2.0 headers; the arguments naming an unpacked FMU; reading back what the
+//! programs print.
 
 use std::{
     path::{Path, PathBuf},
     process::Command,
 };
 
-use super::{wine, Unpacked};
+use super::{qemu, wine, Unpacked};
 
-/// The flags of every C compile here, native and MinGW-w64.
+/// The flags of every C compile here, native, zig and MinGW-w64.
 pub const C_FLAGS: [&str; 6] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2"];
+/// The libraries a Linux program links (`dlopen`, libm, threads).
+const LINUX_LIBS: [&str; 3] = ["-ldl", "-lm", "-pthread"];
 
 /// `tests/c/<name>.c`. Its `#include "fmi2_loader.h"` is found beside it (the quoted include
 /// looks in the source's own folder first), so only the FMI 2.0 headers need an `-I`.
@@ -27,7 +30,15 @@ fn compile(mut cc: Command, name: &str, exe: &Path) -> Command {
 /// `tests/c/<name>.c` compiled natively into a fresh scratch folder `scratch`.
 pub fn build(name: &str, scratch: &str) -> PathBuf {
     let exe = super::scratch_dir(scratch).join(name);
-    super::run_ok(compile(Command::new(super::c_compiler()), name, &exe).args(["-ldl", "-lm", "-pthread"]));
+    super::run_ok(compile(Command::new(super::c_compiler()), name, &exe).args(LINUX_LIBS));
+    exe
+}
+
+/// `tests/c/<name>.c` cross-compiled for aarch64 Linux (zig, glibc 2.17) into a fresh scratch
+/// folder `scratch`, to run under [`qemu::command`].
+pub fn build_aarch64(name: &str, scratch: &str) -> PathBuf {
+    let exe = super::scratch_dir(scratch).join(name);
+    super::run_ok(compile(qemu::zig_cc(), name, &exe).args(LINUX_LIBS));
     exe
 }
 
@@ -55,6 +66,12 @@ pub fn build_win64(name: &str, scratch: &str) -> PathBuf {
 /// and the `file://` URI of its resources.
 pub fn args(fmu: &Unpacked) -> [String; 3] {
     [fmu.library.display().to_string(), fmu.guid(), fmu.resources_uri.clone()]
+}
+
+/// [`args`] for an aarch64 Linux program: the FMI 3.0 `binaries/aarch64-linux` library that
+/// fmu-build built beside the archive (same entry points, same GUID), and the archive's resources.
+pub fn aarch64_args(fmu: &Unpacked) -> [String; 3] {
+    [super::fmi3_binary(&fmu.id, "aarch64-linux").display().to_string(), fmu.guid(), fmu.resources_uri.clone()]
 }
 
 /// [`args`] for a win64 program: the archive's `binaries/win64` DLL and a `file:///Z:/...`

@@ -1,9 +1,11 @@
 //! Helpers shared by the fmu-build integration tests: where the packaged FMUs are, unpacking them,
 //! the official FMI 2.0 headers shipped in `fmi-sys`, the list of all FMI 2.0 functions, the C
-//! programs of `tests/c` ([`c`]), Wine ([`wine`]) and the core plant the FMUs are checked against.
+//! programs of `tests/c` ([`c`]), Wine ([`wine`]), qemu-user ([`qemu`]) and the core plant the
+//! FMUs are checked against.
 #![allow(dead_code)]
 
 pub mod c;
+pub mod qemu;
 pub mod wine;
 
 use std::{
@@ -110,6 +112,33 @@ pub struct Unpacked {
 
 /// The FMI 2.0 platform folders the archives carry, with each one's library extension.
 pub const PLATFORMS: [(&str, &str); 3] = [("linux64", "so"), ("win64", "dll"), ("darwin64", "dylib")];
+
+/// The FMI 3.0 platform folders, with each one's library extension.
+pub const FMI3_PLATFORMS: [(&str, &str); 5] = [
+    ("x86_64-linux", "so"),
+    ("aarch64-linux", "so"),
+    ("x86_64-windows", "dll"),
+    ("x86_64-darwin", "dylib"),
+    ("aarch64-darwin", "dylib"),
+];
+
+/// The FMI 3.0 binaries fmu-build writes beside the archives, `<dist>/fmi3/binaries`.
+pub fn fmi3_binaries_dir() -> PathBuf {
+    dist_dir().join("fmi3/binaries")
+}
+
+/// `<dist>/fmi3/binaries/<platform>/<id>.<ext>`; panics with the build command if it is missing.
+pub fn fmi3_binary(id: &str, platform: &str) -> PathBuf {
+    let ext =
+        FMI3_PLATFORMS.iter().find(|p| p.0 == platform).unwrap_or_else(|| panic!("unknown platform {platform}")).1;
+    let path = fmi3_binaries_dir().join(platform).join(format!("{id}.{ext}"));
+    assert!(
+        path.is_file(),
+        "{} is missing: build every platform first with `cargo run --release -p fmu-build`",
+        path.display()
+    );
+    path
+}
 
 impl Unpacked {
     /// `binaries/<platform>/<id>.<ext>`; panics if the archive has none for `platform`.

@@ -1,18 +1,18 @@
 //! The C master `tests/c/closed_loop.c`, compiled with `cc -Wall -Wextra -Werror` against the
 //! official FMI 2.0 headers, loads the shipped libraries, runs the closed loop in both orderings
 //! and the error paths; its Gauss–Seidel result must equal the core's loop. The same source,
-//! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine and must agree with the
-//! Linux run.
+//! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine, and cross-compiled
+//! with zig, the aarch64-linux libraries under qemu-user; both must agree with the Linux run.
 
 use crate::common;
 
 use std::{
     path::{Path, PathBuf},
-    process::Command,
+    process::{Command, ExitStatus, Output},
     time::Instant,
 };
 
-use common::{c, wine};
+use common::{c, qemu, wine};
 
 use wingrock::{
     sim::{simulate, Grid},
@@ -35,6 +35,68 @@ fn client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String>
 /// `binaries/win64` DLLs and `file:///Z:/...` resource URIs, as Wine sees the Linux paths.
 fn win64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
     [plant, ctrl].into_iter().flat_map(c::win64_args).collect()
+}
+
+/// [`client_args`] for the aarch64 client (see [`c::build_aarch64`]): the aarch64-linux libraries.
+fn aarch64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
+    [plant, ctrl].into_iter().flat_map(c::aarch64_args).collect()
+}
+
+/// What one run of the client gave, its output with `\r\n` turned into `\n`.
+struct Run {
+    status: ExitStatus,
+    stdout: String,
+    stderr: String,
+}
+
+impl From<Output> for Run {
+    fn from(out: Output) -> Run {
+        let text = |b: &[u8]| String::from_utf8_lossy(b).replace("\r\n", "\n");
+        Run { status: out.status, stdout: text(&out.stdout), stderr: text(&out.stderr) }
+    }
+}
+
+/// The native client on the archives' linux64 libraries: the run the other platforms must match.
+fn linux_run(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Run {
+    let linux: Run = Command::new(build_client()).args(client_args(plant, ctrl)).output().unwrap().into();
+    assert!(linux.status.success(), "Linux closed_loop failed ({}):\n{}\n{}", linux.status, linux.stdout, linux.stderr);
+    linux
+}
+
+/// A run of the same client source on `platform` matches the Linux x86_64 run `linux` on the
+/// same archives: it ran both orderings and every error path, refused each path with the same
+/// logged reason, read its resources, and ends within 1e-12 relative (another libm may change
+/// the last digits).
+fn assert_agrees_with_linux(platform: &str, run: &Run, linux: &Run) {
+    const REL_TOL: f64 = 1e-12;
+    let (stdout, stderr) = (&run.stdout, &run.stderr);
+    print!("{stdout}");
+    assert!(run.status.success(), "closed_loop failed on {platform} ({}):\n{stdout}\n{stderr}", run.status);
+    assert!(stdout.contains("OK: 0 check(s) failed"), "no OK line from the {platform} run:\n{stdout}");
+    assert_eq!(error_paths_line(stdout), error_paths_line(&linux.stdout), "error paths, {platform} vs Linux");
+    assert_eq!(logged(stderr), logged(&linux.stderr), "logged messages, {platform} vs Linux");
+    assert!(!stderr.contains("resources unavailable"), "the resource URIs were refused on {platform}:\n{stderr}");
+
+    let names = ["t", "phi", "p", "u", "e1"];
+    for ordering in ["gauss-seidel", "jacobi"] {
+        let (w, l) = (result(stdout, ordering), result(&linux.stdout, ordering));
+        let rel: Vec<f64> = w.iter().zip(&l).map(|(w, l)| c::rel_diff(*w, *l)).collect();
+        let shown: Vec<String> = names.iter().zip(&rel).map(|(n, r)| format!("{n} {r:.1e}")).collect();
+        println!("{platform} vs Linux, {ordering}: relative difference {}", shown.join(", "));
+        for ((n, r), (w, l)) in names.iter().zip(&rel).zip(w.iter().zip(&l)) {
+            assert!(*r <= REL_TOL, "{ordering} {n}(1 s): {platform} {w}, Linux {l}, relative difference {r:.2e}");
+        }
+    }
+}
+
+/// The harness sees a failing client on `platform` too: with the GUIDs of `args` swapped,
+/// instantiation fails.
+fn assert_fails_on_swapped_guids(platform: &str, args: &[String], run: impl Fn(&[String]) -> Run) {
+    let mut swapped = args.to_vec();
+    swapped.swap(1, 4);
+    let out = run(&swapped);
+    assert!(!out.status.success(), "closed_loop succeeded on {platform} with swapped GUIDs");
+    assert!(out.stderr.contains("GUID"), "no GUID complaint logged on {platform}:\n{}", out.stderr);
 }
 
 #[test]
@@ -108,56 +170,56 @@ fn error_paths_line(stdout: &str) -> &str {
 }
 
 /// The archives' win64 DLLs under Wine: the cross-compiled client runs both orderings and every
-/// error path, and agrees with the Linux run of the same source on the same archives' `.so` to
-/// 1e-12 relative (msvcrt's libm is not glibc's, so the last digits may differ).
+/// error path, and agrees with the Linux run of the same source on the same archives' `.so`
+/// ([`assert_agrees_with_linux`]; msvcrt's libm is not glibc's).
 #[test]
 fn win64_dlls_under_wine_agree_with_linux() {
-    const REL_TOL: f64 = 1e-12;
     let start = Instant::now();
     let (plant, ctrl) = (common::unpack("WingRockPlant", "c-wine"), common::unpack("WingRockController", "c-wine"));
     let win_args = win64_client_args(&plant, &ctrl);
     let exe = c::build_win64(PROGRAM, "c-client-win64");
-
-    let linux = Command::new(build_client()).args(client_args(&plant, &ctrl)).output().unwrap();
-    let (linux_out, linux_err) = (String::from_utf8_lossy(&linux.stdout), String::from_utf8_lossy(&linux.stderr));
-    assert!(linux.status.success(), "Linux closed_loop failed ({}):\n{linux_out}\n{linux_err}", linux.status);
+    let linux = linux_run(&plant, &ctrl);
 
     let prefix = wine::Prefix::new("c-wine-prefix");
     let boot = prefix.boot_time;
+    let wine_run = |args: &[String]| -> Run {
+        let (out, stdout, stderr) = prefix.run(&exe, args);
+        Run { status: out.status, stdout, stderr }
+    };
     let run_start = Instant::now();
-    let (out, stdout, stderr) = prefix.run(&exe, &win_args);
+    let run = wine_run(&win_args);
     let run_time = run_start.elapsed();
-    print!("{stdout}");
-    assert!(out.status.success(), "closed_loop.exe failed under Wine ({}):\n{stdout}\n{stderr}", out.status);
-    assert!(stdout.contains("OK: 0 check(s) failed"), "no OK line from the Wine run:\n{stdout}");
-
-    // Every error path refused the call and logged the same reason as on Linux.
-    assert_eq!(error_paths_line(&stdout), error_paths_line(&linux_out), "error paths, Wine vs Linux");
-    assert_eq!(logged(&stderr), logged(&linux_err), "logged messages, Wine vs Linux");
-    assert!(!stderr.contains("resources unavailable"), "the Z: resource URIs were refused:\n{stderr}");
-
-    let names = ["t", "phi", "p", "u", "e1"];
-    for ordering in ["gauss-seidel", "jacobi"] {
-        let (w, l) = (result(&stdout, ordering), result(&linux_out, ordering));
-        let rel: Vec<f64> = w.iter().zip(&l).map(|(w, l)| c::rel_diff(*w, *l)).collect();
-        let shown: Vec<String> = names.iter().zip(&rel).map(|(n, r)| format!("{n} {r:.1e}")).collect();
-        println!("Wine vs Linux, {ordering}: relative difference {}", shown.join(", "));
-        for ((n, r), (w, l)) in names.iter().zip(&rel).zip(w.iter().zip(&l)) {
-            assert!(*r <= REL_TOL, "{ordering} {n}(1 s): Wine {w}, Linux {l}, relative difference {r:.2e}");
-        }
-    }
-
-    // The harness sees a failing client under Wine too: swapped GUIDs make instantiation fail.
-    let mut swapped = win_args.clone();
-    swapped.swap(1, 4);
-    let (out, _, stderr) = prefix.run(&exe, &swapped);
-    assert!(!out.status.success(), "closed_loop.exe succeeded under Wine with swapped GUIDs");
-    assert!(stderr.contains("GUID"), "no GUID complaint logged under Wine:\n{stderr}");
+    assert_agrees_with_linux("Wine", &run, &linux);
+    assert_fails_on_swapped_guids("Wine", &win_args, wine_run);
 
     drop(prefix);
     println!(
         "Wine: prefix boot {:.1} s, client run {:.2} s, whole test {:.1} s",
         boot.as_secs_f64(),
+        run_time.as_secs_f64(),
+        start.elapsed().as_secs_f64()
+    );
+}
+
+/// The aarch64-linux libraries under qemu-user: the client cross-compiled with zig for aarch64
+/// (glibc 2.17) runs them with the aarch64 C runtime and agrees with the x86_64 Linux run
+/// ([`assert_agrees_with_linux`]).
+#[test]
+fn aarch64_linux_libraries_under_qemu_agree_with_x86_64() {
+    let start = Instant::now();
+    let (plant, ctrl) = (common::unpack("WingRockPlant", "c-qemu"), common::unpack("WingRockController", "c-qemu"));
+    let args = aarch64_client_args(&plant, &ctrl);
+    let exe = c::build_aarch64(PROGRAM, "c-client-aarch64");
+    let linux = linux_run(&plant, &ctrl);
+
+    let qemu_run = |args: &[String]| -> Run { qemu::command(&exe).args(args).output().unwrap().into() };
+    let run_start = Instant::now();
+    let run = qemu_run(&args);
+    let run_time = run_start.elapsed();
+    assert_agrees_with_linux("aarch64-linux (qemu)", &run, &linux);
+    assert_fails_on_swapped_guids("aarch64-linux (qemu)", &args, qemu_run);
+    println!(
+        "qemu-user: client run {:.2} s, whole test {:.1} s",
         run_time.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );
@@ -170,4 +232,11 @@ fn missing_wine_fails_naming_the_setup_command() {
     assert!(err.contains("scripts/setup.sh --tests") && err.contains("/nonexistent/wine64"), "{err}");
     let not_executable = Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml");
     assert!(wine::loader_from(Some(not_executable.into())).is_err(), "a plain file passed as the Wine loader");
+}
+
+/// A missing qemu-aarch64 is a failure that names the set-up command, not a skip.
+#[test]
+fn missing_qemu_fails_naming_the_setup_command() {
+    let err = qemu::find_qemu(Some("/nonexistent/bin".into())).unwrap_err();
+    assert!(err.contains("scripts/setup.sh --tests") && err.contains(qemu::QEMU), "{err}");
 }

@@ -1,12 +1,14 @@
 //! The shipped binaries, read with the `object` crate: each archive carries linux64, win64 and
 //! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange);
-//! linux64 needs at most GLIBC 2.17 and no libgcc_s; win64 imports only system DLLs; darwin64 is
-//! a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install name and only
-//! libSystem as dependency. The darwin64 dylibs are inspected here but not run (no Mac here).
+//! linux64 and aarch64-linux need at most GLIBC 2.17 and no libgcc_s; win64 imports only system
+//! DLLs; darwin64 is a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install
+//! name and only libSystem as dependency. The FMI 3.0 binaries are the same libraries, one target
+//! each (the darwin ones the universal file's slices), plus aarch64-linux. The darwin dylibs are
+//! inspected here but not run (no Mac here).
 
 use crate::common;
 
-use std::collections::BTreeSet;
+use std::{collections::BTreeSet, path::PathBuf};
 
 use object::{
     macho,
@@ -62,9 +64,10 @@ struct ElfFacts {
     needed: BTreeSet<String>,
 }
 
-fn elf_facts(data: &[u8]) -> ElfFacts {
-    let elf = ElfFile64::<Endianness>::parse(data).expect("linux64 library is ELF64");
-    assert_eq!(elf.architecture(), object::Architecture::X86_64);
+/// [`ElfFacts`] of an ELF64 library for `arch` (its ELF machine).
+fn elf_facts(data: &[u8], arch: object::Architecture) -> ElfFacts {
+    let elf = ElfFile64::<Endianness>::parse(data).expect("a Linux library is ELF64");
+    assert_eq!(elf.architecture(), arch, "ELF machine");
     let exports = elf.exports().unwrap().map(|e| export_name(e.unwrap().name())).collect();
     let endian = elf.endian();
     let sections = elf.elf_section_table();
@@ -97,28 +100,58 @@ fn glibc_version(name: &str) -> Option<(u32, u32)> {
     Some((parts.next()?.parse().ok()?, parts.next().unwrap_or("0").parse().ok()?))
 }
 
+/// The Linux libraries: linux64 from the archives, aarch64-linux from the FMI 3.0 binaries, each
+/// with its ELF machine and the dynamic loader glibc names for it.
+fn linux_libraries(
+    id: &str,
+    fmu: &common::Unpacked,
+) -> [(&'static str, PathBuf, object::Architecture, &'static str); 2] {
+    [
+        ("linux64", fmu.binary("linux64"), object::Architecture::X86_64, "ld-linux-x86-64.so.2"),
+        (
+            "aarch64-linux",
+            common::fmi3_binary(id, "aarch64-linux"),
+            object::Architecture::Aarch64,
+            "ld-linux-aarch64.so.1",
+        ),
+    ]
+}
+
 #[test]
-fn linux64_needs_at_most_glibc_2_17_and_exports_only_fmi2() {
+fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi2() {
     for id in common::MODELS {
         let fmu = common::unpack(id, "elf");
-        let facts = elf_facts(&std::fs::read(fmu.binary("linux64")).unwrap());
-        assert_eq!(facts.exports, fmi2_functions(), "{id}.so exports");
-        let versions: Vec<_> = facts.glibc_versions.iter().filter_map(|v| glibc_version(v)).collect();
-        let highest = versions.iter().max().copied().expect("some GLIBC version needed");
-        assert!(
-            highest <= (2, 17),
-            "{id}.so needs GLIBC_{}.{} (> 2.17): {:?}",
-            highest.0,
-            highest.1,
-            facts.glibc_versions
-        );
-        let non_glibc: Vec<_> = facts.glibc_versions.iter().filter(|v| glibc_version(v).is_none()).collect();
-        assert!(non_glibc.is_empty(), "{id}.so needs non-glibc symbol versions {non_glibc:?}");
-        let system = ["libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "librt.so.1", "ld-linux-x86-64.so.2"];
-        let other: Vec<_> = facts.needed.iter().filter(|n| !system.contains(&n.as_str())).collect();
-        assert!(other.is_empty(), "{id}.so needs libraries beyond glibc's: {other:?}");
-        println!("{id}.so: highest GLIBC_{}.{}, needs {:?}", highest.0, highest.1, facts.needed);
+        for (platform, path, arch, loader) in linux_libraries(id, &fmu) {
+            let facts = elf_facts(&std::fs::read(&path).unwrap(), arch);
+            assert_eq!(facts.exports, fmi2_functions(), "{platform} {id}.so exports");
+            let versions: Vec<_> = facts.glibc_versions.iter().filter_map(|v| glibc_version(v)).collect();
+            let highest = versions.iter().max().copied().expect("some GLIBC version needed");
+            assert!(
+                highest <= (2, 17),
+                "{platform} {id}.so needs GLIBC_{}.{} (> 2.17): {:?}",
+                highest.0,
+                highest.1,
+                facts.glibc_versions
+            );
+            let non_glibc: Vec<_> = facts.glibc_versions.iter().filter(|v| glibc_version(v).is_none()).collect();
+            assert!(non_glibc.is_empty(), "{platform} {id}.so needs non-glibc symbol versions {non_glibc:?}");
+            let system = ["libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "librt.so.1", loader];
+            let other: Vec<_> = facts.needed.iter().filter(|n| !system.contains(&n.as_str())).collect();
+            assert!(other.is_empty(), "{platform} {id}.so needs libraries beyond glibc's: {other:?}");
+            println!(
+                "{platform} {id}.so: {arch:?}, highest GLIBC_{}.{}, needs {:?}",
+                highest.0, highest.1, facts.needed
+            );
+        }
     }
+}
+
+/// The ELF machine check fails on a library of the other architecture.
+#[test]
+#[should_panic(expected = "ELF machine")]
+fn elf_facts_refuse_another_architecture() {
+    let aarch64 = std::fs::read(common::fmi3_binary("WingRockPlant", "aarch64-linux")).unwrap();
+    elf_facts(&aarch64, object::Architecture::X86_64);
 }
 
 /// The glibc check itself fails on a library built against a newer glibc: the host's own
@@ -267,5 +300,43 @@ fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
         }
         assert_eq!(arches, BTreeSet::from(["x86_64", "arm64"]), "{id}: universal slices");
         println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 functions");
+    }
+}
+
+/// The FMI 3.0 binaries are one per folder and model, nothing else; x86_64-linux and
+/// x86_64-windows are the archives' linux64 and win64 files, x86_64-darwin and aarch64-darwin the
+/// slices of the universal darwin64 file, byte for byte (each target is built once).
+#[test]
+fn fmi3_binaries_are_the_fmi2_libraries_one_target_each() {
+    let dir = common::fmi3_binaries_dir();
+    let mut found = BTreeSet::new();
+    for folder in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let folder = folder.unwrap();
+        for file in std::fs::read_dir(folder.path()).unwrap() {
+            found.insert(format!(
+                "{}/{}",
+                folder.file_name().to_string_lossy(),
+                file.unwrap().file_name().to_string_lossy()
+            ));
+        }
+    }
+    let want: BTreeSet<_> = common::MODELS
+        .iter()
+        .flat_map(|id| common::FMI3_PLATFORMS.iter().map(move |(p, ext)| format!("{p}/{id}.{ext}")))
+        .collect();
+    assert_eq!(found, want, "{}", dir.display());
+
+    for id in common::MODELS {
+        let fmu = common::unpack(id, "fmi3");
+        let fmi3 = |platform: &str| std::fs::read(common::fmi3_binary(id, platform)).unwrap();
+        let fmi2 = |platform: &str| std::fs::read(fmu.binary(platform)).unwrap();
+        assert!(fmi3("x86_64-linux") == fmi2("linux64"), "{id}: x86_64-linux is not linux64's library");
+        assert!(fmi3("x86_64-windows") == fmi2("win64"), "{id}: x86_64-windows is not win64's library");
+        let universal = fmi2("darwin64");
+        let fat = MachOFatFile32::parse(&*universal).expect("darwin64 library is a universal (fat) Mach-O");
+        let slices: Vec<&[u8]> = fat.arches().iter().map(|a| a.data(&*universal).unwrap()).collect();
+        assert_eq!(slices.len(), 2, "{id}: darwin64 slices");
+        assert!(slices[0] == fmi3("x86_64-darwin").as_slice(), "{id}: x86_64-darwin is not darwin64's first slice");
+        assert!(slices[1] == fmi3("aarch64-darwin").as_slice(), "{id}: aarch64-darwin is not darwin64's second slice");
     }
 }
