@@ -29,6 +29,8 @@ struct Target {
     library: &'static str,
     model_identifier: &'static str,
     xml: String,
+    /// The FMI 3.0 model description.
+    xml3: String,
     /// Whether the FMU has Model Exchange too (it always has Co-Simulation).
     model_exchange: bool,
     /// Every archive file besides the model description and the binaries.
@@ -47,6 +49,7 @@ fn target<M: docs::Documented>(
         library,
         model_identifier: M::MODEL_IDENTIFIER,
         xml: model_description::<M>(GENERATION_DATE),
+        xml3: fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE),
         model_exchange: fmi2_export::has_model_exchange::<M>(),
         files: [
             package::Entry::new("documentation/index.html", docs::index_html::<M>(&workspace_root())?),
@@ -92,6 +95,8 @@ fn run() -> Result<(), String> {
     ];
     let tools = Toolchain::new(&root);
     let rust_targets = platforms::rust_targets(selection, FmiVersion::V2)?;
+    let rust_targets3 = platforms::rust_targets(selection, FmiVersion::V3)?;
+    let mut fmus3 = Vec::new();
     std::fs::create_dir_all(&dist).map_err(|e| format!("{}: {e}", dist.display()))?;
     let fmi3 = dist.join("fmi3");
     if fmi3.join("binaries").exists() {
@@ -103,7 +108,10 @@ fn run() -> Result<(), String> {
         let library = Library { package: t.package, name: t.library, model_identifier: t.model_identifier };
         let built = platforms::build(&tools, selection, &library)?;
         let binaries = built.binaries(FmiVersion::V2)?;
-        write_binaries(&fmi3, &built.binaries(FmiVersion::V3)?)?;
+        let binaries3 = built.binaries(FmiVersion::V3)?;
+        write_binaries(&fmi3, &binaries3)?;
+        let fmu3 = write_fmi3(&root, &fmi3, t, &tools, &binaries3, &rust_targets3)?;
+        fmus3.push(fmu3);
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
         let licences = licenses::entries(tools.cargo_program(), &root, &root.join(t.manifest), &rust_targets)?;
         let files: Vec<_> = t.files.iter().chain(&licences).collect();
@@ -124,7 +132,32 @@ fn run() -> Result<(), String> {
     let sums = dist.join("SHA256SUMS");
     std::fs::write(&sums, sha256sums(&archives)?).map_err(|e| format!("{}: {e}", sums.display()))?;
     println!("wrote {}", sums.display());
+    let sums3 = fmi3.join("SHA256SUMS");
+    std::fs::write(&sums3, sha256sums(&fmus3)?).map_err(|e| format!("{}: {e}", sums3.display()))?;
+    println!("wrote {}", sums3.display());
     Ok(())
+}
+
+/// The FMI 3.0 archive of `t`, `<dir>/<id>.fmu` (the same libraries in FMI 3.0's platform
+/// folders, the same documentation and reference material), and `modelDescription/fmi3/<id>.xml`.
+fn write_fmi3(
+    root: &Path,
+    dir: &Path,
+    t: &Target,
+    tools: &Toolchain,
+    binaries: &[platforms::Binary],
+    rust_targets: &[(&'static str, Vec<String>)],
+) -> Result<PathBuf, String> {
+    let xml_path = root.join("modelDescription/fmi3").join(format!("{}.xml", t.model_identifier));
+    std::fs::write(&xml_path, &t.xml3).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let fmu = dir.join(format!("{}.fmu", t.model_identifier));
+    let licences = licenses::entries(tools.cargo_program(), root, &root.join(t.manifest), rust_targets)?;
+    let files: Vec<_> = t.files.iter().chain(&licences).collect();
+    package::write_fmu(&fmu, &t.xml3, binaries, &files)?;
+    let listing: Vec<_> =
+        binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
+    println!("wrote {}: {}", fmu.display(), listing.join(", "));
+    Ok(fmu)
 }
 
 /// Writes each binary to `<dir>/<its archive path>`.
