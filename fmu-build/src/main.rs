@@ -2,7 +2,7 @@
 //! every platform (see [`platforms`]; `--native`: the host's platform only), regenerates
 //! `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu` (FMI 2.0:
 //! linux64, win64, darwin64) and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`), with their
-//! `<DIR>/SHA256SUMS`, and the FMI 3.0 binaries as `<DIR>/fmi3/binaries/<folder>/<id>.<ext>`.
+//! `<DIR>/SHA256SUMS`, and the FMI 3.0 archives `<DIR>/fmi3/<id>.fmu` with `<DIR>/fmi3/SHA256SUMS`.
 
 mod cross_check;
 mod docs;
@@ -99,9 +99,7 @@ fn run() -> Result<(), String> {
     let mut fmus3 = Vec::new();
     std::fs::create_dir_all(&dist).map_err(|e| format!("{}: {e}", dist.display()))?;
     let fmi3 = dist.join("fmi3");
-    if fmi3.join("binaries").exists() {
-        std::fs::remove_dir_all(fmi3.join("binaries")).map_err(|e| format!("{}: {e}", fmi3.display()))?;
-    }
+    std::fs::create_dir_all(&fmi3).map_err(|e| format!("{}: {e}", fmi3.display()))?;
     for t in &targets {
         let xml_path = root.join("modelDescription").join(format!("{}.xml", t.model_identifier));
         std::fs::write(&xml_path, &t.xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
@@ -109,7 +107,6 @@ fn run() -> Result<(), String> {
         let built = platforms::build(&tools, selection, &library)?;
         let binaries = built.binaries(FmiVersion::V2)?;
         let binaries3 = built.binaries(FmiVersion::V3)?;
-        write_binaries(&fmi3, &binaries3)?;
         let fmu3 = write_fmi3(&root, &fmi3, t, &tools, &binaries3, &rust_targets3)?;
         fmus3.push(fmu3);
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
@@ -158,17 +155,6 @@ fn write_fmi3(
         binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
     println!("wrote {}: {}", fmu.display(), listing.join(", "));
     Ok(fmu)
-}
-
-/// Writes each binary to `<dir>/<its archive path>`.
-fn write_binaries(dir: &Path, binaries: &[platforms::Binary]) -> Result<(), String> {
-    for b in binaries {
-        let path = dir.join(&b.archive_path);
-        let parent = path.parent().expect("binaries/<folder>/<file>");
-        std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
-        std::fs::write(&path, &b.bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-    }
-    Ok(())
 }
 
 /// `sha256sum` output for `files` (names relative to their folder): `sha256sum -c SHA256SUMS`

@@ -2,7 +2,7 @@
 //! cargo home: fmu-build runs here (the checkout, its target folder, the caller's cargo home) and
 //! in a copy of the checkout under a scratch folder, with its own target folder and a cargo home
 //! that reaches the same registry cache through a symlink (no network), then every file of both
-//! `dist/` folders is compared (the FMI 3.0 binaries too). The copy's binaries must name none of
+//! `dist/` folders is compared (the FMI 3.0 archives too). The copy's binaries must name none of
 //! its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). One full build of every
 //! platform: a few minutes.
 
@@ -130,14 +130,11 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
             assert!(!contains(bytes, folder), "{what} names the build folder {folder}");
         }
     };
-    for id in common::MODELS {
-        for (file, bytes) in entries(&dist_copy.join(format!("{id}.fmu"))) {
-            names_none(&format!("{id}.fmu {file}"), &bytes);
+    // The FMI 2.0 and FMI 3.0 archives (aarch64-linux and the single-arch darwin slices in these).
+    for archive in common::MODELS.iter().flat_map(|id| [format!("{id}.fmu"), format!("fmi3/{id}.fmu")]) {
+        for (file, bytes) in entries(&dist_copy.join(&archive)) {
+            names_none(&format!("{archive} {file}"), &bytes);
         }
-    }
-    // The FMI 3.0 binaries (aarch64-linux and the single-arch darwin slices among them).
-    for name in names(&dist_copy).iter().filter(|n| n.starts_with("fmi3/binaries/")) {
-        names_none(name, &std::fs::read(dist_copy.join(name)).unwrap());
     }
     let sums = std::fs::read_to_string(dist_copy.join("SHA256SUMS")).unwrap();
     let check =

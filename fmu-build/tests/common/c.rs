@@ -15,15 +15,18 @@ pub const C_FLAGS: [&str; 6] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-W
 /// The libraries a Linux program links (`dlopen`, libm, threads).
 const LINUX_LIBS: [&str; 3] = ["-ldl", "-lm", "-pthread"];
 
-/// `tests/c/<name>.c`. Its `#include "fmi2_loader.h"` is found beside it (the quoted include
-/// looks in the source's own folder first), so only the FMI 2.0 headers need an `-I`.
+/// `tests/c/<name>.c`. Its `#include "fmi2_loader.h"` (or `"loader.h"`) is found beside it (the
+/// quoted include looks in the source's own folder first), so only the FMI headers need a flag.
 pub fn source(name: &str) -> PathBuf {
     super::workspace_root().join("tests/c").join(format!("{name}.c"))
 }
 
-/// `cc C_FLAGS -I <FMI 2.0 headers> tests/c/<name>.c -o exe`, to be completed and run.
+/// `cc C_FLAGS -I <FMI 2.0 headers> -isystem <FMI 3.0 headers> tests/c/<name>.c -o exe`, to be
+/// completed and run. The FMI 3.0 headers are system headers: their `()` callback types
+/// (`fmi3LockPreemptionCallback`) trip clang's `-Wstrict-prototypes` under `-Werror`.
 fn compile(mut cc: Command, name: &str, exe: &Path) -> Command {
-    cc.args(C_FLAGS).arg("-I").arg(super::fmi2_headers_dir()).arg(source(name)).arg("-o").arg(exe);
+    cc.args(C_FLAGS).arg("-I").arg(super::fmi2_headers_dir()).arg("-isystem").arg(super::fmi3_headers_dir());
+    cc.arg(source(name)).arg("-o").arg(exe);
     cc
 }
 
@@ -68,10 +71,17 @@ pub fn args(fmu: &Unpacked) -> [String; 3] {
     [fmu.library.display().to_string(), fmu.guid(), fmu.resources_uri.clone()]
 }
 
-/// [`args`] for an aarch64 Linux program: the FMI 3.0 `binaries/aarch64-linux` library that
-/// fmu-build built beside the archive (same entry points, same GUID), and the archive's resources.
-pub fn aarch64_args(fmu: &Unpacked) -> [String; 3] {
-    [super::fmi3_binary(&fmu.id, "aarch64-linux").display().to_string(), fmu.guid(), fmu.resources_uri.clone()]
+/// [`args`] for an FMI 2.0 aarch64 Linux program: the FMI 3.0 archive `fmu3`'s
+/// `binaries/aarch64-linux` library (it has the FMI 2.0 entry points too), with the FMI 2.0
+/// archive `fmu`'s GUID and resources.
+pub fn aarch64_args(fmu: &Unpacked, fmu3: &Unpacked) -> [String; 3] {
+    [fmu3.binary("aarch64-linux").display().to_string(), fmu.guid(), fmu.resources_uri.clone()]
+}
+
+/// `LIB TOKEN RESOURCES` of an unpacked FMI 3.0 FMU for an FMI 3.0 program: its
+/// `binaries/<platform>` library, instantiation token and resource path.
+pub fn args3(fmu3: &Unpacked, platform: &str) -> [String; 3] {
+    [fmu3.binary(platform).display().to_string(), fmu3.instantiation_token(), fmu3.resource_path()]
 }
 
 /// [`args`] for a win64 program: the archive's `binaries/win64` DLL and a `file:///Z:/...`

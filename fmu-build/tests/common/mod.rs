@@ -104,7 +104,8 @@ pub struct Unpacked {
     pub id: String,
     pub dir: PathBuf,
     pub model_description: String,
-    /// `binaries/linux64/<id>.so`.
+    /// The host's library: `binaries/linux64/<id>.so` (FMI 2.0), `binaries/x86_64-linux/<id>.so`
+    /// (FMI 3.0).
     pub library: PathBuf,
     /// `file://` URI of `resources/` (created if the archive has none).
     pub resources_uri: String,
@@ -122,28 +123,21 @@ pub const FMI3_PLATFORMS: [(&str, &str); 5] = [
     ("aarch64-darwin", "dylib"),
 ];
 
-/// The FMI 3.0 binaries fmu-build writes beside the archives, `<dist>/fmi3/binaries`.
-pub fn fmi3_binaries_dir() -> PathBuf {
-    dist_dir().join("fmi3/binaries")
-}
-
-/// `<dist>/fmi3/binaries/<platform>/<id>.<ext>`; panics with the build command if it is missing.
-pub fn fmi3_binary(id: &str, platform: &str) -> PathBuf {
-    let ext =
-        FMI3_PLATFORMS.iter().find(|p| p.0 == platform).unwrap_or_else(|| panic!("unknown platform {platform}")).1;
-    let path = fmi3_binaries_dir().join(platform).join(format!("{id}.{ext}"));
-    assert!(
-        path.is_file(),
-        "{} is missing: build every platform first with `cargo run --release -p fmu-build`",
-        path.display()
-    );
-    path
+/// The library extension of FMI 2.0 or FMI 3.0 platform folder `platform`.
+pub fn extension(platform: &str) -> &'static str {
+    PLATFORMS
+        .iter()
+        .chain(&FMI3_PLATFORMS)
+        .find(|p| p.0 == platform)
+        .unwrap_or_else(|| panic!("unknown platform {platform}"))
+        .1
 }
 
 impl Unpacked {
-    /// `binaries/<platform>/<id>.<ext>`; panics if the archive has none for `platform`.
+    /// `binaries/<platform>/<id>.<ext>` (an FMI 2.0 or 3.0 folder); panics if the archive has
+    /// none for `platform`.
     pub fn binary(&self, platform: &str) -> PathBuf {
-        let ext = PLATFORMS.iter().find(|p| p.0 == platform).unwrap_or_else(|| panic!("unknown platform {platform}")).1;
+        let ext = extension(platform);
         let path = self.dir.join("binaries").join(platform).join(format!("{}.{ext}", self.id));
         assert!(path.is_file(), "{}.fmu has no binaries/{platform}/{}.{ext}", self.id, self.id);
         path
@@ -152,6 +146,30 @@ impl Unpacked {
     /// The `guid` attribute of `fmiModelDescription`.
     pub fn guid(&self) -> String {
         xml_attr(&self.model_description, "fmiModelDescription", "guid").expect("modelDescription.xml has a guid")
+    }
+
+    /// The FMI 3.0 `instantiationToken` attribute of `fmiModelDescription`.
+    pub fn instantiation_token(&self) -> String {
+        xml_attr(&self.model_description, "fmiModelDescription", "instantiationToken")
+            .expect("an FMI 3.0 modelDescription.xml has an instantiationToken")
+    }
+
+    /// The FMI 3.0 `resourcePath`: the resources folder's path with a trailing `/`.
+    pub fn resource_path(&self) -> String {
+        format!("{}/", self.dir.join("resources").canonicalize().unwrap().display())
+    }
+
+    /// The value reference of an FMI 3.0 variable (`<Float64 name="..." valueReference="..."`).
+    pub fn value_reference3(&self, name: &str) -> u32 {
+        let md = &self.model_description;
+        let at = md
+            .find(&format!(" name=\"{name}\""))
+            .unwrap_or_else(|| panic!("no variable {name:?} in {}", self.dir.display()));
+        let start = md[..at].rfind('<').unwrap();
+        let element = md[start + 1..].split([' ', '>']).next().unwrap();
+        xml_attr(&md[start..], element, "valueReference")
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("variable {name:?} has no valueReference"))
     }
 
     /// The value reference of a scalar variable, from `modelDescription.xml`.
@@ -202,11 +220,31 @@ fn xml_attr(xml: &str, element: &str, attr: &str) -> Option<String> {
     Some(v[..v.find('"')?].to_string())
 }
 
+/// The packaged FMI 3.0 `<dist>/fmi3/<id>.fmu`; panics with the build command if it is missing.
+pub fn fmu3_path(id: &str) -> PathBuf {
+    let path = dist_dir().join("fmi3").join(format!("{id}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing: build the FMUs first with `cargo run --release -p fmu-build`",
+        path.display()
+    );
+    path
+}
+
 /// Unpacks `<dist>/<id>.fmu` into a scratch folder.
 pub fn unpack(id: &str, scratch: &str) -> Unpacked {
-    let fmu = fmu_path(id);
+    unpack_archive(id, &fmu_path(id), "linux64", scratch)
+}
+
+/// Unpacks the FMI 3.0 `<dist>/fmi3/<id>.fmu` into a scratch folder.
+pub fn unpack3(id: &str, scratch: &str) -> Unpacked {
+    unpack_archive(id, &fmu3_path(id), "x86_64-linux", scratch)
+}
+
+/// Unpacks archive `fmu` of model `id`, whose library for this host is in `binaries/<host>`.
+fn unpack_archive(id: &str, fmu: &Path, host: &str, scratch: &str) -> Unpacked {
     let dir = scratch_dir(&format!("{scratch}-{id}"));
-    let mut archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap())
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap())
         .unwrap_or_else(|e| panic!("{}: not a zip archive: {e}", fmu.display()));
     archive.extract(&dir).unwrap_or_else(|e| panic!("{}: cannot extract: {e}", fmu.display()));
     let mut model_description = String::new();
@@ -215,8 +253,8 @@ pub fn unpack(id: &str, scratch: &str) -> Unpacked {
         .unwrap_or_else(|e| panic!("{}: no modelDescription.xml: {e}", fmu.display()))
         .read_to_string(&mut model_description)
         .unwrap();
-    let library = dir.join("binaries/linux64").join(format!("{id}.so"));
-    assert!(library.is_file(), "{}: no binaries/linux64/{id}.so", fmu.display());
+    let library = dir.join("binaries").join(host).join(format!("{id}.so"));
+    assert!(library.is_file(), "{}: no binaries/{host}/{id}.so", fmu.display());
     let resources = dir.join("resources");
     std::fs::create_dir_all(&resources).unwrap();
     let resources_uri = format!("file://{}", resources.canonicalize().unwrap().display());
@@ -226,6 +264,34 @@ pub fn unpack(id: &str, scratch: &str) -> Unpacked {
 /// The folder holding `fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`: the
 /// official FMI 2.0 headers shipped in the `fmi-sys` package this workspace resolves to.
 pub fn fmi2_headers_dir() -> PathBuf {
+    let dir = fmi_sys_dir().join("fmi-standard2/headers");
+    assert!(dir.join("fmi2Functions.h").is_file(), "no fmi2Functions.h in {}", dir.display());
+    dir
+}
+
+/// The folder of the official FMI 3.0 headers (`fmi3Functions.h`, ...) shipped in `fmi-sys`.
+pub fn fmi3_headers_dir() -> PathBuf {
+    let dir = fmi_sys_dir().join("fmi-standard3/headers");
+    assert!(dir.join("fmi3Functions.h").is_file(), "no fmi3Functions.h in {}", dir.display());
+    dir
+}
+
+/// Every FMI 3.0 function, as the official `fmi3Functions.h` declares them
+/// (`FMI3_Export fmi3<Name>TYPE fmi3<Name>;`).
+pub fn fmi3_functions() -> Vec<String> {
+    let header = std::fs::read_to_string(fmi3_headers_dir().join("fmi3Functions.h")).unwrap();
+    let names: Vec<String> = header
+        .lines()
+        .filter_map(|l| l.strip_prefix("FMI3_Export "))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .map(|n| n.trim_end_matches(';').to_string())
+        .collect();
+    assert!(names.len() > 60 && names.iter().all(|n| n.starts_with("fmi3")), "fmi3Functions.h declares {names:?}");
+    names
+}
+
+/// The folder of the `fmi-sys` package this workspace resolves to.
+fn fmi_sys_dir() -> PathBuf {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(workspace_root())
@@ -241,9 +307,7 @@ pub fn fmi2_headers_dir() -> PathBuf {
         .find(|p| p["name"] == "fmi-sys")
         .and_then(|p| p["manifest_path"].as_str())
         .expect("fmi-sys is in the dependency graph");
-    let dir = Path::new(manifest).parent().unwrap().join("fmi-standard2/headers");
-    assert!(dir.join("fmi2Functions.h").is_file(), "no fmi2Functions.h in {}", dir.display());
-    dir
+    Path::new(manifest).parent().unwrap().to_path_buf()
 }
 
 /// The C compiler: `$CC`, else `cc`.

@@ -2,7 +2,10 @@
 //! official FMI 2.0 headers, loads the shipped libraries, runs the closed loop in both orderings
 //! and the error paths; its Gauss–Seidel result must equal the core's loop. The same source,
 //! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine, and cross-compiled
-//! with zig, the aarch64-linux libraries under qemu-user; both must agree with the Linux run.
+//! with zig, the FMI 3.0 archives' aarch64-linux libraries under qemu-user; both must agree with
+//! the Linux run. Its FMI 3.0 counterpart `tests/c/closed_loop3.c` runs the FMI 3.0 archives
+//! through their FMI 3.0 entry points: bit for bit the FMI 2.0 run on x86_64, and the same on
+//! aarch64-linux under qemu-user.
 
 use crate::common;
 
@@ -20,6 +23,8 @@ use wingrock::{
 };
 
 const PROGRAM: &str = "closed_loop";
+/// The FMI 3.0 client.
+const PROGRAM3: &str = "closed_loop3";
 
 /// Compiles the C client (once per test that needs it).
 fn build_client() -> PathBuf {
@@ -37,9 +42,16 @@ fn win64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<S
     [plant, ctrl].into_iter().flat_map(c::win64_args).collect()
 }
 
-/// [`client_args`] for the aarch64 client (see [`c::build_aarch64`]): the aarch64-linux libraries.
-fn aarch64_client_args(plant: &common::Unpacked, ctrl: &common::Unpacked) -> Vec<String> {
-    [plant, ctrl].into_iter().flat_map(c::aarch64_args).collect()
+/// [`client_args`] for the aarch64 client (see [`c::build_aarch64`]): the FMI 3.0 archives'
+/// aarch64-linux libraries with the FMI 2.0 archives' GUIDs and resources.
+fn aarch64_client_args(fmus: [&common::Unpacked; 2], fmus3: [&common::Unpacked; 2]) -> Vec<String> {
+    fmus.into_iter().zip(fmus3).flat_map(|(f, f3)| c::aarch64_args(f, f3)).collect()
+}
+
+/// `PLANT_LIB PLANT_TOKEN PLANT_RESOURCES CONTROLLER_LIB ...` of the FMI 3.0 client: the FMI 3.0
+/// archives' `binaries/<platform>` libraries.
+fn client3_args(plant3: &common::Unpacked, ctrl3: &common::Unpacked, platform: &str) -> Vec<String> {
+    [plant3, ctrl3].into_iter().flat_map(|f| c::args3(f, platform)).collect()
 }
 
 /// What one run of the client gave, its output with `\r\n` turned into `\n`.
@@ -89,14 +101,14 @@ fn assert_agrees_with_linux(platform: &str, run: &Run, linux: &Run) {
     }
 }
 
-/// The harness sees a failing client on `platform` too: with the GUIDs of `args` swapped,
-/// instantiation fails.
-fn assert_fails_on_swapped_guids(platform: &str, args: &[String], run: impl Fn(&[String]) -> Run) {
+/// The harness sees a failing client on `platform` too: with the GUIDs (instantiation tokens) of
+/// `args` swapped, instantiation fails and the log names the `id` ("GUID", "instantiationToken").
+fn assert_fails_on_swapped_ids(platform: &str, args: &[String], id: &str, run: impl Fn(&[String]) -> Run) {
     let mut swapped = args.to_vec();
     swapped.swap(1, 4);
     let out = run(&swapped);
-    assert!(!out.status.success(), "closed_loop succeeded on {platform} with swapped GUIDs");
-    assert!(out.stderr.contains("GUID"), "no GUID complaint logged on {platform}:\n{}", out.stderr);
+    assert!(!out.status.success(), "the client succeeded on {platform} with swapped {id}s");
+    assert!(out.stderr.contains(id), "no {id} complaint logged on {platform}:\n{}", out.stderr);
 }
 
 #[test]
@@ -190,7 +202,7 @@ fn win64_dlls_under_wine_agree_with_linux() {
     let run = wine_run(&win_args);
     let run_time = run_start.elapsed();
     assert_agrees_with_linux("Wine", &run, &linux);
-    assert_fails_on_swapped_guids("Wine", &win_args, wine_run);
+    assert_fails_on_swapped_ids("Wine", &win_args, "GUID", wine_run);
 
     drop(prefix);
     println!(
@@ -201,14 +213,16 @@ fn win64_dlls_under_wine_agree_with_linux() {
     );
 }
 
-/// The aarch64-linux libraries under qemu-user: the client cross-compiled with zig for aarch64
-/// (glibc 2.17) runs them with the aarch64 C runtime and agrees with the x86_64 Linux run
-/// ([`assert_agrees_with_linux`]).
+/// The FMI 3.0 archives' aarch64-linux libraries under qemu-user through their FMI 2.0 entry
+/// points: the client cross-compiled with zig for aarch64 (glibc 2.17) runs them with the aarch64
+/// C runtime and agrees with the x86_64 Linux run ([`assert_agrees_with_linux`]).
 #[test]
 fn aarch64_linux_libraries_under_qemu_agree_with_x86_64() {
     let start = Instant::now();
     let (plant, ctrl) = (common::unpack("WingRockPlant", "c-qemu"), common::unpack("WingRockController", "c-qemu"));
-    let args = aarch64_client_args(&plant, &ctrl);
+    let (plant3, ctrl3) =
+        (common::unpack3("WingRockPlant", "c-qemu3"), common::unpack3("WingRockController", "c-qemu3"));
+    let args = aarch64_client_args([&plant, &ctrl], [&plant3, &ctrl3]);
     let exe = c::build_aarch64(PROGRAM, "c-client-aarch64");
     let linux = linux_run(&plant, &ctrl);
 
@@ -217,12 +231,66 @@ fn aarch64_linux_libraries_under_qemu_agree_with_x86_64() {
     let run = qemu_run(&args);
     let run_time = run_start.elapsed();
     assert_agrees_with_linux("aarch64-linux (qemu)", &run, &linux);
-    assert_fails_on_swapped_guids("aarch64-linux (qemu)", &args, qemu_run);
+    assert_fails_on_swapped_ids("aarch64-linux (qemu)", &args, "GUID", qemu_run);
     println!(
         "qemu-user: client run {:.2} s, whole test {:.1} s",
         run_time.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );
+}
+
+#[test]
+fn fmi3_client_value_references_match_the_fmi3_model_descriptions() {
+    let vrs = c::value_references(PROGRAM3);
+    assert!(vrs.len() >= 10, "found only {} VR_ defines in closed_loop3.c", vrs.len());
+    for id in common::MODELS {
+        let fmu3 = common::unpack3(id, "c3-vrs");
+        for (_, var, vr) in vrs.iter().filter(|(m, ..)| m == id) {
+            assert_eq!(fmu3.value_reference3(var), *vr, "closed_loop3.c: VR of {id}.{var}");
+        }
+    }
+}
+
+/// The FMI 3.0 client on the FMI 3.0 archives' x86_64-linux libraries: both orderings and the
+/// error paths pass, and the results equal the FMI 2.0 client's on the FMI 2.0 archives bit for
+/// bit (same master clock, same steps).
+#[test]
+fn fmi3_client_equals_the_fmi2_client_bit_for_bit() {
+    let (plant, ctrl) = (common::unpack("WingRockPlant", "c3-eq"), common::unpack("WingRockController", "c3-eq"));
+    let (plant3, ctrl3) = (common::unpack3("WingRockPlant", "c3-eq3"), common::unpack3("WingRockController", "c3-eq3"));
+    let linux = linux_run(&plant, &ctrl);
+    let exe = c::build(PROGRAM3, "c3-client");
+    let args = client3_args(&plant3, &ctrl3, "x86_64-linux");
+    let run3 = |args: &[String]| -> Run { Command::new(&exe).args(args).output().unwrap().into() };
+    let run = run3(&args);
+    print!("{}", run.stdout);
+    assert!(run.status.success(), "closed_loop3 failed ({}):\n{}\n{}", run.status, run.stdout, run.stderr);
+    assert!(run.stdout.contains("OK: 0 check(s) failed"), "no OK line:\n{}", run.stdout);
+    for ordering in ["gauss-seidel", "jacobi"] {
+        let (v3, v2) = (result(&run.stdout, ordering), result(&linux.stdout, ordering));
+        assert_eq!(v3.map(f64::to_bits), v2.map(f64::to_bits), "{ordering}: FMI 3.0 {v3:?}, FMI 2.0 {v2:?}");
+    }
+    assert_fails_on_swapped_ids("x86_64-linux (FMI 3.0)", &args, "instantiationToken", run3);
+}
+
+/// The FMI 3.0 archives' aarch64-linux libraries under qemu-user through their FMI 3.0 entry
+/// points: the FMI 3.0 client cross-compiled with zig agrees with its x86_64 run
+/// ([`assert_agrees_with_linux`]).
+#[test]
+fn aarch64_linux_fmi3_under_qemu_agrees_with_x86_64() {
+    let (plant3, ctrl3) =
+        (common::unpack3("WingRockPlant", "c3-qemu"), common::unpack3("WingRockController", "c3-qemu"));
+    let x86: Run = Command::new(c::build(PROGRAM3, "c3-client-x86"))
+        .args(client3_args(&plant3, &ctrl3, "x86_64-linux"))
+        .output()
+        .unwrap()
+        .into();
+    assert!(x86.status.success(), "x86_64 closed_loop3 failed ({}):\n{}\n{}", x86.status, x86.stdout, x86.stderr);
+    let exe = c::build_aarch64(PROGRAM3, "c3-client-aarch64");
+    let args = client3_args(&plant3, &ctrl3, "aarch64-linux");
+    let qemu_run = |args: &[String]| -> Run { qemu::command(&exe).args(args).output().unwrap().into() };
+    assert_agrees_with_linux("aarch64-linux FMI 3.0 (qemu)", &qemu_run(&args), &x86);
+    assert_fails_on_swapped_ids("aarch64-linux FMI 3.0 (qemu)", &args, "instantiationToken", qemu_run);
 }
 
 /// A missing Wine is a failure that names the set-up command, not a skip.

@@ -1,9 +1,10 @@
 //! The shipped binaries, read with the `object` crate: each archive carries linux64, win64 and
-//! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange);
+//! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange)
+//! and the FMI 3.0 functions of the official `fmi3Functions.h`;
 //! linux64 and aarch64-linux need at most GLIBC 2.17 and no libgcc_s; win64 imports only system
 //! DLLs; darwin64 is a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install
-//! name and only libSystem as dependency. The FMI 3.0 binaries are the same libraries, one target
-//! each (the darwin ones the universal file's slices), plus aarch64-linux. The darwin dylibs are
+//! name and only libSystem as dependency. The FMI 3.0 archives carry the same libraries, one
+//! target each (the darwin ones the universal file's slices), plus aarch64-linux. The darwin dylibs are
 //! inspected here but not run (no Mac here).
 
 use crate::common;
@@ -20,8 +21,9 @@ use object::{
     Endianness, NameOrOrdinal, Object,
 };
 
-fn fmi2_functions() -> BTreeSet<String> {
-    common::FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect()
+/// What every library exports: the FMI 2.0 and the FMI 3.0 functions.
+fn fmi_functions() -> BTreeSet<String> {
+    common::FMI2_FUNCTIONS.iter().map(|s| s.to_string()).chain(common::fmi3_functions()).collect()
 }
 
 fn utf8(b: &[u8]) -> String {
@@ -36,11 +38,13 @@ fn export_name(name: NameOrOrdinal<&[u8]>) -> String {
     }
 }
 
-/// The files under `binaries/` of an archive.
+/// The files under `binaries/` of each FMI 2.0 and FMI 3.0 archive.
 #[test]
 fn each_archive_carries_every_platform_and_nothing_else() {
-    for id in common::MODELS {
-        let fmu = common::unpack(id, "platforms");
+    let archives = [(common::unpack as fn(&str, &str) -> common::Unpacked, &common::PLATFORMS[..], "FMI 2.0")];
+    let archives = archives.into_iter().chain([(common::unpack3 as _, &common::FMI3_PLATFORMS[..], "FMI 3.0")]);
+    for ((unpack, platforms, version), id) in archives.flat_map(|a| common::MODELS.map(|id| (a, id))) {
+        let fmu = unpack(id, "platforms");
         let mut found = BTreeSet::new();
         for dir in std::fs::read_dir(fmu.dir.join("binaries")).unwrap() {
             let dir = dir.unwrap();
@@ -52,8 +56,8 @@ fn each_archive_carries_every_platform_and_nothing_else() {
                 ));
             }
         }
-        let want: BTreeSet<_> = common::PLATFORMS.iter().map(|(p, ext)| format!("{p}/{id}.{ext}")).collect();
-        assert_eq!(found, want, "{id}.fmu binaries/");
+        let want: BTreeSet<_> = platforms.iter().map(|(p, ext)| format!("{p}/{id}.{ext}")).collect();
+        assert_eq!(found, want, "{version} {id}.fmu binaries/");
     }
 }
 
@@ -100,30 +104,25 @@ fn glibc_version(name: &str) -> Option<(u32, u32)> {
     Some((parts.next()?.parse().ok()?, parts.next().unwrap_or("0").parse().ok()?))
 }
 
-/// The Linux libraries: linux64 from the archives, aarch64-linux from the FMI 3.0 binaries, each
-/// with its ELF machine and the dynamic loader glibc names for it.
+/// The Linux libraries: linux64 of the FMI 2.0 archive `fmu`, aarch64-linux of the FMI 3.0
+/// archive `fmu3`, each with its ELF machine and the dynamic loader glibc names for it.
 fn linux_libraries(
-    id: &str,
     fmu: &common::Unpacked,
+    fmu3: &common::Unpacked,
 ) -> [(&'static str, PathBuf, object::Architecture, &'static str); 2] {
     [
         ("linux64", fmu.binary("linux64"), object::Architecture::X86_64, "ld-linux-x86-64.so.2"),
-        (
-            "aarch64-linux",
-            common::fmi3_binary(id, "aarch64-linux"),
-            object::Architecture::Aarch64,
-            "ld-linux-aarch64.so.1",
-        ),
+        ("aarch64-linux", fmu3.binary("aarch64-linux"), object::Architecture::Aarch64, "ld-linux-aarch64.so.1"),
     ]
 }
 
 #[test]
-fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi2() {
+fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi() {
     for id in common::MODELS {
-        let fmu = common::unpack(id, "elf");
-        for (platform, path, arch, loader) in linux_libraries(id, &fmu) {
+        let (fmu, fmu3) = (common::unpack(id, "elf"), common::unpack3(id, "elf3"));
+        for (platform, path, arch, loader) in linux_libraries(&fmu, &fmu3) {
             let facts = elf_facts(&std::fs::read(&path).unwrap(), arch);
-            assert_eq!(facts.exports, fmi2_functions(), "{platform} {id}.so exports");
+            assert_eq!(facts.exports, fmi_functions(), "{platform} {id}.so exports");
             let versions: Vec<_> = facts.glibc_versions.iter().filter_map(|v| glibc_version(v)).collect();
             let highest = versions.iter().max().copied().expect("some GLIBC version needed");
             assert!(
@@ -150,7 +149,7 @@ fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi2() {
 #[test]
 #[should_panic(expected = "ELF machine")]
 fn elf_facts_refuse_another_architecture() {
-    let aarch64 = std::fs::read(common::fmi3_binary("WingRockPlant", "aarch64-linux")).unwrap();
+    let aarch64 = std::fs::read(common::unpack3("WingRockPlant", "elf-arch").binary("aarch64-linux")).unwrap();
     elf_facts(&aarch64, object::Architecture::X86_64);
 }
 
@@ -178,14 +177,14 @@ const WINDOWS_SYSTEM_DLLS: [&str; 9] = [
 ];
 
 #[test]
-fn win64_exports_only_fmi2_and_imports_only_system_dlls() {
+fn win64_exports_only_fmi_and_imports_only_system_dlls() {
     for id in common::MODELS {
         let fmu = common::unpack(id, "pe");
         let data = std::fs::read(fmu.binary("win64")).unwrap();
         let pe = PeFile64::parse(&*data).expect("win64 library is PE32+");
         assert_eq!(pe.architecture(), object::Architecture::X86_64);
         let exports: BTreeSet<_> = pe.exports().unwrap().map(|e| export_name(e.unwrap().name())).collect();
-        assert_eq!(exports, fmi2_functions(), "{id}.dll exports");
+        assert_eq!(exports, fmi_functions(), "{id}.dll exports");
         let dlls: BTreeSet<_> =
             pe.imports().unwrap().map(|i| utf8(i.unwrap().library()).to_ascii_lowercase()).collect();
         let foreign: Vec<_> = dlls.iter().filter(|d| !WINDOWS_SYSTEM_DLLS.contains(&d.as_str())).collect();
@@ -239,8 +238,8 @@ fn export_trie_reader_reads_a_known_trie() {
 }
 
 #[test]
-fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
-    let want: BTreeSet<String> = fmi2_functions().iter().map(|f| format!("_{f}")).collect();
+fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi() {
+    let want: BTreeSet<String> = fmi_functions().iter().map(|f| format!("_{f}")).collect();
     for id in common::MODELS {
         let fmu = common::unpack(id, "macho");
         let data = std::fs::read(fmu.binary("darwin64")).unwrap();
@@ -299,36 +298,18 @@ fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
             assert_eq!(trie.as_ref(), Some(&want), "{id} {cpu}: export trie");
         }
         assert_eq!(arches, BTreeSet::from(["x86_64", "arm64"]), "{id}: universal slices");
-        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 functions");
+        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the fmi2 and fmi3 functions");
     }
 }
 
-/// The FMI 3.0 binaries are one per folder and model, nothing else; x86_64-linux and
-/// x86_64-windows are the archives' linux64 and win64 files, x86_64-darwin and aarch64-darwin the
-/// slices of the universal darwin64 file, byte for byte (each target is built once).
+/// The FMI 3.0 archives' x86_64-linux and x86_64-windows libraries are the FMI 2.0 archives'
+/// linux64 and win64 files, x86_64-darwin and aarch64-darwin the slices of the universal darwin64
+/// file, byte for byte (each target is built once).
 #[test]
 fn fmi3_binaries_are_the_fmi2_libraries_one_target_each() {
-    let dir = common::fmi3_binaries_dir();
-    let mut found = BTreeSet::new();
-    for folder in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
-        let folder = folder.unwrap();
-        for file in std::fs::read_dir(folder.path()).unwrap() {
-            found.insert(format!(
-                "{}/{}",
-                folder.file_name().to_string_lossy(),
-                file.unwrap().file_name().to_string_lossy()
-            ));
-        }
-    }
-    let want: BTreeSet<_> = common::MODELS
-        .iter()
-        .flat_map(|id| common::FMI3_PLATFORMS.iter().map(move |(p, ext)| format!("{p}/{id}.{ext}")))
-        .collect();
-    assert_eq!(found, want, "{}", dir.display());
-
     for id in common::MODELS {
-        let fmu = common::unpack(id, "fmi3");
-        let fmi3 = |platform: &str| std::fs::read(common::fmi3_binary(id, platform)).unwrap();
+        let (fmu, fmu3) = (common::unpack(id, "fmi3-same"), common::unpack3(id, "fmi3-same3"));
+        let fmi3 = |platform: &str| std::fs::read(fmu3.binary(platform)).unwrap();
         let fmi2 = |platform: &str| std::fs::read(fmu.binary(platform)).unwrap();
         assert!(fmi3("x86_64-linux") == fmi2("linux64"), "{id}: x86_64-linux is not linux64's library");
         assert!(fmi3("x86_64-windows") == fmi2("win64"), "{id}: x86_64-windows is not win64's library");
