@@ -121,7 +121,7 @@ const SIGNALS: &[V] = &[
         .depends_on(&[VR_PHI, VR_P])
         .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&F_INITIAL),
-    V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
+    V::real("u", VR_U, "Control input (roll acceleration); held over the step (FMI 2.0: or ramped at the rate fmi2SetRealInputDerivatives set)", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
         .input()
         .unit("rad/s2"),
