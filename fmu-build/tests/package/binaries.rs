@@ -1,5 +1,5 @@
 //! The shipped binaries, read with the `object` crate: each archive carries linux64, win64 and
-//! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange);
+//! darwin64 libraries; each exports exactly the 44 FMI 2.0 and the 75 FMI 3.0 functions (the same library serves both archives);
 //! linux64 and aarch64-linux need at most GLIBC 2.17 and no libgcc_s; win64 imports only system
 //! DLLs; darwin64 is a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install
 //! name and only libSystem as dependency. The FMI 3.0 binaries are the same libraries, one target
@@ -19,10 +19,6 @@ use object::{
     },
     Endianness, NameOrOrdinal, Object,
 };
-
-fn fmi2_functions() -> BTreeSet<String> {
-    common::FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect()
-}
 
 fn utf8(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
@@ -123,7 +119,7 @@ fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi2() {
         let fmu = common::unpack(id, "elf");
         for (platform, path, arch, loader) in linux_libraries(id, &fmu) {
             let facts = elf_facts(&std::fs::read(&path).unwrap(), arch);
-            assert_eq!(facts.exports, fmi2_functions(), "{platform} {id}.so exports");
+            assert_eq!(facts.exports, common::exported_functions(), "{platform} {id}.so exports");
             let versions: Vec<_> = facts.glibc_versions.iter().filter_map(|v| glibc_version(v)).collect();
             let highest = versions.iter().max().copied().expect("some GLIBC version needed");
             assert!(
@@ -185,7 +181,7 @@ fn win64_exports_only_fmi2_and_imports_only_system_dlls() {
         let pe = PeFile64::parse(&*data).expect("win64 library is PE32+");
         assert_eq!(pe.architecture(), object::Architecture::X86_64);
         let exports: BTreeSet<_> = pe.exports().unwrap().map(|e| export_name(e.unwrap().name())).collect();
-        assert_eq!(exports, fmi2_functions(), "{id}.dll exports");
+        assert_eq!(exports, common::exported_functions(), "{id}.dll exports");
         let dlls: BTreeSet<_> =
             pe.imports().unwrap().map(|i| utf8(i.unwrap().library()).to_ascii_lowercase()).collect();
         let foreign: Vec<_> = dlls.iter().filter(|d| !WINDOWS_SYSTEM_DLLS.contains(&d.as_str())).collect();
@@ -240,7 +236,7 @@ fn export_trie_reader_reads_a_known_trie() {
 
 #[test]
 fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
-    let want: BTreeSet<String> = fmi2_functions().iter().map(|f| format!("_{f}")).collect();
+    let want: BTreeSet<String> = common::exported_functions().iter().map(|f| format!("_{f}")).collect();
     for id in common::MODELS {
         let fmu = common::unpack(id, "macho");
         let data = std::fs::read(fmu.binary("darwin64")).unwrap();
@@ -299,7 +295,9 @@ fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi2() {
             assert_eq!(trie.as_ref(), Some(&want), "{id} {cpu}: export trie");
         }
         assert_eq!(arches, BTreeSet::from(["x86_64", "arm64"]), "{id}: universal slices");
-        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 functions");
+        println!(
+            "{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 and 75 fmi3 functions"
+        );
     }
 }
 
