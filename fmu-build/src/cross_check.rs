@@ -1,5 +1,5 @@
 //! The FMI Cross-Check results tree of an FMU (rules 4.1, §9.1.4–9.1.5):
-//! `<dist>/cross-check/fmus/2.0/{cs,me}/<platform>/wingrock-fmu/<version>/<id>/` with the FMU,
+//! `<dist>/cross-check/fmus/{2.0,3.0}/{cs,me}/<platform>/wingrock-fmu/<version>/<id>/` with the FMU,
 //! `<id>_ref.csv`, `<id>_in.csv`, `<id>_ref.opt`, `ReadMe.txt` and the licence files. The
 //! experiment has no start values (see [`reference::cross_check_case`]). Model Exchange states
 //! a variable-step solver and looser tolerances: CVode at 1e-10 (FMPy) meets them, the values
@@ -60,10 +60,11 @@ fn licences(root: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Writes the tree of FMU `id` (archive `fmu`) for each of `platforms`, CS and (with
-/// `model_exchange`) ME; returns `<dist>/cross-check`.
+/// Writes the tree of FMU `id` (archive `fmu` of FMI version `fmi_version`, "2.0" or "3.0") for
+/// each of `platforms`, CS and (with `model_exchange`) ME; returns `<dist>/cross-check`.
 pub fn write_tree(
     dist: &Path,
+    fmi_version: &str,
     id: &str,
     fmu: &Path,
     platforms: &[&str],
@@ -77,7 +78,7 @@ pub fn write_tree(
         if model_exchange { &[("cs", "Co-Simulation"), ("me", "Model Exchange")] } else { &[("cs", "Co-Simulation")] };
     for (dir, interface) in interfaces {
         for platform in platforms {
-            let d = root.join("fmus/2.0").join(dir).join(platform).join(TOOL).join(VERSION).join(id);
+            let d = root.join("fmus").join(fmi_version).join(dir).join(platform).join(TOOL).join(VERSION).join(id);
             if d.exists() {
                 std::fs::remove_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
             }

@@ -120,7 +120,7 @@ fn run() -> Result<(), String> {
             binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
         println!("wrote {}: {}", fmu.display(), listing.join(", "));
         let platforms: Vec<&str> = binaries.iter().filter_map(|b| b.archive_path.split('/').nth(1)).collect();
-        let tree = cross_check::write_tree(&dist, t.model_identifier, &fmu, &platforms, t.model_exchange)?;
+        let tree = cross_check::write_tree(&dist, "2.0", t.model_identifier, &fmu, &platforms, t.model_exchange)?;
         println!("wrote {}", tree.display());
     }
     let ssp = dist.join(format!("{}.ssp", ssp::NAME));

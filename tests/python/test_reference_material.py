@@ -68,7 +68,8 @@ def replay(fmu, md, start, stimuli, stop, step):
             names = stimuli.dtype.names[1:]
             vrs = [next(v.valueReference for v in inputs if v.name == n) for n in names]
             values = [float(np.interp(time, stimuli["time"], stimuli[n])) for n in names]
-            recorder.fmu.setReal(vrs, values)
+            set_reals = recorder.fmu.setFloat64 if md.fmiVersion.startswith("3") else recorder.fmu.setReal
+            set_reals(vrs, values)
             recorder.rows.pop()
             recorder.sample(time)
         return True
