@@ -213,7 +213,10 @@ pub const STATE_TABLE: [Rule; 41 + 71] = [
     // FMI 3.0 (§2.3, §3.2, §4.2): the same states (Step Mode is StepComplete, a discarded or
     // failed step StepFailed); gets also in Instantiated (they return the start values, §2.3.2);
     // no Configuration Mode (no structural parameters), no clocks, no event mode in
-    // Co-Simulation (so fmi3EnterStepMode is allowed nowhere).
+    // Co-Simulation (so fmi3EnterStepMode is allowed nowhere). Unlike FMI 2.0, the nominals are
+    // not available in Instantiated (§2.3.3 lists them from Initialization Mode on). The functions
+    // of features the FMU lacks (clocks, variable dependencies, fmi3EvaluateDiscreteStates) are
+    // allowed in every live state, as in the Reference FMUs, so that the call answers why.
     rule(F::Fmi3SetDebugLogging,                    "fmi3SetDebugLogging",                     [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, N),
     rule(F::Fmi3FreeInstance,                       "fmi3FreeInstance",                        [Y,   Y,   Y,   Y,   Y,   Y,   Y,   Y], BOTH, N),
     rule(F::Fmi3EnterInitializationMode,            "fmi3EnterInitializationMode",             [Y,   N,   N,   N,   N,   N,   N,   N], BOTH, N),
@@ -235,7 +238,7 @@ pub const STATE_TABLE: [Rule; 41 + 71] = [
     rule(F::Fmi3GetString,                          "fmi3GetString",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
     rule(F::Fmi3GetBinary,                          "fmi3GetBinary",                           [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
     rule(F::Fmi3GetClock,                           "fmi3GetClock",                            [Y,   Y,   Y,   Y,   Y,   N,   Y,   Y], BOTH, Y),
-    rule(F::Fmi3SetFloat32,                         "fmi3SetFloat32",                          [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
+    rule(F::Fmi3SetFloat32,                         "fmi3SetFloat32",                          [Y,   Y,   Y,   N,   N,   N,   Y,   Y], BOTH, N),
     rule(F::Fmi3SetFloat64,                         "fmi3SetFloat64",                          [Y,   Y,   Y,   N,   N,   N,   Y,   Y], BOTH, N),
     rule(F::Fmi3SetInt8,                            "fmi3SetInt8",                             [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
     rule(F::Fmi3SetUInt8,                           "fmi3SetUInt8",                            [Y,   Y,   Y,   N,   N,   N,   Y,   N], BOTH, N),
@@ -278,7 +281,7 @@ pub const STATE_TABLE: [Rule; 41 + 71] = [
     rule(F::Fmi3GetContinuousStateDerivatives,      "fmi3GetContinuousStateDerivatives",       [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::Fmi3GetEventIndicators,                 "fmi3GetEventIndicators",                  [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::Fmi3GetContinuousStates,                "fmi3GetContinuousStates",                 [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
-    rule(F::Fmi3GetNominalsOfContinuousStates,      "fmi3GetNominalsOfContinuousStates",       [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::Fmi3GetNominalsOfContinuousStates,      "fmi3GetNominalsOfContinuousStates",       [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::Fmi3GetNumberOfEventIndicators,         "fmi3GetNumberOfEventIndicators",          [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::Fmi3GetNumberOfContinuousStates,        "fmi3GetNumberOfContinuousStates",         [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::Fmi3EnterStepMode,                      "fmi3EnterStepMode",                       [N,   N,   N,   N,   N,   N,   N,   N], CS,   N),

@@ -59,6 +59,7 @@ impl<M: Model> Fmu3<M> {
             )
         };
         log.component.set(c);
+        log.free.set(Some(abi::free_instance::<M>));
         (Fmu3 { c, log, _model: std::marker::PhantomData }, c)
     }
 

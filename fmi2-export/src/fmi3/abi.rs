@@ -59,6 +59,9 @@ pub unsafe fn instantiate<M: Model>(
         let Some(name) = name_c else {
             return fail("instanceName is NULL");
         };
+        if name.to_bytes().iter().all(u8::is_ascii_whitespace) {
+            return fail("instanceName is empty (FMI 3.0 §2.3.1: at least one character that is not a white space)");
+        }
         if interface == Interface::ModelExchange && !has_model_exchange::<M>() {
             return fail("this FMU implements Co-Simulation only");
         }

@@ -103,7 +103,8 @@ impl<M> View<M> {
 }
 
 /// The FMI 3.0 variables of `M`, in table order; an error names a run of elements that cannot
-/// form an array (not consecutive, value references with gaps, differing attributes).
+/// form an array (not consecutive, value references with gaps, differing attributes), or a value
+/// reference two variables share (FMI 2.0 allows that across base types, FMI 3.0 does not).
 pub fn variables<M: Model>() -> Result<Vec<View<M>>, String> {
     let table = M::VARIABLES;
     let mut out = Vec::new();
@@ -153,6 +154,14 @@ pub fn variables<M: Model>() -> Result<Vec<View<M>>, String> {
                 a.name
             ));
         }
+    }
+    let mut vrs: Vec<(u32, &str)> = out.iter().map(|v| (v.value_reference, v.name)).collect();
+    vrs.sort_unstable();
+    if let Some(w) = vrs.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(format!(
+            "value reference {} is shared by '{}' and '{}' (FMI 3.0 needs a value reference per variable)",
+            w[0].0, w[0].1, w[1].1
+        ));
     }
     Ok(out)
 }

@@ -50,9 +50,9 @@ pub const VR_Y: u32 = 3;
 pub const VR_Z: u32 = 4;
 pub const VR_FAIL: u32 = 5;
 pub const VR_RATE: u32 = 6;
-pub const VR_METHOD: u32 = 0; // Integer space
-pub const VR_STEPS: u32 = 1; // Integer space
-pub const VR_ENABLED: u32 = 0; // Boolean space
+pub const VR_METHOD: u32 = 7; // unique across types, as FMI 3.0 requires
+pub const VR_STEPS: u32 = 8;
+pub const VR_ENABLED: u32 = 9;
 
 /// Input value that makes `do_step` panic (to test panic containment).
 pub const PANIC_INPUT: f64 = 999.0;
@@ -174,7 +174,7 @@ pub const DVR_U: u32 = 2; // = VR_U
 pub const DVR_X: u32 = 3;
 pub const DVR_DER_X: u32 = 4;
 pub const DVR_X0: u32 = 5;
-pub const DVR_EVENTS: u32 = 1; // Integer space
+pub const DVR_EVENTS: u32 = 8;
 
 impl Decay {
     fn reached(&self, time: f64) -> Verdict {

@@ -232,6 +232,8 @@ fn unknown_vr_and_type_mismatch() {
     assert_eq!(f.get_int(VR_Y).0, ERROR); // vr 3 exists only as a Real
     assert!(f.log.contains("vr 3 ('y') has type Real, not Integer"), "{}", f.log.dump());
     assert_eq!(f.get_bool(VR_STEPS).0, ERROR);
+    assert!(f.log.contains("vr 8 ('steps') has type Integer, not Boolean"), "{}", f.log.dump());
+    assert_eq!(f.get_bool(VR_K).0, ERROR);
     assert!(f.log.contains("vr 1 ('K') has type Real, not Boolean"), "{}", f.log.dump());
     assert_eq!(f.set_bool(VR_U, 1), ERROR);
     // valid vrs are fine, one bad vr in an array fails the whole call without writing

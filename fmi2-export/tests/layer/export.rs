@@ -149,3 +149,201 @@ fn callback_struct_has_the_header_layout() {
     assert_eq!(kinds, header_kinds);
     assert_eq!((o::fmi2True as i64, o::fmi2False as i64), (h::fmi2True as i64, h::fmi2False as i64));
 }
+
+/// The FMI 3.0 entry points of the same model, checked against the official FMI 3.0 headers.
+mod fmi3 {
+    use super::common::{Lag, Log, ERROR, OK, VR_METHOD, VR_STEPS, VR_U, VR_Y, WARNING};
+    use fmi2_export::fmi3::ffi::*;
+    use std::ffi::{c_void, CStr, CString};
+    use std::ptr::{null, null_mut};
+
+    fmi2_export::export_fmi3!(Lag, check_signatures: fmi_sys::fmi3);
+
+    type Values = unsafe extern "C" fn(fmi3Instance, *const u32, usize, *mut c_void, usize) -> fmi3Status;
+    type Binaries = unsafe extern "C" fn(fmi3Instance, *const u32, usize, *mut usize, *mut c_void, usize) -> fmi3Status;
+    type Clocks = unsafe extern "C" fn(fmi3Instance, *const u32, usize, *mut c_void) -> fmi3Status;
+
+    // By symbol, as an importer links them (the macro's functions are not nameable).
+    extern "C" {
+        fn fmi3GetVersion() -> *const std::ffi::c_char;
+        fn fmi3InstantiateCoSimulation(
+            name: fmi3String,
+            token: fmi3String,
+            resources: fmi3String,
+            visible: fmi3Boolean,
+            logging_on: fmi3Boolean,
+            event_mode_used: fmi3Boolean,
+            early_return_allowed: fmi3Boolean,
+            required: *const fmi3ValueReference,
+            n_required: usize,
+            env: fmi3InstanceEnvironment,
+            log: fmi3LogMessageCallback,
+            intermediate: fmi3IntermediateUpdateCallback,
+        ) -> fmi3Instance;
+        fn fmi3InstantiateModelExchange(
+            name: fmi3String,
+            token: fmi3String,
+            resources: fmi3String,
+            visible: fmi3Boolean,
+            logging_on: fmi3Boolean,
+            env: fmi3InstanceEnvironment,
+            log: fmi3LogMessageCallback,
+        ) -> fmi3Instance;
+        fn fmi3EnterInitializationMode(c: fmi3Instance, td: bool, tol: f64, t0: f64, sd: bool, t1: f64) -> fmi3Status;
+        fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status;
+        fn fmi3SetFloat64(c: fmi3Instance, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> fmi3Status;
+        fn fmi3GetFloat64(c: fmi3Instance, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> fmi3Status;
+        fn fmi3GetInt32(c: fmi3Instance, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> fmi3Status;
+        fn fmi3GetInt64(c: fmi3Instance, vr: *const u32, nvr: usize, v: *mut i64, nv: usize) -> fmi3Status;
+        fn fmi3DoStep(
+            c: fmi3Instance,
+            t: f64,
+            h: f64,
+            no_set_prior: bool,
+            event_handling_needed: *mut bool,
+            terminate_simulation: *mut bool,
+            early_return: *mut bool,
+            last_successful_time: *mut f64,
+        ) -> fmi3Status;
+        fn fmi3Terminate(c: fmi3Instance) -> fmi3Status;
+        fn fmi3FreeInstance(c: fmi3Instance);
+    }
+
+    /// The functions of the types the model has no variables of, by symbol name.
+    macro_rules! by_name {
+        ($ty:ty; $($name:ident),*) => {{
+            extern "C" { $(fn $name() -> fmi3Status;)* }
+            // SAFETY: only the address is taken; it is called with the declared signature `$ty`.
+            [$((stringify!($name), unsafe { std::mem::transmute::<unsafe extern "C" fn() -> fmi3Status, $ty>($name) })),*]
+        }};
+    }
+
+    /// Instantiated through the symbol, logging to `log` through the FMI 3.0 callback.
+    fn instantiate(log: &Log, resources: Option<&CStr>) -> fmi3Instance {
+        let token = CString::new(fmi2_export::guid::<Lag>()).unwrap();
+        let env = log as *const Log as *mut c_void;
+        // The test logger has the header's callback type (no instance name, status and category).
+        let cb: fmi_sys::fmi3::fmi3LogMessageCallback = Some(fmi2_testing::log_message);
+        let resources = resources.map_or(null(), CStr::as_ptr);
+        unsafe {
+            fmi3InstantiateCoSimulation(
+                c"x".as_ptr(),
+                token.as_ptr(),
+                resources,
+                false,
+                true,
+                false,
+                false,
+                null(),
+                0,
+                env,
+                cb,
+                None,
+            )
+        }
+    }
+
+    #[test]
+    fn exported_fmi3_entry_points_run_a_simulation() {
+        unsafe {
+            assert_eq!(CStr::from_ptr(fmi3GetVersion()).to_str().unwrap(), "3.0");
+            let log = Box::new(Log::default());
+            let c = instantiate(&log, None);
+            assert!(!c.is_null(), "{}", log.dump());
+            // Messages arrive through the FMI 3.0 signature: status and category, no instance name.
+            let msgs = log.take();
+            assert!(
+                msgs.iter().any(|(s, cat, m)| *s == WARNING
+                    && cat == "logStatusWarning"
+                    && m.starts_with("fmi3InstantiateCoSimulation: resources unavailable")),
+                "{msgs:?}"
+            );
+            assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, 10.0), OK);
+            assert_eq!(fmi3ExitInitializationMode(c), OK);
+            assert_eq!(fmi3SetFloat64(c, &VR_U, 1, &1.0, 1), OK);
+            let (mut events, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
+            let mut t = 0.0;
+            for _ in 0..10 {
+                assert_eq!(fmi3DoStep(c, t, 0.1, true, &mut events, &mut terminate, &mut early, &mut last), OK);
+                assert!(!events && !terminate && !early, "{}", log.dump());
+                t += 0.1;
+                assert!((last - t).abs() < 1e-12, "lastSuccessfulTime {last}, expected {t}");
+            }
+            let mut y = 0.0;
+            assert_eq!(fmi3GetFloat64(c, &VR_Y, 1, &mut y, 1), OK);
+            assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-12, "{y}");
+            let (mut steps, mut method) = (0, 0);
+            assert_eq!(fmi3GetInt32(c, &VR_STEPS, 1, &mut steps, 1), OK);
+            assert_eq!(fmi3GetInt64(c, &VR_METHOD, 1, &mut method, 1), OK);
+            assert_eq!((steps, method), (10, 2));
+            // A refused step: fmi3Error, and the reason through the logger as an error.
+            assert_eq!(fmi3DoStep(c, 5.0, 0.1, true, &mut events, &mut terminate, &mut early, &mut last), ERROR);
+            let msgs = log.take();
+            assert!(
+                msgs.iter().any(|(s, cat, m)| *s == ERROR && cat == "logStatusError" && m.starts_with("fmi3DoStep: ")),
+                "{msgs:?}"
+            );
+            assert_eq!(
+                fmi3DoStep(null_mut(), 0.0, 0.1, true, &mut events, &mut terminate, &mut early, &mut last),
+                ERROR
+            );
+            assert_eq!(fmi3Terminate(c), OK);
+            fmi3FreeInstance(c);
+            fmi3FreeInstance(null_mut());
+            // Lag is Co-Simulation only: Model Exchange is refused with the reason.
+            let token = CString::new(fmi2_export::guid::<Lag>()).unwrap();
+            let env = &*log as *const Log as *mut c_void;
+            let me = fmi3InstantiateModelExchange(
+                c"x".as_ptr(),
+                token.as_ptr(),
+                null(),
+                false,
+                false,
+                env,
+                Some(fmi2_testing::log_message),
+            );
+            assert!(me.is_null());
+            assert!(
+                log.contains("fmi3InstantiateModelExchange: this FMU implements Co-Simulation only"),
+                "{}",
+                log.dump()
+            );
+        }
+    }
+
+    /// Each exported get/set of a type the model lacks answers as itself: fmi3Error naming its
+    /// own function and the variable's real type (a macro row wired to another function's state
+    /// rule or type name would show here).
+    #[test]
+    fn exported_functions_of_absent_types_name_themselves() {
+        let log = Box::new(Log::default());
+        let c = instantiate(&log, Some(c"/tmp/"));
+        assert!(!c.is_null());
+        log.take();
+        let values: [(&str, Values); 16] = by_name!(Values; fmi3GetInt8, fmi3SetInt8, fmi3GetUInt8, fmi3SetUInt8,
+            fmi3GetInt16, fmi3SetInt16, fmi3GetUInt16, fmi3SetUInt16, fmi3GetUInt32, fmi3SetUInt32, fmi3GetUInt64,
+            fmi3SetUInt64, fmi3GetString, fmi3SetString, fmi3SetFloat32, fmi3GetFloat32);
+        let binaries: [(&str, Binaries); 2] = by_name!(Binaries; fmi3GetBinary, fmi3SetBinary);
+        let clocks: [(&str, Clocks); 2] = by_name!(Clocks; fmi3GetClock, fmi3SetClock);
+        let mut buf = [0u64; 4];
+        let mut sizes = [0usize; 1];
+        let out = buf.as_mut_ptr() as *mut c_void;
+        let calls = values
+            .iter()
+            .map(|(name, f)| (*name, unsafe { f(c, &VR_Y, 1, out, 1) }))
+            .chain(binaries.iter().map(|(name, f)| (*name, unsafe { f(c, &VR_Y, 1, sizes.as_mut_ptr(), out, 1) })))
+            .chain(clocks.iter().map(|(name, f)| (*name, unsafe { f(c, &VR_Y, 1, out) })));
+        // One at a time: each call's messages are checked before the next call.
+        for (name, status) in calls {
+            assert_eq!(status, ERROR, "{name}");
+            let ty = name.trim_start_matches("fmi3Get").trim_start_matches("fmi3Set");
+            let expected = format!("{name}: vr {VR_Y} ('y') has type Float64, not {ty}");
+            let msgs = log.take();
+            assert!(msgs.iter().any(|(s, _, m)| *s == ERROR && m.starts_with(&expected)), "{name}: {msgs:?}");
+        }
+        // No value references: nothing to refuse, the call succeeds.
+        let (_, get_float32) = values[15];
+        assert_eq!(unsafe { get_float32(c, null(), 0, null_mut(), 0) }, OK);
+        unsafe { fmi3FreeInstance(c) };
+    }
+}

@@ -7,6 +7,7 @@ mod abi;
 mod alloc;
 mod discard;
 mod export;
+mod fmi3_misuse;
 mod hardening;
 mod model_exchange;
 mod state_rules;

@@ -1,17 +1,29 @@
-//! Every FMI 2.0 function that takes an instance, called in every state of both interfaces
-//! (co-simulation on `Lag`, Model Exchange on `Decay`), against the one state table
-//! (`fmi2_export::STATE_TABLE`): where the table forbids the call it returns fmi2Error with
-//! "not allowed in state ..." and leaves the state as it was; where it allows the call no state
-//! refusal is logged (the call may still fail for its own reasons, e.g. an unsupported optional
-//! function). A function of the other interface is refused in every state.
+//! Every function that takes an instance, of both FMI versions, called in every state of both
+//! interfaces (co-simulation on `Lag`, Model Exchange on `Decay`) on instances of both versions,
+//! against the one state table (`fmi2_export::STATE_TABLE`): where the table forbids the call it
+//! returns fmi2Error with "not allowed in state ..." and leaves the state as it was; where it
+//! allows the call no state refusal is logged (the call may still fail for its own reasons, e.g.
+//! an unsupported optional function). A function of the other interface or of the other FMI
+//! version is refused in every state. This module drives FMI 2.0 instances, [`fmi3`] FMI 3.0 ones.
+
+use std::ffi::c_void;
 
 use crate::common;
 use common::*;
 
 use fmi2_export::ffi::*;
-use fmi2_export::{abi, number_of_states, Api, Function, Interface, MachineState, Model, STATE_TABLE};
+use fmi2_export::{abi, number_of_states, Api, Function, Instance, Interface, MachineState, Model, STATE_TABLE};
+use fmi2_testing::Fmu3;
+
+pub(crate) mod fmi3;
 
 type S = MachineState;
+
+/// The states each interface reaches.
+const CS_STATES: [MachineState; 6] =
+    [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Fatal];
+const ME_STATES: [MachineState; 6] =
+    [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Fatal];
 
 /// A fresh Model Exchange instance brought to `state` through the ABI, with logging on.
 fn reach_me(state: MachineState) -> Fmu<Decay> {
@@ -88,9 +100,48 @@ fn reach(state: MachineState) -> Fmu {
     f
 }
 
-/// Calls `func` on `f` with arguments that are valid wherever the call is allowed.
-fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
-    let c = f.c;
+/// An instance under test, of either version: its handle (NULL once freed) and its log.
+trait Handle {
+    fn parts(&mut self) -> (&mut *mut c_void, &Log);
+}
+
+impl<M: Model> Handle for Fmu<M> {
+    fn parts(&mut self) -> (&mut *mut c_void, &Log) {
+        (&mut self.c, &self.log)
+    }
+}
+
+impl<M: Model> Handle for Fmu3<M> {
+    fn parts(&mut self) -> (&mut *mut c_void, &Log) {
+        (&mut self.c, &self.log)
+    }
+}
+
+/// The live instance behind `c`.
+fn instance<'a, M: Model>(c: *mut c_void) -> &'a Instance<M> {
+    assert!(!c.is_null());
+    // SAFETY: `c` is an instance of `M` the test has not freed (its handle is not NULL).
+    unsafe { &*(c as *const Instance<M>) }
+}
+
+/// An FMU state of the instance `c` taken with `get` where taking one is allowed (not in Fatal),
+/// else a pointer the table or the registry refuses without dereferencing it.
+fn taken_state(c: *mut c_void, log: &Log, get: unsafe fn(*mut c_void, *mut *mut c_void) -> u32) -> *mut c_void {
+    let mut state = std::ptr::null_mut();
+    // SAFETY: `state` is the master's FMU state variable.
+    let taken = unsafe { get(c, &mut state) };
+    log.take();
+    if taken == OK {
+        state
+    } else {
+        std::ptr::dangling_mut::<c_void>()
+    }
+}
+
+/// Calls the FMI 2.0 function `func` on the instance at `*slot` with arguments that are valid
+/// wherever the call is allowed (`*slot` becomes NULL if the call freed the instance).
+fn call2<M: Model>(slot: &mut *mut c_void, log: &Log, func: Function) -> u32 {
+    let c = *slot;
     let (nx, ni) = (number_of_states::<M>(), fmi2_export::number_of_event_indicators::<M>());
     let mut vector = vec![0.0; nx.max(ni).max(1)];
     let mut info = fmi2EventInfo::default();
@@ -108,7 +159,7 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
             Function::SetDebugLogging => abi::set_debug_logging::<M>(c, 1, 1, category.as_ptr()),
             Function::FreeInstance => {
                 abi::free_instance::<M>(c);
-                f.c = std::ptr::null_mut(); // freed: the harness must not free it again
+                *slot = std::ptr::null_mut(); // freed: the harness must not free it again
                 OK
             }
             Function::SetupExperiment => abi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
@@ -125,24 +176,17 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
             Function::SetBoolean => abi::set_boolean::<M>(c, vr_b.as_ptr(), 1, [1].as_ptr()),
             Function::SetString => abi::set_string::<M>(c, std::ptr::null(), 0, std::ptr::null()),
             Function::GetFMUstate => abi::get_fmu_state::<M>(c, &mut state),
-            Function::SetFMUstate | Function::SerializedFMUstateSize | Function::SerializeFMUstate => {
-                // A state of this instance, taken where taking one is allowed (not in Fatal).
-                let taken = abi::get_fmu_state::<M>(c, &mut state);
-                f.log.take();
-                if taken != OK {
-                    state = 1usize as fmi2FMUstate; // never dereferenced: refused by the table or the registry
-                }
-                match func {
-                    Function::SetFMUstate => abi::set_fmu_state::<M>(c, state),
-                    Function::SerializedFMUstateSize => abi::serialized_fmu_state_size::<M>(c, state, &mut size),
-                    _ => {
-                        let mut needed = 0;
-                        abi::serialized_fmu_state_size::<M>(c, state, &mut needed);
-                        let mut big = vec![0 as fmi2Byte; needed.max(1)];
-                        f.log.take();
-                        abi::serialize_fmu_state::<M>(c, state, big.as_mut_ptr(), big.len())
-                    }
-                }
+            Function::SetFMUstate => abi::set_fmu_state::<M>(c, taken_state(c, log, abi::get_fmu_state::<M>)),
+            Function::SerializedFMUstateSize => {
+                abi::serialized_fmu_state_size::<M>(c, taken_state(c, log, abi::get_fmu_state::<M>), &mut size)
+            }
+            Function::SerializeFMUstate => {
+                let state = taken_state(c, log, abi::get_fmu_state::<M>);
+                let mut needed = 0;
+                abi::serialized_fmu_state_size::<M>(c, state, &mut needed);
+                let mut big = vec![0 as fmi2Byte; needed.max(1)];
+                log.take();
+                abi::serialize_fmu_state::<M>(c, state, big.as_mut_ptr(), big.len())
             }
             Function::FreeFMUstate => abi::free_fmu_state::<M>(c, &mut state),
             Function::DeSerializeFMUstate => abi::de_serialize_fmu_state::<M>(c, buf.as_mut_ptr(), 16, &mut state),
@@ -161,7 +205,7 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
             Function::GetRealOutputDerivatives => {
                 abi::get_real_output_derivatives::<M>(c, vr_r.as_ptr(), 1, [1].as_ptr(), real.as_mut_ptr())
             }
-            Function::DoStep => abi::do_step::<M>(c, f.instance().time(), 0.01, 0),
+            Function::DoStep => abi::do_step::<M>(c, instance::<M>(c).time(), 0.01, 0),
             Function::CancelStep => abi::cancel_step::<M>(c),
             Function::GetStatus => abi::get_status::<M>(c, fmi2StatusKind_fmi2DoStepStatus, &mut value_status),
             Function::GetRealStatus => {
@@ -178,7 +222,7 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
             Function::NewDiscreteStates => abi::new_discrete_states::<M>(c, &mut info),
             Function::EnterContinuousTimeMode => abi::enter_continuous_time_mode::<M>(c),
             Function::CompletedIntegratorStep => abi::completed_integrator_step::<M>(c, 1, &mut enter, &mut terminate),
-            Function::SetTime => abi::set_time::<M>(c, f.instance().time()),
+            Function::SetTime => abi::set_time::<M>(c, instance::<M>(c).time()),
             Function::SetContinuousStates => abi::set_continuous_states::<M>(c, vector.as_ptr(), nx),
             Function::GetEventIndicators => abi::get_event_indicators::<M>(c, vector.as_mut_ptr(), ni),
             Function::GetContinuousStates => abi::get_continuous_states::<M>(c, vector.as_mut_ptr(), nx),
@@ -191,35 +235,54 @@ fn call<M: Model>(f: &mut Fmu<M>, func: Function) -> u32 {
     }
 }
 
-/// Every function in each state `reach` can bring an instance of `interface` to; the number of
-/// calls checked.
-fn check_interface<M: Model>(
+/// Calls `func`, of either version, on the instance of `h`.
+fn call<M: Model>(h: &mut impl Handle, func: Function) -> u32 {
+    let (slot, log) = h.parts();
+    match func.api() {
+        Api::Fmi2 => call2::<M>(slot, log, func),
+        Api::Fmi3 => fmi3::call3::<M>(slot, log, func, instance::<M>(*slot).time()),
+    }
+}
+
+/// Every function of both versions in each of `states`, on instances of `api` and `interface`
+/// that `reach` brings there; the number of calls checked.
+fn check_interface<M: Model, H: Handle>(
+    api: Api,
     interface: Interface,
     states: &[MachineState],
-    reach: fn(MachineState) -> Fmu<M>,
+    reach: fn(MachineState) -> H,
 ) -> usize {
     let mut checked = 0;
-    for rule in STATE_TABLE.iter().filter(|r| r.function.api() == Api::Fmi2) {
+    for rule in &STATE_TABLE {
+        let func = rule.function;
         for &state in states {
-            let column = state as usize;
             let mut f = reach(state);
-            let status = call(&mut f, rule.function);
-            let log = f.log.dump();
-            let refusal = format!("{}: not allowed in state {state:?}", rule.name);
-            if !rule.function.available_in(interface) {
+            let status = call::<M>(&mut f, func);
+            let (c, log) = f.parts();
+            let log = log.dump();
+            checked += 1;
+            if func.api() != api {
+                if matches!(func, Function::FreeInstance | Function::Fmi3FreeInstance) {
+                    continue; // void, so it cannot refuse: it frees an instance of either version
+                }
+                let refusal =
+                    format!("an {} function on an instance instantiated through {}", func.api().as_str(), api.as_str());
+                assert_eq!(status, ERROR, "{} on an {} instance must be refused", rule.name, api.as_str());
+                assert!(log.contains(&refusal), "{} in {state:?}: no '{refusal}' in\n{log}", rule.name);
+            } else if !func.available_in(interface) {
                 assert_eq!(status, ERROR, "{} on a {interface:?} instance must be refused", rule.name);
                 assert!(log.contains("not a function of the"), "{} in {state:?}: {log}", rule.name);
-            } else if rule.states[column] {
+            } else if func.allowed_in(state) {
                 assert!(!log.contains("not allowed in state"), "{} in {state:?} is allowed, yet:\n{log}", rule.name);
                 assert!(!log.contains("not a function of the"), "{} in {state:?}: {log}", rule.name);
             } else {
+                let refusal = format!("{}: not allowed in state {state:?}", rule.name);
                 assert_eq!(status, ERROR, "{} in {state:?} must be refused", rule.name);
                 assert!(log.contains(&refusal), "{} in {state:?}: no '{refusal}' in\n{log}", rule.name);
             }
-            if status == ERROR && !f.c.is_null() {
-                assert_eq!(f.instance().state(), state, "{} refused in {state:?} changed the state", rule.name);
+            if status == ERROR && !c.is_null() {
+                assert_eq!(instance::<M>(*c).state(), state, "{} refused in {state:?} changed the state", rule.name);
             }
-            checked += 1;
         }
     }
     checked
@@ -227,16 +290,15 @@ fn check_interface<M: Model>(
 
 #[test]
 fn every_function_in_every_state_follows_the_table() {
-    let cs = [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Fatal];
-    let me = [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Fatal];
-    let checked =
-        check_interface(Interface::CoSimulation, &cs, reach) + check_interface(Interface::ModelExchange, &me, reach_me);
-    assert_eq!(checked, 41 * 12);
+    let checked = check_interface::<Lag, _>(Api::Fmi2, Interface::CoSimulation, &CS_STATES, reach)
+        + check_interface::<Decay, _>(Api::Fmi2, Interface::ModelExchange, &ME_STATES, reach_me);
+    // Every row of both versions (41 + 71) in each of the 12 states.
+    assert_eq!(checked, (41 + 71) * 12);
 }
 
 /// The table agrees with the standard where it matters most to a master (FMI 2.0 §4.2.4).
 #[test]
-fn table_spot_checks_against_the_standard() {
+fn fmi2_table_spot_checks_against_the_standard() {
     assert!(Function::DoStep.allowed_in(S::StepComplete) && !Function::DoStep.allowed_in(S::StepFailed));
     assert!(Function::GetReal.allowed_in(S::StepFailed) && !Function::GetReal.allowed_in(S::Instantiated));
     assert!(Function::SetReal.allowed_in(S::Instantiated) && !Function::SetReal.allowed_in(S::Terminated));

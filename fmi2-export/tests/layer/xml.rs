@@ -3,7 +3,7 @@ use crate::common;
 
 use std::collections::HashMap;
 
-use common::Lag;
+use common::{Lag, VR_METHOD};
 use fmi2_export::xml::format_real;
 use fmi2_export::{guid, model_description, try_model_description, validate_table, Causality, Model, Variable};
 use quick_xml::events::{BytesStart, Event};
@@ -174,7 +174,7 @@ fn scalar_variables_and_start_values() {
     assert_eq!(t["unit"], "1/s");
     let (sv, ty, t) = by_name["method"];
     assert_eq!((ty.as_str(), t["declaredType"].as_str(), t["start"].as_str()), ("Enumeration", "Lag.Method", "2"));
-    assert_eq!(sv["valueReference"], "0");
+    assert_eq!(sv["valueReference"], VR_METHOD.to_string());
     let (_, ty, t) = by_name["enabled"];
     assert_eq!((ty.as_str(), t["start"].as_str()), ("Boolean", "true"));
     let (sv, ty, t) = by_name["steps"];
