@@ -13,7 +13,6 @@ use crate::state_rules::fmi3::call3;
 use fmi2_export::fmi3::abi as abi3;
 use fmi2_export::{Api, Function, Instance, Interface, MachineState, Model, Variable, STATE_TABLE};
 use fmi2_testing::{Fmu3, Reentry};
-use serde::{Deserialize, Serialize};
 
 const CS3: Interface = Interface::CoSimulation;
 const ME3: Interface = Interface::ModelExchange;
@@ -292,42 +291,18 @@ fn unknown_value_references_and_wrong_types_are_refused() {
     g.ok(g.set_i64(&[VR_METHOD], &[1]));
 }
 
-/// A model whose value references repeat across base types, as FMI 2.0 allows.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-struct Shared {
-    x: f64,
-    n: i32,
-}
-
-impl Model for Shared {
-    const MODEL_IDENTIFIER: &'static str = "Shared";
-    const MODEL_NAME: &'static str = "Shared";
-    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fixed("{shared-vrs}");
-    const DESCRIPTION: &'static str = "vr 0 twice";
-    const VARIABLES: &'static [Variable<Self>] = &[
-        Variable::real("x", 0, "a Real", |m: &Shared| m.x).set_real(|m, v| m.x = v).parameter(),
-        Variable::integer("n", 0, "an Integer", |m: &Shared| m.n).set_integer(|m, v| m.n = v).parameter(),
-    ];
-    const UNITS: &'static [fmi2_export::Unit] = &[];
-    const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
-    const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
-        fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
-    fn initialize(&mut self, _: f64) -> fmi2_export::ModelResult {
-        Ok(())
-    }
-    fn update_outputs(&mut self, _: f64) -> fmi2_export::ModelResult {
-        Ok(())
-    }
-    fn do_step(&mut self, _: f64, _: f64) -> fmi2_export::Verdict {
-        fmi2_export::Verdict::Continue
-    }
-}
-
 /// FMI 3.0 has one value reference per variable: a table that shares one across types works in
 /// FMI 2.0 and is refused at FMI 3.0 instantiation (else a value reference would name whichever
 /// variable the lookup found first).
 #[test]
 fn shared_value_references_are_refused_in_fmi3() {
+    bad_model!(
+        Shared,
+        &[
+            Variable::real("x", 0, "a Real", |m: &Shared| m.a).set_real(|m, v| m.a = v).parameter(),
+            Variable::integer("n", 0, "an Integer", |m: &Shared| m.i).set_integer(|m, v| m.i = v).parameter(),
+        ]
+    );
     let two = Fmu::<Shared>::instantiate(fmi2_testing::CS, false);
     two.ok(two.set_real(0, 1.5));
     two.ok(two.set_int(0, 3));

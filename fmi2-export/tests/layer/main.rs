@@ -1,6 +1,7 @@
 //! The FMI layer through its C ABI on the toy models: one test binary, a module per subject.
 
 #[path = "../common/mod.rs"]
+#[macro_use]
 mod common;
 
 mod abi;

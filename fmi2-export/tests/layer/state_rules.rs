@@ -288,12 +288,17 @@ fn check_interface<M: Model, H: Handle>(
     checked
 }
 
-#[test]
-fn every_function_in_every_state_follows_the_table() {
-    let checked = check_interface::<Lag, _>(Api::Fmi2, Interface::CoSimulation, &CS_STATES, reach)
-        + check_interface::<Decay, _>(Api::Fmi2, Interface::ModelExchange, &ME_STATES, reach_me);
+/// [`check_interface`] on both interfaces of `api`, asserting every row was checked in every state.
+fn check_api<C: Handle, E: Handle>(api: Api, reach: fn(MachineState) -> C, reach_me: fn(MachineState) -> E) {
+    let checked = check_interface::<Lag, _>(api, Interface::CoSimulation, &CS_STATES, reach)
+        + check_interface::<Decay, _>(api, Interface::ModelExchange, &ME_STATES, reach_me);
     // Every row of both versions (41 + 71) in each of the 12 states.
     assert_eq!(checked, (41 + 71) * 12);
+}
+
+#[test]
+fn every_function_in_every_state_follows_the_table() {
+    check_api(Api::Fmi2, reach, reach_me);
 }
 
 /// The table agrees with the standard where it matters most to a master (FMI 2.0 §4.2.4).

@@ -229,63 +229,6 @@ fn real_formatting_round_trips() {
     assert_eq!(format_real(f64::INFINITY), "INF");
 }
 
-macro_rules! bad_model {
-    ($name:ident, $vars:expr $(, model_exchange: $me:expr)?) => {
-        bad_model!($name, $vars, fmi2_export::Guid::Fixed("{bad}") $(, model_exchange: $me)?);
-    };
-    ($name:ident, $vars:expr, $guid:expr $(, model_exchange: $me:expr)?) => {
-        #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
-        struct $name {
-            a: f64,
-            b: f64,
-            i: i32,
-        }
-        impl Model for $name {
-            const MODEL_IDENTIFIER: &'static str = "Bad";
-            const MODEL_NAME: &'static str = "Bad";
-            const GUID: fmi2_export::Guid = $guid;
-            const DESCRIPTION: &'static str = "";
-            const VARIABLES: &'static [Variable<Self>] = $vars;
-            const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s").s(1)];
-            const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
-            const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
-                fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
-            const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> =
-                if false $(|| $me)? { Some(fmi2_export::ModelExchangeFns::of()) } else { None };
-            fn initialize(&mut self, _: f64) -> fmi2_export::ModelResult {
-                Ok(())
-            }
-            fn update_outputs(&mut self, _: f64) -> fmi2_export::ModelResult {
-                Ok(())
-            }
-            fn do_step(&mut self, _: f64, _: f64) -> fmi2_export::Verdict {
-                fmi2_export::Verdict::Continue
-            }
-        }
-        impl fmi2_export::ModelExchange for $name {
-            const NUMBER_OF_EVENT_INDICATORS: usize = 0;
-            fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
-                Ok(())
-            }
-            fn get_event_indicators(&mut self, _: f64, _: &mut [f64]) -> fmi2_export::ModelResult {
-                Ok(())
-            }
-            fn event_update(&mut self, _: f64) -> fmi2_export::Verdict {
-                fmi2_export::Verdict::Continue
-            }
-            fn next_event_time(&self) -> Option<f64> {
-                None
-            }
-            fn completed_integrator_step(&mut self, _: f64) -> fmi2_export::Verdict {
-                fmi2_export::Verdict::Continue
-            }
-            fn check_states(&self, _: &[f64]) -> fmi2_export::ModelResult {
-                Ok(())
-            }
-        }
-    };
-}
-
 /// A fingerprinted GUID follows the description: one more variable, another start value, another
 /// description text each give another GUID under the same prefix; the XML carries it.
 #[test]

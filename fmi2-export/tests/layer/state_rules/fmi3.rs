@@ -5,7 +5,7 @@
 use std::ffi::c_void;
 use std::ptr::{null, null_mut};
 
-use super::{check_interface, instance, taken_state, CS_STATES, ME_STATES, S};
+use super::{check_api, instance, taken_state, S};
 use crate::common::*;
 
 use fmi2_export::fmi3::abi as abi3;
@@ -249,10 +249,7 @@ pub(crate) fn call3<M: Model>(slot: &mut *mut c_void, log: &Log, func: Function,
 
 #[test]
 fn every_fmi3_function_in_every_state_follows_the_table() {
-    let checked = check_interface::<Lag, _>(Api::Fmi3, Interface::CoSimulation, &CS_STATES, reach)
-        + check_interface::<Decay, _>(Api::Fmi3, Interface::ModelExchange, &ME_STATES, reach_me);
-    // Every row of both versions (41 + 71) in each of the 12 states.
-    assert_eq!(checked, (41 + 71) * 12);
+    check_api(Api::Fmi3, reach, reach_me);
 }
 
 /// The FMI 3.0 rows agree with the standard (FMI 3.0.2) where it matters most to a master.
