@@ -44,7 +44,7 @@ fn interface_attributes<M: Model>(specific: &[(&'static str, String)]) -> Vec<(&
 pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result<String, String> {
     validate_table::<M>()?;
     let views = variables::<M>()?;
-    check::<M>(&views)?;
+    check::<M>()?;
     let mut x = Xml::new()?;
     let root =
         d::root_attributes::<M>("3.0", ("instantiationToken", instantiation_token::<M>()), generation_date_and_time);
@@ -131,10 +131,10 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
     x.finish()
 }
 
-/// What FMI 3.0 asks beyond the table's checks: one value reference per variable across all
-/// types, and the event indicators of a Model Exchange FMU declared as variables (FMI 3.0 lists
-/// them by value reference).
-fn check<M: Model>(views: &[View<M>]) -> Result<(), String> {
+/// What FMI 3.0 asks beyond the table's and the view's checks (one value reference per variable:
+/// `view::variables`): the event indicators of a Model Exchange FMU declared as variables (FMI
+/// 3.0 lists them by value reference).
+fn check<M: Model>() -> Result<(), String> {
     let declared = M::VARIABLES.iter().filter(|v| v.event_indicator).count();
     if declared != number_of_event_indicators::<M>() {
         return Err(format!(
@@ -143,14 +143,6 @@ fn check<M: Model>(views: &[View<M>]) -> Result<(), String> {
             declared,
             number_of_event_indicators::<M>()
         ));
-    }
-    for (k, v) in views.iter().enumerate() {
-        if let Some(w) = views[..k].iter().find(|w| w.value_reference == v.value_reference) {
-            return Err(format!(
-                "FMI 3.0: '{}' and '{}' share the value reference {} (FMI 3.0 has one per variable, across types)",
-                w.name, v.name, v.value_reference
-            ));
-        }
     }
     Ok(())
 }

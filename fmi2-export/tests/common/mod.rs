@@ -50,9 +50,9 @@ pub const VR_Y: u32 = 3;
 pub const VR_Z: u32 = 4;
 pub const VR_FAIL: u32 = 5;
 pub const VR_RATE: u32 = 6;
-pub const VR_METHOD: u32 = 0; // Integer space
-pub const VR_STEPS: u32 = 1; // Integer space
-pub const VR_ENABLED: u32 = 0; // Boolean space
+pub const VR_METHOD: u32 = 7; // unique across types, as FMI 3.0 requires
+pub const VR_STEPS: u32 = 8;
+pub const VR_ENABLED: u32 = 9;
 
 /// Input value that makes `do_step` panic (to test panic containment).
 pub const PANIC_INPUT: f64 = 999.0;
@@ -174,7 +174,7 @@ pub const DVR_U: u32 = 2; // = VR_U
 pub const DVR_X: u32 = 3;
 pub const DVR_DER_X: u32 = 4;
 pub const DVR_X0: u32 = 5;
-pub const DVR_EVENTS: u32 = 1; // Integer space
+pub const DVR_EVENTS: u32 = 8;
 
 impl Decay {
     fn reached(&self, time: f64) -> Verdict {
@@ -275,6 +275,66 @@ impl ModelExchange for Decay {
     fn completed_integrator_step(&mut self, time: f64) -> Verdict {
         self.reached(time)
     }
+}
+
+/// `bad_model!(Name, &[variables], [guid], [model_exchange: true])`: a model `Name` (fields `a`,
+/// `b`: f64, `i`: i32) with just these variables, for tests of what the layer makes of a table.
+#[allow(unused_macros)] // not every test binary uses it
+macro_rules! bad_model {
+    ($name:ident, $vars:expr $(, model_exchange: $me:expr)?) => {
+        bad_model!($name, $vars, fmi2_export::Guid::Fixed("{bad}") $(, model_exchange: $me)?);
+    };
+    ($name:ident, $vars:expr, $guid:expr $(, model_exchange: $me:expr)?) => {
+        #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+        struct $name {
+            a: f64,
+            b: f64,
+            i: i32,
+        }
+        impl Model for $name {
+            const MODEL_IDENTIFIER: &'static str = "Bad";
+            const MODEL_NAME: &'static str = "Bad";
+            const GUID: fmi2_export::Guid = $guid;
+            const DESCRIPTION: &'static str = "";
+            const VARIABLES: &'static [Variable<Self>] = $vars;
+            const UNITS: &'static [fmi2_export::Unit] = &[fmi2_export::Unit::new("s").s(1)];
+            const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
+            const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment =
+                fmi2_export::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
+            const MODEL_EXCHANGE: Option<fmi2_export::ModelExchangeFns<Self>> =
+                if false $(|| $me)? { Some(fmi2_export::ModelExchangeFns::of()) } else { None };
+            fn initialize(&mut self, _: f64) -> fmi2_export::ModelResult {
+                Ok(())
+            }
+            fn update_outputs(&mut self, _: f64) -> fmi2_export::ModelResult {
+                Ok(())
+            }
+            fn do_step(&mut self, _: f64, _: f64) -> fmi2_export::Verdict {
+                fmi2_export::Verdict::Continue
+            }
+        }
+        impl fmi2_export::ModelExchange for $name {
+            const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+            fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
+                Ok(())
+            }
+            fn get_event_indicators(&mut self, _: f64, _: &mut [f64]) -> fmi2_export::ModelResult {
+                Ok(())
+            }
+            fn event_update(&mut self, _: f64) -> fmi2_export::Verdict {
+                fmi2_export::Verdict::Continue
+            }
+            fn next_event_time(&self) -> Option<f64> {
+                None
+            }
+            fn completed_integrator_step(&mut self, _: f64) -> fmi2_export::Verdict {
+                fmi2_export::Verdict::Continue
+            }
+            fn check_states(&self, _: &[f64]) -> fmi2_export::ModelResult {
+                Ok(())
+            }
+        }
+    };
 }
 
 #[allow(unused_imports)] // each test binary uses a part

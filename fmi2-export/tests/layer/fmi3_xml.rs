@@ -279,9 +279,17 @@ fn model_structure_by_value_reference() {
 
 #[test]
 fn tables_fmi3_cannot_describe_are_refused() {
-    // Lag's Real T and Integer method share value reference 0: FMI 2.0 allows it, 3.0 does not.
-    let err = try_model_description::<Lag>("x").unwrap_err();
-    assert!(err.contains("share the value reference 0"), "{err}");
+    // A Real and an Integer sharing value reference 0: FMI 2.0 allows it, 3.0 does not.
+    bad_model!(
+        Shared,
+        &[
+            Variable::real("x", 0, "a Real", |m: &Shared| m.a).set_real(|m, v| m.a = v).parameter(),
+            Variable::integer("n", 0, "an Integer", |m: &Shared| m.i).set_integer(|m, v| m.i = v).parameter(),
+        ]
+    );
+    assert!(fmi2_export::try_model_description::<Shared>("x").is_ok());
+    let err = try_model_description::<Shared>("x").unwrap_err();
+    assert!(err.contains("value reference 0 is shared by 'n' and 'x'"), "{err}");
     // Decay has an event indicator but declares no variable for it.
     let err = try_model_description::<Decay>("x").unwrap_err();
     assert!(err.contains("event indicators") && err.contains("0 of the model's 1"), "{err}");

@@ -1,12 +1,14 @@
 //! The FMI layer through its C ABI on the toy models: one test binary, a module per subject.
 
 #[path = "../common/mod.rs"]
+#[macro_use]
 mod common;
 
 mod abi;
 mod alloc;
 mod discard;
 mod export;
+mod fmi3_misuse;
 mod fmi3_xml;
 mod hardening;
 mod model_exchange;
