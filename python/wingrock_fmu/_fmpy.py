@@ -10,14 +10,16 @@ is imported directly where it is used. What it does not offer publicly, and why 
 - `fmpy.sundials.CVodeSolver`: CVode between communication points for the Model Exchange plant;
 - `fmpy.fmi1.FMICallException` and the `fmi2Discard`, `fmi2Terminated`, `fmi2LastSuccessfulTime`
   constants: the exception FMPy raises for a status above fmi2Warning, and the status queries that
-  tell a terminated Co-Simulation step from a refused one.
+  tell a terminated Co-Simulation step from a refused one (`do_step2`);
+- `FMU3Slave.fmi3DoStep` with outputs of our own: `FMU3Slave.doStep` raises on fmi3Discard before
+  it returns terminateSimulation and lastSuccessfulTime, which tell a terminated step (`do_step3`).
 
 If a new FMPy moves one of them, this module is the one to change.
 """
 
 from __future__ import annotations
 
-from ctypes import byref
+from ctypes import byref, c_bool, c_double
 from typing import Any, Callable
 
 from fmpy.fmi1 import FMICallException
@@ -33,8 +35,9 @@ from fmpy.fmi2 import (
     free,
 )
 
-__all__ = ["FMICallException", "fmi2Discard", "fmi2LastSuccessfulTime", "fmi2Terminated", "callbacks",
-           "point_log_proxy", "cvode"]
+__all__ = ["FMICallException", "callbacks", "point_log_proxy", "cvode", "do_step2", "do_step3"]
+
+DISCARD = 2  # fmi2Discard = fmi3Discard
 
 #: dispatcher(componentEnvironment, instance_name, status, category, message), bytes or None.
 Dispatcher = Callable[[int | None, bytes | None, int, bytes | None, bytes | None], None]
@@ -77,3 +80,29 @@ def cvode(**options: Any) -> Any:
     from fmpy.sundials import CVodeSolver
 
     return CVodeSolver(**options)
+
+
+def do_step2(fmu: Any, time: float, h: float) -> float | None:
+    """fmi2DoStep: None when the step is done, fmi2LastSuccessfulTime when the FMU ended the
+    simulation (fmi2Discard with fmi2Terminated); any other refusal raises FMICallException."""
+    try:
+        fmu.doStep(currentCommunicationPoint=time, communicationStepSize=h)
+    except FMICallException as exc:
+        if exc.status == fmi2Discard and fmu.getBooleanStatus(fmi2Terminated):
+            return float(fmu.getRealStatus(fmi2LastSuccessfulTime))
+        raise
+    return None
+
+
+def do_step3(fmu: Any, time: float, h: float) -> float | None:
+    """fmi3DoStep: None when the step is done, lastSuccessfulTime when the FMU ended the simulation
+    (fmi3Discard with terminateSimulation); any other refusal raises FMICallException."""
+    event, terminate, early, last = c_bool(), c_bool(), c_bool(), c_double()
+    try:
+        fmu.fmi3DoStep(fmu.component, time, h, c_bool(True), byref(event), byref(terminate), byref(early),
+                       byref(last))
+    except FMICallException as exc:
+        if exc.status == DISCARD and terminate.value:
+            return float(last.value)
+        raise
+    return None

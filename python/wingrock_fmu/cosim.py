@@ -11,6 +11,9 @@ Wiring (docs/model.md §5.3): plant.phi -> controller.phi, plant.p -> controller
 For step-by-step control (interleaving loops, FMU state) use `ClosedLoop`; `fmi2_callbacks(logger)`
 captures the FMUs' log messages instead of printing them.
 
+FMI 2.0 and FMI 3.0 archives both work (by the archive's fmiVersion, one may be mixed with the
+other); in FMI 3.0 an array's elements are named as in FMI 2.0 (`theta[1]`, `c[1,2]`).
+
 `plant_interface="model-exchange"` integrates the plant's Model Exchange interface with FMPy's
 CVode between communication points (u held) instead of stepping its Co-Simulation interface.
 """
@@ -19,6 +22,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 import shutil
 import tempfile
 from collections import deque
@@ -28,11 +32,11 @@ from typing import Any, ClassVar, Literal, TypeAlias
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Model, FMU2Slave
 from numpy.typing import ArrayLike, NDArray
 
 from . import _fmpy
 from ._fmpy import FMICallException
+from ._versions import Fmi2, Kind, for_version, kind_of
 
 #: Columns of a run, the same as the Rust CLI's CSV.
 COLUMNS = ("t", "phi", "p", "u", "e1", "e2", "s", "f", "f_hat")
@@ -91,6 +95,17 @@ class Callbacks:
 
     functions: Any  # fmi2CallbackFunctions (ctypes)
     key: int
+
+    def log_message(self, instance: str) -> Callable[[int | None, int, bytes | None, bytes | None], None]:
+        """An FMI 3.0 logMessage callback into the same sink (FMI 3.0 formats the message itself
+        and passes no instance name)."""
+        name = instance.encode()
+        key = self.key
+
+        def log(_environment: int | None, status: int, category: bytes | None, message: bytes | None) -> None:
+            _dispatch(key, name, status, category, message)
+
+        return log
 
     def release(self) -> None:
         _SINKS.pop(self.key, None)
@@ -159,7 +174,8 @@ class Result:
 
 class Terminated(RuntimeError):
     """An FMU ended the simulation at `time`: Model Exchange terminateSimulation, or a Co-Simulation
-    step that returned fmi2Discard with fmi2Terminated (then `time` is fmi2LastSuccessfulTime)."""
+    step that returned fmi2Discard with fmi2Terminated or fmi3Discard with terminateSimulation
+    (then `time` is the last successful time it reported)."""
 
     def __init__(self, time: float, fmu: str = "", reason: str = ""):
         super().__init__(f"{fmu or 'the FMU'} ended the simulation at t = {time}" + (f": {reason}" if reason else ""))
@@ -216,13 +232,35 @@ def _enumeration(name: str, value: object, items: Mapping[str, int]) -> int:
 
 # ---------------------------------------------------------------- one FMU
 
+#: An element of an array variable: `c[1,2]` (one index a dimension, from 1), or `theta[3]` (the
+#: flat index in row-major order, as FMI 2.0 names the elements).
+_ELEMENT = re.compile(r"^(?P<name>.+)\[(?P<indices>\s*\d+\s*(?:,\s*\d+\s*)*)\]$")
+
+
+def _size(var: Any) -> int:
+    """The number of values of a variable (an FMI 3.0 array: its elements)."""
+    return int(np.prod(var.shape or ()))
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Named Float values of one FMU read in one get call: the value references, how many values
+    they return (an FMI 3.0 array: all its elements) and where each named value is among them."""
+
+    vrs: list[int]
+    n_values: int
+    picks: list[int] | None  # None: the values as they come
+
+
 @dataclass
 class Slave:
     """One instantiated FMU (Co-Simulation) with name-based access; a context manager that frees
-    the instance and deletes its extracted folder on exit."""
+    the instance and deletes its extracted folder on exit. FMI 2.0 or 3.0 by the archive's
+    fmiVersion (`api`); `fmu` is FMPy's instance (FMU2Slave or FMU3Slave, FMU2Model or FMU3Model
+    in the Model Exchange subclasses)."""
 
-    fmu: Any  # FMU2Slave, or FMU2Model in the subclasses
-    variables: dict[str, Any]  # name -> fmpy ScalarVariable
+    fmu: Any
+    variables: dict[str, Any]  # name -> fmpy ModelVariable
     enumerations: dict[str, dict[str, int]]
     unzipdir: str
     time: float = 0.0
@@ -230,9 +268,10 @@ class Slave:
     callbacks: Callbacks | None = None
     name: str = ""
     messages: deque[tuple[int, str]] = field(default_factory=lambda: deque(maxlen=50))
+    api: Fmi2 = field(default_factory=lambda: for_version("2.0"))
 
-    #: The FMPy class of the interface.
-    FMU_CLASS: ClassVar[type] = FMU2Slave
+    #: The interface of the class.
+    KIND: ClassVar[Kind] = "co-simulation"
 
     @staticmethod
     def interface(md: Any) -> Any:
@@ -243,16 +282,17 @@ class Slave:
     def load(cls, path: str | None, instance_name: str, start_values: Mapping[str, StartValue] | None = None,
              start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
              unzipdir: str | None = None, **options: Any) -> Any:
-        """Instantiate and initialize `path` (.fmu); `unzipdir`: an already extracted copy to share
-        (instances then share one loaded library; it is not deleted on close). `options`: fields
-        of a subclass (e.g. MePlant's relative_tolerance). Log messages go to `logger` (default:
-        printed) and the last ones are kept in `messages`."""
+        """Instantiate and initialize `path` (.fmu, FMI 2.0 or 3.0); `unzipdir`: an already extracted
+        copy to share (instances then share one loaded library; it is not deleted on close).
+        `options`: fields of a subclass (e.g. MePlant's relative_tolerance). Log messages go to
+        `logger` (default: printed) and the last ones are kept in `messages`."""
         if unzipdir is None and path is None:
             raise ValueError("give the FMU's path or an extracted folder (unzipdir)")
         md = read_model_description(unzipdir or path)
+        api = for_version(md.fmiVersion)
         interface = cls.interface(md)
         if interface is None:
-            raise ValueError(f"{path or unzipdir} has no {cls.FMU_CLASS.__name__} interface")
+            raise ValueError(f"{path or unzipdir} has no {cls.KIND} interface")
         owns = unzipdir is None
         folder = unzipdir or tempfile.mkdtemp(prefix=instance_name + "-")
         callbacks: Callbacks | None = None
@@ -260,8 +300,8 @@ class Slave:
         try:
             if owns:
                 extract(path, unzipdir=folder)
-            fmu = cls.FMU_CLASS(guid=md.guid, unzipDirectory=folder, modelIdentifier=interface.modelIdentifier,
-                                instanceName=instance_name)
+            fmu = api.CLASSES[cls.KIND](guid=md.guid, unzipDirectory=folder,
+                                        modelIdentifier=interface.modelIdentifier, instanceName=instance_name)
             kept: deque[tuple[int, str]] = deque(maxlen=50)
             sink = logger or print_message
 
@@ -270,7 +310,7 @@ class Slave:
                 sink(instance, status, category, message)
 
             callbacks = _callbacks(keep)
-            fmu.instantiate(callbacks=callbacks.functions)
+            api.instantiate(fmu, callbacks, instance_name)
         except BaseException:
             if callbacks is not None:
                 callbacks.release()
@@ -280,7 +320,8 @@ class Slave:
         try:
             enumerations = {t.name: {i.name: int(i.value) for i in t.items} for t in md.typeDefinitions}
             slave = cls(fmu, {v.name: v for v in md.modelVariables}, enumerations, folder, start_time,
-                        owns_unzipdir=owns, callbacks=callbacks, name=instance_name, messages=kept, **options)
+                        owns_unzipdir=owns, callbacks=callbacks, name=instance_name, messages=kept, api=api,
+                        **options)
         except BaseException:
             fmu.freeInstance()
             callbacks.release()
@@ -296,19 +337,19 @@ class Slave:
 
     def initialize(self, start_values: Mapping[str, StartValue], start_time: float, stop_time: float | None,
                    md: Any) -> None:
-        """Experiment, start values, initialization mode in and out (also after fmi2Reset)."""
+        """Start values, experiment, initialization mode in and out (also after a reset)."""
         self.time = start_time
-        self.setup_experiment(start_time, stop_time)
         self.set(**start_values)
-        self.fmu.enterInitializationMode()
+        self.api.enter_initialization(self.fmu, self.tolerance(), start_time, stop_time)
         self.fmu.exitInitializationMode()
         self.initialized(md)
 
-    def setup_experiment(self, start_time: float, stop_time: float | None) -> None:
-        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+    def tolerance(self) -> float | None:
+        """The relative tolerance told to the FMU at initialization (None: not defined)."""
+        return None
 
     def initialized(self, md: Any) -> None:
-        """Called after fmi2ExitInitializationMode."""
+        """Called after exitInitializationMode."""
 
     def variable(self, name: str) -> Any:
         """The model variable `name` (`-` accepted for `_`), or a KeyError that lists the valid names."""
@@ -317,26 +358,96 @@ class Slave:
             raise KeyError(f"{name!r} is not a variable of this FMU; its variables: {', '.join(self.variables)}")
         return var
 
+    def locate(self, name: str) -> tuple[Any, int | None]:
+        """(variable, flat element index) of `name`: a variable (index None), or an element of an
+        FMI 3.0 array, `c[1,2]` or the flat `theta[3]` (row-major, from 1)."""
+        element = _ELEMENT.match(name)
+        if name in self.variables or element is None or element["name"] not in self.variables:
+            return self.variable(name), None
+        var = self.variables[element["name"]]
+        shape = tuple(var.shape or ())
+        indices = [int(i) for i in element["indices"].split(",")]
+        size = _size(var)
+        if shape and len(indices) == len(shape) and all(1 <= i <= n for i, n in zip(indices, shape)):
+            return var, int(np.ravel_multi_index([i - 1 for i in indices], shape))
+        if shape and len(indices) == 1 and 1 <= indices[0] <= size:
+            return var, indices[0] - 1
+        dims = "x".join(map(str, shape)) or "a scalar"
+        raise KeyError(f"{name!r}: {var.name} is {dims}; give one index from 1 per dimension, or one flat index "
+                       f"from 1 to {size}")
+
+    def elements(self, name: str) -> list[str]:
+        """The names of the values of `name`: an FMI 3.0 array's elements (`c[1,1]`, `c[1,2]`, ...),
+        else `name` itself."""
+        var, index = self.locate(name)
+        shape = tuple(var.shape or ())
+        if index is not None or not shape:
+            return [name]
+        return [f"{var.name}[{','.join(str(i + 1) for i in at)}]" for at in np.ndindex(*shape)]
+
     def set(self, **values: StartValue) -> None:
         """Set variables by name, each converted by its declared type (a wrong one raises
-        TypeError or ValueError naming the variable): Real and Integer from numbers (or numeric
-        text), Boolean from bool or 'true'/'false', Enumeration from an item name or value."""
+        TypeError or ValueError naming the variable): Real/Float64 and Integer from numbers (or
+        numeric text), Boolean from bool or 'true'/'false', Enumeration from an item name or value.
+        An FMI 3.0 array takes a sequence of all its elements (row-major), or its elements one by
+        one by name (`c0[1,2]`; the others keep their start values)."""
+        arrays: dict[str, list[StartValue]] = {}
         for name, value in values.items():
-            var = self.variable(name)
-            vr = [var.valueReference]
-            if var.type == "Real":
-                self.fmu.setReal(vr, [_number(var.name, value)])
-            elif var.type == "Boolean":
-                self.fmu.setBoolean(vr, [_boolean(var.name, value)])
-            elif var.type == "Enumeration":
-                self.fmu.setInteger(vr, [_enumeration(var.name, value, self.enumerations[var.declaredType.name])])
-            elif var.type == "Integer":
-                self.fmu.setInteger(vr, [_whole(var.name, value)])
+            var, index = self.locate(name)
+            size = _size(var)
+            if index is not None:
+                start: list[StartValue] = [*str(var.start).split()] if var.start is not None else [0.0] * size
+                whole = arrays.setdefault(var.name, start)
+                whole[index] = value
+            elif var.shape:
+                items = list(np.ravel(np.asarray(value, dtype=object)))
+                if len(items) != size:
+                    raise ValueError(f"{var.name} has {size} elements ({'x'.join(map(str, var.shape))}), "
+                                     f"got {len(items)} values")
+                arrays[var.name] = items
             else:
-                raise TypeError(f"{var.name}: variables of type {var.type} are not supported")
+                self._set(var, [value])
+        for name, items in arrays.items():
+            self._set(self.variables[name], items)
+
+    def _set(self, var: Any, values: Sequence[StartValue]) -> None:
+        kind = kind_of(var.type)
+        convert: dict[str, Callable[[str, object], object]] = {
+            "float": _number, "whole": _whole, "bool": _boolean,
+            "enum": lambda n, v: _enumeration(n, v, self.enumerations[var.declaredType.name]),
+        }
+        if kind not in convert:
+            raise TypeError(f"{var.name}: variables of type {var.type} are not supported")
+        self.api.set(self.fmu, var.type, [var.valueReference], [convert[kind](var.name, v) for v in values])
 
     def real_vrs(self, names: Iterable[str]) -> list[int]:
         return [int(self.variable(n).valueReference) for n in names]
+
+    def select(self, names: Iterable[str]) -> Selection:
+        """Float variables or array elements by name, as one get call (`get_floats`)."""
+        vrs: list[int] = []
+        first: dict[int, int] = {}  # value reference -> position of its first value
+        picks: list[int] = []
+        n = 0
+        for name in names:
+            var, index = self.locate(name)
+            if kind_of(var.type) != "float":
+                raise TypeError(f"{name} is a {var.type}: only Real/Float64 values can be read as columns")
+            vr = int(var.valueReference)
+            if vr not in first:
+                first[vr] = n
+                vrs.append(vr)
+                n += _size(var)
+            picks.extend([first[vr] + index] if index is not None else range(first[vr], first[vr] + _size(var)))
+        return Selection(vrs, n, None if picks == list(range(n)) else picks)
+
+    def get_floats(self, selection: Selection) -> list[float]:
+        values = self.api.get(self.fmu, self.api.FLOAT, selection.vrs, selection.n_values)
+        return values if selection.picks is None else [values[i] for i in selection.picks]
+
+    def set_floats(self, vrs: Sequence[int], values: Sequence[float]) -> None:
+        """Set scalar Float variables by value reference."""
+        self.api.set(self.fmu, self.api.FLOAT, vrs, values)
 
     def last_reason(self) -> str:
         """The model's own words in the last warning or error it logged (the FMI function's prefix cut)."""
@@ -349,46 +460,48 @@ class Slave:
         """Bring the outputs up to the inputs just set (a co-simulation FMU does that itself)."""
 
     def step(self, h: float) -> None:
-        """fmi2DoStep from self.time over h; `Terminated` if the FMU ended the simulation (fmi2Discard
-        with fmi2Terminated); FMICallException for any other refusal."""
-        try:
-            self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        except FMICallException as exc:
-            if exc.status == _fmpy.fmi2Discard and self.fmu.getBooleanStatus(_fmpy.fmi2Terminated):
-                self.time = float(self.fmu.getRealStatus(_fmpy.fmi2LastSuccessfulTime))
-                raise Terminated(self.time, self.name, self.last_reason()) from exc
-            raise
+        """DoStep from self.time over h; `Terminated` if the FMU ended the simulation (fmi2Discard
+        with fmi2Terminated, fmi3Discard with terminateSimulation); FMICallException for any other
+        refusal."""
+        last = self.api.do_step(self.fmu, self.time, h)
+        if last is not None:
+            self.time = last
+            raise Terminated(self.time, self.name, self.last_reason())
         self.time += h
 
     def get_state(self) -> tuple[float, Any]:
-        """(time, fmi2FMUstate); free it with `self.fmu.freeFMUstate`."""
-        return self.time, self.fmu.getFMUstate()
+        """(time, FMU state); free it with `free_state`."""
+        return self.time, self.api.method(self.fmu, "get_state")()
 
     def set_state(self, state: tuple[float, Any]) -> None:
         self.time, fmu_state = state
-        self.fmu.setFMUstate(fmu_state)
+        self.api.method(self.fmu, "set_state")(fmu_state)
+
+    def free_state(self, fmu_state: Any) -> None:
+        """Free an FMU state of `get_state` (its second item)."""
+        self.api.method(self.fmu, "free_state")(fmu_state)
 
     def serialize(self) -> tuple[float, bytes]:
         """The current FMU state as (time, bytes)."""
-        state = self.fmu.getFMUstate()
+        state = self.api.method(self.fmu, "get_state")()
         try:
-            return self.time, bytes(self.fmu.serializeFMUstate(state))
+            return self.time, bytes(self.api.method(self.fmu, "serialize")(state))
         finally:
-            self.fmu.freeFMUstate(state)
+            self.free_state(state)
 
     def deserialize(self, saved: tuple[float, bytes]) -> None:
         """Restore a state from `serialize` (possibly of another instance of the same FMU)."""
         time, blob = saved
-        state = self.fmu.deSerializeFMUstate(blob)
+        state = self.api.method(self.fmu, "deserialize")(blob)
         try:
-            self.fmu.setFMUstate(state)
+            self.api.method(self.fmu, "set_state")(state)
         finally:
-            self.fmu.freeFMUstate(state)
+            self.free_state(state)
         self.time = time
 
     def close(self, terminate: bool = True) -> None:
-        """fmi2Terminate (if `terminate`; refused after an error, which is ignored), fmi2FreeInstance,
-        and the extracted folder deleted, whatever fails."""
+        """Terminate (if `terminate`; refused after an error, which is ignored), FreeInstance, and
+        the extracted folder deleted, whatever fails."""
         try:
             if terminate:
                 try:
@@ -418,7 +531,7 @@ def model_reason(message: str) -> str:
     for marker in ("initialization failed: ", "failed: ", "ended the simulation: "):
         if marker in message:
             return message.split(marker, 1)[1]
-    return message.split(": ", 1)[1] if message.startswith("fmi2") and ": " in message else message
+    return message.split(": ", 1)[1] if message.startswith(("fmi2", "fmi3")) and ": " in message else message
 
 
 class _HeldInputs:
@@ -435,20 +548,20 @@ class _HeldInputs:
 class MePlant(Slave):
     """One Model Exchange FMU integrated by FMPy's CVode between communication points; `step(h)`
     behaves like a co-simulation step with the inputs held (CVode restarts after each input
-    change, the events of the FMU are handled as FMI 2.0 §3.2 says; a terminateSimulation raises
-    `Terminated`)."""
+    change, the events of the FMU are handled as FMI 2.0 §3.2 and FMI 3.0 §3.2 say; a
+    terminateSimulation raises `Terminated`)."""
 
     solver: Any = None
     relative_tolerance: float = 1e-10
 
-    FMU_CLASS: ClassVar[type] = FMU2Model
+    KIND: ClassVar[Kind] = "model-exchange"
 
     @staticmethod
     def interface(md: Any) -> Any:
         return md.modelExchange
 
-    def setup_experiment(self, start_time: float, stop_time: float | None) -> None:
-        self.fmu.setupExperiment(tolerance=self.relative_tolerance, startTime=start_time, stopTime=stop_time)
+    def tolerance(self) -> float | None:
+        return self.relative_tolerance
 
     def initialized(self, md: Any) -> None:
         """The initial event iteration, continuous-time mode, and CVode from the initial state."""
@@ -457,15 +570,17 @@ class MePlant(Slave):
         f = self.fmu
         self.solver = _fmpy.cvode(
             nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
-            get_x=f.getContinuousStates, set_x=f.setContinuousStates, get_dx=f.getDerivatives,
+            get_x=f.getContinuousStates, set_x=f.setContinuousStates, get_dx=self.api.method(f, "derivatives"),
             get_z=f.getEventIndicators, get_nominals=f.getNominalsOfContinuousStates,
             set_time=f.setTime, input=_HeldInputs(), startTime=self.time,
             relativeTolerance=self.relative_tolerance, maxNumSteps=100_000)
 
     def _event_iteration(self) -> None:
-        """fmi2NewDiscreteStates until the FMU is done; `Terminated` if it ends the simulation."""
+        """NewDiscreteStates / UpdateDiscreteStates until the FMU is done; `Terminated` if it ends
+        the simulation."""
+        update = self.api.method(self.fmu, "update_discrete_states")
         while True:
-            needed, terminate, *_ = self.fmu.newDiscreteStates()
+            needed, terminate, *_ = update()
             if terminate:
                 raise Terminated(self.time, self.name, self.last_reason())
             if not needed:
@@ -504,14 +619,14 @@ class MePlant(Slave):
 @dataclass
 class MeController(Slave):
     """A sampled Model Exchange unit without continuous states (the controller's ME interface):
-    `sample()` is its time event at the current point (event mode, fmi2NewDiscreteStates with the
-    inputs just set, back to continuous-time mode), `step(h)` moves to the next point, which must
-    be the next event time the FMU reported (communication step = `sample_period`)."""
+    `sample()` is its time event at the current point (event mode, the discrete-state update with
+    the inputs just set, back to continuous-time mode), `step(h)` moves to the next point, which
+    must be the next event time the FMU reported (communication step = `sample_period`)."""
 
     next_event: float | None = None
-    in_event_mode: bool = True  # fmi2ExitInitializationMode leaves a ME unit in event mode
+    in_event_mode: bool = True  # ExitInitializationMode leaves a ME unit in event mode (2.0 and 3.0)
 
-    FMU_CLASS: ClassVar[type] = FMU2Model
+    KIND: ClassVar[Kind] = "model-exchange"
 
     @staticmethod
     def interface(md: Any) -> Any:
@@ -525,8 +640,9 @@ class MeController(Slave):
         if not self.in_event_mode:
             f.setTime(self.time)
             f.enterEventMode()
+        update = self.api.method(f, "update_discrete_states")
         while True:
-            needed, terminate, _, _, defined, next_time = f.newDiscreteStates()
+            needed, terminate, _, _, defined, next_time = update()
             if terminate:
                 raise Terminated(self.time, self.name, self.last_reason())
             if not needed:
@@ -643,8 +759,6 @@ class ClosedLoop:
         if controller_interface == "model-exchange" and "sample_period" not in controller and step is not None:
             controller["sample_period"] = step
         self.ordering: Ordering = ordering
-        self.extra = tuple(extra)
-        self.names = list(COLUMNS) + [_field(x) for x in self.extra]
         pdir, cdir = unzipdirs or (None, None)
         self.plant: Slave
         self.controller: Slave
@@ -661,14 +775,17 @@ class ClosedLoop:
             raise
         try:
             self.inputs = self._resolve_inputs(inputs or {})
+            # an FMI 3.0 array as extra: all its elements, named as in FMI 2.0 (c[1,1], ...)
+            self.extra = tuple(e for x in extra for e in self.controller.elements(x))
+            self.names = list(COLUMNS) + [_field(x) for x in self.extra]
+            self._p_out = self.plant.select(["phi", "p", "f"])
+            self._c_in = self.controller.real_vrs(["phi", "p"])
+            self._c_out = self.controller.select(["u", "e1", "e2", "s", "f_hat", *self.extra])
+            self._p_u = self.plant.real_vrs(["u"])
         except BaseException:
             self.close()
             raise
         self.time = 0.0
-        self._p_out = self.plant.real_vrs(["phi", "p", "f"])
-        self._c_in = self.controller.real_vrs(["phi", "p"])
-        self._c_out = self.controller.real_vrs(["u", "e1", "e2", "s", "f_hat", *self.extra])
-        self._p_u = self.plant.real_vrs(["u"])
 
     def _resolve_inputs(self, inputs: Mapping[str, InputSignal]) -> list[tuple[Slave, int, Callable[[float], float]]]:
         """(FMU, value reference, signal) of each input, found by name in the plant, then the controller."""
@@ -697,7 +814,7 @@ class ClosedLoop:
             value = float(signal(self.time))
             if not math.isfinite(value):
                 raise ValueError(f"input {slave.name} vr {vr} is {value} at t = {self.time}")
-            slave.fmu.setReal([vr], [value])
+            slave.set_floats([vr], [value])
 
     def exchange(self) -> tuple[float, ...]:
         """Move values along the wires at the current point; returns (t, phi, p, u, ..., *extra).
@@ -706,19 +823,19 @@ class ClosedLoop:
         Jacobi: all outputs are read first (u from the inputs of the previous point), then all
         inputs are set.
         """
-        p, c = self.plant.fmu, self.controller.fmu
+        p, c = self.plant, self.controller
         if self.ordering == "gauss-seidel":
             self._apply_inputs()
-            phi, rate, f = p.getReal(self._p_out)
-            c.setReal(self._c_in, [phi, rate])
-            self.controller.sample()
-            u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
+            phi, rate, f = p.get_floats(self._p_out)
+            c.set_floats(self._c_in, [phi, rate])
+            c.sample()
+            u, e1, e2, s, f_hat, *more = c.get_floats(self._c_out)
         else:
-            phi, rate, f = p.getReal(self._p_out)
-            u, e1, e2, s, f_hat, *more = c.getReal(self._c_out)
-            c.setReal(self._c_in, [phi, rate])
+            phi, rate, f = p.get_floats(self._p_out)
+            u, e1, e2, s, f_hat, *more = c.get_floats(self._c_out)
+            c.set_floats(self._c_in, [phi, rate])
             self._apply_inputs()
-        p.setReal(self._p_u, [u])
+        p.set_floats(self._p_u, [u])
         return (self.time, phi, rate, u, e1, e2, s, f, f_hat, *more)
 
     def step(self, h: float) -> None:
@@ -738,8 +855,8 @@ class ClosedLoop:
 
     def free_state(self, state: tuple[float, tuple[float, Any], tuple[float, Any]]) -> None:
         _, (_, ps), (_, cs) = state
-        self.plant.fmu.freeFMUstate(ps)
-        self.controller.fmu.freeFMUstate(cs)
+        self.plant.free_state(ps)
+        self.controller.free_state(cs)
 
     def serialize(self) -> tuple[float, bytes, bytes]:
         """(time, plant bytes, controller bytes)."""
