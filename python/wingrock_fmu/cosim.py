@@ -527,7 +527,8 @@ class Slave:
 def model_reason(message: str) -> str:
     """The model's words in a log message: without the FMI layer's prefix (`fmi2DoStep: `,
     `... failed: `, `... ended the simulation: `) and its note on the status queries."""
-    message = message.split("; fmi2Terminated = ", 1)[0]
+    for note in ("; fmi2Terminated = ", "; terminateSimulation = "):
+        message = message.split(note, 1)[0]
     for marker in ("initialization failed: ", "failed: ", "ended the simulation: "):
         if marker in message:
             return message.split(marker, 1)[1]

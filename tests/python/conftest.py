@@ -34,6 +34,26 @@ def dist() -> Path:
 
 
 @pytest.fixture(scope="session")
+def dist3(dist) -> Path:
+    """The FMI 3.0 archives: <dist>/fmi3/."""
+    d = dist / "fmi3"
+    missing = [n for n in ("WingRockPlant.fmu", "WingRockController.fmu") if not (d / n).is_file()]
+    if missing:
+        pytest.fail(f"{', '.join(missing)} not found in {d}: run cargo run --release -p fmu-build", pytrace=False)
+    return d
+
+
+@pytest.fixture(scope="session")
+def plant_fmu3(dist3) -> str:
+    return str(dist3 / "WingRockPlant.fmu")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu3(dist3) -> str:
+    return str(dist3 / "WingRockController.fmu")
+
+
+@pytest.fixture(scope="session")
 def plant_fmu(dist) -> str:
     return str(dist / "WingRockPlant.fmu")
 
@@ -43,14 +63,36 @@ def controller_fmu(dist) -> str:
     return str(dist / "WingRockController.fmu")
 
 
-@pytest.fixture(scope="session")
-def unzipped(plant_fmu, controller_fmu, tmp_path_factory):
-    """Each FMU extracted once: {"plant"|"controller": (unzipdir, model_description)}."""
+def _extract(paths, tmp_path_factory):
     out = {}
-    for key, path in (("plant", plant_fmu), ("controller", controller_fmu)):
+    for key, path in paths:
         d = extract(path, unzipdir=str(tmp_path_factory.mktemp(key)))
         out[key] = (d, read_model_description(d))
     return out
+
+
+@pytest.fixture(scope="session")
+def unzipped(plant_fmu, controller_fmu, tmp_path_factory):
+    """Each FMU extracted once: {"plant"|"controller": (unzipdir, model_description)}."""
+    return _extract((("plant", plant_fmu), ("controller", controller_fmu)), tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def unzipped3(plant_fmu3, controller_fmu3, tmp_path_factory):
+    """The FMI 3.0 archives extracted once, as `unzipped`."""
+    return _extract((("plant", plant_fmu3), ("controller", controller_fmu3)), tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def run_case(plant_fmu, controller_fmu):
+    """Memoized cosimulate(alpha, phi0, p0, ordering) at 1 ms over 20 s (FMI 2.0; shared by modules)."""
+    return support.memoized_cases(plant_fmu, controller_fmu)
+
+
+@pytest.fixture(scope="session")
+def run_case3(plant_fmu3, controller_fmu3):
+    """`run_case` through the FMI 3.0 archives."""
+    return support.memoized_cases(plant_fmu3, controller_fmu3)
 
 
 @pytest.fixture
@@ -59,14 +101,13 @@ def log():
     return support.LogCapture()
 
 
-@pytest.fixture
-def raw(unzipped, log):
-    """Factory of low-level FMU2Slave instances logging into `log`; frees them at teardown."""
+def _factory(unzipped, log, instantiate):
+    """Factory of low-level instances logging into `log`; frees them at teardown."""
     made = []
 
     def make(key, guid=None, name=None):
         d, md = unzipped[key]
-        fmu = support.instantiate(d, md, log, guid=guid, name=name or key)
+        fmu = instantiate(d, md, log, guid, name or key)
         made.append(fmu)
         return fmu
 
@@ -76,6 +117,18 @@ def raw(unzipped, log):
             fmu.freeInstance()
         except Exception:
             pass
+
+
+@pytest.fixture
+def raw(unzipped, log):
+    """Factory of low-level FMU2Slave instances logging into `log`; frees them at teardown."""
+    yield from _factory(unzipped, log, support.instantiate)
+
+
+@pytest.fixture
+def raw3(unzipped3, log):
+    """Factory of low-level FMU3Slave instances (make(key, guid=instantiation token, name)) logging into `log`."""
+    yield from _factory(unzipped3, log, support.instantiate3)
 
 
 @pytest.fixture(scope="session")

@@ -9,6 +9,7 @@ from types import ModuleType
 
 import numpy as np
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 from wingrock_fmu import fmi2_callbacks
 from wingrock_fmu.metrics import POSITION_TOL, VELOCITY_TOL, chattering_index, rms, settling_time
 
@@ -27,6 +28,22 @@ def script(name: str) -> ModuleType:
 CASES = [(f"alpha{a}-{size}", a, phi0, p0)
          for a in (15, 21.5, 25)
          for size, phi0, p0 in (("small", 0.2, 0.05), ("large", 1.8, 1.0))]
+
+
+def memoized_cases(plant_fmu, controller_fmu):
+    """run(alpha, phi0, p0, ordering="gauss-seidel"): cosimulate at 1 ms over 20 s, each case once."""
+    from wingrock_fmu import cosimulate
+
+    cache = {}
+
+    def run(alpha, phi0, p0, ordering="gauss-seidel"):
+        key = (alpha, phi0, p0, ordering)
+        if key not in cache:
+            cache[key] = cosimulate(plant_fmu, controller_fmu, plant={"alpha": alpha, "phi0": phi0, "p0": p0},
+                                    step=1e-3, stop=20.0, ordering=ordering)
+        return cache[key]
+
+    return run
 
 
 def metrics(run) -> dict:
@@ -61,6 +78,12 @@ class LogCapture:
     def __call__(self, instance, status, category, message):
         self.records.append((instance, status, category, message))
 
+    def log_message(self, name):
+        """An FMI 3.0 logMessage callback into this capture for the instance `name`."""
+        def log(_environment, status, category, message):
+            self(name, status, (category or b"").decode(), (message or b"").decode())
+        return log
+
     def clear(self):
         self.records.clear()
 
@@ -77,6 +100,15 @@ def instantiate(unzipdir, md, log: LogCapture, guid=None, name=None, call_logger
                     modelIdentifier=md.coSimulation.modelIdentifier,
                     instanceName=name or md.coSimulation.modelIdentifier, fmiCallLogger=call_logger)
     fmu.instantiate(callbacks=log.callbacks, loggingOn=False)
+    return fmu
+
+
+def instantiate3(unzipdir, md, log: LogCapture, token=None, name=None) -> FMU3Slave:
+    """A low-level FMI 3.0 Co-Simulation instance (state Instantiated) logging into `log`."""
+    name = name or md.coSimulation.modelIdentifier
+    fmu = FMU3Slave(guid=md.guid if token is None else token, unzipDirectory=unzipdir,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    fmu.instantiate(logMessage=log.log_message(name))
     return fmu
 
 

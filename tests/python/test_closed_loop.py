@@ -10,21 +10,6 @@ from wingrock_fmu import ClosedLoop, cosimulate, step_sizes
 ORDERINGS = ("gauss-seidel", "jacobi")
 
 
-@pytest.fixture(scope="module")
-def run_case(plant_fmu, controller_fmu):
-    """Memoized cosimulate(alpha, phi0, p0, ordering) at 1 ms over 20 s."""
-    cache = {}
-
-    def run(alpha, phi0, p0, ordering="gauss-seidel"):
-        key = (alpha, phi0, p0, ordering)
-        if key not in cache:
-            cache[key] = cosimulate(plant_fmu, controller_fmu, plant={"alpha": alpha, "phi0": phi0, "p0": p0},
-                                    step=1e-3, stop=20.0, ordering=ordering)
-        return cache[key]
-
-    return run
-
-
 @pytest.mark.parametrize("ordering", ORDERINGS)
 @pytest.mark.parametrize("case,alpha,phi0,p0", CASES, ids=[c[0] for c in CASES])
 def test_paper_case_tracks(run_case, case, alpha, phi0, p0, ordering):
