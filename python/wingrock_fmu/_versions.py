@@ -19,6 +19,18 @@ _FLOAT = {"Real", "Float32", "Float64"}
 _WHOLE = {"Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64"}
 
 
+#: FMPy's method (FMI 2.0, FMI 3.0) of each operation that only the name tells apart.
+_METHODS = {
+    "get_state": ("getFMUstate", "getFMUState"),
+    "set_state": ("setFMUstate", "setFMUState"),
+    "free_state": ("freeFMUstate", "freeFMUState"),
+    "serialize": ("serializeFMUstate", "serializeFMUState"),
+    "deserialize": ("deSerializeFMUstate", "deserializeFMUState"),
+    "update_discrete_states": ("newDiscreteStates", "updateDiscreteStates"),
+    "derivatives": ("getDerivatives", "getContinuousStateDerivatives"),
+}
+
+
 def kind_of(type_name: str) -> str:
     """"float", "whole", "bool" or "enum" for a declared type (FMI 2.0 or 3.0 name), else the name."""
     if type_name in _FLOAT:
@@ -35,12 +47,8 @@ class Fmi2:
     CLASSES: ClassVar[dict[str, type]] = {"co-simulation": FMU2Slave, "model-exchange": FMU2Model}
     #: The declared type whose values the loop moves (phi, p, u, ...).
     FLOAT: ClassVar[str] = "Real"
-    #: FMPy's method of each operation that only the name tells apart.
-    METHODS: ClassVar[dict[str, str]] = {
-        "get_state": "getFMUstate", "set_state": "setFMUstate", "free_state": "freeFMUstate",
-        "serialize": "serializeFMUstate", "deserialize": "deSerializeFMUstate",
-        "update_discrete_states": "newDiscreteStates", "derivatives": "getDerivatives",
-    }
+    #: The column of `_METHODS`.
+    COLUMN: ClassVar[int] = 0
 
     def suffix(self, type_name: str) -> str:
         """FMPy's get/set suffix for a declared type."""
@@ -67,8 +75,9 @@ class Fmi2:
         return _fmpy.do_step2(fmu, time, h)
 
     def method(self, fmu: Any, operation: str) -> Any:
-        """The bound FMPy method of one of `METHODS` (FMU state, discrete-state update, derivatives)."""
-        return getattr(fmu, self.METHODS[operation])
+        """The bound FMPy method of an operation of `_METHODS` (FMU state, discrete-state update,
+        derivatives)."""
+        return getattr(fmu, _METHODS[operation][self.COLUMN])
 
 
 class Fmi3(Fmi2):
@@ -78,11 +87,7 @@ class Fmi3(Fmi2):
     version: ClassVar[str] = "3.0"
     CLASSES: ClassVar[dict[str, type]] = {"co-simulation": FMU3Slave, "model-exchange": FMU3Model}
     FLOAT: ClassVar[str] = "Float64"
-    METHODS: ClassVar[dict[str, str]] = {
-        "get_state": "getFMUState", "set_state": "setFMUState", "free_state": "freeFMUState",
-        "serialize": "serializeFMUState", "deserialize": "deserializeFMUState",
-        "update_discrete_states": "updateDiscreteStates", "derivatives": "getContinuousStateDerivatives",
-    }
+    COLUMN: ClassVar[int] = 1
 
     def suffix(self, type_name: str) -> str:
         return "Int64" if type_name == "Enumeration" else type_name

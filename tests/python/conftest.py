@@ -23,9 +23,7 @@ def _fmpy_log_proxy():
     wingrock_fmu.install_log_proxy()
 
 
-@pytest.fixture(scope="session")
-def dist() -> Path:
-    d = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
+def _archives(d: Path) -> Path:
     missing = [n for n in ("WingRockPlant.fmu", "WingRockController.fmu") if not (d / n).is_file()]
     if missing:
         pytest.fail(f"{', '.join(missing)} not found in {d} (WINGROCK_DIST): "
@@ -34,23 +32,14 @@ def dist() -> Path:
 
 
 @pytest.fixture(scope="session")
+def dist() -> Path:
+    return _archives(Path(os.environ.get("WINGROCK_DIST", REPO / "dist")))
+
+
+@pytest.fixture(scope="session")
 def dist3(dist) -> Path:
     """The FMI 3.0 archives: <dist>/fmi3/."""
-    d = dist / "fmi3"
-    missing = [n for n in ("WingRockPlant.fmu", "WingRockController.fmu") if not (d / n).is_file()]
-    if missing:
-        pytest.fail(f"{', '.join(missing)} not found in {d}: run cargo run --release -p fmu-build", pytrace=False)
-    return d
-
-
-@pytest.fixture(scope="session")
-def plant_fmu3(dist3) -> str:
-    return str(dist3 / "WingRockPlant.fmu")
-
-
-@pytest.fixture(scope="session")
-def controller_fmu3(dist3) -> str:
-    return str(dist3 / "WingRockController.fmu")
+    return _archives(dist / "fmi3")
 
 
 @pytest.fixture(scope="session")
@@ -61,6 +50,16 @@ def plant_fmu(dist) -> str:
 @pytest.fixture(scope="session")
 def controller_fmu(dist) -> str:
     return str(dist / "WingRockController.fmu")
+
+
+@pytest.fixture(scope="session")
+def plant_fmu3(dist3) -> str:
+    return str(dist3 / "WingRockPlant.fmu")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu3(dist3) -> str:
+    return str(dist3 / "WingRockController.fmu")
 
 
 def _extract(paths, tmp_path_factory):

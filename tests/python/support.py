@@ -11,6 +11,7 @@ import numpy as np
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from wingrock_fmu import fmi2_callbacks
+from wingrock_fmu._versions import for_version
 from wingrock_fmu.metrics import POSITION_TOL, VELOCITY_TOL, chattering_index, rms, settling_time
 
 #: The study scripts (python/*.py, beside the package, not part of it).
@@ -123,3 +124,64 @@ def initialize(fmu, start: dict | None = None, md=None):
     for name, value in (start or {}).items():
         fmu.setReal([vr(md, name)], [float(value)])
     fmu.exitInitializationMode()
+
+
+class Calls:
+    """Low-level calls on FMU2Slave or FMU3Slave instances of one FMI version, for tests that hold
+    for both (`make`: the `raw`/`raw3` factory, `unzipped`: its archives)."""
+
+    #: The word the instantiation refusal names.
+    TOKEN = {"2.0": "GUID", "3.0": "instantiationToken"}
+
+    def __init__(self, version, make, unzipped):
+        self.version, self.make, self.unzipped = version, make, unzipped
+        self.api = for_version(version)
+
+    def md(self, key):
+        return self.unzipped[key][1]
+
+    def enter(self, fmu, start_time=0.0):
+        """The experiment and initialization mode (fmi2SetupExperiment + fmi2EnterInitializationMode,
+        or fmi3EnterInitializationMode)."""
+        self.api.enter_initialization(fmu, None, start_time, None)
+
+    def ready(self, key, start=None, name=None):
+        """A new instance initialized with the Float start values `start` (by name, set in
+        initialization mode)."""
+        fmu, md = self.make(key, name=name), self.md(key)
+        self.enter(fmu)
+        for n, value in (start or {}).items():
+            self.set(fmu, [vr(md, n)], [float(value)])
+        fmu.exitInitializationMode()
+        return fmu, md
+
+    def get(self, fmu, vrs, type_name=None, n_values=None):
+        return self.api.get(fmu, type_name or self.api.FLOAT, vrs, n_values or len(vrs))
+
+    def set(self, fmu, vrs, values, type_name=None):
+        self.api.set(fmu, type_name or self.api.FLOAT, vrs, values)
+
+
+def refused(log, call, *words):
+    """`call()` raises FMICallException with status Error and logs an error naming `words`."""
+    import pytest
+    from fmpy.fmi1 import FMICallException
+
+    log.clear()
+    with pytest.raises(FMICallException) as err:
+        call()
+    assert err.value.status == 3, err.value
+    msgs = " | ".join(log.errors())
+    assert msgs, "no error was logged"
+    for w in words:
+        assert w in msgs, (w, msgs)
+    return msgs
+
+
+def step_works(calls, fmu, md, t=0.0, h=1e-3, outputs=("phi", "p")):
+    """A step from `t` over `h` succeeds and the `outputs` the FMU has are finite."""
+    import math
+
+    fmu.doStep(t, h)
+    values = calls.get(fmu, [vr(md, n) for n in outputs if any(v.name == n for v in md.modelVariables)])
+    assert all(math.isfinite(v) for v in values), values
