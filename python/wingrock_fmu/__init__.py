@@ -5,6 +5,8 @@
     from wingrock_fmu import cosimulate
     run = cosimulate("dist/WingRockPlant.fmu", "dist/WingRockController.fmu",
                      plant={"alpha": 25, "phi0": 1.8, "p0": 1.0}, step=1e-3, stop=20.0)
+
+The FMI 3.0 archives (dist/fmi3/) work the same way: the version is read from the archive.
 """
 
 from .cosim import (

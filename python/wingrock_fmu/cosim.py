@@ -46,6 +46,8 @@ Logger: TypeAlias = Callable[[str, int, str, str], None]
 #: A start value: Real as a number, Integer as a whole number, Boolean as a bool or "true"/"false",
 #: Enumeration as an item name or value; numbers may also be given as text.
 StartValue: TypeAlias = "float | int | bool | str | np.floating[Any] | np.integer[Any] | np.bool_"
+#: Start values by name; an FMI 3.0 array takes a sequence of its elements (nested or flat, row-major).
+StartValues: TypeAlias = "Mapping[str, StartValue | Sequence[Any] | NDArray[Any]]"
 #: A per-step input: a function of time, or samples (times, values) interpolated linearly
 #: (held constant outside them), evaluated at every communication point and held over the step.
 InputSignal: TypeAlias = "Callable[[float], float] | tuple[ArrayLike, ArrayLike]"
@@ -279,7 +281,7 @@ class Slave:
         return md.coSimulation
 
     @classmethod
-    def load(cls, path: str | None, instance_name: str, start_values: Mapping[str, StartValue] | None = None,
+    def load(cls, path: str | None, instance_name: str, start_values: StartValues | None = None,
              start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
              unzipdir: str | None = None, **options: Any) -> Any:
         """Instantiate and initialize `path` (.fmu, FMI 2.0 or 3.0); `unzipdir`: an already extracted
@@ -335,7 +337,7 @@ class Slave:
             raise
         return slave
 
-    def initialize(self, start_values: Mapping[str, StartValue], start_time: float, stop_time: float | None,
+    def initialize(self, start_values: StartValues, start_time: float, stop_time: float | None,
                    md: Any) -> None:
         """Start values, experiment, initialization mode in and out (also after a reset)."""
         self.time = start_time
@@ -385,18 +387,18 @@ class Slave:
             return [name]
         return [f"{var.name}[{','.join(str(i + 1) for i in at)}]" for at in np.ndindex(*shape)]
 
-    def set(self, **values: StartValue) -> None:
+    def set(self, **values: StartValue | Sequence[Any] | NDArray[Any]) -> None:
         """Set variables by name, each converted by its declared type (a wrong one raises
         TypeError or ValueError naming the variable): Real/Float64 and Integer from numbers (or
         numeric text), Boolean from bool or 'true'/'false', Enumeration from an item name or value.
         An FMI 3.0 array takes a sequence of all its elements (row-major), or its elements one by
         one by name (`c0[1,2]`; the others keep their start values)."""
-        arrays: dict[str, list[StartValue]] = {}
+        arrays: dict[str, list[Any]] = {}
         for name, value in values.items():
             var, index = self.locate(name)
             size = _size(var)
             if index is not None:
-                start: list[StartValue] = [*str(var.start).split()] if var.start is not None else [0.0] * size
+                start: list[Any] = [*str(var.start).split()] if var.start is not None else [0.0] * size
                 whole = arrays.setdefault(var.name, start)
                 whole[index] = value
             elif var.shape:
@@ -410,7 +412,7 @@ class Slave:
         for name, items in arrays.items():
             self._set(self.variables[name], items)
 
-    def _set(self, var: Any, values: Sequence[StartValue]) -> None:
+    def _set(self, var: Any, values: Sequence[Any]) -> None:
         kind = kind_of(var.type)
         convert: dict[str, Callable[[str, object], object]] = {
             "float": _number, "whole": _whole, "bool": _boolean,
@@ -742,8 +744,8 @@ class ClosedLoop:
     """
 
     def __init__(self, plant_fmu: str | None, controller_fmu: str | None,
-                 plant: Mapping[str, StartValue] | None = None,
-                 controller: Mapping[str, StartValue] | None = None, ordering: Ordering = "gauss-seidel",
+                 plant: StartValues | None = None,
+                 controller: StartValues | None = None, ordering: Ordering = "gauss-seidel",
                  extra: Iterable[str] = (), logger: Logger | None = None,
                  unzipdirs: tuple[str, str] | None = None, names: tuple[str, str] = ("plant", "controller"),
                  plant_interface: Interface = "co-simulation", relative_tolerance: float = 1e-10,
@@ -920,8 +922,8 @@ def _uniform_step(step: float | ArrayLike) -> float | None:
     return float(hs[0]) if hs.size and np.all(hs == hs[0]) else None
 
 
-def cosimulate(plant_fmu: str, controller_fmu: str, plant: Mapping[str, StartValue] | None = None,
-               controller: Mapping[str, StartValue] | None = None, step: float | ArrayLike = 1e-3,
+def cosimulate(plant_fmu: str, controller_fmu: str, plant: StartValues | None = None,
+               controller: StartValues | None = None, step: float | ArrayLike = 1e-3,
                stop: float = 20.0, ordering: Ordering = "gauss-seidel", extra: Iterable[str] = (),
                logger: Logger | None = None, plant_interface: Interface = "co-simulation",
                relative_tolerance: float = 1e-10, controller_interface: Interface = "co-simulation",

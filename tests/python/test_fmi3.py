@@ -76,7 +76,8 @@ def test_runaway_ends_the_run_as_in_fmi2(plant_fmu, controller_fmu, plant_fmu3, 
     plant, controller = ESCAPING
 
     def run(p, c):
-        return cosimulate(p, c, plant=plant, controller=controller, plant_interface=interface, stop=20.0)
+        return cosimulate(p, c, plant=plant, controller=controller, plant_interface=interface, stop=20.0,
+                          relative_tolerance=1e-8)
 
     run3 = run(plant_fmu3, controller_fmu3)
     assert run3.status.terminated and run3.status.fmu == "plant" and run3.t[-1] < 20.0, run3.status
@@ -173,3 +174,11 @@ def test_model_exchange_plant_class_loads_fmi3(plant_fmu3):
         plant.set_floats(plant.real_vrs(["u"]), [0.0])
         plant.step(0.5)
         assert plant.time == 0.5 and np.all(np.isfinite(plant.get_floats(plant.select(["phi", "p"]))))
+
+
+def test_versions_mix_in_one_loop(plant_fmu, controller_fmu, controller_fmu3):
+    """An FMI 2.0 plant with the FMI 3.0 controller: the all-2.0 run."""
+    def run(controller):
+        return cosimulate(plant_fmu, controller, plant=LARGE, stop=1.0, ordering="jacobi")
+
+    _assert_equal_runs(run(controller_fmu3), run(controller_fmu))
