@@ -430,6 +430,12 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
         if !v.depends_on.is_empty() && v.causality != C::Output && !v.is_derivative() {
             return err("depends_on is only meaningful for outputs and state derivatives");
         }
+        if v.depends_on_time && v.causality != C::Output && !v.is_derivative() {
+            return err("depends_on_time is only meaningful for outputs and state derivatives");
+        }
+        if v.depends_on_time && !vars.iter().any(|t| t.causality == C::Independent) {
+            return err("depends_on_time, but the table declares no independent variable");
+        }
         for (k, &d) in v.depends_on.iter().enumerate() {
             if v.depends_on[..k].contains(&d) {
                 return err(&format!("depends_on lists vr {d} twice"));

@@ -152,6 +152,10 @@ pub struct Variable<M: 'static> {
     /// For outputs and state derivatives: value references of the knowns (inputs, continuous
     /// states) this variable depends on directly. Empty = none.
     pub depends_on: &'static [u32],
+    /// For outputs and state derivatives: the value depends directly on the independent variable
+    /// (`time`), not only through the inputs and states. FMI 2.0 has no such known; FMI 3.0 lists
+    /// `time` among the dependencies ([`crate::fmi3::xml::model_structure`]).
+    pub depends_on_time: bool,
     /// For the unknowns of initialization (outputs, states, state derivatives): the exact-initial
     /// parameters its initial value depends on; its inputs come from `depends_on`. `None`: every
     /// exact-initial parameter (the conservative superset).
@@ -244,6 +248,7 @@ impl<M> Variable<M> {
             min: None,
             max: None,
             depends_on: &[],
+            depends_on_time: false,
             initial_depends_on: None,
             derivative_of: None,
             partials: None,
@@ -396,6 +401,13 @@ impl<M> Variable<M> {
     /// variable depends on directly.
     pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
         self.depends_on = vrs;
+        self
+    }
+
+    /// Outputs and state derivatives: the value depends directly on the independent variable
+    /// (e.g. a disturbance or reference signal of time), at initialization as in the simulation.
+    pub const fn depends_on_time(mut self) -> Self {
+        self.depends_on_time = true;
         self
     }
 

@@ -119,20 +119,20 @@
     <Float64 name="sample_period" valueReference="200" description="Model Exchange only: period of the time events at which the controller samples its inputs and holds u (&gt; 0, finite)" causality="parameter" variability="fixed" unit="s" min="5e-324" start="0.001"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10" dependencies="0 1 2 3 4"/>
-    <Output valueReference="11" dependencies="0 1 2 3"/>
-    <Output valueReference="12" dependencies="0 2"/>
-    <Output valueReference="13" dependencies="1 3"/>
-    <Output valueReference="14" dependencies="0 1"/>
-    <Output valueReference="15" dependencies=""/>
-    <Output valueReference="16" dependencies=""/>
+    <Output valueReference="10" dependencies="0 1 2 3 4 5 100 101 102 119 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137"/>
+    <Output valueReference="11" dependencies="0 1 2 3 5 101 102 125 126 127 128"/>
+    <Output valueReference="12" dependencies="0 2 5 125 126 127 128"/>
+    <Output valueReference="13" dependencies="1 3 5 125 126 127 128"/>
+    <Output valueReference="14" dependencies="0 1 100 129 130 131 132 133 134 135 136 137"/>
+    <Output valueReference="15" dependencies="119"/>
+    <Output valueReference="16" dependencies="120"/>
     <Output valueReference="20" dependencies=""/>
-    <Output valueReference="24" dependencies=""/>
-    <Output valueReference="28" dependencies=""/>
-    <InitialUnknown valueReference="10" dependencies="0 1 2 3 4 100 101 102 119 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137"/>
-    <InitialUnknown valueReference="11" dependencies="0 1 2 3 101 102 125 126 127 128"/>
-    <InitialUnknown valueReference="12" dependencies="0 2 125 126 127 128"/>
-    <InitialUnknown valueReference="13" dependencies="1 3 125 126 127 128"/>
+    <Output valueReference="24" dependencies="111"/>
+    <Output valueReference="28" dependencies="115"/>
+    <InitialUnknown valueReference="10" dependencies="0 1 2 3 4 5 100 101 102 119 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137"/>
+    <InitialUnknown valueReference="11" dependencies="0 1 2 3 5 101 102 125 126 127 128"/>
+    <InitialUnknown valueReference="12" dependencies="0 2 5 125 126 127 128"/>
+    <InitialUnknown valueReference="13" dependencies="1 3 5 125 126 127 128"/>
     <InitialUnknown valueReference="14" dependencies="0 1 100 129 130 131 132 133 134 135 136 137"/>
     <InitialUnknown valueReference="15" dependencies="119"/>
     <InitialUnknown valueReference="16" dependencies="120"/>

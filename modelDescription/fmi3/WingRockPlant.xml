@@ -71,16 +71,16 @@
     <Float64 name="p0" valueReference="32" description="Initial roll rate" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/s" min="-10000" max="10000" start="0.05"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="0" dependencies="0"/>
-    <Output valueReference="1" dependencies="1"/>
-    <Output valueReference="2" dependencies="0 1"/>
-    <ContinuousStateDerivative valueReference="3" dependencies="1"/>
-    <ContinuousStateDerivative valueReference="4" dependencies="0 1 10 11"/>
+    <Output valueReference="0" dependencies="0 31"/>
+    <Output valueReference="1" dependencies="1 32"/>
+    <Output valueReference="2" dependencies="0 1 20 21 22 23 24 25 26 27 28 31 32"/>
+    <ContinuousStateDerivative valueReference="3" dependencies="1 32"/>
+    <ContinuousStateDerivative valueReference="4" dependencies="0 1 5 10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     <InitialUnknown valueReference="0" dependencies="31"/>
     <InitialUnknown valueReference="1" dependencies="32"/>
     <InitialUnknown valueReference="2" dependencies="20 21 22 23 24 25 26 27 28 31 32"/>
     <InitialUnknown valueReference="3" dependencies="32"/>
-    <InitialUnknown valueReference="4" dependencies="10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+    <InitialUnknown valueReference="4" dependencies="5 10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     <EventIndicator valueReference="6"/>
     <EventIndicator valueReference="7"/>
   </ModelStructure>

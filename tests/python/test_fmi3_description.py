@@ -78,8 +78,11 @@ def test_the_checks_catch_broken_descriptions(schema, tmp_path):
     reordered = tmp_path / "reordered.xml"
     reordered.write_text(text[:start] + experiment + text[start:end] + text[end + len(experiment):])
     assert not schema.validate(etree.parse(str(reordered)))
-    # Two variables with one value reference (FMI 3.0: unique across types).
-    duplicate = _broken(tmp_path, "WingRockController", 'name="time" valueReference="5"', 'name="time" valueReference="0"')
+    # Two variables with one value reference (FMI 3.0: unique across types); sample_period is
+    # in no dependency list, which would otherwise name a value reference that is gone.
+    duplicate = _broken(
+        tmp_path, "WingRockController", 'name="sample_period" valueReference="200"', 'name="sample_period" valueReference="0"'
+    )
     assert schema.validate(etree.parse(str(duplicate)))
     assert any("same value reference" in p for p in _problems(duplicate))
     # An output missing from ModelStructure.

@@ -6,7 +6,8 @@ use std::borrow::Cow;
 
 use super::view::{variables, Type, View};
 use crate::instance::{Instance, Outcome, Refusal};
-use crate::model::Model;
+use crate::model::{is_state, Model};
+use crate::variables::Causality;
 
 /// The FMI 3.0 variables of a model with a lookup by value reference.
 pub struct Table<M: 'static> {
@@ -157,7 +158,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi3GetDirectionalDerivative`: the FMI 2.0 directional derivative of the expanded value
     /// references; `seed` has one value per value of the knowns, `sensitivity` per value of the
-    /// unknowns.
+    /// unknowns. The knowns must be inputs or continuous states.
     pub fn fmi3_directional_derivative(
         &mut self,
         t: &Table<M>,
@@ -168,13 +169,15 @@ impl<M: Model> Instance<M> {
     ) -> Outcome {
         let unknowns =
             t.expand(Type::Float64, unknowns, sensitivity.len()).map_err(|r| named("unknowns/nSensitivity", r))?;
+        derivative_knowns(t, knowns)?;
         let knowns = t.expand(Type::Float64, knowns, seed.len()).map_err(|r| named("knowns/nSeed", r))?;
         self.get_directional_derivative(&unknowns, &knowns, seed, sensitivity)
     }
 
     /// `fmi3GetAdjointDerivative`: `sensitivity = Jᵀ · seed` with J = ∂unknowns/∂knowns; `seed`
     /// has one value per value of the unknowns, `sensitivity` per value of the knowns. Built
-    /// column by column from the directional derivative (one per known value).
+    /// column by column from the directional derivative (one per known value); the knowns as
+    /// there.
     pub fn fmi3_adjoint_derivative(
         &mut self,
         t: &Table<M>,
@@ -184,6 +187,7 @@ impl<M: Model> Instance<M> {
         sensitivity: &mut [f64],
     ) -> Outcome {
         let unknowns = t.expand(Type::Float64, unknowns, seed.len()).map_err(|r| named("unknowns/nSeed", r))?;
+        derivative_knowns(t, knowns)?;
         let knowns = t.expand(Type::Float64, knowns, sensitivity.len()).map_err(|r| named("knowns/nSensitivity", r))?;
         if let Some(k) = seed.iter().position(|s| !s.is_finite()) {
             return Err(Refusal::error(format!("seed[{k}] = {} is not finite", seed[k])));
@@ -200,6 +204,30 @@ impl<M: Model> Instance<M> {
         sensitivity.copy_from_slice(&out);
         Ok(())
     }
+}
+
+/// Refuses a known of the derivative functions that is not an input or a continuous state: FMI
+/// 3.0 also lists parameters and the independent variable among an unknown's dependencies
+/// ([`super::xml::model_structure`]), but the partial derivatives the model declares are those
+/// against its inputs and states only.
+fn derivative_knowns<M: Model>(t: &Table<M>, knowns: &[u32]) -> Outcome {
+    for &vr in knowns {
+        let Some(v) = t.find(vr) else { continue }; // refused by the expansion, which names the type
+        let what = match v.first.causality {
+            Causality::Input => continue,
+            _ if v.ty == Type::Float64 && is_state::<M>(v.first.value_reference) => continue,
+            Causality::Parameter | Causality::CalculatedParameter => "a parameter",
+            Causality::Independent => "the independent variable",
+            Causality::Output => "an output",
+            Causality::Local => "a local variable",
+        };
+        return Err(Refusal::error(format!(
+            "knowns: '{}' (vr {vr}) is {what}: this FMU provides derivatives with respect to inputs and \
+             continuous states only (not parameters or time)",
+            v.name
+        )));
+    }
+    Ok(())
 }
 
 fn named(what: &str, r: Refusal) -> Refusal {

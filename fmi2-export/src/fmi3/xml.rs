@@ -1,11 +1,12 @@
 //! The FMI 3.0 modelDescription.xml of a model, from the same table as the FMI 2.0 one
 //! ([`crate::xml`]): its variables as the FMI 3.0 [`view`](super::view) sees them (arrays with
-//! `<Dimension>`s), `<EnumerationType>`s, and the FMI 2.0 model structure in FMI 3.0 form (value
-//! references instead of indices).
+//! `<Dimension>`s), `<EnumerationType>`s, and the model structure with FMI 3.0's knowns
+//! ([`model_structure`]) in FMI 3.0 form (value references instead of indices).
 
 use crate::description::{self as d, b, Xml};
 use crate::model::{has_model_exchange, number_of_event_indicators, validate_table, Model};
-use crate::structure::{model_structure, Unknown};
+use crate::structure::{ModelStructure, Unknown};
+use crate::variables::Causality;
 
 use super::view::{variables, View};
 
@@ -131,6 +132,47 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
     x.finish()
 }
 
+/// The `ModelStructure` of `M` with FMI 3.0's knowns, as indices into `M::VARIABLES`, sorted.
+///
+/// FMI 3.0 (§2.4.8, `dependencies`) counts as knowns of an `Output` or
+/// `ContinuousStateDerivative` the inputs, the states, the parameters and the independent
+/// variable, and of an `InitialUnknown` the inputs, the exact-initial variables and the
+/// independent variable; a known that is not listed has a partial derivative identically zero.
+/// FMI 2.0's knowns are only the inputs and states (and at initialization the exact-initial
+/// parameters), so each list is FMI 2.0's ([`crate::model_structure`]) plus:
+/// - for an output or state derivative, the parameters of its FMI 2.0 `InitialUnknown` (its
+///   [`crate::Variable::initial_depends_on`]; every parameter if it is no initial unknown):
+///   what the value is computed from at initialization is what it is computed from later, with
+///   the states in place of their start parameters. A superset is allowed (a listed known may
+///   have a zero partial, e.g. a state's start value), an omission is not;
+/// - `time`, for a variable declared [`crate::Variable::depends_on_time`].
+pub fn model_structure<M: Model>() -> Result<ModelStructure, String> {
+    let vars = M::VARIABLES;
+    let mut s = crate::structure::model_structure::<M>()?;
+    let parameter = |k: &usize| vars[*k].causality == Causality::Parameter;
+    let parameters: Vec<Vec<usize>> = s
+        .outputs
+        .iter()
+        .chain(&s.derivatives)
+        .map(|u| match s.initial_unknowns.iter().find(|i| i.index == u.index) {
+            Some(i) => i.dependencies.iter().copied().filter(parameter).collect(),
+            None => (0..vars.len()).filter(parameter).collect(),
+        })
+        .collect();
+    for (u, p) in s.outputs.iter_mut().chain(&mut s.derivatives).zip(parameters) {
+        u.dependencies.extend(p);
+    }
+    let time = vars.iter().position(|v| v.causality == Causality::Independent);
+    for u in s.outputs.iter_mut().chain(&mut s.derivatives).chain(&mut s.initial_unknowns) {
+        if vars[u.index].depends_on_time {
+            u.dependencies.push(time.ok_or("depends_on_time without an independent variable")?);
+        }
+        u.dependencies.sort_unstable();
+        u.dependencies.dedup();
+    }
+    Ok(s)
+}
+
 /// What FMI 3.0 asks beyond the table's checks: one value reference per variable across all
 /// types, and the event indicators of a Model Exchange FMU declared as variables (FMI 3.0 lists
 /// them by value reference).
@@ -166,9 +208,8 @@ fn state_reference<M: Model>(views: &[View<M>], vr: u32) -> Result<u32, String> 
     Ok(views[position(views, index)].value_reference)
 }
 
-/// An FMI 2.0 list of unknowns as FMI 3.0 value references: one entry per variable (the elements
-/// of an array joined), its dependencies the variables of the elements' knowns, each once, in
-/// table order.
+/// A list of unknowns as FMI 3.0 value references: one entry per variable (the elements of an
+/// array joined), its dependencies the variables of the elements' knowns, each once, sorted.
 fn unknowns<M>(views: &[View<M>], list: &[Unknown]) -> Vec<(u32, Vec<u32>)> {
     let mut out: Vec<(usize, Vec<usize>)> = Vec::new();
     for u in list {
@@ -180,10 +221,11 @@ fn unknowns<M>(views: &[View<M>], list: &[Unknown]) -> Vec<(u32, Vec<u32>)> {
         }
     }
     out.into_iter()
-        .map(|(at, mut known)| {
+        .map(|(at, known)| {
+            let mut known: Vec<u32> = known.into_iter().map(|k| views[k].value_reference).collect();
             known.sort_unstable();
             known.dedup();
-            (views[at].value_reference, known.into_iter().map(|k| views[k].value_reference).collect())
+            (views[at].value_reference, known)
         })
         .collect()
 }

@@ -265,8 +265,10 @@ fn model_structure_by_value_reference() {
     };
     let pairs = |v: &[(&str, &str)]| v.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect::<Vec<_>>();
     // y's two elements are one Output; level's 2.0 index would be 2, its value reference is 1.
-    assert_eq!(list("Output"), pairs(&[("1", "1"), ("20", "3"), ("5", "")]));
-    assert_eq!(list("ContinuousStateDerivative"), pairs(&[("2", "1 3")]));
+    // FMI 3.0 knowns include the parameters: those of each variable's initial dependencies
+    // (count declares none, so all of them: mode, on, gain).
+    assert_eq!(list("Output"), pairs(&[("1", "1"), ("20", "3"), ("5", "4 6 10")]));
+    assert_eq!(list("ContinuousStateDerivative"), pairs(&[("2", "1 3 10")]));
     // Two elements of the matrix gain are one known of der(level)'s initial value.
     let initial = list("InitialUnknown");
     assert_eq!(initial.iter().map(|u| u.0.as_str()).collect::<Vec<_>>(), ["1", "2", "20", "5"]);

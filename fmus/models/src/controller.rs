@@ -256,21 +256,25 @@ const SIGNALS: &[V] = &[
     held(V::real("u", 10, "Control input to the plant (roll acceleration)", |m| m.out.u))
         .unit("rad/s2")
         .depends_on(&[PHI, P, PHI_REF, P_REF, PDOT_REF])
+        .depends_on_time() // the internal reference
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::U, inputs, d))
         .initial_depends_on_all_but(&U_INDEPENDENT),
     held(V::real("s", 11, "Sliding surface s = k1*e2 + k2*e1", |m| m.out.s))
         .unit("rad/s")
         .depends_on(&[PHI, P, PHI_REF, P_REF])
+        .depends_on_time() // the internal reference
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::S, inputs, d))
         .initial_depends_on(&S_INITIAL),
     held(V::real("e1", 12, "Roll angle error phi - phi_d", |m| m.out.e1))
         .unit("rad")
         .depends_on(&[PHI, PHI_REF])
+        .depends_on_time() // the internal reference
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::E1, inputs, d))
         .initial_depends_on(&REFERENCE),
     held(V::real("e2", 13, "Roll rate error p - p_d", |m| m.out.e2))
         .unit("rad/s")
         .depends_on(&[P, P_REF])
+        .depends_on_time() // the internal reference
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::E2, inputs, d))
         .initial_depends_on(&REFERENCE),
     held(V::real("f_hat", 14, "Estimate of f(phi, p): fuzzy output, or the model for smc", |m| m.out.f_hat))

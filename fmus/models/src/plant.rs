@@ -139,6 +139,7 @@ const SIGNALS: &[V] = &[
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
+        .depends_on_time() // Ad*cos(omega_d*t)
         .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&DER_P_INITIAL),
     V::real("margin_phi", VR_MARGIN_PHI, "Event indicator (Model Exchange): 1e4 - |phi|, zero where the admissible region ends", |m| admissible_indicators(m.phi(), m.p())[0])

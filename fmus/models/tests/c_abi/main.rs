@@ -9,5 +9,6 @@ mod fuzz_harness;
 mod controller_model_exchange;
 mod failure_semantics;
 mod fmi3;
+mod fmi3_derivatives;
 mod fuzz_corpus;
 mod model_exchange;

@@ -5,12 +5,19 @@
 //! states, set in Continuous-Time Mode), read at a communication point after some steps (so the
 //! controller's adaptive states have moved off their start). Each model is probed at a few
 //! operating points chosen so that every structural dependency shows at one of them.
+//!
+//! FMI 3.0 adds knowns (`fmi3::xml::model_structure`): at initialization the start time, which
+//! is perturbed like the parameters; in the simulation `time`, where an output or state
+//! derivative changes with the time alone iff it is declared `depends_on_time`, and the
+//! parameters, of which every tunable one that changes an output or state derivative mid-run
+//! (read at once, without a step) must be listed (the fixed ones cannot change mid-run).
 
 use std::collections::BTreeSet;
 use std::ffi::CString;
 
 use fmi2_export::{
-    model_structure, status_of, Access, Causality, EventInfo, Initial, Instance, Interface, Model, Status,
+    fmi3, model_structure, status_of, Access, Causality, EventInfo, Initial, Instance, Interface, Model,
+    ModelStructure, Status, Variability,
 };
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
@@ -29,6 +36,11 @@ struct Point {
 
 fn index<M: Model>(name: &str) -> usize {
     M::VARIABLES.iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}"))
+}
+
+/// The index of the independent variable, `time`.
+fn time_index<M: Model>() -> usize {
+    M::VARIABLES.iter().position(|v| v.causality == Causality::Independent).expect("an independent variable")
 }
 
 fn set<M: Model>(i: &mut Instance<M>, k: usize, value: Value) -> Status {
@@ -52,6 +64,9 @@ fn value_at<M: Model>(point: &Point, k: usize) -> Value {
     let v = &M::VARIABLES[k];
     if let Some((_, x)) = point.values.iter().find(|(n, _)| *n == v.name) {
         return *x;
+    }
+    if v.causality == Causality::Independent {
+        return Value::Real(point.t0);
     }
     let m = M::default();
     match v.access {
@@ -83,12 +98,16 @@ fn items<M: Model>(k: usize) -> usize {
     }
 }
 
-/// An instance of `interface` in Initialization Mode at `point` with `change` applied, or None if
-/// the layer refuses the value.
+/// An instance of `interface` in Initialization Mode at `point` with `change` applied (of `time`:
+/// another start time), or None if the layer refuses the value.
 fn initializing<M: Model>(interface: Interface, point: &Point, change: Option<(usize, Value)>) -> Option<Instance<M>> {
     let name = CString::new(M::MODEL_IDENTIFIER).unwrap();
     let mut i = Instance::<M>::new_for(interface, name, None, std::ptr::null_mut(), false, None);
-    assert_eq!(status_of(&i.setup_experiment(None, point.t0, None)), Status::Ok);
+    let (change, t0) = match change {
+        Some((k, Value::Real(t0))) if k == time_index::<M>() => (None, t0),
+        change => (change, point.t0),
+    };
+    assert_eq!(status_of(&i.setup_experiment(None, t0, None)), Status::Ok);
     for (name, value) in &point.values {
         assert_eq!(set(&mut i, index::<M>(name), *value), Status::Ok, "{name} at the operating point");
     }
@@ -148,15 +167,22 @@ fn union(into: &mut [BTreeSet<usize>], from: Vec<BTreeSet<usize>>) {
     }
 }
 
-/// InitialUnknowns: every input and exact-initial parameter perturbed at each point.
+fn initial_lists(s: ModelStructure) -> Vec<(usize, Vec<usize>)> {
+    s.initial_unknowns.into_iter().map(|u| (u.index, u.dependencies)).collect()
+}
+
+/// InitialUnknowns: every input and exact-initial parameter perturbed at each point, and the
+/// start time (FMI 3.0's `time`, no known in FMI 2.0).
 fn check_initial<M: Model>(interface: Interface, points: &[Point]) {
-    let declared: Vec<(usize, Vec<usize>)> =
-        model_structure::<M>().unwrap().initial_unknowns.into_iter().map(|u| (u.index, u.dependencies)).collect();
+    let declared = initial_lists(model_structure::<M>().unwrap());
+    let declared3 = initial_lists(fmi3::xml::model_structure::<M>().unwrap());
     let unknowns: Vec<usize> = declared.iter().map(|(u, _)| *u).collect();
+    let time = time_index::<M>();
     let knowns: Vec<usize> = (0..M::VARIABLES.len())
         .filter(|&k| {
             let v = &M::VARIABLES[k];
             v.causality == Causality::Input
+                || v.causality == Causality::Independent
                 || (v.causality == Causality::Parameter && v.effective_initial() == Some(Initial::Exact))
         })
         .collect();
@@ -188,7 +214,10 @@ fn check_initial<M: Model>(interface: Interface, points: &[Point]) {
             }),
         );
     }
-    compare::<M>("initial", &declared, &all);
+    compare::<M>("FMI 3.0 initial", &declared3, &all);
+    let without_time: Vec<BTreeSet<usize>> =
+        all.iter().map(|f| f.iter().copied().filter(|&k| k != time).collect()).collect();
+    compare::<M>("initial", &declared, &without_time);
 }
 
 /// The declared Outputs and Derivatives, and their knowns (inputs and continuous states).
@@ -319,4 +348,126 @@ fn controller_output_dependencies_are_exact() {
         );
     }
     compare::<ControllerFmu>("simulation", &declared, &all);
+}
+
+/// The FMI 3.0 Outputs and ContinuousStateDerivatives on their knowns (indices).
+fn fmi3_simulation_lists<M: Model>() -> Vec<(usize, Vec<usize>)> {
+    let s = fmi3::xml::model_structure::<M>().unwrap();
+    s.outputs.into_iter().chain(s.derivatives).map(|u| (u.index, u.dependencies)).collect()
+}
+
+/// A co-simulation instance at `point` after some steps with the Real inputs held at values that
+/// drive it, then `change` applied (None if the layer refuses it).
+fn running<M: Model>(point: &Point, change: Option<(usize, Value)>) -> Option<Instance<M>> {
+    let mut i = initializing::<M>(Interface::CoSimulation, point, None).expect("the operating point is accepted");
+    assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
+    let inputs = (0..M::VARIABLES.len()).filter(|&k| {
+        M::VARIABLES[k].causality == Causality::Input && matches!(M::VARIABLES[k].access, Access::Real { .. })
+    });
+    for (n, k) in inputs.enumerate() {
+        assert_eq!(set(&mut i, k, Value::Real(0.3 - 0.1 * n as f64)), Status::Ok);
+    }
+    for n in 0..20 {
+        assert_eq!(status_of(&i.do_step(point.t0 + n as f64 * 1e-3, 1e-3)), Status::Ok);
+    }
+    match change {
+        Some((k, v)) => (set(&mut i, k, v) == Status::Ok).then_some(i),
+        None => Some(i),
+    }
+}
+
+/// Whether each of `unknowns` changes when only the time of `Model::update_outputs` does (the
+/// inputs and states of the running instance held, on clones of its model).
+fn changes_with_time<M: Model>(i: &Instance<M>, unknowns: &[usize]) -> Vec<bool> {
+    let at = |t: f64| {
+        let mut m = i.model().clone();
+        m.update_outputs(t).expect("outputs at t");
+        unknowns.iter().map(|&k| fmi2_export::model::value_of(&M::VARIABLES[k], &m)).collect::<Vec<_>>()
+    };
+    let t = i.time();
+    at(t).iter().zip(at(t + 1e-3)).map(|(a, b)| *a != b).collect()
+}
+
+/// `depends_on_time` is exact (an output or state derivative changes with the time alone at one
+/// of `points` iff it is declared), and it is what puts `time` into its FMI 3.0 dependencies.
+fn check_time<M: Model>(points: &[Point]) {
+    let declared = fmi3_simulation_lists::<M>();
+    let unknowns: Vec<usize> = declared.iter().map(|(u, _)| *u).collect();
+    let mut found = vec![false; unknowns.len()];
+    for point in points {
+        let i = running::<M>(point, None).unwrap();
+        for (f, c) in found.iter_mut().zip(changes_with_time(&i, &unknowns)) {
+            *f |= c;
+        }
+    }
+    for ((u, deps), found) in declared.iter().zip(found) {
+        let (id, name) = (M::MODEL_IDENTIFIER, M::VARIABLES[*u].name);
+        assert_eq!(
+            M::VARIABLES[*u].depends_on_time,
+            found,
+            "{id}: '{name}' depends_on_time (declared left, found right)"
+        );
+        assert_eq!(deps.contains(&time_index::<M>()), found, "{id}: FMI 3.0 dependencies of '{name}' on time");
+    }
+}
+
+/// Every tunable parameter that changes an output or state derivative when set mid-run (read at
+/// once, no step) is among its FMI 3.0 dependencies; and at least one acts at `points`.
+fn check_tunables<M: Model>(points: &[Point]) {
+    let declared = fmi3_simulation_lists::<M>();
+    let unknowns: Vec<usize> = declared.iter().map(|(u, _)| *u).collect();
+    let tunables: Vec<usize> = (0..M::VARIABLES.len())
+        .filter(|&k| {
+            M::VARIABLES[k].causality == Causality::Parameter && M::VARIABLES[k].variability == Variability::Tunable
+        })
+        .collect();
+    let mut all = vec![BTreeSet::new(); unknowns.len()];
+    for point in points {
+        let probe = |change| Some(get_reals(&mut running::<M>(point, change)?, &unknowns));
+        union(&mut all, found::<M>(&unknowns, &tunables, point, probe));
+    }
+    assert!(all.iter().any(|f| !f.is_empty()), "{}: no tunable acts at these points", M::MODEL_IDENTIFIER);
+    for ((u, deps), found) in declared.iter().zip(&all) {
+        let omitted: Vec<&str> = found.iter().filter(|k| !deps.contains(k)).map(|&k| M::VARIABLES[k].name).collect();
+        assert!(
+            omitted.is_empty(),
+            "{}: '{}' changes mid-run with the tunables {omitted:?}, which its FMI 3.0 dependencies omit",
+            M::MODEL_IDENTIFIER,
+            M::VARIABLES[*u].name
+        );
+    }
+}
+
+/// The controller's points for the FMI 3.0 checks: each control law with the internal reference
+/// (time acts through it), with the default actuator limit and without one.
+fn controller_points() -> Vec<Point> {
+    let mut points = Vec::new();
+    for algorithm in [1, 2, 3] {
+        for limit in [vec![], vec![("u_max", Value::Real(0.0))]] {
+            let mut values = vec![("algorithm", Value::Integer(algorithm))];
+            values.extend(limit);
+            points.push(Point { t0: 0.3, values });
+        }
+    }
+    points
+}
+
+#[test]
+fn plant_time_dependence_is_exact() {
+    check_time::<PlantFmu>(&[Point { t0: 0.3, values: vec![] }]);
+}
+
+#[test]
+fn controller_time_dependence_is_exact() {
+    check_time::<ControllerFmu>(&controller_points());
+}
+
+#[test]
+fn plant_fmi3_dependencies_hold_the_tunables_that_act() {
+    check_tunables::<PlantFmu>(&[Point { t0: 0.3, values: vec![] }]);
+}
+
+#[test]
+fn controller_fmi3_dependencies_hold_the_tunables_that_act() {
+    check_tunables::<ControllerFmu>(&controller_points());
 }
