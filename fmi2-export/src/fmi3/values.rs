@@ -50,8 +50,8 @@ impl<M: Model> Table<M> {
         }
         if total != n_values {
             return Err(Refusal::error(format!(
-                "nValues = {n_values}, but the {} value references have {total} values",
-                vrs.len()
+                "nValues = {n_values}, but value references {vrs:?} hold {total} value{}",
+                if total == 1 { "" } else { "s" }
             )));
         }
         if self.scalars_only || all_scalar {

@@ -232,7 +232,7 @@ fn n_values_mismatches_are_refused_without_writing() {
     let mut out = [-1.0; 3];
     unsafe {
         let s = abi3::get_float64::<Lag>(c, [VR_U, VR_Y].as_ptr(), 2, out.as_mut_ptr(), 3);
-        refused(&f, s, "nValues = 3, but the 2 value references have 2 values");
+        refused(&f, s, "nValues = 3, but value references [2, 3] hold 2 values");
         assert_eq!(out, [-1.0; 3], "a refused get wrote values");
         refused(&f, abi3::set_float64::<Lag>(c, &VR_U, 1, [1.0, 2.0].as_ptr(), 2), "nValues = 2");
         refused(&f, abi3::set_float64::<Lag>(c, &VR_U, 1, [1.0].as_ptr(), 0), "nValues = 0");

@@ -88,7 +88,7 @@ fn arrays_read_as_one_variable_in_row_major_order() {
     c3.ok(c3.get_f64(&[c, u, sigma], 9).0);
     let (s, _) = c3.get_f64(&[c, u, sigma], 8);
     assert_eq!(s, ERROR);
-    assert!(c3.log.contains("nValues = 8, but the 3 value references have 9 values"), "{}", c3.log.dump());
+    assert!(c3.log.contains("nValues = 8, but value references [24, 10, 28] hold 9 values"), "{}", c3.log.dump());
 }
 
 #[test]
