@@ -2,7 +2,9 @@
 //! table, the parameter rules from the declarations, the wiring and a result plot as inline SVG,
 //! version, commit, licence and citation; nothing external, so it works offline) and the icon
 //! `model.png`. Everything is generated from the model and a run of the Rust core: the same
-//! commit gives the same bytes (no dates, no paths).
+//! commit gives the same bytes (no dates, no paths). One generator for both FMI versions: the
+//! [`Api`] of the version names its functions, and the FMI 3.0 page lists the variables as the
+//! FMI 3.0 model description declares them (arrays as one row with their shape).
 
 mod diagram;
 mod icon;
@@ -12,12 +14,15 @@ mod plot;
 use std::path::Path;
 
 use fmi2_export::{
+    fmi3::view::{self, Shape, View},
     model::{value_of, Value},
     Access, Causality, Model,
 };
 use wingrock::params::{rows, Row};
 use wingrock::{plant::TABLE, ControllerParams, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
+
+use crate::{package::Entry, platforms::FmiVersion};
 
 /// The paper the controller reproduces (docs/model.md §8). Its authors, venue and year are not in
 /// the project's copy of the text.
@@ -26,25 +31,91 @@ const PLANT_SOURCE: &str = "A. H. Nayfeh, J. M. Elzebda, D. T. Mook, <cite>Analy
      phenomenon for slender delta wings</cite>, Journal of Aircraft 26(9), 1989";
 const LICENSE: &str = "MIT OR Apache-2.0";
 
+/// How one FMI version names what the page mentions: `{f}` prefixes (`fmi2`, `fmi3`) give the
+/// functions and statuses both versions share by name, the fields the ones they name apart.
+pub struct Api {
+    pub version: FmiVersion,
+    /// "2.0" or "3.0".
+    pub number: &'static str,
+    /// `fmi2` or `fmi3`.
+    pub f: &'static str,
+    /// The setter of a Real (`fmi2SetReal`, `fmi3SetFloat64`).
+    pub set_real: &'static str,
+    /// The event update of Model Exchange (`fmi2NewDiscreteStates`, `fmi3UpdateDiscreteStates`).
+    pub event_update: &'static str,
+    /// The model description attribute the instantiation checks (`guid`, `instantiationToken`).
+    pub token: &'static str,
+    /// The Co-Simulation state between steps (FMI 2.0 Step Complete, FMI 3.0 Step Mode).
+    pub step_state: &'static str,
+}
+
+impl Api {
+    pub const fn of(version: FmiVersion) -> Api {
+        match version {
+            FmiVersion::V2 => Api {
+                version,
+                number: "2.0",
+                f: "fmi2",
+                set_real: "fmi2SetReal",
+                event_update: "fmi2NewDiscreteStates",
+                token: "GUID",
+                step_state: "Step Complete",
+            },
+            FmiVersion::V3 => Api {
+                version,
+                number: "3.0",
+                f: "fmi3",
+                set_real: "fmi3SetFloat64",
+                event_update: "fmi3UpdateDiscreteStates",
+                token: "instantiationToken",
+                step_state: "Step Mode",
+            },
+        }
+    }
+
+    /// The directional-derivative functions (FMI 3.0 adds the adjoint, vᵀJ).
+    fn derivatives(&self) -> String {
+        match self.version {
+            FmiVersion::V2 => "<code>fmi2GetDirectionalDerivative</code> gives".into(),
+            FmiVersion::V3 => "<code>fmi3GetDirectionalDerivative</code> (J·v) and \
+                               <code>fmi3GetAdjointDerivative</code> (vᵀ·J) give"
+                .into(),
+        }
+    }
+
+    /// Element (i, j) of the 2×2 array `name` in a rule: `name[i,j]` in FMI 2.0, where each
+    /// element is a variable; the array `name`, element-wise, in FMI 3.0.
+    fn element(&self, name: &str) -> String {
+        match self.version {
+            FmiVersion::V2 => format!("<code>{name}[i,j]</code>"),
+            FmiVersion::V3 => format!("<code>{name}</code>"),
+        }
+    }
+}
+
 /// What the page of a model says beyond its variable table.
 pub trait Documented: Model {
     const ICON: icon::Kind;
     /// The equations (MathML) with a few words, citing docs/model.md.
     fn equations() -> String;
-    /// The interfaces in words.
-    fn interfaces() -> String;
-    /// The parameters' meaning, unit, default and rule.
+    /// The interfaces in words, with the functions of `api`.
+    fn interfaces(api: &Api) -> String;
+    /// The parameters' meaning, unit, default and rule (FMI 2.0 names: a 2×2 group is one row
+    /// `name[i,j]`).
     fn parameter_rows() -> Vec<Row>;
     /// Rules that depend on other parameters (HTML), which no static bound of the model
     /// description can state.
-    const CROSS_RULES: &'static str;
+    fn cross_rules(api: &Api) -> String;
 }
 
 impl Documented for PlantFmu {
     const ICON: icon::Kind = icon::Kind::Plant;
-    const CROSS_RULES: &'static str =
+
+    fn cross_rules(_: &Api) -> String {
         "<code>alpha</code> is only checked without <code>custom_coefficients</code> (then any value is accepted \
-         and ignored).";
+         and ignored)."
+            .into()
+    }
 
     fn equations() -> String {
         format!(
@@ -56,7 +127,7 @@ impl Documented for PlantFmu {
         )
     }
 
-    fn interfaces() -> String {
+    fn interfaces(api: &Api) -> String {
         let states: Vec<String> = fmi2_export::continuous_states::<Self>()
             .map(|(d, s)| {
                 format!(
@@ -66,23 +137,39 @@ impl Documented for PlantFmu {
                 )
             })
             .collect();
+        let (f, token, event_update) = (api.f, api.token, api.event_update);
+        let (held, ended) = match api.version {
+            FmiVersion::V2 => (
+                "held over the step (or ramped with their first derivatives)",
+                "<code>fmi2GetBooleanStatus(fmi2Terminated)</code> gives <code>fmi2True</code> and \
+                 <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> the start of that step, where the state stays \
+                 readable; a further <code>fmi2DoStep</code> is refused.",
+            ),
+            FmiVersion::V3 => (
+                "held over the step (FMI 3.0 has no input derivatives)",
+                "its out-argument <code>terminateSimulation</code> is <code>fmi3True</code> and \
+                 <code>lastSuccessfulTime</code> the start of that step, where the state stays readable; the master \
+                 then calls <code>fmi3Terminate</code> (a further <code>fmi3DoStep</code> is refused). \
+                 <code>fmi3DoStep</code> never returns early and never asks for event handling \
+                 (<code>earlyReturn</code> and <code>eventHandlingNeeded</code> are <code>fmi3False</code>).",
+            ),
+        };
         format!(
-            "<p><b>Co-Simulation.</b> Each <code>fmi2DoStep</code> integrates the equations with Dormand–Prince 5(4) \
-             and error control, the inputs <code>u</code>, <code>d_ext</code> held over the step (or ramped with \
-             their first derivatives). A step whose state leaves the admissible region |φ| ≤ {limit:e} rad, \
-             |p| ≤ {limit:e} rad/s (the open loop escapes in finite time from large states) ends the simulation \
-             the FMI way: <code>fmi2DoStep</code> returns <code>fmi2Discard</code> with a log message naming the \
-             time and state, <code>fmi2GetBooleanStatus(fmi2Terminated)</code> gives <code>fmi2True</code> and \
-             <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> the start of that step, where the state stays \
-             readable; a further <code>fmi2DoStep</code> is refused.</p>\n\
-             <p><b>Model Exchange</b> (same binary and GUID): continuous states {}; {} event indicators, \
+            "<p><b>Co-Simulation.</b> Each <code>{f}DoStep</code> integrates the equations with Dormand–Prince 5(4) \
+             and error control, the inputs <code>u</code>, <code>d_ext</code> {held}. A step whose state leaves the \
+             admissible region |φ| ≤ {limit:e} rad, |p| ≤ {limit:e} rad/s (the open loop escapes in finite time from \
+             large states) ends the simulation the FMI way: <code>{f}DoStep</code> returns <code>{f}Discard</code> \
+             with a log message naming the time and state, {ended}</p>\n\
+             <p><b>Model Exchange</b> (same binary and {token}): continuous states {}; {} event indicators, \
              <code>{limit:e} − |phi|</code> and <code>{limit:e} − |p|</code>, mark the admissible region; at their \
-             crossing the event update sets <code>terminateSimulation</code> and returns <code>fmi2Warning</code> \
-             with the time and state.</p>\n\
-             <p><code>fmi2GetDirectionalDerivative</code> gives the exact Jacobian of the state derivatives and \
-             outputs with respect to the states and inputs, in both interfaces (docs/model.md §1.4–§1.6, §5.1).</p>\n",
+             crossing <code>{event_update}</code> sets <code>terminateSimulation</code> and returns <code>{f}Warning</code> \
+             with the time and state (as does <code>{f}CompletedIntegratorStep</code> after an integrator step that \
+             ends outside the region).</p>\n\
+             <p>{} the exact Jacobian of the state derivatives and outputs with respect to the states and inputs, in \
+             both interfaces (docs/model.md §1.4–§1.6, §5.1).</p>\n",
             states.join(", "),
             fmi2_export::number_of_event_indicators::<Self>(),
+            api.derivatives(),
             limit = wingrock::plant::RUNAWAY_LIMIT,
         )
     }
@@ -94,10 +181,17 @@ impl Documented for PlantFmu {
 
 impl Documented for ControllerFmu {
     const ICON: icon::Kind = icon::Kind::Controller;
-    const CROSS_RULES: &'static str =
-        "|<code>c0[i,j]</code>| ≤ <code>M_c</code>, <code>sigma_min</code> ≤ <code>sigma0[i,j]</code> ≤ \
-         <code>sigma_max</code>, <code>sigma_min</code> &lt; <code>sigma_max</code>; <code>model_alpha</code> is \
-         only checked without <code>model_custom_coefficients</code>.";
+
+    fn cross_rules(api: &Api) -> String {
+        format!(
+            "|{c0}| ≤ <code>M_c</code>, <code>sigma_min</code> ≤ {sigma0} ≤ <code>sigma_max</code>{each}, \
+             <code>sigma_min</code> &lt; <code>sigma_max</code>; <code>model_alpha</code> is only checked without \
+             <code>model_custom_coefficients</code>.",
+            c0 = api.element("c0"),
+            sigma0 = api.element("sigma0"),
+            each = if api.version == FmiVersion::V3 { " (element-wise)" } else { "" },
+        )
+    }
 
     fn equations() -> String {
         format!(
@@ -110,23 +204,25 @@ impl Documented for ControllerFmu {
         )
     }
 
-    fn interfaces() -> String {
-        "<p><b>Co-Simulation.</b> At each communication point the controller samples <code>phi</code>, <code>p</code> \
-         (and the reference) and computes <code>u</code> at once: the outputs depend directly on the inputs, so a \
-         Gauss–Seidel master reads <code>u</code> right after setting <code>phi</code>, <code>p</code>. \
-         <code>fmi2DoStep</code> then moves the adaptive states (θ, centres, widths, kp, ki, ∫s dt) across the step \
-         with that sample held.</p>\n\
-         <p><b>Model Exchange</b> (same binary and GUID): a sampled unit. It has no continuous states and no event \
-         indicators; instead a time event every <code>sample_period</code> (s) from the start time, reported as \
-         <code>nextEventTime</code> by <code>fmi2NewDiscreteStates</code>. At each event it adapts over the elapsed \
-         period, samples the inputs and holds <code>u</code> and the other outputs until the next event, which \
-         reproduces the Co-Simulation controller with communication step <code>sample_period</code> \
-         (docs/model.md §2.7, §5.2).</p>\n\
-         <p><code>fmi2GetDirectionalDerivative</code> gives the exact derivatives of <code>u</code>, <code>s</code>, \
-         <code>e1</code>, <code>e2</code> and <code>f_hat</code> with respect to <code>phi</code>, <code>p</code> and \
-         the external reference, through the fuzzy system and the PI term (zero between Model Exchange events, \
-         where the outputs are held).</p>\n"
-            .into()
+    fn interfaces(api: &Api) -> String {
+        let (f, token, event_update) = (api.f, api.token, api.event_update);
+        format!(
+            "<p><b>Co-Simulation.</b> At each communication point the controller samples <code>phi</code>, \
+             <code>p</code> (and the reference) and computes <code>u</code> at once: the outputs depend directly on \
+             the inputs, so a Gauss–Seidel master reads <code>u</code> right after setting <code>phi</code>, \
+             <code>p</code>. <code>{f}DoStep</code> then moves the adaptive states (θ, centres, widths, kp, ki, \
+             ∫s dt) across the step with that sample held.</p>\n\
+             <p><b>Model Exchange</b> (same binary and {token}): a sampled unit. It has no continuous states and no \
+             event indicators; instead a time event every <code>sample_period</code> (s) from the start time, \
+             reported as <code>nextEventTime</code> by <code>{event_update}</code>. At each event it adapts over the \
+             elapsed period, samples the inputs and holds <code>u</code> and the other outputs until the next \
+             event, which reproduces the Co-Simulation controller with communication step \
+             <code>sample_period</code> (docs/model.md §2.7, §5.2).</p>\n\
+             <p>{} the exact derivatives of <code>u</code>, <code>s</code>, <code>e1</code>, <code>e2</code> and \
+             <code>f_hat</code> with respect to <code>phi</code>, <code>p</code> and the external reference, through \
+             the fuzzy system and the PI term (zero between Model Exchange events, where the outputs are held).</p>\n",
+            api.derivatives()
+        )
     }
 
     fn parameter_rows() -> Vec<Row> {
@@ -200,13 +296,85 @@ fn coefficient_table() -> String {
     t
 }
 
-fn parameter_table(rows: &[Row], cross_rules: &str) -> String {
+/// A name cell: the name as code, then an array's shape (`<code>c0</code> [2, 2]`).
+fn name_cell(name: &str, shape: Shape) -> String {
+    let dims: Vec<String> = shape.dimensions().iter().map(usize::to_string).collect();
+    match dims.is_empty() {
+        true => format!("<code>{}</code>", escape(name)),
+        false => format!("<code>{}</code> [{}]", escape(name), dims.join(", ")),
+    }
+}
+
+/// The start values of an FMI 3.0 variable as its model description writes them (an array's
+/// space-separated, row-major); empty without a start.
+fn view_start<M: Model>(v: &View<M>, default: &M) -> String {
+    let starts: Vec<String> = v.element_variables().iter().map(|e| start_text(e, default)).collect();
+    if starts.iter().all(String::is_empty) {
+        return String::new();
+    }
+    starts.join(" ")
+}
+
+/// The unit of an FMI 3.0 variable: the one its elements share, else per row of a matrix whose
+/// rows each share one (`rad (row 1), rad/s (row 2)`), else each element's.
+fn view_unit<M: Model>(v: &View<M>) -> String {
+    if let Some(u) = v.unit {
+        return u.into();
+    }
+    let units: Vec<&str> = v.element_variables().iter().map(|e| e.unit.unwrap_or("")).collect();
+    if units.iter().all(|u| u.is_empty()) {
+        return String::new();
+    }
+    if let Shape::Matrix(_, columns) = v.shape {
+        let rows: Vec<&[&str]> = units.chunks(columns).collect();
+        if rows.iter().all(|r| r.iter().all(|u| *u == r[0])) {
+            return rows
+                .iter()
+                .enumerate()
+                .map(|(k, r)| format!("{} (row {})", r[0], k + 1))
+                .collect::<Vec<_>>()
+                .join(", ");
+        }
+    }
+    units.join(" ")
+}
+
+/// The parameter rows as `api`'s version names them: FMI 2.0 as declared; FMI 3.0 with each
+/// group `name[i,j]` as its array `name`, its shape, unit and start values as the FMI 3.0 model
+/// description declares them. An error names a row with no FMI 3.0 variable of its kind.
+fn parameter_lines<M: Documented>(api: &Api, views: &[View<M>]) -> Result<Vec<(Row, Shape)>, String> {
+    let rows = M::parameter_rows();
+    if api.version == FmiVersion::V2 {
+        return Ok(rows.into_iter().map(|r| (r, Shape::Scalar)).collect());
+    }
+    let default = M::default();
+    rows.into_iter()
+        .map(|mut r| {
+            let (name, group) = match r.name.strip_suffix("[i,j]") {
+                Some(base) => (base.to_string(), true),
+                None => (r.name.clone(), false),
+            };
+            let v = views
+                .iter()
+                .find(|v| v.name == name && (v.shape != Shape::Scalar) == group)
+                .ok_or_else(|| format!("{}: parameter row {} has no FMI 3.0 variable", M::MODEL_IDENTIFIER, r.name))?;
+            if group {
+                r.default = view_start(v, &default);
+                r.unit = view_unit(v);
+            }
+            r.name = name;
+            Ok((r, v.shape))
+        })
+        .collect()
+}
+
+fn parameter_table(api: &Api, lines: &[(Row, Shape)], cross_rules: &str) -> String {
     let mut t =
         String::from("<table><tr><th>name</th><th>unit</th><th>default</th><th>rule</th><th>variability</th><th>description</th></tr>\n");
-    for r in rows {
+    for (r, shape) in lines {
         t.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(&r.name),
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            name_cell(&r.name, *shape),
             escape(&r.unit),
             escape(&r.default),
             code_spans(&r.rule),
@@ -214,34 +382,123 @@ fn parameter_table(rows: &[Row], cross_rules: &str) -> String {
             escape(r.description)
         ));
     }
+    let (f, set_real, step_state) = (api.f, api.set_real, api.step_state);
     t.push_str(&format!(
         "</table>\n<p>Rules across parameters, checked at initialization: {cross_rules} A broken rule makes \
-         <code>fmi2ExitInitializationMode</code> return <code>fmi2Error</code> with a message naming the \
-         parameter. A <i>tunable</i> parameter may also be set during a run (Step Complete, Event Mode): it \
-         acts from the next step or event, and a value the rules refuse makes that <code>fmi2SetReal</code> \
-         return <code>fmi2Error</code> and leaves the parameters as they were.</p>\n"
+         <code>{f}ExitInitializationMode</code> return <code>{f}Error</code> with a message naming the \
+         parameter. A <i>tunable</i> parameter may also be set during a run ({step_state}, Event Mode): it \
+         acts from the next step or event, and a value the rules refuse makes that <code>{set_real}</code> \
+         return <code>{f}Error</code> and leaves the parameters as they were.</p>\n"
     ));
     t
 }
 
-fn variable_table<M: Model>() -> String {
+/// One row of the variable table.
+struct VariableLine {
+    name: &'static str,
+    shape: Shape,
+    value_reference: u32,
+    /// The FMI 3.0 type (the FMI 2.0 table has no type column).
+    ty: Option<&'static str>,
+    causality: &'static str,
+    unit: String,
+    start: String,
+    description: &'static str,
+}
+
+/// The variables as `api`'s version declares them: FMI 2.0 every scalar of the table, FMI 3.0
+/// every variable of its view (an array one line).
+fn variable_lines<M: Model>(api: &Api, views: &[View<M>]) -> Vec<VariableLine> {
     let default = M::default();
-    let mut t = String::from(
-        "<table><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>\n",
+    match api.version {
+        FmiVersion::V2 => M::VARIABLES
+            .iter()
+            .map(|v| VariableLine {
+                name: v.name,
+                shape: Shape::Scalar,
+                value_reference: v.value_reference,
+                ty: None,
+                causality: v.causality.as_str(),
+                unit: v.unit.unwrap_or("").into(),
+                start: start_text(v, &default),
+                description: v.description,
+            })
+            .collect(),
+        FmiVersion::V3 => views
+            .iter()
+            .map(|v| VariableLine {
+                name: v.name,
+                shape: v.shape,
+                value_reference: v.value_reference,
+                ty: Some(v.ty.element_name()),
+                causality: v.first.causality.as_str(),
+                unit: view_unit(v),
+                start: view_start(v, &default),
+                description: v.description,
+            })
+            .collect(),
+    }
+}
+
+fn variable_table<M: Model>(api: &Api, views: &[View<M>]) -> String {
+    let lines = variable_lines(api, views);
+    let typed = api.version == FmiVersion::V3;
+    let mut t = format!(
+        "<table><tr><th>name</th><th>vr</th>{}<th>causality</th><th>unit</th><th>start</th><th>description</th></tr>\n",
+        if typed { "<th>type</th>" } else { "" }
     );
-    for v in M::VARIABLES {
+    for l in lines {
         t.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
-            v.value_reference,
-            v.causality.as_str(),
-            v.unit.unwrap_or(""),
-            escape(&start_text(v, &default)),
-            escape(v.description)
+            "<tr><td>{}</td><td>{}</td>{}<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            name_cell(l.name, l.shape),
+            l.value_reference,
+            l.ty.map_or(String::new(), |ty| format!("<td>{ty}</td>")),
+            l.causality,
+            escape(&l.unit),
+            escape(&l.start),
+            escape(l.description)
         ));
     }
     t.push_str("</table>\n");
     t
+}
+
+/// What FMI 3.0 changes in how the variables are read (nothing for FMI 2.0): arrays are one
+/// variable, enumerations have their own functions.
+fn fmi3_variables_text<M: Model>(api: &Api, views: &[View<M>]) -> String {
+    if api.version != FmiVersion::V3 {
+        return String::new();
+    }
+    let list = |pick: &dyn Fn(&View<M>) -> bool| {
+        views.iter().filter(|v| pick(v)).map(|v| name_cell(v.name, v.shape)).collect::<Vec<_>>().join(", ")
+    };
+    let arrays = list(&|v| v.shape != Shape::Scalar);
+    let types: Vec<view::Type> = views.iter().filter(|v| v.shape != Shape::Scalar).map(|v| v.ty).collect();
+    let access = |what: &str| match types.first() {
+        Some(ty) if types.iter().all(|t| t == ty) => format!("<code>fmi3{what}{}</code>", ty.access_name()),
+        _ => format!("<code>fmi3{what}</code> of its type"),
+    };
+    let enums = list(&|v| v.ty == view::Type::Enumeration);
+    let mut p = String::from("<p><b>FMI 3.0 variables.</b>");
+    if !arrays.is_empty() {
+        p.push_str(&format!(
+            " The arrays {arrays} are one variable each, with one value reference (that of their first element \
+             in the FMI 2.0 FMU): one {get} or {set} of it passes all its values in row-major order.",
+            get = access("Get"),
+            set = access("Set"),
+        ));
+    }
+    if !enums.is_empty() {
+        p.push_str(&format!(
+            " {enums}: an Enumeration (its items in the parameter table), read and set with \
+             <code>fmi3GetInt64</code> and <code>fmi3SetInt64</code>."
+        ));
+    }
+    if let Some(t) = views.iter().find(|v| v.first.causality == Causality::Independent) {
+        p.push_str(&format!(" The independent variable is <code>{}</code>.", escape(t.name)));
+    }
+    p.push_str("</p>\n");
+    p
 }
 
 /// `git rev-parse HEAD` of the workspace ("unknown" without git or a checkout), marked when
@@ -274,11 +531,17 @@ table{border-collapse:collapse;margin:0.6em 0}td,th{border:1px solid #ccc;paddin
 th{background:#f2f2f2}math{font-family:\"STIX Two Math\",\"Latin Modern Math\",\"DejaVu Math TeX Gyre\",\"Cambria Math\",math}math[display=block]{margin:0.5em 0;font-size:1.15em}code{font-size:0.95em}\
 figure{margin:1em 0}figcaption{font-size:0.9em;color:#555}.facts td:first-child{font-weight:bold}";
 
-/// `documentation/index.html` of model `M` (the commit from the workspace at `root`).
-pub fn index_html<M: Documented>(root: &Path) -> Result<String, String> {
+/// `documentation/index.html` of model `M` in the archive of FMI version `version` (the commit
+/// from the workspace at `root`).
+pub fn index_html<M: Documented>(root: &Path, version: FmiVersion) -> Result<String, String> {
+    let api = Api::of(version);
+    let views = view::variables::<M>().map_err(|e| format!("{}: {e}", M::MODEL_IDENTIFIER))?;
     let run = plot::run()?;
-    let inputs: Vec<_> = M::VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name).collect();
-    let outputs: Vec<_> = M::VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.name).collect();
+    let lines = variable_lines(&api, &views);
+    let of = |causality: Causality| {
+        let names = lines.iter().filter(|l| l.causality == causality.as_str()).map(|l| name_cell(l.name, l.shape));
+        names.collect::<Vec<_>>().join(", ")
+    };
     Ok(format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{id}</title>
@@ -291,7 +554,7 @@ pub fn index_html<M: Documented>(root: &Path) -> Result<String, String> {
 <tr><td>commit</td><td><code>{commit}</code></td></tr>
 <tr><td>licence</td><td>{LICENSE}</td></tr>
 <tr><td>interfaces</td><td>{interfaces}; variable communication steps, FMU state get/set and serialization</td></tr>
-<tr><td>GUID</td><td><code>{guid}</code></td></tr>
+<tr><td>{token}</td><td><code>{guid}</code></td></tr>
 <tr><td>default experiment</td><td>{start} s to {stop} s, step {step} s</td></tr>
 <tr><td>inputs</td><td>{inputs}</td></tr>
 <tr><td>outputs</td><td>{outputs}</td></tr>
@@ -306,7 +569,7 @@ pub fn index_html<M: Documented>(root: &Path) -> Result<String, String> {
 <figure>{plot}<figcaption>The paper's large case at α = 25 deg (φ(0) = 1.8 rad, p(0) = 1 rad/s, disturbance cos 10t), controller
 defaults (<code>mfsmc</code>), 1 ms communication step, computed by the Rust core when this archive was built.</figcaption></figure>
 <h2>4. Interfaces</h2>
-{interface_text}
+{interface_text}{variables_text}
 <h2>5. Parameters</h2>
 {parameters}
 <h2>6. Variables</h2>
@@ -323,27 +586,213 @@ paper's equations are corrected.</p>
         version = env!("CARGO_PKG_VERSION"),
         commit = commit(root),
         interfaces = if fmi2_export::has_model_exchange::<M>() {
-            "FMI 2.0 Co-Simulation and Model Exchange (one binary, one GUID)"
+            format!("FMI {} Co-Simulation and Model Exchange (one binary, one {})", api.number, api.token)
         } else {
-            "FMI 2.0 Co-Simulation"
+            format!("FMI {} Co-Simulation", api.number)
         },
-        guid = fmi2_export::guid::<M>(),
+        token = api.token,
+        guid = match version {
+            FmiVersion::V2 => fmi2_export::guid::<M>(),
+            FmiVersion::V3 => fmi2_export::fmi3::xml::instantiation_token::<M>(),
+        },
         start = M::DEFAULT_EXPERIMENT.start_time,
         stop = M::DEFAULT_EXPERIMENT.stop_time,
         step = M::DEFAULT_EXPERIMENT.step_size,
-        inputs = inputs.iter().map(|n| format!("<code>{}</code>", escape(n))).collect::<Vec<_>>().join(", "),
-        outputs = outputs.iter().map(|n| format!("<code>{}</code>", escape(n))).collect::<Vec<_>>().join(", "),
+        inputs = of(Causality::Input),
+        outputs = of(Causality::Output),
         equations = M::equations(),
         coefficients = coefficient_table(),
         diagram = diagram::svg(M::MODEL_IDENTIFIER),
         plot = plot::svg(&run),
-        interface_text = M::interfaces(),
-        parameters = parameter_table(&M::parameter_rows(), M::CROSS_RULES),
-        variables = variable_table::<M>(),
+        interface_text = M::interfaces(&api),
+        variables_text = fmi3_variables_text(&api, &views),
+        parameters = parameter_table(&api, &parameter_lines::<M>(&api, &views)?, &M::cross_rules(&api)),
+        variables = variable_table(&api, &views),
     ))
 }
 
-/// `model.png` of model `M`.
-pub fn model_png<M: Documented>() -> Result<Vec<u8>, String> {
-    icon::png(M::ICON)
+/// Where an archive of `version` carries the model's icon: `model.png` (FMI 2.0 §2.3),
+/// `terminalsAndIcons/icon.png` (FMI 3.0 §2.4.9; FMI 3.0 has no `model.png`).
+pub const fn icon_path(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::V2 => "model.png",
+        FmiVersion::V3 => "terminalsAndIcons/icon.png",
+    }
+}
+
+/// The documentation of `M` in an archive of `version`: the page and the icon.
+pub fn entries<M: Documented>(root: &Path, version: FmiVersion) -> Result<Vec<Entry>, String> {
+    Ok(vec![
+        Entry::new("documentation/index.html", index_html::<M>(root, version)?),
+        Entry::new(icon_path(version), icon::png(M::ICON)?),
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quick_xml::events::Event;
+    use wingrock_fmus::GENERATION_DATE;
+
+    fn page<M: Documented>(version: FmiVersion) -> String {
+        index_html::<M>(&crate::workspace_root(), version).unwrap()
+    }
+
+    /// The cells of each row of the table after heading `h2` (tags inside a cell kept).
+    fn table_after(html: &str, h2: &str) -> Vec<Vec<String>> {
+        let at = html.find(&format!("<h2>{h2}</h2>")).unwrap_or_else(|| panic!("no section {h2}"));
+        let table = &html[at..at + html[at..].find("</table>").unwrap()];
+        table
+            .split("<tr><td>")
+            .skip(1)
+            .map(|r| r.trim_end_matches("</td></tr>\n").split("</td><td>").map(String::from).collect())
+            .collect()
+    }
+
+    /// `<code>name</code>` or `<code>name</code> [2, 2]` as (name, dimensions).
+    fn name_and_shape(cell: &str) -> (String, Vec<usize>) {
+        let rest = cell.strip_prefix("<code>").unwrap_or_else(|| panic!("name cell {cell}"));
+        let (name, shape) = rest.split_once("</code>").unwrap();
+        let dims = shape.trim().trim_start_matches('[').trim_end_matches(']');
+        (name.into(), dims.split(", ").filter(|d| !d.is_empty()).map(|d| d.parse().unwrap()).collect())
+    }
+
+    /// The FMI 3.0 model description's variables: name, dimensions, value reference, type,
+    /// causality, start (enumeration starts as item names, as the page writes them).
+    fn described<M: Model>() -> Vec<(String, Vec<usize>, String, String, String, String)> {
+        let xml = fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE);
+        let mut reader = quick_xml::Reader::from_str(&xml);
+        let (mut out, mut inside) = (Vec::new(), false);
+        loop {
+            let (e, empty) = match reader.read_event().unwrap() {
+                Event::Start(e) => (e, false),
+                Event::Empty(e) => (e, true),
+                Event::End(e) if e.name().as_ref() == b"ModelVariables" => break,
+                Event::Eof => panic!("no ModelVariables"),
+                _ => continue,
+            };
+            let tag = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+            let attr = |key: &str| {
+                e.attributes()
+                    .map(Result::unwrap)
+                    .find(|a| a.key.as_ref() == key.as_bytes())
+                    .map(|a| a.unescape_value().unwrap().into_owned())
+            };
+            match tag.as_str() {
+                "ModelVariables" => inside = true,
+                "Dimension" if inside => {
+                    let last: &mut (String, Vec<usize>, String, String, String, String) = out.last_mut().unwrap();
+                    last.1.push(attr("start").unwrap().parse().unwrap());
+                }
+                _ if inside => {
+                    let mut start = attr("start").unwrap_or_default();
+                    if let Some(ty) = attr("declaredType").filter(|_| tag == "Enumeration") {
+                        let e = M::ENUMERATIONS.iter().find(|e| e.name == ty).unwrap();
+                        start = e.items.iter().find(|i| i.value.to_string() == start).unwrap().name.into();
+                    }
+                    let causality = attr("causality").unwrap_or_else(|| "local".into());
+                    out.push((attr("name").unwrap(), vec![], attr("valueReference").unwrap(), tag, causality, start));
+                    let _ = empty;
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// The text around the first `needle` in `html`, if any.
+    fn around(html: &str, needle: &str) -> Option<String> {
+        let at = html.find(needle)?;
+        let from = html.floor_char_boundary(at.saturating_sub(80));
+        Some(html[from..html.ceil_char_boundary((at + 80).min(html.len()))].to_string())
+    }
+
+    /// The page without its variable table, whose descriptions are the model description's,
+    /// the same text in both versions.
+    fn prose(html: &str) -> String {
+        let (at, end) = (html.find("<h2>6. Variables</h2>").unwrap(), html.find("<h2>7.").unwrap());
+        format!("{}{}", &html[..at], &html[end..])
+    }
+
+    fn check_versions<M: Documented>() {
+        let (two, three) = (prose(&page::<M>(FmiVersion::V2)), prose(&page::<M>(FmiVersion::V3)));
+        let id = M::MODEL_IDENTIFIER;
+        for (html, wrong) in [(&two, "fmi3"), (&two, "instantiationToken"), (&three, "fmi2"), (&three, "GUID")] {
+            assert_eq!(around(html, wrong), None, "{id}: {wrong} on the other version's page");
+        }
+        for must in ["fmi2DoStep", "fmi2GetDirectionalDerivative", "fmi2NewDiscreteStates", "fmi2SetReal", "GUID"] {
+            assert!(two.contains(must), "{id}: no {must} on the 2.0 page");
+        }
+        for must in [
+            "FMI 3.0 Co-Simulation",
+            "<td>instantiationToken</td>",
+            "fmi3DoStep",
+            "fmi3UpdateDiscreteStates",
+            "fmi3GetDirectionalDerivative",
+            "fmi3GetAdjointDerivative",
+            "fmi3ExitInitializationMode",
+            "fmi3SetFloat64",
+            "Step Mode",
+        ] {
+            assert!(three.contains(must), "{id}: no {must} on the 3.0 page");
+        }
+        assert!(three.contains(fmi2_export::fmi3::xml::instantiation_token::<M>()));
+    }
+
+    #[test]
+    fn each_page_names_its_own_version() {
+        check_versions::<PlantFmu>();
+        check_versions::<ControllerFmu>();
+        // The runaway in FMI 3.0 Co-Simulation: out-arguments of fmi3DoStep, no status functions.
+        let plant = page::<PlantFmu>(FmiVersion::V3);
+        for must in ["fmi3Discard", "<code>terminateSimulation</code> is <code>fmi3True</code>", "lastSuccessfulTime"] {
+            assert!(plant.contains(must), "no {must} on the plant's 3.0 page");
+        }
+        assert!(page::<PlantFmu>(FmiVersion::V2).contains("fmi2GetRealStatus(fmi2LastSuccessfulTime)"));
+    }
+
+    fn check_variable_table<M: Documented>() {
+        let rows = table_after(&page::<M>(FmiVersion::V3), "6. Variables");
+        let listed: Vec<_> = rows
+            .iter()
+            .map(|r| {
+                let (name, dims) = name_and_shape(&r[0]);
+                (name, dims, r[1].clone(), r[2].clone(), r[3].clone(), r[5].clone())
+            })
+            .collect();
+        assert_eq!(listed, described::<M>(), "{}: the 3.0 page's variables", M::MODEL_IDENTIFIER);
+    }
+
+    #[test]
+    fn fmi3_variable_table_is_the_fmi3_model_description() {
+        check_variable_table::<PlantFmu>();
+        check_variable_table::<ControllerFmu>();
+        // FMI 2.0: one row per scalar, the elements by their own names.
+        let two = table_after(&page::<ControllerFmu>(FmiVersion::V2), "6. Variables");
+        assert_eq!(two.len(), ControllerFmu::VARIABLES.len());
+        assert!(two.iter().any(|r| r[0] == "<code>theta[4]</code>"));
+    }
+
+    #[test]
+    fn fmi3_parameter_table_has_each_array_as_one_row() {
+        let three = page::<ControllerFmu>(FmiVersion::V3);
+        let rows = table_after(&three, "5. Parameters");
+        let c0 = rows.iter().find(|r| r[0].starts_with("<code>c0</code>")).expect("a c0 row");
+        assert_eq!(c0[..3], ["<code>c0</code> [2, 2]", "rad (row 1), rad/s (row 2)", "-1 1 -1 1"]);
+        let sigma0 = rows.iter().find(|r| r[0].starts_with("<code>sigma0</code>")).expect("a sigma0 row");
+        assert_eq!(sigma0[..3], ["<code>sigma0</code> [2, 2]", "rad (row 1), rad/s (row 2)", "1 1 1 1"]);
+        for element in ["[i,j]", "c0[", "theta["] {
+            assert_eq!(around(&three, element), None, "an FMI 2.0 element name on the 3.0 page");
+        }
+        // Every FMI 3.0 parameter once, nothing else.
+        let mut names: Vec<String> = rows.iter().map(|r| name_and_shape(&r[0]).0).collect();
+        let mut parameters: Vec<String> =
+            described::<ControllerFmu>().into_iter().filter(|v| v.4 == "parameter").map(|v| v.0).collect();
+        names.sort();
+        parameters.sort();
+        assert_eq!(names, parameters);
+        // FMI 2.0 keeps the declarations' group rows.
+        let two = table_after(&page::<ControllerFmu>(FmiVersion::V2), "5. Parameters");
+        assert!(two.iter().any(|r| r[0] == "<code>c0[i,j]</code>" && r[2] == "-1,1,-1,1"));
+    }
 }

@@ -33,8 +33,12 @@ struct Target {
     xml3: String,
     /// Whether the FMU has Model Exchange too (it always has Co-Simulation).
     model_exchange: bool,
-    /// Every archive file besides the model description and the binaries.
-    files: Vec<package::Entry>,
+    /// The documentation page and icon of the FMI 2.0 archive, and of the FMI 3.0 one.
+    docs: Vec<package::Entry>,
+    docs3: Vec<package::Entry>,
+    /// The reference material, the same in both versions (FMI-LS-REF covers FMI 2.0 and 3.0
+    /// alike, and it names only variables both versions have).
+    reference: Vec<package::Entry>,
 }
 
 fn target<M: docs::Documented>(
@@ -51,13 +55,9 @@ fn target<M: docs::Documented>(
         xml: model_description::<M>(GENERATION_DATE),
         xml3: fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE),
         model_exchange: fmi2_export::has_model_exchange::<M>(),
-        files: [
-            package::Entry::new("documentation/index.html", docs::index_html::<M>(&workspace_root())?),
-            package::Entry::new("model.png", docs::model_png::<M>()?),
-        ]
-        .into_iter()
-        .chain(reference::entries::<M>()?)
-        .collect(),
+        docs: docs::entries::<M>(&workspace_root(), FmiVersion::V2)?,
+        docs3: docs::entries::<M>(&workspace_root(), FmiVersion::V3)?,
+        reference: reference::entries::<M>()?,
     })
 }
 
@@ -114,7 +114,7 @@ fn run() -> Result<(), String> {
         fmus3.push(fmu3);
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
         let licences = licenses::entries(tools.cargo_program(), &root, &root.join(t.manifest), &rust_targets)?;
-        let files: Vec<_> = t.files.iter().chain(&licences).collect();
+        let files: Vec<_> = t.docs.iter().chain(&t.reference).chain(&licences).collect();
         package::write_fmu(&fmu, &t.xml, &binaries, &files)?;
         let listing: Vec<_> =
             binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
@@ -139,7 +139,8 @@ fn run() -> Result<(), String> {
 }
 
 /// The FMI 3.0 archive of `t`, `<dir>/<id>.fmu` (the same libraries in FMI 3.0's platform
-/// folders, the same documentation and reference material), and `modelDescription/fmi3/<id>.xml`.
+/// folders, the FMI 3.0 documentation page and icon, the same reference material), and
+/// `modelDescription/fmi3/<id>.xml`.
 fn write_fmi3(
     root: &Path,
     dir: &Path,
@@ -152,7 +153,7 @@ fn write_fmi3(
     std::fs::write(&xml_path, &t.xml3).map_err(|e| format!("{}: {e}", xml_path.display()))?;
     let fmu = dir.join(format!("{}.fmu", t.model_identifier));
     let licences = licenses::entries(tools.cargo_program(), root, &root.join(t.manifest), rust_targets)?;
-    let files: Vec<_> = t.files.iter().chain(&licences).collect();
+    let files: Vec<_> = t.docs3.iter().chain(&t.reference).chain(&licences).collect();
     package::write_fmu(&fmu, &t.xml3, binaries, &files)?;
     let listing: Vec<_> =
         binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();

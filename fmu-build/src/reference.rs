@@ -5,6 +5,9 @@
 //! reference outputs (CSV, FMI Cross-Check rules) and `<case>_ref.opt` (experiment and the
 //! comparison tolerances, Cross-Check format).
 //!
+//! The same files go into the FMI 2.0 and the FMI 3.0 archive: FMI-LS-REF is written for both
+//! versions and names no version-specific file; every name used is a scalar in both.
+//!
 //! Everything is computed here, at build time, by the Rust core with the FMUs' semantics: at each
 //! communication point t_k the inputs are the stimuli interpolated linearly at t_k (as FMPy
 //! applies them), the outputs are read, then the step to t_k+1 is taken with the inputs held.
@@ -342,6 +345,7 @@ fn xml_escape(s: &str) -> String {
 
 /// The real parameter `name` of `M` (to type and unit an SSV entry), or an error.
 fn parameter<M: Model>(name: &str) -> Result<Option<&'static str>, String> {
+    in_both_versions::<M>(name)?;
     M::VARIABLES
         .iter()
         .find(|v| v.name == name && v.causality == Causality::Parameter && v.access.base_type() == BaseType::Real)
@@ -352,11 +356,25 @@ fn parameter<M: Model>(name: &str) -> Result<Option<&'static str>, String> {
 /// Checks that the columns of a case name variables of `M` of the right causality.
 fn check_columns<M: Model>(table: &Table, causality: Causality) -> Result<(), String> {
     for c in &table.columns {
+        in_both_versions::<M>(c)?;
         if !M::VARIABLES.iter().any(|v| v.name == *c && v.causality == causality) {
             return Err(format!("{}: {c} is not a {causality:?} variable", M::MODEL_IDENTIFIER));
         }
     }
     Ok(())
+}
+
+/// Checks that `name` is a scalar of `M`'s FMI 3.0 variables too: the FMI 2.0 and 3.0 archives
+/// carry the same material, so it may name no array element (`theta[1]` is no FMI 3.0 name).
+fn in_both_versions<M: Model>(name: &str) -> Result<(), String> {
+    let views = fmi2_export::fmi3::view::variables::<M>()?;
+    match views.iter().any(|v| v.name == name && v.shape == fmi2_export::fmi3::view::Shape::Scalar) {
+        true => Ok(()),
+        false => Err(format!(
+            "{}: {name} is no scalar FMI 3.0 variable, but the reference material serves both FMI versions",
+            M::MODEL_IDENTIFIER
+        )),
+    }
 }
 
 fn entries_of<M: Model>() -> Result<Vec<Entry>, String> {
@@ -429,6 +447,17 @@ pub fn entries<M: Model>() -> Result<Vec<Entry>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn material_names_only_variables_of_both_versions() {
+        let table = |c: &'static str| Table { columns: vec![c], rows: Vec::new() };
+        check_columns::<ControllerFmu>(&table("u"), Causality::Output).unwrap();
+        // An output of the FMI 2.0 table, but only an element of the FMI 3.0 array `theta`.
+        let e = check_columns::<ControllerFmu>(&table("theta[1]"), Causality::Output).unwrap_err();
+        assert!(e.contains("no scalar FMI 3.0 variable"), "{e}");
+        assert!(parameter::<ControllerFmu>("c0[1,1]").is_err());
+        assert_eq!(parameter::<PlantFmu>("phi0").unwrap(), Some("rad"));
+    }
 
     #[test]
     fn interpolation_is_linear_and_clamped() {
