@@ -1,7 +1,8 @@
-"""The archives' documentation page and icon: `documentation/index.html` references nothing outside
-itself, renders in headless Chromium (Debian's `chromium`, installed by `scripts/setup.sh --tests`)
+"""The archives' documentation page and icon, in the FMI 2.0 and the FMI 3.0 archives:
+`documentation/index.html` references nothing outside itself, names its own version's functions,
+renders in headless Chromium (Debian's `chromium`, installed by `scripts/setup.sh --tests`)
 loading no file but itself, with its equations, diagram and plot in the DOM, and its screenshot is
-not blank; `model.png` is a small, non-blank icon.
+not blank; the icon (FMI 2.0 `model.png`, FMI 3.0 `terminalsAndIcons/icon.png`) is small and non-blank.
 
 `WINGROCK_SCREENSHOT=path` also keeps the plant page's screenshot there (how
 `results/documentation_page.png` is made)."""
@@ -21,6 +22,9 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--hide-scrollbars"]
 MODELS = ["WingRockPlant", "WingRockController"]
+# FMI version: (folder of its archives in dist, path of the icon in an archive).
+VERSIONS = {"2.0": ("", "model.png"), "3.0": ("fmi3", "terminalsAndIcons/icon.png")}
+ARCHIVES = [(version, model) for version in VERSIONS for model in MODELS]
 
 # Every way an HTML page pulls in another resource; only in-page fragments (#id) are allowed.
 REFERENCE = re.compile(r"""(?:\b(?:src|href|xlink:href|action|poster|data)\s*=\s*["']([^"']*)["'])"""
@@ -28,8 +32,12 @@ REFERENCE = re.compile(r"""(?:\b(?:src|href|xlink:href|action|poster|data)\s*=\s
                        re.IGNORECASE)
 
 
-def page(dist: Path, model: str) -> str:
-    with zipfile.ZipFile(dist / f"{model}.fmu") as z:
+def archive(dist: Path, version: str, model: str) -> Path:
+    return dist / VERSIONS[version][0] / f"{model}.fmu"
+
+
+def page(dist: Path, version: str, model: str) -> str:
+    with zipfile.ZipFile(archive(dist, version, model)) as z:
         return z.read("documentation/index.html").decode("utf-8")
 
 
@@ -72,18 +80,21 @@ def test_load_log_names_a_missing_resource(tmp_path):
     assert loaded_files(run.stderr) == [html.as_uri(), (tmp_path / "missing.png").as_uri()]
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_page_references_nothing_outside_itself(dist, model):
-    html = page(dist, model)
+@pytest.mark.parametrize("version,model", ARCHIVES)
+def test_page_references_nothing_outside_itself(dist, version, model):
+    html = page(dist, version, model)
     assert external_references(html) == []
-    for must in ("<math", "<svg", "<polyline", "commit", "MIT OR Apache-2.0", "Moving-fuzzy sliding mode control"):
-        assert must in html, f"{model}: no {must!r} in the page"
+    own, other = ("fmi2", "fmi3") if version == "2.0" else ("fmi3", "fmi2")
+    for must in ("<math", "<svg", "<polyline", "commit", "MIT OR Apache-2.0", "Moving-fuzzy sliding mode control",
+                 f"FMI {version} Co-Simulation", f"<code>{own}DoStep</code>"):
+        assert must in html, f"{model} {version}: no {must!r} in the page"
+    assert f"<code>{other}DoStep</code>" not in html
     assert "continuous states none" not in html and "0 event indicator" not in html
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_page_renders_in_headless_chromium(dist, model, tmp_path):
-    with zipfile.ZipFile(dist / f"{model}.fmu") as z:
+@pytest.mark.parametrize("version,model", ARCHIVES)
+def test_page_renders_in_headless_chromium(dist, version, model, tmp_path):
+    with zipfile.ZipFile(archive(dist, version, model)) as z:
         z.extractall(tmp_path / "fmu")
     url = (tmp_path / "fmu" / "documentation" / "index.html").as_uri()
     dom = chromium(["--dump-dom", url], tmp_path / "profile-dom")
@@ -106,14 +117,14 @@ def test_page_renders_in_headless_chromium(dist, model, tmp_path):
     pixels = set(c for _, c in colours)
     assert (0x1f, 0x5f, 0xa8) in pixels and (0xb5, 0x45, 0x1b) in pixels
     keep = os.environ.get("WINGROCK_SCREENSHOT")
-    if keep and model == "WingRockPlant":
+    if keep and model == "WingRockPlant" and version == "2.0":
         shutil.copyfile(shot, keep)
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_model_png_is_a_small_non_blank_icon(dist, model, tmp_path):
-    with zipfile.ZipFile(dist / f"{model}.fmu") as z:
-        data = z.read("model.png")
+@pytest.mark.parametrize("version,model", ARCHIVES)
+def test_icon_is_a_small_non_blank_png(dist, version, model, tmp_path):
+    with zipfile.ZipFile(archive(dist, version, model)) as z:
+        data = z.read(VERSIONS[version][1])
     assert 500 < len(data) < 20_000
     (tmp_path / "model.png").write_bytes(data)
     image = Image.open(tmp_path / "model.png").convert("RGBA")

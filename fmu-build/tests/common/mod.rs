@@ -89,6 +89,17 @@ pub fn fmu_path(id: &str) -> PathBuf {
     path
 }
 
+/// The packaged FMI 3.0 `<id>.fmu` (`<dist>/fmi3/`); panics with the build command if it is missing.
+pub fn fmu3_path(id: &str) -> PathBuf {
+    let path = dist_dir().join("fmi3").join(format!("{id}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing: build the FMUs first with `cargo run --release -p fmu-build`",
+        path.display()
+    );
+    path
+}
+
 /// A fresh scratch folder under cargo's per-target temp dir, unique per call.
 pub fn scratch_dir(name: &str) -> PathBuf {
     static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);

@@ -68,24 +68,34 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
 }
 
 #[derive(Clone, Copy, PartialEq)]
-enum Ordering {
+pub(crate) enum Ordering {
     GaussSeidel,
     Jacobi,
 }
 
 /// One communication point as the master saw it.
 #[derive(Clone, Copy, Debug)]
-struct Point {
-    t: f64,
-    phi: f64,
-    p: f64,
-    u: f64,
-    e1: f64,
+pub(crate) struct Point {
+    pub t: f64,
+    pub phi: f64,
+    pub p: f64,
+    pub u: f64,
+    pub e1: f64,
 }
 
 /// Runs the loop over communication points `(t_k, h_k)`; `h_k` is `None` at the last point.
 fn cosimulate(grid: &[(f64, Option<f64>)], ordering: Ordering) -> Vec<Point> {
-    let mut plant = Slave::load("WingRockPlant", "plant", &[("alpha", ALPHA), ("phi0", PHI0), ("p0", P0)]);
+    cosimulate_from(&[("alpha", ALPHA), ("phi0", PHI0), ("p0", P0)], grid, ordering).0
+}
+
+/// [`cosimulate`] with the plant's parameters `plant_start`; also the controller's `theta` at the
+/// end (`theta[1]` … `theta[4]`).
+pub(crate) fn cosimulate_from(
+    plant_start: &[(&str, f64)],
+    grid: &[(f64, Option<f64>)],
+    ordering: Ordering,
+) -> (Vec<Point>, [f64; 4]) {
+    let mut plant = Slave::load("WingRockPlant", "plant", plant_start);
     let mut ctrl = Slave::load("WingRockController", "controller", &[]);
     let (p_out, p_u) = (plant.vrs(&["phi", "p"]), plant.vrs(&["u"]));
     let (c_in, c_out) = (ctrl.vrs(&["phi", "p"]), ctrl.vrs(&["u", "e1"]));
@@ -110,14 +120,16 @@ fn cosimulate(grid: &[(f64, Option<f64>)], ordering: Ordering) -> Vec<Point> {
             plant.step(t, h);
         }
     }
+    let mut theta = [0.0; 4];
+    ctrl.inst.get_real(&ctrl.vrs(&["theta[1]", "theta[2]", "theta[3]", "theta[4]"]), &mut theta).expect("theta");
     Common::terminate(&mut ctrl.inst).expect("controller fmi2Terminate");
     Common::terminate(&mut plant.inst).expect("plant fmi2Terminate");
-    points
+    (points, theta)
 }
 
 /// The master's clock t_{k+1} = t_k + h_k over the steps `hs` (the clock of FMPy's loop and of
 /// `wingrock::sim::Grid::points`, so the FMU's own time tc + h equals the next point exactly).
-fn accumulated(hs: impl IntoIterator<Item = f64>) -> Vec<(f64, Option<f64>)> {
+pub(crate) fn accumulated(hs: impl IntoIterator<Item = f64>) -> Vec<(f64, Option<f64>)> {
     let mut t = 0.0;
     let mut grid: Vec<(f64, Option<f64>)> = hs
         .into_iter()

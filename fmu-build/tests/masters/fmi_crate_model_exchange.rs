@@ -17,7 +17,7 @@ use fmi::{
 };
 use wingrock::{plant::RUNAWAY_LIMIT, Input};
 
-struct Me {
+pub(crate) struct Me {
     import: Fmi2Import,
     inst: InstanceME,
     /// The length of the state vectors and the positions of phi and p in them.
@@ -42,7 +42,7 @@ fn state_names(md: &Fmi2ModelDescription) -> Vec<String> {
 impl Me {
     /// An ME instance with `start` set, initialized, after the first event update, in
     /// continuous-time mode.
-    fn load(start: &[(&str, f64)]) -> Self {
+    pub(crate) fn load(start: &[(&str, f64)]) -> Self {
         let path = common::fmu_path("WingRockPlant");
         let import: Fmi2Import = fmi::import::from_path(&path).unwrap_or_else(|e| panic!("cannot import: {e}"));
         let md = import.model_description();
@@ -64,12 +64,12 @@ impl Me {
     }
 
     /// (phi, p) of the state (or derivative) vector `x`.
-    fn phi_p(&self, x: &[f64]) -> [f64; 2] {
+    pub(crate) fn phi_p(&self, x: &[f64]) -> [f64; 2] {
         self.phi_p.map(|i| x[i])
     }
 
     /// Every state, read from the instance.
-    fn states(&mut self) -> Vec<f64> {
+    pub(crate) fn states(&mut self) -> Vec<f64> {
         let mut x = vec![f64::NAN; self.nx];
         ModelExchange::get_continuous_states(&mut self.inst, &mut x).expect("states");
         x
@@ -88,17 +88,12 @@ impl Me {
     }
 
     /// RK4 of the whole state vector over `[t, t + h]`.
-    fn rk4(&mut self, t: f64, x: &[f64], h: f64) -> Vec<f64> {
-        let ahead = |a: f64, k: &[f64]| x.iter().zip(k).map(|(x, k)| x + a * k).collect::<Vec<_>>();
-        let k1 = self.derivatives(t, x);
-        let k2 = self.derivatives(t + h / 2.0, &ahead(h / 2.0, &k1));
-        let k3 = self.derivatives(t + h / 2.0, &ahead(h / 2.0, &k2));
-        let k4 = self.derivatives(t + h, &ahead(h, &k3));
-        (0..x.len()).map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])).collect()
+    pub(crate) fn rk4(&mut self, t: f64, x: &[f64], h: f64) -> Vec<f64> {
+        rk4(|t, x| self.derivatives(t, x), t, x, h)
     }
 
     /// Accept the state (t, x): set it, complete the step; terminateSimulation.
-    fn accept(&mut self, t: f64, x: &[f64]) -> bool {
+    pub(crate) fn accept(&mut self, t: f64, x: &[f64]) -> bool {
         ModelExchange::set_time(&mut self.inst, t).expect("set time");
         ModelExchange::set_continuous_states(&mut self.inst, x).expect("set states");
         let (mut enter, mut terminate) = (false, false);
@@ -113,6 +108,16 @@ impl Me {
         assert!(ModelExchange::get_event_indicators(&mut self.inst, &mut z).expect("event indicators"));
         z
     }
+}
+
+/// RK4 of `x` over `[t, t + h]` with the derivatives `f(t, x)`.
+pub(crate) fn rk4(mut f: impl FnMut(f64, &[f64]) -> Vec<f64>, t: f64, x: &[f64], h: f64) -> Vec<f64> {
+    let ahead = |a: f64, k: &[f64]| x.iter().zip(k).map(|(x, k)| x + a * k).collect::<Vec<_>>();
+    let k1 = f(t, x);
+    let k2 = f(t + h / 2.0, &ahead(h / 2.0, &k1));
+    let k3 = f(t + h / 2.0, &ahead(h / 2.0, &k2));
+    let k4 = f(t + h, &ahead(h, &k3));
+    (0..x.len()).map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])).collect()
 }
 
 fn vr(import: &Fmi2Import, name: &str) -> u32 {

@@ -1,5 +1,5 @@
 //! The packaged FMUs under other masters: the C programs of `tests/c` (natively and under Wine)
-//! and the `fmi` crate; one test binary, a module per master.
+//! and the `fmi` crate (FMI 2.0 and 3.0); one test binary, a module per master.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -7,5 +7,6 @@ mod common;
 mod c_client;
 mod c_foreign_instances;
 mod c_model_exchange;
+mod fmi_crate_fmi3;
 mod fmi_crate_master;
 mod fmi_crate_model_exchange;

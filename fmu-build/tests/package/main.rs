@@ -1,5 +1,5 @@
-//! The packaged FMUs and the shipped files: binaries, code signatures, licences, the C header;
-//! one test binary, a module per subject.
+//! The packaged FMUs and the shipped files: binaries, code signatures, documentation, licences,
+//! the C header; one test binary, a module per subject.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -7,4 +7,5 @@ mod common;
 mod binaries;
 mod c_header;
 mod codesign;
+mod documentation;
 mod licenses;
