@@ -7,6 +7,12 @@
 //!
 //! SSP 1.0 has no step size in `DefaultExperiment` (only `startTime`/`stopTime`); the 1 ms step
 //! stays in each FMU's own `DefaultExperiment` and in an OSP annotation that libcosim reads.
+//!
+//! No FMI 3.0 SSP: neither SSP master here runs FMI 3.0 FMUs. FMPy 0.3.32's `simulate_ssp`
+//! instantiates every non-1.0 FMU as an `FMU2Slave` (`fmpy/ssp/simulation.py`: it looks for
+//! `binaries/linux64/`) and gets and sets `Real`/`Integer`/`Boolean` only; libcosim (libcosimpy
+//! 0.0.6, and libcosim's `importer.cpp` to date) knows FMI 1.0 and 2.0 and answers "Unsupported FMI
+//! version" for the FMI 3.0 archives.
 
 use std::{fs::File, io::Write, path::Path};
 
