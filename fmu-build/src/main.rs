@@ -158,6 +158,9 @@ fn write_fmi3(
     let listing: Vec<_> =
         binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
     println!("wrote {}: {}", fmu.display(), listing.join(", "));
+    let platforms: Vec<&str> = binaries.iter().filter_map(|b| b.archive_path.split('/').nth(1)).collect();
+    let dist = dir.parent().expect("dist/fmi3 sits in dist");
+    cross_check::write_tree(dist, "3.0", t.model_identifier, &fmu, &platforms, t.model_exchange)?;
     Ok(fmu)
 }
 
