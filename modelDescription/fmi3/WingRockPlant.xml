@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="WingRockPlant" instantiationToken="{6f1c2a4e-9b3d-4e57-8a21-afb3c0a05824}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="WingRockPlant" instantiationToken="{6f1c2a4e-9b3d-4e57-8a21-0157e0262e4f}" description="Nayfeh-Elzebda wing-rock roll dynamics: phi&apos; = p, p&apos; = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" author="the wingrock-fmu developers" version="0.1.0" copyright="Copyright (c) the wingrock-fmu developers" license="MIT OR Apache-2.0" generationTool="wingrock-fmu fmi2-export 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="WingRockPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="WingRockPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -50,7 +50,7 @@
     <Float64 name="phi" valueReference="0" description="Roll angle" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
     <Float64 name="p" valueReference="1" description="Roll rate" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
     <Float64 name="f" valueReference="2" description="Aerodynamic roll acceleration f(phi, p), without control and disturbance" causality="output" variability="continuous" unit="rad/s2"/>
-    <Float64 name="u" valueReference="10" description="Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate" causality="input" variability="continuous" unit="rad/s2" start="0"/>
+    <Float64 name="u" valueReference="10" description="Control input (roll acceleration); held over the step (FMI 2.0: or ramped at the rate fmi2SetRealInputDerivatives set)" causality="input" variability="continuous" unit="rad/s2" start="0"/>
     <Float64 name="d_ext" valueReference="11" description="External disturbance (roll acceleration) added to Ad*cos(omega_d*t); held or extrapolated like u" causality="input" variability="continuous" unit="rad/s2" start="0"/>
     <Float64 name="der(phi)" valueReference="3" description="Roll rate as the derivative of phi (Model Exchange state derivative)" causality="local" variability="continuous" unit="rad/s" displayUnit="deg/s" derivative="0"/>
     <Float64 name="der(p)" valueReference="4" description="Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext" causality="local" variability="continuous" unit="rad/s2" derivative="1"/>
@@ -71,16 +71,16 @@
     <Float64 name="p0" valueReference="32" description="Initial roll rate" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/s" min="-10000" max="10000" start="0.05"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="0" dependencies="0"/>
-    <Output valueReference="1" dependencies="1"/>
-    <Output valueReference="2" dependencies="0 1"/>
-    <ContinuousStateDerivative valueReference="3" dependencies="1"/>
-    <ContinuousStateDerivative valueReference="4" dependencies="0 1 10 11"/>
+    <Output valueReference="0" dependencies="0 31"/>
+    <Output valueReference="1" dependencies="1 32"/>
+    <Output valueReference="2" dependencies="0 1 20 21 22 23 24 25 26 27 28 31 32"/>
+    <ContinuousStateDerivative valueReference="3" dependencies="1 32"/>
+    <ContinuousStateDerivative valueReference="4" dependencies="0 1 5 10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     <InitialUnknown valueReference="0" dependencies="31"/>
     <InitialUnknown valueReference="1" dependencies="32"/>
     <InitialUnknown valueReference="2" dependencies="20 21 22 23 24 25 26 27 28 31 32"/>
     <InitialUnknown valueReference="3" dependencies="32"/>
-    <InitialUnknown valueReference="4" dependencies="10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+    <InitialUnknown valueReference="4" dependencies="5 10 11 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     <EventIndicator valueReference="6"/>
     <EventIndicator valueReference="7"/>
   </ModelStructure>

@@ -265,8 +265,10 @@ fn model_structure_by_value_reference() {
     };
     let pairs = |v: &[(&str, &str)]| v.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect::<Vec<_>>();
     // y's two elements are one Output; level's 2.0 index would be 2, its value reference is 1.
-    assert_eq!(list("Output"), pairs(&[("1", "1"), ("20", "3"), ("5", "")]));
-    assert_eq!(list("ContinuousStateDerivative"), pairs(&[("2", "1 3")]));
+    // FMI 3.0 knowns include the parameters: those of each variable's initial dependencies
+    // (count declares none, so all of them: mode, on, gain).
+    assert_eq!(list("Output"), pairs(&[("1", "1"), ("20", "3"), ("5", "4 6 10")]));
+    assert_eq!(list("ContinuousStateDerivative"), pairs(&[("2", "1 3 10")]));
     // Two elements of the matrix gain are one known of der(level)'s initial value.
     let initial = list("InitialUnknown");
     assert_eq!(initial.iter().map(|u| u.0.as_str()).collect::<Vec<_>>(), ["1", "2", "20", "5"]);
@@ -279,9 +281,17 @@ fn model_structure_by_value_reference() {
 
 #[test]
 fn tables_fmi3_cannot_describe_are_refused() {
-    // Lag's Real T and Integer method share value reference 0: FMI 2.0 allows it, 3.0 does not.
-    let err = try_model_description::<Lag>("x").unwrap_err();
-    assert!(err.contains("share the value reference 0"), "{err}");
+    // A Real and an Integer sharing value reference 0: FMI 2.0 allows it, 3.0 does not.
+    bad_model!(
+        Shared,
+        &[
+            Variable::real("x", 0, "a Real", |m: &Shared| m.a).set_real(|m, v| m.a = v).parameter(),
+            Variable::integer("n", 0, "an Integer", |m: &Shared| m.i).set_integer(|m, v| m.i = v).parameter(),
+        ]
+    );
+    assert!(fmi2_export::try_model_description::<Shared>("x").is_ok());
+    let err = try_model_description::<Shared>("x").unwrap_err();
+    assert!(err.contains("value reference 0 is shared by 'n' and 'x'"), "{err}");
     // Decay has an event indicator but declares no variable for it.
     let err = try_model_description::<Decay>("x").unwrap_err();
     assert!(err.contains("event indicators") && err.contains("0 of the model's 1"), "{err}");

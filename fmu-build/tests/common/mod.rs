@@ -68,6 +68,91 @@ pub const FMI2_FUNCTIONS: [&str; 44] = [
     "fmi2GetNominalsOfContinuousStates",
 ];
 
+/// Every FMI 3.0 function, in the order of the official `fmi3Functions.h`: `export_fmi3!` emits
+/// all of them (those for what the FMUs do not have refuse with a log message).
+pub const FMI3_FUNCTIONS: [&str; 75] = [
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
+];
+
+/// What every shipped library exports: the FMI 2.0 and the FMI 3.0 functions, nothing else.
+pub fn exported_functions() -> std::collections::BTreeSet<String> {
+    FMI2_FUNCTIONS.iter().chain(FMI3_FUNCTIONS.iter()).map(|s| s.to_string()).collect()
+}
+
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf()
 }
@@ -84,6 +169,17 @@ pub fn fmu_path(id: &str) -> PathBuf {
         path.is_file(),
         "{} is missing: build the FMUs first with `cargo run --release -p fmu-build` \
          (or point WINGROCK_DIST at a folder holding {id}.fmu)",
+        path.display()
+    );
+    path
+}
+
+/// The packaged FMI 3.0 `<id>.fmu` (`<dist>/fmi3/`); panics with the build command if it is missing.
+pub fn fmu3_path(id: &str) -> PathBuf {
+    let path = dist_dir().join("fmi3").join(format!("{id}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing: build the FMUs first with `cargo run --release -p fmu-build`",
         path.display()
     );
     path
@@ -220,17 +316,6 @@ fn xml_attr(xml: &str, element: &str, attr: &str) -> Option<String> {
     Some(v[..v.find('"')?].to_string())
 }
 
-/// The packaged FMI 3.0 `<dist>/fmi3/<id>.fmu`; panics with the build command if it is missing.
-pub fn fmu3_path(id: &str) -> PathBuf {
-    let path = dist_dir().join("fmi3").join(format!("{id}.fmu"));
-    assert!(
-        path.is_file(),
-        "{} is missing: build the FMUs first with `cargo run --release -p fmu-build`",
-        path.display()
-    );
-    path
-}
-
 /// Unpacks `<dist>/<id>.fmu` into a scratch folder.
 pub fn unpack(id: &str, scratch: &str) -> Unpacked {
     unpack_archive(id, &fmu_path(id), "linux64", scratch)
@@ -277,8 +362,8 @@ pub fn fmi3_headers_dir() -> PathBuf {
 }
 
 /// Every FMI 3.0 function, as the official `fmi3Functions.h` declares them
-/// (`FMI3_Export fmi3<Name>TYPE fmi3<Name>;`).
-pub fn fmi3_functions() -> Vec<String> {
+/// (`FMI3_Export fmi3<Name>TYPE fmi3<Name>;`), in its order.
+pub fn fmi3_header_functions() -> Vec<String> {
     let header = std::fs::read_to_string(fmi3_headers_dir().join("fmi3Functions.h")).unwrap();
     let names: Vec<String> = header
         .lines()

@@ -1,11 +1,10 @@
 //! The shipped binaries, read with the `object` crate: each archive carries linux64, win64 and
-//! darwin64 libraries; each exports exactly the 44 FMI 2.0 functions (common, co-simulation, Model Exchange)
-//! and the FMI 3.0 functions of the official `fmi3Functions.h`;
-//! linux64 and aarch64-linux need at most GLIBC 2.17 and no libgcc_s; win64 imports only system
-//! DLLs; darwin64 is a universal (x86_64 + arm64) dylib for macOS 11.0 with an `@rpath` install
-//! name and only libSystem as dependency. The FMI 3.0 archives carry the same libraries, one
-//! target each (the darwin ones the universal file's slices), plus aarch64-linux. The darwin dylibs are
-//! inspected here but not run (no Mac here).
+//! darwin64 libraries; each exports exactly the 44 FMI 2.0 and the 75 FMI 3.0 functions (the
+//! same library serves both archives); linux64 and aarch64-linux need at most GLIBC 2.17 and no
+//! libgcc_s; win64 imports only system DLLs; darwin64 is a universal (x86_64 + arm64) dylib for
+//! macOS 11.0 with an `@rpath` install name and only libSystem as dependency. The FMI 3.0
+//! archives carry the same libraries, one target each (the darwin ones the universal file's
+//! slices), plus aarch64-linux. The darwin dylibs are inspected here but not run (no Mac here).
 
 use crate::common;
 
@@ -20,11 +19,6 @@ use object::{
     },
     Endianness, NameOrOrdinal, Object,
 };
-
-/// What every library exports: the FMI 2.0 and the FMI 3.0 functions.
-fn fmi_functions() -> BTreeSet<String> {
-    common::FMI2_FUNCTIONS.iter().map(|s| s.to_string()).chain(common::fmi3_functions()).collect()
-}
 
 fn utf8(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
@@ -59,6 +53,12 @@ fn each_archive_carries_every_platform_and_nothing_else() {
         let want: BTreeSet<_> = platforms.iter().map(|(p, ext)| format!("{p}/{id}.{ext}")).collect();
         assert_eq!(found, want, "{version} {id}.fmu binaries/");
     }
+}
+
+/// The FMI 3.0 list of the export checks is the official header's.
+#[test]
+fn fmi3_function_list_is_the_official_headers() {
+    assert_eq!(common::fmi3_header_functions(), common::FMI3_FUNCTIONS);
 }
 
 /// Defined dynamic symbols, GLIBC version needs and DT_NEEDED libraries of an ELF library.
@@ -122,7 +122,7 @@ fn linux_libraries_need_at_most_glibc_2_17_and_export_only_fmi() {
         let (fmu, fmu3) = (common::unpack(id, "elf"), common::unpack3(id, "elf3"));
         for (platform, path, arch, loader) in linux_libraries(&fmu, &fmu3) {
             let facts = elf_facts(&std::fs::read(&path).unwrap(), arch);
-            assert_eq!(facts.exports, fmi_functions(), "{platform} {id}.so exports");
+            assert_eq!(facts.exports, common::exported_functions(), "{platform} {id}.so exports");
             let versions: Vec<_> = facts.glibc_versions.iter().filter_map(|v| glibc_version(v)).collect();
             let highest = versions.iter().max().copied().expect("some GLIBC version needed");
             assert!(
@@ -184,7 +184,7 @@ fn win64_exports_only_fmi_and_imports_only_system_dlls() {
         let pe = PeFile64::parse(&*data).expect("win64 library is PE32+");
         assert_eq!(pe.architecture(), object::Architecture::X86_64);
         let exports: BTreeSet<_> = pe.exports().unwrap().map(|e| export_name(e.unwrap().name())).collect();
-        assert_eq!(exports, fmi_functions(), "{id}.dll exports");
+        assert_eq!(exports, common::exported_functions(), "{id}.dll exports");
         let dlls: BTreeSet<_> =
             pe.imports().unwrap().map(|i| utf8(i.unwrap().library()).to_ascii_lowercase()).collect();
         let foreign: Vec<_> = dlls.iter().filter(|d| !WINDOWS_SYSTEM_DLLS.contains(&d.as_str())).collect();
@@ -239,7 +239,7 @@ fn export_trie_reader_reads_a_known_trie() {
 
 #[test]
 fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi() {
-    let want: BTreeSet<String> = fmi_functions().iter().map(|f| format!("_{f}")).collect();
+    let want: BTreeSet<String> = common::exported_functions().iter().map(|f| format!("_{f}")).collect();
     for id in common::MODELS {
         let fmu = common::unpack(id, "macho");
         let data = std::fs::read(fmu.binary("darwin64")).unwrap();
@@ -298,7 +298,9 @@ fn darwin64_is_a_universal_macos_11_dylib_exporting_only_fmi() {
             assert_eq!(trie.as_ref(), Some(&want), "{id} {cpu}: export trie");
         }
         assert_eq!(arches, BTreeSet::from(["x86_64", "arm64"]), "{id}: universal slices");
-        println!("{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the fmi2 and fmi3 functions");
+        println!(
+            "{id}.dylib: x86_64 + arm64, macOS 11.0, @rpath/{id}.dylib, exports the 44 fmi2 and 75 fmi3 functions"
+        );
     }
 }
 

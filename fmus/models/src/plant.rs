@@ -121,7 +121,7 @@ const SIGNALS: &[V] = &[
         .depends_on(&[VR_PHI, VR_P])
         .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&F_INITIAL),
-    V::real("u", VR_U, "Control input (roll acceleration); held over the step, or extrapolated with its fmi2SetRealInputDerivatives rate", |m| m.u.value)
+    V::real("u", VR_U, "Control input (roll acceleration); held over the step (FMI 2.0: or ramped at the rate fmi2SetRealInputDerivatives set)", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
         .input()
         .unit("rad/s2"),
@@ -139,6 +139,7 @@ const SIGNALS: &[V] = &[
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
+        .depends_on_time() // Ad*cos(omega_d*t)
         .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
         .initial_depends_on(&DER_P_INITIAL),
     V::real("margin_phi", VR_MARGIN_PHI, "Event indicator (Model Exchange): 1e4 - |phi|, zero where the admissible region ends", |m| admissible_indicators(m.phi(), m.p())[0])
