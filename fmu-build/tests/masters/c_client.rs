@@ -111,14 +111,23 @@ fn assert_fails_on_swapped_ids(platform: &str, args: &[String], id: &str, run: i
     assert!(out.stderr.contains(id), "no {id} complaint logged on {platform}:\n{}", out.stderr);
 }
 
+/// The `VR_` defines of both clients are the value references of their FMI version's archives.
 #[test]
 fn hard_coded_value_references_match_the_model_descriptions() {
-    let vrs = c::value_references(PROGRAM);
-    assert!(vrs.len() >= 10, "found only {} VR_ defines in closed_loop.c", vrs.len());
-    for id in common::MODELS {
-        let fmu = common::unpack(id, "c-vrs");
-        for (_, var, vr) in vrs.iter().filter(|(m, ..)| m == id) {
-            assert_eq!(fmu.value_reference(var), *vr, "closed_loop.c: VR of {id}.{var}");
+    type Unpack = fn(&str, &str) -> common::Unpacked;
+    type Lookup = fn(&common::Unpacked, &str) -> u32;
+    let clients: [(&str, Unpack, Lookup); 2] = [
+        (PROGRAM, common::unpack, common::Unpacked::value_reference),
+        (PROGRAM3, common::unpack3, common::Unpacked::value_reference3),
+    ];
+    for (program, unpack, value_reference) in clients {
+        let vrs = c::value_references(program);
+        assert!(vrs.len() >= 10, "found only {} VR_ defines in {program}.c", vrs.len());
+        for id in common::MODELS {
+            let fmu = unpack(id, "c-vrs");
+            for (_, var, vr) in vrs.iter().filter(|(m, ..)| m == id) {
+                assert_eq!(value_reference(&fmu, var), *vr, "{program}.c: VR of {id}.{var}");
+            }
         }
     }
 }
@@ -237,18 +246,6 @@ fn aarch64_linux_libraries_under_qemu_agree_with_x86_64() {
         run_time.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );
-}
-
-#[test]
-fn fmi3_client_value_references_match_the_fmi3_model_descriptions() {
-    let vrs = c::value_references(PROGRAM3);
-    assert!(vrs.len() >= 10, "found only {} VR_ defines in closed_loop3.c", vrs.len());
-    for id in common::MODELS {
-        let fmu3 = common::unpack3(id, "c3-vrs");
-        for (_, var, vr) in vrs.iter().filter(|(m, ..)| m == id) {
-            assert_eq!(fmu3.value_reference3(var), *vr, "closed_loop3.c: VR of {id}.{var}");
-        }
-    }
 }
 
 /// The FMI 3.0 client on the FMI 3.0 archives' x86_64-linux libraries: both orderings and the
