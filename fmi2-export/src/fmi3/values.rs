@@ -167,10 +167,8 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let unknowns =
-            t.expand(Type::Float64, unknowns, sensitivity.len()).map_err(|r| named("unknowns/nSensitivity", r))?;
-        derivative_knowns(t, knowns)?;
-        let knowns = t.expand(Type::Float64, knowns, seed.len()).map_err(|r| named("knowns/nSeed", r))?;
+        let (unknowns, knowns) =
+            operands(t, (unknowns, sensitivity.len(), "nSensitivity"), (knowns, seed.len(), "nSeed"))?;
         self.get_directional_derivative(&unknowns, &knowns, seed, sensitivity)
     }
 
@@ -186,9 +184,8 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let unknowns = t.expand(Type::Float64, unknowns, seed.len()).map_err(|r| named("unknowns/nSeed", r))?;
-        derivative_knowns(t, knowns)?;
-        let knowns = t.expand(Type::Float64, knowns, sensitivity.len()).map_err(|r| named("knowns/nSensitivity", r))?;
+        let (unknowns, knowns) =
+            operands(t, (unknowns, seed.len(), "nSeed"), (knowns, sensitivity.len(), "nSensitivity"))?;
         if let Some(k) = seed.iter().position(|s| !s.is_finite()) {
             return Err(Refusal::error(format!("seed[{k}] = {} is not finite", seed[k])));
         }
@@ -204,6 +201,25 @@ impl<M: Model> Instance<M> {
         sensitivity.copy_from_slice(&out);
         Ok(())
     }
+}
+
+/// The unknowns and knowns of a derivative function expanded to the table's value references,
+/// each `(value references, number of values the master's array holds, the argument giving it)`;
+/// the knowns checked with [`derivative_knowns`].
+type Operand<'a> = (&'a [u32], usize, &'static str);
+/// Expanded value references (borrowed when nothing needed expanding).
+type Expanded<'a> = Cow<'a, [u32]>;
+
+fn operands<'a, M: Model>(
+    t: &Table<M>,
+    (unknowns, n_unknowns, unknowns_count): Operand<'a>,
+    (knowns, n_knowns, knowns_count): Operand<'a>,
+) -> Outcome<(Expanded<'a>, Expanded<'a>)> {
+    let unknowns =
+        t.expand(Type::Float64, unknowns, n_unknowns).map_err(|r| named(&format!("unknowns/{unknowns_count}"), r))?;
+    derivative_knowns(t, knowns)?;
+    let knowns = t.expand(Type::Float64, knowns, n_knowns).map_err(|r| named(&format!("knowns/{knowns_count}"), r))?;
+    Ok((unknowns, knowns))
 }
 
 /// Refuses a known of the derivative functions that is not an input or a continuous state: FMI
