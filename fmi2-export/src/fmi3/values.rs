@@ -33,11 +33,6 @@ impl<M: Model> Table<M> {
         self.by_vr.binary_search_by_key(&vr, |e| e.0).ok().map(|k| &self.views[self.by_vr[k].1])
     }
 
-    /// The variables.
-    pub fn views(&self) -> &[View<M>] {
-        &self.views
-    }
-
     /// `vrs` of type `ty` as the table's value references of their values, checking that the
     /// master's array holds `n_values` values; `what` names the array argument in messages.
     pub fn expand<'a>(&self, ty: Type, vrs: &'a [u32], n_values: usize) -> Outcome<Cow<'a, [u32]>> {
@@ -69,13 +64,7 @@ impl<M: Model> Table<M> {
     pub fn typed(&self, ty: Type, vr: u32) -> Outcome<&View<M>> {
         match self.find(vr) {
             Some(v) if v.ty == ty => Ok(v),
-            Some(v) => Err(Refusal::error(format!(
-                "vr {vr} ('{}') has type {}, not {} (use fmi3Get/Set{})",
-                v.name,
-                v.ty.element_name(),
-                ty.element_name(),
-                v.ty.access_name()
-            ))),
+            Some(v) => Err(Refusal::error(wrong_type(vr, v, ty.element_name()))),
             None => Err(Refusal::error(format!("unknown {} value reference {vr}", ty.element_name()))),
         }
     }
@@ -87,15 +76,20 @@ impl<M: Model> Table<M> {
             return Ok(());
         };
         Err(Refusal::error(match self.find(vr) {
-            Some(v) => format!(
-                "vr {vr} ('{}') has type {}, not {type_name} (use fmi3Get/Set{})",
-                v.name,
-                v.ty.element_name(),
-                v.ty.access_name()
-            ),
+            Some(v) => wrong_type(vr, v, type_name),
             None => format!("the model has no {type_name} variables (vr {vr})"),
         }))
     }
+}
+
+/// Why `vr` (variable `v`) cannot be read or written as `type_name`, naming the functions that can.
+fn wrong_type<M>(vr: u32, v: &View<M>, type_name: &str) -> String {
+    format!(
+        "vr {vr} ('{}') has type {}, not {type_name} (use fmi3Get/Set{})",
+        v.name,
+        v.ty.element_name(),
+        v.ty.access_name()
+    )
 }
 
 impl<M: Model> Instance<M> {

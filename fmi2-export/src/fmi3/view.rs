@@ -201,9 +201,3 @@ fn check_run<M>(e: Element, run: &[Variable<M>]) -> Result<(), String> {
     }
     Ok(())
 }
-
-/// The FMI 3.0 value reference of the table variable with FMI 2.0 value reference `vr`: its
-/// array's for an element, its own otherwise (`None`: no such variable).
-pub fn fmi3_value_reference<M: Model>(views: &[View<M>], vr: u32) -> Option<u32> {
-    views.iter().find(|v| v.element_variables().iter().any(|w| w.value_reference == vr)).map(|v| v.value_reference)
-}
