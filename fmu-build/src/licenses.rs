@@ -1,8 +1,10 @@
 //! `documentation/licenses/` of an archive: the FMU's own licence texts (`LICENSE-MIT`,
 //! `LICENSE-APACHE` of the root) and those of every third-party crate compiled into its binaries,
 //! per platform (the dependency graph is filtered by target). The crates and their texts come from
-//! cargo-about (`cargo about generate --format json`, offline, with the allow-list `about.toml`:
+//! cargo-about (`cargo about generate --format json --locked`, with the allow-list `about.toml`:
 //! it fails on a crate none of whose licences is accepted, or whose licence it cannot resolve).
+//! `--locked`, not `--frozen`: `cargo metadata` needs every package `Cargo.lock` names, also those
+//! no build compiles, and a new `CARGO_HOME` has only what the build downloaded.
 
 use std::{
     collections::{BTreeMap, BTreeSet},
@@ -36,7 +38,7 @@ fn gather(
     targets: &[String],
 ) -> Result<BTreeMap<(String, String), Krate>, String> {
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["about", "generate", "--format", "json", "--frozen", "--fail", "-c"]);
+    cmd.current_dir(root).args(["about", "generate", "--format", "json", "--locked", "--fail", "-c"]);
     cmd.arg(root.join("about.toml")).arg("-m").arg(manifest);
     for t in targets {
         cmd.args(["--target", t]);

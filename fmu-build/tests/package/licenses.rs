@@ -84,7 +84,7 @@ fn linked_crates(package: &str, target: &str) -> BTreeSet<(String, String, Strin
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| env!("CARGO").into());
     let out = Command::new(cargo)
         .current_dir(common::workspace_root())
-        .args(["tree", "--frozen", "-q", "-p", package, "-e", "normal,no-proc-macro", "--target", target])
+        .args(["tree", "--locked", "-q", "-p", package, "-e", "normal,no-proc-macro", "--target", target])
         .args(["--prefix", "none", "--format", "{p}|{l}"])
         .output()
         .unwrap();
