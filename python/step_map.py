@@ -6,7 +6,7 @@
 Each CSV is one `wingrock sweep` over `alpha`, `step` and `ordering` for one initial condition
 (its `phi0`, `p0` columns). Writes `<out>.png` and `<out>.svg`: one row of panels per CSV (success,
 position settling time, RMS e1 over 10-20 s), one cell per (alpha, ordering) and step; prints the
-largest step that runs to the stop time for each case and ordering (the README's step limits).
+largest step that runs to the stop time for each case and ordering (the step limits of docs/using.md).
 """
 
 from __future__ import annotations

@@ -6,10 +6,11 @@ cargo install) and checked again after.
 
     python3 scripts/prereqs.py check   [--tests]   # report; exit 1 if something is missing
     python3 scripts/prereqs.py install [--tests]   # install what is missing, then check
+    python3 scripts/prereqs.py table               # the Markdown table of docs/install.md
 
 Without --tests: what `fmu-build` needs for every platform; with it, also what the tests run
 (Wine for the win64 client, qemu-user and the aarch64 C runtime for the aarch64-linux client,
-valgrind, Chromium for the documentation page). Standard library
+valgrind, Chromium for the documentation page, ShellCheck for the scripts). Standard library
 only: this runs before the venv exists.
 Every detector takes `root`, a folder standing for `/`, so tests can run them on a fake tree.
 """
@@ -250,6 +251,13 @@ def prerequisites() -> list[Prereq]:
             ("chromium",),
             tests_only=True,
         ),
+        Prereq(
+            "ShellCheck `shellcheck`",
+            "the lint of scripts/ and .ci/ in the test command (scripts/test.sh)",
+            find_program("shellcheck"),
+            ("shellcheck",),
+            tests_only=True,
+        ),
     ]
     return items
 
@@ -262,6 +270,22 @@ def report(items: list[Prereq], root: Path, env: dict[str, str]) -> None:
     for p in items:
         found = p.detect(root, env)
         print(f"  {'ok     ' if found else 'MISSING'} {p.name:45} {found or '(for ' + p.needed_by + ')'}")
+
+
+def installed_from(p: Prereq) -> str:
+    if p.apt:
+        return ", ".join(f"`{pkg}`" for pkg in p.apt)
+    if p.rustup_target:
+        return f"`rustup target add {p.rustup_target}`"
+    return "`cargo install " + " ".join(p.cargo_install) + "`"
+
+
+def markdown(items: list[Prereq]) -> str:
+    """The table of docs/install.md (checked by tests/python/test_prereqs.py)."""
+    rows = ["| prerequisite, as detected | needed by | installed from |", "|---|---|---|"]
+    for p in items:
+        rows.append(f"| {p.name}{' (tests only)' if p.tests_only else ''} | {p.needed_by} | {installed_from(p)} |")
+    return "\n".join(rows) + "\n"
 
 
 def run(cmd: list[str]) -> None:
@@ -286,10 +310,13 @@ def install(todo: list[Prereq]) -> None:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("action", choices=["check", "install"])
+    parser.add_argument("action", choices=["check", "install", "table"])
     parser.add_argument("--tests", action="store_true", help="also what the test suite runs")
     args = parser.parse_args()
     root, env = Path("/"), dict(os.environ)
+    if args.action == "table":
+        print(markdown(prerequisites()), end="")
+        return 0
     items = [p for p in prerequisites() if args.tests or not p.tests_only]
     todo = missing(items, root, env)
     if todo and args.action == "install":

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: build both FMUs (linux64, win64, darwin64 in each archive; `--native`: this
-# machine's only, quicker), co-simulate the paper's study through them (FMPy), the step x ordering
+# The main job: build both FMUs (every platform in each archive; `--native`: this machine's only,
+# quicker) and the wheel that carries them (scripts/wheel.py), co-simulate the paper's study through them (FMPy), the step x ordering
 # map of the Rust loop, and write results/ (figures as PNG and PDF, summary.md; per-run CSVs in
 # results/csv/). FMUs go to $WINGROCK_DIST (default dist/).
 #   scripts/study.sh [--native]
@@ -11,6 +11,8 @@ start=$SECONDS
 scripts/setup.sh
 export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
 cargo run --release -q -p fmu-build -- "$@" --dist "$WINGROCK_DIST"
+# The archives for users without Rust: the Python package with them inside.
+.venv/bin/python scripts/wheel.py "$WINGROCK_DIST"
 .venv/bin/python python/linearization.py
 .venv/bin/python python/robustness.py --run
 # The communication step x ordering map of the small and large start (Rust sweep, FMU semantics).
@@ -25,4 +27,4 @@ CASES
 .venv/bin/python python/step_map.py results/step_map_small.csv results/step_map_large.csv --out results/step_map
 # Last: its summary lists every figure the steps above wrote.
 .venv/bin/python python/study.py
-echo "study.sh: done in $((SECONDS - start)) s (setup, FMU build, study)"
+echo "study.sh: done in $((SECONDS - start)) s (setup, FMU build, wheel, study)"

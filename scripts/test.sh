@@ -1,29 +1,53 @@
 #!/usr/bin/env bash
-# The whole test suite: Rust (every crate of the workspace) and Python (FMPy, validators) against
-# freshly built FMUs (every platform: linux64, win64, darwin64, and aarch64-linux for FMI 3.0, whose
-# C client runs under qemu-user). Installs what it needs first
+# The whole test suite, what CI runs (.ci/run): the README's main command first (scripts/study.sh,
+# which builds the FMUs for every platform and the wheel into $WINGROCK_DIST and writes results/;
+# its exit status and the freshness of what it wrote are checked), then the script lint, the Rust
+# workspace (format, lints, tests), valgrind, and the Python suite (FMPy, validators, other
+# masters, the wheel in a fresh venv) against those FMUs. Installs what it needs first
 # (scripts/setup.sh --tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
+
+# Each stage's name, with the seconds since the start.
+stage() { echo "== [$((SECONDS - start)) s] $*"; }
 
 scripts/setup.sh --tests
 export WINGROCK_DIST="${WINGROCK_DIST:-$PWD/dist}"
-echo "== build the FMUs for every platform ($WINGROCK_DIST)"
-cargo run --release -q -p fmu-build -- --dist "$WINGROCK_DIST"
-echo "== Rust format and lints"
+
+stage "shellcheck (scripts/, .ci/)"
+shellcheck -x scripts/*.sh .ci/run
+
+stage "the main command: scripts/study.sh"
+stamp=$(mktemp)
+trap 'rm -f "$stamp"' EXIT
+sleep 1 # file times have a resolution of a second or less: what study.sh writes is newer
+scripts/study.sh
+# Every result the study writes must come from this run. documentation_page.png is the
+# documentation test's (tests/python/test_documentation.py), not the study's.
+stale=$(find results -maxdepth 1 -type f ! -name documentation_page.png ! -newer "$stamp")
+if [ -n "$stale" ]; then
+  echo "scripts/study.sh exited 0 but did not rewrite:" >&2
+  echo "$stale" >&2
+  exit 1
+fi
+ls "$WINGROCK_DIST"/wingrock_fmu-*.whl >/dev/null
+
+stage "Rust format and lints"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings
-echo "== Rust tests"
+stage "Rust tests"
 cargo test --workspace --release
-echo "== valgrind memcheck (C master, FMU-state functions, logger re-entrancy)"
+stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy)"
 scripts/memcheck.sh
-echo "== Python types (mypy --strict over the package)"
+stage "Python types (mypy --strict over the package)"
 .venv/bin/python -m mypy --strict python/wingrock_fmu
-echo "== Python tests"
+stage "Python tests"
 set +e
 .venv/bin/python -m pytest tests/python -q -rs
 status=$?
 set -e
+echo "test.sh: $((SECONDS - start)) s"
 if [ "$status" -eq 5 ]; then
   echo "pytest collected no tests: failing" >&2
   exit 1

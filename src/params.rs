@@ -5,7 +5,7 @@
 //! its struct (`PlantParams::declarations`, `ControllerParams::declarations`): name, unit,
 //! description, rule and accessors; its default is what the accessor reads from the struct's
 //! `Default`. `validate()` iterates the list (cross-parameter rules are extra checks after it);
-//! the FMU variable tables, the CLI flags, the sweep's names and the README's parameter tables
+//! the FMU variable tables, the CLI flags, the sweep's names and the parameter tables of docs/parameters.md
 //! are all built from it. The accessors are generic over a [`Host`] (the struct itself, or an FMU
 //! model holding it), so the FMU tables use them as they are.
 //!
@@ -126,7 +126,7 @@ impl Rule {
         }
     }
 
-    /// The rule for people (the parameter tables of the README, docs/model.md §6 and the archives).
+    /// The rule for people (the parameter tables of docs/parameters.md, docs/model.md §6 and the archives).
     pub fn text(self) -> String {
         match self {
             Rule::Any => String::new(),
@@ -436,7 +436,7 @@ pub fn rows<H>(declarations: Declarations<H>, defaults: &H) -> Vec<Row> {
         .collect()
 }
 
-/// The Markdown table of `declarations` (README, docs/model.md §6).
+/// The Markdown table of `declarations` (docs/parameters.md, docs/model.md §6).
 pub fn markdown_table<H>(declarations: Declarations<H>, defaults: &H) -> String {
     let mut out =
         String::from("| name | unit | default | rule | variability | description |\n|---|---|---|---|---|---|\n");

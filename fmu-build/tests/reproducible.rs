@@ -1,10 +1,12 @@
 //! The same tree gives the same archives bit for bit in another checkout folder with another
 //! cargo home: fmu-build runs here (the checkout, its target folder, the caller's cargo home) and
-//! in a copy of the checkout under a scratch folder, with its own target folder and a cargo home
-//! that reaches the same registry cache through a symlink (no network), then every file of both
-//! `dist/` folders is compared (the FMI 3.0 archives too). The copy's binaries must name none of
-//! its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). One full build of every
-//! platform: a few minutes.
+//! in a copy of the checkout under a scratch folder, with its own target folder and an empty cargo
+//! home that downloads every crate as a new machine does (online, nothing shared with the
+//! caller's registry; only the caller's installed tools, cargo-about, are on PATH), then every
+//! file of both `dist/` folders is compared (the FMI 3.0 archives too). So a build step that works
+//! only with a warm registry (`--frozen`, `--offline`) fails here. The copy's binaries must name
+//! none of its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). One full build of
+//! every platform: a few minutes.
 
 mod common;
 
@@ -101,16 +103,24 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
     copy_checkout(&here, &copy);
     let home = scratch.join("elsewhere/cargo-home");
     std::fs::create_dir_all(&home).unwrap();
-    for shared in ["registry", "bin"] {
-        std::os::unix::fs::symlink(cargo_home().join(shared), home.join(shared)).unwrap();
-    }
+    // cargo finds `cargo about` in $CARGO_HOME/bin or on PATH: the caller's installed tools.
+    let tools = std::env::join_paths(
+        std::iter::once(cargo_home().join("bin")).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap();
     let dist_copy = scratch.join("dist-elsewhere");
     let target = copy.join("target");
     fmu_build(
         &copy,
         &dist_copy,
-        &[("CARGO_HOME", &home), ("CARGO_TARGET_DIR", &target), ("CARGO_NET_OFFLINE", "true".as_ref())],
+        &[
+            ("CARGO_HOME", &home),
+            ("CARGO_TARGET_DIR", &target),
+            ("CARGO_NET_OFFLINE", "false".as_ref()),
+            ("PATH", tools.as_ref()),
+        ],
     );
+    assert!(home.join("registry").is_dir(), "the copy's build downloaded nothing into its cargo home");
 
     let names = |dir: &Path| files_under(dir, dir);
     assert_eq!(names(&dist_here), names(&dist_copy));

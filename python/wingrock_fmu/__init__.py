@@ -2,12 +2,15 @@
 `ClosedLoop`), the FMUs one by one (`Slave`, `MePlant`, `MeController`), docs/model.md §4 metrics
 (`wingrock_fmu.metrics`) and the parameter sweep over the FMUs on Dask (`wingrock_fmu.sweep`).
 
-    from wingrock_fmu import cosimulate
-    run = cosimulate("dist/WingRockPlant.fmu", "dist/WingRockController.fmu",
+    from wingrock_fmu import archive, cosimulate
+    run = cosimulate(archive("plant"), archive("controller"),
                      plant={"alpha": 25, "phi0": 1.8, "p0": 1.0}, step=1e-3, stop=20.0)
 
-The FMI 3.0 archives (dist/fmi3/) work the same way: the version is read from the archive.
+The FMI 3.0 archives (`archive("plant", fmi=3)`, dist/fmi3/) work the same way: the version is
+read from the archive. `archive` finds them in the installed wheel or in the checkout's dist/.
 """
+
+from .archives import archive
 
 from .cosim import (
     COLUMNS,
@@ -30,6 +33,6 @@ from .cosim import (
     step_sizes,
 )
 
-__all__ = ["COLUMNS", "ClosedLoop", "InputSignal", "Interface", "Logger", "MeController", "MePlant", "Ordering",
+__all__ = ["COLUMNS", "archive", "ClosedLoop", "InputSignal", "Interface", "Logger", "MeController", "MePlant", "Ordering",
            "Result", "Slave", "StartValue", "Status", "Terminated", "cosimulate", "fmi2_callbacks",
            "install_log_proxy", "nominal_times", "step_sizes"]

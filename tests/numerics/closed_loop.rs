@@ -103,12 +103,12 @@ fn actuator_limit_is_respected() {
     assert!(matches!(simulate(&large.plant, &c, GRID), Err(wingrock::sim::SimError::Plant { .. })));
 }
 
-/// The README's step limits (the map `results/step_map_*.csv` of `scripts/study.sh`): the largest
+/// The step limits of docs/using.md (the map `results/step_map_*.csv` of `scripts/study.sh`): the largest
 /// 1 ms-multiple step at which the large start at α = 25 runs to 20 s, per ordering.
 const STEP_LIMITS_MS: [(Ordering, u32); 2] = [(Ordering::GaussSeidel, 7), (Ordering::Jacobi, 3)];
 
 #[test]
-fn large_start_step_limits_hold_at_the_boundary_and_the_readme_states_them() {
+fn large_start_step_limits_hold_at_the_boundary_and_the_docs_state_them() {
     let large = &paper_cases()[5];
     assert_eq!(large.name, "alpha25_large");
     for (ordering, ms) in STEP_LIMITS_MS {
@@ -124,10 +124,10 @@ fn large_start_step_limits_hold_at_the_boundary_and_the_readme_states_them() {
             ms + 1
         );
     }
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/using.md")).unwrap();
     let [(_, gs), (_, jacobi)] = STEP_LIMITS_MS;
     let claim = format!("h ≤ {jacobi} ms in Jacobi order and ≤ {gs} ms in Gauss–Seidel order");
-    assert!(readme.contains(&claim), "README.md should say \"{claim}\"");
+    assert!(page.contains(&claim), "docs/using.md should say \"{claim}\"");
 }
 
 #[test]

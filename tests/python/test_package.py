@@ -1,15 +1,13 @@
-"""The Python side as users get it: the package installed from a wheel into a fresh venv, values
+"""The Python side as users get it (the wheel: test_wheel.py): values
 converted by their declared type, per-step inputs, the ME controller's default sample period, no
 extracted FMU folders left behind, and a run the FMU ends kept as a result with its status."""
 
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -20,40 +18,6 @@ from wingrock_fmu import ClosedLoop, Slave, Terminated, cosimulate
 from wingrock_fmu.cosim import Result
 
 REPO = Path(__file__).resolve().parents[2]
-
-
-def test_installed_from_a_wheel_into_a_fresh_venv(tmp_path, plant_fmu, controller_fmu):
-    """The wheel holds the package and py.typed; a fresh venv with only it (its dependencies taken
-    from this venv) imports it outside the repository and runs the closed loop."""
-    source, wheels = tmp_path / "source", tmp_path / "wheels"  # a copy: the build writes build/, *.egg-info
-    shutil.copytree(REPO / "python" / "wingrock_fmu", source / "python" / "wingrock_fmu",
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    for name in ("pyproject.toml", "README.md"):
-        shutil.copy(REPO / name, source / name)
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation",
-                    "--disable-pip-version-check", "-w", str(wheels), str(source)], check=True, timeout=300,
-                   capture_output=True)
-    (wheel,) = wheels.glob("wingrock_fmu-*.whl")
-    names = zipfile.ZipFile(wheel).namelist()
-    assert "wingrock_fmu/py.typed" in names and "wingrock_fmu/cosim.py" in names, names
-    venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=120)
-    python = venv / "bin" / "python"
-    purelib = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                             check=True, capture_output=True, text=True).stdout.strip()
-    deps = [p for p in sys.path if p.endswith("site-packages")]
-    Path(purelib, "deps.pth").write_text("\n".join(deps) + "\n")  # fmpy, numpy from this venv
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index",
-                    "--disable-pip-version-check", "--target", purelib, str(wheel)], check=True, timeout=300,
-                   capture_output=True)
-    script = ("import sys, wingrock_fmu as w; from pathlib import Path; "
-              "assert Path(w.__file__).is_relative_to(sys.prefix), w.__file__; "
-              "r = w.cosimulate(sys.argv[1], sys.argv[2], stop=0.1); "
-              "print(len(r), r.status.terminated, (Path(w.__file__).parent / 'py.typed').is_file())")
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    out = subprocess.run([str(python), "-c", script, plant_fmu, controller_fmu], check=True, capture_output=True,
-                         text=True, cwd=tmp_path, env=env, timeout=120)
-    assert out.stdout.split() == ["101", "False", "True"], out
 
 
 def test_the_tests_import_the_installed_package():

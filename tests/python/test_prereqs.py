@@ -135,3 +135,10 @@ def test_this_machine_has_everything_after_setup():
     out = subprocess.run([sys.executable, ROOT / "scripts/prereqs.py", "check", "--tests"], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "MISSING" not in out.stdout
+
+
+def test_the_install_page_table_is_the_generated_one():
+    page = (ROOT / "docs" / "install.md").read_text()
+    begin, end = "<!-- BEGIN generated: python3 scripts/prereqs.py table -->\n", "<!-- END generated -->"
+    block = page[page.index(begin) + len(begin):page.index(end)]
+    assert block == prereqs.markdown(prereqs.prerequisites()), "regenerate: python3 scripts/prereqs.py table"

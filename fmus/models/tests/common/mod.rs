@@ -7,7 +7,7 @@ use fmi2_export::{status_of, Instance, Model, Status};
 
 pub use fmi2_testing::vr;
 
-/// The one command that regenerates the committed outputs (model descriptions, README and docs
+/// The one command that regenerates the committed outputs (model descriptions, docs
 /// tables, fuzz corpus), named by every drift test's message.
 pub const REGENERATE: &str = "WINGROCK_BLESS=1 cargo test --release -p wingrock -p wingrock-fmus";
 

@@ -1,4 +1,4 @@
-//! The parameter tables of README.md and docs/model.md §6 are the ones the declarations generate
+//! The parameter tables of docs/parameters.md and docs/model.md §6 are the ones the declarations generate
 //! ([`crate::REGENERATE`] rewrites them).
 
 use wingrock::params::markdown_table;
@@ -31,8 +31,8 @@ fn check_parameter_tables(file: &str) {
 }
 
 #[test]
-fn readme_parameter_tables_match_the_declarations() {
-    check_parameter_tables("README.md");
+fn parameters_page_tables_match_the_declarations() {
+    check_parameter_tables("docs/parameters.md");
 }
 
 #[test]
