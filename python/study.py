@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -116,6 +117,13 @@ def closed_loop(case: str, alpha: float, label: str, controller: dict, tag: str,
         return Run(case, alpha, label, None, {}, error=f"ended at t = {r.status.time:g} s: {r.status.reason}",
                    ordering=ordering)
     return Run(case, alpha, label, r, run_metrics(r), ordering=ordering)
+
+
+def timed_closed_loop(job: tuple) -> tuple[Run, float]:
+    """`closed_loop(*job)` and its wall time, for a worker process."""
+    t0 = time.perf_counter()
+    run = closed_loop(*job)
+    return run, time.perf_counter() - t0
 
 
 def open_loop(alpha: float, phi0: float, p0: float, h: float = 0.05, stop: float = 1500.0):
@@ -465,10 +473,11 @@ def main() -> int:
                 jobs.append((case, alpha, label, ctrl, f"ablation{k + 1}"))
     jobs = [(*job, "gauss-seidel") for job in jobs] + [(*job, "jacobi") for job in jobs if job[2] in MAIN]
     runs = []
-    for i, (case, alpha, label, ctrl, tag, ordering) in enumerate(jobs, 1):
-        t0 = time.perf_counter()
-        runs.append(closed_loop(case, alpha, label, ctrl, tag, ordering))
-        progress(i, len(jobs), runs[-1], time.perf_counter() - t0)
+    # The runs are independent: one process per core, results in job order.
+    with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        for i, (run, dt) in enumerate(pool.map(timed_closed_loop, jobs), 1):
+            runs.append(run)
+            progress(i, len(jobs), run, dt)
 
     loops = []
     for alpha, starts in OPEN_LOOP_STARTS.items():

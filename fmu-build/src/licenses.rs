@@ -10,6 +10,7 @@ use std::{
     collections::{BTreeMap, BTreeSet},
     path::Path,
     process::Command,
+    sync::Mutex,
 };
 
 use serde_json::Value;
@@ -22,21 +23,19 @@ pub const FOLDER: &str = "documentation/licenses";
 pub const LIST: &str = "THIRD-PARTY.txt";
 
 /// One third-party crate and the licences it is used under (SPDX id, text).
-#[derive(Default)]
+#[derive(Clone, Default)]
 struct Krate {
     expression: String,
     used_under: BTreeSet<(String, String)>,
     platforms: Vec<String>,
 }
 
-/// cargo-about's crates (name, version) → licence expression and the (id, text) pairs it is used
-/// under, for the cargo package at `manifest` built for `targets`.
-fn gather(
-    cargo: &str,
-    root: &Path,
-    manifest: &Path,
-    targets: &[String],
-) -> Result<BTreeMap<(String, String), Krate>, String> {
+/// A crate of the registry: (name, version).
+type Key = (String, String);
+
+/// cargo-about's crates → licence expression and the (id, text) pairs they are used under, for the
+/// cargo package at `manifest` built for `targets`.
+fn gather(cargo: &str, root: &Path, manifest: &Path, targets: &[String]) -> Result<BTreeMap<Key, Krate>, String> {
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root).args(["about", "generate", "--format", "json", "--locked", "--fail", "-c"]);
     cmd.arg(root.join("about.toml")).arg("-m").arg(manifest);
@@ -77,6 +76,31 @@ fn gather(
     Ok(crates)
 }
 
+/// The registry crates that the package at `manifest` depends on for `target` through normal
+/// dependencies, proc-macros included (what cargo-about lists with build and dev dependencies
+/// ignored, `about.toml`), from `cargo tree`, which resolves features as a build of the package
+/// alone does.
+fn linked_crates(cargo: &str, root: &Path, manifest: &Path, target: &str) -> Result<BTreeSet<Key>, String> {
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root).args(["tree", "--locked", "-q", "-e", "normal", "--prefix", "none", "-f", "{p}"]);
+    cmd.arg("--target").arg(target).arg("--manifest-path").arg(manifest);
+    let out = cmd.output().map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("{cmd:?} failed ({}): {}", out.status, String::from_utf8_lossy(&out.stderr).trim()));
+    }
+    let mut linked = BTreeSet::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        // `name vX.Y.Z`, then ` (/path)` for a crate of this workspace, ` (proc-macro)`, ` (*)`.
+        let mut words = line.split_whitespace();
+        let (Some(name), Some(version)) = (words.next(), words.next()) else { continue };
+        if words.any(|w| w.starts_with("(/")) {
+            continue;
+        }
+        linked.insert((name.to_string(), version.trim_start_matches('v').to_string()));
+    }
+    Ok(linked)
+}
+
 /// The version line of the cargo-about in use (`cargo-about 0.9.3`).
 fn about_version(cargo: &str) -> Result<String, String> {
     let out = Command::new(cargo).args(["about", "--version"]).output().map_err(|e| e.to_string())?;
@@ -94,12 +118,31 @@ pub fn entries(
     manifest: &Path,
     platforms: &[(&str, Vec<String>)],
 ) -> Result<Vec<Entry>, String> {
-    let mut crates: BTreeMap<(String, String), Krate> = BTreeMap::new();
+    // One cargo-about run costs about 20 s of CPU whatever its targets, and a crate's licence does
+    // not depend on who links it: the texts are kept for the process, and cargo-about runs only
+    // when a platform links a crate that no earlier run listed.
+    static KNOWN: Mutex<BTreeMap<Key, Krate>> = Mutex::new(BTreeMap::new());
+    let mut known = KNOWN.lock().map_err(|_| "licence cache poisoned".to_string())?;
+    let mut linked_by = Vec::new();
     for (folder, targets) in platforms {
-        for (key, k) in gather(cargo, root, manifest, targets)? {
-            let krate = crates.entry(key).or_default();
-            krate.expression = k.expression;
-            krate.used_under.extend(k.used_under);
+        let mut linked = BTreeSet::new();
+        for target in targets {
+            linked.extend(linked_crates(cargo, root, manifest, target)?);
+        }
+        linked_by.push((folder, linked));
+    }
+    if linked_by.iter().any(|(_, linked)| linked.iter().any(|key| !known.contains_key(key))) {
+        let every_target: BTreeSet<&String> = platforms.iter().flat_map(|(_, targets)| targets).collect();
+        let every_target: Vec<String> = every_target.into_iter().cloned().collect();
+        known.extend(gather(cargo, root, manifest, &every_target)?);
+    }
+    let mut crates: BTreeMap<Key, Krate> = BTreeMap::new();
+    for (folder, linked) in linked_by {
+        for key in linked {
+            let Some(k) = known.get(&key) else {
+                return Err(format!("cargo about lists no licence for {} {}, linked on {folder}", key.0, key.1));
+            };
+            let krate = crates.entry(key).or_insert_with(|| Krate { platforms: Vec::new(), ..k.clone() });
             krate.platforms.push(folder.to_string());
         }
     }
