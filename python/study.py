@@ -454,6 +454,38 @@ def write_summary(path: Path, runs, loops, wall: float):
     path.write_text("\n".join(L))
 
 
+RESULTS_PAGE = REPO / "docs" / "results.md"
+PAGE_BEGIN, PAGE_END = "<!-- BEGIN generated: python/study.py -->\n", "<!-- END generated -->"
+
+
+def headline(idx, jdx) -> list[str]:
+    """MF-SMC at α = 25° against the paper, and whether every case meets SPEC's acceptance figures."""
+    runs = [idx.get((case, 25.0, "mfsmc")) for case in STARTS]
+    if not all(runs):
+        return ["MF-SMC at α = 25° did not complete: see results/summary.md."]
+    m = [r.metrics for r in runs]
+    rows = ["| | paper (MF-SMC) | ours, small start | ours, large start |", "|---|---|---|---|",
+            f"| position convergence | 4 s | {m[0]['ts_pos']:.3f} s | {m[1]['ts_pos']:.3f} s |",
+            f"| velocity convergence | 1 s | {m[0]['ts_vel']:.3f} s | {m[1]['ts_vel']:.3f} s |",
+            f"| RMS e1, 10–20 s | — | {m[0]['rms_e1']:.1e} rad | {m[1]['rms_e1']:.1e} rad |",
+            f"| peak \\|u\\| | — | {m[0]['peak_u']:,.0f} rad/s² | {m[1]['peak_u']:,.0f} rad/s² |"]
+    def meeting(runs_of) -> int:
+        cases = [runs_of.get((case, alpha, "mfsmc")) for case in STARTS for alpha in ALPHAS]
+        return sum(1 for r in cases if r is not None and r.metrics["ts_pos"] <= 2.0 and r.metrics["ts_vel"] <= 1.0
+                   and r.metrics["rms_e1"] <= 3e-3)
+
+    n = len(STARTS) * len(ALPHAS)
+    return rows + ["", f"MF-SMC meets the acceptance figures (position ≤ 2 s, velocity ≤ 1 s, RMS e1 ≤ 3e-3 rad) in "
+                   f"{meeting(idx)} of {n} cases in Gauss–Seidel order and {meeting(jdx)} of {n} in Jacobi order."]
+
+
+def write_results_page(idx, jdx) -> None:
+    """The generated block of docs/results.md."""
+    text = RESULTS_PAGE.read_text()
+    i, j = text.index(PAGE_BEGIN) + len(PAGE_BEGIN), text.index(PAGE_END)
+    RESULTS_PAGE.write_text(text[:i] + "\n".join(headline(idx, jdx)) + "\n" + text[j:])
+
+
 def main() -> int:
     import figures
 
@@ -498,6 +530,9 @@ def main() -> int:
         print(f"[figure] {p.relative_to(REPO)}", flush=True)
     wall = time.perf_counter() - t_start
     write_summary(OUT / "summary.md", runs, loops, wall)
+    by_key = lambda order: {(r.case, r.alpha, r.label): r for r in runs if r.data is not None and r.ordering == order}
+    write_results_page(by_key("gauss-seidel"), by_key("jacobi"))
+    print(f"[results page] {RESULTS_PAGE.relative_to(REPO)}")
     print(f"[summary] {(OUT / 'summary.md').relative_to(REPO)}")
     print(f"study: {len(runs)} closed-loop runs, {len(loops)} open-loop runs, wall time {wall:.1f} s")
     failed = [r for r in runs if r.data is None and r.label in MAIN and r.ordering == "gauss-seidel"]

@@ -20,9 +20,18 @@ shellcheck -x scripts/*.sh .ci/run
 
 stage "the main command: scripts/study.sh"
 stamp=$(mktemp)
-trap 'rm -f "$stamp"' EXIT
+page=$(mktemp)
+trap 'rm -f "$stamp" "$page"' EXIT
+cp docs/results.md "$page"
 sleep 1 # file times have a resolution of a second or less: what study.sh writes is newer
 scripts/study.sh
+# The figures docs/results.md quotes are the block study.py writes: the committed block must be
+# what this run wrote.
+block() { sed -n '/BEGIN generated: python\/study.py/,/END generated/p' "$1"; }
+if ! diff <(block "$page") <(block docs/results.md); then
+  echo "docs/results.md: the generated block differs from this run's: commit the page study.sh wrote" >&2
+  exit 1
+fi
 # Every result the study writes must come from this run. documentation_page.png is the
 # documentation test's (tests/python/test_documentation.py), not the study's.
 stale=$(find results -maxdepth 1 -type f ! -name documentation_page.png ! -newer "$stamp")
