@@ -1,5 +1,6 @@
-//! `cargo run --release -p fmu-build [-- [--native] [--dist DIR]]`: builds both cdylibs for
-//! every platform (see [`platforms`]; `--native`: the host's platform only), regenerates
+//! `cargo run --release -p fmu-build [-- [--native | --one-per-format] [--dist DIR]]`: builds
+//! both cdylibs for every platform (see [`platforms`]; `--native`: the host's platform only;
+//! `--one-per-format`: one platform per binary format), regenerates
 //! `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu` (FMI 2.0:
 //! linux64, win64, darwin64) and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`), with their
 //! `<DIR>/SHA256SUMS`, and the FMI 3.0 archives `<DIR>/fmi3/<id>.fmu` with `<DIR>/fmi3/SHA256SUMS`.
@@ -70,7 +71,7 @@ struct Options {
     selection: Selection,
 }
 
-const USAGE: &str = "usage: fmu-build [--native] [--dist DIR]";
+const USAGE: &str = "usage: fmu-build [--native | --one-per-format] [--dist DIR]";
 
 fn options(root: &Path) -> Result<Options, String> {
     let mut opts = Options { dist: root.join("dist"), selection: Selection::All };
@@ -78,6 +79,7 @@ fn options(root: &Path) -> Result<Options, String> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--native" => opts.selection = Selection::Native,
+            "--one-per-format" => opts.selection = Selection::OnePerFormat,
             "--dist" => opts.dist = PathBuf::from(args.next().ok_or(USAGE)?),
             "-h" | "--help" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument {other:?}; {USAGE}")),

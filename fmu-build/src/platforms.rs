@@ -12,7 +12,9 @@
 //! rust-lld rather than zig links the dylibs because zig's Mach-O linker ignores
 //! `-exported_symbols_list`, which would export every Rust symbol. `--native` builds only the
 //! host's library (quick, for development; the `.so` then needs the host's glibc) and names it
-//! with the host's folder of each version.
+//! with the host's folder of each version. `--one-per-format` builds one target per binary format
+//! and linker (ELF with zig, PE with MinGW-w64, Mach-O with rust-lld: `x86_64-linux`,
+//! `x86_64-windows`, `x86_64-darwin`), for the reproducibility test.
 
 use std::{
     path::{Path, PathBuf},
@@ -26,6 +28,22 @@ pub enum Selection {
     All,
     /// The host's platform only, with the host's toolchain.
     Native,
+    /// The first target of each linker in the table above: one per binary format.
+    OnePerFormat,
+}
+
+impl Selection {
+    /// The shipped targets of this selection, in table order (none for [`Selection::Native`]).
+    fn targets(self) -> Vec<&'static Target> {
+        match self {
+            Selection::All => TARGETS.iter().collect(),
+            Selection::Native => Vec::new(),
+            Selection::OnePerFormat => (TARGETS.iter().enumerate())
+                .filter(|(i, t)| TARGETS[..*i].iter().all(|earlier| earlier.linker != t.linker))
+                .map(|(_, t)| t)
+                .collect(),
+        }
+    }
 }
 
 /// The FMI version of an archive: it decides the names of the binary folders.
@@ -137,8 +155,8 @@ fn host_folders() -> Result<Folders, String> {
 /// built for.
 pub fn rust_targets(selection: Selection, version: FmiVersion) -> Result<Vec<(&'static str, Vec<String>)>, String> {
     let targets: Vec<(Folders, String)> = match selection {
-        Selection::All => TARGETS.iter().map(|t| (t.folders, t.triple.to_string())).collect(),
         Selection::Native => vec![(host_folders()?, host_triple()?)],
+        _ => selection.targets().into_iter().map(|t| (t.folders, t.triple.to_string())).collect(),
     };
     Ok(by_folder(targets, version))
 }
@@ -355,10 +373,10 @@ pub fn build(tools: &Toolchain, selection: Selection, lib: &Library) -> Result<B
             let (file, ext) = library_file(&host_triple()?, lib.name);
             vec![Slice { folders: host_folders()?, ext, bytes: read(&tools.target_dir.join("release").join(file))? }]
         }
-        Selection::All => {
+        _ => {
             let mut sdk = None;
             let mut slices = Vec::new();
-            for target in &TARGETS {
+            for target in selection.targets() {
                 slices.push(build_target(tools, lib, target, &mut sdk)?);
             }
             slices
@@ -448,6 +466,24 @@ mod tests {
     }
 
     #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+    #[test]
+    fn one_per_format_is_the_first_target_of_each_linker() {
+        let v3 = owned(rust_targets(Selection::OnePerFormat, FmiVersion::V3).unwrap());
+        let want: &[(&str, &[&str])] = &[
+            ("x86_64-linux", &["x86_64-unknown-linux-gnu"]),
+            ("x86_64-windows", &["x86_64-pc-windows-gnu"]),
+            ("x86_64-darwin", &["x86_64-apple-darwin"]),
+        ];
+        assert_eq!(v3, pairs(want));
+        let v2 = owned(rust_targets(Selection::OnePerFormat, FmiVersion::V2).unwrap());
+        let want: &[(&str, &[&str])] = &[
+            ("linux64", &["x86_64-unknown-linux-gnu"]),
+            ("win64", &["x86_64-pc-windows-gnu"]),
+            ("darwin64", &["x86_64-apple-darwin"]),
+        ];
+        assert_eq!(v2, pairs(want));
+    }
+
     #[test]
     fn native_is_the_hosts_folder_of_each_version() {
         let host = vec!["x86_64-unknown-linux-gnu".to_string()];

@@ -5,8 +5,9 @@
 //! caller's registry; only the caller's installed tools, cargo-about, are on PATH), then every
 //! file of both `dist/` folders is compared (the FMI 3.0 archives too). So a build step that works
 //! only with a warm registry (`--frozen`, `--offline`) fails here. The copy's binaries must name
-//! none of its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). One full build of
-//! every platform: a few minutes.
+//! none of its folders (nor `/root`, `/work`, `/home`, `.cargo/registry`). Both builds take one
+//! target per binary format and linker (`fmu-build --one-per-format`: ELF with zig, PE with
+//! MinGW-w64, Mach-O with rust-lld); the copy's is a build from scratch, a few minutes.
 
 mod common;
 
@@ -67,7 +68,10 @@ fn copy_checkout(from: &Path, to: &Path) {
 
 fn fmu_build(root: &Path, dist: &Path, env: &[(&str, &Path)]) {
     let mut cmd = Command::new(cargo());
-    cmd.current_dir(root).args(["run", "--release", "-q", "-p", "fmu-build", "--", "--dist"]).arg(dist);
+    // One target per binary format and linker (ELF, PE, Mach-O): the other two targets take the
+    // same paths, and each full build costs minutes.
+    cmd.current_dir(root).args(["run", "--release", "-q", "-p", "fmu-build", "--", "--one-per-format", "--dist"]);
+    cmd.arg(dist);
     for (key, value) in env {
         cmd.env(key, value);
     }
@@ -140,7 +144,7 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
             assert!(!contains(bytes, folder), "{what} names the build folder {folder}");
         }
     };
-    // The FMI 2.0 and FMI 3.0 archives (aarch64-linux and the single-arch darwin slices in these).
+    // The FMI 2.0 and FMI 3.0 archives.
     for archive in common::MODELS.iter().flat_map(|id| [format!("{id}.fmu"), format!("fmi3/{id}.fmu")]) {
         for (file, bytes) in entries(&dist_copy.join(&archive)) {
             names_none(&format!("{archive} {file}"), &bytes);
