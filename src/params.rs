@@ -546,6 +546,9 @@ pub const fn nth<H>(declarations: Declarations<H>, mut k: usize) -> &'static Par
     &declarations[i][k]
 }
 
+/// The sets per input of the group declarations ([`grid_group`]: the FMUs' m = 2).
+pub const GROUP_SETS: usize = 2;
+
 /// The elements `name[i,j]` of a group of 2 x 2 values (set j of input i; input 1 is phi in rad,
 /// input 2 is p in rad/s) at `host.params().<field>`.
 #[macro_export]

@@ -2,18 +2,21 @@
 //! the FMUs name them, run in parallel, one [`Outcome`] (docs/model.md §4 figures or the failure) per case.
 //!
 //! A case is a list of assignments `name = value` applied to the defaults of [`PlantParams`] and
-//! [`ControllerParams`]: any declared Real parameter of either (not the groups `c0`, `sigma0`)
-//! and `algorithm`, by its declared name. The controller's model (used by `smc`) takes the
-//! plant's α, `C` and `D` and the table unless a case sets `model_alpha`, `model_C`, ...: without
-//! them and without model error, `smc` cancels the true f. Two names are the sweep's own:
+//! [`ControllerParams`]: every declared parameter of either by its FMU name ([`parameter_names`]:
+//! Reals, the Booleans `true`/`false`, `algorithm` by item name, and the elements of the groups
+//! `c0`, `sigma0` as `c0[1,2]`). The controller's model (used by `smc`) takes the plant's α, `C`
+//! and `D` unless a case sets `model_alpha`, `model_C`, ...: without them and without model
+//! error, `smc` cancels the true f. The sweep's own names ([`OWN_PARAMETERS`]):
 //! - `model_error`: factor f on the plant's coefficients, which run as `custom_coefficients`
 //!   f·(table row at α), while the controller's model keeps the nominal row;
-//! - `sets`: Gaussian sets per input (the initial centres and widths follow the defaults);
+//! - `sets`: Gaussian sets per input (the initial centres and widths follow the defaults, then
+//!   the case's `c0[i,j]`, `sigma0[i,j]`);
 //! - `step` and `ordering` (`gauss-seidel`, `jacobi`): the master's communication step and
 //!   ordering ([`crate::sim::Ordering`]), by default the sweep's grid step and Gauss–Seidel.
 //!
-//! Names are matched as declared, or with `-` for `_` and in any case when that is unambiguous
-//! (`omega-d`, `m_f`), as the CLI's flags are; cases and CSV columns carry the declared name.
+//! The controller FMU's `sample_period` (its Model Exchange time events) is the master's `step`
+//! here. Names are matched as declared, or with `-` for `_` when that is unambiguous (`omega-d`,
+//! `M-f`), as the CLI's flags are; cases and CSV columns carry the declared name.
 
 use rayon::prelude::*;
 use std::fmt;
@@ -28,24 +31,30 @@ use crate::sim::{simulate_ordered, Grid, Ordering, SimError};
 /// The sweep's own names (see the module documentation).
 pub const OWN_PARAMETERS: [&str; 4] = ["sets", "model_error", "step", "ordering"];
 
-/// Declarations a case may set: Real parameters (not groups) and choices.
-fn sweepable<H>(d: &&Param<H>) -> bool {
-    d.group.is_none() && !matches!(d.access, Access::Boolean { .. })
+/// The declaration of FMU variable `name` (a group element by its element name, `c0[1,2]`).
+fn declared<H>(declarations: params::Declarations<H>, name: &str) -> Option<&'static Param<H>> {
+    params::each(declarations).find(|d| d.name == name)
 }
 
 fn plant_parameter(name: &str) -> Option<&'static Param<PlantParams>> {
-    params::find(PlantParams::declarations(), name).filter(sweepable)
+    declared(PlantParams::declarations(), name)
 }
 
 fn controller_parameter(name: &str) -> Option<&'static Param<ControllerParams>> {
-    params::find(ControllerParams::declarations(), name).filter(sweepable)
+    declared(ControllerParams::declarations(), name)
 }
 
-/// Every name a case may set, in declaration order, then the sweep's own.
+/// Every name a case may set: the plant FMU's parameters, the controller FMU's (but
+/// `sample_period`, the master's `step` here), in declaration order, then the sweep's own.
 pub fn parameter_names() -> Vec<&'static str> {
-    let plant = params::each(PlantParams::declarations()).filter(sweepable).map(|d| d.name);
-    let ctrl = params::each(ControllerParams::declarations()).filter(sweepable).map(|d| d.name);
+    let plant = params::each(PlantParams::declarations()).map(|d| d.name);
+    let ctrl = params::each(ControllerParams::declarations()).map(|d| d.name);
     plant.chain(ctrl).chain(OWN_PARAMETERS).collect()
+}
+
+/// The refusal of a name that is not a sweep parameter; it lists the ones there are.
+pub fn not_a_parameter(name: &str) -> ParamError {
+    ParamError::new(name, format!("is not a sweep parameter; the sweep parameters: {}", parameter_names().join(", ")))
 }
 
 /// Whether `name` can be swept.
@@ -68,24 +77,32 @@ pub fn canonical(name: &str) -> Option<&'static str> {
     }
 }
 
-/// Whether the values of `name` are names (no ranges).
-fn is_choice(name: &str) -> bool {
-    name == "algorithm" || name == "ordering"
+/// Whether `name` is a Boolean parameter.
+fn is_boolean(name: &str) -> bool {
+    plant_parameter(name).is_some_and(|d| matches!(d.access, Access::Boolean { .. }))
+        || controller_parameter(name).is_some_and(|d| matches!(d.access, Access::Boolean { .. }))
 }
 
-/// A parameter value: a number, an algorithm for `algorithm`, an ordering for `ordering`.
+/// Whether the values of `name` are words (no ranges).
+fn is_choice(name: &str) -> bool {
+    name == "algorithm" || name == "ordering" || is_boolean(name)
+}
+
+/// A parameter value: a number, a Boolean, an algorithm for `algorithm`, an ordering for `ordering`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Value {
     Real(f64),
+    Boolean(bool),
     Algorithm(Algorithm),
     Ordering(Ordering),
 }
 
 impl fmt::Display for Value {
-    /// Numbers as [`plain`] prints them, algorithms and orderings by name.
+    /// Numbers as [`plain`] prints them, Booleans `true`/`false`, algorithms and orderings by name.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Value::Real(v) => f.write_str(&plain(*v)),
+            Value::Boolean(b) => write!(f, "{b}"),
             Value::Algorithm(a) => f.write_str(a.name()),
             Value::Ordering(o) => f.write_str(o.name()),
         }
@@ -101,6 +118,12 @@ impl Value {
         }
         if controller_parameter(name).is_some_and(|d| matches!(d.access, Access::Choice { .. })) {
             return text.parse().map(Value::Algorithm).map_err(|e| ParamError::new(name, e));
+        }
+        if is_boolean(name) {
+            return text
+                .parse()
+                .map(Value::Boolean)
+                .map_err(|_| ParamError::new(name, format!("`{text}` is not true or false")));
         }
         text.parse::<f64>().map(Value::Real).map_err(|_| ParamError::new(name, format!("`{text}` is not a number")))
     }
@@ -119,8 +142,7 @@ fn split_spec(spec: &str) -> Result<(&'static str, &str), ParamError> {
         .split_once('=')
         .ok_or_else(|| ParamError::new(spec, "expected name=values (e.g. phi0=-2:2:21 or alpha=15,25)"))?;
     let name = name.trim();
-    let name = canonical(name)
-        .ok_or_else(|| ParamError::new(name, "is not a sweep parameter (see `wingrock sweep --help`)"))?;
+    let name = canonical(name).ok_or_else(|| not_a_parameter(name))?;
     Ok((name, rest))
 }
 
@@ -351,24 +373,24 @@ impl Case {
         }
         let aero = &mut plant.aero;
         ctrl.model = Aero { alpha: aero.alpha, c: aero.c, d: aero.d, ..Aero::default() };
+        // `sets` before the groups' elements, which it resets.
+        if let Some((name, value)) = self.values.iter().find(|(n, _)| n == "sets") {
+            let v = value.real(name)?;
+            let (lo, hi) = (*crate::fuzzy::SETS.start(), *crate::fuzzy::SETS.end());
+            if !(v.fract() == 0.0 && (lo as f64..=hi as f64).contains(&v)) {
+                return Err(ParamError::new(name, format!("must be a whole number in {lo}..={hi} (got {v})")));
+            }
+            let m = ControllerParams::with_sets(v as usize);
+            (ctrl.sets, ctrl.c0, ctrl.sigma0) = (m.sets, m.c0, m.sigma0);
+        }
         for (name, value) in &self.values {
             let name = name.as_str();
             if let Some(d) = controller_parameter(name) {
                 assign(d, &mut ctrl, *value)?;
-            } else if name == "sets" {
-                let v = value.real(name)?;
-                let (lo, hi) = (*crate::fuzzy::SETS.start(), *crate::fuzzy::SETS.end());
-                if !(v.fract() == 0.0 && (lo as f64..=hi as f64).contains(&v)) {
-                    return Err(ParamError::new(name, format!("must be a whole number in {lo}..={hi} (got {v})")));
-                }
-                let m = ControllerParams::with_sets(v as usize);
-                (ctrl.sets, ctrl.c0, ctrl.sigma0) = (m.sets, m.c0, m.sigma0);
             } else if name == "model_error" {
                 model_error = value.real(name)?;
-            } else if name == "step" || name == "ordering" {
-                // The master's settings: [`Case::master`].
-            } else if plant_parameter(name).is_none() {
-                return Err(ParamError::new(name, "is not a sweep parameter"));
+            } else if plant_parameter(name).is_none() && !OWN_PARAMETERS.contains(&name) {
+                return Err(not_a_parameter(name));
             }
         }
         if model_error != 1.0 {
@@ -399,15 +421,22 @@ impl Case {
     }
 }
 
-/// Sets the declared parameter `d` of `host` to `value`.
+/// Sets the declared parameter `d` of `host` to `value`; a group's element `name[i,j]` is set j
+/// of input i whatever the number of sets.
 fn assign<H>(d: &Param<H>, host: &mut H, value: Value) -> Result<(), ParamError> {
-    match (d.access, value) {
-        (Access::Real { set, .. }, Value::Real(v)) => set(host, v),
-        (Access::Choice { set, .. }, Value::Algorithm(a)) => set(host, a as i32),
-        (Access::Choice { .. }, Value::Real(v)) => {
+    match (d.access, value, &d.group) {
+        (_, Value::Real(v), Some(g)) => {
+            let values = (g.values_mut)(host);
+            let (per_row, m) = (params::GROUP_SETS, values.len() / g.rows);
+            values[g.index / per_row * m + g.index % per_row] = v;
+        }
+        (Access::Real { set, .. }, Value::Real(v), None) => set(host, v),
+        (Access::Boolean { set, .. }, Value::Boolean(b), _) => set(host, b),
+        (Access::Choice { set, .. }, Value::Algorithm(a), _) => set(host, a as i32),
+        (Access::Choice { .. }, Value::Real(v), _) => {
             return Err(ParamError::new(d.name, format!("takes mfsmc, afsmc or smc, not {v}")))
         }
-        (_, v) => return Err(ParamError::new(d.name, format!("takes a number, not {v}"))),
+        (_, v, _) => return Err(ParamError::new(d.name, format!("takes a number, not {v}"))),
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ impl Heading for PlantParams {
 }
 
 impl Heading for ControllerParams {
-    const HEADING: &'static str = "Controller (docs/model.md §2, §6.2); model_* default to the plant's";
+    const HEADING: &'static str = "Controller (docs/model.md §2, §6.2)";
 }
 
 /// The flag of parameter `name`.

@@ -75,10 +75,12 @@ fn parse_ordering(text: &str) -> Result<Ordering, String> {
     text.parse()
 }
 
-/// Parameters are named as the FMUs name them (`-` for `_` accepted, case as declared: omega-d, M-f),
-/// plus `sets`, `model_error` (the plant runs model_error x the table row at alpha; the smc model
-/// keeps the row, at the plant's alpha unless model_alpha is set), and the master's `step` (s)
-/// and `ordering` (gauss-seidel, jacobi; default gauss-seidel). Prints the case count, then
+/// Parameters are named as the FMUs name them (`-` for `_` accepted, case as declared: omega-d, M-f):
+/// every parameter of both FMUs (Booleans true/false, the groups' elements as c0[1,2]) but the
+/// controller's sample_period, plus `sets`, `model_error` (the plant runs model_error x the table
+/// row at alpha; the smc model keeps the row), and the master's `step` (s) and `ordering`
+/// (gauss-seidel, jacobi; default gauss-seidel). The smc model (model_alpha, model_C, model_D)
+/// follows the plant's alpha, C and D unless a case sets them. Prints the case count, then
 /// progress (a bar on a terminal, else a line every 10 % or 10 s); fails if every case is invalid.
 #[derive(Args)]
 #[command(after_help = format!("Parameters: {}.", sweep::parameter_names().join(", ")))]
@@ -190,9 +192,10 @@ struct ControllerArgs {
 }
 
 impl ControllerArgs {
-    /// The defaults for `--sets`, the smc model as the plant's, then the flags given.
-    fn params(&self, plant: &PlantParams) -> ControllerParams {
-        let mut params = ControllerParams { model: plant.aero.clone(), ..ControllerParams::with_sets(self.sets) };
+    /// The FMU's defaults (for `--sets`), then the flags given: the smc model keeps its own
+    /// `model_*` defaults (the 25 deg row) whatever the plant's alpha, as the controller FMU does.
+    fn params(&self) -> ControllerParams {
+        let mut params = ControllerParams::with_sets(self.sets);
         self.declared.apply(&mut params);
         params
     }
@@ -298,7 +301,7 @@ fn run(cli: Cli) -> Result<(), String> {
             grid.validate().map_err(|e| e.to_string())?;
             let plant_params = plant.params();
             let mut model = Plant::new(&plant_params).map_err(|e| e.to_string())?;
-            let mut ctrl = Controller::new(controller.params(&plant_params)).map_err(|e| e.to_string())?;
+            let mut ctrl = Controller::new(controller.params()).map_err(|e| e.to_string())?;
             let external = Reference { phi: controller.phi_ref, p: controller.p_ref, pdot: controller.pdot_ref };
             let (samples, result) = run_grid(&mut model, &mut ctrl, grid, external, ordering);
             let line = result.is_ok().then(|| summary(&samples, grid, ordering));

@@ -7,10 +7,15 @@ use std::{
     time::{Duration, Instant},
 };
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 
 /// Longest time between two progress lines when standard error is not a terminal.
 pub const PERIOD: Duration = Duration::from_secs(10);
+
+/// A rate as the bar shows it: whole cases per second (`2094 cases/s`).
+pub fn rate(per_sec: f64) -> String {
+    format!("{per_sec:.0} cases/s")
+}
 
 pub struct Progress {
     total: usize,
@@ -29,8 +34,11 @@ impl Progress {
     pub fn new(total: usize) -> Self {
         let bar = std::io::stderr().is_terminal().then(|| {
             ProgressBar::new(total as u64).with_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, {eta} left")
-                    .expect("valid template"),
+                ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {rate}, {eta} left")
+                    .expect("valid template")
+                    .with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                        w.write_str(&rate(s.per_sec())).expect("a String sink")
+                    }),
             )
         });
         let now = Instant::now();
@@ -63,5 +71,14 @@ impl Progress {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_rate_is_whole_cases_per_second() {
+        assert_eq!(super::rate(2094.2427), "2094 cases/s");
+        assert_eq!(super::rate(0.4), "0 cases/s");
     }
 }

@@ -393,3 +393,101 @@ fn simulate_runs_either_ordering_as_the_library_does() {
     assert!(!o.status.success() && stderr(&o).contains("gauss-seidel or jacobi"), "{}", stderr(&o));
     std::fs::remove_file(out).ok();
 }
+
+/// `[default: …]` of each long flag in `wingrock <sub> --help` (a group's `[default for --sets 2: …]`).
+fn help_defaults(sub: &str) -> Vec<(String, String)> {
+    let o = wingrock(&[sub, "--help"]);
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let mut blocks: Vec<String> = Vec::new();
+    for line in text.lines().map(str::trim) {
+        match line.strip_prefix("--") {
+            Some(start) => blocks.push(start.to_string()),
+            None if !line.is_empty() && !line.ends_with(':') => {
+                blocks.last_mut().into_iter().for_each(|b| *b += &format!(" {line}"))
+            }
+            None => {}
+        }
+    }
+    blocks
+        .iter()
+        .filter_map(|b| {
+            let flag = b.split(|c: char| c.is_whitespace() || c == '[').next().unwrap().to_string();
+            let rest = b.split("[default").nth(1)?;
+            Some((flag, rest.split_once(": ").unwrap().1.split(']').next().unwrap().to_string()))
+        })
+        .collect()
+}
+
+/// (name, start) of the parameters of a committed model description, enumerations by item name.
+fn xml_starts(model: &str) -> Vec<(String, String)> {
+    let path = format!("{}/../modelDescription/{model}.xml", env!("CARGO_MANIFEST_DIR"));
+    let xml = std::fs::read_to_string(path).unwrap();
+    let attr = |s: &str, a: &str| s.split(&format!(" {a}=\"")).nth(1).map(|r| r.split('"').next().unwrap().to_string());
+    let items: Vec<(String, String)> = xml
+        .split("<Item ")
+        .skip(1)
+        .map(|i| (attr(&format!(" {i}"), "value").unwrap(), attr(&format!(" {i}"), "name").unwrap()))
+        .collect();
+    xml.split("<ScalarVariable")
+        .skip(1)
+        .filter(|v| v.contains("causality=\"parameter\""))
+        .map(|v| {
+            let start = attr(v, "start").unwrap();
+            let start = match v.contains("<Enumeration") {
+                true => items.iter().find(|(value, _)| *value == start).unwrap().1.clone(),
+                false => start,
+            };
+            (attr(v, "name").unwrap(), start)
+        })
+        .collect()
+}
+
+#[test]
+fn every_default_of_the_cli_is_the_fmus_start_value() {
+    for (sub, models) in
+        [("simulate", &["WingRockPlant", "WingRockController"][..]), ("open-loop", &["WingRockPlant"][..])]
+    {
+        let help = help_defaults(sub);
+        let mut checked = 0;
+        for model in models {
+            let starts = xml_starts(model);
+            let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+            for (name, start) in &starts {
+                match name.split_once('[') {
+                    Some((group, _)) => match groups.iter_mut().find(|(g, _)| g == group) {
+                        Some((_, v)) => v.push(start.clone()),
+                        None => groups.push((group.to_string(), vec![start.clone()])),
+                    },
+                    None => groups.push((name.clone(), vec![start.clone()])),
+                }
+            }
+            for (name, values) in groups.into_iter().filter(|(n, _)| n != "sample_period") {
+                let flag = name.replace('_', "-");
+                let cli =
+                    help.iter().find(|(f, _)| *f == flag).unwrap_or_else(|| panic!("{sub}: no default for --{flag}"));
+                assert_eq!(cli.1, values.join(","), "{sub} --{flag}: the CLI's default is not the {model} FMU's");
+                checked += 1;
+            }
+        }
+        assert!(checked >= if sub == "simulate" { 45 } else { 11 }, "{sub}: {checked}");
+    }
+    let o = wingrock(&["simulate", "--help"]);
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("default to the plant"), "a second rule in the help");
+}
+
+#[test]
+fn the_smc_model_of_simulate_keeps_the_fmus_model_alpha_whatever_the_plant_alpha() {
+    let out = temp("smc-model.csv");
+    let o =
+        wingrock(&["simulate", "--alpha", "15", "--algorithm", "smc", "--stop", "0.5", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plant =
+        PlantParams { aero: wingrock::Aero { alpha: 15.0, ..wingrock::Aero::default() }, ..PlantParams::default() };
+    let ctrl = ControllerParams { algorithm: wingrock::Algorithm::Smc, ..ControllerParams::default() };
+    assert_eq!(ctrl.model.alpha, 25.0);
+    let lib = simulate(&plant, &ctrl, Grid { step: 1e-3, stop: 0.5 }).unwrap();
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), lib.len());
+    assert_eq!(rows.last().unwrap()[3].parse::<f64>().unwrap(), lib.last().unwrap().u);
+    std::fs::remove_file(out).ok();
+}

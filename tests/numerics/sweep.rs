@@ -271,3 +271,27 @@ fn a_sweep_stopping_before_the_rms_window_is_refused() {
     let inside = sweep::run(&cases, Grid { step: 1e-3, stop: 10.5 }, 1, || {}).unwrap();
     assert!(inside[0].result.as_ref().unwrap().rms_e1.is_finite());
 }
+
+#[test]
+fn every_declared_parameter_is_a_sweep_name_booleans_and_group_elements_too() {
+    let names = sweep::parameter_names();
+    for name in ["custom_coefficients", "a1", "model_custom_coefficients", "external_reference", "c0[2,1]"] {
+        assert!(names.contains(&name), "{name}: {names:?}");
+    }
+    let case =
+        |specs: &[&str]| Case { index: 0, values: specs.iter().map(|s| sweep::parse_setting(s).unwrap()).collect() };
+    let (plant, ctrl) = case(&["custom_coefficients=true", "a1=-0.06", "c0[2,1]=-0.5", "alpha=15"]).params().unwrap();
+    assert!(plant.aero.custom_coefficients);
+    assert_eq!((plant.aero.a[0], ctrl.c0[2], ctrl.model.alpha), (-0.06, -0.5, 15.0));
+    // With 3 sets, c0[2,1] is still set 1 of p (index 3), after `sets` reset the centres.
+    let (_, ctrl) = case(&["c0[2,1]=-0.5", "sets=3"]).params().unwrap();
+    assert_eq!((ctrl.c0.len(), ctrl.c0[3]), (6, -0.5));
+    assert_eq!(
+        Axis::parse("custom_coefficients=true,false").unwrap().values,
+        [Value::Boolean(true), Value::Boolean(false)]
+    );
+    assert!(Axis::parse("custom_coefficients=0:1:2").is_err());
+    // An unknown name is refused with the list of the names there are.
+    let e = Axis::parse("a6=1").unwrap_err();
+    assert!(e.message.contains("the sweep parameters: alpha, custom_coefficients, a1,"), "{e}");
+}
