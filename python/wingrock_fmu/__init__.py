@@ -23,6 +23,7 @@ from .cosim import (
     StartValue,
     Status,
     Terminated,
+    FMUError,
     cosimulate,
     fmi2_callbacks,
     install_log_proxy,
@@ -30,6 +31,6 @@ from .cosim import (
     step_sizes,
 )
 
-__all__ = ["COLUMNS", "ClosedLoop", "InputSignal", "Interface", "Logger", "MeController", "MePlant", "Ordering",
+__all__ = ["COLUMNS", "ClosedLoop", "FMUError", "InputSignal", "Interface", "Logger", "MeController", "MePlant", "Ordering",
            "Result", "Slave", "StartValue", "Status", "Terminated", "cosimulate", "fmi2_callbacks",
            "install_log_proxy", "nominal_times", "step_sizes"]

@@ -21,14 +21,16 @@ CVode between communication points (u held) instead of stepping its Co-Simulatio
 from __future__ import annotations
 
 import itertools
+import logging
 import math
 import re
 import shutil
 import tempfile
 from collections import deque
+import functools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal, TypeAlias
+from typing import Any, ClassVar, Concatenate, Literal, ParamSpec, TypeAlias, TypeVar
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -58,17 +60,21 @@ FloatArray: TypeAlias = NDArray[np.float64]
 ORDERINGS: tuple[Ordering, ...] = ("gauss-seidel", "jacobi")
 INTERFACES: tuple[Interface, ...] = ("co-simulation", "model-exchange")
 
-_LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+#: The package's logger: the FMUs' messages go to it unless a `logger` is given.
+LOG = logging.getLogger("wingrock_fmu")
+#: The logging level of each FMI status (OK, warning, discard, error, fatal, pending): a discard
+#: is the end of a run the package reports in `Status`, so it is no warning.
+_LEVELS = (logging.DEBUG, logging.WARNING, logging.INFO, logging.ERROR, logging.CRITICAL, logging.DEBUG)
 
 
 def _text(b: bytes | None) -> str:
     return b.decode("utf-8", "replace") if b else ""
 
 
-def print_message(instance: str, status: int, category: str, message: str) -> None:
-    """The default sink: prints the message as FMPy's own logger does."""
-    label = _LABELS[status] if 0 <= status < len(_LABELS) else str(status)
-    print(f"[{label}] {message}")
+def log_message(instance: str, status: int, category: str, message: str) -> None:
+    """The default sink: the message to the `wingrock_fmu` logger, at the level of its status."""
+    level = _LEVELS[status] if 0 <= status < len(_LEVELS) else logging.ERROR
+    LOG.log(level, "%s: %s", instance, message)
 
 
 # FMPy keeps ONE Python logger per process for its C log proxy (see _fmpy.point_log_proxy), so all
@@ -79,7 +85,7 @@ _KEYS = itertools.count(1)
 
 def _dispatch(environment: int | None, instance: bytes | None, status: int, category: bytes | None,
               message: bytes | None) -> None:
-    sink = _SINKS.get(environment or 0, print_message)
+    sink = _SINKS.get(environment or 0, log_message)
     sink(_text(instance), int(status), _text(category), _text(message))
 
 
@@ -186,6 +192,34 @@ class Terminated(RuntimeError):
         self.reason = reason
 
 
+class FMUError(FMICallException):  # type: ignore[misc]  # FMPy is untyped
+    """An FMI call the FMU refused, with its own words: `reason`, the last error (else warning) it
+    logged, and `fmu`, the instance. A subclass of FMPy's FMICallException (`function`, `status`)."""
+
+    def __init__(self, cause: FMICallException, fmu: str, reason: str):
+        Exception.__init__(self, f"{fmu}: {str(cause).rstrip('.')}" + (f": {reason}" if reason else ""))
+        self.function, self.status = cause.function, cause.status
+        self.fmu, self.reason = fmu, reason
+
+
+_S = TypeVar("_S", bound="Slave")
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def _with_reason(method: Callable[Concatenate[_S, _P], _R]) -> Callable[Concatenate[_S, _P], _R]:
+    """`method` with an FMICallException raised again as an `FMUError` carrying the FMU's reason."""
+    @functools.wraps(method)
+    def wrapped(self: _S, *args: _P.args, **kwargs: _P.kwargs) -> _R:
+        try:
+            return method(self, *args, **kwargs)
+        except FMUError:
+            raise
+        except FMICallException as e:
+            raise FMUError(e, self.name, self.last_error()) from e
+    return wrapped  # type: ignore[return-value]  # functools' wrapper type, the same call signature
+
+
 # ---------------------------------------------------------------- values by declared type
 
 def _number(name: str, value: object) -> float:
@@ -283,14 +317,18 @@ class Slave:
     @classmethod
     def load(cls, path: str | None, instance_name: str, start_values: StartValues | None = None,
              start_time: float = 0.0, stop_time: float | None = None, logger: Logger | None = None,
-             unzipdir: str | None = None, **options: Any) -> Any:
+             unzipdir: str | None = None, model: str | None = None, **options: Any) -> Any:
         """Instantiate and initialize `path` (.fmu, FMI 2.0 or 3.0); `unzipdir`: an already extracted
         copy to share (instances then share one loaded library; it is not deleted on close).
         `options`: fields of a subclass (e.g. MePlant's relative_tolerance). Log messages go to
-        `logger` (default: printed) and the last ones are kept in `messages`."""
+        `logger` (default: the `wingrock_fmu` logger) and the last ones are kept in `messages`.
+        `model`: the model name the archive must hold (else a ValueError, before instantiation)."""
         if unzipdir is None and path is None:
             raise ValueError("give the FMU's path or an extracted folder (unzipdir)")
         md = read_model_description(unzipdir or path)
+        if model is not None and md.modelName != model:
+            swapped = " (were the plant's and the controller's archives swapped?)" if md.modelName in MODELS else ""
+            raise ValueError(f"{instance_name}: {path or unzipdir} holds the model {md.modelName}, not {model}{swapped}")
         api = for_version(md.fmiVersion)
         interface = cls.interface(md)
         if interface is None:
@@ -305,7 +343,7 @@ class Slave:
             fmu = api.CLASSES[cls.KIND](guid=md.guid, unzipDirectory=folder,
                                         modelIdentifier=interface.modelIdentifier, instanceName=instance_name)
             kept: deque[tuple[int, str]] = deque(maxlen=50)
-            sink = logger or print_message
+            sink = logger or log_message
 
             def keep(instance: str, status: int, category: str, message: str) -> None:
                 kept.append((status, message))
@@ -337,6 +375,7 @@ class Slave:
             raise
         return slave
 
+    @_with_reason
     def initialize(self, start_values: StartValues, start_time: float, stop_time: float | None,
                    md: Any) -> None:
         """Start values, experiment, initialization mode in and out (also after a reset)."""
@@ -379,8 +418,12 @@ class Slave:
                        f"from 1 to {size}")
 
     def elements(self, name: str) -> list[str]:
-        """The names of the values of `name`: an FMI 3.0 array's elements (`c[1,1]`, `c[1,2]`, ...),
-        else `name` itself."""
+        """The names of the values of `name`: an array's elements (`c[1,1]`, `c[1,2]`, ...: FMI 3.0's
+        array, or the elements FMI 2.0 lists under that name), else `name` itself."""
+        if name not in self.variables and _ELEMENT.match(name) is None:
+            listed = [n for n in self.variables if n.startswith(name + "[")]  # FMI 2.0 lists the elements
+            if listed:
+                return listed
         var, index = self.locate(name)
         shape = tuple(var.shape or ())
         if index is not None or not shape:
@@ -412,6 +455,7 @@ class Slave:
         for name, items in arrays.items():
             self._set(self.variables[name], items)
 
+    @_with_reason
     def _set(self, var: Any, values: Sequence[Any]) -> None:
         kind = kind_of(var.type)
         convert: dict[str, Callable[[str, object], object]] = {
@@ -443,24 +487,32 @@ class Slave:
             picks.extend([first[vr] + index] if index is not None else range(first[vr], first[vr] + _size(var)))
         return Selection(vrs, n, None if picks == list(range(n)) else picks)
 
+    @_with_reason
     def get_floats(self, selection: Selection) -> list[float]:
         values = self.api.get(self.fmu, self.api.FLOAT, selection.vrs, selection.n_values)
         return values if selection.picks is None else [values[i] for i in selection.picks]
 
+    @_with_reason
     def set_floats(self, vrs: Sequence[int], values: Sequence[float]) -> None:
         """Set scalar Float variables by value reference."""
         self.api.set(self.fmu, self.api.FLOAT, vrs, values)
 
-    def last_reason(self) -> str:
-        """The model's own words in the last warning or error it logged (the FMI function's prefix cut)."""
+    def last_reason(self, worst: int = 1) -> str:
+        """The model's own words in the last message of status `worst` or above it logged (default:
+        a warning or worse; the FMI function's prefix cut)."""
         for status, message in reversed(self.messages):
-            if status >= 1:
+            if status >= worst:
                 return model_reason(message)
         return ""
+
+    def last_error(self) -> str:
+        """The model's words in the last error it logged, else in its last warning."""
+        return self.last_reason(3) or self.last_reason()
 
     def sample(self) -> None:
         """Bring the outputs up to the inputs just set (a co-simulation FMU does that itself)."""
 
+    @_with_reason
     def step(self, h: float) -> None:
         """DoStep from self.time over h; `Terminated` if the FMU ended the simulation (fmi2Discard
         with fmi2Terminated, fmi3Discard with terminateSimulation); FMICallException for any other
@@ -589,6 +641,7 @@ class MePlant(Slave):
             if not needed:
                 return
 
+    @_with_reason
     def step(self, h: float) -> None:
         """Integrate from self.time to self.time + h with the inputs as set now."""
         t_end = self.time + h
@@ -638,6 +691,7 @@ class MeController(Slave):
     def initialized(self, md: Any) -> None:
         self.next_event, self.in_event_mode = None, True
 
+    @_with_reason
     def sample(self) -> None:
         f = self.fmu
         if not self.in_event_mode:
@@ -670,6 +724,11 @@ def step_sizes(step: float | ArrayLike, stop: float) -> FloatArray:
     shortened only when `step` does not divide `stop`), the clock of `wingrock::sim::Grid`."""
     if np.ndim(step):
         given: FloatArray = np.asarray(step, dtype=float)
+        if given.ndim != 1 or given.size == 0:
+            raise ValueError(f"step: give a step or a non-empty 1-D sequence of steps (got shape {given.shape})")
+        bad = np.flatnonzero(~(np.isfinite(given) & (given > 0)))
+        if bad.size:
+            raise ValueError(f"step[{bad[0]}] = {given[bad[0]]}: every step must be finite and > 0")
         return given
     h = float(step)  # type: ignore[arg-type]
     if not h > 0 or not stop > 0:
@@ -713,6 +772,9 @@ def nominal_times(step: float, stop: float) -> FloatArray:
 def _field(name: str) -> str:
     return name.replace("[", "_").replace("]", "").replace(",", "_")
 
+
+#: The model names of the plant's and the controller's archives.
+MODELS = ("WingRockPlant", "WingRockController")
 
 #: Inputs the loop wires itself (not settable through `inputs=`).
 WIRED = {"plant": ("u",), "controller": ("phi", "p")}
@@ -766,13 +828,14 @@ class ClosedLoop:
         self.plant: Slave
         self.controller: Slave
         if plant_interface == "model-exchange":
-            self.plant = MePlant.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir,
+            self.plant = MePlant.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir, model=MODELS[0],
                                       relative_tolerance=relative_tolerance)
         else:
-            self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir)
+            self.plant = Slave.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir, model=MODELS[0])
         try:
             kind = MeController if controller_interface == "model-exchange" else Slave
-            self.controller = kind.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir)
+            self.controller = kind.load(controller_fmu, names[1], controller, logger=logger, unzipdir=cdir,
+                                        model=MODELS[1])
         except BaseException:
             self.plant.close()
             raise

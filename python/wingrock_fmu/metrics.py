@@ -1,7 +1,8 @@
 """docs/model.md §4 figures of merit over sampled signals (numpy), shared by the study and the FMPy tests.
 
 They mirror the Rust `wingrock::metrics` but are written independently, so the FMPy suite
-checks the FMUs without trusting the Rust code.
+checks the FMUs without trusting the Rust code; sums run in sample order, as the Rust ones do, so
+that the two sweeps print the same digits.
 """
 
 from __future__ import annotations
@@ -26,18 +27,26 @@ def settling_time(t: ArrayLike, e: ArrayLike, tol: float) -> float:
 
 
 def window(t: ArrayLike, t0: float = WINDOW[0], t1: float = WINDOW[1]) -> NDArray[np.bool_]:
-    """Mask of the samples with t in [t0, t1] (tolerant to the master's clock rounding)."""
+    """Mask of the samples with t in [t0, t1], the ends widened by 1e-9 relative (tolerant to the
+    master's clock rounding)."""
     times = np.asarray(t, dtype=float)
-    mask: NDArray[np.bool_] = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
+    lo, hi = t0 - 1e-9 * max(abs(t0), 1.0), t1 + 1e-9 * max(abs(t1), 1.0)
+    mask: NDArray[np.bool_] = (times >= lo) & (times <= hi)
     return mask
+
+
+def ordered_sum(x: ArrayLike) -> float:
+    """x[0] + x[1] + ... in this order (numpy's sum pairs the terms, which rounds differently)."""
+    values = np.asarray(x, dtype=float)
+    return float(np.add.accumulate(values)[-1]) if values.size else 0.0
 
 
 def rms(t: ArrayLike, e: ArrayLike, t0: float = WINDOW[0], t1: float = WINDOW[1]) -> float:
     """Root mean square of e over t in [t0, t1] (NaN if no sample lies there)."""
     inside = np.asarray(e, dtype=float)[window(t, t0, t1)]
-    return float(np.sqrt(np.mean(inside ** 2))) if inside.size else float("nan")
+    return float(np.sqrt(ordered_sum(inside * inside) / inside.size)) if inside.size else float("nan")
 
 
 def chattering_index(u: ArrayLike) -> float:
     """Σ|u(k+1) − u(k)| over the samples given."""
-    return float(np.sum(np.abs(np.diff(np.asarray(u, dtype=float)))))
+    return ordered_sum(np.abs(np.diff(np.asarray(u, dtype=float))))

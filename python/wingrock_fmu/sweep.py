@@ -22,7 +22,6 @@ instances for all its cases: `fmi2Reset`, the case's start values, initializatio
 from __future__ import annotations
 
 import argparse
-import csv
 import hashlib
 import math
 import os
@@ -34,40 +33,47 @@ import time
 import zipfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import IO, Any, TypeAlias
+from typing import Any, TypeAlias
 
 import numpy as np
 from fmpy import extract, read_model_description
 
 from ._fmpy import FMICallException
 from .cosim import ClosedLoop, Interface, Ordering, Result, Slave, StartValue, model_reason, nominal_times, step_sizes
-from .metrics import POSITION_TOL, VELOCITY_TOL, chattering_index, rms, settling_time
+from .metrics import POSITION_TOL, VELOCITY_TOL, WINDOW, chattering_index, rms, settling_time
 
-#: A parameter value: a number, or a name (algorithm, ordering, interface).
-Value: TypeAlias = "float | str"
+#: A parameter value: a number, a Boolean, or a name (algorithm, ordering, interface).
+Value: TypeAlias = "float | bool | str"
 Case: TypeAlias = dict[str, Value]
 #: ("uniform", lo, hi, log) or ("choice", values).
 Distribution: TypeAlias = "tuple[str, float, float, bool] | tuple[str, list[Value]]"
 
-#: Parameters of the plant FMU a case may set.
-PLANT_PARAMETERS = ("alpha", "phi0", "p0", "Ad", "omega_d", "C", "D")
-#: Parameters of the controller FMU a case may set (`sets` only as 2: the FMU has 2 sets per input).
+#: Parameters of the plant FMU a case may set: all of them, as `wingrock sweep` names them.
+PLANT_PARAMETERS = ("alpha", "custom_coefficients", "a1", "a2", "a3", "a4", "a5", "C", "D", "Ad", "omega_d", "phi0",
+                    "p0")
+#: Parameters of the controller FMU a case may set: all but `sample_period` (the master's `step` here).
 CONTROLLER_PARAMETERS = ("algorithm", "k1", "k2", "gamma_f", "gamma_c", "gamma_sigma", "gamma_pi", "M_f", "M_c",
-                         "sigma_min", "sigma_max", "sets", "kp0", "ki0", "K", "eta", "Phi", "u_max",
-                         "ref_amplitude", "ref_omega", "ref_phase")
-#: The sweep's own: the plant runs model_error x (table row at alpha), the smc model keeps the row
-#: (at model_alpha, default the plant's alpha).
-SWEEP_PARAMETERS = ("model_error", "model_alpha")
-#: The co-simulation settings of a case.
+                         "sigma_min", "sigma_max", *(f"{g}[{i},{j}]" for g in ("c0", "sigma0")
+                                                     for i in (1, 2) for j in (1, 2)),
+                         "kp0", "ki0", "K", "eta", "Phi", "u_max", "external_reference", "ref_amplitude",
+                         "ref_omega", "ref_phase", "model_alpha", "model_custom_coefficients",
+                         *(f"model_a{i}" for i in range(1, 6)), "model_C", "model_D")
+#: The sweep's own: `sets` (only 2: the controller FMU has 2 sets per input) and `model_error` (the
+#: plant runs model_error x (table row at alpha), the smc model keeps the row).
+SWEEP_PARAMETERS = ("sets", "model_error")
+#: The co-simulation settings of a case (`interface` is this sweep's only).
 COSIM_PARAMETERS = ("step", "ordering", "interface")
+#: Every name a case may set: `wingrock sweep`'s list, in its order, then `interface`.
 PARAMETERS = PLANT_PARAMETERS + CONTROLLER_PARAMETERS + SWEEP_PARAMETERS + COSIM_PARAMETERS
+#: The Boolean parameters (values `true`, `false`).
+BOOLEANS = ("custom_coefficients", "external_reference", "model_custom_coefficients")
 ALGORITHMS = ("mfsmc", "afsmc", "smc")
 ORDERINGS: dict[str, Ordering] = {"gauss-seidel": "gauss-seidel", "jacobi": "jacobi"}
 #: The interface axis: its values and the plant interface each runs.
 INTERFACES: dict[str, Interface] = {"cs": "co-simulation", "me": "model-exchange"}
 #: Names whose values are words, not numbers: their choices, spelled as written in the CSV.
 WORDS: dict[str, tuple[str, ...]] = {"algorithm": ALGORITHMS, "ordering": tuple(ORDERINGS),
-                                     "interface": tuple(INTERFACES)}
+                                     "interface": tuple(INTERFACES), **{b: ("true", "false") for b in BOOLEANS}}
 #: Other spellings accepted for the words.
 ALIASES = {"gauss_seidel": "gauss-seidel", "co-simulation": "cs", "co_simulation": "cs",
            "model-exchange": "me", "model_exchange": "me"}
@@ -84,48 +90,57 @@ METRIC_COLUMNS = ("status", "settling_position", "settling_velocity", "rms_e1", 
 
 # ---------------------------------------------------------------- cases (as src/sweep.rs)
 
+def refusal(name: str, message: str) -> ValueError:
+    """A refused setting, worded as the Rust sweep's (`invalid parameter `name`: message`)."""
+    return ValueError(f"invalid parameter `{name}`: {message}")
+
+
 def canonical(name: str) -> str:
-    """The parameter's name as the FMUs spell it (`-` accepted for `_`), or a ValueError."""
+    """The parameter's name as the FMUs spell it (`-` accepted for `_`), or a ValueError listing them."""
     name = name.strip()
     spelled = name.replace("-", "_")
     if spelled not in PARAMETERS:
-        raise ValueError(f"{name} is not a sweep parameter; parameters: {', '.join(PARAMETERS)}")
+        raise refusal(name, f"is not a sweep parameter; the sweep parameters: {', '.join(PARAMETERS)}")
     return spelled
 
 
 def _value(name: str, text: str) -> Value:
     text = text.strip()
+    if name in BOOLEANS:
+        if text not in ("true", "false"):
+            raise refusal(name, f"`{text}` is not true or false")
+        return text == "true"
     if name in WORDS:
         word = ALIASES.get(text, text)
         if word not in WORDS[name]:
-            raise ValueError(f"{name}: unknown {name} `{text}` (expected {', '.join(WORDS[name])})")
+            raise refusal(name, f"unknown {name} `{text}` (expected {', '.join(WORDS[name])})")
         return word
     try:
         return float(text)
     except ValueError:
-        raise ValueError(f"{name}: `{text}` is not a number") from None
+        raise refusal(name, f"`{text}` is not a number") from None
 
 
 def _split(spec: str) -> tuple[str, str]:
     name, sep, rest = spec.partition("=")
     if not sep:
-        raise ValueError(f"{spec}: expected name=values (e.g. phi0=-2:2:21 or alpha=15,25)")
+        raise refusal(spec, "expected name=values (e.g. phi0=-2:2:21 or alpha=15,25)")
     return canonical(name), rest
 
 
 def _real(name: str, text: str) -> float:
     v = _value(name, text)
     if isinstance(v, str):
-        raise ValueError(f"{name}: takes {', '.join(WORDS[name])}, not a range")
+        raise refusal(name, f"takes {', '.join(WORDS[name])}, not a range")
     return v
 
 
 def _range(name: str, lo_text: str, hi_text: str, log: str | None) -> tuple[float, float, bool]:
     lo, hi = _real(name, lo_text), _real(name, hi_text)
     if log not in (None, "log"):
-        raise ValueError(f"{name}: unknown spacing `{log}` (expected log)")
+        raise refusal(name, f"unknown spacing `{log}` (expected log)")
     if not (math.isfinite(lo) and math.isfinite(hi)) or (log and not (lo > 0 and hi > 0)):
-        raise ValueError(f"{name}: bad range {lo}..{hi} (log spacing needs both ends > 0)")
+        raise refusal(name, f"bad range {plain(lo)}..{plain(hi)} (log spacing needs both ends > 0)")
     return lo, hi, log == "log"
 
 
@@ -153,11 +168,11 @@ def parse_axis(spec: str) -> tuple[str, list[Value]]:
         lo, hi, log = _range(name, parts[0], parts[1], parts[3] if len(parts) == 4 else None)
         n = int(parts[2]) if parts[2].strip().isdigit() else 0
         if n < 1:
-            raise ValueError(f"{name}: `{parts[2]}` is not a count >= 1")
+            raise refusal(name, f"`{parts[2]}` is not a count >= 1")
         return name, [spaced(lo, hi, i, n, log) for i in range(n)]
     if len(parts) == 1:
         return name, [_value(name, v) for v in rest.split(",")]
-    raise ValueError(f"{name}: `{rest}`: expected v1,v2,... or lo:hi:n[:log]")
+    raise refusal(name, f"`{rest}`: expected v1,v2,... or lo:hi:n[:log]")
 
 
 def parse_random(spec: str) -> tuple[str, Distribution]:
@@ -168,7 +183,7 @@ def parse_random(spec: str) -> tuple[str, Distribution]:
         return name, ("uniform", *_range(name, parts[0], parts[1], parts[2] if len(parts) == 3 else None))
     if len(parts) == 1:
         return name, ("choice", [_value(name, v) for v in rest.split(",")])
-    raise ValueError(f"{name}: `{rest}`: expected lo:hi[:log] or v1,v2,...")
+    raise refusal(name, f"`{rest}`: expected lo:hi[:log] or v1,v2,...")
 
 
 class SplitMix64:
@@ -198,21 +213,35 @@ class SplitMix64:
         return math.exp(math.log(lo) + (math.log(hi) - math.log(lo)) * u) if log else lo + (hi - lo) * u
 
 
-def expand(fixed: Sequence[tuple[str, Value]] = (), grid: Sequence[tuple[str, Sequence[Value]]] = (),
-           random: Sequence[tuple[str, Distribution]] = (), samples: int = 0,
+Settings: TypeAlias = "Sequence[tuple[str, Any]] | Mapping[str, Any]"
+
+
+def _pairs(what: str, given: Settings) -> list[tuple[str, Any]]:
+    """(name, item) pairs of a mapping or a sequence of pairs, each name checked (`canonical`)."""
+    items = list(given.items()) if isinstance(given, Mapping) else list(given)
+    if not all(isinstance(i, tuple) and len(i) == 2 and isinstance(i[0], str) for i in items):
+        raise TypeError(f"{what}: give a mapping name -> value or a sequence of (name, value) pairs, not {given!r}")
+    return [(canonical(n), v) for n, v in items]
+
+
+def expand(fixed: Settings = (), grid: Settings = (), random: Settings = (), samples: int = 0,
            seed: int = 0) -> tuple[list[str], list[Case]]:
     """(columns, cases): every case a dict name -> value in column order, grid-major (first axis
-    slowest), `samples` seeded draws of the random parameters per grid point."""
+    slowest), `samples` seeded draws of the random parameters per grid point. Each of `fixed`
+    (values), `grid` (value lists) and `random` (distributions) is a mapping by name or a sequence
+    of (name, ...) pairs; names are checked here (a ValueError lists the sweep parameters)."""
+    fixed, grid, random = _pairs("fixed", fixed), _pairs("grid", grid), _pairs("random", random)
     columns = [n for n, _ in fixed] + [n for n, _ in grid] + [n for n, _ in random]
-    dup = next((n for i, n in enumerate(columns) if n in columns[:i]), None)
-    if dup:
-        raise ValueError(f"{dup} given twice")
-    if any(not values for _, values in grid):
-        raise ValueError("a grid axis has no values")
-    if random and samples < 1:
-        raise ValueError("random parameters need samples >= 1")
+    dup = next((i for i, n in enumerate(columns) if n in columns[:i]), None)
+    if dup is not None:
+        raise refusal(columns[dup], f"given twice (column {dup + 1})")
+    empty = next((n for n, values in grid if not len(values)), None)
+    if empty is not None:
+        raise refusal(empty, "has no values")
     if samples and not random:
-        raise ValueError("samples needs at least one random parameter")
+        raise refusal("samples", "needs at least one random parameter")
+    if random and samples < 1:
+        raise refusal("samples", "random parameters need samples >= 1")
     rng = SplitMix64(seed)
     points: list[list[Value]] = [[]]
     for _, values in grid:
@@ -242,10 +271,11 @@ def table_coefficients(alpha: float) -> tuple[float, ...]:
 def start_values(case: Mapping[str, Value],
                  plant_defaults: Mapping[str, float]) -> tuple[dict[str, StartValue], dict[str, StartValue]]:
     """The plant's and the controller's start values for `case`; `plant_defaults`: the plant FMU's
-    start values of alpha, C and D (used when the case does not set them)."""
+    start values of alpha, C and D (used when the case does not set them). The smc model
+    (model_alpha, model_C, model_D) follows the plant's unless the case sets it, as in `wingrock sweep`."""
     plant: dict[str, StartValue] = {}
     controller: dict[str, StartValue] = {}
-    model_error, model_alpha = 1.0, None
+    model_error = 1.0
     for name, value in case.items():
         if name in COSIM_PARAMETERS:
             continue
@@ -253,29 +283,70 @@ def start_values(case: Mapping[str, Value],
             plant[name] = value
         elif name == "model_error":
             model_error = float(value)
-        elif name == "model_alpha":
-            model_alpha = value
         elif name == "sets":
             if value != 2:
-                raise ValueError(f"invalid parameter `sets`: the controller FMU has 2 sets per input (got {value})")
+                raise refusal("sets", f"the controller FMU has 2 sets per input (got {value})")
         else:
             controller[name] = value
     known = {**plant_defaults, **plant}
-    controller["model_alpha"] = known["alpha"] if model_alpha is None else model_alpha
-    controller["model_C"], controller["model_D"] = known["C"], known["D"]
+    for name in ("alpha", "C", "D"):
+        controller.setdefault(f"model_{name}", known[name])
     if model_error != 1.0:
         if not math.isfinite(model_error):
-            raise ValueError(f"invalid parameter `model_error`: must be finite (got {model_error})")
+            raise refusal("model_error", f"must be finite (got {plain(model_error)})")
         plant["custom_coefficients"] = True
         plant.update((f"a{i + 1}", model_error * a) for i, a in enumerate(table_coefficients(float(known["alpha"]))))
     return plant, controller
 
 
+def plain(x: float) -> str:
+    """`x` as the Rust sweep prints numbers (`wingrock::number::plain`): shortest round-trip digits,
+    positional for 1e-4 <= |x| < 1e16 (`15`, `0.009`), else with an exponent (`1.5e-7`, `2e16`);
+    zero as `0`, and `NaN`, `inf`, `-inf`."""
+    x = float(x)
+    if x == 0:
+        return "0"
+    if math.isnan(x):
+        return "NaN"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    text = repr(x)  # Python's repr switches to an exponent at the same bounds
+    mantissa, _, exponent = text.partition("e")
+    mantissa = mantissa.removesuffix(".0")
+    return f"{mantissa}e{int(exponent)}" if exponent else mantissa
+
+
+def _display(x: float) -> str:
+    """`x` as Rust's `{}` prints an f64 in a message: shortest digits, never an exponent."""
+    if not math.isfinite(x):
+        return plain(x)
+    import decimal
+
+    return format(decimal.Decimal(repr(float(x))), "f").removesuffix(".0")
+
+
+def _positive(name: str, value: float) -> None:
+    if not math.isfinite(value):
+        raise refusal(name, f"must be finite (got {_display(value)})")
+    if value <= 0:
+        raise refusal(name, f"must be > 0 (got {_display(value)})")
+
+
+def check_grid(step: float, stop: float) -> None:
+    """The Rust sweep's checks of its grid: step and stop > 0, and a stop after the start of the
+    RMS e1 window (else its figure would be NaN)."""
+    _positive("step", step)
+    _positive("stop", stop)
+    start, end = WINDOW
+    if not stop > start:
+        raise refusal("stop", f"must be > {_display(start)} s, the start of the RMS e1 window "
+                              f"{_display(start)}-{_display(end)} s (got {_display(stop)})")
+
+
 def cosim_settings(case: Mapping[str, Value], step: float) -> tuple[float, Ordering, Interface]:
     """The case's communication step (default `step`), ordering and plant interface."""
     h = float(case.get("step", step))
-    if not (math.isfinite(h) and h > 0):
-        raise ValueError(f"invalid parameter `step`: must be finite and > 0 (got {h})")
+    _positive("step", h)
     return h, ORDERINGS[str(case.get("ordering", "gauss-seidel"))], INTERFACES[str(case.get("interface", "cs"))]
 
 
@@ -437,7 +508,9 @@ def local_cluster(workers: int | None = None, processes: bool = True) -> Any:
 
 def sweep(client: Any, plant_fmu: str | Path, controller_fmu: str | Path, cases: Sequence[Case],
           step: float = 1e-3, stop: float = 20.0) -> list[dict[str, Any]]:
-    """Run `cases` (from `expand`) on the cluster of `client`; the metric columns of each, in order."""
+    """Run `cases` (from `expand`) on the cluster of `client`; the metric columns of each, in order.
+    Refused (ValueError) as `wingrock sweep` refuses them: a step or stop <= 0, a stop <= 10 s."""
+    check_grid(step, stop)
     plant, controller = _fmu(plant_fmu), _fmu(controller_fmu)
     # The archives go to every worker once; tasks refer to them.
     shared = client.scatter({"plant": plant[1], "controller": controller[1]}, broadcast=True, hash=False)
@@ -459,23 +532,34 @@ def upload_package(client: Any) -> None:
 
 
 def _text(v: object) -> str:
-    if isinstance(v, bool):
+    if isinstance(v, (bool, np.bool_)):
         return "true" if v else "false"
-    return repr(float(v)) if isinstance(v, (float, np.floating)) else str(v)
+    return plain(float(v)) if isinstance(v, (int, float, np.integer, np.floating)) else str(v)
+
+
+def csv_row(index: int, case: Mapping[str, Value], columns: Sequence[str], result: Mapping[str, Any]) -> str:
+    """One row as `wingrock::sweep::Outcome::csv_row` writes it: the figures of a finished run, or
+    the status, the failure time and the quoted reason."""
+    row = [str(index), *(_text(case[c]) for c in columns)]
+    if result["status"] == "ok":
+        row += ["ok", *(_text(result[c]) for c in METRIC_COLUMNS[1:8]), "", ""]
+    else:
+        fail_time = result.get("fail_time")
+        reason = str(result.get("reason", "")).replace('"', '""')
+        row += [result["status"], *[""] * 7, "" if fail_time is None else _text(fail_time), f'"{reason}"']
+    return ",".join(row)
 
 
 def write_csv(path: str | Path, columns: Sequence[str], cases: Sequence[Case],
               results: Sequence[Mapping[str, Any]]) -> None:
-    """The Rust sweep's CSV: case, parameters, METRIC_COLUMNS ("-" for standard output)."""
-    out: IO[str] = sys.stdout if str(path) == "-" else open(path, "w", newline="")
-    try:
-        w = csv.writer(out, lineterminator="\n")
-        w.writerow(["case", *columns, *METRIC_COLUMNS])
-        for i, (case, result) in enumerate(zip(cases, results)):
-            w.writerow([i, *(_text(case[c]) for c in columns), *(_text(result.get(c, "")) for c in METRIC_COLUMNS)])
-    finally:
-        if out is not sys.stdout:
-            out.close()
+    """The Rust sweep's CSV, byte for byte: case, parameters, METRIC_COLUMNS ("-" for standard output)."""
+    lines = [",".join(["case", *columns, *METRIC_COLUMNS])]
+    lines += [csv_row(i, case, columns, result) for i, (case, result) in enumerate(zip(cases, results))]
+    text = "\n".join(lines) + "\n"
+    if str(path) == "-":
+        sys.stdout.write(text)
+    else:
+        Path(path).write_text(text)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -488,7 +572,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--samples", type=int, default=0, help="random draws per grid point")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--set", action="append", default=[], help="fixed name=value for every case")
-    ap.add_argument("--step", type=float, default=1e-3, help="communication step (s) of cases without `step`")
+    ap.add_argument("--step", type=float, help="communication step (s) of cases without `step` [0.001]")
     ap.add_argument("--stop", type=float, default=20.0)
     ap.add_argument("--dist", default=default_dist,
                     help="folder of WingRockPlant.fmu and WingRockController.fmu [$WINGROCK_DIST or dist/]")
@@ -503,6 +587,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         columns, cases = mod.expand([parse_setting(s) for s in args.set], [parse_axis(s) for s in args.grid],
                                     [parse_random(s) for s in args.random], args.samples, args.seed)
+        if args.step is not None and "step" in columns:
+            raise ValueError("step: given both as --step and as a sweep parameter")
+        args.step = 1e-3 if args.step is None else args.step
+        check_grid(args.step, args.stop)
     except ValueError as e:
         ap.error(str(e))
     dist = Path(args.dist)

@@ -16,6 +16,8 @@ RUNS = [
     ("alpha15-small-smc-umax", {"alpha": 15, "phi0": 0.2, "p0": 0.05},
      {"algorithm": "smc", "model_alpha": 15, "u_max": 40.0},
      ["--alpha", "15", "--phi0", "0.2", "--p0", "0.05", "--algorithm", "smc", "--model-alpha", "15", "--u-max", "40"]),
+    # The pair: no model_alpha given, so both keep the controller FMU's default (25).
+    ("alpha15-smc-default-model", {"alpha": 15}, {"algorithm": "smc"}, ["--alpha", "15", "--algorithm", "smc"]),
 ]
 
 
