@@ -93,18 +93,18 @@ def test_cli_on_an_existing_scheduler(client, dist, tmp_path):
     address = client.scheduler.address
     assert address.startswith("tcp://127.0.0.1:")
     cmd = [sys.executable, str(Path(__file__).resolve().parents[2] / "python" / "sweep_fmu.py"), "--scheduler", address,
-           "--grid", "alpha=15,25", "--grid", "p0=-1,1", "--set", "algorithm=afsmc", "--stop", "2",
+           "--grid", "alpha=15,25", "--grid", "p0=-1,1", "--set", "algorithm=afsmc", "--stop", "10.5",
            "--dist", str(dist), "--out", str(out)]
     done = subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=120)
     assert "4 cases" in done.stderr and "on 2 workers" in done.stderr, done.stderr
     header, rows = read(out)
     assert header[:4] == ["case", "algorithm", "alpha", "p0"]
-    assert [r[:4] for r in rows] == [["0", "afsmc", "15.0", "-1.0"], ["1", "afsmc", "15.0", "1.0"],
-                                     ["2", "afsmc", "25.0", "-1.0"], ["3", "afsmc", "25.0", "1.0"]]
+    assert [r[:4] for r in rows] == [["0", "afsmc", "15", "-1"], ["1", "afsmc", "15", "1"],
+                                     ["2", "afsmc", "25", "-1"], ["3", "afsmc", "25", "1"]]
     assert all(r[header.index("status")] == "ok" for r in rows)
     # The same figures as this process's own run of the same cases.
     _, cases = sweep_fmu.expand([("algorithm", "afsmc")], [("alpha", [15.0, 25.0]), ("p0", [-1.0, 1.0])])
-    mine = sweep_fmu.sweep(client, dist / "WingRockPlant.fmu", dist / "WingRockController.fmu", cases, stop=2.0)
+    mine = sweep_fmu.sweep(client, dist / "WingRockPlant.fmu", dist / "WingRockController.fmu", cases, stop=10.5)
     for row, result in zip(rows, mine):
         assert float(row[header.index("peak_u")]) == result["peak_u"]
         assert float(row[header.index("settling_position")]) == result["settling_position"]
