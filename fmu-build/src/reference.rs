@@ -11,6 +11,9 @@
 //! Everything is computed here, at build time, by the Rust core with the FMUs' semantics: at each
 //! communication point t_k the inputs are the stimuli interpolated linearly at t_k (as FMPy
 //! applies them), the outputs are read, then the step to t_k+1 is taken with the inputs held.
+//! FMPy and fmusim read the outputs of t_k before they set the inputs of t_k; the controller's
+//! stimuli ([`Table::held`]) make the two orders record the same outputs. Every stimulus file
+//! names every input of its FMU (those a case leaves out at their start value 0).
 
 use std::fmt::Write as _;
 
@@ -85,6 +88,25 @@ impl Table {
             i = j;
         }
         let rows = keep.iter().map(|&k| self.rows[k].iter().map(|&v| round_printed(v)).collect()).collect();
+        Table { columns: self.columns.clone(), rows }
+    }
+
+    /// The stimuli that hold each recorded row's values (every [`THIN`]th row of a table with a
+    /// row per communication point) over the next [`THIN`] points, from `start` (the inputs' start
+    /// values) at time 0: the value changes only between a recorded point t_k and t_k + h, on a
+    /// ramp no communication point lies on. So every communication point reads the held value
+    /// (linear interpolation or sample-and-hold alike), and at each recorded point the inputs equal
+    /// those of the point before: outputs recorded there are the same whether a master records
+    /// them before or after it sets the inputs of that point (FMPy and fmusim record before).
+    fn held(&self, start: &[f64], h: f64) -> Table {
+        let mut rows = vec![std::iter::once(0.0).chain(start.iter().copied()).collect::<Vec<_>>()];
+        let recorded: Vec<&Vec<f64>> = self.rows.iter().step_by(THIN).collect();
+        for pair in recorded.windows(2) {
+            let values: Vec<f64> = pair[0][1..].iter().map(|&v| round_printed(v)).collect();
+            for t in [pair[0][0] + h, pair[1][0]] {
+                rows.push(std::iter::once(round_time(t)).chain(values.iter().copied()).collect());
+            }
+        }
         Table { columns: self.columns.clone(), rows }
     }
 
@@ -206,16 +228,17 @@ fn default_grid() -> Grid {
     Grid { step: DEFAULT_EXPERIMENT.step_size, stop: DEFAULT_EXPERIMENT.stop_time }
 }
 
-/// The recorded closed loop of a paper case: the plant's input `u` and the controller's inputs,
-/// each [`Table::thinned`].
+/// The recorded closed loop of a paper case: the plant's input `u` ([`Table::thinned`]) and the
+/// controller's inputs ([`Table::held`] from their start values 0).
 fn closed_loop(plant: &PlantParams) -> Result<(Table, Table), String> {
-    let samples = simulate(plant, &ControllerParams::default(), default_grid()).map_err(|e| e.to_string())?;
+    let grid = default_grid();
+    let samples = simulate(plant, &ControllerParams::default(), grid).map_err(|e| e.to_string())?;
     let (mut u, mut y) = (Table::new(&["u"]), Table::new(&["phi", "p"]));
     for s in &samples {
         u.rows.push(vec![round_time(s.t), s.u]);
         y.rows.push(vec![round_time(s.t), s.phi, s.p]);
     }
-    Ok((u.thinned(), y.thinned()))
+    Ok((u.thinned(), y.held(&[0.0, 0.0], grid.step)))
 }
 
 /// The plant's start values that make `plant` (only α, φ0, p0 vary between the cases).
@@ -243,17 +266,20 @@ pub fn cases(model_identifier: &str) -> Result<Vec<Case>, String> {
                 stop: grid.stop,
                 step: grid.step,
                 outputs: run_plant(&pc.plant, Some(&u), grid)?,
-                stimuli: Some(u),
+                stimuli: Some(covering::<PlantFmu>(u)),
             }
         } else {
             Case {
                 name: pc.name,
-                description: format!("Controller alone (default MF-SMC); phi, p recorded from the closed loop, {what}"),
+                description: format!(
+                    "Controller alone (default MF-SMC); phi, p from 0, then recorded from the closed loop every \
+                     10 ms and held, {what}"
+                ),
                 start_values: Vec::new(),
                 stop: grid.stop,
                 step: grid.step,
                 outputs: run_controller(&ControllerParams::default(), Some(&y), grid)?,
-                stimuli: Some(y),
+                stimuli: Some(covering::<ControllerFmu>(y)),
             }
         };
         cases.push(case);
@@ -294,7 +320,7 @@ pub fn default_result(model_identifier: &str) -> Result<Table, String> {
 /// which ME's interpolated inputs are not). The controller: the paper case with the default
 /// α, φ0, p0, its φ and p recorded from the closed loop (ME samples them at its time events).
 pub fn cross_check_case(model_identifier: &str) -> Result<Case, String> {
-    let mut case = if model_identifier == PlantFmu::MODEL_IDENTIFIER {
+    let case = if model_identifier == PlantFmu::MODEL_IDENTIFIER {
         let grid = default_grid();
         Case {
             name: "default".into(),
@@ -304,7 +330,7 @@ pub fn cross_check_case(model_identifier: &str) -> Result<Case, String> {
             start_values: Vec::new(),
             stop: grid.stop,
             step: grid.step,
-            stimuli: Some(Table { columns: Vec::new(), rows: vec![vec![0.0], vec![grid.stop]] }),
+            stimuli: Some(covering::<PlantFmu>(Table { columns: Vec::new(), rows: vec![vec![0.0], vec![grid.stop]] })),
             outputs: default_result(model_identifier)?,
         }
     } else {
@@ -316,18 +342,17 @@ pub fn cross_check_case(model_identifier: &str) -> Result<Case, String> {
             .name;
         cases(model_identifier)?.into_iter().find(|c| c.name == name).ok_or_else(|| format!("no case {name}"))?
     };
-    if let Some(s) = &mut case.stimuli {
-        let others = if model_identifier == PlantFmu::MODEL_IDENTIFIER {
-            other_inputs::<PlantFmu>(&s.columns)
-        } else {
-            other_inputs::<ControllerFmu>(&s.columns)
-        };
-        for n in others {
-            s.columns.push(n);
-            s.rows.iter_mut().for_each(|r| r.push(0.0));
-        }
-    }
     Ok(case)
+}
+
+/// `stimuli` with a column at the start value 0 for each input of `M` it leaves out, so an
+/// importer finds every input in it.
+fn covering<M: Model>(mut stimuli: Table) -> Table {
+    for n in other_inputs::<M>(&stimuli.columns) {
+        stimuli.columns.push(n);
+        stimuli.rows.iter_mut().for_each(|r| r.push(0.0));
+    }
+    stimuli
 }
 
 /// The inputs of `M` not among `columns`.
@@ -385,9 +410,11 @@ fn entries_of<M: Model>() -> Result<Vec<Entry>, String> {
     let mut files = vec![Entry::new(format!("{DIR}/{id}_out.csv"), out.csv())];
     let mut experiments = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Experiments xmlns=\"{NS_EXPERIMENTS}\" name=\"{id}\" \
-         description=\"The paper's cases{}, computed by the wingrock Rust core. Outputs at t_k follow the inputs at \
-         t_k (interpolated linearly); compare each row with |y - y_ref| &lt;= AbsTol + RelTol*|y_ref| of the \
-         case's _ref.opt\">\n",
+         description=\"The paper's cases{}, computed by the wingrock Rust core with the stimuli interpolated \
+         linearly at each communication point t_k and held over the step to t_k+1 (Co-Simulation). The controller's \
+         stimuli change only between two communication points (a value held over 10 ms), so its outputs recorded \
+         at t_k are the same whether a master records them before or after it sets the inputs of t_k. Compare each \
+         row with |y - y_ref| &lt;= AbsTol + RelTol*|y_ref| of the case's _ref.opt\">\n",
         if id == PlantFmu::MODEL_IDENTIFIER { " and the open-loop limit cycle" } else { "" }
     );
     for c in &cases {

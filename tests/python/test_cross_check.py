@@ -68,7 +68,7 @@ def test_cs_reference_replays(tree, model, version):
     opt = read_ref_opt_file(str(d / f"{model}_ref.opt"))
     stimuli = read_csv(str(d / f"{model}_in.csv"))
     ref = read_csv(str(d / f"{model}_ref.csv"))
-    r = replay(fmu, read_model_description(fmu), {}, stimuli, opt["StopTime"], opt["StepSize"])
+    r = replay(fmu, {}, stimuli, opt["StopTime"], opt["StepSize"])
     assert np.isclose(r["time"][-1], opt["StopTime"])
     assert_matches(r, ref, opt["RelTol"], opt["AbsTol"], f"cross-check {model}")
 

@@ -57,25 +57,11 @@ def experiments(files):
     return out
 
 
-def replay(fmu, md, start, stimuli, stop, step):
-    """`simulate_fmu` in CS with the experiment's grid. FMPy records a step's outputs before it
-    applies the inputs of the new time; with direct feedthrough (the controller) the callback
-    applies them and records that row again, so outputs at t_k follow the inputs at t_k."""
-    inputs = [v for v in md.modelVariables if v.causality == "input"]
-
-    def applied(time, recorder):
-        if stimuli is not None:
-            names = stimuli.dtype.names[1:]
-            vrs = [next(v.valueReference for v in inputs if v.name == n) for n in names]
-            values = [float(np.interp(time, stimuli["time"], stimuli[n])) for n in names]
-            set_reals = recorder.fmu.setFloat64 if md.fmiVersion.startswith("3") else recorder.fmu.setReal
-            set_reals(vrs, values)
-            recorder.rows.pop()
-            recorder.sample(time)
-        return True
-
+def replay(fmu, start, stimuli, stop, step):
+    """Stock `simulate_fmu` in CS with the experiment's grid and its stimuli as `input=`, no hook:
+    FMPy records the outputs of t_k before it sets the inputs of t_k, as fmusim does."""
     return simulate_fmu(fmu, fmi_type="CoSimulation", start_time=0.0, stop_time=stop, output_interval=step,
-                        start_values=start, input=stimuli, step_finished=applied, validate=True)
+                        start_values=start, input=stimuli, validate=True)
 
 
 def assert_matches(result, reference, rtol, atol, label):
@@ -135,17 +121,37 @@ def test_default_result_replays(dist, model):
     assert_matches(r, ref, 1e-6, 1e-9, f"{model} default")
 
 
-@pytest.mark.parametrize("model,case", [(m, c) for m in MODELS for c in (
+CASES = [(m, c) for m in MODELS for c in (
     [f"alpha{a}_{s}" for a in ("15", "21p5", "25") for s in ("small", "large")]
-    + (["open_loop_limit_cycle"] if m == "WingRockPlant" else []))])
-def test_reference_case_replays(dist, model, case):
-    fmu = str(dist / f"{model}.fmu")
-    md = read_model_description(fmu)
-    (name, start, stimuli, ref, opt), = [e for e in experiments(archive(dist, model)) if e[0] == case]
+    + (["open_loop_limit_cycle"] if m == "WingRockPlant" else []))]
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+@pytest.mark.parametrize("model,case", CASES)
+def test_reference_case_replays_in_stock_fmpy(dist, model, case, version, recwarn):
+    folder = dist if version == "2.0" else dist / "fmi3"
+    fmu = str(folder / f"{model}.fmu")
+    (name, start, stimuli, ref, opt), = [e for e in experiments(archive(folder, model)) if e[0] == case]
     assert opt["StartTime"] == 0.0
-    r = replay(fmu, md, start, stimuli, opt["StopTime"], opt["StepSize"])
+    r = replay(fmu, start, stimuli, opt["StopTime"], opt["StepSize"])
     assert abs(r["time"][-1] - opt["StopTime"]) < 1e-9
-    assert_matches(r, ref, opt["RelTol"], opt["AbsTol"], f"{model} {name}")
+    assert_matches(r, ref, opt["RelTol"], opt["AbsTol"], f"{model} {version} {name}")
+    assert not [w for w in recwarn if "missing input" in str(w.message)], [str(w.message) for w in recwarn]
+
+
+def test_stimuli_name_every_input(dist):
+    for model in MODELS:
+        md = read_model_description(str(dist / f"{model}.fmu"))
+        inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+        for _, _, stimuli, _, _ in experiments(archive(dist, model)):
+            if stimuli is not None:
+                assert set(stimuli.dtype.names[1:]) == inputs, (model, stimuli.dtype.names)
+
+
+def test_experiments_state_the_input_convention(dist):
+    text = archive(dist, "WingRockController")[f"{REF}/experiments.xml"].decode()
+    assert "held over the step" in text and "before or after it sets the inputs" in text
+    assert "Outputs at t_k follow the inputs at t_k (interpolated linearly)" not in text
 
 
 #: The committed anchor: each reference's values at these times. The references are computed
