@@ -85,3 +85,28 @@ fn citation_parsing() {
         BTreeSet::from(["1".into(), "1.2".into()])
     );
 }
+
+/// Figures docs/model.md quotes from results/summary.md: the words before the number in the
+/// document, and the summary row (case, α, algorithm) and column header it comes from.
+const QUOTED: &[(&str, [&str; 3], &str)] = &[("ask for peak |u| = ", ["large", "25", "mfsmc"], "peak \\|u\\|")];
+
+/// The cell of results/summary.md's first table in the row starting with `key`, column `header`.
+fn summary_cell(summary: &str, key: [&str; 3], header: &str) -> String {
+    let cells = |l: &str| l.trim().trim_matches('|').split(" | ").map(str::trim).map(String::from).collect::<Vec<_>>();
+    let head = summary.lines().find(|l| l.starts_with("| case |")).map(cells).expect("the summary table");
+    let column = head.iter().position(|h| h.starts_with(header)).unwrap_or_else(|| panic!("no column {header}"));
+    let row = summary.lines().map(cells).find(|r| r.len() > 3 && r[..3] == key).expect("the row");
+    row[column].clone()
+}
+
+#[test]
+fn figures_quoted_in_the_model_document_are_the_results() {
+    let doc = std::fs::read_to_string(format!("{ROOT}/docs/model.md")).unwrap();
+    let summary = std::fs::read_to_string(format!("{ROOT}/results/summary.md")).unwrap();
+    for (before, key, header) in QUOTED {
+        let quoted = doc.split(before).nth(1).unwrap_or_else(|| panic!("docs/model.md no longer says `{before}`"));
+        let quoted: String = quoted.chars().take_while(|c| c.is_ascii_digit() || *c == ',' || *c == '.').collect();
+        let measured = summary_cell(&summary, *key, header);
+        assert_eq!(quoted.replace(',', ""), measured, "docs/model.md `{before}{quoted}` vs results/summary.md {key:?}");
+    }
+}
