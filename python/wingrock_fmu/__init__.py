@@ -11,7 +11,6 @@ read from the archive. `archive` finds them in the installed wheel or in the che
 """
 
 from .archives import archive
-
 from .cosim import (
     COLUMNS,
     ClosedLoop,
@@ -26,6 +25,7 @@ from .cosim import (
     StartValue,
     Status,
     Terminated,
+    FMUError,
     cosimulate,
     fmi2_callbacks,
     install_log_proxy,
@@ -33,6 +33,7 @@ from .cosim import (
     step_sizes,
 )
 
-__all__ = ["COLUMNS", "archive", "ClosedLoop", "InputSignal", "Interface", "Logger", "MeController", "MePlant", "Ordering",
-           "Result", "Slave", "StartValue", "Status", "Terminated", "cosimulate", "fmi2_callbacks",
+__all__ = ["COLUMNS", "ClosedLoop", "FMUError", "InputSignal", "Interface", "Logger", "MeController", "MePlant",
+           "Ordering",
+           "Result", "Slave", "StartValue", "Status", "Terminated", "archive", "cosimulate", "fmi2_callbacks",
            "install_log_proxy", "nominal_times", "step_sizes"]
