@@ -12,6 +12,7 @@ mod package;
 mod platforms;
 mod reference;
 mod ssp;
+mod terminals;
 
 use std::{
     path::{Path, PathBuf},
@@ -34,7 +35,8 @@ struct Target {
     xml3: String,
     /// Whether the FMU has Model Exchange too (it always has Co-Simulation).
     model_exchange: bool,
-    /// The documentation page and icon of the FMI 2.0 archive, and of the FMI 3.0 one.
+    /// The documentation page and icon of the FMI 2.0 archive, and of the FMI 3.0 one with its
+    /// terminals.
     docs: Vec<package::Entry>,
     docs3: Vec<package::Entry>,
     /// The reference material, the same in both versions (FMI-LS-REF covers FMI 2.0 and 3.0
@@ -42,7 +44,7 @@ struct Target {
     reference: Vec<package::Entry>,
 }
 
-fn target<M: docs::Documented>(
+fn target<M: docs::Documented + wingrock_fmus::terminals::Terminals>(
     package: &'static str,
     manifest: &'static str,
     library: &'static str,
@@ -57,7 +59,10 @@ fn target<M: docs::Documented>(
         xml3: fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE),
         model_exchange: fmi2_export::has_model_exchange::<M>(),
         docs: docs::entries::<M>(&workspace_root(), FmiVersion::V2)?,
-        docs3: docs::entries::<M>(&workspace_root(), FmiVersion::V3)?,
+        docs3: docs::entries::<M>(&workspace_root(), FmiVersion::V3)?
+            .into_iter()
+            .chain([terminals::entry::<M>()?])
+            .collect(),
         reference: reference::entries::<M>()?,
     })
 }

@@ -5,6 +5,7 @@
 
 pub mod controller;
 pub mod plant;
+pub mod terminals;
 mod units;
 
 pub use controller::ControllerFmu;
