@@ -172,7 +172,7 @@ def open_loop(loops, path):
         for k, lp in enumerate(x for x in loops if x["alpha"] == alpha):
             lbl = f"φ0 = {lp['phi0'] * DEG:.1f}°, p0 = {lp['p0'] * DEG:.1f}°/s"
             if lp["error"]:
-                lbl += f" (escapes; the plant ends the run at t ≈ {lp['t'][-1]:.0f} s)"
+                lbl += f"\n(escapes: the plant ends the run at t ≈ {lp['t'][-1]:.0f} s)"
             ax[0, col].plot(lp["t"], lp["phi"] * DEG, lw=0.7, color=f"C{k}", label=lbl)
             ax[1, col].plot(lp["phi"] * DEG, lp["p"] * DEG, lw=0.6, color=f"C{k}")
             ax[1, col].plot(lp["phi"][0] * DEG, lp["p"][0] * DEG, "o", color=f"C{k}", ms=4)

@@ -146,7 +146,7 @@ def initial_condition_maps(rows, value, label, norm, cmap, path):
             if g == 0:
                 ax.set_ylabel("p(0) (deg/s)")
     fig.colorbar(mesh, ax=axes, label=label, shrink=0.8)
-    fig.suptitle(f"{label} over initial conditions (circles: the paper's small and large starts); {RUN}")
+    fig.suptitle(f"{label} over initial conditions (circles: the paper's small and large starts)\n{RUN}")
     legend(fig)
     save(fig, path)
     return notes
@@ -195,7 +195,7 @@ def model_error_maps(runs: dict, path):
                              + axes[s, 0].get_title(), fontsize=9)
     fig.colorbar(mesh, ax=axes[:, :len(ALGORITHMS)], label="RMS e1 over 10–20 s (deg)", shrink=0.8)
     fig.suptitle("Tracking error against model error: the plant runs factor × its table row, smc cancels the "
-                 f"nominal row (dashed: factor 1); {RUN}")
+                 f"nominal row (dashed: factor 1)\n{RUN}")
     legend(fig)
     save(fig, path)
 
