@@ -1,5 +1,6 @@
 """FMPy helpers for WingRockPlant.fmu and WingRockController.fmu: the closed loop (`cosimulate`,
-`ClosedLoop`), the FMUs one by one (`Slave`, `MePlant`, `MeController`), docs/model.md §4 metrics
+`ClosedLoop`), one archive alone (`simulate`, the command `wingrock-fmu-simulate`), the FMUs one by
+one (`Slave`, `MePlant`, `MeController`), docs/model.md §4 metrics
 (`wingrock_fmu.metrics`) and the parameter sweep over the FMUs on Dask (`wingrock_fmu.sweep`).
 
     from wingrock_fmu import archive, cosimulate
@@ -11,6 +12,7 @@ read from the archive. `archive` finds them in the installed wheel or in the che
 """
 
 from .archives import archive
+from .single import simulate
 from .cosim import (
     COLUMNS,
     ClosedLoop,
@@ -36,4 +38,4 @@ from .cosim import (
 __all__ = ["COLUMNS", "ClosedLoop", "FMUError", "InputSignal", "Interface", "Logger", "MeController", "MePlant",
            "Ordering",
            "Result", "Slave", "StartValue", "Status", "Terminated", "archive", "cosimulate", "fmi2_callbacks",
-           "install_log_proxy", "nominal_times", "step_sizes"]
+           "install_log_proxy", "nominal_times", "simulate", "step_sizes"]

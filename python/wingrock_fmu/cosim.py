@@ -30,7 +30,7 @@ from collections import deque
 import functools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Concatenate, Literal, ParamSpec, TypeAlias, TypeVar
+from typing import Any, ClassVar, Concatenate, Literal, ParamSpec, Protocol, TypeAlias, TypeVar
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -780,16 +780,25 @@ MODELS = ("WingRockPlant", "WingRockController")
 WIRED = {"plant": ("u",), "controller": ("phi", "p")}
 
 
-def _signal(name: str, signal: InputSignal) -> Callable[[float], float]:
-    if callable(signal):
-        return signal
+def signal(name: str, given: InputSignal) -> Callable[[float], float]:
+    """An `InputSignal` as a function of t (samples interpolated linearly, held outside them)."""
+    if callable(given):
+        return given
     try:
-        times, values = (np.asarray(a, dtype=float) for a in signal)
+        times, values = (np.asarray(a, dtype=float) for a in given)
     except (TypeError, ValueError):
-        raise TypeError(f"input {name}: give a function of t or (times, values), not {signal!r}") from None
+        raise TypeError(f"input {name}: give a function of t or (times, values), not {given!r}") from None
     if times.ndim != 1 or times.shape != values.shape or times.size == 0 or np.any(np.diff(times) < 0):
         raise ValueError(f"input {name}: times and values must be 1-D, of one length, times ascending")
     return lambda t: float(np.interp(t, times, values))
+
+
+def input_value(name: str, stimulus: Callable[[float], float], t: float) -> float:
+    """The input's value at t (a non-finite one is refused with the input's name)."""
+    value = float(stimulus(t))
+    if not math.isfinite(value):
+        raise ValueError(f"input {name} is {value} at t = {t}")
+    return value
 
 
 class ClosedLoop:
@@ -856,7 +865,7 @@ class ClosedLoop:
     def _resolve_inputs(self, inputs: Mapping[str, InputSignal]) -> list[tuple[Slave, int, Callable[[float], float]]]:
         """(FMU, value reference, signal) of each input, found by name in the plant, then the controller."""
         out = []
-        for key, signal in inputs.items():
+        for key, given in inputs.items():
             owner, _, name = key.rpartition(".")
             candidates = [(label, s) for label, s in (("plant", self.plant), ("controller", self.controller))
                           if owner in ("", label)]
@@ -866,7 +875,7 @@ class ClosedLoop:
                 if var is not None and var.causality == "input":
                     if var.name in WIRED[label]:
                         raise ValueError(f"input {key}: {label}.{var.name} is wired by the loop")
-                    found = (slave, int(var.valueReference), _signal(key, signal))
+                    found = (slave, int(var.valueReference), signal(key, given))
                     break
             if found is None:
                 free = [f"{label}.{v.name}" for label, s in (("plant", self.plant), ("controller", self.controller))
@@ -876,11 +885,8 @@ class ClosedLoop:
         return out
 
     def _apply_inputs(self) -> None:
-        for slave, vr, signal in self.inputs:
-            value = float(signal(self.time))
-            if not math.isfinite(value):
-                raise ValueError(f"input {slave.name} vr {vr} is {value} at t = {self.time}")
-            slave.set_floats([vr], [value])
+        for slave, vr, stimulus in self.inputs:
+            slave.set_floats([vr], [input_value(f"{slave.name} vr {vr}", stimulus, self.time)])
 
     def exchange(self) -> tuple[float, ...]:
         """Move values along the wires at the current point; returns (t, phi, p, u, ..., *extra).
@@ -939,26 +945,7 @@ class ClosedLoop:
         from `times` (one per point, e.g. `nominal_times`) if given, else the master's clock. If an
         FMU ends the simulation (`Terminated`), the rows up to the last point before it and a
         status saying when and why; any other refusal raises."""
-        hs = np.asarray(steps, dtype=float)
-        stamps = None if times is None else np.asarray(times, dtype=float)
-        if stamps is not None and stamps.shape != (len(hs) + 1,):
-            raise ValueError(f"times: {len(hs) + 1} values expected (one per point), got {stamps.shape}")
-        rows = np.empty((len(hs) + 1, len(self.names)))
-        n = 0
-        status = Status(False, self.time)
-        try:
-            for h in hs:
-                rows[n] = self.exchange()
-                n += 1
-                self.step(float(h))
-            rows[n] = self.exchange()
-            n += 1
-            status = Status(False, self.time)
-        except Terminated as stop:
-            status = Status(True, stop.time, stop.reason, stop.fmu)
-        if stamps is not None:
-            rows[:n, 0] = stamps[:n]
-        return Result(to_records(rows[:n], self.names), status)
+        return record(self, self.names, steps, times)
 
     def close(self) -> None:
         try:
@@ -971,6 +958,43 @@ class ClosedLoop:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+class Steppable(Protocol):
+    """What `record` drives: a clock, the values at the current point, one step."""
+
+    @property
+    def time(self) -> float: ...
+
+    def exchange(self) -> tuple[float, ...]: ...
+
+    def step(self, h: float) -> None: ...
+
+
+def record(unit: Steppable, names: Sequence[str], steps: ArrayLike, times: ArrayLike | None = None) -> Result:
+    """`unit.exchange()` at each point and `unit.step(h)` over each h of `steps` (fields `names`;
+    `t` from `times` if given). A `Terminated` step ends the run: the rows up to the last point
+    before it, and a status saying when and why; any other refusal raises."""
+    hs = np.asarray(steps, dtype=float)
+    stamps = None if times is None else np.asarray(times, dtype=float)
+    if stamps is not None and stamps.shape != (len(hs) + 1,):
+        raise ValueError(f"times: {len(hs) + 1} values expected (one per point), got {stamps.shape}")
+    rows = np.empty((len(hs) + 1, len(names)))
+    n = 0
+    status = Status(False, unit.time)
+    try:
+        for h in hs:
+            rows[n] = unit.exchange()
+            n += 1
+            unit.step(float(h))
+        rows[n] = unit.exchange()
+        n += 1
+        status = Status(False, unit.time)
+    except Terminated as stop:
+        status = Status(True, stop.time, stop.reason, stop.fmu)
+    if stamps is not None:
+        rows[:n, 0] = stamps[:n]
+    return Result(to_records(rows[:n], names), status)
 
 
 def to_records(rows: ArrayLike, names: Sequence[str]) -> np.recarray[Any, Any]:
