@@ -487,7 +487,7 @@ macro_rules! aero_params {
             $crate::aero_params!(@a $P, $prefix, $who, 4, "a5", "(b2 = C*a5, the term in phi*p^2)", Some("s2/rad2") $(, $path)*),
             $crate::params::Param::real(
                 concat!($prefix, "C"),
-                concat!($who, "Scale C of the aerodynamic coefficients, C = rho*U*S*b/(2*Ixx)"),
+                concat!($who, "Scale C of the aerodynamic coefficients, C = rho*U^2*S*b/(2*Ixx)"),
                 |h| $crate::params::Host::<$P>::params(h)$(.$path)*.c,
                 |h, v| $crate::params::Host::<$P>::params_mut(h)$(.$path)*.c = v,
             )

@@ -39,3 +39,13 @@ fn parameters_page_tables_match_the_declarations() {
 fn model_doc_parameter_tables_match_the_declarations() {
     check_parameter_tables("docs/model.md");
 }
+
+/// C is a factor in 1/s² (docs/model.md §1.1): its description's formula has U∞ squared, not the
+/// literature's ρU∞Sb/(2Ixx), and so has the unit the declaration gives.
+#[test]
+fn scale_c_is_described_with_u_squared() {
+    let rows = wingrock::params::rows(PlantParams::declarations(), &PlantParams::default());
+    let c = rows.iter().find(|r| r.name == "C").expect("the plant declares C");
+    assert!(c.description.contains("C = rho*U^2*S*b/(2*Ixx)"), "C: {}", c.description);
+    assert_eq!(c.unit, "1/s2");
+}
