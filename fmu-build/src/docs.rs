@@ -579,6 +579,8 @@ defaults (<code>mfsmc</code>), 1 ms communication step, computed by the Rust cor
 <code>docs/model.md</code> documents the model in full (the section numbers above refer to it), including where the
 paper's equations are corrected.</p>
 <p>Built by wingrock-fmu {version} (commit <code>{commit}</code>). Licence: {LICENSE}, at your option.</p>
+<h2>8. Files in this archive</h2>
+{files}
 </body></html>
 "#,
         id = M::MODEL_IDENTIFIER,
@@ -608,7 +610,36 @@ paper's equations are corrected.</p>
         variables_text = fmi3_variables_text(&api, &views),
         parameters = parameter_table(&api, &parameter_lines::<M>(&api, &views)?, &M::cross_rules(&api)),
         variables = variable_table(&api, &views),
+        files = files_list(M::MODEL_IDENTIFIER, version),
     ))
+}
+
+/// The archive's other files that the page links to: (path in the archive, what it is).
+pub fn linked_files(id: &str, version: FmiVersion) -> Vec<(String, &'static str)> {
+    let (lic, refs) = (crate::licenses::FOLDER, crate::reference::DIR);
+    vec![
+        ("modelDescription.xml".into(), "the model description"),
+        (icon_path(version).into(), "the icon"),
+        (format!("{lic}/LICENSE-MIT"), "the MIT licence"),
+        (format!("{lic}/LICENSE-APACHE"), "the Apache-2.0 licence"),
+        (format!("{lic}/{}", crate::licenses::LIST), "the third-party crates and their licence texts"),
+        (format!("{refs}/fmi-ls-manifest.xml"), "the reference material's manifest (FMI-LS-REF)"),
+        (format!("{refs}/experiments.xml"), "the reference experiments: start values, stimuli, outputs, tolerances"),
+        (format!("{refs}/{id}_out.csv"), "the default experiment's outputs"),
+    ]
+}
+
+/// `path` (from the archive's root) relative to `documentation/`.
+fn from_documentation(path: &str) -> String {
+    path.strip_prefix("documentation/").map_or_else(|| format!("../{path}"), str::to_string)
+}
+
+/// The list of [`linked_files`] as relative links.
+fn files_list(id: &str, version: FmiVersion) -> String {
+    let items = linked_files(id, version).into_iter().map(|(path, what)| {
+        format!("<li><a href=\"{}\"><code>{}</code></a>: {what}</li>", from_documentation(&path), escape(&path))
+    });
+    format!("<ul>\n{}\n</ul>", items.collect::<Vec<_>>().join("\n"))
 }
 
 /// Where an archive of `version` carries the model's icon: `model.png` (FMI 2.0 §2.3),

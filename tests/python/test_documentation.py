@@ -1,5 +1,7 @@
 """The archives' documentation page and icon, in the FMI 2.0 and the FMI 3.0 archives:
-`documentation/index.html` references nothing outside itself, names its own version's functions,
+`documentation/index.html` loads nothing outside itself, links (`<a href>`, relative) only to files
+the archive holds (its model description, icon, licence files, reference material), names its own
+version's functions,
 renders in headless Chromium (Debian's `chromium`, installed by `scripts/setup.sh --tests`)
 loading no file but itself, with its equations, diagram and plot in the DOM, and its screenshot is
 not blank; the icon (FMI 2.0 `model.png`, FMI 3.0 `terminalsAndIcons/icon.png`) is small and non-blank.
@@ -26,7 +28,9 @@ MODELS = ["WingRockPlant", "WingRockController"]
 VERSIONS = {"2.0": ("", "model.png"), "3.0": ("fmi3", "terminalsAndIcons/icon.png")}
 ARCHIVES = [(version, model) for version in VERSIONS for model in MODELS]
 
-# Every way an HTML page pulls in another resource; only in-page fragments (#id) are allowed.
+# A link to another file of the archive: a relative `<a href>` (no scheme, no leading /).
+LINK = re.compile(r"""<a\s[^>]*\bhref\s*=\s*["']([^"'#:/][^"'#:]*)["']""", re.IGNORECASE)
+# Every way an HTML page pulls in another resource; only in-page fragments (#id) and LINKs are allowed.
 REFERENCE = re.compile(r"""(?:\b(?:src|href|xlink:href|action|poster|data)\s*=\s*["']([^"']*)["'])"""
                        r"""|(?:url\(\s*["']?([^)"']*)["']?\s*\))|(?:@import)|(?:<script\b)|(?:<link\b)|(?:<iframe\b)""",
                        re.IGNORECASE)
@@ -42,18 +46,61 @@ def page(dist: Path, version: str, model: str) -> str:
 
 
 def external_references(html: str) -> list[str]:
+    """Every reference that is neither an in-page fragment nor a relative link (`links`)."""
     out = []
     for m in REFERENCE.finditer(html):
         target = m.group(1) if m.group(1) is not None else m.group(2)
-        if target is None or not target.startswith("#"):
+        if target is None or not (target.startswith("#") or _is_link(html, m)):
             out.append(m.group(0))
     return out
 
 
+def _is_link(html: str, m: re.Match[str]) -> bool:
+    start = html.rfind("<", 0, m.start())
+    link = LINK.match(html, start)
+    return link is not None and link.group(1) == m.group(1)
+
+
+def links(html: str) -> list[str]:
+    """The relative links of a page (`<a href="../modelDescription.xml">`)."""
+    return LINK.findall(html)
+
+
+def resolve(link: str, base: str = "documentation") -> str:
+    """A relative link of a page in `base` as a path from the archive's root."""
+    parts = base.split("/")
+    for part in link.split("/"):
+        if part == "..":
+            if not parts:
+                return "/" + link  # outside the archive
+            parts.pop()
+        elif part != ".":
+            parts.append(part)
+    return "/".join(parts)
+
+
 def test_reference_scan_finds_what_it_must():
-    bad = '<img src="x.png"><a href="https://e.org">e</a><div style="background:url(a.svg)"></div><link rel=x><script>'
-    assert len(external_references(bad)) == 5
-    assert external_references('<g clip-path="url(#clip-u)"></g><path marker-end="url(#arrow)"/><a href="#s1">') == []
+    bad = ('<img src="x.png"><a href="https://e.org">e</a><div style="background:url(a.svg)"></div><link rel=x><script>'
+           '<a href="/etc/passwd">')
+    assert len(external_references(bad)) == 6
+    fine = '<g clip-path="url(#clip-u)"></g><path marker-end="url(#arrow)"/><a href="#s1"><a href="../model.png">'
+    assert external_references(fine) == []
+    assert links(fine) == ["../model.png"] and resolve("../model.png") == "model.png"
+    assert resolve("licenses/LICENSE-MIT") == "documentation/licenses/LICENSE-MIT"
+    assert resolve("../../x").startswith("/")
+
+
+@pytest.mark.parametrize("version,model", ARCHIVES)
+def test_every_link_resolves_inside_the_archive(dist, version, model):
+    with zipfile.ZipFile(archive(dist, version, model)) as z:
+        members = set(z.namelist())
+    found = [resolve(link) for link in links(page(dist, version, model))]
+    licences = [f for f in found if f.startswith("documentation/licenses/")]
+    reference = [f for f in found if f.startswith("extra/")]
+    assert "modelDescription.xml" in found and VERSIONS[version][1] in found
+    assert "documentation/licenses/THIRD-PARTY.txt" in licences and len(licences) >= 3
+    assert f"extra/org.fmi-standard.fmi-ls-ref/{model}_out.csv" in reference and len(reference) >= 3
+    assert [f for f in found if f not in members] == []
 
 
 def chromium(args: list[str], profile: Path) -> subprocess.CompletedProcess:
