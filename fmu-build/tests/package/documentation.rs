@@ -40,10 +40,12 @@ fn fmi3_archives_carry_their_own_page_and_the_same_reference_material() {
         }
         assert!(!page3.contains("<code>fmi2DoStep</code>"), "{id}: the FMI 3.0 archive carries the FMI 2.0 page");
 
-        // FMI 2.0 §2.3 model.png, FMI 3.0 §2.4.9 terminalsAndIcons/icon.png: the same image.
+        // FMI 2.0 §2.3 model.png, FMI 3.0 §2.4.9 terminalsAndIcons/icon.png: the same image, beside
+        // the terminals (tests/python/test_fmi3_terminals.py checks them).
         let icon2 = entries(&two, "model.png").remove("model.png").expect("model.png in the 2.0 archive");
         let icons3 = entries(&three, "terminalsAndIcons/");
-        assert_eq!(icons3.keys().collect::<Vec<_>>(), ["terminalsAndIcons/icon.png"], "{id}");
+        let want = ["terminalsAndIcons/icon.png", "terminalsAndIcons/terminalsAndIcons.xml"];
+        assert_eq!(icons3.keys().collect::<Vec<_>>(), want, "{id}");
         assert!(icons3["terminalsAndIcons/icon.png"] == icon2, "{id}: the icons differ");
         assert!(entries(&three, "model.png").is_empty(), "{id}: FMI 3.0 has no model.png");
 
