@@ -38,10 +38,6 @@ const NS_EXPERIMENTS: &str = "http://modelica.org/HSExperiments1/HSExperiments";
 
 /// Communication points per recorded output row (1 ms steps, 10 ms rows).
 const THIN: usize = 10;
-/// Stimuli keep a row wherever dropping it would move the linear interpolation by more than
-/// this (absolute): the open-loop plant fed with a closed-loop `u` thinned to a fixed 10 ms
-/// grid drifts off the closed-loop path and runs away in the large cases.
-const STIMULUS_TOL: f64 = 1e-3;
 /// Comparison: |y - y_ref| <= ATOL + RTOL·|y_ref| at every row.
 pub const RTOL: f64 = 1e-6;
 pub const ATOL: f64 = 1e-9;
@@ -72,25 +68,6 @@ impl Table {
         }
     }
 
-    /// The rows a linear interpolation needs to stay within [`STIMULUS_TOL`] of every row
-    /// (greedy: each kept row is followed by the farthest row whose chord stays within it), the
-    /// values rounded as [`Table::csv`] prints them, so the file and the run agree.
-    fn thinned(&self) -> Table {
-        let n = self.rows.len();
-        let mut keep = vec![0];
-        let mut i = 0;
-        while i + 1 < n {
-            let mut j = i + 1;
-            while j + 1 < n && j - i < 1000 && self.chord_fits(i, j + 1) {
-                j += 1;
-            }
-            keep.push(j);
-            i = j;
-        }
-        let rows = keep.iter().map(|&k| self.rows[k].iter().map(|&v| round_printed(v)).collect()).collect();
-        Table { columns: self.columns.clone(), rows }
-    }
-
     /// The stimuli that hold each recorded row's values (every [`THIN`]th row of a table with a
     /// row per communication point) over the next [`THIN`] points, from `start` (the inputs' start
     /// values) at time 0: the value changes only between a recorded point t_k and t_k + h, on a
@@ -108,15 +85,6 @@ impl Table {
             }
         }
         Table { columns: self.columns.clone(), rows }
-    }
-
-    /// Whether the chord from row `i` to row `j` passes within [`STIMULUS_TOL`] of the rows between.
-    fn chord_fits(&self, i: usize, j: usize) -> bool {
-        let (a, b) = (&self.rows[i], &self.rows[j]);
-        self.rows[i + 1..j].iter().all(|r| {
-            let w = (r[0] - a[0]) / (b[0] - a[0]);
-            (1..r.len()).all(|c| (a[c] + (b[c] - a[c]) * w - r[c]).abs() <= STIMULUS_TOL)
-        })
     }
 
     /// The FMI Cross-Check CSV: quoted names, `time` first, numbers in C notation.
@@ -149,6 +117,9 @@ pub struct Case {
     pub step: f64,
     pub stimuli: Option<Table>,
     pub outputs: Table,
+    /// The comparison tolerances (relative, absolute) of a Model Exchange replay with a
+    /// variable-step solver at [`ME_SOLVER_RTOL`], if the case states them.
+    pub me: Option<(f64, f64)>,
 }
 
 impl Case {
@@ -158,9 +129,15 @@ impl Case {
         DEFAULT_EXPERIMENT.tolerance.unwrap_or(Tolerances::default().rtol)
     }
 
-    /// `<case>_ref.opt` in the FMI Cross-Check format; `RelTol`/`AbsTol` are the comparison's.
+    /// `<case>_ref.opt` in the FMI Cross-Check format; `RelTol`/`AbsTol` are the comparison's
+    /// in Co-Simulation, and a case with Model Exchange tolerances adds `MERelTol`/`MEAbsTol`
+    /// and the solver's relative tolerance they hold for, `MESolverRelTol`.
     pub fn ref_opt(&self) -> String {
-        self.ref_opt_with(self.step, RTOL, ATOL)
+        let mut opt = self.ref_opt_with(self.step, RTOL, ATOL);
+        if let Some((rtol, atol)) = self.me {
+            write!(opt, "MERelTol, {rtol:e}\nMEAbsTol, {atol:e}\nMESolverRelTol, {ME_SOLVER_RTOL:e}\n").unwrap();
+        }
+        opt
     }
 
     /// `_ref.opt` with another step (0: a variable-step solver) and comparison tolerances.
@@ -228,17 +205,16 @@ fn default_grid() -> Grid {
     Grid { step: DEFAULT_EXPERIMENT.step_size, stop: DEFAULT_EXPERIMENT.stop_time }
 }
 
-/// The recorded closed loop of a paper case: the plant's input `u` ([`Table::thinned`]) and the
-/// controller's inputs ([`Table::held`] from their start values 0).
-fn closed_loop(plant: &PlantParams) -> Result<(Table, Table), String> {
+/// The controller's inputs φ, p recorded from the closed loop of a paper case, [`Table::held`]
+/// from their start values 0.
+fn closed_loop(plant: &PlantParams) -> Result<Table, String> {
     let grid = default_grid();
     let samples = simulate(plant, &ControllerParams::default(), grid).map_err(|e| e.to_string())?;
-    let (mut u, mut y) = (Table::new(&["u"]), Table::new(&["phi", "p"]));
+    let mut y = Table::new(&["phi", "p"]);
     for s in &samples {
-        u.rows.push(vec![round_time(s.t), s.u]);
         y.rows.push(vec![round_time(s.t), s.phi, s.p]);
     }
-    Ok((u.thinned(), y.held(&[0.0, 0.0], grid.step)))
+    Ok(y.held(&[0.0, 0.0], grid.step))
 }
 
 /// The plant's start values that make `plant` (only α, φ0, p0 vary between the cases).
@@ -246,30 +222,83 @@ fn plant_start_values(plant: &PlantParams) -> Vec<(&'static str, f64)> {
     vec![("alpha", plant.aero.alpha), ("phi0", plant.phi0), ("p0", plant.p0)]
 }
 
-/// Open-loop limit cycle: α = 25 deg, no control, no disturbance, started on the cycle (its φ amplitude, 0.588 rad, from a 1000 s run).
+/// Open-loop limit cycle: α = 25 deg, no control, no disturbance, started on the cycle (its φ
+/// amplitude, 0.588 rad, from a 1000 s run), over a few periods: its phase drifts with any
+/// change of the numerics, so a long horizon compares phases, not the cycle.
 pub const LIMIT_CYCLE: (&str, f64, f64) = ("open_loop_limit_cycle", 0.588, 0.0);
-const LIMIT_CYCLE_GRID: Grid = Grid { step: 0.01, stop: 200.0 };
+const LIMIT_CYCLE_GRID: Grid = Grid { step: 1e-3, stop: 20.0 };
 
-/// The reference cases of one FMU: the six paper cases (stimuli recorded from the closed loop
-/// under the default controller), and for the plant the open-loop limit cycle.
+/// The plant's open-loop cases: per α, the horizon (s) over which the unstable open loop, started
+/// at [`OPEN_LOOP_START`] with the disturbance on and driven by [`open_loop_stimulus`], stays
+/// small (well below its escape or its limit cycle), so the replay is well-conditioned.
+const OPEN_LOOP: [(f64, f64); 3] = [(15.0, 10.0), (21.5, 20.0), (25.0, 20.0)];
+/// φ0 (rad), p0 (rad/s) of the open-loop cases.
+const OPEN_LOOP_START: (f64, f64) = (0.01, 0.0);
+/// The open-loop stimulus u = A·sin(ω·t): amplitude A (rad/s²), ω (rad/s), one row per 10 ms.
+const OPEN_LOOP_U: (f64, f64, f64) = (0.05, 2.0, 0.01);
+/// Comparison tolerances of an open-loop case's Model Exchange replay (CVode at
+/// [`ME_SOLVER_RTOL`]): the ME importer interpolates u linearly between the rows where
+/// Co-Simulation holds the sample of each communication point over its step, a delay of half a
+/// step (0.5 ms) of the sinusoid: FMPy's CVode misses the references by up to 3e-5 in φ and p
+/// at any solver tolerance from 1e-9 to 1e-11, so the bound is about 3 times that.
+const ME_RTOL: f64 = 1e-3;
+const ME_ATOL: f64 = 1e-4;
+/// The limit cycle's ME tolerances: no input, so CVode's accuracy over the cycle's periods sets
+/// them (FMPy's CVode at 1e-10 misses by up to 2e-8 in φ).
+const LIMIT_CYCLE_ME: (f64, f64) = (1e-6, 1e-7);
+/// The relative tolerance of the variable-step solver the ME tolerances are stated for.
+pub const ME_SOLVER_RTOL: f64 = 1e-10;
+
+/// The open-loop stimulus, piecewise linear between its rows (so linear interpolation, which
+/// FMPy applies in both interfaces, reproduces it exactly), the values rounded as printed.
+fn open_loop_stimulus(stop: f64) -> Table {
+    let (a, omega, dt) = OPEN_LOOP_U;
+    let mut u = Table::new(&["u"]);
+    let n = (stop / dt).round() as usize;
+    u.rows =
+        (0..=n).map(|k| k as f64 * dt).map(|t| vec![round_time(t), round_printed(a * (omega * t).sin())]).collect();
+    u
+}
+
+/// The plant's open-loop case at `alpha` over `stop` s (the name says the α, as the paper cases).
+fn open_loop_case(alpha: f64, stop: f64) -> Result<Case, String> {
+    let (phi0, p0) = OPEN_LOOP_START;
+    let (a, omega, _) = OPEN_LOOP_U;
+    let plant = PlantParams { aero: Aero { alpha, ..Aero::default() }, phi0, p0, ..PlantParams::default() };
+    let grid = Grid { step: DEFAULT_EXPERIMENT.step_size, stop };
+    let u = open_loop_stimulus(stop);
+    Ok(Case {
+        name: format!("alpha{}_open_loop", alpha.to_string().replace('.', "p")),
+        description: format!(
+            "Plant alone, open loop: alpha = {alpha} deg, phi0 = {phi0} rad, p0 = {p0} rad/s, disturbance on, \
+             u = {a}*sin({omega}*t) piecewise linear between its rows, {stop} s"
+        ),
+        start_values: plant_start_values(&plant),
+        stop,
+        step: grid.step,
+        outputs: run_plant(&plant, Some(&u), grid)?,
+        stimuli: Some(covering::<PlantFmu>(u)),
+        me: Some((ME_RTOL, ME_ATOL)),
+    })
+}
+
+/// The reference cases of one FMU: for the controller the six paper cases (φ, p recorded from
+/// the closed loop under the default controller); for the plant, which open loop is unstable,
+/// an open-loop case per α ([`OPEN_LOOP`]) and the limit cycle.
 pub fn cases(model_identifier: &str) -> Result<Vec<Case>, String> {
-    let mut cases = Vec::new();
+    if model_identifier == PlantFmu::MODEL_IDENTIFIER {
+        let mut cases =
+            OPEN_LOOP.iter().map(|&(alpha, stop)| open_loop_case(alpha, stop)).collect::<Result<Vec<_>, _>>()?;
+        cases.push(limit_cycle_case()?);
+        return Ok(cases);
+    }
     let grid = default_grid();
-    for pc in paper_cases() {
-        let (u, y) = closed_loop(&pc.plant)?;
-        let what = format!("alpha = {} deg, phi0 = {} rad, p0 = {} rad/s", pc.alpha, pc.plant.phi0, pc.plant.p0);
-        let case = if model_identifier == PlantFmu::MODEL_IDENTIFIER {
-            Case {
-                name: pc.name,
-                description: format!("Plant alone, {what}; u recorded from the closed loop under MF-SMC"),
-                start_values: plant_start_values(&pc.plant),
-                stop: grid.stop,
-                step: grid.step,
-                outputs: run_plant(&pc.plant, Some(&u), grid)?,
-                stimuli: Some(covering::<PlantFmu>(u)),
-            }
-        } else {
-            Case {
+    paper_cases()
+        .into_iter()
+        .map(|pc| {
+            let y = closed_loop(&pc.plant)?;
+            let what = format!("alpha = {} deg, phi0 = {} rad, p0 = {} rad/s", pc.alpha, pc.plant.phi0, pc.plant.p0);
+            Ok(Case {
                 name: pc.name,
                 description: format!(
                     "Controller alone (default MF-SMC); phi, p from 0, then recorded from the closed loop every \
@@ -280,27 +309,29 @@ pub fn cases(model_identifier: &str) -> Result<Vec<Case>, String> {
                 step: grid.step,
                 outputs: run_controller(&ControllerParams::default(), Some(&y), grid)?,
                 stimuli: Some(covering::<ControllerFmu>(y)),
-            }
-        };
-        cases.push(case);
-    }
-    if model_identifier == PlantFmu::MODEL_IDENTIFIER {
-        let (name, phi0, p0) = LIMIT_CYCLE;
-        let plant =
-            PlantParams { aero: Aero { alpha: 25.0, ..Aero::default() }, ad: 0.0, phi0, p0, ..PlantParams::default() };
-        let mut start_values = plant_start_values(&plant);
-        start_values.push(("Ad", 0.0));
-        cases.push(Case {
-            name: name.into(),
-            description: format!("Open-loop limit cycle: alpha = 25 deg, u = 0, no disturbance, phi0 = {phi0} rad"),
-            start_values,
-            stop: LIMIT_CYCLE_GRID.stop,
-            step: LIMIT_CYCLE_GRID.step,
-            outputs: run_plant(&plant, None, LIMIT_CYCLE_GRID)?,
-            stimuli: None,
-        });
-    }
-    Ok(cases)
+                me: None,
+            })
+        })
+        .collect()
+}
+
+/// The open-loop limit cycle (α = 25 deg, u = 0, no disturbance).
+fn limit_cycle_case() -> Result<Case, String> {
+    let (name, phi0, p0) = LIMIT_CYCLE;
+    let plant =
+        PlantParams { aero: Aero { alpha: 25.0, ..Aero::default() }, ad: 0.0, phi0, p0, ..PlantParams::default() };
+    let mut start_values = plant_start_values(&plant);
+    start_values.push(("Ad", 0.0));
+    Ok(Case {
+        name: name.into(),
+        description: format!("Open-loop limit cycle: alpha = 25 deg, u = 0, no disturbance, phi0 = {phi0} rad"),
+        start_values,
+        stop: LIMIT_CYCLE_GRID.stop,
+        step: LIMIT_CYCLE_GRID.step,
+        outputs: run_plant(&plant, None, LIMIT_CYCLE_GRID)?,
+        stimuli: None,
+        me: Some(LIMIT_CYCLE_ME),
+    })
 }
 
 /// The default experiment (default parameters, inputs at their start values 0), as the
@@ -332,6 +363,7 @@ pub fn cross_check_case(model_identifier: &str) -> Result<Case, String> {
             step: grid.step,
             stimuli: Some(covering::<PlantFmu>(Table { columns: Vec::new(), rows: vec![vec![0.0], vec![grid.stop]] })),
             outputs: default_result(model_identifier)?,
+            me: None,
         }
     } else {
         let default = PlantParams::default();
@@ -402,6 +434,25 @@ fn in_both_versions<M: Model>(name: &str) -> Result<(), String> {
     }
 }
 
+/// The input convention `experiments.xml` states for the cases of `id`.
+fn convention(id: &str) -> &'static str {
+    if id == PlantFmu::MODEL_IDENTIFIER {
+        "Open-loop cases and the open-loop limit cycle, computed by the wingrock Rust core. Co-Simulation: at each \
+         communication point t_k the stimulus u interpolated linearly at t_k is set and held over the step to \
+         t_k+1 (the FMU holds its inputs); outputs recorded at t_k before or after the inputs of t_k are set are the \
+         same, as the FMU computes them from its state. Model Exchange: u interpolated linearly at every solver \
+         time (the stimulus is piecewise linear between its rows, so both interfaces read the same function); the \
+         difference to the held input is what the MERelTol, MEAbsTol of the case's _ref.opt allow for, with a \
+         variable-step solver at MESolverRelTol. Compare each row with |y - y_ref| &lt;= AbsTol + RelTol*|y_ref|."
+    } else {
+        "The paper's cases, computed by the wingrock Rust core with the stimuli interpolated linearly at each \
+         communication point t_k and held over the step to t_k+1 (Co-Simulation). The controller's stimuli change \
+         only between two communication points (a value held over 10 ms), so its outputs recorded at t_k are the \
+         same whether a master records them before or after it sets the inputs of t_k. Compare each row with \
+         |y - y_ref| &lt;= AbsTol + RelTol*|y_ref| of the case's _ref.opt"
+    }
+}
+
 fn entries_of<M: Model>() -> Result<Vec<Entry>, String> {
     let id = M::MODEL_IDENTIFIER;
     let cases = cases(id)?;
@@ -410,12 +461,8 @@ fn entries_of<M: Model>() -> Result<Vec<Entry>, String> {
     let mut files = vec![Entry::new(format!("{DIR}/{id}_out.csv"), out.csv())];
     let mut experiments = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Experiments xmlns=\"{NS_EXPERIMENTS}\" name=\"{id}\" \
-         description=\"The paper's cases{}, computed by the wingrock Rust core with the stimuli interpolated \
-         linearly at each communication point t_k and held over the step to t_k+1 (Co-Simulation). The controller's \
-         stimuli change only between two communication points (a value held over 10 ms), so its outputs recorded \
-         at t_k are the same whether a master records them before or after it sets the inputs of t_k. Compare each \
-         row with |y - y_ref| &lt;= AbsTol + RelTol*|y_ref| of the case's _ref.opt\">\n",
-        if id == PlantFmu::MODEL_IDENTIFIER { " and the open-loop limit cycle" } else { "" }
+         description=\"{}\">\n",
+        convention(id)
     );
     for c in &cases {
         check_columns::<M>(&c.outputs, Causality::Output)?;

@@ -1,5 +1,6 @@
 """The reference material inside each archive (FMI-LS-REF, `extra/org.fmi-standard.fmi-ls-ref/`),
-replayed through FMPy's `simulate_fmu` (Co-Simulation) and compared with its stated tolerances.
+replayed through FMPy's `simulate_fmu` (Co-Simulation; the plant's also in Model Exchange with
+CVode) and compared with its stated tolerances.
 
 Each experiment of `experiments.xml` gives start values (SSV), stimuli and reference outputs
 (CSV) and a `_ref.opt` (stop time, step, RelTol, AbsTol); the `result` file is the default
@@ -87,9 +88,7 @@ def test_manifest_lists_files_in_the_archive(dist):
         assert related == {f"{model}_out.csv": "result", "experiments.xml": "experiment/validation"}
         for source in related:
             assert f"{REF}/{source}" in files
-        names = [e[0] for e in experiments(files)]
-        expected = [f"alpha{a}_{s}" for a in ("15", "21p5", "25") for s in ("small", "large")]
-        assert names == expected + (["open_loop_limit_cycle"] if model == "WingRockPlant" else [])
+        assert [e[0] for e in experiments(files)] == [c for m, c in CASES if m == model]
 
 
 def test_reference_files_follow_the_cross_check_csv_rules(dist):
@@ -121,9 +120,18 @@ def test_default_result_replays(dist, model):
     assert_matches(r, ref, 1e-6, 1e-9, f"{model} default")
 
 
-CASES = [(m, c) for m in MODELS for c in (
-    [f"alpha{a}_{s}" for a in ("15", "21p5", "25") for s in ("small", "large")]
-    + (["open_loop_limit_cycle"] if m == "WingRockPlant" else []))]
+ALPHAS = ("15", "21p5", "25")
+#: The plant's cases: an open loop per alpha (small, bounded, a known input) and the limit cycle;
+#: the controller's: the paper's cases.
+PLANT_CASES = [f"alpha{a}_open_loop" for a in ALPHAS] + ["open_loop_limit_cycle"]
+CASES = ([("WingRockPlant", c) for c in PLANT_CASES]
+         + [("WingRockController", f"alpha{a}_{s}") for a in ALPHAS for s in ("small", "large")])
+
+
+def experiment(folder, model, case):
+    """The experiment `case` of the archive `model` in `folder`."""
+    (found,) = [e for e in experiments(archive(folder, model)) if e[0] == case]
+    return found
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
@@ -131,12 +139,37 @@ CASES = [(m, c) for m in MODELS for c in (
 def test_reference_case_replays_in_stock_fmpy(dist, model, case, version, recwarn):
     folder = dist if version == "2.0" else dist / "fmi3"
     fmu = str(folder / f"{model}.fmu")
-    (name, start, stimuli, ref, opt), = [e for e in experiments(archive(folder, model)) if e[0] == case]
+    name, start, stimuli, ref, opt = experiment(folder, model, case)
     assert opt["StartTime"] == 0.0
     r = replay(fmu, start, stimuli, opt["StopTime"], opt["StepSize"])
     assert abs(r["time"][-1] - opt["StopTime"]) < 1e-9
     assert_matches(r, ref, opt["RelTol"], opt["AbsTol"], f"{model} {version} {name}")
     assert not [w for w in recwarn if "missing input" in str(w.message)], [str(w.message) for w in recwarn]
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+@pytest.mark.parametrize("case", PLANT_CASES)
+def test_plant_case_replays_in_model_exchange(dist, case, version, recwarn):
+    """Stock `simulate_fmu` in ME with CVode at the case's `MESolverRelTol`, the stimuli as `input=`
+    (interpolated linearly at every solver time), compared with the case's ME tolerances."""
+    folder = dist if version == "2.0" else dist / "fmi3"
+    name, start, stimuli, ref, opt = experiment(folder, "WingRockPlant", case)
+    r = simulate_fmu(str(folder / "WingRockPlant.fmu"), fmi_type="ModelExchange", solver="CVode",
+                     relative_tolerance=opt["MESolverRelTol"], start_time=0.0, stop_time=opt["StopTime"],
+                     output_interval=opt["OutputIntervalLength"], start_values=start, input=stimuli, validate=True)
+    assert abs(r["time"][-1] - opt["StopTime"]) < 1e-9
+    assert_matches(r, ref, opt["MERelTol"], opt["MEAbsTol"], f"WingRockPlant {version} ME {name}")
+    assert not [w for w in recwarn if "missing input" in str(w.message)], [str(w.message) for w in recwarn]
+
+
+def test_plant_stimuli_are_piecewise_linear_and_small(dist):
+    """The plant's stimuli: rows a linear interpolation reproduces (no steps, so both interfaces
+    read one function), and every reference stays far below the runaway limit."""
+    for _, _, stimuli, ref, _ in experiments(archive(dist, "WingRockPlant")):
+        if stimuli is not None:
+            assert np.all(np.diff(stimuli["time"]) > 0)
+            assert np.max(np.abs(np.diff(stimuli["u"]))) < 0.01
+        assert np.max(np.abs(ref["phi"])) < 1.0
 
 
 def test_stimuli_name_every_input(dist):
@@ -152,6 +185,8 @@ def test_experiments_state_the_input_convention(dist):
     text = archive(dist, "WingRockController")[f"{REF}/experiments.xml"].decode()
     assert "held over the step" in text and "before or after it sets the inputs" in text
     assert "Outputs at t_k follow the inputs at t_k (interpolated linearly)" not in text
+    plant = archive(dist, "WingRockPlant")[f"{REF}/experiments.xml"].decode()
+    assert "Co-Simulation" in plant and "Model Exchange" in plant and "MESolverRelTol" in plant
 
 
 #: The committed anchor: each reference's values at these times. The references are computed
@@ -202,4 +237,4 @@ def test_parameter_sets_are_schema_valid(dist):
             if name.endswith(".ssv"):
                 assert schema.validate(etree.fromstring(data)), (name, schema.error_log)
                 count += 1
-    assert count == 7  # the plant's six cases and the limit cycle
+    assert count == len(PLANT_CASES)  # every plant case has start values

@@ -6,6 +6,7 @@
 
 pub mod c;
 pub mod qemu;
+pub mod reference;
 pub mod wine;
 
 use std::{

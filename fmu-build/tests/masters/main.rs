@@ -7,6 +7,7 @@ mod common;
 mod c_client;
 mod c_foreign_instances;
 mod c_model_exchange;
+mod c_replay;
 mod fmi_crate_fmi3;
 mod fmi_crate_master;
 mod fmi_crate_model_exchange;
