@@ -223,10 +223,10 @@ fn plant_start_values(plant: &PlantParams) -> Vec<(&'static str, f64)> {
 }
 
 /// Open-loop limit cycle: α = 25 deg, no control, no disturbance, started on the cycle (its φ
-/// amplitude, 0.588 rad, from a 1000 s run), over a few periods: its phase drifts with any
-/// change of the numerics, so a long horizon compares phases, not the cycle.
+/// amplitude, 0.588 rad, from a 1000 s run), over two periods (45 s each): its phase drifts with
+/// any change of the numerics, so a longer horizon compares phases rather than the cycle.
 pub const LIMIT_CYCLE: (&str, f64, f64) = ("open_loop_limit_cycle", 0.588, 0.0);
-const LIMIT_CYCLE_GRID: Grid = Grid { step: 1e-3, stop: 20.0 };
+const LIMIT_CYCLE_GRID: Grid = Grid { step: 0.01, stop: 90.0 };
 
 /// The plant's open-loop cases: per α, the horizon (s) over which the unstable open loop, started
 /// at [`OPEN_LOOP_START`] with the disturbance on and driven by [`open_loop_stimulus`], stays
@@ -540,6 +540,15 @@ mod tests {
         assert_eq!(t.at(0, -1.0), 1.0);
         assert_eq!(t.at(0, 2.0), 3.0);
         assert_eq!(t.at(0, 1.0), 3.0);
+    }
+
+    #[test]
+    fn plant_cases_stay_small_and_state_model_exchange_tolerances() {
+        for c in cases(PlantFmu::MODEL_IDENTIFIER).unwrap() {
+            assert!(c.me.is_some() && c.ref_opt().contains("MESolverRelTol"), "{}", c.name);
+            let peak = c.outputs.rows.iter().map(|r| r[1].abs()).fold(0.0, f64::max);
+            assert!(peak < 0.6, "{}: max |phi| = {peak}", c.name);
+        }
     }
 
     #[test]
