@@ -12,7 +12,10 @@
 //! communication point t_k the inputs are the stimuli interpolated linearly at t_k (as FMPy
 //! applies them), the outputs are read, then the step to t_k+1 is taken with the inputs held.
 //! FMPy and fmusim read the outputs of t_k before they set the inputs of t_k; the controller's
-//! stimuli ([`Table::held`]) make the two orders record the same outputs. Every stimulus file
+//! stimuli ([`Table::held`]) make the two orders record the same outputs, and the plant's outputs
+//! depend on its state only. The plant's cases are open loops that stay small, driven by a known
+//! stimulus piecewise linear between its rows, so a Model Exchange importer interpolating it
+//! reads the same function; their `_ref.opt` states the ME tolerances too. Every stimulus file
 //! names every input of its FMU (those a case leaves out at their start value 0).
 
 use std::fmt::Write as _;
