@@ -162,9 +162,10 @@ def test_plant_case_replays_in_model_exchange(dist, case, version, recwarn):
     assert not [w for w in recwarn if "missing input" in str(w.message)], [str(w.message) for w in recwarn]
 
 
-def test_plant_stimuli_are_piecewise_linear_and_small(dist):
-    """The plant's stimuli: rows a linear interpolation reproduces (no steps, so both interfaces
-    read one function), and every reference stays far below the runaway limit."""
+def test_plant_stimuli_have_no_steps_and_references_stay_small(dist):
+    """The plant's stimuli: strictly increasing times and small changes between rows (no steps, so
+    the linear interpolation both interfaces apply is one continuous function), and every
+    reference stays far below the runaway limit (a well-conditioned replay)."""
     for _, _, stimuli, ref, _ in experiments(archive(dist, "WingRockPlant")):
         if stimuli is not None:
             assert np.all(np.diff(stimuli["time"]) > 0)
