@@ -242,8 +242,9 @@ const OPEN_LOOP_U: (f64, f64, f64) = (0.05, 2.0, 0.01);
 /// Comparison tolerances of an open-loop case's Model Exchange replay (CVode at
 /// [`ME_SOLVER_RTOL`]): the ME importer interpolates u linearly between the rows where
 /// Co-Simulation holds the sample of each communication point over its step, a delay of half a
-/// step (0.5 ms) of the sinusoid: FMPy's CVode misses the references by up to 3e-5 in φ and p
-/// at any solver tolerance from 1e-9 to 1e-11, so the bound is about 3 times that.
+/// step (0.5 ms) of the sinusoid: the core's run with u ramped instead of held differs from the
+/// references by up to 2.7e-5 in φ and p, FMPy's CVode misses them by 1.6e-5 to 2.9e-5 at 1e-10
+/// and 1e-11 (1.2e-4 at 1e-9; mxstep at 1e-12), so the bound is about 3 times the floor.
 const ME_RTOL: f64 = 1e-3;
 const ME_ATOL: f64 = 1e-4;
 /// The limit cycle's ME tolerances: no input, so CVode's accuracy over the cycle's periods sets
