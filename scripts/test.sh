@@ -46,7 +46,7 @@ stage "Rust format and lints"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings
 stage "Rust tests"
-cargo test --workspace --release
+cargo test --workspace --release --no-fail-fast
 stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy)"
 scripts/memcheck.sh
 stage "Python types (mypy --strict over the package)"
