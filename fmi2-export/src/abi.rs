@@ -101,24 +101,67 @@ fn refusal_text(
     })
 }
 
+/// How deep the logger's calls back into its instance may nest with their own messages
+/// delivered: the refusals of calls the logger makes while handling those are not delivered, so
+/// a logger that calls back on every message cannot recurse without end.
+const MAX_NESTED: u8 = 1;
+
 /// Run `f` on the instance behind `c` if the state rules allow `func` now, catching panics;
 /// a refusal becomes its status and one log line `"<func>: <message>"`. Then deliver the queued
-/// log messages (and carry out an fmi2FreeInstance the logger asked for).
+/// log messages (and carry out an fmi2FreeInstance that came during the call). Everything after
+/// the handle check runs inside the panic boundary; a second thread's call is refused.
 #[inline(always)]
 pub(crate) unsafe fn with<M: Model>(
     c: fmi2Component,
     func: Function,
     f: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
-    let p = c as *mut Instance<M>;
-    // Nothing behind a pointer that is not a live instance of `M` is touched, so there is no
+    // Nothing behind a handle that is not a live instance of `M` is touched, so there is no
     // logger to tell: the status is all the master gets.
-    if !registry::is_live::<M>(p as *const ()) {
-        return ERROR;
+    let (slot, p, nested) = match registry::enter::<M>(c as usize) {
+        None => return ERROR,
+        Some(registry::Entry::Busy(slot)) => {
+            slot.refuse_concurrent(func.name());
+            return ERROR;
+        }
+        Some(registry::Entry::Outer(slot, p)) => (slot, p as *mut Instance<M>, false),
+        Some(registry::Entry::Nested(slot, p)) => (slot, p as *mut Instance<M>, true),
+    };
+    // SAFETY: `p` is a live `Box<Instance<M>>` from `instantiate`, held by this call (or, nested,
+    // by the call whose logger this is, which holds no reference to it meanwhile).
+    let status = match catch_unwind(AssertUnwindSafe(|| unsafe { call(slot, p, func, f) })) {
+        Ok(status) => status,
+        Err(payload) => {
+            // A panic in logging or delivery: no reference to the instance is alive any more.
+            // SAFETY: as above.
+            let _ = catch_unwind(AssertUnwindSafe(|| unsafe {
+                (*p).calls = Default::default();
+                slot.delivering(false);
+                (*p).mark_fatal(func.name(), panic_text(&*payload));
+                drop((*p).logger().take_queued());
+            }));
+            Status::Fatal as fmi2Status
+        }
+    };
+    if !nested && slot.release() {
+        // SAFETY: fmi2FreeInstance came during the call; nothing refers to the instance now.
+        unsafe { drop_instance(slot, p) };
     }
-    // SAFETY: `p` is a live `Box<Instance<M>>` from `instantiate`; no other reference to it is
-    // alive (calls on one instance are not concurrent, FMI 2.0 §2.1.5, and none is held across
-    // the logger's callbacks).
+    status
+}
+
+/// The body of [`with`], inside its panic boundary.
+///
+/// # Safety
+/// `p` is live and held by this call or, nested, by the outer call on this thread.
+#[inline(always)]
+unsafe fn call<M: Model>(
+    slot: &'static registry::Slot,
+    p: *mut Instance<M>,
+    func: Function,
+    f: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> fmi2Status {
+    // SAFETY: the caller's contract; `inst` is not used after the delivery starts.
     let inst = unsafe { &mut *p };
     let outer = inst.calls.delivering;
     let status = match forbidden(func, inst.api(), inst.interface(), inst.state(), outer) {
@@ -139,10 +182,15 @@ pub(crate) unsafe fn with<M: Model>(
     // SAFETY: `inst` is not used below; the delivery functions re-borrow the instance only
     // between logger callbacks.
     unsafe {
-        if outer.is_none() {
-            finish_outer(p, func.name());
-        } else {
-            deliver(p); // the messages of this nested call, still inside the outer delivery
+        match outer {
+            None => finish_outer(slot, p, func.name()),
+            // The messages of this nested call, still inside the outer delivery.
+            Some(_) if (*p).calls.nested < MAX_NESTED => {
+                (*p).calls.nested += 1;
+                deliver(slot, p);
+                (*p).calls.nested -= 1;
+            }
+            Some(_) => drop((*p).logger().take_queued()),
         }
     }
     status
@@ -156,27 +204,23 @@ fn refused<M: Model>(inst: &Instance<M>, func: Function, r: Refusal) -> fmi2Stat
     r.status as fmi2Status
 }
 
-/// After the outermost call `func`: deliver its messages, then carry out an fmi2FreeInstance the
-/// logger asked for. False if the instance was freed.
+/// After the outermost call `func`: deliver its messages (the logger may ask for the instance to
+/// be freed meanwhile: [`registry::Slot::free_pending`]).
 ///
 /// # Safety
-/// `p` is a live instance of this library with no reference to it alive.
-pub(crate) unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static str) -> bool {
+/// `p` is a live instance of this library held by this call, with no reference to it alive.
+pub(crate) unsafe fn finish_outer<M: Model>(slot: &'static registry::Slot, p: *mut Instance<M>, func: &'static str) {
     // SAFETY: the caller's contract; each access is a short re-borrow between logger callbacks.
     unsafe {
-        // (fmi2FreeInstance is deferred only while messages are delivered, and done then.)
         if !(*p).logger().has_queued() {
-            return true; // the per-step path: nothing to deliver
+            return; // the per-step path: nothing to deliver
         }
         (*p).calls.delivering = Some(func);
-        deliver(p);
+        slot.delivering(true);
+        deliver(slot, p);
+        slot.delivering(false);
         (*p).calls.delivering = None;
-        if (*p).calls.free_pending {
-            drop_instance(p);
-            return false;
-        }
     }
-    true
 }
 
 /// Hand the queued messages to the logger. No reference to the instance is alive while the
@@ -184,7 +228,7 @@ pub(crate) unsafe fn finish_outer<M: Model>(p: *mut Instance<M>, func: &'static 
 ///
 /// # Safety
 /// As [`finish_outer`].
-unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
+unsafe fn deliver<M: Model>(slot: &'static registry::Slot, p: *mut Instance<M>) {
     loop {
         // SAFETY: the caller's contract; the borrow ends before the logger is called.
         let batch = unsafe { (*p).logger().take_queued() };
@@ -194,8 +238,8 @@ unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
         // SAFETY: as above.
         let ((callback, env), name) = unsafe { ((*p).logger().callback(), (*p).instance_name().to_owned()) };
         for m in batch {
-            // SAFETY: a free the logger asked for is deferred (free_pending), so `p` is still live.
-            if unsafe { (*p).calls.free_pending } {
+            // A free the logger asked for is deferred until the call returns, so `p` is live.
+            if slot.free_pending() {
                 return;
             }
             emit_text(callback, env, &name, m.status, m.category, &m.text);
@@ -206,12 +250,18 @@ unsafe fn deliver<M: Model>(p: *mut Instance<M>) {
 /// Unregister and free the instance.
 ///
 /// # Safety
-/// `p` is a live instance from [`instantiate`] with no reference to it alive.
-pub(crate) unsafe fn drop_instance<M: Model>(p: *mut Instance<M>) {
-    if registry::remove::<M>(p as *const ()) {
-        // SAFETY: the caller's contract; unregistered, so no later call reaches it.
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
-    }
+/// `p` is the live instance in `slot` from [`instantiate`], held by this thread, with no
+/// reference to it alive.
+pub(crate) unsafe fn drop_instance<M: Model>(slot: &'static registry::Slot, p: *mut Instance<M>) {
+    registry::remove(slot);
+    // SAFETY: the caller's contract; unregistered, so no later call reaches it.
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
+}
+
+/// The instance behind a component handed out by this library, if it is a live instance of `M`
+/// (NULL otherwise): for tests and embedders that look at an instance between calls.
+pub fn instance_of<M: Model>(c: fmi2Component) -> *mut Instance<M> {
+    registry::instance_ptr::<M>(c).map_or(std::ptr::null_mut(), |p| p as *mut Instance<M>)
 }
 
 /// The `n` elements at `p` (NULL is fine when `n` is 0).
@@ -334,33 +384,58 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// Box and register a new instance, then deliver what it logged (`func` instantiated it); NULL
-/// if the logger freed it meanwhile.
+/// if the logger freed it meanwhile, or if the library's table of instances is full.
 pub(crate) fn register<M: Model>(inst: Instance<M>, func: &'static str) -> fmi2Component {
+    let (callback, env) = inst.logger().callback();
+    let name = inst.instance_name().to_owned();
     let p = Box::into_raw(Box::new(inst));
-    registry::insert::<M>(p as *const ());
-    // SAFETY: `p` was just made and nothing else refers to it.
-    if unsafe { finish_outer(p, func) } {
-        p as fmi2Component
-    } else {
-        std::ptr::null_mut()
+    let Some((handle, slot)) = registry::insert::<M>(p as *mut (), unsafe { (*p).api() }, callback, env as usize, &name)
+    else {
+        // SAFETY: `p` was just made and never handed out.
+        let inst = unsafe { Box::from_raw(p) };
+        let text = format_args!("{func}: refused: {} instances of this library are live already", registry::SLOTS);
+        emit(callback, env, &name, Status::Error, Category::StatusError, text);
+        drop(inst);
+        return std::ptr::null_mut();
+    };
+    // SAFETY: `p` was just made, is held by this thread, and nothing else refers to it.
+    unsafe { finish_outer(slot, p, func) };
+    if slot.release() {
+        // SAFETY: the logger asked for it to be freed; nothing refers to it.
+        unsafe { drop_instance(slot, p) };
+        return std::ptr::null_mut();
     }
+    handle as fmi2Component
 }
 
 /// `fmi2FreeInstance`: frees the instance and the FMU states the master still holds. Called from
-/// the logger, it is carried out when the outermost call returns. A pointer that is not a live
-/// instance of this model (NULL, freed, another model's) is ignored, untouched.
+/// the logger, or while another thread is in a call on the instance, it is carried out when
+/// that call returns. A handle that is not a live instance of this model (NULL, freed, another
+/// model's) is ignored, untouched; an FMI 3.0 instance is refused (fmi3FreeInstance frees it).
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    let p = c as *mut Instance<M>;
-    if !registry::is_live::<M>(p as *const ()) {
-        return;
-    }
-    // SAFETY: `p` is a live instance (see `with`).
-    unsafe {
-        if (*p).calls.delivering.is_some() {
-            (*p).calls.free_pending = true;
-        } else {
-            drop_instance(p);
+    // SAFETY: the caller's contract.
+    unsafe { free_instance_as::<M>(Function::FreeInstance, c) }
+}
+
+/// [`free_instance`] as `func` (fmi2FreeInstance or fmi3FreeInstance).
+///
+/// # Safety
+/// As [`with`].
+pub(crate) unsafe fn free_instance_as<M: Model>(func: Function, c: fmi2Component) {
+    match registry::api_of::<M>(c as usize) {
+        None => return,
+        Some(api) if api != func.api() => {
+            // SAFETY: `with` checks `c`; it refuses a function of the other FMI version.
+            unsafe { with::<M>(c, func, |_| Ok(())) };
+            return;
         }
+        Some(_) => {}
+    }
+    match registry::enter::<M>(c as usize) {
+        None => {}
+        Some(registry::Entry::Busy(slot) | registry::Entry::Nested(slot, _)) => slot.request_free(),
+        // SAFETY: held by this call, and no reference to the instance is alive.
+        Some(registry::Entry::Outer(slot, p)) => unsafe { drop_instance(slot, p as *mut Instance<M>) },
     }
 }
 

@@ -68,17 +68,26 @@ struct Index {
 struct Setting {
     settable: u8,
     retunes: u8,
+    /// Whether a get of it needs the outputs up to date (an output, a calculated parameter, a
+    /// local that is not a continuous state): a get of inputs, parameters and states does not.
+    computed: bool,
 }
 
 impl Setting {
-    fn of<M>(v: &Variable<M>) -> Setting {
+    fn of<M: Model>(v: &Variable<M>) -> Setting {
         let states = |rule: &dyn Fn(MachineState) -> bool| {
             S::ALL.iter().filter(|&&st| rule(st)).fold(0, |bits, &st| bits | 1 << st as u8)
         };
         let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+        let computed = match v.causality {
+            Causality::Output | Causality::CalculatedParameter => true,
+            Causality::Local => !(v.base_type() == BaseType::Real && crate::model::is_state::<M>(v.value_reference)),
+            Causality::Input | Causality::Parameter | Causality::Independent => false,
+        };
         Setting {
             settable: states(&|st| settable_in(v, st)),
             retunes: states(&|st| tunable && settable_in(v, st) && matches!(st, S::StepComplete | S::EventMode)),
+            computed,
         }
     }
 }
@@ -206,8 +215,9 @@ pub struct Instance<M: Model> {
 pub(crate) struct Calls {
     /// The outermost call whose queued log messages are being delivered, if any.
     pub(crate) delivering: Option<&'static str>,
-    /// fmi2FreeInstance was called from the logger: free when the outermost call returns.
-    pub(crate) free_pending: bool,
+    /// How deep the logger's calls back into the instance nest (their messages are delivered
+    /// up to [`crate::abi`]'s limit).
+    pub(crate) nested: u8,
 }
 
 /// Why an instance operation did not do what was asked: the status to return and the message
@@ -624,10 +634,13 @@ impl<M: Model> Instance<M> {
         read: impl Fn(&Variable<M>, &M) -> T,
         valid: impl Fn(T) -> bool,
     ) -> Outcome {
+        let mut computed = false;
         for &vr in vrs {
-            self.lookup_index(t, vr)?;
+            computed |= self.index.setting[self.lookup_index(t, vr)?].computed;
         }
-        self.refresh()?;
+        if computed {
+            self.refresh()?;
+        }
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             if let Some(v) = self.variable(t, vr) {
                 let x = read(v, &self.model);
@@ -766,9 +779,13 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// `fmi2SetReal`; NaN and infinities are refused.
+    /// `fmi2SetReal`; NaN and infinities are refused. A Model Exchange instance also takes its
+    /// continuous states by value reference where the standard allows it ([`Self::sets_states`]).
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
+        if self.sets_states() && vrs.iter().any(|&vr| crate::model::is_state::<M>(vr)) {
+            return self.set_real_with_states(vrs, vals);
+        }
         self.set_values(
             BaseType::Real,
             vrs,
@@ -856,8 +873,10 @@ impl<M: Model> Instance<M> {
             self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
         }
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
-        // at `tc` from the current inputs (Model::do_step's contract).
-        let outputs = if M::STEP_USES_OUTPUTS && self.stale {
+        // at `tc` from the current inputs (Model::do_step's contract), also when a get computed
+        // them at the instance time, which may differ from `tc` by the clock's tolerance: a step
+        // at `tc` samples at `tc`, whether or not the master read an output or restored a state.
+        let outputs = if M::STEP_USES_OUTPUTS && (self.stale || self.time != tc) {
             let r = self.model.update_outputs(tc);
             self.stale = r.is_err();
             r
@@ -897,11 +916,13 @@ impl<M: Model> Instance<M> {
         let message = match self.api {
             Api::Fmi2 => format!(
                 "step from t={tc} with h={h} ended the simulation: {reason}; fmi2Terminated = fmi2True, results valid \
-                 up to fmi2LastSuccessfulTime = {tc}"
+                 up to fmi2LastSuccessfulTime = {tc}; no further step from this state: restore an FMU state taken \
+                 before it (fmi2SetFMUstate) and step again (e.g. with shorter steps), or call fmi2Terminate"
             ),
             Api::Fmi3 => format!(
                 "step from t={tc} with h={h} ended the simulation: {reason}; terminateSimulation = fmi3True, results \
-                 valid up to lastSuccessfulTime = {tc}; call fmi3Terminate"
+                 valid up to lastSuccessfulTime = {tc}; no further step from this state: restore an FMU state taken \
+                 before it (fmi3SetFMUState) and step again (e.g. with shorter steps), or call fmi3Terminate"
             ),
         };
         self.ended = Some(reason);
@@ -1108,6 +1129,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2DeSerializeFMUstate`: a checked state into `*slot`, new or reusing the state there.
     pub fn de_serialize_fmu_state(&mut self, bytes: &[u8], slot: &mut fmi2FMUstate) -> Outcome {
         let snap = state::deserialize::<M>(bytes).map_err(|e| Refusal::error(e.to_string()))?;
+        self.check_interface_of(snap.state).map_err(|e| Refusal::error(format!("FMU state refused: {e}")))?;
         if slot.is_null() {
             *slot = self.states.insert(snap);
             return Ok(());

@@ -10,6 +10,10 @@
 //! occur (steps are synchronous), so `fmi2CancelStep` is allowed nowhere; `fmi2FreeInstance`
 //! is also allowed in `Fatal`, so a host can release an instance whose call panicked. An ME
 //! instance has no separate error state: a refused call leaves it where it was.
+//! Corrections from the errata: fmi2GetDerivatives in Initialization Mode (FMI 2.0.1), and
+//! fmi2GetNominalsOfContinuousStates there (FMI 2.0.3). fmi2SetReal (fmi3SetFloat64) of a
+//! continuous state in Continuous-Time Mode (and, FMI 3.0, Event Mode) is a per-variable rule
+//! of the instance, not a row here.
 //! The last column says which functions a logger may call on the instance whose message it is
 //! handling (reads only; see [`crate::abi`]).
 
@@ -208,8 +212,8 @@ pub const STATE_TABLE: [Rule; 41 + 71] = [
     rule(F::SetContinuousStates,           "fmi2SetContinuousStates",           [N,   N,   N,   N,   N,   N,   N,   Y], ME,   N),
     rule(F::GetEventIndicators,            "fmi2GetEventIndicators",            [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     rule(F::GetContinuousStates,           "fmi2GetContinuousStates",           [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
-    rule(F::GetDerivatives,                "fmi2GetDerivatives",                [N,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
-    rule(F::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", [Y,   N,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::GetDerivatives,                "fmi2GetDerivatives",                [N,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
+    rule(F::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", [Y,   Y,   N,   N,   Y,   N,   Y,   Y], ME,   Y),
     // FMI 3.0 (§2.3, §3.2, §4.2): the same states (Step Mode is StepComplete, a discarded or
     // failed step StepFailed); gets also in Instantiated (they return the start values, §2.3.2);
     // no Configuration Mode (no structural parameters), no clocks, no event mode in

@@ -79,7 +79,7 @@ impl fmt::Display for PlantError {
                     Unresolvable::TooManySubsteps => write!(
                         f,
                         "{} internal steps were not enough (the state is escaping to infinity, or the communication \
-                         step is too long for the dynamics: use shorter steps)",
+                         step is too long for the dynamics, which shorter steps from an earlier state may resolve)",
                         Tolerances::default().max_substeps
                     ),
                     Unresolvable::PhaseOverflow => write!(f, "the disturbance phase omega_d*t is not finite"),

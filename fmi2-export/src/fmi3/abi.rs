@@ -146,8 +146,8 @@ unsafe fn with3<M: Model>(
 
 /// `fmi3FreeInstance`.
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
-    // SAFETY: `free_instance` checks `c` against the registry.
-    unsafe { crate::abi::free_instance::<M>(c) }
+    // SAFETY: `free_instance_as` checks `c` against the registry.
+    unsafe { crate::abi::free_instance_as::<M>(Function::Fmi3FreeInstance, c) }
 }
 
 /// `fmi3SetDebugLogging`.

@@ -78,6 +78,40 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Whether fmi2SetReal (fmi3SetFloat64) may set a continuous state now: FMI 2.0 §3.2.3 in
+    /// Continuous-Time Mode, FMI 3.0 §3.2 in Continuous-Time Mode and Event Mode.
+    pub(crate) fn sets_states(&self) -> bool {
+        match self.state {
+            S::ContinuousTimeMode => true,
+            S::EventMode => self.api == crate::machine::Api::Fmi3,
+            _ => false,
+        }
+    }
+
+    /// fmi2SetReal of continuous states (and other variables): the other values as any set, then
+    /// the states as one fmi2SetContinuousStates of the current vector with them replaced (the
+    /// same checks; a refused state leaves the states unchanged).
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn set_real_with_states(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
+        let mut x = vec![0.0; number_of_states::<M>()];
+        read_states(&self.model, &mut x);
+        let (mut rest, mut rest_vals) = (Vec::new(), Vec::new());
+        for (&vr, &v) in vrs.iter().zip(vals) {
+            match continuous_states::<M>().position(|(_, s)| M::VARIABLES[s].value_reference == vr) {
+                Some(k) => x[k] = v,
+                None => {
+                    rest.push(vr);
+                    rest_vals.push(v);
+                }
+            }
+        }
+        if !rest.is_empty() {
+            self.set_real(&rest, &rest_vals)?;
+        }
+        self.set_continuous_states(&x)
+    }
+
     /// `fmi2GetContinuousStates`: the states' getters.
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         Self::check_len("nx", x.len(), number_of_states::<M>())?;

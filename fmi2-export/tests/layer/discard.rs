@@ -48,7 +48,9 @@ fn a_terminating_step_returns_discard_and_ends_the_run() {
     assert_eq!(
         log[0].2,
         "fmi2DoStep: step from t=1 with h=0.5 ended the simulation: u = 777 ends the simulation at t = 1; \
-         fmi2Terminated = fmi2True, results valid up to fmi2LastSuccessfulTime = 1"
+         fmi2Terminated = fmi2True, results valid up to fmi2LastSuccessfulTime = 1; no further step from this \
+         state: restore an FMU state taken before it (fmi2SetFMUstate) and step again (e.g. with shorter steps), or \
+         call fmi2Terminate"
     );
     assert_eq!(terminated(&f), (OK, fmi2True));
     assert_eq!(last_successful_time(&f), (OK, 1.0));
