@@ -389,7 +389,8 @@ pub(crate) fn register<M: Model>(inst: Instance<M>, func: &'static str) -> fmi2C
     let (callback, env) = inst.logger().callback();
     let name = inst.instance_name().to_owned();
     let p = Box::into_raw(Box::new(inst));
-    let Some((handle, slot)) = registry::insert::<M>(p as *mut (), unsafe { (*p).api() }, callback, env as usize, &name)
+    let Some((handle, slot)) =
+        registry::insert::<M>(p as *mut (), unsafe { (*p).api() }, callback, env as usize, &name)
     else {
         // SAFETY: `p` was just made and never handed out.
         let inst = unsafe { Box::from_raw(p) };

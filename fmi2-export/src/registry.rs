@@ -98,7 +98,13 @@ pub(crate) enum Entry {
 /// Register `p`, a new instance of `M` (a value that begins with `TypeId::of::<M>()`, laid out
 /// `#[repr(C)]`), as held by the calling thread ([`Entry::Outer`] until [`release`]). `None`
 /// when every slot is taken.
-pub(crate) fn insert<M: 'static>(p: *mut (), api: Api, callback: Callback, env: usize, name: &std::ffi::CStr) -> Option<(usize, &'static Slot)> {
+pub(crate) fn insert<M: 'static>(
+    p: *mut (),
+    api: Api,
+    callback: Callback,
+    env: usize,
+    name: &std::ffi::CStr,
+) -> Option<(usize, &'static Slot)> {
     let mut alloc = ALLOC.lock().unwrap_or_else(PoisonError::into_inner);
     for k in 0..SLOTS {
         let index = (alloc.0 + k) % SLOTS;
@@ -149,7 +155,8 @@ pub fn instance_ptr<M: 'static>(handle: *mut std::ffi::c_void) -> Option<*mut ()
 
 /// The FMI version `handle`'s instance was instantiated through, if it is a live instance of `M`.
 pub(crate) fn api_of<M: 'static>(handle: usize) -> Option<Api> {
-    resolve::<M>(handle).map(|(s, _)| if s.api.load(Ordering::Relaxed) == Api::Fmi3 as u8 { Api::Fmi3 } else { Api::Fmi2 })
+    resolve::<M>(handle)
+        .map(|(s, _)| if s.api.load(Ordering::Relaxed) == Api::Fmi3 as u8 { Api::Fmi3 } else { Api::Fmi2 })
 }
 
 /// Take hold of the instance behind `handle` for a call (`None`: not a live instance of `M`).

@@ -37,6 +37,11 @@ fn call_sequence_corpus() {
     replay("call_sequence", fuzz_harness::call_sequence, 8);
 }
 
+#[test]
+fn two_threads_corpus() {
+    replay("two_threads", fuzz_harness::two_threads, 8);
+}
+
 /// Issue 9, defect 4: a serialized state with a valid checksum but impossible contents (NaN or
 /// runaway states, NaN bounds, sigma_min > sigma_max, sets that disagree with the vectors) is
 /// refused by fmi2DeSerializeFMUstate.

@@ -465,8 +465,10 @@ fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
         let mut bytes = vec![0 as fmi2Byte; n];
         assert_eq!(abi::serialize_fmu_state::<P>(me.c, state, bytes.as_mut_ptr(), n), OK);
         let mut into_cs: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(abi::de_serialize_fmu_state::<P>(cs.c, bytes.as_ptr(), n, &mut into_cs), OK);
-        assert_eq!(abi::set_fmu_state::<P>(cs.c, into_cs), ERROR);
+        // Issue 27: refused when deserialized already, so no state is handed out that
+        // fmi2SetFMUstate would refuse.
+        assert_eq!(abi::de_serialize_fmu_state::<P>(cs.c, bytes.as_ptr(), n, &mut into_cs), ERROR);
+        assert!(into_cs.is_null());
         assert!(
             cs.log.contains("ContinuousTimeMode, which a CoSimulation instance never reaches"),
             "{}",

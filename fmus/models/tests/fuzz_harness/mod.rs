@@ -212,6 +212,103 @@ pub fn call_sequence(data: &[u8]) {
 }
 
 fn calls<M: Model>(ops: &[u8]) {
+    calls_between::<M>(ops, &|_| {});
+}
+
+/// Byte 0 picks the model; the triples alternate between two threads. Each thread runs the call
+/// sequence of [`call_sequence`] on instances of its own, and the triples with the top bit of
+/// the opcode set also go, as a get, set, step or FMU-state round trip, to one instance both
+/// threads call at once (a second caller is refused with fmi2Error, never undefined behaviour).
+pub fn two_threads(data: &[u8]) {
+    let Some((&which, ops)) = data.split_first() else { return };
+    if which % 2 == 0 {
+        threads::<PlantFmu>(ops)
+    } else {
+        threads::<ControllerFmu>(ops)
+    }
+}
+
+/// The shared instance's logger: counts, from any thread.
+extern "C" fn counting_logger(
+    env: *mut std::ffi::c_void,
+    _name: *const c_char,
+    _status: u32,
+    _category: *const c_char,
+    _fmt: *const c_char,
+    _msg: *const c_char,
+) {
+    // SAFETY: `env` is the AtomicUsize given at instantiation, which outlives the instance.
+    unsafe { &*(env as *const std::sync::atomic::AtomicUsize) }.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+}
+
+fn threads<M: Model>(ops: &[u8]) {
+    let count = std::sync::atomic::AtomicUsize::new(0);
+    type Fixed6 = extern "C" fn(*mut std::ffi::c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+    type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+    let cb = fmi2CallbackFunctions {
+        // SAFETY: as fmi2_testing's logger: the first variadic argument arrives as a sixth fixed one.
+        logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(counting_logger as Fixed6) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: &count as *const _ as *mut std::ffi::c_void,
+    };
+    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+    let c = unsafe {
+        abi::instantiate::<M>(c"shared".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), c"".as_ptr(), &cb, 0, 1)
+    };
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(abi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(abi::enter_initialization_mode::<M>(c), OK);
+        assert_eq!(abi::exit_initialization_mode::<M>(c), OK);
+    }
+    let shared = c as usize;
+    let triples: Vec<&[u8]> = ops.chunks_exact(3).collect();
+    std::thread::scope(|s| {
+        for half in 0..2 {
+            let mine: Vec<u8> = triples.iter().skip(half).step_by(2).flat_map(|t| t.iter().copied()).collect();
+            s.spawn(move || calls_between::<M>(&mine, &|t| shared_call::<M>(shared as fmi2Component, t)));
+        }
+    });
+    unsafe { abi::free_instance::<M>(c) };
+}
+
+/// One call on the instance both threads use, for a triple whose opcode has the top bit set.
+fn shared_call<M: Model>(c: fmi2Component, t: &[u8]) {
+    if t[0] & 0x80 == 0 {
+        return;
+    }
+    let v = &M::VARIABLES[t[1] as usize % M::VARIABLES.len()];
+    let vr = v.value_reference;
+    let s = unsafe {
+        match t[0] % 4 {
+            0 => {
+                let mut x = 0.0;
+                abi::get_real::<M>(c, &vr, 1, &mut x)
+            }
+            1 => abi::set_real::<M>(c, &vr, 1, &real(t[2])),
+            2 => {
+                let mut now = 0.0;
+                let _ = abi::get_real_status::<M>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut now);
+                abi::do_step::<M>(c, now, 1e-3, 0)
+            }
+            _ => {
+                let mut st: fmi2FMUstate = null_mut();
+                let s = abi::get_fmu_state::<M>(c, &mut st);
+                if s == OK {
+                    let _ = abi::set_fmu_state::<M>(c, st);
+                    assert_eq!(abi::free_fmu_state::<M>(c, &mut st), OK);
+                }
+                s
+            }
+        }
+    };
+    assert_ne!(s, FATAL, "a concurrent call on one instance panicked");
+}
+
+/// [`calls`], calling `between` with each triple after it ran.
+fn calls_between<M: Model>(ops: &[u8], between: &dyn Fn(&[u8])) {
     let mut f = Fuzzed::<M>::new();
     let other = Fuzzed::<M>::new();
     let mut foreign: fmi2FMUstate = null_mut();
@@ -365,6 +462,7 @@ fn calls<M: Model>(ops: &[u8]) {
         } else if [OK, WARNING, DISCARD].contains(&s) {
             f.check_round_trip(code);
         }
+        between(chunk);
     }
 }
 
