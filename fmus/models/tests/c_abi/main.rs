@@ -12,3 +12,4 @@ mod fmi3;
 mod fmi3_derivatives;
 mod fuzz_corpus;
 mod model_exchange;
+mod round4;
