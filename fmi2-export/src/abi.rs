@@ -993,3 +993,69 @@ me_vector!(/// `fmi2GetDerivatives`.
     get_derivatives, GetDerivatives, get_derivatives, "derivatives");
 me_vector!(/// `fmi2GetNominalsOfContinuousStates`.
     get_nominals_of_continuous_states, GetNominalsOfContinuousStates, get_nominals, "x_nominal");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::c_void;
+
+    /// A model with nothing in it: enough for the call wrapper.
+    #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+    struct Nop;
+
+    impl Model for Nop {
+        const MODEL_IDENTIFIER: &'static str = "Nop";
+        const MODEL_NAME: &'static str = "Nop";
+        const GUID: crate::Guid = crate::Guid::Fixed("{nop}");
+        const DESCRIPTION: &'static str = "nothing";
+        const VARIABLES: &'static [crate::Variable<Self>] = &[];
+        const UNITS: &'static [crate::Unit] = &[];
+        const ENUMERATIONS: &'static [crate::EnumerationType] = &[];
+        const DEFAULT_EXPERIMENT: crate::DefaultExperiment =
+            crate::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None };
+        fn initialize(&mut self, _t0: f64) -> crate::ModelResult {
+            Ok(())
+        }
+        fn update_outputs(&mut self, _t: f64) -> crate::ModelResult {
+            Ok(())
+        }
+        fn do_step(&mut self, _t: f64, _h: f64) -> crate::Verdict {
+            crate::Verdict::Continue
+        }
+    }
+
+    extern "C" fn silent(
+        _: *mut c_void,
+        _: *const c_char,
+        _: u32,
+        _: *const c_char,
+        _: *const c_char,
+        _: *const c_char,
+    ) {
+    }
+
+    /// Issue 27: the refusal's log line and the delivery run inside the panic boundary. With the
+    /// message queue borrowed, logging the refusal of fmi2DoStep panics ("already borrowed"):
+    /// the call answers fmi2Fatal instead of unwinding into the host (across `extern "C"`, an
+    /// abort).
+    #[test]
+    fn a_panic_while_logging_is_contained() {
+        type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+        // SAFETY: the first variadic argument arrives as a sixth fixed one (x86_64, aarch64).
+        let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Fixed6, _>(silent as Fixed6) });
+        let inst = Instance::<Nop>::new(c"nop".into(), logger, std::ptr::null_mut(), false, None);
+        let c = register(inst, "test");
+        assert!(!c.is_null());
+        // SAFETY: a live instance; the borrow is the fault this test injects.
+        let held = unsafe { (*instance_of::<Nop>(c)).logger().hold_queue() };
+        // SAFETY: `c` is live.
+        let r = catch_unwind(AssertUnwindSafe(|| unsafe { with::<Nop>(c, Function::DoStep, |_| Ok(())) }));
+        drop(held);
+        assert_eq!(r.ok(), Some(Status::Fatal as fmi2Status), "the panic escaped the call");
+        // SAFETY: as above.
+        assert_eq!(unsafe { (*instance_of::<Nop>(c)).state() }, MachineState::Fatal);
+        // SAFETY: `c` is live; fmi2FreeInstance is allowed in Fatal.
+        unsafe { free_instance::<Nop>(c) };
+        assert!(instance_of::<Nop>(c).is_null());
+    }
+}

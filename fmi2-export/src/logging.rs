@@ -166,6 +166,12 @@ impl Logger {
         std::mem::take(&mut *self.queued.borrow_mut())
     }
 
+    /// The queue, borrowed: a test's way to make the next log line panic ("already borrowed").
+    #[cfg(test)]
+    pub(crate) fn hold_queue(&self) -> std::cell::RefMut<'_, Vec<Message>> {
+        self.queued.borrow_mut()
+    }
+
     /// The instance name given at fmi2Instantiate.
     pub fn instance_name(&self) -> &CStr {
         &self.instance_name

@@ -13,3 +13,4 @@ mod fmi3_derivatives;
 mod fuzz_corpus;
 mod model_exchange;
 mod round4;
+mod stress;

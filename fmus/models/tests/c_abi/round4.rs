@@ -18,7 +18,7 @@ const STEPS: usize = 300;
 /// How a run treats its instance besides the steps: read `u` before each step, and also take
 /// and restore an FMU state (a no-op restore).
 #[derive(Clone, Copy, Debug)]
-enum Extra {
+pub(crate) enum Extra {
     Nothing,
     Gets,
     GetsAndRestores,
@@ -43,7 +43,7 @@ fn input(k: usize) -> (f64, f64) {
 }
 
 /// Every Real variable of `M` at the end of an FMI 2.0 run, as bits.
-fn run2<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extra: Extra) -> Vec<u64> {
+pub(crate) fn run2<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extra: Extra) -> Vec<u64> {
     let f = Fmu::<M>::started(CS, false, 0.0, &[]);
     let (vin, vout) = (inputs.iter().map(|n| vr::<M>(n)).collect::<Vec<_>>(), vr::<M>(out));
     for (k, tc) in points(accumulated).into_iter().enumerate() {
@@ -60,13 +60,16 @@ fn run2<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extra: Extra) -
         }
         f.ok(f.step(tc, H));
     }
-    let reals: Vec<u32> =
-        M::VARIABLES.iter().filter(|v| v.base_type() == fmi2_export::BaseType::Real).map(|v| v.value_reference).collect();
+    let reals: Vec<u32> = M::VARIABLES
+        .iter()
+        .filter(|v| v.base_type() == fmi2_export::BaseType::Real)
+        .map(|v| v.value_reference)
+        .collect();
     f.value(f.reals(&reals)).iter().map(|x| x.to_bits()).collect()
 }
 
 /// [`run2`] through FMI 3.0 (the scalar Float64 variables).
-fn run3<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extra: Extra) -> Vec<u64> {
+pub(crate) fn run3<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extra: Extra) -> Vec<u64> {
     let f = Fmu3::<M>::instantiate(Interface::CoSimulation, false);
     f.ok(f.enter(0.0, None));
     f.ok(f.exit());
@@ -100,7 +103,12 @@ fn clock_schemes<M: Model>(inputs: &[&str], out: &str) {
     for accumulated in [false, true] {
         let base = run2::<M>(inputs, out, accumulated, Extra::Nothing);
         for extra in [Extra::Gets, Extra::GetsAndRestores] {
-            assert_eq!(run2::<M>(inputs, out, accumulated, extra), base, "{}: {extra:?}, accumulated {accumulated}", M::MODEL_IDENTIFIER);
+            assert_eq!(
+                run2::<M>(inputs, out, accumulated, extra),
+                base,
+                "{}: {extra:?}, accumulated {accumulated}",
+                M::MODEL_IDENTIFIER
+            );
         }
         let base3 = run3::<M>(inputs, out, accumulated, Extra::Nothing);
         for extra in [Extra::Gets, Extra::GetsAndRestores] {
@@ -181,7 +189,9 @@ fn a_second_thread_on_one_instance_is_refused() {
     f.log.arm(Reentry::Call(Box::new(|_| {
         let status = std::thread::spawn(|| {
             let mut v = 0.0;
-            unsafe { abi::get_real::<C>(BUSY_HANDLE.load(Ordering::SeqCst) as fmi2Component, &vr::<C>("phi"), 1, &mut v) }
+            unsafe {
+                abi::get_real::<C>(BUSY_HANDLE.load(Ordering::SeqCst) as fmi2Component, &vr::<C>("phi"), 1, &mut v)
+            }
         })
         .join()
         .unwrap();
@@ -193,9 +203,7 @@ fn a_second_thread_on_one_instance_is_refused() {
     assert!(f.log.contains("fmi2GetReal: refused: another thread is in a call on this instance"), "{}", f.log.dump());
     // Once the call returned, the other thread is served.
     let c = f.c as usize;
-    let s = std::thread::spawn(move || {
-        unsafe { abi::set_real::<C>(c as fmi2Component, &vr::<C>("phi"), 1, &0.1) }
-    });
+    let s = std::thread::spawn(move || unsafe { abi::set_real::<C>(c as fmi2Component, &vr::<C>("phi"), 1, &0.1) });
     assert_eq!(s.join().unwrap(), OK);
 }
 
