@@ -569,7 +569,7 @@ pub fn index_html<M: Documented>(root: &Path, version: FmiVersion) -> Result<Str
 <figure>{plot}<figcaption>The paper's large case at α = 25 deg (φ(0) = 1.8 rad, p(0) = 1 rad/s, disturbance cos 10t), controller
 defaults (<code>mfsmc</code>), 1 ms communication step, computed by the Rust core when this archive was built.</figcaption></figure>
 <h2>4. Interfaces</h2>
-{interface_text}{variables_text}
+{interface_text}{variables_text}{threads_text}
 <h2>5. Parameters</h2>
 {parameters}
 <h2>6. Variables</h2>
@@ -606,9 +606,23 @@ paper's equations are corrected.</p>
         plot = plot::svg(&run),
         interface_text = M::interfaces(&api),
         variables_text = fmi3_variables_text(&api, &views),
+        threads_text = threads_text(&api),
         parameters = parameter_table(&api, &parameter_lines::<M>(&api, &views)?, &M::cross_rules(&api)),
         variables = variable_table(&api, &views),
     ))
+}
+
+/// The thread-safety contract (the repository's `docs/reliability.md`).
+fn threads_text(api: &Api) -> String {
+    let f = api.f;
+    format!(
+        "<p><b>Threads.</b> Distinct instances may be called from any threads at the same time; they share \
+         nothing but the library's table of live instances. One instance is called from one thread at a time: a \
+         call that comes while another thread is in a call on the same instance is refused with \
+         <code>{f}Error</code> and a log message, and does not wait. A handle that was freed stays refused, \
+         even when a new instance takes its memory; <code>{f}FreeInstance</code> during another thread's call \
+         on the instance frees it when that call returns.</p>\n"
+    )
 }
 
 /// Where an archive of `version` carries the model's icon: `model.png` (FMI 2.0 §2.3),
@@ -749,6 +763,17 @@ mod tests {
             assert!(plant.contains(must), "no {must} on the plant's 3.0 page");
         }
         assert!(page::<PlantFmu>(FmiVersion::V2).contains("fmi2GetRealStatus(fmi2LastSuccessfulTime)"));
+    }
+
+    /// Issue 27: the thread-safety contract on every page, with the page's own status names.
+    #[test]
+    fn each_page_states_the_thread_contract() {
+        for (version, f) in [(FmiVersion::V2, "fmi2"), (FmiVersion::V3, "fmi3")] {
+            for html in [page::<PlantFmu>(version), page::<ControllerFmu>(version)] {
+                assert!(html.contains("Distinct instances may be called from any threads"), "{f}");
+                assert!(html.contains(&format!("refused with <code>{f}Error</code>")), "{f}");
+            }
+        }
     }
 
     fn check_variable_table<M: Documented>() {
