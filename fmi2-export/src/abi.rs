@@ -387,11 +387,9 @@ pub unsafe fn instantiate<M: Model>(
 /// if the logger freed it meanwhile, or if the library's table of instances is full.
 pub(crate) fn register<M: Model>(inst: Instance<M>, func: &'static str) -> fmi2Component {
     let (callback, env) = inst.logger().callback();
-    let name = inst.instance_name().to_owned();
+    let (name, api) = (inst.instance_name().to_owned(), inst.api());
     let p = Box::into_raw(Box::new(inst));
-    let Some((handle, slot)) =
-        registry::insert::<M>(p as *mut (), unsafe { (*p).api() }, callback, env as usize, &name)
-    else {
+    let Some((handle, slot)) = registry::insert(p as *mut (), api, callback, env as usize, &name) else {
         // SAFETY: `p` was just made and never handed out.
         let inst = unsafe { Box::from_raw(p) };
         let text = format_args!("{func}: refused: {} instances of this library are live already", registry::SLOTS);
@@ -1042,7 +1040,9 @@ mod tests {
     fn a_panic_while_logging_is_contained() {
         type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
         // SAFETY: the first variadic argument arrives as a sixth fixed one (x86_64, aarch64).
-        let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Fixed6, _>(silent as Fixed6) });
+        type Variadic =
+            unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+        let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(silent as Fixed6) });
         let inst = Instance::<Nop>::new(c"nop".into(), logger, std::ptr::null_mut(), false, None);
         let c = register(inst, "test");
         assert!(!c.is_null());

@@ -98,7 +98,7 @@ pub(crate) enum Entry {
 /// Register `p`, a new instance of `M` (a value that begins with `TypeId::of::<M>()`, laid out
 /// `#[repr(C)]`), as held by the calling thread ([`Entry::Outer`] until [`release`]). `None`
 /// when every slot is taken.
-pub(crate) fn insert<M: 'static>(
+pub(crate) fn insert(
     p: *mut (),
     api: Api,
     callback: Callback,

@@ -11,7 +11,7 @@ use crate::common::*;
 use crate::state_rules::fmi3::call3;
 
 use fmi2_export::fmi3::abi as abi3;
-use fmi2_export::{Api, Function, Instance, Interface, MachineState, Model, Variable, STATE_TABLE};
+use fmi2_export::{Api, Function, Interface, MachineState, Model, Variable, STATE_TABLE};
 use fmi2_testing::{Fmu3, Reentry};
 
 const CS3: Interface = Interface::CoSimulation;

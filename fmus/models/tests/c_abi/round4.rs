@@ -138,7 +138,10 @@ fn a_step_at_tc_samples_at_tc_whatever_the_master_read_or_restored() {
 #[test]
 fn a_stale_handle_is_refused_when_its_address_comes_back() {
     let mut reused = 0;
-    for _ in 0..50 {
+    for _ in 0..2000 {
+        if reused >= 5 {
+            break;
+        }
         let x = Fmu::<C>::started(CS, false, 0.0, &[]);
         let (stale, addr) = (x.c, abi::instance_of::<C>(x.c) as usize);
         drop(x);
