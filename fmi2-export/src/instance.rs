@@ -899,7 +899,8 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn step_failed(&mut self, tc: f64, h: f64, msg: String) -> Outcome {
-        self.time = tc;
+        // The clock stays at the instance time, which the clock rule took for `tc` (a point
+        // within its tolerance may lie before the start time).
         self.state = S::StepFailed;
         refuse(format!("step from t={tc} with h={h} failed: {msg}"))
     }
@@ -910,18 +911,19 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn step_ended(&mut self, tc: f64, h: f64, reason: String) -> Outcome {
-        self.time = tc;
+        // As `step_failed`: the clock stays at the instance time.
+        let now = self.time;
         self.state = S::StepFailed;
         self.stale = true;
         let message = match self.api {
             Api::Fmi2 => format!(
                 "step from t={tc} with h={h} ended the simulation: {reason}; fmi2Terminated = fmi2True, results valid \
-                 up to fmi2LastSuccessfulTime = {tc}; no further step from this state: restore an FMU state taken \
+                 up to fmi2LastSuccessfulTime = {now}; no further step from this state: restore an FMU state taken \
                  before it (fmi2SetFMUstate) and step again (e.g. with shorter steps), or call fmi2Terminate"
             ),
             Api::Fmi3 => format!(
                 "step from t={tc} with h={h} ended the simulation: {reason}; terminateSimulation = fmi3True, results \
-                 valid up to lastSuccessfulTime = {tc}; no further step from this state: restore an FMU state taken \
+                 valid up to lastSuccessfulTime = {now}; no further step from this state: restore an FMU state taken \
                  before it (fmi3SetFMUState) and step again (e.g. with shorter steps), or call fmi3Terminate"
             ),
         };

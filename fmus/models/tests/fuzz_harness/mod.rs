@@ -298,7 +298,10 @@ fn shared_call<M: Model>(c: fmi2Component, t: &[u8]) {
                 let s = abi::get_fmu_state::<M>(c, &mut st);
                 if s == OK {
                     let _ = abi::set_fmu_state::<M>(c, st);
-                    assert_eq!(abi::free_fmu_state::<M>(c, &mut st), OK);
+                    // Refused while the other thread is in a call: retried until it is not.
+                    while abi::free_fmu_state::<M>(c, &mut st) != OK {
+                        std::thread::yield_now();
+                    }
                 }
                 s
             }
