@@ -23,7 +23,7 @@ mod states;
 pub use alloc::{allocations, live_bytes, Counting};
 pub use fmu::{vr, Fmu};
 pub use fmu3::{vr3, Fmu3};
-pub use log::{callbacks, log_message, Log, Message, Reentry};
+pub use log::{callbacks, callbacks_with, log_message, FixedLogger, Log, Message, Reentry};
 pub use states::{pick, state_index, state_vector, with_states};
 
 use fmi2_export::ffi::*;

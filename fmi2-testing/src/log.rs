@@ -129,17 +129,24 @@ pub extern "C" fn log_message(env: *mut c_void, status: u32, category: *const c_
     }
 }
 
-type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
+/// A logger written as a function of six fixed arguments, `(env, name, status, category, "%s",
+/// message)` (see `logger`).
+pub type FixedLogger = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
 type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 
 /// Callbacks whose logger records into `log` (which must outlive the instance); no allocator.
 pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    callbacks_with(logger, log as *const Log as *mut c_void)
+}
+
+/// Callbacks with the logger `f` and the environment `env` (which must outlive the instance).
+pub fn callbacks_with(f: FixedLogger, env: *mut c_void) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
         // SAFETY: see `logger`.
-        logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(logger as Fixed6) }),
+        logger: Some(unsafe { std::mem::transmute::<FixedLogger, Variadic>(f) }),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
+        componentEnvironment: env,
     }
 }

@@ -231,15 +231,7 @@ extern "C" fn terminating_logger(
 /// the stack overflows; the host survives and the logger hears a bounded number of messages.
 #[test]
 fn a_logger_calling_back_on_every_error_cannot_recurse() {
-    type Fixed6 = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-    type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    let cb = fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(terminating_logger as Fixed6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let cb = fmi2_testing::callbacks_with(terminating_logger, null_mut());
     let guid = std::ffi::CString::new(fmi2_export::guid::<P>()).unwrap();
     let c = unsafe { abi::instantiate::<P>(c"rec".as_ptr(), CS, guid.as_ptr(), c"".as_ptr(), &cb, 0, 0) };
     assert!(!c.is_null());

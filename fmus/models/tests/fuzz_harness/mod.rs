@@ -203,11 +203,16 @@ impl Reentry {
 
 /// Byte 0 picks the model (even: plant, odd: controller); then triples `(opcode, a, b)` of [`op`].
 pub fn call_sequence(data: &[u8]) {
-    let Some((&which, ops)) = data.split_first() else { return };
+    by_model(data, calls::<PlantFmu>, calls::<ControllerFmu>);
+}
+
+/// Byte 0 picks the model (even: `plant`, odd: `controller`), which gets the rest.
+fn by_model(data: &[u8], plant: fn(&[u8]), controller: fn(&[u8])) {
+    let Some((&which, rest)) = data.split_first() else { return };
     if which % 2 == 0 {
-        calls::<PlantFmu>(ops)
+        plant(rest)
     } else {
-        calls::<ControllerFmu>(ops)
+        controller(rest)
     }
 }
 
@@ -220,12 +225,7 @@ fn calls<M: Model>(ops: &[u8]) {
 /// the opcode set also go, as a get, set, step or FMU-state round trip, to one instance both
 /// threads call at once (a second caller is refused with fmi2Error, never undefined behaviour).
 pub fn two_threads(data: &[u8]) {
-    let Some((&which, ops)) = data.split_first() else { return };
-    if which % 2 == 0 {
-        threads::<PlantFmu>(ops)
-    } else {
-        threads::<ControllerFmu>(ops)
-    }
+    by_model(data, threads::<PlantFmu>, threads::<ControllerFmu>);
 }
 
 /// The shared instance's logger: counts, from any thread.
@@ -243,16 +243,7 @@ extern "C" fn counting_logger(
 
 fn threads<M: Model>(ops: &[u8]) {
     let count = std::sync::atomic::AtomicUsize::new(0);
-    type Fixed6 = extern "C" fn(*mut std::ffi::c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-    type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    let cb = fmi2CallbackFunctions {
-        // SAFETY: as fmi2_testing's logger: the first variadic argument arrives as a sixth fixed one.
-        logger: Some(unsafe { std::mem::transmute::<Fixed6, Variadic>(counting_logger as Fixed6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &count as *const _ as *mut std::ffi::c_void,
-    };
+    let cb = fmi2_testing::callbacks_with(counting_logger, &count as *const _ as *mut std::ffi::c_void);
     let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
     let c = unsafe {
         abi::instantiate::<M>(c"shared".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), c"".as_ptr(), &cb, 0, 1)
