@@ -121,7 +121,7 @@ pub(crate) unsafe fn with<M: Model>(
     let (slot, p, nested) = match registry::enter::<M>(c as usize) {
         None => return ERROR,
         Some(registry::Entry::Busy(slot)) => {
-            slot.refuse_concurrent(func.name());
+            let _ = catch_unwind(|| slot.refuse_concurrent(func.name()));
             return ERROR;
         }
         Some(registry::Entry::Outer(slot, p)) => (slot, p as *mut Instance<M>, false),
