@@ -257,9 +257,16 @@ fn threads<M: Model>(ops: &[u8]) {
     let shared = c as usize;
     let triples: Vec<&[u8]> = ops.chunks_exact(3).collect();
     std::thread::scope(|s| {
-        for half in 0..2 {
-            let mine: Vec<u8> = triples.iter().skip(half).step_by(2).flat_map(|t| t.iter().copied()).collect();
-            s.spawn(move || calls_between::<M>(&mine, &|t| shared_call::<M>(shared as fmi2Component, t)));
+        let workers: Vec<_> = (0..2)
+            .map(|half| {
+                let mine: Vec<u8> = triples.iter().skip(half).step_by(2).flat_map(|t| t.iter().copied()).collect();
+                s.spawn(move || calls_between::<M>(&mine, &|t| shared_call::<M>(shared as fmi2Component, t)))
+            })
+            .collect();
+        // Joined explicitly: a join waits until the thread has run its thread-local destructors
+        // (the end of a scope does not, and the leak checker would see their memory).
+        for w in workers {
+            w.join().unwrap();
         }
     });
     unsafe { abi::free_instance::<M>(c) };
