@@ -53,7 +53,7 @@ stage "Python types (mypy --strict over the package)"
 .venv/bin/python -m mypy --strict python/wingrock_fmu
 stage "Python tests"
 set +e
-.venv/bin/python -m pytest tests/python -q -rs --durations=10
+.venv/bin/python -m pytest tests/python -q -rs --durations=10 -n auto
 status=$?
 set -e
 echo "test.sh: $((SECONDS - start)) s"
