@@ -47,16 +47,28 @@ cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings
 stage "Rust tests"
 cargo test --workspace --release --no-fail-fast
-stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy)"
-scripts/memcheck.sh
+# valgrind is single-threaded: it runs beside the Python stages, its output printed after them.
+stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy), in the background"
+memcheck_log=$(mktemp)
+trap 'rm -f "$stamp" "$page" "$memcheck_log"' EXIT
+scripts/memcheck.sh > "$memcheck_log" 2>&1 &
+memcheck=$!
 stage "Python types (mypy --strict over the package)"
 .venv/bin/python -m mypy --strict python/wingrock_fmu
 stage "Python tests"
 set +e
 .venv/bin/python -m pytest tests/python -q -rs --durations=10 -n auto
 status=$?
+wait "$memcheck"
+memcheck_status=$?
 set -e
+stage "valgrind memcheck's output"
+cat "$memcheck_log"
 echo "test.sh: $((SECONDS - start)) s"
+if [ "$memcheck_status" -ne 0 ]; then
+  echo "valgrind memcheck failed ($memcheck_status)" >&2
+  exit 1
+fi
 if [ "$status" -eq 5 ]; then
   echo "pytest collected no tests: failing" >&2
   exit 1

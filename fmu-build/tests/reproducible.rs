@@ -66,7 +66,8 @@ fn copy_checkout(from: &Path, to: &Path) {
     std::os::unix::fs::symlink(from.join(".venv").canonicalize().unwrap(), to.join(".venv")).unwrap();
 }
 
-fn fmu_build(root: &Path, dist: &Path, env: &[(&str, &Path)]) {
+/// `cargo run -p fmu-build` in `root`, writing to `dist`, with `env` set.
+fn fmu_build(root: &Path, dist: &Path, env: &[(&str, &Path)]) -> Command {
     let mut cmd = Command::new(cargo());
     // One target per binary format and linker (ELF, PE, Mach-O): the other two targets take the
     // same paths, and each full build costs minutes.
@@ -75,6 +76,10 @@ fn fmu_build(root: &Path, dist: &Path, env: &[(&str, &Path)]) {
     for (key, value) in env {
         cmd.env(key, value);
     }
+    cmd
+}
+
+fn succeeds(mut cmd: Command) {
     let status = cmd.status().unwrap();
     assert!(status.success(), "{cmd:?} failed ({status})");
 }
@@ -101,10 +106,12 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
     let here = common::workspace_root();
     let scratch = common::scratch_dir("reproducible");
     let dist_here = scratch.join("dist-here");
-    fmu_build(&here, &dist_here, &[]);
-
     let copy = scratch.join("elsewhere/checkout-of-wingrock-fmu");
     copy_checkout(&here, &copy);
+    // Here the binaries are built already (the caller's target folder): mostly packing, which
+    // runs beside the copy's build from scratch.
+    let mut build_here = fmu_build(&here, &dist_here, &[]);
+    let mut here_done = build_here.spawn().unwrap();
     let home = scratch.join("elsewhere/cargo-home");
     std::fs::create_dir_all(&home).unwrap();
     // cargo finds `cargo about` in $CARGO_HOME/bin or on PATH: the caller's installed tools.
@@ -114,7 +121,7 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
     .unwrap();
     let dist_copy = scratch.join("dist-elsewhere");
     let target = copy.join("target");
-    fmu_build(
+    succeeds(fmu_build(
         &copy,
         &dist_copy,
         &[
@@ -123,7 +130,9 @@ fn another_folder_and_cargo_home_give_the_same_archives() {
             ("CARGO_NET_OFFLINE", "false".as_ref()),
             ("PATH", tools.as_ref()),
         ],
-    );
+    ));
+    let status = here_done.wait().unwrap();
+    assert!(status.success(), "{build_here:?} failed ({status})");
     assert!(home.join("registry").is_dir(), "the copy's build downloaded nothing into its cargo home");
 
     let names = |dir: &Path| files_under(dir, dir);
