@@ -87,9 +87,9 @@ else
   grep -q '^libloading' "$base/fmus/models/Cargo.toml" ||
     sed -i 's/^\[\[bench\]\]/[dev-dependencies]\nlibloading = "0.8"\n\n[[bench]]/' "$base/fmus/models/Cargo.toml"
   # So does the shared test support (its counting allocator), if REV predates it.
-  if [ ! -d "$base/fmi2-testing" ]; then
-    cp -r fmi2-testing "$base/fmi2-testing"
-    sed -i 's|^\[dev-dependencies\]|[dev-dependencies]\nfmi2-testing = { path = "../../fmi2-testing" }|' "$base/fmus/models/Cargo.toml"
+  if [ ! -d "$base/fmi-layer-testing" ]; then
+    cp -r fmi-layer-testing "$base/fmi-layer-testing"
+    sed -i 's|^\[dev-dependencies\]|[dev-dependencies]\nfmi-layer-testing = { path = "../../fmi-layer-testing" }|' "$base/fmus/models/Cargo.toml"
   fi
   build "$base" "$target/against-$rev/target" before
   for k in 1 2 3; do

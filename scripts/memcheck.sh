@@ -3,7 +3,7 @@
 # re-entrancy test: the C master's closed loop (tests/c/closed_loop.c), the plant as Model
 # Exchange (tests/c/model_exchange.c), the FMU-state functions (tests/c/fmu_state_memcheck.c),
 # foreign and freed instance pointers, ending with both libraries unloaded
-# (tests/c/foreign_instances.c), and fmi2-export's tests/layer/hardening.rs. Fails on any memcheck
+# (tests/c/foreign_instances.c), and fmi-layer's tests/layer/hardening.rs. Fails on any memcheck
 # error or definitely lost byte. Skipped (exit 0) when valgrind is not installed.
 # usage: scripts/memcheck.sh   (honours CARGO_TARGET_DIR and CC)
 set -euo pipefail
@@ -53,8 +53,8 @@ echo "== memcheck: FMU-state functions"
 echo "== memcheck: foreign and freed instances, libraries unloaded"
 "${vg[@]}" "$out/foreign_instances" "$plant" "$(guid WingRockPlant)" "$res" "$ctrl" "$(guid WingRockController)" "$res" 500 \
     >/dev/null
-echo "== memcheck: logger re-entrancy (fmi2-export tests/layer/hardening.rs)"
-layer=$(cargo test --release -q -p fmi2-export --test layer --no-run --message-format=json 2>/dev/null |
+echo "== memcheck: logger re-entrancy (fmi-layer tests/layer/hardening.rs)"
+layer=$(cargo test --release -q -p fmi-layer --test layer --no-run --message-format=json 2>/dev/null |
     python3 -c '
 import json, sys
 for line in sys.stdin:

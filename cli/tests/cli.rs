@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use fmi2_export::{Causality, Model};
+use fmi_layer::{Causality, Model};
 use wingrock::{
     metrics::RunMetrics,
     sim::{simulate, simulate_ordered, Grid, Ordering},

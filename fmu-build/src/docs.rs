@@ -13,7 +13,7 @@ mod plot;
 
 use std::path::Path;
 
-use fmi2_export::{
+use fmi_layer::{
     fmi3::view::{self, Shape, View},
     model::{value_of, Value},
     Access, Causality, Model,
@@ -128,7 +128,7 @@ impl Documented for PlantFmu {
     }
 
     fn interfaces(api: &Api) -> String {
-        let states: Vec<String> = fmi2_export::continuous_states::<Self>()
+        let states: Vec<String> = fmi_layer::continuous_states::<Self>()
             .map(|(d, s)| {
                 format!(
                     "<code>{}</code> (derivative <code>{}</code>)",
@@ -168,7 +168,7 @@ impl Documented for PlantFmu {
              <p>{} the exact Jacobian of the state derivatives and outputs with respect to the states and inputs, in \
              both interfaces (docs/model.md §1.4–§1.6, §5.1).</p>\n",
             states.join(", "),
-            fmi2_export::number_of_event_indicators::<Self>(),
+            fmi_layer::number_of_event_indicators::<Self>(),
             api.derivatives(),
             limit = wingrock::plant::RUNAWAY_LIMIT,
         )
@@ -253,7 +253,7 @@ fn code_spans(s: &str) -> String {
         .collect()
 }
 
-fn start_text<M: Model>(v: &fmi2_export::Variable<M>, default: &M) -> String {
+fn start_text<M: Model>(v: &fmi_layer::Variable<M>, default: &M) -> String {
     if !v.has_start() {
         return String::new();
     }
@@ -587,15 +587,15 @@ paper's equations are corrected.</p>
         description = escape(M::DESCRIPTION),
         version = env!("CARGO_PKG_VERSION"),
         commit = commit(root),
-        interfaces = if fmi2_export::has_model_exchange::<M>() {
+        interfaces = if fmi_layer::has_model_exchange::<M>() {
             format!("FMI {} Co-Simulation and Model Exchange (one binary, one {})", api.number, api.token)
         } else {
             format!("FMI {} Co-Simulation", api.number)
         },
         token = api.token,
         guid = match version {
-            FmiVersion::V2 => fmi2_export::guid::<M>(),
-            FmiVersion::V3 => fmi2_export::fmi3::xml::instantiation_token::<M>(),
+            FmiVersion::V2 => fmi_layer::guid::<M>(),
+            FmiVersion::V3 => fmi_layer::fmi3::xml::instantiation_token::<M>(),
         },
         start = M::DEFAULT_EXPERIMENT.start_time,
         stop = M::DEFAULT_EXPERIMENT.stop_time,
@@ -705,7 +705,7 @@ mod tests {
     /// The FMI 3.0 model description's variables: name, dimensions, value reference, type,
     /// causality, start (enumeration starts as item names, as the page writes them).
     fn described<M: Model>() -> Vec<(String, Vec<usize>, String, String, String, String)> {
-        let xml = fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE);
+        let xml = fmi_layer::fmi3::xml::model_description::<M>(GENERATION_DATE);
         let mut reader = quick_xml::Reader::from_str(&xml);
         let (mut out, mut inside) = (Vec::new(), false);
         loop {
@@ -781,7 +781,7 @@ mod tests {
         ] {
             assert!(three.contains(must), "{id}: no {must} on the 3.0 page");
         }
-        assert!(three.contains(fmi2_export::fmi3::xml::instantiation_token::<M>()));
+        assert!(three.contains(fmi_layer::fmi3::xml::instantiation_token::<M>()));
     }
 
     #[test]

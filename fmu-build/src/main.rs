@@ -19,7 +19,7 @@ use std::{
     process::ExitCode,
 };
 
-use fmi2_export::{model_description, validate_table};
+use fmi_layer::{model_description, validate_table};
 use platforms::{FmiVersion, Library, Selection, Toolchain};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
@@ -56,8 +56,8 @@ fn target<M: docs::Documented + wingrock_fmus::terminals::Terminals>(
         library,
         model_identifier: M::MODEL_IDENTIFIER,
         xml: model_description::<M>(GENERATION_DATE),
-        xml3: fmi2_export::fmi3::xml::model_description::<M>(GENERATION_DATE),
-        model_exchange: fmi2_export::has_model_exchange::<M>(),
+        xml3: fmi_layer::fmi3::xml::model_description::<M>(GENERATION_DATE),
+        model_exchange: fmi_layer::has_model_exchange::<M>(),
         docs: docs::entries::<M>(&workspace_root(), FmiVersion::V2)?,
         docs3: docs::entries::<M>(&workspace_root(), FmiVersion::V3)?
             .into_iter()

@@ -20,7 +20,7 @@
 
 use std::fmt::Write as _;
 
-use fmi2_export::{BaseType, Causality, Model};
+use fmi_layer::{BaseType, Causality, Model};
 use wingrock::{
     cases::paper_cases,
     integrate::Tolerances,
@@ -428,8 +428,8 @@ fn check_columns<M: Model>(table: &Table, causality: Causality) -> Result<(), St
 /// Checks that `name` is a scalar of `M`'s FMI 3.0 variables too: the FMI 2.0 and 3.0 archives
 /// carry the same material, so it may name no array element (`theta[1]` is no FMI 3.0 name).
 fn in_both_versions<M: Model>(name: &str) -> Result<(), String> {
-    let views = fmi2_export::fmi3::view::variables::<M>()?;
-    match views.iter().any(|v| v.name == name && v.shape == fmi2_export::fmi3::view::Shape::Scalar) {
+    let views = fmi_layer::fmi3::view::variables::<M>()?;
+    match views.iter().any(|v| v.name == name && v.shape == fmi_layer::fmi3::view::Shape::Scalar) {
         true => Ok(()),
         false => Err(format!(
             "{}: {name} is no scalar FMI 3.0 variable, but the reference material serves both FMI versions",

@@ -16,7 +16,7 @@
 
 use std::{fs::File, io::Write, path::Path};
 
-use fmi2_export::{BaseType, Causality, Model, Unit};
+use fmi_layer::{BaseType, Causality, Model, Unit};
 use quick_xml::{
     events::{BytesDecl, Event},
     Writer,

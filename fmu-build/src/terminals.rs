@@ -2,7 +2,7 @@
 //! ([`wingrock_fmus::terminals`]), each member checked against the variable table (an input or
 //! an output of the model, FMI 3.0's `signal` kind).
 
-use fmi2_export::{Causality, Model};
+use fmi_layer::{Causality, Model};
 use quick_xml::{
     events::{BytesDecl, Event},
     Writer,

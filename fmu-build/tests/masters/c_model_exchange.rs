@@ -25,8 +25,8 @@ fn state_layout(fmu: &common::Unpacked) -> [String; 3] {
 #[test]
 fn the_state_layout_is_read_from_the_model_description() {
     let fmu = common::unpack("WingRockPlant", "c-me-states");
-    let want: Vec<String> = fmi2_export::continuous_states::<wingrock_fmus::PlantFmu>()
-        .map(|(_, s)| <wingrock_fmus::PlantFmu as fmi2_export::Model>::VARIABLES[s].name.to_string())
+    let want: Vec<String> = fmi_layer::continuous_states::<wingrock_fmus::PlantFmu>()
+        .map(|(_, s)| <wingrock_fmus::PlantFmu as fmi_layer::Model>::VARIABLES[s].name.to_string())
         .collect();
     assert_eq!(fmu.state_names(), want);
 }

@@ -85,7 +85,7 @@ fn vr(import: &Fmi3Import, name: &str) -> u32 {
 /// The value reference of the controller's `algorithm` from our FMI 3.0 view: fmi-schema 0.8.0
 /// has no `Enumeration` variables (its `ModelVariables` knows Int8 … Clock) and skips it.
 fn algorithm_vr() -> u32 {
-    let views = fmi2_export::fmi3::view::variables::<ControllerFmu>().unwrap();
+    let views = fmi_layer::fmi3::view::variables::<ControllerFmu>().unwrap();
     views.iter().find(|v| v.name == "algorithm").expect("an FMI 3.0 variable algorithm").value_reference
 }
 

@@ -7,7 +7,7 @@
 //!
 //! How it is generated, on stable Rust: `export_fmi2!` emits the functions inside
 //! `const _: () = { ... };`, where cbindgen does not look, and cbindgen's own macro expansion
-//! needs nightly. So the test reads the macro's `@emit` arm from `fmi2-export/src/export.rs`,
+//! needs nightly. So the test reads the macro's `@emit` arm from `fmi-layer/src/export.rs`,
 //! fills in its metavariables (`$crate`, `$model`), lifts the `#[no_mangle] extern "C"`
 //! functions out of the const block with `syn`, and hands cbindgen that file. That the cdylibs
 //! export exactly these functions is checked on the shipped binaries (`tests/package/binaries.rs`).
@@ -30,7 +30,7 @@ fn header_path() -> PathBuf {
 /// The body of `export_fmi2!`'s `@emit` arm with its metavariables filled in: the items every
 /// cdylib gets, as Rust source.
 fn macro_items() -> String {
-    let path = common::workspace_root().join("fmi2-export/src/export.rs");
+    let path = common::workspace_root().join("fmi-layer/src/export.rs");
     let file = syn::parse_file(&std::fs::read_to_string(&path).unwrap()).expect("export.rs parses");
     let mac = file
         .items

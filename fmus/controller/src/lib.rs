@@ -1,4 +1,4 @@
 //! The WingRockController shared library: every FMI 2.0 and FMI 3.0 function, for [`wingrock_fmus::ControllerFmu`].
 
-fmi2_export::export_fmi2!(wingrock_fmus::ControllerFmu);
-fmi2_export::export_fmi3!(wingrock_fmus::ControllerFmu);
+fmi_layer::export_fmi2!(wingrock_fmus::ControllerFmu);
+fmi_layer::export_fmi3!(wingrock_fmus::ControllerFmu);

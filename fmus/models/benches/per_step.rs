@@ -33,10 +33,10 @@ use std::time::Instant;
 mod common;
 
 use common::{initialized, vr};
-use fmi2_export::ffi::{
+use fmi_layer::ffi::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Real, fmi2Status, fmi2String, fmi2Type, fmi2ValueReference,
 };
-use fmi2_export::Model;
+use fmi_layer::Model;
 use wingrock::fuzzy::SETS;
 use wingrock::sim::{run_closed_loop, Grid};
 use wingrock::{Controller, ControllerParams, Input, Plant, PlantParams, Reference};
@@ -48,7 +48,7 @@ const ROUNDS: usize = 9;
 
 /// Counts the allocations of the Rust `Instance` loop (this thread's; the cdylibs have their own allocator).
 #[global_allocator]
-static GLOBAL: fmi2_testing::Counting = fmi2_testing::Counting;
+static GLOBAL: fmi_layer_testing::Counting = fmi_layer_testing::Counting;
 
 fn plant_params() -> PlantParams {
     PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() }
@@ -132,7 +132,7 @@ fn layer_loop() -> f64 {
 }
 
 /// The FMI 2.0 functions the C ABI rows call, from one loaded cdylib (its own copy of the layer,
-/// so not `fmi2_testing::Fmu`, which calls this binary's).
+/// so not `fmi_layer_testing::Fmu`, which calls this binary's).
 struct Cdylib {
     _lib: libloading::Library,
     instantiate: unsafe extern "C" fn(
@@ -376,15 +376,15 @@ fn main() {
     if let Ok(l) = &libs {
         assert_eq!(abi_loop(l).to_bits(), last_phi.to_bits(), "the C ABI loop differs from the core's");
     }
-    let before = fmi2_testing::allocations();
+    let before = fmi_layer_testing::allocations();
     black_box(layer_loop());
-    let loop_allocations = fmi2_testing::allocations() - before;
+    let loop_allocations = fmi_layer_testing::allocations() - before;
     // The set-up of two instances allocates; the steps must not: compare with a run of no steps'
     // worth of set-up, measured as the same loop's allocations minus those of instantiation.
     let setup = {
-        let before = fmi2_testing::allocations();
+        let before = fmi_layer_testing::allocations();
         black_box((initialized::<PlantFmu>(&[("phi0", 1.8), ("p0", 1.0)]), initialized::<ControllerFmu>(&[])));
-        fmi2_testing::allocations() - before
+        fmi_layer_testing::allocations() - before
     };
 
     let sets: Vec<(usize, ControllerParams)> = SETS.map(|m| (m, ControllerParams::with_sets(m))).collect();

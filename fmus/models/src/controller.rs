@@ -1,6 +1,6 @@
 //! `WingRockController`: MF-SMC and the baselines of docs/model.md §2 as an FMU model (m = 2 sets per input).
 
-use fmi2_export::{
+use fmi_layer::{
     time_tolerance, Element, EnumerationType, Model, ModelExchange, ModelExchangeFns, Variability, Variable, Verdict,
 };
 use serde::{Deserialize, Serialize};
@@ -93,7 +93,7 @@ impl ControllerFmu {
     /// ∂`output`/∂`inputs` (value references 0–4, the order of [`SampleInput::ALL`]) into `out`,
     /// exact through the fuzzy system and the PI term ([`Controller::output_jacobian`]). Zero
     /// while Model Exchange holds the outputs: they do not follow the inputs between events.
-    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> fmi2_export::ModelResult {
+    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
         if self.held.is_some() {
             out.fill(0.0);
             return Ok(());
@@ -344,7 +344,7 @@ impl Host<ControllerParams> for ControllerFmu {
 impl ControllerFmu {
     /// Samples the inputs at `time` (u is direct feedthrough); Err if the outputs are not finite,
     /// so no NaN reaches the master.
-    fn sample(&mut self, time: f64) -> fmi2_export::ModelResult {
+    fn sample(&mut self, time: f64) -> fmi_layer::ModelResult {
         let (phi, p, r) = (self.phi, self.p, self.reference);
         let out = match &mut self.ctrl {
             Some(c) => c.checked_sample(time, phi, p, r),
@@ -368,7 +368,7 @@ impl ControllerFmu {
         self.start_time + k as f64 * self.sample_period
     }
 
-    fn check_sample_period(&self) -> fmi2_export::ModelResult {
+    fn check_sample_period(&self) -> fmi_layer::ModelResult {
         let h = self.sample_period;
         if h.is_finite() && h > 0.0 && h > 4.0 * time_tolerance(self.start_time, 0.0) {
             Ok(())
@@ -413,7 +413,7 @@ impl ControllerFmu {
     /// time if `time` is the next sample time, sample and hold; at the held sample's time again
     /// (event iteration) sample again with the inputs set since; between sample times (another
     /// unit's event) keep everything held. A refused update leaves the controller as it was.
-    fn sampled_event(&mut self, time: f64) -> fmi2_export::ModelResult {
+    fn sampled_event(&mut self, time: f64) -> fmi_layer::ModelResult {
         let Some(k) = self.period_of(time) else {
             return Err(format!(
                 "t = {time} lies before the start time {} or beyond the resolution of the sample grid (sample_period \
@@ -455,15 +455,15 @@ impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockController";
     const MODEL_NAME: &'static str = "WingRockController";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a22");
+    const GUID: fmi_layer::Guid = fmi_layer::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a22");
     const DESCRIPTION: &'static str =
         "Moving-fuzzy sliding-mode controller for wing rock (SMC and adaptive fuzzy SMC baselines)";
     const VARIABLES: &'static [Variable<Self>] = &TABLE;
-    const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
+    const UNITS: &'static [fmi_layer::Unit] = crate::units::UNITS;
     const ENUMERATIONS: &'static [EnumerationType] = &[ALGORITHM];
-    const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
+    const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
     const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
-    const ABOUT: fmi2_export::About = crate::ABOUT;
+    const ABOUT: fmi_layer::About = crate::ABOUT;
     /// The step integrates the adaptive laws from the sample at its start.
     const STEP_USES_OUTPUTS: bool = true;
 
@@ -472,7 +472,7 @@ impl Model for ControllerFmu {
     /// u, s, e1, e2 and f_hat against phi, p and the external reference, exact.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
-    fn initialize(&mut self, start_time: f64) -> fmi2_export::ModelResult {
+    fn initialize(&mut self, start_time: f64) -> fmi_layer::ModelResult {
         self.start_time = start_time;
         self.ctrl = Some(Controller::new(self.params.clone()).map_err(|e| e.to_string())?);
         self.held = None;
@@ -481,12 +481,12 @@ impl Model for ControllerFmu {
 
     /// The gains, limits and reference act from the next sample and step (Model Exchange: the
     /// held outputs stay until the next time event).
-    fn retune(&mut self) -> fmi2_export::ModelResult {
+    fn retune(&mut self) -> fmi_layer::ModelResult {
         let ctrl = self.ctrl.as_mut().ok_or("controller not initialized")?;
         ctrl.retune(&self.params).map_err(|e| e.to_string().into())
     }
 
-    fn restored(&mut self, initialized: bool) -> fmi2_export::ModelResult {
+    fn restored(&mut self, initialized: bool) -> fmi_layer::ModelResult {
         let p = &self.params;
         if p.sets != SETS || p.c0.len() != INPUTS * SETS || p.sigma0.len() != INPUTS * SETS {
             return Err(format!(
@@ -530,7 +530,7 @@ impl Model for ControllerFmu {
 
     /// Co-simulation (and Model Exchange before the first event): u from the inputs at `time`.
     /// Model Exchange after the first event: the outputs are held from the last time event.
-    fn update_outputs(&mut self, time: f64) -> fmi2_export::ModelResult {
+    fn update_outputs(&mut self, time: f64) -> fmi_layer::ModelResult {
         if self.held.is_some() {
             return Ok(());
         }
@@ -556,11 +556,11 @@ impl ModelExchange for ControllerFmu {
     const NUMBER_OF_EVENT_INDICATORS: usize = 0;
 
     /// `sample_period` is a Model Exchange parameter: co-simulation never checks it.
-    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
+    fn initialize_model_exchange(&mut self) -> fmi_layer::ModelResult {
         self.check_sample_period()
     }
 
-    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> fmi2_export::ModelResult {
+    fn get_event_indicators(&mut self, _time: f64, _z: &mut [f64]) -> fmi_layer::ModelResult {
         Ok(()) // none
     }
 
@@ -577,7 +577,7 @@ impl ModelExchange for ControllerFmu {
         Verdict::Continue
     }
 
-    fn check_states(&self, _x: &[f64]) -> fmi2_export::ModelResult {
+    fn check_states(&self, _x: &[f64]) -> fmi_layer::ModelResult {
         Ok(()) // no states
     }
 }

@@ -11,7 +11,7 @@ mod units;
 pub use controller::ControllerFmu;
 pub use plant::PlantFmu;
 
-use fmi2_export::{DefaultExperiment, Element, EnumerationItem, Variable};
+use fmi_layer::{DefaultExperiment, Element, EnumerationItem, Variable};
 use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 
 /// docs/model.md §5.3: 0–20 s at a 1 ms communication step; a Model Exchange integrator's
@@ -28,11 +28,11 @@ pub const VR_TIME: u32 = 5;
 pub const GENERATION_DATE: &str = "2026-12-14T00:00:00Z";
 
 /// `generationTool` of both model descriptions.
-pub const GENERATION_TOOL: &str = concat!("wingrock-fmu fmi2-export ", env!("CARGO_PKG_VERSION"));
+pub const GENERATION_TOOL: &str = concat!("wingrock-fmu fmi-layer ", env!("CARGO_PKG_VERSION"));
 
 /// `author`, `version` (the crate's), `copyright` and `license` (Cargo.toml's) of both model
 /// descriptions; the licence texts are `LICENSE-MIT` and `LICENSE-APACHE` at the root.
-pub const ABOUT: fmi2_export::About = fmi2_export::About {
+pub const ABOUT: fmi_layer::About = fmi_layer::About {
     author: "the wingrock-fmu developers",
     version: env!("CARGO_PKG_VERSION"),
     copyright: "Copyright (c) the wingrock-fmu developers",

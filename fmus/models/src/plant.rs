@@ -1,6 +1,6 @@
 //! `WingRockPlant`: the roll dynamics of docs/model.md §1 as an FMU model.
 
-use fmi2_export::{Model, ModelExchange, ModelExchangeFns, Variable, Verdict};
+use fmi_layer::{Model, ModelExchange, ModelExchangeFns, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 use wingrock::params::{Declarations, Declared, Host};
 use wingrock::plant::{admissible, admissible_indicators, RUNAWAY_LIMIT};
@@ -56,7 +56,7 @@ impl PlantFmu {
 
     /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext) at the
     /// knowns `knowns` (value references), into `out`: f's row is der(p)'s without u and d_ext.
-    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> fmi2_export::ModelResult {
+    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
         let j = self.with_plant(|plant| plant.jacobian(plant.phi, plant.p))?;
         for (o, &vr) in out.iter_mut().zip(knowns) {
             let column = match vr {
@@ -168,28 +168,28 @@ impl Model for PlantFmu {
     const MODEL_IDENTIFIER: &'static str = "WingRockPlant";
     const MODEL_NAME: &'static str = "WingRockPlant";
     /// Ends with the fingerprint of the model description (checked by a test).
-    const GUID: fmi2_export::Guid = fmi2_export::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a21");
+    const GUID: fmi_layer::Guid = fmi_layer::Guid::Fingerprinted("6f1c2a4e-9b3d-4e57-8a21");
     const DESCRIPTION: &'static str =
         "Nayfeh-Elzebda wing-rock roll dynamics: phi' = p, p' = f(phi, p) + u + Ad*cos(omega_d*t) + d_ext";
     const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
-    const UNITS: &'static [fmi2_export::Unit] = crate::units::UNITS;
-    const ENUMERATIONS: &'static [fmi2_export::EnumerationType] = &[];
-    const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
+    const UNITS: &'static [fmi_layer::Unit] = crate::units::UNITS;
+    const ENUMERATIONS: &'static [fmi_layer::EnumerationType] = &[];
+    const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment = crate::DEFAULT_EXPERIMENT;
     const GENERATION_TOOL: &'static str = crate::GENERATION_TOOL;
-    const ABOUT: fmi2_export::About = crate::ABOUT;
+    const ABOUT: fmi_layer::About = crate::ABOUT;
 
-    fn initialize(&mut self, _start_time: f64) -> fmi2_export::ModelResult {
+    fn initialize(&mut self, _start_time: f64) -> fmi_layer::ModelResult {
         self.plant = Some(Plant::new(&self.params).map_err(|e| e.to_string())?);
         Ok(())
     }
 
     /// `Ad` and `omega_d` act from the next step (or, in Model Exchange, at once).
-    fn retune(&mut self) -> fmi2_export::ModelResult {
+    fn retune(&mut self) -> fmi_layer::ModelResult {
         let plant = self.plant.as_mut().ok_or("plant not initialized")?;
         plant.retune(&self.params).map_err(|e| e.to_string().into())
     }
 
-    fn restored(&mut self, initialized: bool) -> fmi2_export::ModelResult {
+    fn restored(&mut self, initialized: bool) -> fmi_layer::ModelResult {
         match (&self.plant, initialized) {
             (Some(plant), true) => plant.check_restored(&self.params)?,
             (None, false) => {}
@@ -211,7 +211,7 @@ impl Model for PlantFmu {
     }
 
     /// The outputs are computed when read (a value that is not finite is refused by the get).
-    fn update_outputs(&mut self, time: f64) -> fmi2_export::ModelResult {
+    fn update_outputs(&mut self, time: f64) -> fmi_layer::ModelResult {
         self.time = time;
         Ok(())
     }
@@ -255,12 +255,12 @@ impl ModelExchange for PlantFmu {
     const NUMBER_OF_EVENT_INDICATORS: usize = 2;
 
     /// Nothing beyond the co-simulation parameters.
-    fn initialize_model_exchange(&mut self) -> fmi2_export::ModelResult {
+    fn initialize_model_exchange(&mut self) -> fmi_layer::ModelResult {
         Ok(())
     }
 
     /// Any finite state (checked by the layer), as a restored plant ([`wingrock::Plant::check_restored`]).
-    fn check_states(&self, _x: &[f64]) -> fmi2_export::ModelResult {
+    fn check_states(&self, _x: &[f64]) -> fmi_layer::ModelResult {
         Ok(())
     }
 
@@ -268,7 +268,7 @@ impl ModelExchange for PlantFmu {
         None
     }
 
-    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> fmi2_export::ModelResult {
+    fn get_event_indicators(&mut self, _time: f64, z: &mut [f64]) -> fmi_layer::ModelResult {
         z.copy_from_slice(&admissible_indicators(self.phi(), self.p()));
         Ok(())
     }

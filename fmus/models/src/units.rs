@@ -1,6 +1,6 @@
 //! Units declared by both FMUs: angles and rates are displayed in degrees.
 
-use fmi2_export::Unit;
+use fmi_layer::Unit;
 
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 

@@ -6,9 +6,9 @@
 
 use crate::common;
 
-use fmi2_export::ffi::*;
-use fmi2_export::{abi, status_of, Model, Status};
-use fmi2_testing::{pick, Fmu};
+use fmi_layer::ffi::*;
+use fmi_layer::{abi, status_of, Model, Status};
+use fmi_layer_testing::{pick, Fmu};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -210,7 +210,7 @@ fn me_loop(h: f64, n: u32, sub: u32, phi0: f64, p0: f64) -> Vec<(f64, f64)> {
     plant.ok(plant.enter_continuous_time_mode());
     let (c_in, u_vr) = ([vr::<C>("phi"), vr::<C>("p")], vr::<C>("u"));
     // The plant's whole state vector; the controller samples (phi, p) from it.
-    let mut x = plant.value(plant.states(fmi2_export::number_of_states::<PlantFmu>()));
+    let mut x = plant.value(plant.states(fmi_layer::number_of_states::<PlantFmu>()));
     let phi_p = |x: &[f64]| pick::<PlantFmu, 2>(x, ["phi", "p"]);
     assert_eq!(phi_p(&x), [vr::<PlantFmu>("phi"), vr::<PlantFmu>("p")].map(|v| plant.real(v)));
     let mut out = Vec::new();

@@ -13,9 +13,9 @@ use crate::common;
 use std::ptr::null_mut;
 
 use common::{initialized, initialized_at, vr};
-use fmi2_export::ffi::*;
-use fmi2_export::{abi, status_of, EventInfo, Instance, Interface, MachineState, Model, Status};
-use fmi2_testing::{state_vector, Fmu};
+use fmi_layer::ffi::*;
+use fmi_layer::{abi, status_of, EventInfo, Instance, Interface, MachineState, Model, Status};
+use fmi_layer_testing::{state_vector, Fmu};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = fmi2Status_fmi2OK;
@@ -255,7 +255,7 @@ fn defect2a_a_model_exchange_state_beyond_the_runaway_limit_comes_back() {
 #[test]
 fn defect2bd_a_time_within_the_tolerance_before_the_start_comes_back() {
     for t0 in [0.0, 10.0, 1.7e9] {
-        let t = t0 - 2.0 * f64::EPSILON * t0; // the rounding of t0 (fmi2_export::time_tolerance)
+        let t = t0 - 2.0 * f64::EPSILON * t0; // the rounding of t0 (fmi_layer::time_tolerance)
         let mut p = model_exchange::<P>(t0, &[]);
         assert_eq!(status_of(&p.set_time(t)), Status::Ok);
         round_trip(&mut p);

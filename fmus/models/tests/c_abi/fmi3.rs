@@ -2,9 +2,9 @@
 //! arrays and enumerations read and write as FMI 3.0 says, the step and event functions report
 //! the end of the simulation the FMI 3.0 way, and misuse is refused with a reason.
 
-use fmi2_export::fmi3::abi as abi3;
-use fmi2_export::{Function, Interface};
-use fmi2_testing::{vr, vr3, Fmu, Fmu3, CS, DISCARD, ERROR, OK};
+use fmi_layer::fmi3::abi as abi3;
+use fmi_layer::{Function, Interface};
+use fmi_layer_testing::{vr, vr3, Fmu, Fmu3, CS, DISCARD, ERROR, OK};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 type P = PlantFmu;
@@ -109,7 +109,7 @@ fn array_parameters_are_set_whole_and_checked_whole() {
 
 #[test]
 fn enumerations_are_int64_and_booleans_are_bool() {
-    assert_eq!(Fmu3::<C>::type_of("algorithm"), fmi2_export::fmi3::view::Type::Enumeration);
+    assert_eq!(Fmu3::<C>::type_of("algorithm"), fmi_layer::fmi3::view::Type::Enumeration);
     let c3 = Fmu3::<C>::instantiate(Interface::CoSimulation, false);
     let (algorithm, external) = (vr3::<C>("algorithm"), vr3::<C>("external_reference"));
     let (s, v) = c3.get_i64(&[algorithm]);
@@ -156,7 +156,7 @@ fn the_runaway_ends_a_step_with_discard_and_terminate_simulation() {
 fn a_function_of_the_other_version_is_refused() {
     let p3 = Fmu3::<P>::instantiate(Interface::CoSimulation, false);
     let mut v = 0.0;
-    let s = unsafe { fmi2_export::abi::get_real::<P>(p3.c, &vr::<P>("Ad"), 1, &mut v) };
+    let s = unsafe { fmi_layer::abi::get_real::<P>(p3.c, &vr::<P>("Ad"), 1, &mut v) };
     assert_eq!(s, ERROR);
     assert!(p3.log.contains("an FMI 2.0 function on an instance instantiated through FMI 3.0"), "{}", p3.log.dump());
     let p2 = Fmu::<P>::instantiate(CS, false);
@@ -170,10 +170,10 @@ fn instantiation_checks_the_token_and_the_event_mode() {
     let (f, c) = Fmu3::<P>::try_instantiate(Interface::CoSimulation, "{not-the-token}", false, false);
     assert!(c.is_null());
     assert!(f.log.contains("instantiationToken '{not-the-token}' does not match"), "{}", f.log.dump());
-    let (f, c) = Fmu3::<P>::try_instantiate(Interface::CoSimulation, fmi2_export::guid::<P>(), true, false);
+    let (f, c) = Fmu3::<P>::try_instantiate(Interface::CoSimulation, fmi_layer::guid::<P>(), true, false);
     assert!(c.is_null());
     assert!(f.log.contains("eventModeUsed = true"), "{}", f.log.dump());
-    let (_, c) = Fmu3::<P>::try_instantiate(Interface::ModelExchange, fmi2_export::guid::<P>(), false, false);
+    let (_, c) = Fmu3::<P>::try_instantiate(Interface::ModelExchange, fmi_layer::guid::<P>(), false, false);
     assert!(!c.is_null());
 }
 

@@ -3,9 +3,9 @@
 //! models' partial derivatives are against inputs and continuous states only, so a known that is
 //! a parameter or the independent variable is refused with fmi3Error and a message saying so.
 
-use fmi2_export::fmi3::abi as abi3;
-use fmi2_export::{Interface, Model};
-use fmi2_testing::{vr3, Fmu3, ERROR, OK};
+use fmi_layer::fmi3::abi as abi3;
+use fmi_layer::{Interface, Model};
+use fmi_layer_testing::{vr3, Fmu3, ERROR, OK};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 /// Which of the two functions.

@@ -1,4 +1,4 @@
-//! Both models driven through their C ABI as a master drives the cdylibs (`fmi2_testing::Fmu`),
+//! Both models driven through their C ABI as a master drives the cdylibs (`fmi_layer_testing::Fmu`),
 //! and the fuzz corpus replayed: one test binary, a module per subject.
 
 #[path = "../common/mod.rs"]

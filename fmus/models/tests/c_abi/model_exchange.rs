@@ -1,13 +1,13 @@
 //! The plant as a Model Exchange FMU, driven through the C ABI exactly as a master drives the
-//! cdylib (`fmi2_export::abi::*::<PlantFmu>`, which `export_fmi2!` forwards to): the ME
+//! cdylib (`fmi_layer::abi::*::<PlantFmu>`, which `export_fmi2!` forwards to): the ME
 //! lifecycle, derivatives equal to the numerics, a master's own integrator agreeing with the
 //! co-simulation step, the event indicators and the end of the simulation at the runaway
 //! crossing, misuse, and the exact directional derivative (finite differences, the analytic
 //! linearisation at the origin).
 
-use fmi2_export::ffi::*;
-use fmi2_export::{abi, Model};
-use fmi2_testing::{pick, state_index, state_vector, with_states};
+use fmi_layer::ffi::*;
+use fmi_layer::{abi, Model};
+use fmi_layer_testing::{pick, state_index, state_vector, with_states};
 use wingrock::plant::RUNAWAY_LIMIT;
 use wingrock::{Aero, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
@@ -23,7 +23,7 @@ fn vr(name: &str) -> u32 {
 }
 
 /// A plant instance through the C ABI with a capturing logger.
-type Fmu = fmi2_testing::Fmu<P>;
+type Fmu = fmi_layer_testing::Fmu<P>;
 
 /// Instantiated with `reals` set, initialized at t = 0 (ME: in event mode after the first
 /// event update, then in continuous-time mode).
@@ -42,7 +42,7 @@ const PHI_P: [&str; 2] = ["phi", "p"];
 
 /// The plant's number of continuous states.
 fn nx() -> usize {
-    fmi2_export::number_of_states::<P>()
+    fmi_layer::number_of_states::<P>()
 }
 /// Every state derivative, asserting fmi2OK.
 fn all_derivatives(f: &Fmu) -> Vec<f64> {
@@ -79,7 +79,7 @@ fn plant(alpha: f64) -> Plant {
 #[test]
 fn lifecycle_derivatives_are_the_numerics() {
     let f = initialized(ME, &[("alpha", 21.5), ("phi0", 0.3), ("p0", -0.2), ("u", 0.5), ("d_ext", 0.1)]);
-    assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
+    assert_eq!(f.state(), fmi_layer::MachineState::ContinuousTimeMode);
     assert_eq!(states(&f), [0.3, -0.2]);
     let pl = plant(21.5);
     for (t, x) in [(0.0, [0.3, -0.2]), (0.7, [0.4, -0.3]), (3.25, [-1.1, 2.0])] {
@@ -132,7 +132,7 @@ fn a_masters_integrator_agrees_with_the_co_simulation_step() {
     assert_eq!(unsafe { abi::do_step::<P>(cs.c, 0.0, 2.0, 1) }, OK, "{}", cs.log.dump());
     // Every state, each read from the CS instance by its value reference.
     let y: Vec<f64> =
-        fmi2_export::continuous_states::<P>().map(|(_, s)| cs.real(P::VARIABLES[s].value_reference)).collect();
+        fmi_layer::continuous_states::<P>().map(|(_, s)| cs.real(P::VARIABLES[s].value_reference)).collect();
     assert_eq!(pick::<P, 2>(&y, PHI_P), [cs.real(vr("phi")), cs.real(vr("p"))]);
     for i in 0..nx() {
         assert!((x[i] - y[i]).abs() < 1e-8, "ME {x:?} vs CS {y:?}");
@@ -285,7 +285,7 @@ fn misuse_is_refused_with_a_log() {
     assert_eq!(f.set_time(0.0), OK);
     assert_eq!(states(&f), [0.2, 0.05], "refused calls changed the state");
     assert_eq!(all_states(&f), before, "refused calls changed the state");
-    assert_eq!(f.state(), fmi2_export::MachineState::ContinuousTimeMode);
+    assert_eq!(f.state(), fmi_layer::MachineState::ContinuousTimeMode);
     // Parameters are fixed: not settable between events.
     assert_eq!(f.set_real(vr("alpha"), 21.5), ERROR);
     // ME calls on a co-simulation instance; the controller is a sampled ME unit too
@@ -294,7 +294,7 @@ fn misuse_is_refused_with_a_log() {
     // SAFETY: live instance; nx elements.
     assert_eq!(unsafe { abi::get_derivatives::<P>(cs.c, buf.as_mut_ptr(), nx) }, ERROR);
     assert!(cs.log.contains("fmi2GetDerivatives: refused: not a function of the Co-Simulation interface"));
-    drop(fmi2_testing::Fmu::<ControllerFmu>::instantiate(ME, true));
+    drop(fmi_layer_testing::Fmu::<ControllerFmu>::instantiate(ME, true));
     // ME functions of the controller refuse a NULL component like every other call.
     // SAFETY: NULL is checked before use.
     assert_eq!(unsafe { abi::set_time::<ControllerFmu>(std::ptr::null_mut(), 0.0) }, ERROR);

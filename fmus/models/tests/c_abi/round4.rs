@@ -6,10 +6,10 @@ use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmi2_export::ffi::*;
-use fmi2_export::fmi3::abi as abi3;
-use fmi2_export::{abi, time_tolerance, Interface, Model};
-use fmi2_testing::{state_vector, vr, vr3, Fmu, Fmu3, Reentry, CS, ERROR, ME, OK};
+use fmi_layer::ffi::*;
+use fmi_layer::fmi3::abi as abi3;
+use fmi_layer::{abi, time_tolerance, Interface, Model};
+use fmi_layer_testing::{state_vector, vr, vr3, Fmu, Fmu3, Reentry, CS, ERROR, ME, OK};
 use wingrock_fmus::{ControllerFmu as C, PlantFmu as P};
 
 const H: f64 = 0.01;
@@ -62,7 +62,7 @@ pub(crate) fn run2<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extr
     }
     let reals: Vec<u32> = M::VARIABLES
         .iter()
-        .filter(|v| v.base_type() == fmi2_export::BaseType::Real)
+        .filter(|v| v.base_type() == fmi_layer::BaseType::Real)
         .map(|v| v.value_reference)
         .collect();
     f.value(f.reals(&reals)).iter().map(|x| x.to_bits()).collect()
@@ -92,7 +92,7 @@ pub(crate) fn run3<M: Model>(inputs: &[&str], out: &str, accumulated: bool, extr
     }
     let names: Vec<&str> = M::VARIABLES
         .iter()
-        .filter(|v| v.base_type() == fmi2_export::BaseType::Real && !v.name.contains('['))
+        .filter(|v| v.base_type() == fmi_layer::BaseType::Real && !v.name.contains('['))
         .map(|v| v.name)
         .collect();
     names.iter().map(|n| f.f64s(&[vr3::<M>(n)], 1)[0].to_bits()).collect()
@@ -235,8 +235,8 @@ extern "C" fn terminating_logger(
 /// the stack overflows; the host survives and the logger hears a bounded number of messages.
 #[test]
 fn a_logger_calling_back_on_every_error_cannot_recurse() {
-    let cb = fmi2_testing::callbacks_with(terminating_logger, null_mut());
-    let guid = std::ffi::CString::new(fmi2_export::guid::<P>()).unwrap();
+    let cb = fmi_layer_testing::callbacks_with(terminating_logger, null_mut());
+    let guid = std::ffi::CString::new(fmi_layer::guid::<P>()).unwrap();
     let c = unsafe { abi::instantiate::<P>(c"rec".as_ptr(), CS, guid.as_ptr(), c"".as_ptr(), &cb, 0, 0) };
     assert!(!c.is_null());
     RECURSING.store(c as usize, Ordering::SeqCst);
@@ -250,7 +250,7 @@ fn a_logger_calling_back_on_every_error_cannot_recurse() {
 /// Defect 3: FMI 2.0 Model Exchange, Initialization Mode: derivatives and nominals, as FMI 3.0.
 #[test]
 fn derivatives_and_nominals_in_initialization_mode() {
-    let nx = fmi2_export::number_of_states::<P>();
+    let nx = fmi_layer::number_of_states::<P>();
     let f = Fmu::<P>::instantiate(ME, false);
     f.ok(f.setup(0.0, None));
     f.ok(f.enter());
@@ -263,7 +263,7 @@ fn derivatives_and_nominals_in_initialization_mode() {
 /// fmi2SetContinuousStates.
 #[test]
 fn a_continuous_state_is_set_by_value_reference() {
-    let nx = fmi2_export::number_of_states::<P>();
+    let nx = fmi_layer::number_of_states::<P>();
     let f = Fmu::<P>::started(ME, false, 0.0, &[]);
     f.ok(f.enter_continuous_time_mode());
     f.ok(f.set_real(vr::<P>("phi"), 0.25));
@@ -339,7 +339,7 @@ fn a_step_that_ends_the_run_says_how_to_go_on() {
     let f = Fmu::<P>::started(CS, false, 0.0, &[]);
     let mut s: fmi2FMUstate = null_mut();
     f.ok(f.get_state(&mut s));
-    assert_eq!(f.step(0.0, 1e4), fmi2_testing::DISCARD);
+    assert_eq!(f.step(0.0, 1e4), fmi_layer_testing::DISCARD);
     assert_eq!(f.terminated(), (OK, true));
     assert!(!f.log.contains("use shorter steps"), "{}", f.log.dump());
     assert!(f.log.contains("restore an FMU state taken before it (fmi2SetFMUstate)"), "{}", f.log.dump());

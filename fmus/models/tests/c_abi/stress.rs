@@ -4,9 +4,9 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use fmi2_export::abi;
-use fmi2_export::ffi::fmi2Component;
-use fmi2_testing::{vr, Fmu, CS, ERROR, OK};
+use fmi_layer::abi;
+use fmi_layer::ffi::fmi2Component;
+use fmi_layer_testing::{vr, Fmu, CS, ERROR, OK};
 use wingrock_fmus::{ControllerFmu as C, PlantFmu as P};
 
 use super::round4::{run2, run3, Extra};

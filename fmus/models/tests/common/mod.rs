@@ -3,9 +3,9 @@
 
 use std::ffi::CString;
 
-use fmi2_export::{status_of, Instance, Model, Status};
+use fmi_layer::{status_of, Instance, Model, Status};
 
-pub use fmi2_testing::vr;
+pub use fmi_layer_testing::vr;
 
 /// The one command that regenerates the committed outputs (model descriptions, docs
 /// tables, fuzz corpus), named by every drift test's message.

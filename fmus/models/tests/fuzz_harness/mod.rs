@@ -11,8 +11,8 @@
 use std::ffi::{c_char, CString};
 use std::ptr::null_mut;
 
-use fmi2_export::ffi::*;
-use fmi2_export::{abi, state, status_of, Access, Instance, Model, Status};
+use fmi_layer::ffi::*;
+use fmi_layer::{abi, state, status_of, Access, Instance, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const OK: u32 = Status::Ok as u32;
@@ -243,8 +243,8 @@ extern "C" fn counting_logger(
 
 fn threads<M: Model>(ops: &[u8]) {
     let count = std::sync::atomic::AtomicUsize::new(0);
-    let cb = fmi2_testing::callbacks_with(counting_logger, &count as *const _ as *mut std::ffi::c_void);
-    let guid = CString::new(fmi2_export::guid::<M>()).unwrap();
+    let cb = fmi_layer_testing::callbacks_with(counting_logger, &count as *const _ as *mut std::ffi::c_void);
+    let guid = CString::new(fmi_layer::guid::<M>()).unwrap();
     let c = unsafe {
         abi::instantiate::<M>(c"shared".as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), c"".as_ptr(), &cb, 0, 1)
     };
@@ -401,13 +401,13 @@ fn calls_between<M: Model>(ops: &[u8], between: &dyn Fn(&[u8])) {
                 // The states still held are freed with the instance (checked by the leak checkers).
                 slots = [null_mut(); 3];
                 graveyard.clear();
-                let me = code == op::RENEW_ME && fmi2_export::has_model_exchange::<M>();
+                let me = code == op::RENEW_ME && fmi_layer::has_model_exchange::<M>();
                 f = Fuzzed::<M>::new_as(if me { fmi2Type_fmi2ModelExchange } else { fmi2Type_fmi2CoSimulation });
                 OK
             }
             op::SET_TIME => unsafe { abi::set_time::<M>(f.component(), real(a)) },
             op::SET_STATES => {
-                let n = fmi2_export::number_of_states::<M>() + ((a ^ b) % 2) as usize;
+                let n = fmi_layer::number_of_states::<M>() + ((a ^ b) % 2) as usize;
                 let x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { real(a) } else { real(b) }).collect();
                 unsafe { abi::set_continuous_states::<M>(f.component(), x.as_ptr(), n) }
             }
@@ -473,10 +473,10 @@ fn calls_between<M: Model>(ops: &[u8], between: &dyn Fn(&[u8])) {
 
 /// What the armed logger does on the instance: a [`Reentry`] as the shared driver carries it out
 /// (a refused call is checked to be refused).
-fn reentry<M: Model>(r: Reentry) -> fmi2_testing::Reentry {
+fn reentry<M: Model>(r: Reentry) -> fmi_layer_testing::Reentry {
     match r {
-        Reentry::FreeInstance => fmi2_testing::Reentry::Free,
-        _ => fmi2_testing::Reentry::Call(Box::new(move |c| {
+        Reentry::FreeInstance => fmi_layer_testing::Reentry::Free,
+        _ => fmi_layer_testing::Reentry::Call(Box::new(move |c| {
             // SAFETY: `c` is the live instance whose logger runs.
             let s = unsafe { reenter::<M>(c, r) };
             let allowed = matches!(r, Reentry::GetReal);
@@ -502,10 +502,10 @@ unsafe fn reenter<M: Model>(c: fmi2Component, r: Reentry) -> u32 {
 }
 
 /// An instance of `M` through the shared C-ABI driver whose calls check the FMI guarantees.
-pub struct Fuzzed<M: Model>(fmi2_testing::Fmu<M>);
+pub struct Fuzzed<M: Model>(fmi_layer_testing::Fmu<M>);
 
 impl<M: Model> std::ops::Deref for Fuzzed<M> {
-    type Target = fmi2_testing::Fmu<M>;
+    type Target = fmi_layer_testing::Fmu<M>;
     fn deref(&self) -> &Self::Target {
         &self.0
     }
@@ -519,7 +519,7 @@ impl<M: Model> Fuzzed<M> {
     /// An instance for `fmu_type` (a co-simulation-only model gets a co-simulation instance),
     /// logging off, keeping at most 64 messages.
     pub fn new_as(fmu_type: fmi2Type) -> Self {
-        let f = fmi2_testing::Fmu::instantiate(fmu_type, false);
+        let f = fmi_layer_testing::Fmu::instantiate(fmu_type, false);
         f.log.limit(64);
         Fuzzed(f)
     }
@@ -571,8 +571,8 @@ impl<M: Model> Fuzzed<M> {
     /// The ME vectors with the model's lengths (or one more): an fmi2OK answer is finite.
     fn check_model_exchange(&self, one_too_many: bool) {
         let extra = one_too_many as usize;
-        let nx = fmi2_export::number_of_states::<M>() + extra;
-        let ni = fmi2_export::number_of_event_indicators::<M>() + extra;
+        let nx = fmi_layer::number_of_states::<M>() + extra;
+        let ni = fmi_layer::number_of_event_indicators::<M>() + extra;
         type Get = unsafe fn(fmi2Component, *mut f64, usize) -> u32;
         let getters: [(&str, Get, usize); 4] = [
             ("fmi2GetContinuousStates", abi::get_continuous_states::<M>, nx),

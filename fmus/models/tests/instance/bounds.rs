@@ -2,7 +2,7 @@
 //! admits (FMI bounds are inclusive; "> 0" is min = the smallest positive double), and a rule
 //! that depends on another parameter (`unless`) has no static bound.
 
-use fmi2_export::{Model, Variable};
+use fmi_layer::{Model, Variable};
 use wingrock::params::{each, Declarations, SMALLEST_POSITIVE};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 

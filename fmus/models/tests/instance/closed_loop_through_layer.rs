@@ -4,8 +4,8 @@
 use crate::common;
 
 use common::{initialized, vr};
-use fmi2_export::{status_of, Status};
-use fmi2_testing::allocations; // this thread's, counted by the binary's allocator
+use fmi_layer::{status_of, Status};
+use fmi_layer_testing::allocations; // this thread's, counted by the binary's allocator
 use wingrock::{
     sim::{simulate, simulate_ordered, Grid, Ordering},
     ControllerParams, PlantParams,

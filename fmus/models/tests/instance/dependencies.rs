@@ -15,7 +15,7 @@
 use std::collections::BTreeSet;
 use std::ffi::CString;
 
-use fmi2_export::{
+use fmi_layer::{
     fmi3, model_structure, status_of, Access, Causality, EventInfo, Initial, Instance, Interface, Model,
     ModelStructure, Status, Variability,
 };
@@ -227,7 +227,7 @@ fn simulation_structure<M: Model>() -> (Vec<(usize, Vec<usize>)>, Vec<usize>) {
         s.outputs.into_iter().chain(s.derivatives).map(|u| (u.index, u.dependencies)).collect();
     let mut knowns: Vec<usize> =
         (0..M::VARIABLES.len()).filter(|&k| M::VARIABLES[k].causality == Causality::Input).collect();
-    knowns.extend(fmi2_export::continuous_states::<M>().map(|(_, s)| s));
+    knowns.extend(fmi_layer::continuous_states::<M>().map(|(_, s)| s));
     (declared, knowns)
 }
 
@@ -286,7 +286,7 @@ fn controller_initial_unknowns_are_exact() {
 fn plant_output_and_derivative_dependencies_are_exact() {
     let (declared, knowns) = simulation_structure::<PlantFmu>();
     let unknowns: Vec<usize> = declared.iter().map(|(u, _)| *u).collect();
-    let states: Vec<usize> = fmi2_export::continuous_states::<PlantFmu>().map(|(_, s)| s).collect();
+    let states: Vec<usize> = fmi_layer::continuous_states::<PlantFmu>().map(|(_, s)| s).collect();
     let point = Point { t0: 0.3, values: vec![("u", Value::Real(0.1)), ("d_ext", Value::Real(0.2))] };
     let found = found::<PlantFmu>(&unknowns, &knowns, &point, |change| {
         let mut i = initializing::<PlantFmu>(Interface::ModelExchange, &point, None)?;
@@ -382,7 +382,7 @@ fn changes_with_time<M: Model>(i: &Instance<M>, unknowns: &[usize]) -> Vec<bool>
     let at = |t: f64| {
         let mut m = i.model().clone();
         m.update_outputs(t).expect("outputs at t");
-        unknowns.iter().map(|&k| fmi2_export::model::value_of(&M::VARIABLES[k], &m)).collect::<Vec<_>>()
+        unknowns.iter().map(|&k| fmi_layer::model::value_of(&M::VARIABLES[k], &m)).collect::<Vec<_>>()
     };
     let t = i.time();
     at(t).iter().zip(at(t + 1e-3)).map(|(a, b)| *a != b).collect()

@@ -4,7 +4,7 @@
 use crate::common;
 
 use common::{initialized, vr};
-use fmi2_export::{status_of, Status};
+use fmi_layer::{status_of, Status};
 use wingrock::{Input, Plant, PlantParams};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 

@@ -1,4 +1,4 @@
-//! The layer's directional-derivative check ([`fmi2_export::jacobian::check`]) for both models, in
+//! The layer's directional-derivative check ([`fmi_layer::jacobian::check`]) for both models, in
 //! both interfaces, at operating points away from the kinks (the controller's boundary layer and
 //! actuator limit), for each control law.
 
@@ -7,7 +7,7 @@ use crate::common;
 use std::ptr::null_mut;
 
 use common::vr;
-use fmi2_export::{jacobian, status_of, Instance, Interface, Model, Status};
+use fmi_layer::{jacobian, status_of, Instance, Interface, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const H: f64 = 1e-3;
@@ -48,9 +48,9 @@ fn the_plant_passes_in_co_simulation_and_model_exchange() {
     assert_eq!(status_of(&me.enter_continuous_time_mode()), Status::Ok);
     assert_eq!(status_of(&me.set_time(0.25)), Status::Ok);
     // The state vector by name (in the table's order), whatever other states the plant has.
-    let mut x = vec![0.0; fmi2_export::number_of_states::<PlantFmu>()];
+    let mut x = vec![0.0; fmi_layer::number_of_states::<PlantFmu>()];
     assert_eq!(status_of(&me.get_continuous_states(&mut x)), Status::Ok);
-    for (k, (_, s)) in fmi2_export::continuous_states::<PlantFmu>().enumerate() {
+    for (k, (_, s)) in fmi_layer::continuous_states::<PlantFmu>().enumerate() {
         match PlantFmu::VARIABLES[s].name {
             "phi" => x[k] = 0.4,
             "p" => x[k] = -0.7,

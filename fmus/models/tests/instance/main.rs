@@ -19,4 +19,4 @@ mod value_references;
 
 /// Counts per thread, so `closed_loop_through_layer` sees only its own allocations.
 #[global_allocator]
-static GLOBAL: fmi2_testing::Counting = fmi2_testing::Counting;
+static GLOBAL: fmi_layer_testing::Counting = fmi_layer_testing::Counting;

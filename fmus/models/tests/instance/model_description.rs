@@ -2,9 +2,9 @@
 //! generate, and each GUID is derived from its model description (an importer pairs an XML with a
 //! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
-use fmi2_export::guid::{fingerprint, Guid};
-use fmi2_export::{fmi3, guid};
-use fmi2_export::{model_description, validate_table, Model};
+use fmi_layer::guid::{fingerprint, Guid};
+use fmi_layer::{fmi3, guid};
+use fmi_layer::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
 
 /// The committed `modelDescription/<subdirectory>/<id>.xml` is `generated` (rewritten under
@@ -107,8 +107,8 @@ fn both_descriptions_carry_version_and_licence() {
 /// `get_event_indicators` writes, in its order, before and after initialization.
 #[test]
 fn the_event_indicator_variables_are_the_event_indicators() {
-    use fmi2_export::model::{value_of, Value};
-    use fmi2_export::ModelExchange;
+    use fmi_layer::model::{value_of, Value};
+    use fmi_layer::ModelExchange;
     let indicators: Vec<_> = PlantFmu::VARIABLES.iter().filter(|v| v.event_indicator).collect();
     assert_eq!(indicators.len(), PlantFmu::NUMBER_OF_EVENT_INDICATORS);
     let limit = format!("{:e}", wingrock::plant::RUNAWAY_LIMIT);

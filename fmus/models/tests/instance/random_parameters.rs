@@ -6,7 +6,7 @@ use crate::common;
 use std::ffi::CString;
 
 use common::vr;
-use fmi2_export::{status_of, BaseType, Causality, Instance, Model, Status};
+use fmi_layer::{status_of, BaseType, Causality, Instance, Model, Status};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 struct Rng(u64);

@@ -9,7 +9,7 @@ mod start;
 use std::ffi::CString;
 
 use common::{initialized_at, vr};
-use fmi2_export::{status_of, Instance, Status};
+use fmi_layer::{status_of, Instance, Status};
 use start::equivalent_start;
 use wingrock_fmus::PlantFmu;
 

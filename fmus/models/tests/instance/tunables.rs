@@ -5,7 +5,7 @@
 
 use crate::common;
 
-use fmi2_export::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};
+use fmi_layer::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 const H: f64 = 1e-3;
@@ -237,7 +237,7 @@ fn retuned_controller_parameters_are_part_of_the_fmu_state() {
 /// once, the controller's held outputs at its next time event); between events it is refused.
 #[test]
 fn model_exchange_takes_tunables_in_event_mode_only() {
-    use fmi2_export::Interface;
+    use fmi_layer::Interface;
     let me = |name: &std::ffi::CStr| {
         let mut i = Instance::<PlantFmu>::new_for(
             Interface::ModelExchange,
@@ -254,11 +254,11 @@ fn model_exchange_takes_tunables_in_event_mode_only() {
     };
     let ad = common::vr::<PlantFmu>("Ad");
     let derivatives = |i: &mut Instance<PlantFmu>| {
-        let mut dx = vec![f64::NAN; fmi2_export::number_of_states::<PlantFmu>()];
+        let mut dx = vec![f64::NAN; fmi_layer::number_of_states::<PlantFmu>()];
         assert_eq!(status_of(&i.get_derivatives(&mut dx)), Status::Ok);
         dx
     };
-    let der_p = fmi2_testing::state_index::<PlantFmu>("p");
+    let der_p = fmi_layer_testing::state_index::<PlantFmu>("p");
     let mut plant = me(c"plant");
     let before = derivatives(&mut plant);
     assert_eq!(status_of(&plant.set_real(&[ad], &[3.0])), Status::Ok, "Ad in Event Mode");
@@ -277,7 +277,7 @@ fn model_exchange_takes_tunables_in_event_mode_only() {
 /// The Model Exchange controller's u at its first two samples, with `k1` set to `k1` in Event Mode
 /// after the first.
 fn controller_me_samples(k1: Option<f64>) -> [f64; 3] {
-    use fmi2_export::{EventInfo, Interface};
+    use fmi_layer::{EventInfo, Interface};
     let mut c = Instance::<ControllerFmu>::new_for(
         Interface::ModelExchange,
         c"c".into(),

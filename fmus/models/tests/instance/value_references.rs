@@ -2,7 +2,7 @@
 //! (`tests/released_interface.txt`) keeps its value reference, type, causality, variability and unit in the tables
 //! (the parameters get theirs from their position in the core's append-only declarations).
 
-use fmi2_export::{Model, Variable};
+use fmi_layer::{Model, Variable};
 use wingrock_fmus::{ControllerFmu, PlantFmu};
 
 fn check<M: Model>(released: &str) -> usize {
