@@ -256,7 +256,7 @@ impl<M: Model> Fmu<M> {
     /// The instance behind the component.
     pub fn instance(&self) -> &Instance<M> {
         assert!(!self.freed());
-        unsafe { &*fmi_layer::abi::instance_of::<M>(self.c) }
+        unsafe { &*fmi_layer::boundary::instance_of::<M>(self.c) }
     }
     /// The instance's state machine state.
     pub fn state(&self) -> MachineState {

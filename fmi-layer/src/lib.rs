@@ -45,43 +45,30 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
-pub mod abi;
-pub mod clock;
-mod description;
-mod export;
-pub mod fmi3;
-pub mod instance;
-pub mod jacobian;
-pub mod logging;
-pub mod machine;
-pub mod model;
-pub mod registry;
-pub mod rules;
-pub mod state;
-pub mod uri;
-pub mod variables;
-pub mod xml;
-
+pub mod common;
 pub mod ffi;
-pub mod guid;
-pub mod structure;
-mod text;
+pub mod fmi2;
+pub mod fmi3;
 
-pub use clock::time_tolerance;
-pub use ffi::Status;
-pub use guid::Guid;
-pub use instance::{status_of, EventInfo, Instance, Outcome, Refusal, Report};
-pub use logging::{Category, LOG_CATEGORIES};
-pub use machine::{Api, Interface, MachineState};
-pub use model::{
+// The core's modules at the crate root, where users of the layer name them.
+pub use common::{boundary, clock, guid, instance, jacobian, logging, machine, model, registry, rules, state, structure, uri, variables};
+pub use fmi2::{abi, xml};
+
+pub use common::clock::time_tolerance;
+pub use common::guid::Guid;
+pub use common::instance::{status_of, EventInfo, Instance, Outcome, Refusal, Report};
+pub use common::logging::{Category, LOG_CATEGORIES};
+pub use common::machine::{Api, Interface, MachineState};
+pub use common::model::{
     continuous_states, has_model_exchange, number_of_event_indicators, number_of_states, validate_table,
     DefaultExperiment, Model, ModelExchange, ModelExchangeFns, ModelResult, Refused, Verdict,
 };
-pub use rules::{Function, STATE_TABLE};
-pub use state::Snapshot;
-pub use structure::{model_structure, ModelStructure, Unknown};
-pub use variables::{
+pub use common::rules::{Function, STATE_TABLE};
+pub use common::state::Snapshot;
+pub use common::structure::{model_structure, ModelStructure, Unknown};
+pub use common::variables::{
     Access, BaseType, Causality, DisplayUnit, Element, EnumerationItem, EnumerationType, Initial, InitialDependencies,
     Unit, Variability, Variable,
 };
-pub use xml::{guid, model_description, try_model_description, About};
+pub use ffi::Status;
+pub use fmi2::xml::{guid, model_description, try_model_description, About};

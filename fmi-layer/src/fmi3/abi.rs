@@ -1,28 +1,29 @@
 //! Raw FMI 3.0 C arguments → the same safe [`Instance`] as FMI 2.0, through the same call wrapper
-//! ([`crate::abi`]: registry check, the state table of [`crate::rules`], panic catching, deferred
+//! ([`crate::common::boundary`]: registry check, the state table of [`crate::common::rules`], panic catching, deferred
 //! log delivery). Only what differs is here: instantiation, the typed get/set of arrays
 //! ([`super::values`]), the step and event functions' FMI 3.0 out-arguments, the adjoint
 //! derivative, and refusals of what the model does not have (clocks, configuration mode,
 //! intermediate update, Scheduled Execution).
 //!
 //! # Safety
-//! As [`crate::abi`]: pointers other than the instance must be what FMI 3.0 says they are.
+//! As [`crate::common::boundary`]: pointers other than the instance must be what FMI 3.0 says they are.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
-use super::ffi::*;
+use crate::ffi::*;
+use super::instance::Fmi3Instance;
 use super::values::Table;
 use super::view::Type;
-use crate::abi::{c_str, null, panic_text, register, slice, slice_mut, with};
+use crate::common::boundary::{c_str, null, panic_text, register, slice, slice_mut, with};
 use crate::ffi::Status;
-use crate::instance::{Instance, Outcome, Refusal};
-use crate::logging::{emit, Callback, Category};
-use crate::machine::Interface;
-use crate::model::{has_model_exchange, number_of_event_indicators, number_of_states, validate_table, Model};
-use crate::rules::Function;
+use crate::common::instance::{Instance, Outcome, Refusal};
+use crate::common::logging::{emit, Callback, Category};
+use crate::common::machine::Interface;
+use crate::common::model::{has_model_exchange, number_of_event_indicators, number_of_states, validate_table, Model};
+use crate::common::rules::Function;
 
 /// `fmi3GetVersion`: `"3.0"`.
 pub fn get_version() -> *const c_char {
@@ -74,7 +75,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let expected = crate::xml::guid::<M>();
+        let expected = crate::fmi2::xml::guid::<M>();
         if t.to_bytes() != expected.as_bytes() {
             return fail(&format!("instantiationToken '{}' does not match '{expected}'", t.to_string_lossy()));
         }
@@ -82,7 +83,7 @@ pub unsafe fn instantiate<M: Model>(
             None => Err("resourcePath is NULL".to_string()),
             Some(r) => r.to_str().map(PathBuf::from).map_err(|_| "resourcePath is not UTF-8".to_string()),
         };
-        let inst = match Instance::<M>::new_fmi3(
+        let inst = match Fmi3Instance::<M>::new(
             interface,
             name.to_owned(),
             log_message,
@@ -123,14 +124,6 @@ pub unsafe fn instantiate_scheduled_execution(
     std::ptr::null_mut()
 }
 
-/// Run `f` with the instance and its FMI 3.0 table (moved out of the instance for the call).
-fn with_table<M: Model>(inst: &mut Instance<M>, f: impl FnOnce(&mut Instance<M>, &Table<M>) -> Outcome) -> Outcome {
-    let t = inst.fmi3.take().ok_or_else(|| Refusal::error("not an FMI 3.0 instance"))?;
-    let r = f(inst, &t);
-    inst.fmi3 = Some(t);
-    r
-}
-
 /// [`with`] for a function that needs the table.
 ///
 /// # Safety
@@ -141,13 +134,16 @@ unsafe fn with3<M: Model>(
     f: impl FnOnce(&mut Instance<M>, &Table<M>) -> Outcome,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { with::<M>(c, func, |inst| with_table(inst, f)) }
+    unsafe { with::<Fmi3Instance<M>>(c, func, |inst| {
+            let (inst, table) = inst.split();
+            f(inst, table)
+        }) }
 }
 
 /// `fmi3FreeInstance`.
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     // SAFETY: `free_instance_as` checks `c` against the registry.
-    unsafe { crate::abi::free_instance_as::<M>(Function::Fmi3FreeInstance, c) }
+    unsafe { crate::common::boundary::free_instance_as::<Fmi3Instance<M>>(Function::Fmi3FreeInstance, c) }
 }
 
 /// `fmi3SetDebugLogging`.
@@ -158,7 +154,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::set_debug_logging_as::<M>(Function::Fmi3SetDebugLogging, c, logging_on, n, categories) }
+    unsafe { crate::common::boundary::set_debug_logging_as::<Fmi3Instance<M>>(Function::Fmi3SetDebugLogging, c, logging_on, n, categories) }
 }
 
 /// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's fmi2SetupExperiment) and the mode.
@@ -174,7 +170,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     let stop = stop_time_defined.then_some(stop_time);
     // SAFETY: `with` checks `c`.
     unsafe {
-        with::<M>(c, Function::Fmi3EnterInitializationMode, |i| {
+        with::<Fmi3Instance<M>>(c, Function::Fmi3EnterInitializationMode, |i| {
             i.setup_experiment(tolerance, start_time, stop)?;
             i.enter_initialization_mode()
         })
@@ -186,7 +182,7 @@ macro_rules! simple {
         $(#[$doc])*
         pub unsafe fn $name<M: Model>(c: fmi3Instance) -> fmi3Status {
             // SAFETY: `with` checks `c`.
-            unsafe { with::<M>(c, Function::$func, |i| i.$method()) }
+            unsafe { with::<Fmi3Instance<M>>(c, Function::$func, |i| i.$method()) }
         }
     };
 }
@@ -333,25 +329,25 @@ pub unsafe fn no_variables_of<M: Model>(
 /// A function for a feature the FMU does not have: fmi3Error with `why`.
 pub unsafe fn unsupported<M: Model>(c: fmi3Instance, func: Function, why: &'static str) -> fmi3Status {
     // SAFETY: `with` checks `c`.
-    unsafe { with::<M>(c, func, |_| Instance::<M>::unsupported(why)) }
+    unsafe { with::<Fmi3Instance<M>>(c, func, |_| Instance::<M>::unsupported(why)) }
 }
 
 /// `fmi3GetFMUState`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::get_fmu_state_as::<M>(Function::Fmi3GetFMUState, c, state) }
+    unsafe { crate::common::boundary::get_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3GetFMUState, c, state) }
 }
 
 /// `fmi3SetFMUState`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::set_fmu_state_as::<M>(Function::Fmi3SetFMUState, c, state) }
+    unsafe { crate::common::boundary::set_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3SetFMUState, c, state) }
 }
 
 /// `fmi3FreeFMUState`.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::free_fmu_state_as::<M>(Function::Fmi3FreeFMUState, c, state) }
+    unsafe { crate::common::boundary::free_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3FreeFMUState, c, state) }
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -361,7 +357,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::serialized_fmu_state_size_as::<M>(Function::Fmi3SerializedFMUStateSize, c, state, size) }
+    unsafe { crate::common::boundary::serialized_fmu_state_size_as::<Fmi3Instance<M>>(Function::Fmi3SerializedFMUStateSize, c, state, size) }
 }
 
 /// `fmi3SerializeFMUState`: the same versioned, checked bytes as FMI 2.0's.
@@ -372,7 +368,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::serialize_fmu_state_as::<M>(Function::Fmi3SerializeFMUState, c, state, buf.cast(), size) }
+    unsafe { crate::common::boundary::serialize_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3SerializeFMUState, c, state, buf.cast(), size) }
 }
 
 /// `fmi3DeserializeFMUState`.
@@ -383,7 +379,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::abi::de_serialize_fmu_state_as::<M>(Function::Fmi3DeserializeFMUState, c, buf.cast(), size, state) }
+    unsafe { crate::common::boundary::de_serialize_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3DeserializeFMUState, c, buf.cast(), size, state) }
 }
 
 /// The shared shape of the two derivative functions.
@@ -494,7 +490,7 @@ pub unsafe fn do_step<M: Model>(
     unsafe {
         let (events, terminate) = (event_handling_needed.as_mut(), terminate_simulation.as_mut());
         let (early, last) = (early_return.as_mut(), last_successful_time.as_mut());
-        with::<M>(c, Function::Fmi3DoStep, |i| {
+        with::<Fmi3Instance<M>>(c, Function::Fmi3DoStep, |i| {
             let (events, terminate) = (out(events, "eventHandlingNeeded")?, out(terminate, "terminateSimulation")?);
             let (early, last) = (out(early, "earlyReturn")?, out(last, "lastSuccessfulTime")?);
             let r = i.do_step(current_communication_point, step);
@@ -523,12 +519,12 @@ pub unsafe fn update_discrete_states<M: Model>(
         let (need, terminate) = (discrete_states_need_update.as_mut(), terminate_simulation.as_mut());
         let (nominals, values) = (nominals_changed.as_mut(), values_changed.as_mut());
         let (defined, next) = (next_event_time_defined.as_mut(), next_event_time.as_mut());
-        with::<M>(c, Function::Fmi3UpdateDiscreteStates, |i| {
+        with::<Fmi3Instance<M>>(c, Function::Fmi3UpdateDiscreteStates, |i| {
             let (need, terminate) = (out(need, "discreteStatesNeedUpdate")?, out(terminate, "terminateSimulation")?);
             let (nominals, values) =
                 (out(nominals, "nominalsOfContinuousStatesChanged")?, out(values, "valuesOfContinuousStatesChanged")?);
             let (defined, next) = (out(defined, "nextEventTimeDefined")?, out(next, "nextEventTime")?);
-            let mut info = crate::instance::EventInfo::default();
+            let mut info = crate::common::instance::EventInfo::default();
             let r = i.new_discrete_states(&mut info);
             *need = false;
             *terminate = info.terminate_simulation;
@@ -551,7 +547,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
     // SAFETY: FMI 3.0 §3.2.1: both point to the master's variables; `with` checks `c`.
     unsafe {
         let (enter, terminate) = (enter_event_mode.as_mut(), terminate_simulation.as_mut());
-        with::<M>(c, Function::Fmi3CompletedIntegratorStep, |i| {
+        with::<Fmi3Instance<M>>(c, Function::Fmi3CompletedIntegratorStep, |i| {
             let (enter, terminate) = (out(enter, "enterEventMode")?, out(terminate, "terminateSimulation")?);
             let mut flags = (false, false);
             let r = i.completed_integrator_step(&mut flags);
@@ -564,7 +560,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
 /// `fmi3SetTime`.
 pub unsafe fn set_time<M: Model>(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
     // SAFETY: `with` checks `c`.
-    unsafe { with::<M>(c, Function::Fmi3SetTime, |i| i.set_time(time)) }
+    unsafe { with::<Fmi3Instance<M>>(c, Function::Fmi3SetTime, |i| i.set_time(time)) }
 }
 
 /// `fmi3SetContinuousStates`.
@@ -572,7 +568,7 @@ pub unsafe fn set_continuous_states<M: Model>(c: fmi3Instance, x: *const f64, nx
     // SAFETY: FMI 3.0 §3.2.1: `x` holds `nx` elements; `with` checks `c`.
     unsafe {
         let x = slice(x, nx);
-        with::<M>(c, Function::Fmi3SetContinuousStates, |i| {
+        with::<Fmi3Instance<M>>(c, Function::Fmi3SetContinuousStates, |i| {
             i.set_continuous_states(x.ok_or_else(|| null("continuousStates"))?)
         })
     }
@@ -585,7 +581,7 @@ macro_rules! me_vector {
             // SAFETY: FMI 3.0 §3.2.1: `out` holds `n` elements; `with` checks `c`.
             unsafe {
                 let out = slice_mut(out, n);
-                with::<M>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
+                with::<Fmi3Instance<M>>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
             }
         }
     };
@@ -605,7 +601,7 @@ pub unsafe fn number_of<M: Model>(c: fmi3Instance, func: Function, n: *mut usize
     // SAFETY: `n` is NULL or points to the master's size_t; `with` checks `c`.
     unsafe {
         let n = n.as_mut();
-        with::<M>(c, func, |_| {
+        with::<Fmi3Instance<M>>(c, func, |_| {
             *out(n, "n")? = count;
             Ok(())
         })

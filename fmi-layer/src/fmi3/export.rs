@@ -12,7 +12,7 @@ macro_rules! export_fmi3 {
     (@emit $model:ty; $($sys:ident)::*) => {
         const _: () = {
             use $crate::fmi3::abi;
-            use $crate::fmi3::ffi::*;
+            use $crate::ffi::*;
             #[allow(unused_imports)]
             use $crate::{Function, Interface};
             type M = $model;

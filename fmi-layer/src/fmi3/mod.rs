@@ -1,10 +1,11 @@
-//! FMI 3.0 beside FMI 2.0, over the same [`crate::Model`], the same variable table and the same
-//! [`crate::Instance`]: the table seen as FMI 3.0 variables ([`view`]; arrays from
-//! [`crate::Element`]s).
+//! FMI 3.0 over the core, a peer of [`crate::fmi2`] (it imports nothing of it): the table seen
+//! as FMI 3.0 variables ([`view`]; arrays from [`crate::Element`]s), value access by FMI 3.0
+//! value reference ([`values`]), its C functions ([`abi`], emitted by [`crate::export_fmi3!`])
+//! and its model description ([`xml`]).
 
 pub mod abi;
 mod export;
-pub mod ffi;
+pub mod instance;
 pub mod values;
 pub mod view;
 pub mod xml;

@@ -5,9 +5,9 @@
 use std::borrow::Cow;
 
 use super::view::{variables, Type, View};
-use crate::instance::{Instance, Outcome, Refusal};
-use crate::model::{is_state, Model};
-use crate::variables::Causality;
+use crate::common::instance::{Instance, Outcome, Refusal};
+use crate::common::model::{is_state, Model};
+use crate::common::variables::Causality;
 
 /// The FMI 3.0 variables of a model with a lookup by value reference.
 pub struct Table<M: 'static> {

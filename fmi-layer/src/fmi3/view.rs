@@ -4,8 +4,8 @@
 
 use std::ops::Range;
 
-use crate::model::Model;
-use crate::variables::{Access, Element, Variable};
+use crate::common::model::Model;
+use crate::common::variables::{Access, Element, Variable};
 
 /// The FMI 3.0 type a variable is read and written with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,19 +1,19 @@
 //! The FMI 3.0 modelDescription.xml of a model, from the same table as the FMI 2.0 one
-//! ([`crate::xml`]): its variables as the FMI 3.0 [`view`](super::view) sees them (arrays with
+//! ([`crate::fmi2::xml`]): its variables as the FMI 3.0 [`view`](super::view) sees them (arrays with
 //! `<Dimension>`s), `<EnumerationType>`s, and the model structure with FMI 3.0's knowns
 //! ([`model_structure`]) in FMI 3.0 form (value references instead of indices).
 
-use crate::description::{self as d, b, Xml};
-use crate::model::{has_model_exchange, number_of_event_indicators, validate_table, Model};
-use crate::structure::{ModelStructure, Unknown};
-use crate::variables::Causality;
+use crate::common::description::{self as d, b, Xml};
+use crate::common::model::{has_model_exchange, number_of_event_indicators, validate_table, Model};
+use crate::common::structure::{ModelStructure, Unknown};
+use crate::common::variables::Causality;
 
 use super::view::{variables, View};
 
-/// The `instantiationToken` of `M`: its FMI 2.0 GUID ([`crate::guid()`]), made from the same
+/// The `instantiationToken` of `M`: its FMI 2.0 GUID ([`crate::common::guid()`]), made from the same
 /// table and checked by `fmi3Instantiate*` the same way.
 pub fn instantiation_token<M: Model>() -> &'static str {
-    crate::xml::guid::<M>()
+    crate::fmi2::xml::guid::<M>()
 }
 
 /// The FMI 3.0 model description of `M`; panics if the table is invalid (see
@@ -148,7 +148,7 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
 /// - `time`, for a variable declared [`crate::Variable::depends_on_time`].
 pub fn model_structure<M: Model>() -> Result<ModelStructure, String> {
     let vars = M::VARIABLES;
-    let mut s = crate::structure::model_structure::<M>()?;
+    let mut s = crate::common::structure::model_structure::<M>()?;
     let parameter = |k: &usize| vars[*k].causality == Causality::Parameter;
     let parameters: Vec<Vec<usize>> = s
         .outputs
@@ -196,7 +196,7 @@ fn position<M>(views: &[View<M>], index: usize) -> usize {
 
 /// The FMI 3.0 value reference of the continuous state with (FMI 2.0, Real) value reference `vr`.
 fn state_reference<M: Model>(views: &[View<M>], vr: u32) -> Result<u32, String> {
-    let index = crate::model::known_index::<M>(vr)?;
+    let index = crate::common::model::known_index::<M>(vr)?;
     Ok(views[position(views, index)].value_reference)
 }
 

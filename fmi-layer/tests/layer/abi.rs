@@ -93,7 +93,7 @@ fn resource_location_is_parsed() {
         )
     };
     assert!(!c.is_null());
-    let inst = unsafe { &*abi::instance_of::<Lag>(c) };
+    let inst = unsafe { &*fmi_layer::boundary::instance_of::<Lag>(c) };
     assert!(inst.resource_dir().is_none());
     let msgs = log.take();
     assert!(msgs.iter().any(|(s, cat, m)| *s == WARNING && cat == "logStatusWarning" && m.contains("resources")));

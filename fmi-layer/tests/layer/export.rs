@@ -153,7 +153,7 @@ fn callback_struct_has_the_header_layout() {
 /// The FMI 3.0 entry points of the same model, checked against the official FMI 3.0 headers.
 mod fmi3 {
     use super::common::{Lag, Log, ERROR, OK, VR_METHOD, VR_STEPS, VR_U, VR_Y, WARNING};
-    use fmi_layer::fmi3::ffi::*;
+    use fmi_layer::ffi::*;
     use std::ffi::{c_void, CStr, CString};
     use std::ptr::{null, null_mut};
 

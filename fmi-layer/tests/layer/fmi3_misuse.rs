@@ -36,12 +36,12 @@ fn continuous() -> Fmu3<Decay> {
 
 fn state_of<M: Model>(f: &Fmu3<M>) -> MachineState {
     // SAFETY: `f.c` is a live instance of `M`.
-    unsafe { &*fmi_layer::abi::instance_of::<M>(f.c) }.state()
+    unsafe { &*fmi_layer::boundary::instance_of::<M>(f.c) }.state()
 }
 
 fn time_of<M: Model>(f: &Fmu3<M>) -> f64 {
     // SAFETY: as `state_of`.
-    unsafe { &*fmi_layer::abi::instance_of::<M>(f.c) }.time()
+    unsafe { &*fmi_layer::boundary::instance_of::<M>(f.c) }.time()
 }
 
 /// `status` is fmi3Error and the log has an error line containing `needle`, taken.
@@ -204,7 +204,7 @@ fn null_out_arguments_refuse_the_call_before_it_acts() {
         refused(&g, abi3::completed_integrator_step::<Decay>(c, true, null_mut(), &mut terminate), "'enterEventMode'");
         refused(&g, abi3::completed_integrator_step::<Decay>(c, true, &mut enter, null_mut()), "'terminateSimulation'");
         g.ok(abi3::enter_event_mode::<Decay>(c));
-        let events = |f: &Fmu3<Decay>| (*fmi_layer::abi::instance_of::<Decay>(f.c)).model().events;
+        let events = |f: &Fmu3<Decay>| (*fmi_layer::boundary::instance_of::<Decay>(f.c)).model().events;
         let mut flags = [false; 5];
         let mut next = 0.0;
         for k in 0..6 {

@@ -121,7 +121,7 @@ impl<M: Model> Handle for Fmu3<M> {
 fn instance<'a, M: Model>(c: *mut c_void) -> &'a Instance<M> {
     assert!(!c.is_null());
     // SAFETY: `c` is an instance of `M` the test has not freed (its handle is not NULL).
-    unsafe { &*fmi_layer::abi::instance_of::<M>(c) }
+    unsafe { &*fmi_layer::boundary::instance_of::<M>(c) }
 }
 
 /// An FMU state of the instance `c` taken with `get` where taking one is allowed (not in Fatal),

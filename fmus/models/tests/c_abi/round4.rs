@@ -143,10 +143,10 @@ fn a_stale_handle_is_refused_when_its_address_comes_back() {
             break;
         }
         let x = Fmu::<C>::started(CS, false, 0.0, &[]);
-        let (stale, addr) = (x.c, abi::instance_of::<C>(x.c) as usize);
+        let (stale, addr) = (x.c, fmi_layer::boundary::instance_of::<C>(x.c) as usize);
         drop(x);
         let y = Fmu::<C>::started(CS, false, 0.0, &[]);
-        reused += (abi::instance_of::<C>(y.c) as usize == addr) as usize;
+        reused += (fmi_layer::boundary::instance_of::<C>(y.c) as usize == addr) as usize;
         assert_ne!(stale, y.c);
         let mut v = 0.0;
         assert_eq!(unsafe { abi::get_real::<C>(stale, &vr::<C>("u"), 1, &mut v) }, ERROR);

@@ -5,7 +5,7 @@
 use std::any::TypeId;
 use std::sync::OnceLock;
 
-/// How [`crate::Model::GUID`] is made ([`crate::guid()`] gives the GUID itself).
+/// How [`crate::Model::GUID`] is made ([`crate::common::guid()`] gives the GUID itself).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Guid {
     /// This GUID, verbatim (braces included if wanted).

@@ -1,7 +1,7 @@
 //! One FMU instance in safe Rust: the FMI 2.0 co-simulation state machine and value dispatch.
 //!
 //! Operations return [`Outcome`]; they assume the call-state rule of their function holds
-//! ([`crate::rules`]), which [`crate::abi`] checks before calling them.
+//! ([`crate::common::rules`]), which [`crate::abi`] checks before calling them.
 
 use std::any::TypeId;
 use std::ffi::{CStr, CString};
@@ -10,15 +10,16 @@ use std::path::{Path, PathBuf};
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
-use crate::clock::step_end;
+use crate::common::clock::step_end;
 use crate::ffi::Status;
-use crate::logging::{Category, Logger, LOG_CATEGORIES};
-use crate::machine::{Api, Interface};
-use crate::model::{Model, Verdict};
-use crate::state::{self, Registry, Snapshot};
-use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
+use crate::common::logging::{Category, Logger, LOG_CATEGORIES};
+use crate::common::machine::{Api, Interface};
+use crate::common::model::{Model, Verdict};
+use crate::common::state::{self, Registry, Snapshot};
+use crate::common::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
 
-pub use crate::machine::MachineState;
+pub use crate::common::machine::MachineState;
+pub use crate::common::outcome::{status_of, Outcome, Refusal, Report};
 
 use MachineState as S;
 
@@ -81,7 +82,7 @@ impl Setting {
         let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
         let computed = match v.causality {
             Causality::Output | Causality::CalculatedParameter => true,
-            Causality::Local => !(v.base_type() == BaseType::Real && crate::model::is_state::<M>(v.value_reference)),
+            Causality::Local => !(v.base_type() == BaseType::Real && crate::common::model::is_state::<M>(v.value_reference)),
             Causality::Input | Causality::Parameter | Causality::Independent => false,
         };
         Setting {
@@ -177,7 +178,7 @@ impl Index {
 
 /// An instance of model `M`: a co-simulation unit, or a Model Exchange FMU (see `me.rs`).
 ///
-/// `#[repr(C)]` with the model's `TypeId` first: [`crate::registry`] reads it at the address of
+/// `#[repr(C)]` with the model's `TypeId` first: [`crate::common::registry`] reads it at the address of
 /// any live instance of this library, whatever its model.
 #[repr(C)]
 pub struct Instance<M: Model> {
@@ -205,8 +206,6 @@ pub struct Instance<M: Model> {
     resource_dir: Option<PathBuf>,
     /// The FMU states handed out to the master; freed with the instance.
     states: Registry<M>,
-    /// FMI 3.0: the variables by FMI 3.0 value reference (taken out during a call that uses it).
-    pub(crate) fmi3: Option<Box<crate::fmi3::values::Table<M>>>,
     model: M,
 }
 
@@ -218,57 +217,6 @@ pub(crate) struct Calls {
     /// How deep the logger's calls back into the instance nest (their messages are delivered
     /// up to [`crate::abi`]'s limit).
     pub(crate) nested: u8,
-}
-
-/// Why an instance operation did not do what was asked: the status to return and the message
-/// to log. [`crate::abi`] turns it into the C return value and, as [`Report`] says, one log line
-/// `"<function>: <message>"`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Refusal {
-    pub status: Status,
-    pub message: String,
-    pub report: Report,
-}
-
-/// How a [`Refusal`] is logged.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Report {
-    /// In the category of its status (errors and fatal errors always).
-    ByStatus,
-    /// Whatever the categories: the end of the simulation, which the master must act on.
-    Always,
-    /// Not at all: the reason was logged before (a master that goes on after the end).
-    Quiet,
-}
-
-impl Refusal {
-    /// fmi2Error with `message`.
-    pub fn error(message: impl Into<String>) -> Self {
-        Refusal { status: Status::Error, message: message.into(), report: Report::ByStatus }
-    }
-    /// fmi2Discard with `message` (a status the FMU cannot deliver, FMI 2.0 §4.2.3).
-    pub fn discard(message: impl Into<String>) -> Self {
-        Refusal { status: Status::Discard, message: message.into(), report: Report::ByStatus }
-    }
-    /// `status` ending the simulation, for `message` (logged whatever the categories).
-    pub fn end(status: Status, message: impl Into<String>) -> Self {
-        Refusal { status, message: message.into(), report: Report::Always }
-    }
-    /// `status` again, without a log line.
-    pub fn quiet(status: Status) -> Self {
-        Refusal { status, message: String::new(), report: Report::Quiet }
-    }
-}
-
-/// The result of an instance operation.
-pub type Outcome<T = ()> = Result<T, Refusal>;
-
-/// The FMI status an outcome answers with.
-pub fn status_of<T>(outcome: &Outcome<T>) -> Status {
-    match outcome {
-        Ok(_) => Status::Ok,
-        Err(r) => r.status,
-    }
 }
 
 fn refuse<T>(message: String) -> Outcome<T> {
@@ -309,23 +257,8 @@ impl<M: Model> Instance<M> {
         Self::with_logger(interface, Api::Fmi2, Logger::new(logger, env, instance_name, logging_on), resource_dir)
     }
 
-    /// An FMI 3.0 instance for `interface` logging to `log_message`; Err if the table has no
-    /// FMI 3.0 view ([`crate::fmi3::view::variables`]).
-    pub fn new_fmi3(
-        interface: Interface,
-        instance_name: CString,
-        log_message: crate::fmi3::ffi::fmi3LogMessageCallback,
-        env: fmi2ComponentEnvironment,
-        logging_on: bool,
-        resource_dir: Option<PathBuf>,
-    ) -> Result<Self, String> {
-        let logger = Logger::new(crate::logging::Callback::Fmi3(log_message), env, instance_name, logging_on);
-        let mut inst = Self::with_logger(interface, Api::Fmi3, logger, resource_dir);
-        inst.fmi3 = Some(Box::new(crate::fmi3::values::Table::new()?));
-        Ok(inst)
-    }
-
-    fn with_logger(interface: Interface, api: Api, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
+    /// A fresh instance for `interface`, of FMI version `api`, logging through `logger`.
+    pub(crate) fn with_logger(interface: Interface, api: Api, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
         Instance {
             model_type: TypeId::of::<M>(),
             interface,
@@ -343,7 +276,6 @@ impl<M: Model> Instance<M> {
             ended: None,
             end_told: false,
             states: Registry::default(),
-            fmi3: None,
             calls: Calls::default(),
         }
     }
@@ -783,7 +715,7 @@ impl<M: Model> Instance<M> {
     /// continuous states by value reference where the standard allows it ([`Self::sets_states`]).
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
-        if self.sets_states() && vrs.iter().any(|&vr| crate::model::is_state::<M>(vr)) {
+        if self.sets_states() && vrs.iter().any(|&vr| crate::common::model::is_state::<M>(vr)) {
             return self.set_real_with_states(vrs, vals);
         }
         self.set_values(
@@ -861,7 +793,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DoStep`: advance from `tc` (the instance time, within the clock's tolerance) by
-    /// `h` > 0 ([`crate::clock::step_end`]).
+    /// `h` > 0 ([`crate::common::clock::step_end`]).
     #[inline]
     pub fn do_step(&mut self, tc: f64, h: f64) -> Outcome {
         let end = match step_end(self.time, tc, h, self.stop_time) {

@@ -1,5 +1,5 @@
 //! The FMI 2.0 state machine's states and the two interfaces, below everything that uses them
-//! (the state table in [`crate::rules`], the FMU states in [`crate::state`], the instance).
+//! (the state table in [`crate::common::rules`], the FMU states in [`crate::common::state`], the instance).
 
 use serde::{Deserialize, Serialize};
 
@@ -51,7 +51,7 @@ use MachineState as S;
 
 impl MachineState {
     /// Every state, in declaration order: `state as usize` is its position here, its column in
-    /// [`crate::rules::STATE_TABLE`] and its bit in a set of states (at most 8).
+    /// [`crate::common::rules::STATE_TABLE`] and its bit in a set of states (at most 8).
     pub const ALL: [MachineState; 8] = [
         S::Instantiated,
         S::InitializationMode,

@@ -5,11 +5,11 @@
 //! of 0) where it does not.
 
 use crate::ffi::Status;
-use crate::instance::{status_of, Instance};
-use crate::machine::Interface;
-use crate::model::{continuous_states, number_of_states, Model};
-use crate::structure::model_structure;
-use crate::variables::{BaseType, Causality};
+use crate::common::instance::{status_of, Instance};
+use crate::common::machine::Interface;
+use crate::common::model::{continuous_states, number_of_states, Model};
+use crate::common::structure::model_structure;
+use crate::common::variables::{BaseType, Causality};
 
 /// Relative agreement required between the exact derivative and the finite difference.
 pub const TOLERANCE: f64 = 1e-6;

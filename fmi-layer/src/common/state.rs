@@ -11,11 +11,11 @@ use std::ffi::c_void;
 use bincode::Options;
 use serde::{Deserialize, Serialize};
 
-use crate::clock::check_clock;
-use crate::machine::MachineState;
-use crate::model::{continuous_states, number_of_states, Model};
-use crate::variables::{Access, Causality};
-use crate::xml::guid;
+use crate::common::clock::check_clock;
+use crate::common::machine::MachineState;
+use crate::common::model::{continuous_states, number_of_states, Model};
+use crate::common::variables::{Access, Causality};
+use crate::fmi2::xml::guid;
 
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";
@@ -56,9 +56,9 @@ impl<M: Model> Snapshot<M> {
             if !(stop.is_finite() && stop >= self.start_time) {
                 return Err(format!("stop time {stop} is not finite or before the start time"));
             }
-            // fmi2DoStep never passes the stop time (crate::clock::step_end); a Model Exchange
+            // fmi2DoStep never passes the stop time (crate::common::clock::step_end); a Model Exchange
             // integrator may have evaluated past it (see set_time), and terminated there.
-            let co_simulation = self.state.interface() == Some(crate::machine::Interface::CoSimulation);
+            let co_simulation = self.state.interface() == Some(crate::common::machine::Interface::CoSimulation);
             if co_simulation && self.time > stop {
                 return Err(format!("time {} is past the stop time {stop}", self.time));
             }
@@ -74,7 +74,7 @@ impl<M: Model> Snapshot<M> {
         // The model first: it checks the shapes the variable getters rely on.
         self.model.restored(self.state.initialized())?;
         let mut x = vec![0.0; number_of_states::<M>()];
-        crate::model::read_states(&self.model, &mut x);
+        crate::common::model::read_states(&self.model, &mut x);
         check_states::<M>(&x)?;
         if let Some(me) = M::MODEL_EXCHANGE {
             (me.check_states)(&self.model, &x)?;

@@ -1,7 +1,9 @@
-//! The trait a model implements to be exported as an FMI 2.0 co-simulation unit (an FMU).
+//! The trait a model implements to be exported as an FMU (FMI 2.0 and 3.0 Co-Simulation, and Model
+//! Exchange for models that opt in).
 
-use crate::guid::Guid;
-use crate::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};
+use crate::common::guid::Guid;
+pub use crate::common::outcome::{ModelResult, Refused, Verdict};
+use crate::common::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};
 
 /// `DefaultExperiment` of the model description.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,65 +14,13 @@ pub struct DefaultExperiment {
     pub tolerance: Option<f64>,
 }
 
-/// What a model's step or event update asks of the simulation.
-#[must_use]
-#[derive(Clone, Debug, PartialEq)]
-pub enum Verdict {
-    /// Go on.
-    Continue,
-    /// A legitimate end: the model's physics left its domain (`reason` names time and state).
-    /// Co-Simulation: fmi2DoStep returns fmi2Discard with fmi2Terminated; Model Exchange:
-    /// terminateSimulation with fmi2Warning.
-    Terminate { reason: String },
-    /// The call cannot be carried out (bad inputs or parameters, misuse): fmi2Error.
-    Error(String),
-}
-
-impl From<ModelResult> for Verdict {
-    fn from(r: ModelResult) -> Self {
-        r.map_or_else(|e| Verdict::Error(e.0), |()| Verdict::Continue)
-    }
-}
-
-/// A model's refusal of a call, in words (fmi2Error with this message; the instance stays as it
-/// was). Made from a `String` or `&str`, so `?` and `.into()` turn messages into it.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Refused(pub String);
-
-/// What a model's call that returns nothing gives: done, or [`Refused`].
-pub type ModelResult<T = ()> = Result<T, Refused>;
-
-impl From<String> for Refused {
-    fn from(message: String) -> Self {
-        Refused(message)
-    }
-}
-
-impl From<&str> for Refused {
-    fn from(message: &str) -> Self {
-        Refused(message.into())
-    }
-}
-
-impl From<Refused> for String {
-    fn from(r: Refused) -> Self {
-        r.0
-    }
-}
-
-impl std::fmt::Display for Refused {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
 /// A model: plain data plus a static variable table. Every model is a co-simulation unit; one
 /// that implements [`ModelExchange`] too (and says so with [`Model::MODEL_EXCHANGE`]) is also a
 /// Model Exchange FMU.
 pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     const MODEL_NAME: &'static str;
-    /// Fixed, or fingerprinted from the model description; [`crate::guid()`] gives the text
+    /// Fixed, or fingerprinted from the model description; [`crate::common::guid()`] gives the text
     /// (checked at fmi2Instantiate, written to the XML and to serialized FMU states).
     const GUID: Guid;
     const DESCRIPTION: &'static str;
@@ -84,7 +34,7 @@ pub trait Model: Default + Clone + Send + serde::Serialize + serde::de::Deserial
     /// `generationTool` of the model description.
     const GENERATION_TOOL: &'static str = concat!("fmi-layer ", env!("CARGO_PKG_VERSION"));
     /// `author`, `version`, `copyright` and `license` of the model description.
-    const ABOUT: crate::text::About = crate::text::About::NONE;
+    const ABOUT: crate::common::text::About = crate::common::text::About::NONE;
 
     /// At fmi2ExitInitializationMode: validate parameters and set the initial state from them.
     /// `Err(message naming the parameter)` refuses initialization.
@@ -446,8 +396,8 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
         if v.partials.is_some() && !unknown {
             return err("partials are only meaningful for outputs and state derivatives");
         }
-        if v.partials.is_some() && v.depends_on.len() > crate::variables::MAX_DEPENDENCIES {
-            return err(&format!("more than {} dependencies", crate::variables::MAX_DEPENDENCIES));
+        if v.partials.is_some() && v.depends_on.len() > crate::common::variables::MAX_DEPENDENCIES {
+            return err(&format!("more than {} dependencies", crate::common::variables::MAX_DEPENDENCIES));
         }
         if M::PROVIDES_DIRECTIONAL_DERIVATIVE && unknown && !v.depends_on.is_empty() && v.partials.is_none() {
             return err("depends on inputs or states but declares no partial derivatives, and the model says \

@@ -217,7 +217,7 @@ impl InitialDependencies {
 /// against each of the value references `depends_on` (its own, passed along), written in that
 /// order into the slice of that length; `Err(message)` when they cannot be computed. The layer
 /// has brought the outputs up to date.
-pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> crate::model::ModelResult;
+pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> crate::common::outcome::ModelResult;
 
 /// The most `depends_on` entries a variable with partial derivatives may have.
 pub const MAX_DEPENDENCIES: usize = 16;
@@ -569,10 +569,10 @@ impl Unit {
         let mut base: Vec<_> =
             BASE_UNITS.iter().zip(self.exponents).filter(|(_, e)| *e != 0).map(|(u, e)| (*u, e.to_string())).collect();
         if self.factor != 1.0 {
-            base.push(("factor", crate::text::format_real(self.factor)));
+            base.push(("factor", crate::common::text::format_real(self.factor)));
         }
         if self.offset != 0.0 {
-            base.push(("offset", crate::text::format_real(self.offset)));
+            base.push(("offset", crate::common::text::format_real(self.offset)));
         }
         base
     }

@@ -19,8 +19,8 @@
 use std::sync::atomic::{AtomicPtr, AtomicU32, AtomicU8, AtomicUsize, Ordering};
 use std::sync::{Mutex, PoisonError};
 
-use crate::logging::Callback;
-use crate::machine::Api;
+use crate::common::logging::Callback;
+use crate::common::machine::Api;
 
 #[cfg(not(target_pointer_width = "64"))]
 compile_error!("handles encode a 32-bit generation beside the slot: 64-bit targets only");
@@ -93,6 +93,8 @@ pub(crate) enum Entry {
     Nested(&'static Slot, *mut ()),
     /// Another thread is in a call on the instance.
     Busy(&'static Slot),
+    /// The instance was instantiated through the other FMI version (not held, not touched).
+    OtherApi(&'static Slot),
 }
 
 /// Register `p`, a new instance of `M` (a value that begins with `TypeId::of::<M>()`, laid out
@@ -153,16 +155,14 @@ pub fn instance_ptr<M: 'static>(handle: *mut std::ffi::c_void) -> Option<*mut ()
     resolve::<M>(handle as usize).map(|(_, p)| p)
 }
 
-/// The FMI version `handle`'s instance was instantiated through, if it is a live instance of `M`.
-pub(crate) fn api_of<M: 'static>(handle: usize) -> Option<Api> {
-    resolve::<M>(handle)
-        .map(|(s, _)| if s.api.load(Ordering::Relaxed) == Api::Fmi3 as u8 { Api::Fmi3 } else { Api::Fmi2 })
-}
-
-/// Take hold of the instance behind `handle` for a call (`None`: not a live instance of `M`).
+/// Take hold of the instance behind `handle` for a call of FMI version `api` (`None`: not a
+/// live instance of `M`).
 #[inline]
-pub(crate) fn enter<M: 'static>(handle: usize) -> Option<Entry> {
+pub(crate) fn enter<M: 'static>(handle: usize, api: Api) -> Option<Entry> {
     let (s, p) = resolve::<M>(handle)?;
+    if s.api.load(Ordering::Relaxed) != api as u8 {
+        return Some(Entry::OtherApi(s));
+    }
     if s.busy.compare_exchange(0, BUSY, Ordering::Acquire, Ordering::Relaxed).is_err() {
         return Some(contended(s, p));
     }
@@ -206,24 +206,44 @@ impl Slot {
         self.busy.compare_exchange(BUSY, 0, Ordering::Release, Ordering::Relaxed).is_err()
     }
 
+    /// The FMI version the instance in the slot was instantiated through.
+    pub(crate) fn api(&self) -> Api {
+        if self.api.load(Ordering::Relaxed) == Api::Fmi3 as u8 {
+            Api::Fmi3
+        } else {
+            Api::Fmi2
+        }
+    }
+
     /// Tell the logger of the instance that `func` was refused because another thread is in a
-    /// call on it. Reads only what never changes while the instance is live.
+    /// call on it.
     #[cold]
     #[inline(never)]
     pub(crate) fn refuse_concurrent(&self, func: &str) {
+        self.refuse(
+            func,
+            format_args!(
+                "refused: another thread is in a call on this instance (an instance may be called from one thread \
+                 at a time)"
+            ),
+        );
+    }
+
+    /// Log `"<func>: <why>"` as an error to the instance's logger, without touching the instance:
+    /// reads only what never changes while the instance is live.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn refuse(&self, func: &str, why: std::fmt::Arguments<'_>) {
         // SAFETY: `shared` lives as long as the slot holds the instance (a master freeing the
         // instance during this concurrent call breaks FMI's rule of one call at a time).
         let Some(sh) = (unsafe { self.shared.load(Ordering::Acquire).as_ref() }) else { return };
-        crate::logging::emit(
+        crate::common::logging::emit(
             sh.callback,
             sh.env as crate::ffi::fmi2ComponentEnvironment,
             &sh.name,
             crate::ffi::Status::Error,
-            crate::logging::Category::StatusError,
-            format_args!(
-                "{func}: refused: another thread is in a call on this instance (an instance may be called from one \
-                 thread at a time)"
-            ),
+            crate::common::logging::Category::StatusError,
+            format_args!("{func}: {why}"),
         );
     }
 }

@@ -1,14 +1,14 @@
-//! What the FMI 2.0 ([`crate::xml`]) and FMI 3.0 ([`crate::fmi3::xml`]) model descriptions write
+//! What the FMI 2.0 ([`crate::fmi2::xml`]) and FMI 3.0 ([`crate::fmi3::xml`]) model descriptions write
 //! alike: the quick-xml writer, the root's common attributes, units, enumeration types, log
 //! categories, the default experiment and the value attributes of a variable.
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
-use crate::logging::LOG_CATEGORIES;
-use crate::model::{value_of, Model, Value};
-use crate::text::format_real;
-use crate::variables::{Access, BaseType, EnumerationItem, EnumerationType, Variable};
+use crate::common::logging::LOG_CATEGORIES;
+use crate::common::model::{value_of, Model, Value};
+use crate::common::text::format_real;
+use crate::common::variables::{Access, BaseType, EnumerationItem, EnumerationType, Variable};
 
 pub(crate) type Attrs<'a> = &'a [(&'a str, String)];
 
@@ -146,7 +146,7 @@ fn items(x: &mut Xml, items: &[EnumerationItem]) -> Result<(), String> {
 pub(crate) fn log_categories(x: &mut Xml, status_prefix: &str) -> Result<(), String> {
     x.start("LogCategories", &[])?;
     for (name, description) in LOG_CATEGORIES {
-        let description = crate::logging::with_status_prefix(description, status_prefix);
+        let description = crate::common::logging::with_status_prefix(description, status_prefix);
         x.empty("Category", &[("name", name.to_string()), ("description", description)])?;
     }
     x.end("LogCategories")

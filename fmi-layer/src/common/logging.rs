@@ -10,7 +10,7 @@ use std::ffi::{CStr, CString};
 use std::fmt;
 
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
-use crate::fmi3::ffi::fmi3LogMessageCallback;
+use crate::ffi::fmi3LogMessageCallback;
 
 use crate::ffi::Status;
 

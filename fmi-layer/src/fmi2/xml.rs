@@ -3,12 +3,12 @@
 
 use std::any::TypeId;
 
-use crate::description::{self as d, b, Xml};
-use crate::guid::{derived, fingerprint, Guid};
-use crate::model::{known_index, validate_table, Model};
-use crate::structure::model_structure;
+use crate::common::description::{self as d, b, Xml};
+use crate::common::guid::{derived, fingerprint, Guid};
+use crate::common::model::{known_index, validate_table, Model};
+use crate::common::structure::model_structure;
 
-pub use crate::text::{format_real, About};
+pub use crate::common::text::{format_real, About};
 
 /// The GUID of `M`: checked by fmi2Instantiate, written to the XML and to serialized FMU states.
 ///
@@ -56,10 +56,10 @@ pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> 
     validate_table::<M>()?;
     let mut x = Xml::new()?;
     let mut root = d::root_attributes::<M>("2.0", ("guid", guid), generation_date_and_time);
-    root.push(("numberOfEventIndicators", crate::model::number_of_event_indicators::<M>().to_string()));
+    root.push(("numberOfEventIndicators", crate::common::model::number_of_event_indicators::<M>().to_string()));
     x.start("fmiModelDescription", &root)?;
 
-    if crate::model::has_model_exchange::<M>() {
+    if crate::common::model::has_model_exchange::<M>() {
         let specific = [("completedIntegratorStepNotNeeded", b(false))];
         x.empty("ModelExchange", &interface_attributes::<M>(&specific))?;
     }

@@ -1,6 +1,6 @@
 //! Attribute texts of the model description that the declarations carry: Real values (units,
 //! start values) and the package attributes of a model ([`crate::Model::ABOUT`]). Below the
-//! declarations, so the table and the writer ([`crate::xml`]) share them.
+//! declarations, so the table and the writer ([`crate::fmi2::xml`]) share them.
 
 /// Text of a Real attribute: shortest round-trip form; exponent notation for very large or
 /// small magnitudes; xs:double spellings for non-finite values.

@@ -1,8 +1,8 @@
 //! The `ModelStructure` of a model (FMI 2.0 §2.2.8) from its variable table: which variables are
 //! unknowns and which knowns each depends on directly.
 
-use crate::model::{is_initial_unknown, known_index, parameter_index, Model};
-use crate::variables::{Causality, Initial, InitialDependencies, Variable};
+use crate::common::model::{is_initial_unknown, known_index, parameter_index, Model};
+use crate::common::variables::{Causality, Initial, InitialDependencies, Variable};
 
 /// An unknown and its direct dependencies, as 0-based indices into `Model::VARIABLES`, sorted.
 #[derive(Clone, Debug, PartialEq, Eq)]

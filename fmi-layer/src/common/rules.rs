@@ -17,7 +17,7 @@
 //! The last column says which functions a logger may call on the instance whose message it is
 //! handling (reads only; see [`crate::abi`]).
 
-use crate::machine::{Api, Interface, MachineState};
+use crate::common::machine::{Api, Interface, MachineState};
 
 /// The FMI 2.0 functions that take an instance (all but `fmi2GetTypesPlatform`,
 /// `fmi2GetVersion` and `fmi2Instantiate`).

@@ -1,17 +1,17 @@
 //! The Model Exchange side of [`Instance`] (FMI 2.0 §3): time and continuous states set by the
 //! master's integrator, derivatives, event indicators, event mode, and the directional
 //! derivative of both interfaces. Each operation assumes its call-state rule holds
-//! ([`crate::rules`]); the lengths and values of its arrays are checked here.
+//! ([`crate::common::rules`]); the lengths and values of its arrays are checked here.
 
 use super::{refuse, Instance, MachineState as S, Outcome, Refusal};
-use crate::clock::check_clock;
+use crate::common::clock::check_clock;
 use crate::ffi::Status;
-use crate::machine::Interface;
-use crate::model::{
+use crate::common::machine::Interface;
+use crate::common::model::{
     continuous_states, is_state, number_of_states, read_states, real_value, Model, ModelExchangeFns, Verdict,
 };
-use crate::state::{check_states, state_name};
-use crate::variables::{BaseType, Causality, Variable, MAX_DEPENDENCIES};
+use crate::common::state::{check_states, state_name};
+use crate::common::variables::{BaseType, Causality, Variable, MAX_DEPENDENCIES};
 
 /// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): the model's request to end the
 /// simulation and its next time event ([`Model::next_event_time`]); no further event iteration,
@@ -83,7 +83,7 @@ impl<M: Model> Instance<M> {
     pub(crate) fn sets_states(&self) -> bool {
         match self.state {
             S::ContinuousTimeMode => true,
-            S::EventMode => self.api == crate::machine::Api::Fmi3,
+            S::EventMode => self.api == crate::common::machine::Api::Fmi3,
             _ => false,
         }
     }
