@@ -51,7 +51,10 @@ pub mod fmi2;
 pub mod fmi3;
 
 // The core's modules at the crate root, where users of the layer name them.
-pub use common::{boundary, clock, guid, instance, jacobian, logging, machine, model, registry, rules, state, structure, uri, variables};
+pub use common::{
+    boundary, clock, guid, instance, jacobian, logging, machine, model, registry, rules, state, structure, uri,
+    variables,
+};
 pub use fmi2::{abi, xml};
 
 pub use common::clock::time_tolerance;

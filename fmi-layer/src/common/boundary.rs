@@ -188,6 +188,7 @@ unsafe fn call<I: Hosted>(
     // SAFETY: the caller's contract; `hosted` is not used after the delivery starts.
     let hosted = unsafe { &mut *p };
     let inst = hosted.core();
+    inst.calls.current = func.name();
     let outer = inst.calls.delivering;
     let status = match forbidden(func, inst.api(), inst.interface(), inst.state(), outer) {
         Some(why) => inst.error(func.name(), format_args!("{why}")) as fmi2Status,
@@ -199,8 +200,7 @@ unsafe fn call<I: Hosted>(
         })) {
             Ok(status) => status,
             Err(payload) => {
-                let _ =
-                    catch_unwind(AssertUnwindSafe(|| hosted.core().mark_fatal(func.name(), panic_text(&*payload))));
+                let _ = catch_unwind(AssertUnwindSafe(|| hosted.core().mark_fatal(func.name(), panic_text(&*payload))));
                 Status::Fatal as fmi2Status
             }
         },
@@ -384,7 +384,9 @@ pub(crate) unsafe fn set_debug_logging_as<I: Hosted>(
     let cats =
         unsafe { slice(categories, n) }.map(|cats| cats.iter().map(|&p| unsafe { c_str(p) }).collect::<Vec<_>>());
     // SAFETY: `with` checks `c` (see there).
-    unsafe { with::<I>(c, func, |inst| inst.core().set_debug_logging(logging_on, &cats.ok_or_else(|| null("categories"))?)) }
+    unsafe {
+        with::<I>(c, func, |inst| inst.core().set_debug_logging(logging_on, &cats.ok_or_else(|| null("categories"))?))
+    }
 }
 
 /// [`get_fmu_state`] as `func` (the FMI 2.0 or the FMI 3.0 function).
@@ -504,6 +506,23 @@ pub(crate) unsafe fn de_serialize_fmu_state_as<I: Hosted>(
         })
     }
 }
+
+/// Emit one version's getter of a Model Exchange vector (continuous states, derivatives, event
+/// indicators, nominals) for the instance type `$host<M>`: the master's array of `n` elements
+/// filled by the instance's `$method`.
+macro_rules! me_vector {
+    ($host:ident; $(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $arg:literal) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(c: *mut std::ffi::c_void, out: *mut f64, n: usize) -> u32 {
+            // SAFETY: FMI 2.0 §3.2.2, FMI 3.0 §3.2.1: `out` holds `n` elements; `with` checks `c`.
+            unsafe {
+                let out = slice_mut(out, n);
+                with::<$host<M>>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
+            }
+        }
+    };
+}
+pub(crate) use me_vector;
 
 #[cfg(test)]
 mod tests {

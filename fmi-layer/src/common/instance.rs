@@ -11,12 +11,12 @@ use std::path::{Path, PathBuf};
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2FMUstate};
 
 use crate::common::clock::step_end;
-use crate::ffi::Status;
 use crate::common::logging::{Category, Logger, LOG_CATEGORIES};
 use crate::common::machine::{Api, Interface};
 use crate::common::model::{Model, Verdict};
 use crate::common::state::{self, Registry, Snapshot};
 use crate::common::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
+use crate::ffi::Status;
 
 pub use crate::common::machine::MachineState;
 pub use crate::common::outcome::{status_of, Outcome, Refusal, Report};
@@ -82,7 +82,9 @@ impl Setting {
         let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
         let computed = match v.causality {
             Causality::Output | Causality::CalculatedParameter => true,
-            Causality::Local => !(v.base_type() == BaseType::Real && crate::common::model::is_state::<M>(v.value_reference)),
+            Causality::Local => {
+                !(v.base_type() == BaseType::Real && crate::common::model::is_state::<M>(v.value_reference))
+            }
             Causality::Input | Causality::Parameter | Causality::Independent => false,
         };
         Setting {
@@ -217,6 +219,9 @@ pub(crate) struct Calls {
     /// How deep the logger's calls back into the instance nest (their messages are delivered
     /// up to [`crate::abi`]'s limit).
     pub(crate) nested: u8,
+    /// The C name of the function being served (`"fmi2DoStep"`, `"fmi3DoStep"`), for the trace
+    /// lines of the instance operations: each version logs its own names.
+    pub(crate) current: &'static str,
 }
 
 fn refuse<T>(message: String) -> Outcome<T> {
@@ -413,7 +418,7 @@ impl<M: Model> Instance<M> {
         self.start_time = start;
         self.stop_time = stop;
         self.time = start;
-        self.trace(format_args!("fmi2SetupExperiment: start {start}, stop {stop:?}, tolerance {tolerance:?}"));
+        self.trace(format_args!("{}: start {start}, stop {stop:?}, tolerance {tolerance:?}", self.calls.current));
         Ok(())
     }
 
@@ -802,7 +807,7 @@ impl<M: Model> Instance<M> {
         };
         if self.logger.is_enabled(Category::All) {
             // (The arguments are built only when they are logged.)
-            self.trace(format_args!("fmi2DoStep: t={tc}, h={h}"));
+            self.trace(format_args!("{}: t={tc}, h={h}", self.calls.current));
         }
         // The one notion of stale outputs: a model that steps from its outputs gets them computed
         // at `tc` from the current inputs (Model::do_step's contract), also when a get computed

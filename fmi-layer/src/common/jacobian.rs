@@ -4,12 +4,12 @@
 //! finite difference where the table declares the dependency, and is 0 (with a finite difference
 //! of 0) where it does not.
 
-use crate::ffi::Status;
 use crate::common::instance::{status_of, Instance};
 use crate::common::machine::Interface;
 use crate::common::model::{continuous_states, number_of_states, Model};
 use crate::common::structure::model_structure;
 use crate::common::variables::{BaseType, Causality};
+use crate::ffi::Status;
 
 /// Relative agreement required between the exact derivative and the finite difference.
 pub const TOLERANCE: f64 = 1e-6;

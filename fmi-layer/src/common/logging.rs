@@ -9,8 +9,8 @@ use std::cell::{Cell, RefCell};
 use std::ffi::{CStr, CString};
 use std::fmt;
 
-use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use crate::ffi::fmi3LogMessageCallback;
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 
 use crate::ffi::Status;
 

@@ -107,4 +107,3 @@ pub fn status_of<T>(outcome: &Outcome<T>) -> Status {
         Err(r) => r.status,
     }
 }
-

@@ -12,10 +12,10 @@ use bincode::Options;
 use serde::{Deserialize, Serialize};
 
 use crate::common::clock::check_clock;
+use crate::common::guid::of as guid;
 use crate::common::machine::MachineState;
 use crate::common::model::{continuous_states, number_of_states, Model};
 use crate::common::variables::{Access, Causality};
-use crate::fmi2::xml::guid;
 
 /// Magic tag opening every serialized FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"FMI2EXP\0";

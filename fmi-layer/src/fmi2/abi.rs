@@ -7,9 +7,9 @@
 //! standard says they are (arrays of the stated length, ...).
 #![allow(clippy::missing_safety_doc)]
 
+use crate::common::boundary::*;
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use crate::common::boundary::*;
 
 /// An FMI 2.0 handle points to the core instance itself.
 impl<M: Model> Hosted for Instance<M> {
@@ -21,16 +21,14 @@ impl<M: Model> Hosted for Instance<M> {
     }
 }
 
-
-use crate::ffi::Status;
-use crate::ffi::*;
 use crate::common::instance::{Instance, Outcome};
 use crate::common::logging::{emit, Category};
 use crate::common::machine::{Api, Interface};
 use crate::common::model::{validate_table, Model};
 use crate::common::rules::Function;
 use crate::common::uri::file_uri_to_path;
-
+use crate::ffi::Status;
+use crate::ffi::*;
 
 /// `fmi2GetTypesPlatform`: `"default"`.
 pub fn get_types_platform() -> *const c_char {
@@ -144,7 +142,9 @@ pub unsafe fn setup_experiment<M: Model>(
     let tolerance = (tolerance_defined != 0).then_some(tolerance);
     let stop = (stop_time_defined != 0).then_some(stop_time);
     // SAFETY: `with` checks `c`.
-    unsafe { with::<Instance<M>>(c, Function::SetupExperiment, |inst| inst.setup_experiment(tolerance, start_time, stop)) }
+    unsafe {
+        with::<Instance<M>>(c, Function::SetupExperiment, |inst| inst.setup_experiment(tolerance, start_time, stop))
+    }
 }
 
 /// `fmi2EnterInitializationMode`.
@@ -343,7 +343,9 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `with` checks `c`; the arrays are not touched.
     unsafe {
-        with::<Instance<M>>(c, Function::GetRealOutputDerivatives, |_| Instance::<M>::unsupported("maxOutputDerivativeOrder=0"))
+        with::<Instance<M>>(c, Function::GetRealOutputDerivatives, |_| {
+            Instance::<M>::unsupported("maxOutputDerivativeOrder=0")
+        })
     }
 }
 
@@ -520,24 +522,11 @@ pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Re
     }
 }
 
-macro_rules! me_vector {
-    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $arg:literal) => {
-        $(#[$doc])*
-        pub unsafe fn $name<M: Model>(c: fmi2Component, out: *mut fmi2Real, n: usize) -> fmi2Status {
-            // SAFETY: FMI 2.0 §3.2.2: `out` holds `n` elements; `with` checks `c`.
-            unsafe {
-                let out = slice_mut(out, n);
-                with::<Instance<M>>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
-            }
-        }
-    };
-}
-
-me_vector!(/// `fmi2GetEventIndicators`.
+me_vector!(Instance; /// `fmi2GetEventIndicators`.
     get_event_indicators, GetEventIndicators, get_event_indicators, "eventIndicators");
-me_vector!(/// `fmi2GetContinuousStates`.
+me_vector!(Instance; /// `fmi2GetContinuousStates`.
     get_continuous_states, GetContinuousStates, get_continuous_states, "x");
-me_vector!(/// `fmi2GetDerivatives`.
+me_vector!(Instance; /// `fmi2GetDerivatives`.
     get_derivatives, GetDerivatives, get_derivatives, "derivatives");
-me_vector!(/// `fmi2GetNominalsOfContinuousStates`.
+me_vector!(Instance; /// `fmi2GetNominalsOfContinuousStates`.
     get_nominals_of_continuous_states, GetNominalsOfContinuousStates, get_nominals, "x_nominal");

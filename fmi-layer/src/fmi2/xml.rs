@@ -1,27 +1,15 @@
 //! modelDescription.xml generation (FMI 2.0 Co-Simulation, and Model Exchange for models with
 //! [`Model::MODEL_EXCHANGE`]), written with quick-xml.
 
-use std::any::TypeId;
-
 use crate::common::description::{self as d, b, Xml};
-use crate::common::guid::{derived, fingerprint, Guid};
 use crate::common::model::{known_index, validate_table, Model};
 use crate::common::structure::model_structure;
 
 pub use crate::common::text::{format_real, About};
 
-/// The GUID of `M`: checked by fmi2Instantiate, written to the XML and to serialized FMU states.
-///
-/// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
-/// (such a model can be neither described nor instantiated, so the value only has to be stable).
+/// The GUID of `M` ([`crate::common::guid::of`]).
 pub fn guid<M: Model>() -> &'static str {
-    match M::GUID {
-        Guid::Fixed(s) => s,
-        Guid::Fingerprinted(prefix) => derived(TypeId::of::<M>(), || {
-            let description = describe::<M>("", "").unwrap_or_else(|e| e);
-            format!("{{{prefix}-{}}}", fingerprint(&description))
-        }),
-    }
+    crate::common::guid::of::<M>()
 }
 
 /// The model description of `M`; panics if the variable table is invalid (see
@@ -50,9 +38,8 @@ pub fn try_model_description<M: Model>(generation_date_and_time: &str) -> Result
     describe::<M>(guid::<M>(), generation_date_and_time)
 }
 
-/// The model description of `M` with the given `guid` attribute (also what a fingerprinted GUID
-/// hashes, with both strings empty).
-pub(crate) fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> Result<String, String> {
+/// The model description of `M` with the given `guid` attribute.
+fn describe<M: Model>(guid: &str, generation_date_and_time: &str) -> Result<String, String> {
     validate_table::<M>()?;
     let mut x = Xml::new()?;
     let mut root = d::root_attributes::<M>("2.0", ("guid", guid), generation_date_and_time);

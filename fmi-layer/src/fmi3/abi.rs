@@ -13,17 +13,17 @@ use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
-use crate::ffi::*;
 use super::instance::Fmi3Instance;
 use super::values::Table;
 use super::view::Type;
-use crate::common::boundary::{c_str, null, panic_text, register, slice, slice_mut, with};
-use crate::ffi::Status;
+use crate::common::boundary::{c_str, me_vector, null, panic_text, register, slice, slice_mut, with};
 use crate::common::instance::{Instance, Outcome, Refusal};
 use crate::common::logging::{emit, Callback, Category};
 use crate::common::machine::Interface;
 use crate::common::model::{has_model_exchange, number_of_event_indicators, number_of_states, validate_table, Model};
 use crate::common::rules::Function;
+use crate::ffi::Status;
+use crate::ffi::*;
 
 /// `fmi3GetVersion`: `"3.0"`.
 pub fn get_version() -> *const c_char {
@@ -75,7 +75,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let expected = crate::fmi2::xml::guid::<M>();
+        let expected = crate::common::guid::of::<M>();
         if t.to_bytes() != expected.as_bytes() {
             return fail(&format!("instantiationToken '{}' does not match '{expected}'", t.to_string_lossy()));
         }
@@ -134,10 +134,12 @@ unsafe fn with3<M: Model>(
     f: impl FnOnce(&mut Instance<M>, &Table<M>) -> Outcome,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { with::<Fmi3Instance<M>>(c, func, |inst| {
+    unsafe {
+        with::<Fmi3Instance<M>>(c, func, |inst| {
             let (inst, table) = inst.split();
             f(inst, table)
-        }) }
+        })
+    }
 }
 
 /// `fmi3FreeInstance`.
@@ -154,7 +156,15 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::common::boundary::set_debug_logging_as::<Fmi3Instance<M>>(Function::Fmi3SetDebugLogging, c, logging_on, n, categories) }
+    unsafe {
+        crate::common::boundary::set_debug_logging_as::<Fmi3Instance<M>>(
+            Function::Fmi3SetDebugLogging,
+            c,
+            logging_on,
+            n,
+            categories,
+        )
+    }
 }
 
 /// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's fmi2SetupExperiment) and the mode.
@@ -357,7 +367,14 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::common::boundary::serialized_fmu_state_size_as::<Fmi3Instance<M>>(Function::Fmi3SerializedFMUStateSize, c, state, size) }
+    unsafe {
+        crate::common::boundary::serialized_fmu_state_size_as::<Fmi3Instance<M>>(
+            Function::Fmi3SerializedFMUStateSize,
+            c,
+            state,
+            size,
+        )
+    }
 }
 
 /// `fmi3SerializeFMUState`: the same versioned, checked bytes as FMI 2.0's.
@@ -368,7 +385,15 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::common::boundary::serialize_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3SerializeFMUState, c, state, buf.cast(), size) }
+    unsafe {
+        crate::common::boundary::serialize_fmu_state_as::<Fmi3Instance<M>>(
+            Function::Fmi3SerializeFMUState,
+            c,
+            state,
+            buf.cast(),
+            size,
+        )
+    }
 }
 
 /// `fmi3DeserializeFMUState`.
@@ -379,7 +404,15 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: the caller's contract.
-    unsafe { crate::common::boundary::de_serialize_fmu_state_as::<Fmi3Instance<M>>(Function::Fmi3DeserializeFMUState, c, buf.cast(), size, state) }
+    unsafe {
+        crate::common::boundary::de_serialize_fmu_state_as::<Fmi3Instance<M>>(
+            Function::Fmi3DeserializeFMUState,
+            c,
+            buf.cast(),
+            size,
+            state,
+        )
+    }
 }
 
 /// The shared shape of the two derivative functions.
@@ -574,26 +607,13 @@ pub unsafe fn set_continuous_states<M: Model>(c: fmi3Instance, x: *const f64, nx
     }
 }
 
-macro_rules! me_vector {
-    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $arg:literal) => {
-        $(#[$doc])*
-        pub unsafe fn $name<M: Model>(c: fmi3Instance, out: *mut f64, n: usize) -> fmi3Status {
-            // SAFETY: FMI 3.0 §3.2.1: `out` holds `n` elements; `with` checks `c`.
-            unsafe {
-                let out = slice_mut(out, n);
-                with::<Fmi3Instance<M>>(c, Function::$func, |i| i.$method(out.ok_or_else(|| null($arg))?))
-            }
-        }
-    };
-}
-
-me_vector!(/// `fmi3GetContinuousStateDerivatives`.
+me_vector!(Fmi3Instance; /// `fmi3GetContinuousStateDerivatives`.
     get_continuous_state_derivatives, Fmi3GetContinuousStateDerivatives, get_derivatives, "derivatives");
-me_vector!(/// `fmi3GetEventIndicators`.
+me_vector!(Fmi3Instance; /// `fmi3GetEventIndicators`.
     get_event_indicators, Fmi3GetEventIndicators, get_event_indicators, "eventIndicators");
-me_vector!(/// `fmi3GetContinuousStates`.
+me_vector!(Fmi3Instance; /// `fmi3GetContinuousStates`.
     get_continuous_states, Fmi3GetContinuousStates, get_continuous_states, "continuousStates");
-me_vector!(/// `fmi3GetNominalsOfContinuousStates`.
+me_vector!(Fmi3Instance; /// `fmi3GetNominalsOfContinuousStates`.
     get_nominals_of_continuous_states, Fmi3GetNominalsOfContinuousStates, get_nominals, "nominals");
 
 /// `fmi3GetNumberOfEventIndicators` / `fmi3GetNumberOfContinuousStates` (`count`).

@@ -5,13 +5,13 @@
 
 use super::{refuse, Instance, MachineState as S, Outcome, Refusal};
 use crate::common::clock::check_clock;
-use crate::ffi::Status;
 use crate::common::machine::Interface;
 use crate::common::model::{
     continuous_states, is_state, number_of_states, read_states, real_value, Model, ModelExchangeFns, Verdict,
 };
 use crate::common::state::{check_states, state_name};
 use crate::common::variables::{BaseType, Causality, Variable, MAX_DEPENDENCIES};
+use crate::ffi::Status;
 
 /// What fmi2NewDiscreteStates reports (`fmi2EventInfo`): the model's request to end the
 /// simulation and its next time event ([`Model::next_event_time`]); no further event iteration,

@@ -2,7 +2,7 @@
 //! generate, and each GUID is derived from its model description (an importer pairs an XML with a
 //! binary by GUID, so an interface change under an old GUID would pass unnoticed).
 
-use fmi_layer::guid::{fingerprint, Guid};
+use fmi_layer::guid::Guid;
 use fmi_layer::{fmi3, guid};
 use fmi_layer::{model_description, validate_table, Model};
 use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
@@ -29,13 +29,16 @@ fn check<M: Model>() {
     check_file::<M>("fmi3/", &fmi3::xml::model_description::<M>(GENERATION_DATE));
 }
 
-/// The GUID is the model's prefix plus the fingerprint of its description without GUID and
-/// date, so a change of the description (a parameter added, a unit, a start value) changes it.
+/// The GUID is the model's prefix plus a fingerprint of its interface (fmi-layer's
+/// `fingerprinted_guids_follow_the_description` checks that a change of the interface changes
+/// it), the same value in both versions' descriptions.
 fn check_guid<M: Model>() {
     let guid = guid::<M>();
     let Guid::Fingerprinted(prefix) = M::GUID else { panic!("{}: GUID is not derived", M::MODEL_IDENTIFIER) };
-    let xml = model_description::<M>(GENERATION_DATE).replace(guid, "").replace(GENERATION_DATE, "");
-    assert_eq!(guid, format!("{{{prefix}-{}}}", fingerprint(&xml)));
+    let tail = guid.trim_matches(['{', '}']).strip_prefix(prefix).and_then(|t| t.strip_prefix('-'));
+    assert!(tail.is_some_and(|t| t.len() == 12 && t.bytes().all(|b| b.is_ascii_hexdigit())), "{guid}");
+    assert!(model_description::<M>(GENERATION_DATE).contains(&format!("guid=\"{guid}\"")));
+    assert!(fmi3::xml::model_description::<M>(GENERATION_DATE).contains(&format!("instantiationToken=\"{guid}\"")));
     let groups: Vec<usize> = guid.trim_matches(['{', '}']).split('-').map(str::len).collect();
     assert_eq!(groups, [8, 4, 4, 4, 12], "{guid} is not in UUID form");
 }
