@@ -5,8 +5,13 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
+use std::any::TypeId;
+use std::fmt::Write;
+
+use crate::common::guid::{derived, fingerprint, Guid};
 use crate::common::logging::LOG_CATEGORIES;
-use crate::common::model::{value_of, Model, Value};
+use crate::common::model::{has_model_exchange, number_of_event_indicators, validate_table, value_of, Model, Value};
+use crate::common::structure::model_structure;
 use crate::common::text::format_real;
 use crate::common::variables::{Access, BaseType, EnumerationItem, EnumerationType, Variable};
 
@@ -235,4 +240,58 @@ pub(crate) fn value_attributes<M: Model>(
         t.push(("start", s));
     }
     t
+}
+
+/// The GUID of `M`: checked at instantiation, written to both model descriptions and to
+/// serialized FMU states.
+///
+/// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
+/// (such a model can be neither described nor instantiated, so the value only has to be stable).
+pub fn guid<M: Model>() -> &'static str {
+    match M::GUID {
+        Guid::Fixed(s) => s,
+        Guid::Fingerprinted(prefix) => {
+            derived(TypeId::of::<M>(), || format!("{{{prefix}-{}}}", fingerprint(&interface_text::<M>())))
+        }
+    }
+}
+
+/// What a fingerprinted GUID hashes: the facts both versions' descriptions are written from, in
+/// the shared writers' words (root attributes without token and date, capabilities, units,
+/// enumerations, default experiment, each variable with its array and event-indicator role, and
+/// the dependencies), or the validation error of an invalid table.
+fn interface_text<M: Model>() -> String {
+    let text = || -> Result<String, String> {
+        validate_table::<M>()?;
+        let mut x = Xml::new()?;
+        x.start("interface", &root_attributes::<M>("", ("token", ""), ""))?;
+        x.empty(
+            "capabilities",
+            &[
+                ("modelExchange", b(has_model_exchange::<M>())),
+                ("eventIndicators", number_of_event_indicators::<M>().to_string()),
+                ("directionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
+                ("interpolateInputs", b(M::CAN_INTERPOLATE_INPUTS)),
+            ],
+        )?;
+        units::<M>(&mut x)?;
+        enumeration_types::<M>(&mut x, &["SimpleType", "Enumeration"])?;
+        default_experiment::<M>(&mut x)?;
+        let default = M::default();
+        for v in M::VARIABLES {
+            let mut attrs = variable_attributes(v.name, v.value_reference, v.description, v);
+            let start = start(std::slice::from_ref(v), &default);
+            let derivative = v.derivative_of.map(|vr| vr.to_string());
+            attrs.extend(value_attributes(v, v.unit, derivative, start));
+            let mut roles = String::new();
+            let _ = write!(roles, "{:?} {:?} {}", v.element_of, v.access.element_name(), v.event_indicator);
+            let _ = write!(roles, " time={} initial={:?}", v.depends_on_time, v.initial_depends_on);
+            attrs.push(("roles", roles));
+            x.empty("variable", &attrs)?;
+        }
+        x.empty("structure", &[("lists", format!("{:?}", model_structure::<M>()?))])?;
+        x.end("interface")?;
+        x.finish()
+    };
+    text().unwrap_or_else(|e| e)
 }

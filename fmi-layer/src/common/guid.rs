@@ -4,12 +4,7 @@
 //! an importer never pairs a new binary with an old model description.
 
 use std::any::TypeId;
-use std::fmt::Write;
 use std::sync::OnceLock;
-
-use crate::common::description::{self as d, b, Xml};
-use crate::common::model::{has_model_exchange, number_of_event_indicators, validate_table, Model};
-use crate::common::structure::model_structure;
 
 /// How [`crate::Model::GUID`] is made ([`crate::common::guid()`] gives the GUID itself).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,7 +12,8 @@ pub enum Guid {
     /// This GUID, verbatim (braces included if wanted).
     Fixed(&'static str),
     /// `{<prefix>-<12 hex digits>}`: the prefix is the first four groups of a UUID, the last group
-    /// the 48-bit FNV-1a hash of the interface ([`interface_text`]).
+    /// the 48-bit FNV-1a hash of the interface
+    /// ([`crate::common::description::guid`]).
     Fingerprinted(&'static str),
 }
 
@@ -28,60 +24,6 @@ impl Guid {
             Guid::Fixed(s) | Guid::Fingerprinted(s) => s,
         }
     }
-}
-
-/// The GUID of `M`: checked at instantiation, written to both model descriptions and to
-/// serialized FMU states.
-///
-/// A fingerprinted GUID of a model whose table is invalid hashes the validation error instead
-/// (such a model can be neither described nor instantiated, so the value only has to be stable).
-pub fn of<M: Model>() -> &'static str {
-    match M::GUID {
-        Guid::Fixed(s) => s,
-        Guid::Fingerprinted(prefix) => {
-            derived(TypeId::of::<M>(), || format!("{{{prefix}-{}}}", fingerprint(&interface_text::<M>())))
-        }
-    }
-}
-
-/// What a fingerprinted GUID hashes: the facts both versions' descriptions are written from, in
-/// the shared writers' words (root attributes without token and date, capabilities, units,
-/// enumerations, default experiment, each variable with its array and event-indicator role, and
-/// the dependencies), or the validation error of an invalid table.
-fn interface_text<M: Model>() -> String {
-    let text = || -> Result<String, String> {
-        validate_table::<M>()?;
-        let mut x = Xml::new()?;
-        x.start("interface", &d::root_attributes::<M>("", ("token", ""), ""))?;
-        x.empty(
-            "capabilities",
-            &[
-                ("modelExchange", b(has_model_exchange::<M>())),
-                ("eventIndicators", number_of_event_indicators::<M>().to_string()),
-                ("directionalDerivative", b(M::PROVIDES_DIRECTIONAL_DERIVATIVE)),
-                ("interpolateInputs", b(M::CAN_INTERPOLATE_INPUTS)),
-            ],
-        )?;
-        d::units::<M>(&mut x)?;
-        d::enumeration_types::<M>(&mut x, &["SimpleType", "Enumeration"])?;
-        d::default_experiment::<M>(&mut x)?;
-        let default = M::default();
-        for v in M::VARIABLES {
-            let mut attrs = d::variable_attributes(v.name, v.value_reference, v.description, v);
-            let start = d::start(std::slice::from_ref(v), &default);
-            let derivative = v.derivative_of.map(|vr| vr.to_string());
-            attrs.extend(d::value_attributes(v, v.unit, derivative, start));
-            let mut roles = String::new();
-            let _ = write!(roles, "{:?} {:?} {}", v.element_of, v.access.element_name(), v.event_indicator);
-            let _ = write!(roles, " time={} initial={:?}", v.depends_on_time, v.initial_depends_on);
-            attrs.push(("roles", roles));
-            x.empty("variable", &attrs)?;
-        }
-        x.empty("structure", &[("lists", format!("{:?}", model_structure::<M>()?))])?;
-        x.end("interface")?;
-        x.finish()
-    };
-    text().unwrap_or_else(|e| e)
 }
 
 /// 48-bit FNV-1a hash, as 12 lowercase hex digits.

@@ -6,7 +6,7 @@
 
 pub mod boundary;
 pub mod clock;
-pub(crate) mod description;
+pub mod description;
 pub mod guid;
 pub mod instance;
 pub mod jacobian;

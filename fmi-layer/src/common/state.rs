@@ -12,7 +12,7 @@ use bincode::Options;
 use serde::{Deserialize, Serialize};
 
 use crate::common::clock::check_clock;
-use crate::common::guid::of as guid;
+use crate::common::description::guid;
 use crate::common::machine::MachineState;
 use crate::common::model::{continuous_states, number_of_states, Model};
 use crate::common::variables::{Access, Causality};

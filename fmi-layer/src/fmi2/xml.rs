@@ -7,9 +7,9 @@ use crate::common::structure::model_structure;
 
 pub use crate::common::text::{format_real, About};
 
-/// The GUID of `M` ([`crate::common::guid::of`]).
+/// The GUID of `M` ([`crate::common::description::guid`]).
 pub fn guid<M: Model>() -> &'static str {
-    crate::common::guid::of::<M>()
+    crate::common::description::guid::<M>()
 }
 
 /// The model description of `M`; panics if the variable table is invalid (see

@@ -75,7 +75,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = validate_table::<M>() {
             return fail(&format!("invalid model description: {e}"));
         }
-        let expected = crate::common::guid::of::<M>();
+        let expected = crate::common::description::guid::<M>();
         if t.to_bytes() != expected.as_bytes() {
             return fail(&format!("instantiationToken '{}' does not match '{expected}'", t.to_string_lossy()));
         }

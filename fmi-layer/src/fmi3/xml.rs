@@ -13,7 +13,7 @@ use super::view::{variables, View};
 /// The `instantiationToken` of `M`: its FMI 2.0 GUID ([`crate::common::guid()`]), made from the same
 /// table and checked by `fmi3Instantiate*` the same way.
 pub fn instantiation_token<M: Model>() -> &'static str {
-    crate::common::guid::of::<M>()
+    crate::common::description::guid::<M>()
 }
 
 /// The FMI 3.0 model description of `M`; panics if the table is invalid (see
