@@ -66,7 +66,11 @@ def test_model_exchange_controller_equals_fmi2(plant_fmu, controller_fmu, plant_
     def run(plant, controller):
         return cosimulate(plant, controller, plant=LARGE, stop=2.0, controller_interface="model-exchange")
 
-    _assert_equal_runs(run(plant_fmu3, controller_fmu3), run(plant_fmu, controller_fmu))
+    run3, run2 = run(plant_fmu3, controller_fmu3), run(plant_fmu, controller_fmu)
+    for r in (run3, run2):  # both ran the whole 2 s, and the controller acted
+        assert not r.status.terminated and r.t[-1] == pytest.approx(2.0), r.status
+        assert np.max(np.abs(r["u"])) > 0.0 and np.all(np.isfinite(r["u"]))
+    _assert_equal_runs(run3, run2)
 
 
 @pytest.mark.parametrize("interface", ["co-simulation", "model-exchange"])

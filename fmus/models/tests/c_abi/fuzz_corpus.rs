@@ -18,28 +18,39 @@ fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     files.into_iter().map(|p| (p.clone(), std::fs::read(&p).unwrap())).collect()
 }
 
-fn replay<T>(target: &str, harness: fn(&[u8]) -> T, at_least: usize) {
+/// Run every corpus input of `target` through `harness` (which panics on a finding) and hand its
+/// answer with the input's file name to `check`.
+fn replay<T>(target: &str, harness: fn(&[u8]) -> T, at_least: usize, check: impl Fn(&str, T)) {
     let inputs = corpus(target);
     assert!(inputs.len() >= at_least, "{target}: {} inputs, expected at least {at_least}", inputs.len());
     for (path, data) in inputs {
         eprintln!("{}", path.display());
-        let _ = harness(&data);
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        check(&name, harness(&data));
     }
 }
 
+/// A seed is a state the FMU wrote, so it is restored; a forged state is refused; any other
+/// input (one a fuzzer found) only has to be answered without a crash.
 #[test]
 fn state_blob_corpus() {
-    replay("state_blob", fuzz_harness::state_blob, 8);
+    replay("state_blob", fuzz_harness::state_blob, 8, |name, accepted| {
+        if name.starts_with("seed-") {
+            assert!(accepted, "{name} was refused");
+        } else if name.starts_with("forged-") {
+            assert!(!accepted, "{name} was accepted");
+        }
+    });
 }
 
 #[test]
 fn call_sequence_corpus() {
-    replay("call_sequence", fuzz_harness::call_sequence, 8);
+    replay("call_sequence", fuzz_harness::call_sequence, 8, |_, ()| {});
 }
 
 #[test]
 fn two_threads_corpus() {
-    replay("two_threads", fuzz_harness::two_threads, 8);
+    replay("two_threads", fuzz_harness::two_threads, 8, |_, ()| {});
 }
 
 /// Issue 9, defect 4: a serialized state with a valid checksum but impossible contents (NaN or
