@@ -2,23 +2,31 @@
 //!
 //! At each communication point t_k (see [`Grid`]) the outputs move along the wires in one of the
 //! two [`Ordering`]s of an FMI master, the controller advances its adaptive states over the step,
-//! and the plant integrates over [t_k, t_k+1] with u_k held.
+//! and the plant integrates over [t_k, t_k+1] with u_k held. With the actuator stage
+//! (docs/model.md §9.7: controller → actuator → plant) the controller's u_k is the actuator's
+//! command, held over the step, and the plant holds the actuator's output at t_k instead.
 
 use serde::Serialize;
 use std::{fmt, str::FromStr};
 
+use crate::actuator::{Actuator, ActuatorParams};
 use crate::controller::{Controller, ControllerError, ControllerParams, Reference, SampledController};
 use crate::number::plain;
 use crate::params::{positive, ParamError};
 use crate::plant::{Input, Plant, PlantError, PlantParams};
 
-/// One CSV row of a closed-loop run (docs/model.md §5.4: `t,phi,p,u,e1,e2,s,f,f_hat`).
+/// One CSV row of a closed-loop run (docs/model.md §5.4: `t,phi,p,u,e1,e2,s,f,f_hat`), and the
+/// roll acceleration the plant receives.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Sample {
     pub t: f64,
     pub phi: f64,
     pub p: f64,
+    /// The controller's output: the plant's input, or with the actuator stage its command.
     pub u: f64,
+    /// The roll acceleration applied to the plant over the step from `t`: `u` itself, or with the
+    /// actuator stage the actuator's output (not in the CSV row).
+    pub u_applied: f64,
     pub e1: f64,
     pub e2: f64,
     pub s: f64,
@@ -241,6 +249,24 @@ pub fn run_closed_loop_ordered<C: SampledController>(
     points: impl IntoIterator<Item = (f64, Option<f64>)>,
     external: Reference,
     ordering: Ordering,
+    observe: impl FnMut(&Sample, &Plant, &C),
+) -> Result<(), LoopError> {
+    run_closed_loop_with(plant, None, controller, points, external, ordering, observe)
+}
+
+/// [`run_closed_loop_ordered`] with an optional actuator stage between controller and plant
+/// (docs/model.md §9.7), as a master drives the three FMUs: at t_k the controller's u_k (read in
+/// either ordering) is set as the actuator's command `u_cmd`, the actuator's output at t_k (no
+/// direct feedthrough: its state) as the plant's u; over the step the actuator integrates with
+/// u_k held ([`Actuator::step`], exact) and the plant with its u held. `None` is the two-block
+/// loop, bit for bit.
+pub fn run_closed_loop_with<C: SampledController>(
+    plant: &mut Plant,
+    mut actuator: Option<&mut Actuator>,
+    controller: &mut C,
+    points: impl IntoIterator<Item = (f64, Option<f64>)>,
+    external: Reference,
+    ordering: Ordering,
     mut observe: impl FnMut(&Sample, &Plant, &C),
 ) -> Result<(), LoopError> {
     // The controller's inputs as last set (their start values before the first point).
@@ -250,11 +276,13 @@ pub fn run_closed_loop_ordered<C: SampledController>(
             inputs = (plant.phi, plant.p);
         }
         let out = controller.checked_sample(t, inputs.0, inputs.1, external)?;
+        let u_applied = actuator.as_ref().map_or(out.u, |a| a.u);
         let sample = Sample {
             t,
             phi: plant.phi,
             p: plant.p,
             u: out.u,
+            u_applied,
             e1: out.e1,
             e2: out.e2,
             s: out.s,
@@ -269,7 +297,10 @@ pub fn run_closed_loop_ordered<C: SampledController>(
                 controller.checked_sample(t, inputs.0, inputs.1, external)?;
             }
             controller.advance(t, h)?;
-            plant.step(t, h, Input::held(out.u), Input::held(0.0))?;
+            if let Some(a) = actuator.as_deref_mut() {
+                a.step(h, out.u);
+            }
+            plant.step(t, h, Input::held(u_applied), Input::held(0.0))?;
         }
     }
     Ok(())
@@ -288,10 +319,34 @@ pub fn simulate_ordered(
     grid: Grid,
     ordering: Ordering,
 ) -> Result<Vec<Sample>, SimError> {
+    simulate_with(plant, None, controller, grid, ordering)
+}
+
+/// The three-block loop controller → actuator → plant from parameters (docs/model.md §9.7), in
+/// either ordering; the samples' `u` is the command, `u_applied` the actuator's output.
+pub fn simulate_actuated(
+    plant: &PlantParams,
+    actuator: &ActuatorParams,
+    controller: &ControllerParams,
+    grid: Grid,
+    ordering: Ordering,
+) -> Result<Vec<Sample>, SimError> {
+    simulate_with(plant, Some(actuator), controller, grid, ordering)
+}
+
+fn simulate_with(
+    plant: &PlantParams,
+    actuator: Option<&ActuatorParams>,
+    controller: &ControllerParams,
+    grid: Grid,
+    ordering: Ordering,
+) -> Result<Vec<Sample>, SimError> {
     grid.validate()?;
     let mut plant = Plant::new(plant)?;
+    let mut actuator = actuator.map(Actuator::new).transpose()?;
     let mut controller = Controller::new(controller.clone())?;
-    let (samples, result) = run_grid(&mut plant, &mut controller, grid, Reference::default(), ordering);
+    let (samples, result) =
+        run_grid_with(&mut plant, actuator.as_mut(), &mut controller, grid, Reference::default(), ordering);
     result.map_err(|error| SimError::stopped(error, samples.len()))?;
     Ok(samples)
 }
@@ -305,8 +360,20 @@ pub fn run_grid<C: SampledController>(
     external: Reference,
     ordering: Ordering,
 ) -> (Vec<Sample>, Result<(), LoopError>) {
+    run_grid_with(plant, None, controller, grid, external, ordering)
+}
+
+/// [`run_grid`] with an optional actuator stage ([`run_closed_loop_with`]).
+pub fn run_grid_with<C: SampledController>(
+    plant: &mut Plant,
+    actuator: Option<&mut Actuator>,
+    controller: &mut C,
+    grid: Grid,
+    external: Reference,
+    ordering: Ordering,
+) -> (Vec<Sample>, Result<(), LoopError>) {
     let mut samples = Vec::with_capacity(grid.steps() + 1);
-    let result = run_closed_loop_ordered(plant, controller, grid.points(), external, ordering, |s, _, _| {
+    let result = run_closed_loop_with(plant, actuator, controller, grid.points(), external, ordering, |s, _, _| {
         samples.push(Sample { t: grid.time(samples.len()), ..*s })
     });
     (samples, result)
