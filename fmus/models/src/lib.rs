@@ -1,13 +1,15 @@
-//! The two FMUs' models: each a small struct over the core types, with one variable table that
-//! is the single source of truth for value references, get/set and `modelDescription.xml`. The
-//! parameters in it come from the core's declarations ([`wingrock::params`]); inputs and outputs
-//! are declared here.
+//! The FMUs' models (plant, controller, actuator): each a small struct over the core types, with
+//! one variable table that is the single source of truth for value references, get/set and
+//! `modelDescription.xml`. The parameters in it come from the core's declarations
+//! ([`wingrock::params`]); inputs and outputs are declared here.
 
+pub mod actuator;
 pub mod controller;
 pub mod plant;
 pub mod terminals;
 mod units;
 
+pub use actuator::ActuatorFmu;
 pub use controller::ControllerFmu;
 pub use plant::PlantFmu;
 
@@ -20,18 +22,18 @@ use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 pub const DEFAULT_EXPERIMENT: DefaultExperiment =
     DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 1e-3, tolerance: Some(1e-9) };
 
-/// Value reference of `time`, the independent variable of both FMUs.
+/// Value reference of `time`, the independent variable of every FMU.
 pub const VR_TIME: u32 = 5;
 
 /// `generationDateAndTime` of the model descriptions: the date of the variable tables' current
 /// revision (fixed, so regeneration is byte-for-byte reproducible).
 pub const GENERATION_DATE: &str = "2026-12-14T00:00:00Z";
 
-/// `generationTool` of both model descriptions.
+/// `generationTool` of every model description.
 pub const GENERATION_TOOL: &str = concat!("wingrock-fmu fmi-layer ", env!("CARGO_PKG_VERSION"));
 
-/// `author`, `version` (the crate's), `copyright` and `license` (Cargo.toml's) of both model
-/// descriptions; the licence texts are `LICENSE-MIT` and `LICENSE-APACHE` at the root.
+/// `author`, `version` (the crate's), `copyright` and `license` (Cargo.toml's) of every model
+/// description; the licence texts are `LICENSE-MIT` and `LICENSE-APACHE` at the root.
 pub const ABOUT: fmi_layer::About = fmi_layer::About {
     author: "the wingrock-fmu developers",
     version: env!("CARGO_PKG_VERSION"),
