@@ -46,7 +46,7 @@ impl<H: Host<ActuatorParams>> Declared<H> for ActuatorParams {
         .tunable(),
         Param::<H>::real(
             "u_max",
-            "Position limit: the command is clipped to [-u_max, u_max], so the applied |u| stays within it",
+            "Position limit: the command is clipped to [-u_max, u_max] before the lag",
             |h| h.params().u_max,
             |h, v| h.params_mut().u_max = v,
         )

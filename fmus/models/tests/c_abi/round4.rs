@@ -10,7 +10,7 @@ use fmi_layer::ffi::*;
 use fmi_layer::fmi3::abi as abi3;
 use fmi_layer::{abi, time_tolerance, Interface, Model};
 use fmi_layer_testing::{state_vector, vr, vr3, Fmu, Fmu3, Reentry, CS, ERROR, ME, OK};
-use wingrock_fmus::{ControllerFmu as C, PlantFmu as P};
+use wingrock_fmus::{ActuatorFmu as A, ControllerFmu as C, PlantFmu as P};
 
 const H: f64 = 0.01;
 const STEPS: usize = 300;
@@ -131,6 +131,7 @@ fn clock_schemes<M: Model>(inputs: &[&str], out: &str) {
 fn a_step_at_tc_samples_at_tc_whatever_the_master_read_or_restored() {
     clock_schemes::<C>(&["phi", "p"], "u");
     clock_schemes::<P>(&["u"], "phi");
+    clock_schemes::<A>(&["u_cmd"], "u");
 }
 
 /// Defect 1: a freed handle stays refused when a new instance takes its memory, also while

@@ -4,7 +4,7 @@
 
 use fmi_layer::{Model, Variable};
 use wingrock::params::{each, Declarations, SMALLEST_POSITIVE};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 /// Values around every bound a rule can have, and a few ordinary ones.
 fn probes(v: &Variable<impl Sized>) -> Vec<f64> {
@@ -38,6 +38,10 @@ fn parameter_bounds_are_the_rules() {
     assert!(
         check::<ControllerFmu>(<wingrock::ControllerParams as wingrock::params::Declared<ControllerFmu>>::DECLARATIONS)
             > 30
+    );
+    assert_eq!(
+        check::<ActuatorFmu>(<wingrock::ActuatorParams as wingrock::params::Declared<ActuatorFmu>>::DECLARATIONS),
+        4
     );
 }
 

@@ -1,8 +1,8 @@
-//! The declared `ModelStructure` is exact: for both models, the dependencies of every unknown
+//! The declared `ModelStructure` is exact: for every model, the dependencies of every unknown
 //! equal the knowns whose perturbation changes it through the FMI layer. Initialization: inputs
 //! and parameters, read in Initialization Mode (a set the model refuses at
-//! fmi2ExitInitializationMode is no operating point). Simulation: inputs (and the plant's continuous
-//! states, set in Continuous-Time Mode), read at a communication point after some steps (so the
+//! fmi2ExitInitializationMode is no operating point). Simulation: inputs (and the plant's and the
+//! actuator's continuous states, set in Continuous-Time Mode), read at a communication point after some steps (so the
 //! controller's adaptive states have moved off their start). Each model is probed at a few
 //! operating points chosen so that every structural dependency shows at one of them.
 //!
@@ -19,7 +19,7 @@ use fmi_layer::{
     fmi3, model_structure, status_of, Access, Causality, EventInfo, Initial, Instance, Interface, Model,
     ModelStructure, Status, Variability,
 };
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 #[derive(Clone, Copy, Debug)]
 enum Value {
@@ -283,13 +283,27 @@ fn controller_initial_unknowns_are_exact() {
 }
 
 #[test]
-fn plant_output_and_derivative_dependencies_are_exact() {
-    let (declared, knowns) = simulation_structure::<PlantFmu>();
+fn actuator_initial_unknowns_are_exact() {
+    use Value::*;
+    // Defaults: tau 0.02 s, rate_max 80 rad/s3 (the lag holds within 1.6 rad/s2), u_max 20 rad/s2.
+    // On the lag (tau acts), at the rate limit (rate_max), clipped on the lag (u_max).
+    let points = [
+        Point { t0: 0.0, values: vec![("u_cmd", Real(1.0))] },
+        Point { t0: 0.2, values: vec![("u_cmd", Real(100.0))] },
+        Point { t0: 0.0, values: vec![("u_cmd", Real(100.0)), ("u0", Real(19.5))] },
+    ];
+    check_initial::<ActuatorFmu>(Interface::ModelExchange, &points);
+    check_initial::<ActuatorFmu>(Interface::CoSimulation, &points);
+}
+
+/// The Model Exchange dependencies of `M`'s outputs and state derivatives on its inputs and
+/// states, at `point` after t = 0.5 s with every state moved by 0.05.
+fn me_output_and_derivative_dependencies_are_exact<M: Model>(point: Point) {
+    let (declared, knowns) = simulation_structure::<M>();
     let unknowns: Vec<usize> = declared.iter().map(|(u, _)| *u).collect();
-    let states: Vec<usize> = fmi_layer::continuous_states::<PlantFmu>().map(|(_, s)| s).collect();
-    let point = Point { t0: 0.3, values: vec![("u", Value::Real(0.1)), ("d_ext", Value::Real(0.2))] };
-    let found = found::<PlantFmu>(&unknowns, &knowns, &point, |change| {
-        let mut i = initializing::<PlantFmu>(Interface::ModelExchange, &point, None)?;
+    let states: Vec<usize> = fmi_layer::continuous_states::<M>().map(|(_, s)| s).collect();
+    let found = found::<M>(&unknowns, &knowns, &point, |change| {
+        let mut i = initializing::<M>(Interface::ModelExchange, &point, None)?;
         assert_eq!(status_of(&i.exit_initialization_mode()), Status::Ok);
         assert_eq!(status_of(&i.new_discrete_states(&mut EventInfo::default())), Status::Ok);
         assert_eq!(status_of(&i.enter_continuous_time_mode()), Status::Ok);
@@ -307,7 +321,22 @@ fn plant_output_and_derivative_dependencies_are_exact() {
         assert_eq!(status_of(&i.get_derivatives(&mut dx)), Status::Ok);
         Some(get_reals(&mut i, &unknowns))
     });
-    compare::<PlantFmu>("simulation", &declared, &found);
+    compare::<M>("simulation", &declared, &found);
+}
+
+#[test]
+fn plant_output_and_derivative_dependencies_are_exact() {
+    let point = Point { t0: 0.3, values: vec![("u", Value::Real(0.1)), ("d_ext", Value::Real(0.2))] };
+    me_output_and_derivative_dependencies_are_exact::<PlantFmu>(point);
+}
+
+/// On the lag, where der(u) depends on both u and u_cmd (docs/model.md §9.3).
+#[test]
+fn actuator_output_and_derivative_dependencies_are_exact() {
+    me_output_and_derivative_dependencies_are_exact::<ActuatorFmu>(Point {
+        t0: 0.3,
+        values: vec![("u_cmd", Value::Real(1.0))],
+    });
 }
 
 #[test]
@@ -463,6 +492,11 @@ fn controller_time_dependence_is_exact() {
 }
 
 #[test]
+fn actuator_time_dependence_is_exact() {
+    check_time::<ActuatorFmu>(&[Point { t0: 0.3, values: vec![] }]);
+}
+
+#[test]
 fn plant_fmi3_dependencies_hold_the_tunables_that_act() {
     check_tunables::<PlantFmu>(&[Point { t0: 0.3, values: vec![] }]);
 }
@@ -470,4 +504,14 @@ fn plant_fmi3_dependencies_hold_the_tunables_that_act() {
 #[test]
 fn controller_fmi3_dependencies_hold_the_tunables_that_act() {
     check_tunables::<ControllerFmu>(&controller_points());
+}
+
+/// With the input held at 0.3 ([`running`]): from the default u0 on the lag (tau acts), from
+/// u0 = 19.5 at the rate limit (rate_max acts).
+#[test]
+fn actuator_fmi3_dependencies_hold_the_tunables_that_act() {
+    check_tunables::<ActuatorFmu>(&[
+        Point { t0: 0.3, values: vec![] },
+        Point { t0: 0.3, values: vec![("u0", Value::Real(19.5))] },
+    ]);
 }

@@ -1,6 +1,6 @@
-//! The layer's directional-derivative check ([`fmi_layer::jacobian::check`]) for both models, in
+//! The layer's directional-derivative check ([`fmi_layer::jacobian::check`]) for every model, in
 //! both interfaces, at operating points away from the kinks (the controller's boundary layer and
-//! actuator limit), for each control law.
+//! actuator limit, each control law; the actuator's rate and position limits, on either side).
 
 use crate::common;
 
@@ -8,7 +8,7 @@ use std::ptr::null_mut;
 
 use common::vr;
 use fmi_layer::{jacobian, status_of, Instance, Interface, Model, Status};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 const H: f64 = 1e-3;
 
@@ -59,6 +59,33 @@ fn the_plant_passes_in_co_simulation_and_model_exchange() {
     }
     assert_eq!(status_of(&me.set_continuous_states(&x)), Status::Ok);
     checked(&mut me, "ME at (phi, p) = (0.4, -0.7)");
+}
+
+/// The actuator on its lag, at the rate limit, with the command clipped (on the lag and at the
+/// rate limit) and beyond a position limit (docs/model.md §9.3): co-simulated towards the point,
+/// and in Model Exchange with the state set there. Defaults: tau 0.02 s, rate_max 80 rad/s3, so the
+/// lag holds within 1.6 rad/s2 of the clipped command; u_max 20 rad/s2.
+#[test]
+fn the_actuator_passes_in_co_simulation_and_model_exchange_on_either_side_of_its_limits() {
+    for (u_cmd, steps) in [(1.0, 30), (5.0, 10), (30.0, 300), (-30.0, 10)] {
+        let mut cs = instance::<ActuatorFmu>(Interface::CoSimulation, &[], &[("u_cmd", u_cmd)]);
+        for k in 0..steps {
+            assert_eq!(status_of(&cs.do_step(k as f64 * H, H)), Status::Ok);
+        }
+        checked(&mut cs, &format!("CS, u_cmd = {u_cmd} after {steps} steps"));
+    }
+    // (u, u_cmd): lag, rate limit up and down, clipped on the lag, clipped at the rate limit,
+    // beyond a position limit (a state an integrator may set) at the rate limit.
+    for (u, u_cmd) in [(0.5, 1.0), (0.0, 5.0), (3.0, -3.0), (19.5, 30.0), (-10.0, -40.0), (25.0, 0.0)] {
+        let mut me = instance::<ActuatorFmu>(Interface::ModelExchange, &[], &[("u_cmd", u_cmd)]);
+        let mut info = Default::default();
+        assert_eq!(status_of(&me.new_discrete_states(&mut info)), Status::Ok);
+        assert_eq!(status_of(&me.enter_continuous_time_mode()), Status::Ok);
+        assert_eq!(status_of(&me.set_time(0.25)), Status::Ok);
+        let x = fmi_layer_testing::state_vector::<ActuatorFmu>(&[("u", u)], 0.0);
+        assert_eq!(status_of(&me.set_continuous_states(&x)), Status::Ok);
+        checked(&mut me, &format!("ME at (u, u_cmd) = ({u}, {u_cmd})"));
+    }
 }
 
 /// The control laws by their enumeration value (mfsmc, afsmc, smc).

@@ -5,8 +5,8 @@ use crate::common;
 
 use common::{initialized, vr};
 use fmi_layer::{status_of, Status};
-use wingrock::{Input, Plant, PlantParams};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock::{Actuator, ActuatorParams, Input, Plant, PlantParams};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 #[test]
 fn outputs_after_terminate_are_the_final_values() {
@@ -29,6 +29,18 @@ fn outputs_after_terminate_are_the_final_values() {
     let mut e1 = [0.0];
     assert_eq!(status_of(&ctrl.get_real(&[vr::<ControllerFmu>("e1")], &mut e1)), Status::Ok);
     assert_eq!(e1[0], -(0.5f64.sin()), "e1 = phi - sin t at the final time with phi = 0");
+
+    let mut actuator = initialized::<ActuatorFmu>(&[("u_cmd", 30.0)]);
+    let mut core = Actuator::new(&ActuatorParams::default()).unwrap();
+    for k in 0..100 {
+        assert_eq!(status_of(&actuator.do_step(k as f64 * 0.01, 0.01)), Status::Ok);
+        core.step(0.01, 30.0);
+    }
+    assert_eq!(status_of(&actuator.terminate()), Status::Ok);
+    let mut u = [0.0; 2];
+    assert_eq!(status_of(&actuator.get_real(&[vr::<ActuatorFmu>("u"), vr::<ActuatorFmu>("der(u)")], &mut u)), Status::Ok);
+    assert_eq!(u, [core.u, core.derivative(core.u, 30.0)]);
+    assert!(u[0] < 20.0 && u[0] > 19.9, "close below the position limit after 1 s: {u:?}");
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use fmi_layer::guid::{fingerprint, Guid};
 use fmi_layer::{fmi3, guid};
 use fmi_layer::{model_description, validate_table, Model};
-use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu, GENERATION_DATE};
 
 /// The committed `modelDescription/<subdirectory>/<id>.xml` is `generated` (rewritten under
 /// `WINGROCK_BLESS`).
@@ -52,6 +52,12 @@ fn controller_description_matches_the_table() {
     check_guid::<ControllerFmu>();
 }
 
+#[test]
+fn actuator_description_matches_the_table() {
+    check::<ActuatorFmu>();
+    check_guid::<ActuatorFmu>();
+}
+
 /// The FMI 3.0 description carries the FMI 2.0 GUID as its instantiation token (the binary
 /// checks both alike).
 #[test]
@@ -67,6 +73,11 @@ fn the_instantiation_token_is_the_guid() {
             guid::<ControllerFmu>(),
             fmi3::xml::model_description::<ControllerFmu>(""),
         ),
+        (
+            fmi3::xml::instantiation_token::<ActuatorFmu>(),
+            guid::<ActuatorFmu>(),
+            fmi3::xml::model_description::<ActuatorFmu>(""),
+        ),
     ] {
         assert_eq!(token, guid);
         assert!(xml.contains(&format!(" instantiationToken=\"{guid}\"")), "{guid}");
@@ -74,16 +85,21 @@ fn the_instantiation_token_is_the_guid() {
 }
 
 #[test]
-fn the_two_models_have_different_guids() {
-    assert_ne!(guid::<PlantFmu>(), guid::<ControllerFmu>());
+fn the_models_have_different_guids() {
+    let guids = [guid::<PlantFmu>(), guid::<ControllerFmu>(), guid::<ActuatorFmu>()];
+    assert!(guids[0] != guids[1] && guids[1] != guids[2] && guids[0] != guids[2], "{guids:?}");
 }
 
 /// `author`, `version`, `copyright`, `license` come right after `description` (the schema's
 /// order), name the crate's version and Cargo.toml's licence, whose texts are at the root.
 #[test]
-fn both_descriptions_carry_version_and_licence() {
+fn every_description_carries_version_and_licence() {
     let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
-    for xml in [model_description::<PlantFmu>(GENERATION_DATE), model_description::<ControllerFmu>(GENERATION_DATE)] {
+    for xml in [
+        model_description::<PlantFmu>(GENERATION_DATE),
+        model_description::<ControllerFmu>(GENERATION_DATE),
+        model_description::<ActuatorFmu>(GENERATION_DATE),
+    ] {
         let head = &xml[xml.find("<fmiModelDescription").unwrap()..];
         let head = &head[..head.find('>').unwrap()];
         let names: Vec<&str> = head.split_whitespace().filter_map(|a| a.split_once("=\"").map(|(k, _)| k)).collect();

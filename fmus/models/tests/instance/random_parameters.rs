@@ -7,7 +7,7 @@ use std::ffi::CString;
 
 use common::vr;
 use fmi_layer::{status_of, BaseType, Causality, Instance, Model, Status};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 struct Rng(u64);
 
@@ -89,6 +89,11 @@ fn the_plant_survives_random_parameters_and_inputs() {
 #[test]
 fn the_controller_survives_random_parameters_and_inputs() {
     exercise::<ControllerFmu>(&mut Rng(0x0fed_cba9_8765_4321), &["phi", "p", "phi_ref", "p_ref", "pdot_ref"]);
+}
+
+#[test]
+fn the_actuator_survives_random_parameters_and_inputs() {
+    exercise::<ActuatorFmu>(&mut Rng(0x5a5a_1234_c3c3_9876), &["u_cmd"]);
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Tunable parameters act during a run: for every tunable parameter of both models (read from the
+//! Tunable parameters act during a run: for every tunable parameter of each model (read from the
 //! variable table, so a new one is covered without a new test), a change in Step Complete shows in
 //! the outputs from then on, a value its rule refuses is refused with fmi2Error and leaves the run
 //! as it was, and the FMU state carries the new value through get/set and serialization.
@@ -6,7 +6,7 @@
 use crate::common;
 
 use fmi_layer::{status_of, Access, Causality, Instance, Model, Status, Variability, Variable};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 const H: f64 = 1e-3;
 /// Steps before the change, and after it.
@@ -39,9 +39,24 @@ fn configurations<M: Model>() -> Vec<Vec<(u32, i32)>> {
     out
 }
 
-/// An instance in `config`, with the inputs held at values that drive it (the controller sees
-/// a roll angle and rate away from the reference).
-fn start<M: Model>(config: &[(u32, i32)]) -> Instance<M> {
+/// The value of the k-th Real input while a test runs, chosen so that every tunable acts.
+type Drive = fn(usize) -> f64;
+
+/// 0.3, 0.2, …: the plant is pushed, the controller sees a roll angle and rate away from the
+/// reference.
+fn mild(k: usize) -> f64 {
+    0.3 - 0.1 * k as f64
+}
+
+/// The actuator's command beyond its position limit (docs/model.md §9): from rest it runs at the
+/// rate limit until 0.23 s and then on the lag towards u_max, so across the change at 0.1 s tau,
+/// rate_max and u_max each act.
+fn beyond_the_limit(_: usize) -> f64 {
+    100.0
+}
+
+/// An instance in `config`, with the inputs held at the values `drive` gives.
+fn start<M: Model>(config: &[(u32, i32)], drive: Drive) -> Instance<M> {
     let name = std::ffi::CString::new(M::MODEL_IDENTIFIER).unwrap();
     let mut fmu = Instance::<M>::new(name, None, std::ptr::null_mut(), false, None);
     assert_eq!(status_of(&fmu.setup_experiment(None, 0.0, None)), Status::Ok);
@@ -55,7 +70,7 @@ fn start<M: Model>(config: &[(u32, i32)]) -> Instance<M> {
         .filter(|v| v.causality == Causality::Input && matches!(v.access, Access::Real { .. }))
         .map(|v| v.value_reference)
         .collect();
-    let values: Vec<f64> = (0..inputs.len()).map(|k| 0.3 - 0.1 * k as f64).collect();
+    let values: Vec<f64> = (0..inputs.len()).map(drive).collect();
     assert_eq!(status_of(&fmu.set_real(&inputs, &values)), Status::Ok);
     fmu
 }
@@ -91,11 +106,11 @@ fn changed(p: &Variable<impl Model>, v: f64) -> f64 {
 }
 
 /// The outputs of `AFTER` steps after `BEFORE` steps, without and with `p` changed in between.
-fn retuned_run<M: Model>(config: &[(u32, i32)], p: &Variable<M>) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let mut plain = start::<M>(config);
+fn retuned_run<M: Model>(config: &[(u32, i32)], p: &Variable<M>, drive: Drive) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut plain = start::<M>(config, drive);
     run(&mut plain, 0.0, BEFORE);
     let reference = run(&mut plain, BEFORE as f64 * H, AFTER);
-    let mut tuned = start::<M>(config);
+    let mut tuned = start::<M>(config, drive);
     run(&mut tuned, 0.0, BEFORE);
     let v = get(&mut tuned, p.value_reference);
     let r = tuned.set_real(&[p.value_reference], &[changed(p, v)]);
@@ -103,12 +118,12 @@ fn retuned_run<M: Model>(config: &[(u32, i32)], p: &Variable<M>) -> (Vec<Vec<f64
     (reference, run(&mut tuned, BEFORE as f64 * H, AFTER))
 }
 
-fn each_tunable_acts<M: Model>() {
+fn each_tunable_acts<M: Model>(drive: Drive) {
     let names: Vec<_> = tunables::<M>().map(|p| p.name).collect();
     assert!(!names.is_empty(), "{} has no tunable parameter", M::MODEL_IDENTIFIER);
     for p in tunables::<M>() {
         let acts = configurations::<M>().iter().any(|config| {
-            let (reference, tuned) = retuned_run::<M>(config, p);
+            let (reference, tuned) = retuned_run::<M>(config, p, drive);
             reference != tuned
         });
         assert!(
@@ -122,22 +137,27 @@ fn each_tunable_acts<M: Model>() {
 
 #[test]
 fn every_tunable_parameter_of_the_plant_acts_mid_run() {
-    each_tunable_acts::<PlantFmu>();
+    each_tunable_acts::<PlantFmu>(mild);
 }
 
 #[test]
 fn every_tunable_parameter_of_the_controller_acts_mid_run() {
-    each_tunable_acts::<ControllerFmu>();
+    each_tunable_acts::<ControllerFmu>(mild);
+}
+
+#[test]
+fn every_tunable_parameter_of_the_actuator_acts_mid_run() {
+    each_tunable_acts::<ActuatorFmu>(beyond_the_limit);
 }
 
 /// A value the parameter's rule refuses (below its `min`)
 /// fails with fmi2Error, and the run goes on exactly as without the call.
-fn refused_values_change_nothing<M: Model>() {
+fn refused_values_change_nothing<M: Model>(drive: Drive) {
     for p in tunables::<M>().filter(|p| p.min.is_some()) {
-        let mut plain = start::<M>(&[]);
+        let mut plain = start::<M>(&[], drive);
         run(&mut plain, 0.0, BEFORE);
         let reference = run(&mut plain, BEFORE as f64 * H, AFTER);
-        let mut fmu = start::<M>(&[]);
+        let mut fmu = start::<M>(&[], drive);
         run(&mut fmu, 0.0, BEFORE);
         let old = get(&mut fmu, p.value_reference);
         let bad = p.min.unwrap() - 1.0;
@@ -152,19 +172,24 @@ fn refused_values_change_nothing<M: Model>() {
 
 #[test]
 fn refused_tunable_values_leave_the_plant_run_unchanged() {
-    refused_values_change_nothing::<PlantFmu>();
+    refused_values_change_nothing::<PlantFmu>(mild);
 }
 
 #[test]
 fn refused_tunable_values_leave_the_controller_run_unchanged() {
-    refused_values_change_nothing::<ControllerFmu>();
+    refused_values_change_nothing::<ControllerFmu>(mild);
+}
+
+#[test]
+fn refused_tunable_values_leave_the_actuator_run_unchanged() {
+    refused_values_change_nothing::<ActuatorFmu>(beyond_the_limit);
 }
 
 /// A refused set that names a tunable parameter twice, or more times than the layer keeps old
 /// values on the stack (it then keeps a copy of the model), puts back the value from before the call.
-fn refused_repeated_sets_change_nothing<M: Model>() {
+fn refused_repeated_sets_change_nothing<M: Model>(drive: Drive) {
     let p = tunables::<M>().find(|p| p.min.is_some()).expect("a tunable parameter with a minimum");
-    let mut fmu = start::<M>(&[]);
+    let mut fmu = start::<M>(&[], drive);
     run(&mut fmu, 0.0, BEFORE);
     let old = get(&mut fmu, p.value_reference);
     let (good, bad) = (changed(p, old), p.min.unwrap() - 1.0);
@@ -179,19 +204,24 @@ fn refused_repeated_sets_change_nothing<M: Model>() {
 
 #[test]
 fn refused_repeated_sets_leave_the_plant_unchanged() {
-    refused_repeated_sets_change_nothing::<PlantFmu>();
+    refused_repeated_sets_change_nothing::<PlantFmu>(mild);
 }
 
 #[test]
 fn refused_repeated_sets_leave_the_controller_unchanged() {
-    refused_repeated_sets_change_nothing::<ControllerFmu>();
+    refused_repeated_sets_change_nothing::<ControllerFmu>(mild);
+}
+
+#[test]
+fn refused_repeated_sets_leave_the_actuator_unchanged() {
+    refused_repeated_sets_change_nothing::<ActuatorFmu>(beyond_the_limit);
 }
 
 /// A retuned value is part of the FMU state: a state taken before the change brings the old
 /// value and run back, one taken after it (also through serialization) the new ones.
-fn retuned_values_round_trip<M: Model>() {
+fn retuned_values_round_trip<M: Model>(drive: Drive) {
     for p in tunables::<M>() {
-        let mut fmu = start::<M>(&[]);
+        let mut fmu = start::<M>(&[], drive);
         run(&mut fmu, 0.0, BEFORE);
         let t = BEFORE as f64 * H;
         let mut before = std::ptr::null_mut();
@@ -225,12 +255,17 @@ fn retuned_values_round_trip<M: Model>() {
 
 #[test]
 fn retuned_plant_parameters_are_part_of_the_fmu_state() {
-    retuned_values_round_trip::<PlantFmu>();
+    retuned_values_round_trip::<PlantFmu>(mild);
 }
 
 #[test]
 fn retuned_controller_parameters_are_part_of_the_fmu_state() {
-    retuned_values_round_trip::<ControllerFmu>();
+    retuned_values_round_trip::<ControllerFmu>(mild);
+}
+
+#[test]
+fn retuned_actuator_parameters_are_part_of_the_fmu_state() {
+    retuned_values_round_trip::<ActuatorFmu>(beyond_the_limit);
 }
 
 /// Model Exchange: a tunable set in Event Mode acts from then on (the plant's derivatives at
