@@ -1,8 +1,8 @@
-//! The parameter tables of docs/parameters.md and docs/model.md §6 are the ones the declarations generate
-//! ([`crate::REGENERATE`] rewrites them).
+//! The parameter tables of docs/parameters.md and docs/model.md §6, §9.6 are the ones the
+//! declarations generate ([`crate::REGENERATE`] rewrites them).
 
 use wingrock::params::markdown_table;
-use wingrock::{ControllerParams, PlantParams};
+use wingrock::{ActuatorParams, ControllerParams, PlantParams};
 
 /// `text` with the block between the `what` markers replaced by `table`.
 fn with_table(text: &str, what: &str, table: &str) -> String {
@@ -12,13 +12,15 @@ fn with_table(text: &str, what: &str, table: &str) -> String {
     format!("{}{table}{}", &text[..i], &text[j..])
 }
 
-/// Checks (or, with `WINGROCK_BLESS`, rewrites) the two generated tables of `file`.
+/// Checks (or, with `WINGROCK_BLESS`, rewrites) the three generated tables of `file`.
 fn check_parameter_tables(file: &str) {
     let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap();
     let plant = markdown_table(PlantParams::declarations(), &PlantParams::default());
     let ctrl = markdown_table(ControllerParams::declarations(), &ControllerParams::default());
+    let actuator = markdown_table(ActuatorParams::declarations(), &ActuatorParams::default());
     let want = with_table(&with_table(&text, "plant parameters", &plant), "controller parameters", &ctrl);
+    let want = with_table(&want, "actuator parameters", &actuator);
     if std::env::var_os("WINGROCK_BLESS").is_some() {
         std::fs::write(&path, &want).unwrap();
         return;

@@ -19,9 +19,13 @@ struct Run {
 }
 
 fn run(case: &Case, actuator: &ActuatorParams) -> Run {
+    run_with(case, actuator, ControllerParams::default())
+}
+
+fn run_with(case: &Case, actuator: &ActuatorParams, controller: ControllerParams) -> Run {
     let mut plant = wingrock::Plant::new(&case.plant).unwrap();
     let mut act = Actuator::new(actuator).unwrap();
-    let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
+    let mut ctrl = Controller::new(controller).unwrap();
     let (samples, result) =
         run_grid_with(&mut plant, Some(&mut act), &mut ctrl, GRID, Default::default(), Ordering::GaussSeidel);
     let runaway = match result {
@@ -64,6 +68,25 @@ fn mf_smc_does_not_suppress_wing_rock_through_the_default_actuator_at_10_20_or_5
                 let limit = if case.initial == "small" { 2.0 } else { 1.0 };
                 assert!(r.runaway.is_some_and(|t| t < limit), "{what}: runaway before {limit} s: {:?}", r.runaway);
             }
+        }
+    }
+}
+
+/// Wing rock itself, without the tracking task: the wings held level (φd = 0) from the open-loop
+/// limit cycle's amplitude (docs/model.md §1.5) at the rolls' turning point. Through the default
+/// actuator the roll runs away within 1 s at every τ of the study; without it MF-SMC levels the
+/// wings.
+#[test]
+fn mf_smc_does_not_level_the_wings_from_the_limit_cycle_through_the_default_actuator() {
+    let level = ControllerParams { ref_amplitude: 0.0, ..ControllerParams::default() };
+    for (alpha, amplitude) in [(21.5, 0.507), (25.0, 0.588)] {
+        let mut case = paper_cases().into_iter().find(|c| c.alpha == alpha).unwrap();
+        (case.plant.phi0, case.plant.p0) = (amplitude, 0.0);
+        let free = simulate(&case.plant, &level, GRID).unwrap();
+        assert!(free.iter().filter(|s| s.t >= 10.0).all(|s| s.phi.abs() < POSITION_TOL), "alpha {alpha}, no actuator");
+        for tau in TAUS {
+            let r = run_with(&case, &ActuatorParams { tau, ..ActuatorParams::default() }, level.clone());
+            assert!(r.runaway.is_some_and(|t| t < 1.0), "alpha {alpha}, tau {tau}: {:?}", r.runaway);
         }
     }
 }
