@@ -183,7 +183,7 @@ mod tests {
     #[test]
     fn at_a_kink_the_linear_side_counts() {
         let a = Actuator { tau: 0.5, rate_max: 4.0, u_max: 20.0, u: 0.0 }; // band 2, exact in binary
-        // The rate kink |sat(u_cmd) − u| = rate_max·τ, and the position kink |u_cmd| = u_max.
+                                                                           // The rate kink |sat(u_cmd) − u| = rate_max·τ, and the position kink |u_cmd| = u_max.
         assert_eq!(a.active_limits(0.0, 2.0), ActiveLimits::default());
         assert_eq!(a.jacobian(0.0, 2.0), ActuatorJacobian { d_u: -2.0, d_u_cmd: 2.0 });
         assert_eq!(a.jacobian(19.0, 20.0), ActuatorJacobian { d_u: -2.0, d_u_cmd: 2.0 });
@@ -195,12 +195,17 @@ mod tests {
     fn the_step_is_the_exact_solution() {
         let a = actuator();
         // On the lag, at the rate limit the whole step, and from the rate limit into the lag.
-        for (u, u_cmd, h) in [(0.0, 1.0, 0.05), (0.0, 100.0, 0.1), (0.0, 100.0, 0.4), (15.0, -3.0, 0.3), (25.0, 0.0, 1.0)]
+        for (u, u_cmd, h) in
+            [(0.0, 1.0, 0.05), (0.0, 100.0, 0.1), (0.0, 100.0, 0.4), (15.0, -3.0, 0.3), (25.0, 0.0, 1.0)]
         {
             let mut b = Actuator { u, ..a.clone() };
             b.step(h, u_cmd);
             let reference = rk4(&a, u, u_cmd, h, 200_000);
-            assert!((b.u - reference).abs() <= 1e-9 * (1.0 + reference.abs()), "({u}, {u_cmd}, {h}): {} vs {reference}", b.u);
+            assert!(
+                (b.u - reference).abs() <= 1e-9 * (1.0 + reference.abs()),
+                "({u}, {u_cmd}, {h}): {} vs {reference}",
+                b.u
+            );
         }
         // The closed forms: 20 rad/s² from rest reaches the band 1.6 below it after 18.4/80 s.
         let mut b = a.clone();

@@ -58,7 +58,10 @@ fn mf_smc_does_not_suppress_wing_rock_through_the_default_actuator_at_10_20_or_5
         for case in paper_cases() {
             let what = format!("{} at tau = {} ms", case.name, tau * 1e3);
             let r = run(&case, &actuator);
-            assert!(!meets_the_figures(&r), "{what}: MF-SMC now tracks through the actuator: update docs/model.md §9.7");
+            assert!(
+                !meets_the_figures(&r),
+                "{what}: MF-SMC now tracks through the actuator: update docs/model.md §9.7"
+            );
             assert!(peak(&r, |s| s.u_applied) <= actuator.u_max, "{what}: the applied u left the position limit");
             assert!(peak(&r, |s| s.u) > 1e3 * actuator.u_max, "{what}: the command no longer winds up");
             if case.alpha == 15.0 {
@@ -137,8 +140,8 @@ fn the_actuator_stage_is_optional_and_sits_between_controller_and_plant() {
     assert_eq!(again, two);
 
     let through = ActuatorParams { tau: 1e-9, rate_max: 1e15, u_max: 1e9, ..ActuatorParams::default() };
-    let three = simulate_actuated(&case.plant, &through, &ControllerParams::default(), grid, Ordering::GaussSeidel)
-        .unwrap();
+    let three =
+        simulate_actuated(&case.plant, &through, &ControllerParams::default(), grid, Ordering::GaussSeidel).unwrap();
     assert_eq!(three[0].u_applied, 0.0, "u0");
     for k in 1..three.len() {
         assert!((three[k].u_applied - three[k - 1].u).abs() <= 1e-9 * three[k - 1].u.abs().max(1.0), "point {k}");

@@ -87,12 +87,17 @@ const SIGNALS: &[V] = &[
         .set_real(|m, v| m.u_cmd = v)
         .input()
         .unit("rad/s2"),
-    V::real("der(u)", VR_DER_U, "Rate of the applied u: clamp((sat(u_cmd) - u)/tau, -rate_max, rate_max), sat clipping to +-u_max", |m| m.der_u())
-        .derivative_of(VR_U)
-        .unit("rad/s3")
-        .depends_on(&[VR_U, VR_U_CMD])
-        .partials(|m, _, knowns, d| m.jacobian(knowns, d))
-        .initial_depends_on(&DER_U_INITIAL),
+    V::real(
+        "der(u)",
+        VR_DER_U,
+        "Rate of the applied u: clamp((sat(u_cmd) - u)/tau, -rate_max, rate_max), sat clipping to +-u_max",
+        |m| m.der_u(),
+    )
+    .derivative_of(VR_U)
+    .unit("rad/s3")
+    .depends_on(&[VR_U, VR_U_CMD])
+    .partials(|m, _, knowns, d| m.jacobian(knowns, d))
+    .initial_depends_on(&DER_U_INITIAL),
 ];
 
 /// Parameters: value reference 20 + position in `ActuatorParams`' declarations (append-only).

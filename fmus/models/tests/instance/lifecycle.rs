@@ -38,7 +38,10 @@ fn outputs_after_terminate_are_the_final_values() {
     }
     assert_eq!(status_of(&actuator.terminate()), Status::Ok);
     let mut u = [0.0; 2];
-    assert_eq!(status_of(&actuator.get_real(&[vr::<ActuatorFmu>("u"), vr::<ActuatorFmu>("der(u)")], &mut u)), Status::Ok);
+    assert_eq!(
+        status_of(&actuator.get_real(&[vr::<ActuatorFmu>("u"), vr::<ActuatorFmu>("der(u)")], &mut u)),
+        Status::Ok
+    );
     assert_eq!(u, [core.u, core.derivative(core.u, 30.0)]);
     assert!(u[0] < 20.0 && u[0] > 19.9, "close below the position limit after 1 s: {u:?}");
 }
