@@ -3,14 +3,15 @@
 //! lifecycle, derivatives equal to the numerics, a master's own integrator agreeing with the
 //! co-simulation step, the event indicators and the end of the simulation at the runaway
 //! crossing, misuse, and the exact directional derivative (finite differences, the analytic
-//! linearisation at the origin).
+//! linearisation at the origin). The actuator's right-hand side, integrated by a master, agrees
+//! with its exact co-simulation step.
 
 use fmi_layer::ffi::*;
 use fmi_layer::{abi, Model};
 use fmi_layer_testing::{pick, state_index, state_vector, with_states};
 use wingrock::plant::RUNAWAY_LIMIT;
 use wingrock::{Aero, Plant, PlantParams};
-use wingrock_fmus::{ControllerFmu, PlantFmu};
+use wingrock_fmus::{ActuatorFmu, ControllerFmu, PlantFmu};
 
 type P = PlantFmu;
 
@@ -481,4 +482,36 @@ fn fmu_state_of_one_interface_is_not_restored_into_the_other() {
         assert_eq!(states(&me), [0.2, 0.05]);
         assert_eq!(all_states(&me), saved);
     }
+}
+
+/// The actuator through a master's RK4 (steps of 0.1 ms) from rest under a command beyond its
+/// position limit: across the slew at the rate limit, the kink at 0.23 s and the lag towards
+/// u_max, the ME state stays within 1e-6 rad/s2 of the exact co-simulation step (docs/model.md
+/// §9.4); a command reversal then crosses the rate limit's kink the other way.
+#[test]
+fn the_actuator_integrated_by_a_master_agrees_with_its_exact_co_simulation_step() {
+    type A = ActuatorFmu;
+    let u_cmd = fmi_layer_testing::vr::<A>("u_cmd");
+    let me = fmi_layer_testing::Fmu::<A>::started(ME, false, 0.0, &[]);
+    let cs = fmi_layer_testing::Fmu::<A>::started(CS, false, 0.0, &[]);
+    me.ok(me.new_discrete_states().0);
+    me.ok(me.enter_continuous_time_mode());
+    let (mut t, h) = (0.0, 1e-4);
+    let mut x = me.value(me.states(1));
+    assert_eq!(x, [0.0]);
+    for (command, steps) in [(30.0, 5000), (-5.0, 5000)] {
+        me.ok(me.set_real(u_cmd, command));
+        cs.ok(cs.set_real(u_cmd, command));
+        for _ in 0..steps {
+            x = me.rk4(t, &x, h);
+            cs.ok(cs.step(t, h));
+            t += h;
+            me.ok(me.set_time(t));
+            me.ok(me.set_states(&x));
+            assert_eq!(me.completed_integrator_step(), (OK, 0, 0));
+            let y = cs.real(fmi_layer_testing::vr::<A>("u"));
+            assert!((x[0] - y).abs() < 1e-6, "t = {t}: ME {} vs CS {y}", x[0]);
+        }
+    }
+    assert!((x[0] + 5.0).abs() < 1e-3, "settled on the command: {x:?}");
 }
