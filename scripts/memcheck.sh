@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Valgrind memcheck (issue 9) of the shipped libraries driven from C, and of the logger
-# re-entrancy test: the C master's closed loop (tests/c/closed_loop.c), the plant as Model
-# Exchange (tests/c/model_exchange.c), the FMU-state functions (tests/c/fmu_state_memcheck.c),
+# re-entrancy test: the C master's closed loop (fmu-build/tests/c/closed_loop.c), the plant as Model
+# Exchange (fmu-build/tests/c/model_exchange.c), the FMU-state functions (fmu-build/tests/c/fmu_state_memcheck.c),
 # foreign and freed instance pointers, ending with both libraries unloaded
-# (tests/c/foreign_instances.c), and fmi-layer's tests/layer/hardening.rs. Fails on any memcheck
+# (fmu-build/tests/c/foreign_instances.c), and fmi-layer's tests/layer/hardening.rs. Fails on any memcheck
 # error or definitely lost byte. Skipped (exit 0) when valgrind is not installed.
 # usage: scripts/memcheck.sh   (honours CARGO_TARGET_DIR and CC)
 set -euo pipefail
@@ -26,10 +26,10 @@ pkg = next(p for p in json.load(sys.stdin)["packages"] if p["name"] == "fmi-sys"
 print(os.path.join(os.path.dirname(pkg["manifest_path"]), "fmi-standard2", "headers"))')
 for prog in closed_loop model_exchange fmu_state_memcheck foreign_instances; do
     "${CC:-cc}" -std=c99 -pedantic -Wall -Wextra -Werror -O1 -g -I "$headers" \
-        "tests/c/$prog.c" -o "$out/$prog" -ldl -lm -pthread
+        "fmu-build/tests/c/$prog.c" -o "$out/$prog" -ldl -lm -pthread
 done
 guid() { sed -n 's/.* guid="\([^"]*\)".*/\1/p' "modelDescription/$1.xml" | head -1; }
-# The plant's NX, PHI_INDEX, P_INDEX for tests/c/model_exchange.c: the state vector's length and
+# The plant's NX, PHI_INDEX, P_INDEX for fmu-build/tests/c/model_exchange.c: the state vector's length and
 # where phi and p are in it (the order of ModelStructure/Derivatives).
 states() { python3 -c '
 import sys, xml.etree.ElementTree as ET

@@ -7,6 +7,7 @@
 pub mod boundary;
 pub mod clock;
 pub mod description;
+pub mod functions;
 pub mod guid;
 pub mod instance;
 pub mod jacobian;

@@ -4,3 +4,5 @@
 pub mod abi;
 mod export;
 pub mod xml;
+
+crate::__fmi_functions!([crate::__fmi_signatures] fmi2);

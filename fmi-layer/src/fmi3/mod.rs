@@ -9,3 +9,5 @@ pub mod instance;
 pub mod values;
 pub mod view;
 pub mod xml;
+
+crate::__fmi_functions!([crate::__fmi_signatures] fmi3);

@@ -1,4 +1,4 @@
-//! The C programs of `tests/c` for the tests: compiling one natively (`$CC`), for aarch64 Linux
+//! The C programs of `fmu-build/tests/c` for the tests: compiling one natively (`$CC`), for aarch64 Linux
 //! (zig) or for win64 (MinGW-w64, with the test-only `bcryptprimitives.dll` beside it), against
 //! the official FMI 2.0 headers; the arguments naming an unpacked FMU; reading back what the
 //! programs print.
@@ -15,10 +15,10 @@ pub const C_FLAGS: [&str; 6] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-W
 /// The libraries a Linux program links (`dlopen`, libm, threads).
 const LINUX_LIBS: [&str; 3] = ["-ldl", "-lm", "-pthread"];
 
-/// `tests/c/<name>.c`. Its `#include "fmi2_loader.h"` (or `"loader.h"`) is found beside it (the
+/// `fmu-build/tests/c/<name>.c`. Its `#include "fmi2_loader.h"` (or `"loader.h"`) is found beside it (the
 /// quoted include looks in the source's own folder first), so only the FMI headers need a flag.
 pub fn source(name: &str) -> PathBuf {
-    super::workspace_root().join("tests/c").join(format!("{name}.c"))
+    super::workspace_root().join("fmu-build/tests/c").join(format!("{name}.c"))
 }
 
 /// `cc C_FLAGS -I <FMI 2.0 headers> -isystem <FMI 3.0 headers> tests/c/<name>.c -o exe`, to be
@@ -30,14 +30,14 @@ fn compile(mut cc: Command, name: &str, exe: &Path) -> Command {
     cc
 }
 
-/// `tests/c/<name>.c` compiled natively into a fresh scratch folder `scratch`.
+/// `fmu-build/tests/c/<name>.c` compiled natively into a fresh scratch folder `scratch`.
 pub fn build(name: &str, scratch: &str) -> PathBuf {
     let exe = super::scratch_dir(scratch).join(name);
     super::run_ok(compile(Command::new(super::c_compiler()), name, &exe).args(LINUX_LIBS));
     exe
 }
 
-/// `tests/c/<name>.c` cross-compiled for aarch64 Linux (zig, glibc 2.17) into a fresh scratch
+/// `fmu-build/tests/c/<name>.c` cross-compiled for aarch64 Linux (zig, glibc 2.17) into a fresh scratch
 /// folder `scratch`, to run under [`qemu::command`].
 pub fn build_aarch64(name: &str, scratch: &str) -> PathBuf {
     let exe = super::scratch_dir(scratch).join(name);
@@ -45,8 +45,8 @@ pub fn build_aarch64(name: &str, scratch: &str) -> PathBuf {
     exe
 }
 
-/// `tests/c/<name>.c` cross-compiled for win64 (`<name>.exe`) into a fresh scratch folder
-/// `scratch`, with the test-only `bcryptprimitives.dll` from `tests/c/bcryptprimitives.c` beside
+/// `fmu-build/tests/c/<name>.c` cross-compiled for win64 (`<name>.exe`) into a fresh scratch folder
+/// `scratch`, with the test-only `bcryptprimitives.dll` from `fmu-build/tests/c/bcryptprimitives.c` beside
 /// it: Wine 8 has none, and the application folder comes first in the DLL search order. The
 /// archives' DLLs stay untouched.
 pub fn build_win64(name: &str, scratch: &str) -> PathBuf {
@@ -90,7 +90,7 @@ pub fn win64_args(fmu: &Unpacked) -> [String; 3] {
     [wine::windows_path(&fmu.binary("win64")), fmu.guid(), wine::file_uri(&fmu.dir.join("resources"))]
 }
 
-/// The `#define VR_... <n>u /* <Model>.<variable> */` lines of `tests/c/<name>.c`, as
+/// The `#define VR_... <n>u /* <Model>.<variable> */` lines of `fmu-build/tests/c/<name>.c`, as
 /// `(model, variable, value reference)`.
 pub fn value_references(name: &str) -> Vec<(String, String, u32)> {
     let src = std::fs::read_to_string(source(name)).unwrap();

@@ -1,6 +1,6 @@
 //! Helpers shared by the fmu-build integration tests: where the packaged FMUs are, unpacking them,
 //! the official FMI 2.0 headers shipped in `fmi-sys`, the list of all FMI 2.0 functions, the C
-//! programs of `tests/c` ([`c`]), Wine ([`wine`]), qemu-user ([`qemu`]) and the core plant the
+//! programs of `fmu-build/tests/c` ([`c`]), Wine ([`wine`]), qemu-user ([`qemu`]) and the core plant the
 //! FMUs are checked against.
 #![allow(dead_code)]
 
@@ -20,138 +20,11 @@ use wingrock::{Aero, Plant, PlantParams};
 /// The model identifiers of the two FMUs.
 pub const MODELS: [&str; 2] = ["WingRockPlant", "WingRockController"];
 
-/// Every FMI 2.0 function: the common and co-simulation sets (FMI 2.0.x, §2.1 and §4.2), then
-/// the Model Exchange set (§3.2), in the order `export_fmi2!` emits them.
-pub const FMI2_FUNCTIONS: [&str; 44] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-];
-
-/// Every FMI 3.0 function, in the order of the official `fmi3Functions.h`: `export_fmi3!` emits
-/// all of them (those for what the FMUs do not have refuse with a log message).
-pub const FMI3_FUNCTIONS: [&str; 75] = [
-    "fmi3GetVersion",
-    "fmi3SetDebugLogging",
-    "fmi3InstantiateModelExchange",
-    "fmi3InstantiateCoSimulation",
-    "fmi3InstantiateScheduledExecution",
-    "fmi3FreeInstance",
-    "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode",
-    "fmi3EnterEventMode",
-    "fmi3Terminate",
-    "fmi3Reset",
-    "fmi3GetFloat32",
-    "fmi3GetFloat64",
-    "fmi3GetInt8",
-    "fmi3GetUInt8",
-    "fmi3GetInt16",
-    "fmi3GetUInt16",
-    "fmi3GetInt32",
-    "fmi3GetUInt32",
-    "fmi3GetInt64",
-    "fmi3GetUInt64",
-    "fmi3GetBoolean",
-    "fmi3GetString",
-    "fmi3GetBinary",
-    "fmi3GetClock",
-    "fmi3SetFloat32",
-    "fmi3SetFloat64",
-    "fmi3SetInt8",
-    "fmi3SetUInt8",
-    "fmi3SetInt16",
-    "fmi3SetUInt16",
-    "fmi3SetInt32",
-    "fmi3SetUInt32",
-    "fmi3SetInt64",
-    "fmi3SetUInt64",
-    "fmi3SetBoolean",
-    "fmi3SetString",
-    "fmi3SetBinary",
-    "fmi3SetClock",
-    "fmi3GetNumberOfVariableDependencies",
-    "fmi3GetVariableDependencies",
-    "fmi3GetFMUState",
-    "fmi3SetFMUState",
-    "fmi3FreeFMUState",
-    "fmi3SerializedFMUStateSize",
-    "fmi3SerializeFMUState",
-    "fmi3DeserializeFMUState",
-    "fmi3GetDirectionalDerivative",
-    "fmi3GetAdjointDerivative",
-    "fmi3EnterConfigurationMode",
-    "fmi3ExitConfigurationMode",
-    "fmi3GetIntervalDecimal",
-    "fmi3GetIntervalFraction",
-    "fmi3GetShiftDecimal",
-    "fmi3GetShiftFraction",
-    "fmi3SetIntervalDecimal",
-    "fmi3SetIntervalFraction",
-    "fmi3SetShiftDecimal",
-    "fmi3SetShiftFraction",
-    "fmi3EvaluateDiscreteStates",
-    "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode",
-    "fmi3CompletedIntegratorStep",
-    "fmi3SetTime",
-    "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives",
-    "fmi3GetEventIndicators",
-    "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates",
-    "fmi3GetNumberOfEventIndicators",
-    "fmi3GetNumberOfContinuousStates",
-    "fmi3EnterStepMode",
-    "fmi3GetOutputDerivatives",
-    "fmi3DoStep",
-    "fmi3ActivateModelPartition",
-];
-
 /// What every shipped library exports: the FMI 2.0 and the FMI 3.0 functions, nothing else.
+/// (The one list of functions, `fmi_layer::common::functions`, whose names
+/// [`fmi2_header_functions`] and [`fmi3_header_functions`] hold against the official headers.)
 pub fn exported_functions() -> std::collections::BTreeSet<String> {
-    FMI2_FUNCTIONS.iter().chain(FMI3_FUNCTIONS.iter()).map(|s| s.to_string()).collect()
+    fmi_layer::fmi2::FUNCTIONS.iter().chain(fmi_layer::fmi3::FUNCTIONS).map(|s| s.name.to_string()).collect()
 }
 
 pub fn workspace_root() -> PathBuf {
@@ -360,6 +233,20 @@ pub fn fmi3_headers_dir() -> PathBuf {
     let dir = fmi_sys_dir().join("fmi-standard3/headers");
     assert!(dir.join("fmi3Functions.h").is_file(), "no fmi3Functions.h in {}", dir.display());
     dir
+}
+
+/// Every FMI 2.0 function, as the official `fmi2Functions.h` declares them
+/// (`FMI2_Export fmi2<Name>TYPE fmi2<Name>;`), in its order.
+pub fn fmi2_header_functions() -> Vec<String> {
+    let header = std::fs::read_to_string(fmi2_headers_dir().join("fmi2Functions.h")).unwrap();
+    let names: Vec<String> = header
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("FMI2_Export "))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .map(|n| n.trim_end_matches(';').to_string())
+        .collect();
+    assert!(names.len() > 40 && names.iter().all(|n| n.starts_with("fmi2")), "fmi2Functions.h declares {names:?}");
+    names
 }
 
 /// Every FMI 3.0 function, as the official `fmi3Functions.h` declares them

@@ -1,9 +1,9 @@
-//! The C master `tests/c/closed_loop.c`, compiled with `cc -Wall -Wextra -Werror` against the
+//! The C master `fmu-build/tests/c/closed_loop.c`, compiled with `cc -Wall -Wextra -Werror` against the
 //! official FMI 2.0 headers, loads the shipped libraries, runs the closed loop in both orderings
 //! and the error paths; its Gauss–Seidel result must equal the core's loop. The same source,
 //! cross-compiled with MinGW-w64, runs the archives' win64 DLLs under Wine, and cross-compiled
 //! with zig, the FMI 3.0 archives' aarch64-linux libraries under qemu-user; both must agree with
-//! the Linux run. Its FMI 3.0 counterpart `tests/c/closed_loop3.c` runs the FMI 3.0 archives
+//! the Linux run. Its FMI 3.0 counterpart `fmu-build/tests/c/closed_loop3.c` runs the FMI 3.0 archives
 //! through their FMI 3.0 entry points: bit for bit the FMI 2.0 run on x86_64, and the same on
 //! aarch64-linux under qemu-user.
 

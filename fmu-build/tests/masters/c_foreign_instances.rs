@@ -1,4 +1,4 @@
-//! The C master `tests/c/foreign_instances.c` (issue 16, defect 1) on the shipped libraries of
+//! The C master `fmu-build/tests/c/foreign_instances.c` (issue 16, defect 1) on the shipped libraries of
 //! both FMUs in one process: plant components given to every controller function and the reverse,
 //! in both interfaces, and every function called on 20,000 freed instances of each FMU, must all
 //! be refused with fmi2Error, without a crash. On linux64, and on the win64 DLLs under Wine (where

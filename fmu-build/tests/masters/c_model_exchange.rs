@@ -1,4 +1,4 @@
-//! The C Model Exchange master `tests/c/model_exchange.c` (official FMI 2.0 headers, `cc -Wall
+//! The C Model Exchange master `fmu-build/tests/c/model_exchange.c` (official FMI 2.0 headers, `cc -Wall
 //! -Wextra -Werror`) on the shipped plant: its own RK4 over the ME interface agrees with the core's
 //! Dormand–Prince plant, the Jacobian it reads is the exact one, the open-loop large start ends
 //! with terminateSimulation at the runaway limit, misuse is refused. The same source,

@@ -1,4 +1,4 @@
-//! The C program `tests/c/replay.c` (official FMI 2.0 headers) replays every FMI-LS-REF reference
+//! The C program `fmu-build/tests/c/replay.c` (official FMI 2.0 headers) replays every FMI-LS-REF reference
 //! case of both archives in Co-Simulation, natively, in fmusim's convention (record the outputs of
 //! t_k, set the inputs of t_k, step), and each case's outputs agree with its `_ref.csv` within the
 //! tolerances of its `_ref.opt`.

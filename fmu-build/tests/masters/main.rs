@@ -1,4 +1,4 @@
-//! The packaged FMUs under other masters: the C programs of `tests/c` (natively and under Wine)
+//! The packaged FMUs under other masters: the C programs of `fmu-build/tests/c` (natively and under Wine)
 //! and the `fmi` crate (FMI 2.0 and 3.0); one test binary, a module per master.
 
 #[path = "../common/mod.rs"]

@@ -55,10 +55,12 @@ fn each_archive_carries_every_platform_and_nothing_else() {
     }
 }
 
-/// The FMI 3.0 list of the export checks is the official header's.
+/// The one list of functions, which the export checks use, names the official headers' functions.
 #[test]
-fn fmi3_function_list_is_the_official_headers() {
-    assert_eq!(common::fmi3_header_functions(), common::FMI3_FUNCTIONS);
+fn the_function_list_is_the_official_headers() {
+    let mut official: Vec<String> = common::fmi2_header_functions();
+    official.extend(common::fmi3_header_functions());
+    assert_eq!(common::exported_functions(), official.into_iter().collect(), "the list against fmi2/fmi3Functions.h");
 }
 
 /// Defined dynamic symbols, GLIBC version needs and DT_NEEDED libraries of an ELF library.

@@ -1,16 +1,16 @@
-//! `include/wingrock_fmi2.h`, the C header of the cdylibs' exported API, and its checks:
-//! regeneration with cbindgen reproduces it, it declares every FMI 2.0 function (CS and ME), and it
-//! compiles in one translation unit with the official `fmi2Functions.h`, so a prototype that
-//! drifts from the standard fails.
+//! `include/wingrock_fmi2.h` and `include/wingrock_fmi3.h`, the C headers of the cdylibs'
+//! exported API, and their checks: regeneration with cbindgen reproduces each; each declares
+//! exactly the functions of its version's official header; and each compiles in one translation
+//! unit with the official `fmi2Functions.h` / `fmi3Functions.h`, so a prototype that drifts from
+//! the standard fails.
 //!
 //! Regenerate after an ABI change: `WINGROCK_BLESS_HEADER=1 cargo test --release -p fmu-build --test package c_header`.
 //!
-//! How it is generated, on stable Rust: `export_fmi2!` emits the functions inside
-//! `const _: () = { ... };`, where cbindgen does not look, and cbindgen's own macro expansion
-//! needs nightly. So the test reads the macro's `@emit` arm from `fmi-layer/src/export.rs`,
-//! fills in its metavariables (`$crate`, `$model`), lifts the `#[no_mangle] extern "C"`
-//! functions out of the const block with `syn`, and hands cbindgen that file. That the cdylibs
-//! export exactly these functions is checked on the shipped binaries (`tests/package/binaries.rs`).
+//! How they are generated: the one list of functions (`fmi_layer::common::functions`) gives each
+//! version's signatures (`fmi_layer::fmi2::FUNCTIONS`, `fmi_layer::fmi3::FUNCTIONS`), the same
+//! token streams `export_fmi2!` / `export_fmi3!` emit the functions from; they are written out as
+//! `#[no_mangle] extern "C"` items for cbindgen. That the cdylibs export exactly these functions
+//! is checked on the shipped binaries (`tests/package/binaries.rs`).
 
 use crate::common;
 
@@ -19,197 +19,184 @@ use std::{
     process::Command,
 };
 
-use quote::ToTokens;
+use fmi_layer::common::functions::Signature;
 
-const HEADER: &str = "include/wingrock_fmi2.h";
-
-fn header_path() -> PathBuf {
-    common::workspace_root().join(HEADER)
+/// One version's header.
+struct Version {
+    /// `2` or `3`.
+    major: u8,
+    functions: &'static [Signature],
+    headers_dir: fn() -> PathBuf,
 }
 
-/// The body of `export_fmi2!`'s `@emit` arm with its metavariables filled in: the items every
-/// cdylib gets, as Rust source.
-fn macro_items() -> String {
-    let path = common::workspace_root().join("fmi-layer/src/export.rs");
-    let file = syn::parse_file(&std::fs::read_to_string(&path).unwrap()).expect("export.rs parses");
-    let mac = file
-        .items
-        .iter()
-        .find_map(|item| match item {
-            syn::Item::Macro(m) if m.ident.as_ref().is_some_and(|i| i == "export_fmi2") => Some(m),
-            _ => None,
-        })
-        .expect("export.rs defines macro_rules! export_fmi2");
-    // Arms are `(matcher) => { body };`: the body after the matcher that starts with `@emit`.
-    let tokens: Vec<_> = mac.mac.tokens.clone().into_iter().collect();
-    let body = tokens
-        .windows(4)
-        .find_map(|w| match w {
-            [proc_macro2::TokenTree::Group(m), proc_macro2::TokenTree::Punct(eq), proc_macro2::TokenTree::Punct(gt), proc_macro2::TokenTree::Group(b)]
-                if m.stream().to_string().starts_with("@ emit") && eq.as_char() == '=' && gt.as_char() == '>' =>
-            {
-                Some(b.stream())
-            }
-            _ => None,
-        })
-        .expect("export_fmi2! has an `(@emit ...) => { ... }` arm");
-    body.to_string().replace("$ crate", "crate").replace("$ model", "()")
-}
+const FMI2: Version =
+    Version { major: 2, functions: fmi_layer::fmi2::FUNCTIONS, headers_dir: common::fmi2_headers_dir };
+const FMI3: Version =
+    Version { major: 3, functions: fmi_layer::fmi3::FUNCTIONS, headers_dir: common::fmi3_headers_dir };
 
-fn is_exported(f: &syn::ItemFn) -> bool {
-    let c_abi = f.sig.abi.as_ref().and_then(|a| a.name.as_ref()).is_some_and(|n| n.value() == "C");
-    let no_mangle = f.attrs.iter().any(|a| a.to_token_stream().to_string().contains("no_mangle"));
-    c_abi && no_mangle
-}
-
-/// The exported functions of an expanded crate, at top level or inside `const _: () = { ... }`,
-/// as one source file cbindgen can read; also how many sat inside const blocks.
-fn exported_functions(expanded: &str) -> (String, usize) {
-    let file = syn::parse_file(expanded).expect("expanded source parses");
-    let (mut fns, mut in_const) = (Vec::new(), 0);
-    for item in &file.items {
-        match item {
-            syn::Item::Fn(f) if is_exported(f) => fns.push(f.clone()),
-            syn::Item::Const(c) => {
-                if let syn::Expr::Block(block) = &*c.expr {
-                    for stmt in &block.block.stmts {
-                        if let syn::Stmt::Item(syn::Item::Fn(f)) = stmt {
-                            if is_exported(f) {
-                                fns.push(f.clone());
-                                in_const += 1;
-                            }
-                        }
-                    }
-                }
-            }
-            _ => {}
-        }
+impl Version {
+    fn file(&self) -> String {
+        format!("include/wingrock_fmi{}.h", self.major)
     }
-    (fns.iter().map(|f| f.to_token_stream().to_string() + "\n").collect(), in_const)
-}
 
-fn cbindgen_config() -> cbindgen::Config {
-    let mut config = cbindgen::Config {
-        language: cbindgen::Language::C,
-        header: Some(
-            "/* The C API of WingRockPlant.so and WingRockController.so: the FMI 2.0 common,\n \
-             * co-simulation and Model Exchange functions (the controller, a co-simulation-only\n \
-             * model, refuses Model Exchange at fmi2Instantiate). The types are those of the\n \
-             * official FMI 2.0 headers. */"
-                .into(),
-        ),
-        autogen_warning: Some(
-            "/* Generated by cbindgen from the functions export_fmi2! emits; do not edit.\n \
-             * Regenerate: WINGROCK_BLESS_HEADER=1 cargo test --release -p fmu-build --test package c_header */"
-                .into(),
-        ),
-        include_guard: Some("WINGROCK_FMI2_H".into()),
-        no_includes: true,
-        sys_includes: vec!["stddef.h".into()],
-        includes: vec!["fmi2FunctionTypes.h".into()],
-        cpp_compat: true,
-        usize_is_size_t: true,
-        sort_by: cbindgen::SortKey::None,
-        ..Default::default()
-    };
-    config.function.sort_by = Some(cbindgen::SortKey::None);
-    config
-}
+    fn path(&self) -> PathBuf {
+        common::workspace_root().join(self.file())
+    }
 
-/// The header cbindgen writes for the functions `export_fmi2!` emits.
-fn generate() -> String {
-    let (source, in_const) = exported_functions(&macro_items());
-    println!("{in_const} exported functions found inside the macro's `const _` block");
-    let dir = common::scratch_dir("cbindgen");
-    let src = dir.join("exports.rs");
-    std::fs::write(&src, source).unwrap();
-    let mut out = Vec::new();
-    cbindgen::Builder::new()
-        .with_config(cbindgen_config())
-        .with_src(&src)
-        .generate()
-        .unwrap_or_else(|e| panic!("cbindgen failed: {e}"))
-        .write(&mut out);
-    String::from_utf8(out).unwrap()
+    /// The signatures as Rust items cbindgen reads.
+    fn source(&self) -> String {
+        self.functions
+            .iter()
+            .map(|s| format!("#[no_mangle]\npub unsafe extern \"C\" {} {{ loop {{}} }}\n", s.rust))
+            .collect()
+    }
+
+    fn config(&self) -> cbindgen::Config {
+        let v = self.major;
+        let interfaces = if v == 2 {
+            "common, co-simulation and Model Exchange functions"
+        } else {
+            "common, Model Exchange, Co-Simulation and Scheduled Execution functions"
+        };
+        let mut config = cbindgen::Config {
+            language: cbindgen::Language::C,
+            header: Some(format!(
+                "/* The FMI {v}.0 C API of the wingrock-fmu libraries (WingRockPlant, WingRockController,\n \
+                 * WingRockActuator): the {interfaces}.\n \
+                 * Every library exports all of them and refuses at instantiation an interface its model\n \
+                 * does not have. The types are those of the official FMI {v}.0 headers. */"
+            )),
+            autogen_warning: Some(format!(
+                "/* Generated by cbindgen from the one list of functions that export_fmi{v}! emits; do not edit.\n \
+                 * Regenerate: WINGROCK_BLESS_HEADER=1 cargo test --release -p fmu-build --test package c_header */"
+            )),
+            include_guard: Some(format!("WINGROCK_FMI{v}_H")),
+            no_includes: true,
+            sys_includes: vec!["stddef.h".into()],
+            includes: vec![format!("fmi{v}FunctionTypes.h")],
+            cpp_compat: true,
+            usize_is_size_t: true,
+            sort_by: cbindgen::SortKey::None,
+            ..Default::default()
+        };
+        config.function.sort_by = Some(cbindgen::SortKey::None);
+        config
+    }
+
+    /// The header cbindgen writes for the functions of the list.
+    fn generate(&self) -> String {
+        let dir = common::scratch_dir(&format!("cbindgen-fmi{}", self.major));
+        let src = dir.join("exports.rs");
+        std::fs::write(&src, self.source()).unwrap();
+        let mut out = Vec::new();
+        cbindgen::Builder::new()
+            .with_config(self.config())
+            .with_src(&src)
+            .generate()
+            .unwrap_or_else(|e| panic!("cbindgen failed: {e}"))
+            .write(&mut out);
+        String::from_utf8(out).unwrap()
+    }
+
+    /// Compiles `fmu-build/tests/c/header_check<v>.c` (the official headers and ours in one translation
+    /// unit) against the header in `include_dir`; the compiler's result.
+    fn compile_check(&self, include_dir: &Path) -> std::process::Output {
+        let name = format!("header_check{}", if self.major == 2 { "" } else { "3" });
+        let obj = common::scratch_dir(&format!("{name}-{}", include_dir.display().to_string().len())).join("check.o");
+        Command::new(common::c_compiler())
+            .args(["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-c"])
+            .arg("-I")
+            .arg(include_dir)
+            .arg("-I")
+            .arg((self.headers_dir)())
+            .arg(common::c::source(&name))
+            .arg("-o")
+            .arg(obj)
+            .output()
+            .expect("cannot run the C compiler")
+    }
 }
 
 #[test]
-fn regenerating_the_header_reproduces_it() {
-    let header = generate();
-    let path = header_path();
-    if std::env::var_os("WINGROCK_BLESS_HEADER").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(&path, &header).unwrap();
-        println!("wrote {}", path.display());
-        return;
+fn regenerating_the_headers_reproduces_them() {
+    for v in [FMI2, FMI3] {
+        let header = v.generate();
+        let path = v.path();
+        if std::env::var_os("WINGROCK_BLESS_HEADER").is_some() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &header).unwrap();
+            println!("wrote {}", path.display());
+            continue;
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == header,
+            "{} is out of date with the exported API; regenerate it with \
+             WINGROCK_BLESS_HEADER=1 cargo test --release -p fmu-build --test package c_header\n--- generated:\n{header}",
+            v.file()
+        );
     }
-    let committed = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        committed == header,
-        "{HEADER} is out of date with the exported API; regenerate it with \
-         WINGROCK_BLESS_HEADER=1 cargo test --release -p fmu-build --test package c_header\n--- generated:\n{header}"
-    );
 }
 
-/// Names of the functions the header declares, in order.
-fn declared_functions(header: &str) -> Vec<String> {
+/// Names of the functions a header declares, in order.
+fn declared_functions(header: &str, prefix: &str) -> Vec<String> {
     header
         .lines()
         .filter(|l| !l.trim_start().starts_with(['/', '*', '#']))
         .filter_map(|l| {
             let open = l.find('(')?;
             let name = l[..open].split(|c: char| !(c.is_alphanumeric() || c == '_')).next_back()?;
-            name.starts_with("fmi2").then(|| name.to_string())
+            name.starts_with(prefix).then(|| name.to_string())
         })
         .collect()
 }
 
+/// Each committed header declares the list's functions in its order, and they are the official
+/// header's, no more and no fewer.
 #[test]
-fn header_declares_every_fmi2_function() {
-    let header = std::fs::read_to_string(header_path()).expect("include/wingrock_fmi2.h is committed");
-    let declared = declared_functions(&header);
-    assert_eq!(declared, common::FMI2_FUNCTIONS, "the header's functions");
-}
-
-/// Compiles `tests/c/header_check.c` (the official headers and ours in one translation unit)
-/// against the header in `include_dir`; the compiler's result.
-fn compile_header_check(include_dir: &Path) -> std::process::Output {
-    let root = common::workspace_root();
-    let obj = common::scratch_dir("header-check").join("header_check.o");
-    Command::new(common::c_compiler())
-        .args(["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-c"])
-        .arg("-I")
-        .arg(include_dir)
-        .arg("-I")
-        .arg(common::fmi2_headers_dir())
-        .arg(root.join("tests/c/header_check.c"))
-        .arg("-o")
-        .arg(obj)
-        .output()
-        .expect("cannot run the C compiler")
+fn each_header_declares_every_function_of_its_version() {
+    for (v, official) in [(FMI2, common::fmi2_header_functions()), (FMI3, common::fmi3_header_functions())] {
+        let header = std::fs::read_to_string(v.path()).unwrap_or_else(|e| panic!("{}: {e}", v.file()));
+        let declared = declared_functions(&header, &format!("fmi{}", v.major));
+        let listed: Vec<&str> = v.functions.iter().map(|s| s.name).collect();
+        assert_eq!(declared, listed, "{}: the header's functions", v.file());
+        let mut sorted = declared.clone();
+        sorted.sort();
+        let mut official = official;
+        official.sort();
+        assert_eq!(sorted, official, "{}: against fmi{}Functions.h", v.file(), v.major);
+    }
 }
 
 #[test]
-fn header_compiles_with_the_official_fmi2_headers() {
-    let out = compile_header_check(&common::workspace_root().join("include"));
-    assert!(
-        out.status.success(),
-        "our header conflicts with fmi2Functions.h:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+fn each_header_compiles_with_the_official_headers() {
+    for v in [FMI2, FMI3] {
+        let out = v.compile_check(&common::workspace_root().join("include"));
+        assert!(
+            out.status.success(),
+            "{} conflicts with fmi{}Functions.h:\n{}",
+            v.file(),
+            v.major,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }
 
-/// The check above can fail: a header whose fmi2GetReal takes `int nvr` does not compile.
+/// The check above can fail: a header whose fmi2GetReal takes `int nvr` (fmi3GetFloat64 `int
+/// nValues`) does not compile.
 #[test]
 fn a_drifted_prototype_fails_to_compile() {
-    let header = std::fs::read_to_string(header_path()).unwrap();
-    let start = header.find("fmi2Status fmi2GetReal(").expect("fmi2GetReal in the header");
-    let pos = start + header[start..].find("size_t nvr").expect("fmi2GetReal takes size_t nvr");
-    let drifted = format!("{}int nvr{}", &header[..pos], &header[pos + "size_t nvr".len()..]);
-    let dir = common::scratch_dir("drifted-header");
-    std::fs::write(dir.join("wingrock_fmi2.h"), drifted).unwrap();
-    let out = compile_header_check(&dir);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "a drifted prototype compiled");
-    assert!(stderr.contains("fmi2GetReal"), "the compiler's complaint does not name fmi2GetReal:\n{stderr}");
+    for (v, function, arg) in [(FMI2, "fmi2GetReal", "size_t nvr"), (FMI3, "fmi3GetFloat64", "size_t nValues")] {
+        let header = std::fs::read_to_string(v.path()).unwrap();
+        let start = header.find(&format!(" {function}(")).unwrap_or_else(|| panic!("{function} in the header"));
+        let pos = start + header[start..].find(arg).unwrap_or_else(|| panic!("{function} takes {arg}"));
+        let int = arg.replace("size_t", "int");
+        let drifted = format!("{}{int}{}", &header[..pos], &header[pos + arg.len()..]);
+        let dir = common::scratch_dir(&format!("drifted-header-fmi{}", v.major));
+        std::fs::write(dir.join(format!("wingrock_fmi{}.h", v.major)), drifted).unwrap();
+        let out = v.compile_check(&dir);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "a drifted {function} compiled");
+        assert!(stderr.contains(function), "the compiler's complaint does not name {function}:\n{stderr}");
+    }
 }
