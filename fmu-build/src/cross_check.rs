@@ -1,13 +1,15 @@
 //! The FMI Cross-Check results tree of an FMU (rules 4.1, §9.1.4–9.1.5):
 //! `<dist>/cross-check/fmus/{2.0,3.0}/{cs,me}/<platform>/wingrock-fmu/<version>/<id>/` with the FMU,
 //! `<id>_ref.csv`, `<id>_in.csv`, `<id>_ref.opt`, `ReadMe.txt` and the licence files. The
-//! experiment has no start values (see [`reference::cross_check_case`]). Model Exchange states
+//! experiment is the model's (`Reference::cross_check`): no start values. Model Exchange states
 //! a variable-step solver and looser tolerances: CVode at 1e-10 (FMPy) meets them, the values
 //! read after the time events of the controller.
 
 use std::path::{Path, PathBuf};
 
-use crate::reference;
+use wingrock_fmus::shipped::reference::Case;
+
+use crate::{reference, Target};
 
 /// `{Tool_Name}` of the tree.
 pub const TOOL: &str = "wingrock-fmu";
@@ -20,7 +22,7 @@ fn write(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), String> {
     std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn readme(id: &str, case: &reference::Case, interface: &str, licences: &[PathBuf]) -> String {
+fn readme(id: &str, case: &Case, interface: &str, licences: &[PathBuf]) -> String {
     let names: Vec<_> = licences.iter().filter_map(|l| l.file_name()).map(|n| n.to_string_lossy()).collect();
     let licence = match names.is_empty() {
         true => env!("CARGO_PKG_LICENSE").to_string(),
@@ -60,18 +62,17 @@ fn licences(root: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Writes the tree of FMU `id` (archive `fmu` of FMI version `fmi_version`, "2.0" or "3.0") for
-/// each of `platforms`, CS and (with `model_exchange`) ME; returns `<dist>/cross-check`.
+/// Writes the tree of `t` (archive `fmu` of FMI version `fmi_version`, "2.0" or "3.0") for
+/// each of `platforms`, CS and (if the FMU has it) ME; returns `<dist>/cross-check`.
 pub fn write_tree(
     dist: &Path,
     fmi_version: &str,
-    id: &str,
+    t: &Target,
     fmu: &Path,
     platforms: &[&str],
-    model_exchange: bool,
 ) -> Result<PathBuf, String> {
     let root = dist.join("cross-check");
-    let case = reference::cross_check_case(id)?;
+    let (id, case, model_exchange) = (t.model_identifier, &t.cross_check, t.model_exchange);
     let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace");
     let licences = licences(workspace);
     let interfaces: &[(&str, &str)] =
@@ -93,7 +94,7 @@ pub fn write_tree(
                 _ => case.ref_opt(),
             };
             write(&d.join(format!("{id}_ref.opt")), opt)?;
-            write(&d.join("ReadMe.txt"), readme(id, &case, interface, &licences))?;
+            write(&d.join("ReadMe.txt"), readme(id, case, interface, &licences))?;
             for l in &licences {
                 let name = l.file_name().expect("a file");
                 std::fs::copy(l, d.join(name)).map_err(|e| format!("{}: {e}", l.display()))?;

@@ -1,9 +1,26 @@
 //! `cargo run --release -p fmu-build [-- [--native | --one-per-format] [--dist DIR]]`: builds
-//! both cdylibs for every platform (see [`platforms`]; `--native`: the host's platform only;
-//! `--one-per-format`: one platform per binary format), regenerates
+//! the cdylib of every model in [`models!`] for every platform (see [`platforms`]; `--native`:
+//! the host's platform only; `--one-per-format`: one platform per binary format), regenerates
 //! `modelDescription/*.xml` from the variable tables and writes `<DIR>/<id>.fmu` (FMI 2.0:
-//! linux64, win64, darwin64) and `<DIR>/WingRockClosedLoop.ssp` (default `dist/`), with their
-//! `<DIR>/SHA256SUMS`, and the FMI 3.0 archives `<DIR>/fmi3/<id>.fmu` with `<DIR>/fmi3/SHA256SUMS`.
+//! linux64, win64, darwin64) and a `<DIR>/<system>.ssp` per system of
+//! [`wingrock_fmus::SYSTEMS`] (default `dist/`), with their `<DIR>/SHA256SUMS`, and the FMI 3.0
+//! archives `<DIR>/fmi3/<id>.fmu` with `<DIR>/fmi3/SHA256SUMS`.
+//!
+//! The packer knows no model: what an archive carries beside the library and the model
+//! descriptions comes from the model's [`wingrock_fmus::shipped::Shipped`], what a system is from
+//! its [`wingrock_fmus::shipped::system::System`].
+
+/// `[f::<M>(args), …]` for every model M the packer ships, in the order of the archives: a
+/// model is one line here (its package, page, icon and reference material come from its
+/// `Shipped`).
+macro_rules! models {
+    ($($f:ident)::+ ($($arg:expr),* $(,)?)) => {
+        [
+            $($f)::+::<wingrock_fmus::PlantFmu>($($arg),*),
+            $($f)::+::<wingrock_fmus::ControllerFmu>($($arg),*),
+        ]
+    };
+}
 
 mod cross_check;
 mod docs;
@@ -21,14 +38,14 @@ use std::{
 
 use fmi_layer::{model_description, validate_table};
 use platforms::{FmiVersion, Library, Selection, Toolchain};
-use wingrock_fmus::{ControllerFmu, PlantFmu, GENERATION_DATE};
+use wingrock_fmus::{
+    shipped::{reference::Case, Package, Shipped},
+    GENERATION_DATE, SYSTEMS,
+};
 
 /// One FMU to build: its cargo package (cdylib) and its model.
 struct Target {
-    package: &'static str,
-    /// The package's manifest, relative to the workspace root.
-    manifest: &'static str,
-    library: &'static str,
+    package: Package,
     model_identifier: &'static str,
     xml: String,
     /// The FMI 3.0 model description.
@@ -42,18 +59,15 @@ struct Target {
     /// The reference material, the same in both versions (FMI-LS-REF covers FMI 2.0 and 3.0
     /// alike, and it names only variables both versions have).
     reference: Vec<package::Entry>,
+    /// The experiment of the FMI Cross-Check tree.
+    cross_check: Case,
 }
 
-fn target<M: docs::Documented + wingrock_fmus::terminals::Terminals>(
-    package: &'static str,
-    manifest: &'static str,
-    library: &'static str,
-) -> Result<Target, String> {
+fn target<M: Shipped>() -> Result<Target, String> {
     validate_table::<M>().map_err(|e| format!("{}: {e}", M::MODEL_IDENTIFIER))?;
+    let material = M::reference().map_err(|e| format!("{}: reference material: {e}", M::MODEL_IDENTIFIER))?;
     Ok(Target {
-        package,
-        manifest,
-        library,
+        package: M::PACKAGE,
         model_identifier: M::MODEL_IDENTIFIER,
         xml: model_description::<M>(GENERATION_DATE),
         xml3: fmi_layer::fmi3::xml::model_description::<M>(GENERATION_DATE),
@@ -63,7 +77,8 @@ fn target<M: docs::Documented + wingrock_fmus::terminals::Terminals>(
             .into_iter()
             .chain([terminals::entry::<M>()?])
             .collect(),
-        reference: reference::entries::<M>()?,
+        reference: reference::entries::<M>(&material)?,
+        cross_check: material.cross_check,
     })
 }
 
@@ -96,10 +111,7 @@ fn options(root: &Path) -> Result<Options, String> {
 fn run() -> Result<(), String> {
     let root = workspace_root();
     let Options { dist, selection } = options(&root)?;
-    let targets = [
-        target::<PlantFmu>("wingrock-plant-fmu", "fmus/plant/Cargo.toml", "wingrock_plant_fmu")?,
-        target::<ControllerFmu>("wingrock-controller-fmu", "fmus/controller/Cargo.toml", "wingrock_controller_fmu")?,
-    ];
+    let targets = models!(target()).into_iter().collect::<Result<Vec<_>, _>>()?;
     let tools = Toolchain::new(&root);
     let rust_targets = platforms::rust_targets(selection, FmiVersion::V2)?;
     let rust_targets3 = platforms::rust_targets(selection, FmiVersion::V3)?;
@@ -110,29 +122,36 @@ fn run() -> Result<(), String> {
     for t in &targets {
         let xml_path = root.join("modelDescription").join(format!("{}.xml", t.model_identifier));
         std::fs::write(&xml_path, &t.xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let library = Library { package: t.package, name: t.library, model_identifier: t.model_identifier };
+        let library =
+            Library { package: t.package.name, name: t.package.library, model_identifier: t.model_identifier };
         let built = platforms::build(&tools, selection, &library)?;
         let binaries = built.binaries(FmiVersion::V2)?;
         let binaries3 = built.binaries(FmiVersion::V3)?;
         let fmu3 = write_fmi3(&root, &fmi3, t, &tools, &binaries3, &rust_targets3)?;
         fmus3.push(fmu3);
         let fmu = dist.join(format!("{}.fmu", t.model_identifier));
-        let licences = licenses::entries(tools.cargo_program(), &root, &root.join(t.manifest), &rust_targets)?;
+        let licences = licenses::entries(tools.cargo_program(), &root, &root.join(t.package.manifest), &rust_targets)?;
         let files: Vec<_> = t.docs.iter().chain(&t.reference).chain(&licences).collect();
         package::write_fmu(&fmu, &t.xml, &binaries, &files)?;
         let listing: Vec<_> =
             binaries.iter().map(|b| format!("{} ({} kB)", b.archive_path, b.bytes.len() / 1024)).collect();
         println!("wrote {}: {}", fmu.display(), listing.join(", "));
         let platforms: Vec<&str> = binaries.iter().filter_map(|b| b.archive_path.split('/').nth(1)).collect();
-        let tree = cross_check::write_tree(&dist, "2.0", t.model_identifier, &fmu, &platforms, t.model_exchange)?;
+        let tree = cross_check::write_tree(&dist, "2.0", t, &fmu, &platforms)?;
         println!("wrote {}", tree.display());
     }
-    let ssp = dist.join(format!("{}.ssp", ssp::NAME));
-    let fmu = |t: &Target| dist.join(format!("{}.fmu", t.model_identifier));
-    ssp::write_ssp(&ssp, &fmu(&targets[0]), &fmu(&targets[1]))?;
-    println!("wrote {}", ssp.display());
-    let mut archives: Vec<_> = targets.iter().map(fmu).collect();
-    archives.push(ssp);
+    let fmu = |id: &str| dist.join(format!("{id}.fmu"));
+    let mut archives: Vec<_> = targets.iter().map(|t| fmu(t.model_identifier)).collect();
+    for system in SYSTEMS {
+        let ssp = dist.join(format!("{}.ssp", system.name));
+        let built = |id: &str| match targets.iter().any(|t| t.model_identifier == id) {
+            true => Ok(fmu(id)),
+            false => Err(format!("{}: the model {id} is not one of fmu-build's models!", system.name)),
+        };
+        ssp::write_ssp(&ssp, system, built)?;
+        println!("wrote {}", ssp.display());
+        archives.push(ssp);
+    }
     let sums = dist.join("SHA256SUMS");
     std::fs::write(&sums, sha256sums(&archives)?).map_err(|e| format!("{}: {e}", sums.display()))?;
     println!("wrote {}", sums.display());
@@ -156,7 +175,7 @@ fn write_fmi3(
     let xml_path = root.join("modelDescription/fmi3").join(format!("{}.xml", t.model_identifier));
     std::fs::write(&xml_path, &t.xml3).map_err(|e| format!("{}: {e}", xml_path.display()))?;
     let fmu = dir.join(format!("{}.fmu", t.model_identifier));
-    let licences = licenses::entries(tools.cargo_program(), root, &root.join(t.manifest), rust_targets)?;
+    let licences = licenses::entries(tools.cargo_program(), root, &root.join(t.package.manifest), rust_targets)?;
     let files: Vec<_> = t.docs3.iter().chain(&t.reference).chain(&licences).collect();
     package::write_fmu(&fmu, &t.xml3, binaries, &files)?;
     let listing: Vec<_> =
@@ -164,7 +183,7 @@ fn write_fmi3(
     println!("wrote {}: {}", fmu.display(), listing.join(", "));
     let platforms: Vec<&str> = binaries.iter().filter_map(|b| b.archive_path.split('/').nth(1)).collect();
     let dist = dir.parent().expect("dist/fmi3 sits in dist");
-    cross_check::write_tree(dist, "3.0", t.model_identifier, &fmu, &platforms, t.model_exchange)?;
+    cross_check::write_tree(dist, "3.0", t, &fmu, &platforms)?;
     Ok(fmu)
 }
 

@@ -46,12 +46,9 @@ impl Selection {
     }
 }
 
-/// The FMI version of an archive: it decides the names of the binary folders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FmiVersion {
-    V2,
-    V3,
-}
+/// The FMI version of an archive: it decides the names of the binary folders (and a page's
+/// function names, [`wingrock_fmus::shipped::Api`]).
+pub use wingrock_fmus::shipped::FmiVersion;
 
 /// glibc version whose symbol set the Linux libraries are linked against (manylinux2014's).
 pub const GLIBC_FLOOR: &str = "2.17";

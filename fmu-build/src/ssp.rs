@@ -1,12 +1,13 @@
-//! `WingRockClosedLoop.ssp`: an SSP 1.0 package (`SystemStructure.ssd` + both FMUs under
-//! `resources/`) wiring `plant` and `controller` as in docs/model.md §5.3, with an unconnected output to
-//! watch as a connector too ([`EXPOSED`]), element and connector geometry for
-//! graphical editors, and SSV parameter sets: `resources/default.ssv` (bound by the system's
-//! `ParameterBindings`) and one per paper case (`resources/<case>.ssv`, names relative to the
-//! system: a tool picks one by binding it instead, FMPy by `simulate_ssp(parameter_set=...)`).
+//! `<system>.ssp` of each [`System`]: an SSP 1.0 package (`SystemStructure.ssd` + the components'
+//! FMUs under `resources/`) with the connections the system derives from its components'
+//! terminals, its unconnected outputs to watch as connectors too (`System::exposed`), element
+//! and connector geometry for graphical editors, and SSV parameter sets: the first
+//! (`resources/default.ssv` of the closed loop) bound by the system's `ParameterBindings`, the
+//! others beside it (`resources/<set>.ssv`, names relative to the system: a tool picks one by
+//! binding it instead, FMPy by `simulate_ssp(parameter_set=...)`).
 //!
-//! SSP 1.0 has no step size in `DefaultExperiment` (only `startTime`/`stopTime`); the 1 ms step
-//! stays in each FMU's own `DefaultExperiment` and in an OSP annotation that libcosim reads.
+//! SSP 1.0 has no step size in `DefaultExperiment` (only `startTime`/`stopTime`); the step stays
+//! in each FMU's own `DefaultExperiment` and in an OSP annotation that libcosim reads.
 //!
 //! No FMI 3.0 SSP: neither SSP master here runs FMI 3.0 FMUs. FMPy 0.3.32's `simulate_ssp`
 //! instantiates every non-1.0 FMU as an `FMU2Slave` (`fmpy/ssp/simulation.py`: it looks for
@@ -14,19 +15,22 @@
 //! 0.0.6, and libcosim's `importer.cpp` to date) knows FMI 1.0 and 2.0 and answers "Unsupported FMI
 //! version" for the FMI 3.0 archives.
 
-use std::{fs::File, io::Write, path::Path};
+use std::{
+    fs::File,
+    io::Write,
+    path::{Path, PathBuf},
+};
 
-use fmi_layer::{BaseType, Causality, Model, Unit};
+use fmi_layer::{BaseType, Causality, Unit};
 use quick_xml::{
     events::{BytesDecl, Event},
     Writer,
 };
-use wingrock::{cases::paper_cases, PlantParams};
-use wingrock_fmus::{ControllerFmu, PlantFmu, DEFAULT_EXPERIMENT, GENERATION_DATE};
+use wingrock_fmus::{
+    shipped::system::{Connection, Part, System},
+    GENERATION_DATE,
+};
 use zip::{write::SimpleFileOptions, CompressionMethod, DateTime, ZipWriter};
-
-/// Name of the system and of the archive (`<NAME>.ssp`).
-pub const NAME: &str = "WingRockClosedLoop";
 
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
@@ -34,24 +38,6 @@ const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValue
 /// Namespace of the Open Simulation Platform's SSP annotations (libcosim reads the step from it).
 const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 const GENERATION_TOOL: &str = concat!("wingrock-fmu fmu-build ", env!("CARGO_PKG_VERSION"));
-
-/// docs/model.md §5.3 wiring: (start element, start connector, end element, end connector).
-pub const CONNECTIONS: [(&str, &str, &str, &str); 3] =
-    [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"), ("controller", "u", "plant", "u")];
-
-/// Connectors of no connection: outputs to watch. Not the inputs a user may drive (`d_ext`,
-/// `phi_ref`, `p_ref`, `pdot_ref`): FMPy 0.3.32's `simulate_ssp` wires an unconnected component
-/// input to the source of the input before it (`plant.d_ext` would get `controller.u`), and
-/// libcosim refuses the SSP-correct alternative, system connectors with connections lacking a
-/// `startElement`.
-pub const EXPOSED: [(&str, &str); 1] = [("controller", "e1")];
-
-/// The parameter set the system binds (`resources/<DEFAULT_SET>.ssv`).
-pub const DEFAULT_SET: &str = "default";
-
-/// Placement in the system's diagram (x1, y1, x2, y2; x right, y up): controller left, plant right.
-const GEOMETRY: [(&str, [f64; 4]); 2] =
-    [("controller", [-60.0, -20.0, -20.0, 20.0]), ("plant", [20.0, -20.0, 60.0, 20.0])];
 
 type XmlResult = std::io::Result<()>;
 
@@ -77,15 +63,21 @@ impl Component {
     }
 }
 
-/// The connectors of `name` used by [`CONNECTIONS`] or [`EXPOSED`], in variable-table order,
-/// checked against the table (must exist and be a Real input or output; an output when a
-/// connection's start, an input when its end).
-fn component<M: Model>(name: &'static str) -> Result<Component, String> {
+/// The connectors of component `name` (model `part`) that `connections` or `exposed` use, in
+/// variable-table order, checked against the table (must exist and be a Real input or output; an
+/// output when a connection's start, an input when its end).
+fn component(
+    name: &'static str,
+    part: &Part,
+    geometry: [f64; 4],
+    connections: &[Connection],
+    exposed: &[(&'static str, &'static str)],
+) -> Result<Component, String> {
     let mut connectors = Vec::new();
-    for v in M::VARIABLES {
-        let as_start = CONNECTIONS.iter().any(|c| c.0 == name && c.1 == v.name);
-        let as_end = CONNECTIONS.iter().any(|c| c.2 == name && c.3 == v.name);
-        let exposed = EXPOSED.contains(&(name, v.name));
+    for v in (part.variables)() {
+        let as_start = connections.iter().any(|c| c.start == (name, v.name));
+        let as_end = connections.iter().any(|c| c.end == (name, v.name));
+        let exposed = exposed.contains(&(name, v.name));
         let (kind, causality) = match (as_start, as_end, exposed) {
             (false, false, false) => continue,
             (true, true, _) => return Err(format!("{name}.{} is both start and end of a connection", v.name)),
@@ -94,23 +86,33 @@ fn component<M: Model>(name: &'static str) -> Result<Component, String> {
             (false, false, true) if v.causality == Causality::Output => ("output", Causality::Output),
             (false, false, true) => ("input", Causality::Input),
         };
-        if v.causality != causality || v.access.base_type() != BaseType::Real {
-            return Err(format!("{name}.{}: must be a Real {kind} of {}", v.name, M::MODEL_IDENTIFIER));
+        if v.causality != causality || v.base_type != BaseType::Real {
+            return Err(format!("{name}.{}: must be a Real {kind} of {}", v.name, part.model_identifier));
         }
         connectors.push(Connector { name: v.name, kind, unit: v.unit });
     }
-    let wanted = CONNECTIONS.iter().flat_map(|&(se, sc, ee, ec)| [(se, sc), (ee, ec)]).chain(EXPOSED);
+    let wanted = connections.iter().flat_map(|c| [c.start, c.end]).chain(exposed.iter().copied());
     for (e, c) in wanted {
         if e == name && !connectors.iter().any(|k| k.name == c) {
-            return Err(format!("{name}.{c}: no such variable in {}", M::MODEL_IDENTIFIER));
+            return Err(format!("{name}.{c}: no such variable in {}", part.model_identifier));
         }
     }
-    let geometry = GEOMETRY.iter().find(|g| g.0 == name).ok_or_else(|| format!("{name}: no geometry"))?.1;
-    Ok(Component { name, model_identifier: M::MODEL_IDENTIFIER, connectors, units: M::UNITS, geometry })
+    Ok(Component { name, model_identifier: part.model_identifier, connectors, units: part.units, geometry })
 }
 
-fn components() -> Result<[Component; 2], String> {
-    Ok([component::<PlantFmu>("plant")?, component::<ControllerFmu>("controller")?])
+/// The components of `system` with their connectors, and its connections.
+fn components(system: &System) -> Result<(Vec<Component>, Vec<Connection>), String> {
+    let connections = system.connections()?;
+    for (e, _) in system.exposed {
+        system.component(e)?;
+    }
+    let components = system
+        .components
+        .iter()
+        .map(|c| component(c.name, &c.model, c.geometry, &connections, system.exposed))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{}: {e}", system.name))?;
+    Ok((components, connections))
 }
 
 /// `<ssc:Unit>` definitions for `names` (sorted, deduplicated), looked up in `table`.
@@ -145,13 +147,15 @@ fn write_real<W: Write>(w: &mut Writer<W>, tag: &str, value: Option<&str>, unit:
     Ok(())
 }
 
-/// `SystemStructure.ssd`.
-pub fn system_structure() -> Result<String, String> {
-    let comps = components()?;
+/// `SystemStructure.ssd` of `system`.
+pub fn system_structure(system: &System) -> Result<String, String> {
+    let (comps, connections) = components(system)?;
+    let sets = (system.parameter_sets)()?;
+    let bound = sets.first().ok_or_else(|| format!("{}: no parameter set", system.name))?;
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    let start = DEFAULT_EXPERIMENT.start_time.to_string();
-    let stop = DEFAULT_EXPERIMENT.stop_time.to_string();
-    let step = DEFAULT_EXPERIMENT.step_size.to_string();
+    let start = system.experiment.start_time.to_string();
+    let stop = system.experiment.stop_time.to_string();
+    let step = system.experiment.step_size.to_string();
     let result: XmlResult = (|| {
         declaration(&mut w)?;
         w.create_element("ssd:SystemStructureDescription")
@@ -160,21 +164,15 @@ pub fn system_structure() -> Result<String, String> {
                 ("xmlns:ssc", NS_SSC),
                 ("xmlns:osp", NS_OSP),
                 ("version", "1.0"),
-                ("name", NAME),
+                ("name", system.name),
                 ("generationTool", GENERATION_TOOL),
                 ("generationDateAndTime", GENERATION_DATE),
             ])
             .write_inner_content(|w| {
                 w.create_element("ssd:System")
-                    .with_attributes([
-                        ("name", NAME),
-                        (
-                            "description",
-                            "Wing-rock plant under the moving-fuzzy sliding-mode controller (docs/model.md §5.3)",
-                        ),
-                    ])
+                    .with_attributes([("name", system.name), ("description", system.description)])
                     .write_inner_content(|w| {
-                        let source = format!("resources/{DEFAULT_SET}.ssv");
+                        let source = format!("resources/{}.ssv", bound.name);
                         w.create_element("ssd:ParameterBindings").write_inner_content(|w| {
                             w.create_element("ssd:ParameterBinding")
                                 .with_attribute(("source", source.as_str()))
@@ -183,7 +181,7 @@ pub fn system_structure() -> Result<String, String> {
                         })?;
                         w.create_element("ssd:Elements").write_inner_content(|w| write_components(w, &comps))?;
                         w.create_element("ssd:Connections").write_inner_content(|w| {
-                            for (se, sc, ee, ec) in CONNECTIONS {
+                            for &Connection { start: (se, sc), end: (ee, ec) } in &connections {
                                 w.create_element("ssd:Connection")
                                     .with_attributes([
                                         ("startElement", se),
@@ -201,7 +199,7 @@ pub fn system_structure() -> Result<String, String> {
                 let units: Vec<&str> = comps.iter().flat_map(|c| c.connectors.iter().filter_map(|k| k.unit)).collect();
                 let table: Vec<Unit> = comps.iter().flat_map(|c| c.units.iter().copied()).collect();
                 write_units(w, "ssd:Units", &units, &table)?;
-                // SSP 1.0 has no step size; the 1 ms step goes into the vendor annotation that
+                // SSP 1.0 has no step size; the step goes into the vendor annotation that
                 // OSP's libcosim reads (other masters ignore it).
                 w.create_element("ssd:DefaultExperiment")
                     .with_attributes([("startTime", start.as_str()), ("stopTime", stop.as_str())])
@@ -303,37 +301,41 @@ fn connector_positions(connectors: &[Connector]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The SSVs: [`DEFAULT_SET`] (the defaults), then one per paper case; each sets `plant.alpha`,
-/// `plant.phi0`, `plant.p0` (names relative to the system, i.e. for a system-level
-/// ParameterBinding or FMPy's `simulate_ssp(parameter_set=...)`).
-pub fn parameter_sets() -> Result<Vec<(String, String)>, String> {
-    let units = |n: &str| {
-        PlantFmu::VARIABLES
-            .iter()
-            .find(|v| v.name == n && v.causality == Causality::Parameter && v.access.base_type() == BaseType::Real)
-            .map(|v| v.unit)
-            .ok_or_else(|| format!("WingRockPlant has no Real parameter {n}"))
-    };
-    let default = PlantParams::default();
-    std::iter::once((DEFAULT_SET.to_string(), default.clone()))
-        .chain(paper_cases().into_iter().map(|c| (c.name, c.plant)))
-        .map(|(name, plant)| {
-            let values = [("alpha", plant.aero.alpha), ("phi0", plant.phi0), ("p0", plant.p0)]
-                .into_iter()
-                .map(|(n, x)| Ok((n, x.to_string(), units(n)?)))
+/// The SSVs of `system` (names relative to the system, i.e. for a system-level
+/// ParameterBinding or FMPy's `simulate_ssp(parameter_set=...)`): each value a Real parameter of
+/// its component, with its unit.
+pub fn parameter_sets(system: &System) -> Result<Vec<(String, String)>, String> {
+    let sets = (system.parameter_sets)()?;
+    sets.into_iter()
+        .map(|set| {
+            let mut parts: Vec<&Part> = Vec::new();
+            let values = set
+                .values
+                .iter()
+                .map(|&(element, n, x)| {
+                    let part = &system.component(element)?.model;
+                    let v = part
+                        .variable(n)
+                        .filter(|v| v.causality == Causality::Parameter && v.base_type == BaseType::Real);
+                    let v =
+                        v.ok_or_else(|| format!("{}: {} has no Real parameter {n}", set.name, part.model_identifier))?;
+                    if !parts.iter().any(|p| p.model_identifier == part.model_identifier) {
+                        parts.push(part);
+                    }
+                    Ok((format!("{element}.{n}"), x.to_string(), v.unit))
+                })
                 .collect::<Result<Vec<_>, String>>()?;
-            let xml = parameter_set(&name, "plant.", &values, PlantFmu::UNITS)?;
-            Ok((name, xml))
+            let units: Vec<Unit> = parts.iter().flat_map(|p| p.units.iter().copied()).collect();
+            Ok((set.name.clone(), parameter_set(&set.name, &values, &units)?))
         })
         .collect()
 }
 
-/// An SSV parameter set `name` of Real parameters (name, value, unit), each name prefixed with
-/// `prefix` (`"plant."` at system level, `""` for one FMU), with its unit definitions from `table`.
-pub fn parameter_set(
+/// An SSV parameter set `name` of Real parameters (name, value, unit), the names as given
+/// (`plant.alpha` at system level, `alpha` for one FMU), with its unit definitions from `table`.
+pub fn parameter_set<N: AsRef<str>>(
     name: &str,
-    prefix: &str,
-    values: &[(&str, String, Option<&'static str>)],
+    values: &[(N, String, Option<&'static str>)],
     table: &[Unit],
 ) -> Result<String, String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
@@ -351,9 +353,8 @@ pub fn parameter_set(
             .write_inner_content(|w| {
                 w.create_element("ssv:Parameters").write_inner_content(|w| {
                     for (n, value, unit) in values {
-                        let full = format!("{prefix}{n}");
                         w.create_element("ssv:Parameter")
-                            .with_attribute(("name", full.as_str()))
+                            .with_attribute(("name", n.as_ref()))
                             .write_inner_content(|w| write_real(w, "ssv:Real", Some(value), *unit))?;
                     }
                     Ok(())
@@ -372,18 +373,20 @@ pub fn parameter_set(
     Ok(xml)
 }
 
-/// Writes the deterministic `.ssp` (fixed timestamps and order) from the two built FMUs.
-pub fn write_ssp(path: &Path, plant_fmu: &Path, controller_fmu: &Path) -> Result<(), String> {
-    let ssd = system_structure()?;
-    let comps = components()?;
+/// Writes the deterministic `.ssp` of `system` (fixed timestamps and order) from its components'
+/// built FMUs, `fmu(model identifier)`.
+pub fn write_ssp(path: &Path, system: &System, fmu: impl Fn(&str) -> Result<PathBuf, String>) -> Result<(), String> {
+    let ssd = system_structure(system)?;
+    let (comps, _) = components(system)?;
     let mut entries: Vec<(String, Vec<u8>, CompressionMethod)> =
         vec![("SystemStructure.ssd".into(), ssd.into_bytes(), CompressionMethod::Deflated)];
-    for (c, fmu) in comps.iter().zip([plant_fmu, controller_fmu]) {
-        let data = std::fs::read(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    for c in &comps {
+        let fmu = fmu(c.model_identifier)?;
+        let data = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
         // Already a zip archive: stored, not compressed again.
         entries.push((c.source(), data, CompressionMethod::Stored));
     }
-    for (name, xml) in parameter_sets()? {
+    for (name, xml) in parameter_sets(system)? {
         entries.push((format!("resources/{name}.ssv"), xml.into_bytes(), CompressionMethod::Deflated));
     }
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
@@ -404,53 +407,81 @@ pub fn write_ssp(path: &Path, plant_fmu: &Path, controller_fmu: &Path) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wingrock_fmus::SYSTEMS;
 
     #[test]
-    fn ssd_is_deterministic_and_wires_spec_5() {
-        let ssd = system_structure().unwrap();
-        assert_eq!(ssd, system_structure().unwrap());
-        for (se, sc, ee, ec) in CONNECTIONS {
-            let conn = format!(
-                r#"<ssd:Connection startElement="{se}" startConnector="{sc}" endElement="{ee}" endConnector="{ec}"/>"#
-            );
-            assert!(ssd.contains(&conn), "missing {conn}");
+    fn ssd_is_deterministic_and_has_every_connection() {
+        for system in SYSTEMS {
+            let ssd = system_structure(system).unwrap();
+            assert_eq!(ssd, system_structure(system).unwrap());
+            let connections = system.connections().unwrap();
+            assert!(!connections.is_empty(), "{}", system.name);
+            for Connection { start: (se, sc), end: (ee, ec) } in connections {
+                let conn = format!(
+                    r#"<ssd:Connection startElement="{se}" startConnector="{sc}" endElement="{ee}" endConnector="{ec}"/>"#
+                );
+                assert!(ssd.contains(&conn), "missing {conn}");
+            }
+            let (start, stop) = (system.experiment.start_time, system.experiment.stop_time);
+            assert!(ssd.contains(&format!(r#"<ssd:DefaultExperiment startTime="{start}" stopTime="{stop}">"#)));
+            let step = system.experiment.step_size;
+            assert!(ssd.contains(&format!(r#"<osp:FixedStepAlgorithm baseStepSize="{step}"/>"#)));
         }
-        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0" stopTime="20">"#));
-        assert!(ssd.contains(r#"<osp:FixedStepAlgorithm baseStepSize="0.001"/>"#));
-        assert!(ssd.contains(r#"<ssd:Connector name="u" kind="input">"#));
     }
 
     #[test]
-    fn default_and_six_parameter_sets() {
-        let sets = parameter_sets().unwrap();
-        let names: Vec<_> = sets.iter().map(|s| s.0.as_str()).collect();
-        assert_eq!(
-            names,
-            [
-                "default",
-                "alpha15_small",
-                "alpha15_large",
-                "alpha21p5_small",
-                "alpha21p5_large",
-                "alpha25_small",
-                "alpha25_large"
-            ]
-        );
-        assert!(sets[6].1.contains(r#"<ssv:Parameter name="plant.phi0">"#));
-        assert!(sets[6].1.contains(r#"<ssv:Real value="1.8" unit="rad"/>"#));
-        assert!(sets[0].1.contains(r#"<ssv:Real value="25" unit="deg"/>"#));
-        let ssd = system_structure().unwrap();
-        assert!(ssd.contains(r#"<ssd:ParameterBinding source="resources/default.ssv"/>"#));
+    fn connectors_have_the_kind_of_their_end() {
+        for system in SYSTEMS {
+            let (comps, connections) = components(system).unwrap();
+            for c in &connections {
+                let kind = |(e, v): (&str, &str)| {
+                    let comp = comps.iter().find(|k| k.name == e).unwrap();
+                    comp.connectors.iter().find(|k| k.name == v).unwrap().kind
+                };
+                assert_eq!((kind(c.start), kind(c.end)), ("output", "input"), "{c:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn parameter_sets_are_bound_and_typed() {
+        for system in SYSTEMS {
+            let sets = parameter_sets(system).unwrap();
+            let declared = (system.parameter_sets)().unwrap();
+            assert_eq!(sets.len(), declared.len());
+            for ((name, xml), set) in sets.iter().zip(&declared) {
+                assert_eq!(name, &set.name);
+                for (element, n, x) in &set.values {
+                    let unit = system.component(element).unwrap().model.variable(n).unwrap().unit;
+                    let real = match unit {
+                        Some(u) => format!(r#"<ssv:Real value="{x}" unit="{u}"/>"#),
+                        None => format!(r#"<ssv:Real value="{x}"/>"#),
+                    };
+                    let parameter = format!("<ssv:Parameter name=\"{element}.{n}\">\n      {real}");
+                    assert!(xml.contains(&parameter), "{name}: no {parameter}");
+                }
+            }
+            let ssd = system_structure(system).unwrap();
+            let bound = format!(r#"<ssd:ParameterBinding source="resources/{}.ssv"/>"#, declared[0].name);
+            assert!(ssd.contains(&bound), "{}", system.name);
+        }
     }
 
     #[test]
     fn exposed_connectors_and_geometry() {
-        let ssd = system_structure().unwrap();
-        for (_, c) in EXPOSED {
-            assert!(ssd.contains(&format!(r#"<ssd:Connector name="{c}""#)), "{c}");
+        for system in SYSTEMS {
+            let ssd = system_structure(system).unwrap();
+            for (_, c) in system.exposed {
+                assert!(ssd.contains(&format!(r#"<ssd:Connector name="{c}""#)), "{c}");
+            }
+            let geometry = |[x1, y1, x2, y2]: [f64; 4]| format!(r#"x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#);
+            for c in system.components {
+                assert!(ssd.contains(&format!("<ssd:ElementGeometry {}", geometry(c.geometry))), "{}", c.name);
+            }
+            let (comps, connections) = components(system).unwrap();
+            assert!(ssd.contains(&format!("<ssd:SystemGeometry {}", geometry(bounding_box(&comps)))));
+            let exposed = system.exposed.len();
+            assert_eq!(ssd.matches("<ssd:ConnectorGeometry").count(), 2 * connections.len() + exposed);
         }
-        assert!(ssd.contains(r#"<ssd:ElementGeometry x1="20" y1="-20" x2="60" y2="20"/>"#));
-        assert!(ssd.contains(r#"<ssd:SystemGeometry x1="-60" y1="-20" x2="60" y2="20"/>"#));
-        assert_eq!(ssd.matches("<ssd:ConnectorGeometry").count(), 3 * 2 + EXPOSED.len());
     }
 }

@@ -1,13 +1,9 @@
-//! The result plot of the documentation page: the paper's large case at α = 25 deg (docs/model.md
-//! §3) run by the Rust core at build time, φ(t) against φd(t) and u(t), as an inline SVG.
+//! A [`Plot`] of a documentation page (time series in panels one above the other, computed at
+//! build time) as an inline SVG.
 
 use std::fmt::Write;
 
-use wingrock::{
-    cases::paper_cases,
-    sim::{simulate, Grid, Sample},
-    ControllerParams,
-};
+use wingrock_fmus::shipped::figure::{Note, Plot};
 
 const WIDTH: f64 = 720.0;
 const PANEL: f64 = 200.0;
@@ -15,8 +11,6 @@ const LEFT: f64 = 70.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 30.0;
 const GAP: f64 = 70.0;
-/// Before this time u is off the lower panel's scale (the reaching transient); its peak is noted.
-const U_FROM: f64 = 0.5;
 
 /// A linear axis: data interval `lo..hi` onto pixels `a..b`.
 struct Axis {
@@ -129,74 +123,57 @@ fn panel(svg: &mut String, top: f64, x: &Axis, y: &Axis, ylabel: &str, series: &
     let _ = writeln!(svg, "<g clip-path=\"url(#{id})\">{}</g>", series.concat());
 }
 
-/// The samples of the plotted run: the large case at α = 25 deg, controller defaults, 1 ms, 20 s.
-pub fn run() -> Result<Vec<Sample>, String> {
-    let case = paper_cases().into_iter().find(|c| c.name == "alpha25_large").ok_or("no alpha25_large case")?;
-    simulate(&case.plant, &ControllerParams::default(), Grid { step: 1e-3, stop: 20.0 })
-        .map_err(|e| format!("the documentation page's run failed: {e}"))
-}
-
-/// The two-panel SVG of `samples`.
-pub fn svg(samples: &[Sample]) -> String {
-    let deg = 180.0 / std::f64::consts::PI;
-    let t_end = samples.last().map_or(1.0, |s| s.t);
+/// The SVG of `plot`: its panels over the time from 0 to the last point, each scaled to its
+/// points from its `scale_from` on, with its note above its right end.
+pub fn svg(plot: &Plot) -> String {
+    let ends = plot.panels.iter().flat_map(|p| &p.series).filter_map(|s| s.points.last().map(|q| q.0));
+    let t_end = ends.reduce(f64::max).unwrap_or(1.0);
     let x = Axis { lo: 0.0, hi: t_end, a: LEFT, b: WIDTH - RIGHT };
-    let phi: Vec<_> = samples.iter().map(|s| (s.t, s.phi * deg)).collect();
-    let phi_d: Vec<_> = samples.iter().map(|s| (s.t, (s.phi - s.e1) * deg)).collect();
-    let u: Vec<_> = samples.iter().map(|s| (s.t, s.u)).collect();
-    let bounds = |pts: &[(f64, f64)], from: f64| {
-        pts.iter()
-            .filter(|p| p.0 >= from)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)))
-    };
-    let (lo, hi) = bounds(&phi, 0.0);
-    let (dlo, dhi) = bounds(&phi_d, 0.0);
-    let (lo, hi) = padded(lo.min(dlo), hi.max(dhi));
-    let top = Axis { lo, hi, a: TOP + PANEL, b: TOP };
-    let (ulo, uhi) = bounds(&u, U_FROM);
-    let (ulo, uhi) = padded(ulo, uhi);
-    let bottom_top = TOP + PANEL + GAP;
-    let bottom = Axis { lo: ulo, hi: uhi, a: bottom_top + PANEL, b: bottom_top };
-    let peak = samples.iter().max_by(|a, b| a.u.abs().total_cmp(&b.u.abs())).map_or((0.0, 0.0), |s| (s.t, s.u));
-    let height = bottom_top + PANEL + 45.0;
+    let n = plot.panels.len() as f64;
+    let height = TOP + n * PANEL + (n - 1.0).max(0.0) * GAP + 45.0;
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} {height}\" width=\"{WIDTH}\" height=\"{height}\" \
-         font-family=\"sans-serif\" font-size=\"12\" role=\"img\" aria-label=\"roll angle and control over time\">\n"
+         font-family=\"sans-serif\" font-size=\"12\" role=\"img\" aria-label=\"{}\">\n",
+        plot.label
     );
-    panel(
-        &mut svg,
-        TOP,
-        &x,
-        &top,
-        "roll angle (deg)",
-        &[
-            polyline(&phi_d, &x, &top, "stroke=\"#999\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\""),
-            polyline(&phi, &x, &top, "stroke=\"#1f5fa8\" stroke-width=\"1.5\""),
-        ],
-        "clip-phi",
-    );
-    let _ = writeln!(
-        svg,
-        "<text x=\"{}\" y=\"20\" text-anchor=\"end\"><tspan fill=\"#1f5fa8\">— φ(t)</tspan>  <tspan fill=\"#777\">– – reference φd(t) = sin t</tspan></text>",
-        WIDTH - RIGHT
-    );
-    panel(
-        &mut svg,
-        bottom_top,
-        &x,
-        &bottom,
-        "control u (rad/s²)",
-        &[polyline(&u, &x, &bottom, "stroke=\"#b5451b\" stroke-width=\"1.2\"")],
-        "clip-u",
-    );
-    let _ = writeln!(
-        svg,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#b5451b\">u(t); off scale before t = {U_FROM} s: peak {} rad/s² at t = {} s</text>",
-        WIDTH - RIGHT,
-        bottom_top - 10.0,
-        label(peak.1.round()),
-        label(peak.0)
-    );
+    for (k, p) in plot.panels.iter().enumerate() {
+        let top = TOP + k as f64 * (PANEL + GAP);
+        let (lo, hi) = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().filter(|q| q.0 >= p.scale_from))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| (a.min(q.1), b.max(q.1)));
+        let (lo, hi) = padded(lo, hi);
+        let y = Axis { lo, hi, a: top + PANEL, b: top };
+        let lines: Vec<String> = p.series.iter().map(|s| polyline(&s.points, &x, &y, s.style)).collect();
+        panel(&mut svg, top, &x, &y, p.ylabel, &lines, p.clip);
+        match p.note {
+            Note::Legend(entries) => {
+                let spans: Vec<String> =
+                    entries.iter().map(|(text, colour)| format!("<tspan fill=\"{colour}\">{text}</tspan>")).collect();
+                let _ = writeln!(
+                    svg,
+                    "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>",
+                    WIDTH - RIGHT,
+                    top - 10.0,
+                    spans.join("  ")
+                );
+            }
+            Note::OffScalePeak { series, name, unit, colour } => {
+                let points = p.series.get(series).map_or(&[][..], |s| &s.points[..]);
+                let peak = points.iter().copied().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).unwrap_or((0.0, 0.0));
+                let _ = writeln!(
+                    svg,
+                    "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"{colour}\">{name}; off scale before t = {} s: peak {} {unit} at t = {} s</text>",
+                    WIDTH - RIGHT,
+                    top - 10.0,
+                    p.scale_from,
+                    label(peak.1.round()),
+                    label(peak.0)
+                );
+            }
+        }
+    }
     svg.push_str("</svg>\n");
     svg
 }

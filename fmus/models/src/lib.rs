@@ -1,10 +1,19 @@
 //! The two FMUs' models: each a small struct over the core types, with one variable table that
 //! is the single source of truth for value references, get/set and `modelDescription.xml`. The
 //! parameters in it come from the core's declarations ([`wingrock::params`]); inputs and outputs
-//! are declared here.
+//! are declared here. What fmu-build ships of each beside its library (`shipped::Shipped`:
+//! documentation, icon, reference material) is declared next to it, and the systems they make
+//! (`SYSTEMS`) in their own modules; all of it only with the default feature `packaging`, which
+//! the cdylibs leave out (the shipped libraries carry none of it).
 
+#[cfg(feature = "packaging")]
+pub mod closed_loop;
 pub mod controller;
 pub mod plant;
+#[cfg(feature = "packaging")]
+mod shared;
+#[cfg(feature = "packaging")]
+pub mod shipped;
 pub mod terminals;
 mod units;
 
@@ -19,6 +28,10 @@ use wingrock::params::{count, nth, Access, Declarations, Item, Param};
 /// not).
 pub const DEFAULT_EXPERIMENT: DefaultExperiment =
     DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 1e-3, tolerance: Some(1e-9) };
+
+/// The systems fmu-build packs as `.ssp` archives (each also a section of its components' pages).
+#[cfg(feature = "packaging")]
+pub const SYSTEMS: &[shipped::system::System] = &[closed_loop::SYSTEM];
 
 /// Value reference of `time`, the independent variable of both FMUs.
 pub const VR_TIME: u32 = 5;

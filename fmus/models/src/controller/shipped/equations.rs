@@ -1,74 +1,7 @@
-//! The models' equations as MathML Core (rendered by browsers without scripts or fonts), in the
-//! notation of docs/model.md §1–§2.
+//! The controller's equations (docs/model.md §2.1–§2.5) as MathML, in the notation of
+//! docs/model.md.
 
-/// An identifier (a variable name).
-fn i(x: &str) -> String {
-    format!("<mi>{x}</mi>")
-}
-/// An operator; parentheses keep their size (the stretchy ones of a fraction are [`big`]), bars
-/// hug their contents.
-fn o(x: &str) -> String {
-    match x {
-        "(" | ")" => format!("<mo stretchy=\"false\">{x}</mo>"),
-        "|" | "‖" => format!("<mo lspace=\"0\" rspace=\"0\">{x}</mo>"),
-        _ => format!("<mo>{x}</mo>"),
-    }
-}
-/// A parenthesis that grows with its contents.
-fn big(x: &str) -> String {
-    format!("<mo>{x}</mo>")
-}
-fn n(x: &str) -> String {
-    format!("<mn>{x}</mn>")
-}
-fn row(parts: &[String]) -> String {
-    format!("<mrow>{}</mrow>", parts.concat())
-}
-fn sub(base: &str, index: &str) -> String {
-    format!("<msub>{}{}</msub>", i(base), n_or_i(index))
-}
-fn sup(base: String, power: &str) -> String {
-    format!("<msup>{base}{}</msup>", n(power))
-}
-/// A subscript that is a number or a name.
-fn n_or_i(x: &str) -> String {
-    if x.chars().all(|c| c.is_ascii_digit()) {
-        n(x)
-    } else {
-        i(x)
-    }
-}
-fn frac(num: String, den: String) -> String {
-    format!("<mfrac>{num}{den}</mfrac>")
-}
-/// `base` with `marks` (˙ or ¨) over it.
-fn over(base: String, mark: &str) -> String {
-    format!("<mover accent=\"true\">{base}<mo>{mark}</mo></mover>")
-}
-fn dot(base: String) -> String {
-    over(base, "˙")
-}
-fn hat(base: String) -> String {
-    over(base, "^")
-}
-fn sep() -> String {
-    "<mo>,</mo><mspace width=\"1.2em\"></mspace>".into()
-}
-/// One displayed equation.
-fn block(parts: &[String]) -> String {
-    format!("<math display=\"block\">{}</math>\n", parts.concat())
-}
-fn call(f: &str, args: &[String]) -> String {
-    let mut parts = vec![i(f), o("(")];
-    for (k, a) in args.iter().enumerate() {
-        if k > 0 {
-            parts.push(o(","));
-        }
-        parts.push(a.clone());
-    }
-    parts.push(o(")"));
-    row(&parts)
-}
+use crate::shipped::mathml::{big, block, call, dot, frac, hat, i, n, o, over, row, sep, sub, sup};
 
 fn phi() -> String {
     i("φ")
@@ -83,88 +16,8 @@ fn integral_s() -> String {
     row(&[o("∫"), i("s"), i("d"), i("t")])
 }
 
-/// docs/model.md §1.1 and §1.3.
-pub fn plant() -> String {
-    let f = call("f", &[phi(), p()]);
-    [
-        block(&[
-            dot(phi()),
-            o("="),
-            p(),
-            sep(),
-            dot(p()),
-            o("="),
-            f.clone(),
-            o("+"),
-            i("u"),
-            o("+"),
-            call("d", &[i("t")]),
-        ]),
-        block(&[
-            f,
-            o("="),
-            o("−"),
-            sup(i("ω"), "2"),
-            phi(),
-            o("+"),
-            sub("μ", "1"),
-            p(),
-            o("+"),
-            sub("b", "1"),
-            sup(p(), "3"),
-            o("+"),
-            sub("μ", "2"),
-            sup(phi(), "2"),
-            p(),
-            o("+"),
-            sub("b", "2"),
-            phi(),
-            sup(p(), "2"),
-        ]),
-        block(&[
-            sup(i("ω"), "2"),
-            o("="),
-            o("−"),
-            i("C"),
-            sub("a", "1"),
-            sep(),
-            sub("μ", "1"),
-            o("="),
-            i("C"),
-            sub("a", "2"),
-            o("−"),
-            i("D"),
-            sep(),
-            sub("b", "1"),
-            o("="),
-            i("C"),
-            sub("a", "3"),
-            sep(),
-            sub("μ", "2"),
-            o("="),
-            i("C"),
-            sub("a", "4"),
-            sep(),
-            sub("b", "2"),
-            o("="),
-            i("C"),
-            sub("a", "5"),
-        ]),
-        block(&[
-            call("d", &[i("t")]),
-            o("="),
-            sub("A", "d"),
-            call("cos", &[row(&[sub("ω", "d"), i("t")])]),
-            o("+"),
-            format!("<msub>{}<mtext>ext</mtext></msub>", i("d")),
-            row(&[o("("), i("t"), o(")")]),
-        ]),
-    ]
-    .concat()
-}
-
 /// docs/model.md §2.1–§2.5.
-pub fn controller() -> String {
+pub(crate) fn controller() -> String {
     let phid = sub("φ", "d");
     let k2k1 = frac(sub("k", "2"), sub("k", "1"));
     let g = |name: &str| sub("γ", name);
