@@ -634,7 +634,7 @@ mod tests {
         for (k, t) in titles.iter().enumerate() {
             assert!(t.starts_with(&format!("{}. ", k + 1)), "{}: {titles:?}", M::MODEL_IDENTIFIER);
         }
-        assert_eq!(titles.last().unwrap()[3..], *"Files in this archive");
+        assert_eq!(titles.last().and_then(|t| t.split_once(". ")).unwrap().1, "Files in this archive");
     }
 
     #[test]

@@ -480,8 +480,12 @@ mod tests {
             }
             let (comps, connections) = components(system).unwrap();
             assert!(ssd.contains(&format!("<ssd:SystemGeometry {}", geometry(bounding_box(&comps)))));
-            let exposed = system.exposed.len();
-            assert_eq!(ssd.matches("<ssd:ConnectorGeometry").count(), 2 * connections.len() + exposed);
+            // One connector per variable a connection or `exposed` names.
+            let mut used: Vec<_> =
+                connections.iter().flat_map(|c| [c.start, c.end]).chain(system.exposed.iter().copied()).collect();
+            used.sort_unstable();
+            used.dedup();
+            assert_eq!(ssd.matches("<ssd:ConnectorGeometry").count(), used.len());
         }
     }
 }

@@ -58,3 +58,46 @@ fn fmi3_archives_carry_their_own_page_and_the_same_reference_material() {
         println!("{id}: own 3.0 page, icon at terminalsAndIcons/icon.png, {} FMI-LS-REF files as in 2.0", ref3.len());
     }
 }
+
+/// The cells of each row of the table after the heading of section `title` (whatever its
+/// number; tags inside a cell kept).
+fn table_after(html: &str, title: &str) -> Vec<Vec<String>> {
+    let heading = html.find(&format!(". {title}</h2>")).unwrap_or_else(|| panic!("no section {title}"));
+    let table = &html[heading..heading + html[heading..].find("</table>").unwrap()];
+    table
+        .split("<tr><td>")
+        .skip(1)
+        .map(|r| r.trim_end_matches("</td></tr>\n").split("</td><td>").map(String::from).collect())
+        .collect()
+}
+
+/// The controller's 2×2 arrays: one row each on the FMI 3.0 page, with the shape, the unit of
+/// each row of the matrix and the start values as the FMI 3.0 model description writes them; the
+/// FMI 2.0 page keeps the declarations' group row and lists the elements as variables.
+#[test]
+fn controller_pages_show_its_arrays_as_each_version_declares_them() {
+    let three = page(&common::fmu3_path("WingRockController"));
+    let rows = table_after(&three, "Parameters");
+    let row = |name: &str| rows.iter().find(|r| r[0].starts_with(&format!("<code>{name}</code>"))).cloned();
+    let c0 = row("c0").expect("a c0 row");
+    assert_eq!(c0[..3], ["<code>c0</code> [2, 2]", "rad (row 1), rad/s (row 2)", "-1 1 -1 1"]);
+    let sigma0 = row("sigma0").expect("a sigma0 row");
+    assert_eq!(sigma0[..3], ["<code>sigma0</code> [2, 2]", "rad (row 1), rad/s (row 2)", "1 1 1 1"]);
+    for element in ["[i,j]", "c0[", "theta["] {
+        assert!(!three.contains(element), "an FMI 2.0 element name on the 3.0 page: {element}");
+    }
+    let two = page(&common::fmu_path("WingRockController"));
+    assert!(table_after(&two, "Parameters").iter().any(|r| r[0] == "<code>c0[i,j]</code>" && r[2] == "-1,1,-1,1"));
+    assert!(table_after(&two, "Variables").iter().any(|r| r[0] == "<code>theta[4]</code>"));
+}
+
+/// The plant's runaway as each version ends a simulation: FMI 3.0 by out-arguments of
+/// fmi3DoStep, FMI 2.0 by the status functions.
+#[test]
+fn plant_pages_end_the_runaway_the_way_of_their_version() {
+    let three = page(&common::fmu3_path("WingRockPlant"));
+    for must in ["fmi3Discard", "<code>terminateSimulation</code> is <code>fmi3True</code>", "lastSuccessfulTime"] {
+        assert!(three.contains(must), "no {must} on the plant's 3.0 page");
+    }
+    assert!(page(&common::fmu_path("WingRockPlant")).contains("fmi2GetRealStatus(fmi2LastSuccessfulTime)"));
+}
