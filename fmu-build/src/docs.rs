@@ -351,7 +351,7 @@ pub fn index_html<M: Shipped>(root: &Path, version: FmiVersion) -> Result<String
 }
 
 /// The section `system` adds to the page of its component model `id`: the wiring diagram with
-/// the box of `id` emphasised and the connections as its caption (two a line), then the
+/// the box of `id` emphasised and the connections as its caption (two to a line), then the
 /// system's figures.
 fn system_section(system: &System, id: &str) -> Result<Section, String> {
     let model = |element: &str| system.component(element).map(|c| c.model.model_identifier);

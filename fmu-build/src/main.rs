@@ -112,6 +112,7 @@ fn run() -> Result<(), String> {
     let root = workspace_root();
     let Options { dist, selection } = options(&root)?;
     let targets = models!(target()).into_iter().collect::<Result<Vec<_>, _>>()?;
+    check_systems(&targets)?;
     let tools = Toolchain::new(&root);
     let rust_targets = platforms::rust_targets(selection, FmiVersion::V2)?;
     let rust_targets3 = platforms::rust_targets(selection, FmiVersion::V3)?;
@@ -144,11 +145,7 @@ fn run() -> Result<(), String> {
     let mut archives: Vec<_> = targets.iter().map(|t| fmu(t.model_identifier)).collect();
     for system in SYSTEMS {
         let ssp = dist.join(format!("{}.ssp", system.name));
-        let built = |id: &str| match targets.iter().any(|t| t.model_identifier == id) {
-            true => Ok(fmu(id)),
-            false => Err(format!("{}: the model {id} is not one of fmu-build's models!", system.name)),
-        };
-        ssp::write_ssp(&ssp, system, built)?;
+        ssp::write_ssp(&ssp, system, fmu)?;
         println!("wrote {}", ssp.display());
         archives.push(ssp);
     }
@@ -158,6 +155,24 @@ fn run() -> Result<(), String> {
     let sums3 = fmi3.join("SHA256SUMS");
     std::fs::write(&sums3, sha256sums(&fmus3)?).map_err(|e| format!("{}: {e}", sums3.display()))?;
     println!("wrote {}", sums3.display());
+    Ok(())
+}
+
+/// Checks, before anything is built, that every component of every system is one of the models
+/// (`models!`) and that each system's connections follow from its links.
+fn check_systems(targets: &[Target]) -> Result<(), String> {
+    for system in SYSTEMS {
+        for c in system.components {
+            let id = c.model.model_identifier;
+            if !targets.iter().any(|t| t.model_identifier == id) {
+                return Err(format!(
+                    "{}: component {} is {id}, which is not in fmu-build's models!",
+                    system.name, c.name
+                ));
+            }
+        }
+        system.connections()?;
+    }
     Ok(())
 }
 

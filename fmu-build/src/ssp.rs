@@ -374,14 +374,14 @@ pub fn parameter_set<N: AsRef<str>>(
 }
 
 /// Writes the deterministic `.ssp` of `system` (fixed timestamps and order) from its components'
-/// built FMUs, `fmu(model identifier)`.
-pub fn write_ssp(path: &Path, system: &System, fmu: impl Fn(&str) -> Result<PathBuf, String>) -> Result<(), String> {
+/// built FMUs, at `fmu(model identifier)`.
+pub fn write_ssp(path: &Path, system: &System, fmu: impl Fn(&str) -> PathBuf) -> Result<(), String> {
     let ssd = system_structure(system)?;
     let (comps, _) = components(system)?;
     let mut entries: Vec<(String, Vec<u8>, CompressionMethod)> =
         vec![("SystemStructure.ssd".into(), ssd.into_bytes(), CompressionMethod::Deflated)];
     for c in &comps {
-        let fmu = fmu(c.model_identifier)?;
+        let fmu = fmu(c.model_identifier);
         let data = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
         // Already a zip archive: stored, not compressed again.
         entries.push((c.source(), data, CompressionMethod::Stored));
