@@ -182,3 +182,79 @@ impl System {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shipped::figure::Diagram;
+
+    /// A roll command terminal `name`: member `u`, the model's variable `variable`.
+    const fn command(name: &'static str, member: &'static (&'static str, &'static str)) -> Terminal {
+        let members = std::slice::from_ref(member);
+        Terminal { name, matching_rule: "plug", kind: "_wingrock_fmu_RollCommand", description: "", members }
+    }
+
+    const fn signal(name: &'static str, causality: Causality) -> Signal {
+        Signal { name, causality, base_type: BaseType::Real, unit: Some("rad/s2") }
+    }
+
+    const fn part(
+        model_identifier: &'static str,
+        terminals: &'static [Terminal],
+        variables: fn() -> Vec<Signal>,
+    ) -> Part {
+        Part { model_identifier, terminals, units: &[], variables }
+    }
+
+    const CONTROLLER: Part =
+        part("Controller", &[command("roll_command", &("u", "u"))], || vec![signal("u", Causality::Output)]);
+    /// The command in (`u_cmd`), the applied command out (`u`).
+    const ACTUATOR: Part =
+        part("Actuator", &[command("command", &("u", "u_cmd")), command("applied", &("u", "u"))], || {
+            vec![signal("u_cmd", Causality::Input), signal("u", Causality::Output)]
+        });
+    const PLANT: Part = part("Plant", &[command("roll_command", &("u", "u"))], || vec![signal("u", Causality::Input)]);
+
+    fn system(links: &'static [Link]) -> System {
+        System {
+            name: "Three",
+            description: "",
+            components: &[
+                Component { name: "controller", model: CONTROLLER, geometry: [0.0; 4] },
+                Component { name: "actuator", model: ACTUATOR, geometry: [0.0; 4] },
+                Component { name: "plant", model: PLANT, geometry: [0.0; 4] },
+            ],
+            links,
+            exposed: &[],
+            experiment: crate::DEFAULT_EXPERIMENT,
+            parameter_sets: || Ok(Vec::new()),
+            page: Page {
+                title: "",
+                diagram: Diagram { width: 0.0, height: 0.0, label: "", blocks: &[], wires: &[], note: "" },
+                figures: || Ok(Vec::new()),
+            },
+        }
+    }
+
+    /// A third component between two is declared by its links: controller → actuator → plant.
+    #[test]
+    fn an_actuator_between_controller_and_plant_is_two_links() {
+        let three = system(&[
+            Link { a: ("controller", "roll_command"), b: ("actuator", "command") },
+            Link { a: ("plant", "roll_command"), b: ("actuator", "applied") },
+        ]);
+        let c = |start, end| Connection { start, end };
+        assert_eq!(
+            three.connections().unwrap(),
+            [c(("controller", "u"), ("actuator", "u_cmd")), c(("actuator", "u"), ("plant", "u"))]
+        );
+        // The direct link as well would drive plant.u twice.
+        let twice = system(&[
+            Link { a: ("actuator", "applied"), b: ("plant", "roll_command") },
+            Link { a: ("controller", "roll_command"), b: ("plant", "roll_command") },
+        ]);
+        assert!(twice.connections().unwrap_err().contains("plant.u is connected twice"));
+        let unknown = system(&[Link { a: ("controller", "roll_command"), b: ("actuator", "roll_command") }]);
+        assert!(unknown.connections().unwrap_err().contains("has no terminal roll_command"));
+    }
+}
