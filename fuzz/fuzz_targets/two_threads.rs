@@ -2,8 +2,7 @@
 //! and one instance both threads call concurrently (a second caller is refused).
 #![no_main]
 
-#[path = "../../fmus/models/tests/fuzz_harness/mod.rs"]
-mod fuzz_harness;
+use wingrock_fmus_testing::fuzz as fuzz_harness;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     fuzz_harness::two_threads(data);

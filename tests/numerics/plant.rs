@@ -8,9 +8,7 @@ use wingrock::{
     Aero, Input, Plant, PlantFailure, PlantParams,
 };
 
-#[path = "../common/start.rs"]
-mod start;
-use start::equivalent_start;
+use wingrock_fmus_testing::start::equivalent_start;
 
 fn undisturbed(alpha: f64, phi0: f64, p0: f64) -> PlantParams {
     PlantParams { aero: Aero { alpha, ..Aero::default() }, ad: 0.0, phi0, p0, ..PlantParams::default() }

@@ -3,8 +3,7 @@
 
 #[path = "../common/mod.rs"]
 mod common;
-#[path = "../fuzz_harness/mod.rs"]
-mod fuzz_harness;
+use wingrock_fmus_testing::fuzz as fuzz_harness;
 
 mod controller_model_exchange;
 mod failure_semantics;

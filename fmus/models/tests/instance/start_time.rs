@@ -3,15 +3,12 @@
 
 use crate::common;
 
-#[path = "../../../../tests/common/start.rs"]
-mod start;
-
 use std::ffi::CString;
 
 use common::{initialized_at, vr};
 use fmi_layer::{status_of, Instance, Status};
-use start::equivalent_start;
 use wingrock_fmus::PlantFmu;
+use wingrock_fmus_testing::start::equivalent_start;
 
 /// (φ, p) after each of `n` steps of `h` of the default plant from `t0`, the communication points
 /// t0 + k·h as a master computes them.

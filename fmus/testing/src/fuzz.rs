@@ -1,5 +1,5 @@
-//! Fuzz harnesses over both FMUs, shared by the cargo-fuzz targets in `fuzz/` (which include this
-//! file by path) and the corpus replay test `tests/c_abi/fuzz_corpus.rs` (stable Rust, no fuzz crates).
+//! Fuzz harnesses over the FMUs, shared by the cargo-fuzz targets in `fuzz/` and the corpus replay
+//! test `fmus/models/tests/c_abi/fuzz_corpus.rs` (stable Rust, no fuzz crates).
 //!
 //! Each harness panics when an FMI guarantee is broken: a get or status query answering fmi2OK
 //! with a non-finite value, fmi2Fatal (a caught panic), a clock that does not advance on an OK
