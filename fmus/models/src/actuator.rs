@@ -140,18 +140,7 @@ impl Model for ActuatorFmu {
     }
 
     fn restored(&mut self, initialized: bool) -> fmi_layer::ModelResult {
-        match (&self.actuator, initialized) {
-            (Some(a), true) => a.check_restored(&self.params)?,
-            (None, false) => {}
-            (a, _) => {
-                return Err(format!(
-                    "the actuator is {} but the state was taken {} initialization",
-                    if a.is_some() { "built" } else { "missing" },
-                    if initialized { "after" } else { "before" }
-                )
-                .into())
-            }
-        }
+        crate::check_restored(&self.actuator, initialized, "actuator", |a| a.check_restored(&self.params))?;
         if !self.u_cmd.is_finite() {
             return Err(format!("the input u_cmd = {} is not finite", self.u_cmd).into());
         }

@@ -150,3 +150,24 @@ pub(crate) const fn concat_names<const N: usize>(lists: &[&[&'static str]]) -> [
     assert!(n == N, "N must be the total length");
     out
 }
+
+/// What a restored FMU state must satisfy in a model with a core object built at
+/// initialization (`core`): it exists exactly when the state was taken after initialization,
+/// and then agrees with the parameters (`check`, e.g. `Plant::check_restored`).
+pub(crate) fn check_restored<T, E: std::fmt::Display>(
+    core: &Option<T>,
+    initialized: bool,
+    what: &str,
+    check: impl FnOnce(&T) -> Result<(), E>,
+) -> fmi_layer::ModelResult {
+    match (core, initialized) {
+        (Some(c), true) => check(c).map_err(|e| e.to_string().into()),
+        (None, false) => Ok(()),
+        (c, _) => Err(format!(
+            "the {what} is {} but the state was taken {} initialization",
+            if c.is_some() { "built" } else { "missing" },
+            if initialized { "after" } else { "before" }
+        )
+        .into()),
+    }
+}

@@ -190,18 +190,7 @@ impl Model for PlantFmu {
     }
 
     fn restored(&mut self, initialized: bool) -> fmi_layer::ModelResult {
-        match (&self.plant, initialized) {
-            (Some(plant), true) => plant.check_restored(&self.params)?,
-            (None, false) => {}
-            (plant, _) => {
-                return Err(format!(
-                    "the plant is {} but the state was taken {} initialization",
-                    if plant.is_some() { "built" } else { "missing" },
-                    if initialized { "after" } else { "before" }
-                )
-                .into())
-            }
-        }
+        crate::check_restored(&self.plant, initialized, "plant", |plant| plant.check_restored(&self.params))?;
         for (name, rate) in [("u", self.u.rate), ("d_ext", self.d_ext.rate)] {
             if !rate.is_finite() {
                 return Err(format!("the rate of input {name} = {rate} is not finite").into());
