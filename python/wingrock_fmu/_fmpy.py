@@ -11,6 +11,9 @@ is imported directly where it is used. What it does not offer publicly, and why 
 - `fmpy.fmi1.FMICallException` and the `fmi2Discard`, `fmi2Terminated`, `fmi2LastSuccessfulTime`
   constants: the exception FMPy raises for a status above fmi2Warning, and the status queries that
   tell a terminated Co-Simulation step from a refused one (`do_step2`);
+- `fmu.dll` (the loaded shared library) and `fmu.component`: the fast loops (`_fast`) call the
+  FMUs' fmi2GetReal / fmi2SetReal / fmi2DoStep (fmi3GetFloat64 / fmi3SetFloat64 / fmi3DoStep)
+  through the library FMPy loaded, on the instance FMPy made (`entry_point`);
 - `FMU3Slave.fmi3DoStep` with outputs of our own: `FMU3Slave.doStep` raises on fmi3Discard before
   it returns terminateSimulation and lastSuccessfulTime, which tell a terminated step (`do_step3`).
 
@@ -19,7 +22,7 @@ If a new FMPy moves one of them, this module is the one to change.
 
 from __future__ import annotations
 
-from ctypes import byref, c_bool, c_double
+from ctypes import CFUNCTYPE, byref, c_bool, c_double, c_int, c_void_p, cast
 from typing import Any, Callable
 
 from fmpy.fmi1 import FMICallException
@@ -35,7 +38,8 @@ from fmpy.fmi2 import (
     free,
 )
 
-__all__ = ["FMICallException", "callbacks", "point_log_proxy", "cvode", "do_step2", "do_step3"]
+__all__ = ["FMICallException", "callbacks", "point_log_proxy", "cvode", "do_step2", "do_step3", "ended2", "ended3",
+           "entry_point"]
 
 DISCARD = 2  # fmi2Discard = fmi3Discard
 
@@ -88,10 +92,16 @@ def do_step2(fmu: Any, time: float, h: float) -> float | None:
     try:
         fmu.doStep(currentCommunicationPoint=time, communicationStepSize=h)
     except FMICallException as exc:
-        if exc.status == fmi2Discard and fmu.getBooleanStatus(fmi2Terminated):
-            return float(fmu.getRealStatus(fmi2LastSuccessfulTime))
-        raise
+        return ended2(fmu, exc)
     return None
+
+
+def ended2(fmu: Any, exc: FMICallException) -> float:
+    """After fmi2DoStep refused with `exc`: fmi2LastSuccessfulTime when the FMU ended the
+    simulation (fmi2Discard with fmi2Terminated), else `exc` raised again."""
+    if exc.status == fmi2Discard and fmu.getBooleanStatus(fmi2Terminated):
+        return float(fmu.getRealStatus(fmi2LastSuccessfulTime))
+    raise exc
 
 
 def do_step3(fmu: Any, time: float, h: float) -> float | None:
@@ -102,7 +112,29 @@ def do_step3(fmu: Any, time: float, h: float) -> float | None:
         fmu.fmi3DoStep(fmu.component, time, h, c_bool(True), byref(event), byref(terminate), byref(early),
                        byref(last))
     except FMICallException as exc:
-        if exc.status == DISCARD and terminate.value:
-            return float(last.value)
-        raise
+        return ended3(exc, terminate.value, last.value)
     return None
+
+
+def ended3(exc: FMICallException, terminate: bool, last: float) -> float:
+    """After fmi3DoStep refused with `exc` and returned `terminate` (terminateSimulation) and
+    `last` (lastSuccessfulTime): `last` when the FMU ended the simulation (fmi3Discard with
+    terminateSimulation), else `exc` raised again."""
+    if exc.status == DISCARD and terminate:
+        return float(last)
+    raise exc
+
+
+#: A C function returning an int status, called without argument conversion: every argument is a
+#: ctypes object made once (a pointer, a c_double, a c_size_t, an array of value references).
+_ENTRY = CFUNCTYPE(c_int)
+
+
+def entry_point(fmu: Any, name: str) -> Any:
+    """The FMI function `name` of the shared library FMPy loaded for `fmu` (FMPy's own ctypes
+    function, which checks the status and converts each argument), as a plain ctypes function of
+    the same address that does neither: the caller passes ctypes objects and checks the status."""
+    address = cast(getattr(fmu.dll, name), c_void_p).value
+    if not address:
+        raise AttributeError(f"{name} is not in the FMU's shared library")
+    return _ENTRY(address)

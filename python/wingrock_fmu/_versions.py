@@ -49,6 +49,10 @@ class Fmi2:
     FLOAT: ClassVar[str] = "Real"
     #: The column of `_METHODS`.
     COLUMN: ClassVar[int] = 0
+    #: The C functions of the fast loops (`_fast`): get and set the loop's Float values, step.
+    GET: ClassVar[str] = "fmi2GetReal"
+    SET: ClassVar[str] = "fmi2SetReal"
+    DO_STEP: ClassVar[str] = "fmi2DoStep"
 
     def suffix(self, type_name: str) -> str:
         """FMPy's get/set suffix for a declared type."""
@@ -74,6 +78,12 @@ class Fmi2:
         """None when the step is done, the last successful time when the FMU ended the simulation."""
         return _fmpy.do_step2(fmu, time, h)
 
+    def ended(self, fmu: Any, exc: Any, terminate: bool, last: float) -> float:
+        """After a DoStep refused with `exc` (FMICallException): the last successful time when the
+        FMU ended the simulation, else `exc` raised again (`terminate`, `last`: FMI 3.0's outputs
+        of the call; FMI 2.0 asks the FMU)."""
+        return _fmpy.ended2(fmu, exc)
+
     def method(self, fmu: Any, operation: str) -> Any:
         """The bound FMPy method of an operation of `_METHODS` (FMU state, discrete-state update,
         derivatives)."""
@@ -88,6 +98,9 @@ class Fmi3(Fmi2):
     CLASSES: ClassVar[dict[str, type]] = {"co-simulation": FMU3Slave, "model-exchange": FMU3Model}
     FLOAT: ClassVar[str] = "Float64"
     COLUMN: ClassVar[int] = 1
+    GET: ClassVar[str] = "fmi3GetFloat64"
+    SET: ClassVar[str] = "fmi3SetFloat64"
+    DO_STEP: ClassVar[str] = "fmi3DoStep"
 
     def suffix(self, type_name: str) -> str:
         return "Int64" if type_name == "Enumeration" else type_name
@@ -104,6 +117,9 @@ class Fmi3(Fmi2):
 
     def do_step(self, fmu: Any, time: float, h: float) -> float | None:
         return _fmpy.do_step3(fmu, time, h)
+
+    def ended(self, fmu: Any, exc: Any, terminate: bool, last: float) -> float:
+        return _fmpy.ended3(exc, terminate, last)
 
 
 VERSIONS: dict[str, Fmi2] = {"2.0": Fmi2(), "3.0": Fmi3()}

@@ -30,7 +30,7 @@ from collections import deque
 import functools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Concatenate, Literal, ParamSpec, Protocol, TypeAlias, TypeVar
+from typing import Any, ClassVar, Concatenate, Literal, NoReturn, ParamSpec, Protocol, TypeAlias, TypeVar
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -523,6 +523,22 @@ class Slave:
             raise Terminated(self.time, self.name, self.last_reason())
         self.time += h
 
+    @_with_reason
+    def refused(self, function: str, status: int) -> NoReturn:
+        """What an FMPy call does when the FMI function `function` returns `status` above
+        fmi2Warning, raised as the package's methods raise it (an `FMUError` with the FMU's reason):
+        the fast loops (`_fast`) call the C functions themselves and end here on a refusal."""
+        raise FMICallException(function=function, status=status)
+
+    @_with_reason
+    def refused_step(self, status: int, terminate: bool = False, last: float = 0.0) -> NoReturn:
+        """What `step` does when DoStep from self.time returns `status` above fmi2Warning (FMI 3.0:
+        with its terminateSimulation and lastSuccessfulTime outputs): `Terminated` at the last
+        successful time if the FMU ended the simulation, else an `FMUError` (the fast loops)."""
+        self.time = self.api.ended(self.fmu, FMICallException(function=self.api.DO_STEP, status=status), terminate,
+                                   last)
+        raise Terminated(self.time, self.name, self.last_reason())
+
     def get_state(self) -> tuple[float, Any]:
         """(time, FMU state); free it with `free_state`."""
         return self.time, self.api.method(self.fmu, "get_state")()
@@ -940,12 +956,22 @@ class ClosedLoop:
         self.controller.deserialize((time, cb))
         self.time = time
 
-    def run(self, steps: ArrayLike, times: ArrayLike | None = None) -> Result:
+    def run(self, steps: ArrayLike, times: ArrayLike | None = None, reference: bool = False) -> Result:
         """Exchange, step over each h of `steps`, exchange at the end; one row per point, its `t`
         from `times` (one per point, e.g. `nominal_times`) if given, else the master's clock. If an
         FMU ends the simulation (`Terminated`), the rows up to the last point before it and a
-        status saying when and why; any other refusal raises."""
-        return record(self, self.names, steps, times)
+        status saying when and why; any other refusal raises.
+
+        The run calls the FMUs' C functions itself (`wingrock_fmu._fast`: value references and
+        buffers made once, each row written by the FMUs into a preallocated array, every status
+        checked). `reference=True` runs `exchange` and `step` instead, through FMPy's methods: the
+        same FMI calls in the same order, the same rows bit for bit, the same messages, exceptions
+        and status, about twice the time. A loop whose `exchange`, `step` or units' methods were
+        replaced (a subclass, a patched instance) runs that way too."""
+        hs, stamps = _checked(steps, times)
+        if not reference and _fast.replicates(self):
+            return _fast.closed_loop(self, hs, stamps)
+        return record(self, self.names, hs, stamps)
 
     def close(self) -> None:
         try:
@@ -975,10 +1001,7 @@ def record(unit: Steppable, names: Sequence[str], steps: ArrayLike, times: Array
     """`unit.exchange()` at each point and `unit.step(h)` over each h of `steps` (fields `names`;
     `t` from `times` if given). A `Terminated` step ends the run: the rows up to the last point
     before it, and a status saying when and why; any other refusal raises."""
-    hs = np.asarray(steps, dtype=float)
-    stamps = None if times is None else np.asarray(times, dtype=float)
-    if stamps is not None and stamps.shape != (len(hs) + 1,):
-        raise ValueError(f"times: {len(hs) + 1} values expected (one per point), got {stamps.shape}")
+    hs, stamps = _checked(steps, times)
     rows = np.empty((len(hs) + 1, len(names)))
     n = 0
     status = Status(False, unit.time)
@@ -995,6 +1018,15 @@ def record(unit: Steppable, names: Sequence[str], steps: ArrayLike, times: Array
     if stamps is not None:
         rows[:n, 0] = stamps[:n]
     return Result(to_records(rows[:n], names), status)
+
+
+def _checked(steps: ArrayLike, times: ArrayLike | None) -> tuple[FloatArray, FloatArray | None]:
+    """`steps` and `times` as float arrays, `times` checked to give one value per point."""
+    hs: FloatArray = np.asarray(steps, dtype=float)
+    stamps: FloatArray | None = None if times is None else np.asarray(times, dtype=float)
+    if stamps is not None and stamps.shape != (len(hs) + 1,):
+        raise ValueError(f"times: {len(hs) + 1} values expected (one per point), got {stamps.shape}")
+    return hs, stamps
 
 
 def to_records(rows: ArrayLike, names: Sequence[str]) -> np.recarray[Any, Any]:
@@ -1014,7 +1046,7 @@ def cosimulate(plant_fmu: str, controller_fmu: str, plant: StartValues | None = 
                stop: float = 20.0, ordering: Ordering = "gauss-seidel", extra: Iterable[str] = (),
                logger: Logger | None = None, plant_interface: Interface = "co-simulation",
                relative_tolerance: float = 1e-10, controller_interface: Interface = "co-simulation",
-               inputs: Mapping[str, InputSignal] | None = None) -> Result:
+               inputs: Mapping[str, InputSignal] | None = None, reference: bool = False) -> Result:
     """Run the closed loop; returns a `Result` (fields COLUMNS + the `extra` controller outputs,
     and the `status`: a run the plant ends, e.g. at a runaway, keeps its rows up to there). The
     `t` column holds the nominal times k·h (`nominal_times`) of a scalar step.
@@ -1028,10 +1060,17 @@ def cosimulate(plant_fmu: str, controller_fmu: str, plant: StartValues | None = 
     per point (Gauss–Seidel only; its `sample_period` defaults to `step`).
     With both in ME the whole loop is Model Exchange, as in a tool that integrates everything.
     inputs: per-step inputs by name, e.g. {"d_ext": lambda t: 0.5 * (t > 5)} (see `ClosedLoop`).
+    reference=True: the loop through FMPy's per-call methods, the reference of the default fast
+    loop (the same rows bit for bit; see `ClosedLoop.run`).
     """
     with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger,
                     plant_interface=plant_interface, relative_tolerance=relative_tolerance,
                     controller_interface=controller_interface, inputs=inputs,
                     step=_uniform_step(step)) as loop:
         times = None if np.ndim(step) else nominal_times(float(step), stop)  # type: ignore[arg-type]
-        return loop.run(step_sizes(step, stop), times)
+        return loop.run(step_sizes(step, stop), times, reference=reference)
+
+
+# The fast loops stand in for ClosedLoop.exchange / step and the units' methods as defined above
+# (imported last: it takes them from this module as they are now).
+from . import _fast  # noqa: E402

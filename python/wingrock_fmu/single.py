@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from fmpy import read_model_description
 
+from . import _fast
 from ._versions import kind_of
 from .cosim import (
     FMUError,
@@ -98,7 +99,7 @@ def _experiment(archive: str, stop: float | None, step: float | None) -> tuple[f
 
 def simulate(archive: str, start_values: StartValues | None = None, stop: float | None = None,
              step: float | None = None, inputs: Mapping[str, InputSignal] | None = None,
-             outputs: Iterable[str] | None = None, logger: Logger | None = None) -> Result:
+             outputs: Iterable[str] | None = None, logger: Logger | None = None, reference: bool = False) -> Result:
     """Co-simulate one archive from t = 0 to `stop` with the communication step `step` (defaults:
     the archive's DefaultExperiment). `inputs`: Float inputs by name, each a function of t or
     samples (times, values) interpolated linearly, set at every point and held over the step.
@@ -106,12 +107,16 @@ def simulate(archive: str, start_values: StartValues | None = None, stop: float 
     elements). Returns a `Result` with the fields `time` (the nominal k·h) and the outputs; when
     the FMU ends the run (the plant's runaway: fmi2Discard with fmi2Terminated, or fmi3Discard
     with terminateSimulation) the rows up to the last point before it and `status.terminated`;
-    a refusal raises `FMUError`."""
+    a refusal raises `FMUError`. The loop calls the archive's C functions itself (as
+    `ClosedLoop.run`); `reference=True` runs it through FMPy's methods instead, with the same
+    rows bit for bit."""
     stop, step = _experiment(archive, stop, step)
     hs = step_sizes(step, stop)
     with Slave.load(archive, Path(archive).stem, start_values, stop_time=stop, logger=logger) as slave:
         names = [e for o in (default_outputs(slave) if outputs is None else outputs) for e in slave.elements(o)]
         run = _Run(slave, inputs or {}, names)
+        if not reference and _fast.single_replicates(run):
+            return _fast.single(run, [TIME, *names], hs, nominal_times(step, stop))
         return record(run, [TIME, *names], hs, nominal_times(step, stop))
 
 
