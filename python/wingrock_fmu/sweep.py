@@ -450,11 +450,13 @@ def metrics(run: Result) -> dict[str, float | bool]:
     }
 
 
-def run_case(case: Case, plant: FmuRef, controller: FmuRef, step: float, stop: float) -> dict[str, Any]:
+def run_case(case: Case, plant: FmuRef, controller: FmuRef, step: float, stop: float,
+             reference: bool = False) -> dict[str, Any]:
     """One case on this worker's cached instances; `plant`, `controller`: (digest, path or bytes).
     Returns the metric columns (status, figures or fail_time and reason). A run an FMU ends
     (fmi2Discard + fmi2Terminated, or terminateSimulation) and a refused step both give the
-    failure's status, the time of the last point reached and the model's reason."""
+    failure's status, the time of the last point reached and the model's reason. `reference`:
+    the loop through FMPy's methods (`ClosedLoop.run`), the same figures bit for bit."""
     try:
         h, ordering, interface = cosim_settings(case, step)
     except ValueError as e:
@@ -476,7 +478,7 @@ def run_case(case: Case, plant: FmuRef, controller: FmuRef, step: float, stop: f
     except (FMICallException, ValueError, TypeError) as e:
         return {"status": "invalid", "reason": _reason(records) if isinstance(e, FMICallException) else str(e)}
     try:
-        run = loop.run(step_sizes(h, stop), nominal_times(h, stop))
+        run = loop.run(step_sizes(h, stop), nominal_times(h, stop), reference=reference)
     except FMICallException:
         reason = _reason(records)
         return {"status": _status(reason), "fail_time": float(loop.time), "reason": reason}
@@ -507,15 +509,17 @@ def local_cluster(workers: int | None = None, processes: bool = True) -> Any:
 
 
 def sweep(client: Any, plant_fmu: str | Path, controller_fmu: str | Path, cases: Sequence[Case],
-          step: float = 1e-3, stop: float = 20.0) -> list[dict[str, Any]]:
+          step: float = 1e-3, stop: float = 20.0, reference: bool = False) -> list[dict[str, Any]]:
     """Run `cases` (from `expand`) on the cluster of `client`; the metric columns of each, in order.
-    Refused (ValueError) as `wingrock sweep` refuses them: a step or stop <= 0, a stop <= 10 s."""
+    Refused (ValueError) as `wingrock sweep` refuses them: a step or stop <= 0, a stop <= 10 s.
+    `reference`: each case's loop through FMPy's methods (see `run_case`)."""
     check_grid(step, stop)
     plant, controller = _fmu(plant_fmu), _fmu(controller_fmu)
     # The archives go to every worker once; tasks refer to them.
     shared = client.scatter({"plant": plant[1], "controller": controller[1]}, broadcast=True, hash=False)
     tasks = client.map(run_case, cases, plant=(plant[0], shared["plant"]),
-                       controller=(controller[0], shared["controller"]), step=step, stop=stop, pure=False)
+                       controller=(controller[0], shared["controller"]), step=step, stop=stop, reference=reference,
+                       pure=False)
     results: list[dict[str, Any]] = client.gather(tasks)
     return results
 
