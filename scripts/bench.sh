@@ -14,6 +14,14 @@
 # with this tree's bench (same rows, same method; built in $CARGO_TARGET_DIR/against-REV/target);
 # the two trees then run in turn, 3 times each, and the table gives the median of each figure
 # for both.
+#
+# Then (with .venv) scripts/bench_loops.py adds three tables, each pair measured side by side in
+# rounds that run every row of every tree in turn (medians; about 3 minutes for one tree): the
+# Python package's loop (`ClosedLoop.run`, and its reference=True path) against a plain FMPy loop,
+# FMI 2.0 and 3.0; the Rust sweep (`wingrock sweep`) over the README's grid on 1 and 2 threads,
+# its CPU time per case against the monolithic loop's per 20-s case (the bench's figure); the
+# Dask sweep on 1 and 2 workers. With --against REV, REV's package, FMUs and `wingrock` are
+# measured the same way, in the same rounds.
 # Uses $CARGO_TARGET_DIR if set (else target/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +36,8 @@ trap 'rm -rf "$scratch"' EXIT
 
 # build TREE TARGET: the cdylibs, the bench, and (with FMPy) the native FMUs in $scratch/<name>.
 build() {
-  (cd "$1" && CARGO_TARGET_DIR=$2 cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu &&
+  (cd "$1" && CARGO_TARGET_DIR=$2 cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu \
+      -p wingrock-cli &&
     CARGO_TARGET_DIR=$2 cargo bench --quiet --no-run -p wingrock-fmus --bench per_step)
   if [ -n "$fmpy" ]; then
     mkdir -p "$scratch/$3"
@@ -72,7 +81,8 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(rustc --version | cut -d
 echo
 
 if [ -z "$against" ]; then
-  bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")"
+  bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")" | tee "$scratch/after.1"
+  loop_sides=(--side now "$here" "$scratch/after" "$target/release/wingrock" "$scratch/after.1")
 else
   # One folder per revision, kept for the next run: the build (which records its source path)
   # is then reused, and a checkout's old file times can never pass for a fresh build.
@@ -144,8 +154,16 @@ for label in runs["after"][0]:
         cols += [fmt(mono), fmt(fmu), ratio]
     print(f"| {label} | " + " | ".join(cols) + " |")
 EOF
+  loop_sides=(--side "$against" "$base" "$scratch/before" "$target/against-$rev/target/release/wingrock"
+              "$scratch/before.1,$scratch/before.2,$scratch/before.3"
+              --side now "$here" "$scratch/after" "$target/release/wingrock"
+              "$scratch/after.1,$scratch/after.2,$scratch/after.3")
+fi
+if [ -n "$fmpy" ]; then
+  echo
+  .venv/bin/python scripts/bench_loops.py "${loop_sides[@]}"
 fi
 if [ -z "$fmpy" ]; then
   echo
-  echo "(FMPy row left out: no .venv with FMPy; run scripts/setup.sh)"
+  echo "(FMPy row and the loop and sweep tables left out: no .venv with FMPy; run scripts/setup.sh)"
 fi
