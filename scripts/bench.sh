@@ -5,8 +5,9 @@
 #     scripts/bench.sh --against REV    # REV (e.g. a commit before a change) and this tree, side by side
 #
 # Builds the two cdylibs and (for the FMPy row) packs them with `fmu-build --native` into a
-# temporary folder, times the FMPy-driven closed loop (python/wingrock_fmu, the large case,
-# 20 s at 1 ms, CPU and wall time of the process, medians of 5), then runs the cargo bench
+# temporary folder, times the FMPy-driven closed loop (python/wingrock_fmu's loop through FMPy's
+# FMU2Slave methods, `ClosedLoop.run(reference=True)`, the large case, 20 s at 1 ms, CPU and wall
+# time of the process, medians of 5), then runs the cargo bench
 # (fmus/models/benches/per_step.rs), which measures every other row side by side in one run and
 # adds the FMPy row. Without .venv (scripts/setup.sh) the FMPy row is left out.
 #
@@ -60,7 +61,7 @@ for _ in range(5):
     with ClosedLoop(f"{dist}/WingRockPlant.fmu", f"{dist}/WingRockController.fmu",
                     plant={"alpha": 25, "phi0": 1.8, "p0": 1.0}, controller={"algorithm": "mfsmc"}) as loop:
         start, start_wall = time.process_time(), time.perf_counter()
-        loop.run(steps)
+        loop.run(steps, reference=True)  # FMPy's FMU2Slave methods, as the row says
         cpu.append((time.process_time() - start) / len(steps) * 1e9)
         wall.append((time.perf_counter() - start_wall) / len(steps) * 1e9)
 print(f"{statistics.median(cpu):.0f} {statistics.median(wall):.0f}")
