@@ -202,8 +202,8 @@ def main() -> None:
     print("| tree | FMI | plain FMPy loop | `ClosedLoop.run` | ratio | `ClosedLoop.run(reference=True)` | ratio |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for s in sides:
-        for version, row in loops[s["label"]].items():
-            plain, fast, ref = (median(row.get(k, [])) for k in ("plain", "package", "reference"))
+        for version, times in loops[s["label"]].items():
+            plain, fast, ref = (median(times.get(k, [])) for k in ("plain", "package", "reference"))
             print(f"| {s['label']} | {version} | {fmt(plain)} | {fmt(fast)} | {ratio(fast, plain)} | {fmt(ref)} | "
                   f"{ratio(ref, plain)} |")
     print()
