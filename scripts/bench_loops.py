@@ -26,6 +26,7 @@ monolithic closed loop's ns per step, the median over them). Rows:
 from __future__ import annotations
 
 import argparse
+import collections
 import csv
 import json
 import os
@@ -136,8 +137,9 @@ def python_loops(tree: str, dist: str) -> dict[str, dict[str, float]]:
     return result
 
 
-def rust_sweep(wingrock: str, jobs: int) -> tuple[float, float, int, int]:
-    """(wall s, CPU s, cases, simulated steps) of `wingrock sweep` over RUST_GRID on `jobs` threads."""
+def rust_sweep(wingrock: str, jobs: int) -> tuple[float, float, int, int, str]:
+    """(wall s, CPU s, cases, simulated steps, cases by status) of `wingrock sweep` over RUST_GRID
+    on `jobs` threads."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "sweep.csv"
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -150,7 +152,8 @@ def rust_sweep(wingrock: str, jobs: int) -> tuple[float, float, int, int]:
         with open(out, newline="") as f:
             rows = list(csv.DictReader(f))
     steps = sum(STEPS if r["status"] == "ok" else round(float(r["fail_time"] or 0.0) / STEP) for r in rows)
-    return wall, cpu, len(rows), steps
+    statuses = collections.Counter(r["status"] for r in rows)
+    return wall, cpu, len(rows), steps, ", ".join(f"{n} {status}" for status, n in statuses.most_common())
 
 
 def dask_sweep(tree: str, dist: str, workers: int) -> float:
@@ -181,7 +184,7 @@ def main() -> None:
     args = ap.parse_args()
     sides = [dict(zip(("label", "tree", "dist", "wingrock", "tables"), s)) for s in args.side]
     loops: dict[str, dict[str, dict[str, list[float]]]] = {s["label"]: {} for s in sides}
-    rust: dict[tuple[str, int], list[tuple[float, float, int, int]]] = {}
+    rust: dict[tuple[str, int], list[tuple[float, float, int, int, str]]] = {}
     dask: dict[tuple[str, int], list[float]] = {}
     for _ in range(args.rounds):
         for s in sides:  # Python loops: two processes per round and tree, the trees in turn
@@ -218,16 +221,16 @@ def main() -> None:
         mono = monolithic_ns(s["tables"])
         for jobs in (1, 2):
             runs = rust[(s["label"], jobs)]
-            rate = median([n / wall for wall, _, n, _ in runs])
-            per_case = median([cpu / n * 1e3 for _, cpu, n, _ in runs])
-            per_step = median([cpu / steps * 1e9 for _, cpu, _, steps in runs])
+            rate = median([n / wall for wall, _, n, _, _ in runs])
+            per_case = median([cpu / n * 1e3 for _, cpu, n, _, _ in runs])
+            per_step = median([cpu / steps * 1e9 for _, cpu, _, steps, _ in runs])
             mono_case = None if mono is None else mono * STEPS * 1e-6
             print(f"| {s['label']} | {jobs} | {fmt(rate, 0)} | {fmt(per_case, 2)} | {fmt(mono_case, 2)} | "
                   f"{ratio(per_case, mono_case)} | {fmt(per_step, 0)} | {fmt(mono, 0)} | {ratio(per_step, mono)} |")
-    n_cases, n_steps = rust[(sides[-1]["label"], 1)][0][2:]
+    n_cases, n_steps, statuses = rust[(sides[-1]["label"], 1)][0][2:]
     print()
-    print(f"({n_cases} cases, {n_steps / (n_cases * STEPS):.0%} of their steps run: the others stop early, most "
-          "at a runaway.)")
+    print(f"({n_cases} cases: {statuses}; {n_steps / (n_cases * STEPS):.0%} of their steps run, the cases that "
+          "stop end early.)")
     print()
     print(f"Dask sweep (`python -m wingrock_fmu.sweep`, a LocalCluster) over {' '.join(DASK_GRID)} (36 cases of "
           f"20 s at 1 ms): the cases/s it reports, median of {args.rounds} runs, in turn.")
