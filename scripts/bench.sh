@@ -5,8 +5,9 @@
 #     scripts/bench.sh --against REV    # REV (e.g. a commit before a change) and this tree, side by side
 #
 # Builds the two cdylibs and (for the FMPy row) packs them with `fmu-build --native` into a
-# temporary folder, times the FMPy-driven closed loop (python/wingrock_fmu, the large case,
-# 20 s at 1 ms, CPU and wall time of the process, medians of 5), then runs the cargo bench
+# temporary folder, times the FMPy-driven closed loop (python/wingrock_fmu's loop through FMPy's
+# FMU2Slave methods, `ClosedLoop.run(reference=True)`, the large case, 20 s at 1 ms, CPU and wall
+# time of the process, medians of 5), then runs the cargo bench
 # (fmus/models/benches/per_step.rs), which measures every other row side by side in one run and
 # adds the FMPy row. Without .venv (scripts/setup.sh) the FMPy row is left out.
 #
@@ -14,6 +15,14 @@
 # with this tree's bench (same rows, same method; built in $CARGO_TARGET_DIR/against-REV/target);
 # the two trees then run in turn, 3 times each, and the table gives the median of each figure
 # for both.
+#
+# Then (with .venv) scripts/bench_loops.py adds three tables, each pair measured side by side in
+# rounds that run every row of every tree in turn (medians; about 3 minutes for one tree): the
+# Python package's loop (`ClosedLoop.run`, and its reference=True path) against a plain FMPy loop,
+# FMI 2.0 and 3.0; the Rust sweep (`wingrock sweep`) over the README's grid on 1 and 2 threads,
+# its CPU time per case against the monolithic loop's per 20-s case (the bench's figure); the
+# Dask sweep on 1 and 2 workers. With --against REV, REV's package, FMUs and `wingrock` are
+# measured the same way, in the same rounds.
 # Uses $CARGO_TARGET_DIR if set (else target/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +37,8 @@ trap 'rm -rf "$scratch"' EXIT
 
 # build TREE TARGET: the cdylibs, the bench, and (with FMPy) the native FMUs in $scratch/<name>.
 build() {
-  (cd "$1" && CARGO_TARGET_DIR=$2 cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu &&
+  (cd "$1" && CARGO_TARGET_DIR=$2 cargo build --quiet --release -p wingrock-plant-fmu -p wingrock-controller-fmu \
+      -p wingrock-cli &&
     CARGO_TARGET_DIR=$2 cargo bench --quiet --no-run -p wingrock-fmus --bench per_step)
   if [ -n "$fmpy" ]; then
     mkdir -p "$scratch/$3"
@@ -51,7 +61,7 @@ for _ in range(5):
     with ClosedLoop(f"{dist}/WingRockPlant.fmu", f"{dist}/WingRockController.fmu",
                     plant={"alpha": 25, "phi0": 1.8, "p0": 1.0}, controller={"algorithm": "mfsmc"}) as loop:
         start, start_wall = time.process_time(), time.perf_counter()
-        loop.run(steps)
+        loop.run(steps, reference=True)  # FMPy's FMU2Slave methods, as the row says
         cpu.append((time.process_time() - start) / len(steps) * 1e9)
         wall.append((time.perf_counter() - start_wall) / len(steps) * 1e9)
 print(f"{statistics.median(cpu):.0f} {statistics.median(wall):.0f}")
@@ -72,7 +82,8 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(rustc --version | cut -d
 echo
 
 if [ -z "$against" ]; then
-  bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")"
+  bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")" | tee "$scratch/after.1"
+  loop_sides=(--side now "$here" "$scratch/after" "$target/release/wingrock" "$scratch/after.1")
 else
   # One folder per revision, kept for the next run: the build (which records its source path)
   # is then reused, and a checkout's old file times can never pass for a fresh build.
@@ -144,8 +155,16 @@ for label in runs["after"][0]:
         cols += [fmt(mono), fmt(fmu), ratio]
     print(f"| {label} | " + " | ".join(cols) + " |")
 EOF
+  loop_sides=(--side "$against" "$base" "$scratch/before" "$target/against-$rev/target/release/wingrock"
+              "$scratch/before.1,$scratch/before.2,$scratch/before.3"
+              --side now "$here" "$scratch/after" "$target/release/wingrock"
+              "$scratch/after.1,$scratch/after.2,$scratch/after.3")
+fi
+if [ -n "$fmpy" ]; then
+  echo
+  .venv/bin/python scripts/bench_loops.py "${loop_sides[@]}"
 fi
 if [ -z "$fmpy" ]; then
   echo
-  echo "(FMPy row left out: no .venv with FMPy; run scripts/setup.sh)"
+  echo "(FMPy row and the loop and sweep tables left out: no .venv with FMPy; run scripts/setup.sh)"
 fi
