@@ -511,6 +511,12 @@ impl<M: Model> std::ops::Deref for Fuzzed<M> {
     }
 }
 
+impl<M: Model> Default for Fuzzed<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl<M: Model> Fuzzed<M> {
     pub fn new() -> Self {
         Self::new_as(fmi2Type_fmi2CoSimulation)
