@@ -37,6 +37,17 @@ pub struct ActuatorJacobian {
     pub d_u_cmd: f64,
 }
 
+/// ∂u̇/∂(τ, rate_max, u_max) (§9.3): the parameters as knowns of the right-hand side.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActuatorParameterJacobian {
+    /// ∂u̇/∂τ: −(sat(u_cmd) − u)/τ² on the lag, 0 where the rate limit holds.
+    pub d_tau: f64,
+    /// ∂u̇/∂rate_max: the sign of the lag's rate where the rate limit holds, 0 on the lag.
+    pub d_rate_max: f64,
+    /// ∂u̇/∂u_max: sign(u_cmd)/τ on the lag with the command clipped, 0 otherwise.
+    pub d_u_max: f64,
+}
+
 /// Which limits act at a point (u, u_cmd): each strictly beyond its kink (§9.3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ActiveLimits {
@@ -107,6 +118,21 @@ impl Actuator {
         }
         let slope = 1.0 / self.tau;
         ActuatorJacobian { d_u: -slope, d_u_cmd: if limits.position { 0.0 } else { slope } }
+    }
+
+    /// The exact ∂u̇/∂(τ, rate_max, u_max) where u̇ is differentiable in them; at a kink the
+    /// linear side's, as [`Actuator::jacobian`] (docs/model.md §9.3).
+    pub fn parameter_jacobian(&self, u: f64, u_cmd: f64) -> ActuatorParameterJacobian {
+        let limits = self.active_limits(u, u_cmd);
+        let lag = self.lag_rate(u, u_cmd);
+        if limits.rate {
+            return ActuatorParameterJacobian { d_rate_max: lag.signum(), ..Default::default() };
+        }
+        ActuatorParameterJacobian {
+            d_tau: -lag / self.tau,
+            d_rate_max: 0.0,
+            d_u_max: if limits.position { u_cmd.signum() / self.tau } else { 0.0 },
+        }
     }
 
     /// Advances u over a step of length `h` ≥ 0 with `u_cmd` held, exactly (docs/model.md §9.4):
@@ -181,6 +207,29 @@ mod tests {
     }
 
     #[test]
+    fn the_parameter_jacobian_is_exact_off_the_kinks() {
+        let a = actuator();
+        let points = [(0.0, 1.0), (3.0, 2.5), (19.5, 100.0), (-19.0, -20.5), (0.0, 5.0), (10.0, -30.0), (25.0, 0.0)];
+        for (u, u_cmd) in points {
+            let j = a.parameter_jacobian(u, u_cmd);
+            // Steps relative to each parameter: rate_max and u_max are 80 and 20.
+            let fd = |d: f64, change: fn(&mut Actuator, f64)| {
+                let (mut hi, mut lo) = (a.clone(), a.clone());
+                change(&mut hi, d);
+                change(&mut lo, -d);
+                (hi.derivative(u, u_cmd) - lo.derivative(u, u_cmd)) / (2.0 * d)
+            };
+            let fds = [fd(1e-9, |a, d| a.tau += d), fd(1e-6, |a, d| a.rate_max += d), fd(1e-6, |a, d| a.u_max += d)];
+            for (exact, fd) in [j.d_tau, j.d_rate_max, j.d_u_max].into_iter().zip(fds) {
+                assert!((exact - fd).abs() <= 1e-6 * (1.0 + fd.abs()), "({u}, {u_cmd}): {j:?} vs {fds:?}");
+            }
+        }
+        assert_eq!(a.parameter_jacobian(0.0, 1.0), ActuatorParameterJacobian { d_tau: -2500.0, ..Default::default() });
+        assert_eq!(a.parameter_jacobian(0.0, -5.0).d_rate_max, -1.0, "rate limited downwards");
+        assert_eq!(a.parameter_jacobian(19.5, 100.0).d_u_max, 50.0, "clipped on the lag");
+    }
+
+    #[test]
     fn at_a_kink_the_linear_side_counts() {
         let a = Actuator { tau: 0.5, rate_max: 4.0, u_max: 20.0, u: 0.0 }; // band 2, exact in binary
                                                                            // The rate kink |sat(u_cmd) − u| = rate_max·τ, and the position kink |u_cmd| = u_max.
@@ -189,6 +238,8 @@ mod tests {
         assert_eq!(a.jacobian(19.0, 20.0), ActuatorJacobian { d_u: -2.0, d_u_cmd: 2.0 });
         assert_eq!(a.active_limits(19.0, 20.0 + 1e-12), ActiveLimits { position: true, rate: false });
         assert_eq!(a.active_limits(0.0, 2.0 + 1e-12), ActiveLimits { position: false, rate: true });
+        assert_eq!(a.parameter_jacobian(0.0, 2.0), ActuatorParameterJacobian { d_tau: -8.0, ..Default::default() });
+        assert_eq!(a.parameter_jacobian(19.0, 20.0).d_u_max, 0.0, "at the position kink: not clipped");
     }
 
     #[test]

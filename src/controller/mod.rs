@@ -11,7 +11,7 @@
 
 mod params;
 
-pub use jacobian::{OutputJacobian, SampleInput, SampleOutput};
+pub use jacobian::{ControllerKnown, KnownColumn, OutputJacobian, SampleInput, SampleOutput};
 pub use params::{Algorithm, ControllerParams};
 
 use serde::{Deserialize, Serialize};

@@ -55,6 +55,46 @@ impl RollCoefficients {
     }
 }
 
+/// A Real parameter of an [`Aero`] by the name the FMUs give it (after their prefix: the
+/// controller's `model_`), in the order of the declarations; the columns of [`Aero::f_partials`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AeroParameter {
+    Alpha,
+    A1,
+    A2,
+    A3,
+    A4,
+    A5,
+    C,
+    D,
+}
+
+impl AeroParameter {
+    /// In column order.
+    pub const ALL: [Self; 8] = [Self::Alpha, Self::A1, Self::A2, Self::A3, Self::A4, Self::A5, Self::C, Self::D];
+
+    /// The parameter's name without a prefix (`alpha`, `a1`…`a5`, `C`, `D`).
+    pub fn name(self) -> &'static str {
+        ["alpha", "a1", "a2", "a3", "a4", "a5", "C", "D"][self as usize]
+    }
+
+    /// The parameter called `name` once `prefix` is taken off it (`None`: no such parameter).
+    pub fn named(prefix: &str, name: &str) -> Option<Self> {
+        let bare = name.strip_prefix(prefix)?;
+        Self::ALL.into_iter().find(|a| a.name() == bare)
+    }
+}
+
+/// The slope of [`table_coefficients`] in alpha (per degree) on the table segment alpha lies on:
+/// `[a0, a1)` with `a0 <= alpha < a1` (at a row, the segment above it), the last one at the top
+/// row 25. Outside the table range, the nearest end segment's (the table is not used there).
+pub fn table_slope(alpha: f64) -> [f64; 5] {
+    let last = TABLE.len() - 2;
+    let k = TABLE.windows(2).position(|w| alpha < w[1].0).unwrap_or(last);
+    let ((a0, c0), (a1, c1)) = (TABLE[k], TABLE[k + 1]);
+    std::array::from_fn(|i| (c1[i] - c0[i]) / (a1 - a0))
+}
+
 /// Table coefficients at `alpha` (deg): exact rows at 15, 21.5 and 25, piecewise-linear in between.
 pub fn table_coefficients(alpha: f64) -> Result<[f64; 5], ParamError> {
     tabulated("", alpha)
@@ -97,6 +137,13 @@ impl Aero {
     /// The roll coefficients, or the parameter that makes them invalid.
     pub fn coefficients(&self) -> Result<RollCoefficients, ParamError> {
         self.coefficients_named("")
+    }
+
+    /// a1…a5 in effect: `a` with `custom_coefficients`, else the table's at `alpha`; errors name
+    /// the parameters with `prefix`.
+    pub fn effective_a(&self, prefix: &str) -> Result<[f64; 5], ParamError> {
+        self.coefficients_named(prefix)?;
+        Ok(if self.custom_coefficients { self.a } else { tabulated(prefix, self.alpha)? })
     }
 
     /// [`Self::coefficients`] with parameter names prefixed (the controller's `model_…`).

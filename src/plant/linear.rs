@@ -3,10 +3,37 @@
 
 use nalgebra::SMatrix;
 
-use super::{Plant, RollCoefficients, RUNAWAY_LIMIT};
+use super::{phase, table_slope, Aero, AeroParameter, Plant, RollCoefficients, RUNAWAY_LIMIT};
+use crate::params::ParamError;
 
 /// ∂(φ̇, ṗ)/∂(φ, p, u, d_ext): rows φ̇, ṗ; columns φ, p, u, d_ext.
 pub type Jacobian = SMatrix<f64, 2, 4>;
+
+/// ∂f/∂(α, a1…a5, C, D): column [`AeroParameter`] `as usize`.
+pub type AeroPartials = [f64; 8];
+
+impl Aero {
+    /// The exact partial derivatives of f(φ, p) = C·(a1·φ + a2·p + a3·p³ + a4·φ²·p + a5·φ·p²) − D·p
+    /// with respect to the aerodynamic parameters ([`AeroParameter`]), a the coefficients in
+    /// effect ([`Aero::effective_a`]): in a_i C times its term, with `custom_coefficients` only; in
+    /// α (per degree) C times the table's slope on α's segment ([`table_slope`]: at a row, the
+    /// segment above it), without `custom_coefficients` only; in C the bracket; in D −p. `Err`
+    /// names the invalid parameter (with `prefix`).
+    pub fn f_partials(&self, prefix: &str, phi: f64, p: f64) -> Result<AeroPartials, ParamError> {
+        let a = self.effective_a(prefix)?;
+        let terms = [phi, p, p * p * p, phi * phi * p, phi * p * p];
+        let dot = |c: &[f64; 5]| c.iter().zip(&terms).map(|(c, t)| c * t).sum::<f64>();
+        let custom = self.custom_coefficients;
+        let mut out = [0.0; 8];
+        out[AeroParameter::Alpha as usize] = if custom { 0.0 } else { self.c * dot(&table_slope(self.alpha)) };
+        for (i, t) in terms.iter().enumerate() {
+            out[AeroParameter::A1 as usize + i] = if custom { self.c * t } else { 0.0 };
+        }
+        out[AeroParameter::C as usize] = dot(&a);
+        out[AeroParameter::D as usize] = -p;
+        Ok(out)
+    }
+}
 
 impl RollCoefficients {
     /// ∂f/∂φ = −ω² + 2μ2·φ·p + b2·p².
@@ -66,6 +93,20 @@ impl Plant {
     pub fn jacobian(&self, phi: f64, p: f64) -> Jacobian {
         self.coefficients.jacobian(phi, p)
     }
+
+    /// ∂ṗ/∂t at time `t`, the state and inputs held: the disturbance's −Ad·ωd·sin(ωd·t) (φ̇ = p
+    /// does not depend on t), with the phase reduced as in [`Plant::disturbance`].
+    #[inline]
+    pub fn time_partial(&self, t: f64) -> f64 {
+        -self.ad * self.omega_d * phase(self.omega_d, t).sin()
+    }
+
+    /// ∂ṗ/∂(Ad, ωd) at time `t`: (cos(ωd·t), −Ad·t·sin(ωd·t)).
+    #[inline]
+    pub fn disturbance_partials(&self, t: f64) -> [f64; 2] {
+        let (sin, cos) = phase(self.omega_d, t).sin_cos();
+        [cos, -self.ad * t * sin]
+    }
 }
 
 /// The admissible region's event indicators: `RUNAWAY_LIMIT − |φ|` and `RUNAWAY_LIMIT − |p|`,
@@ -82,7 +123,7 @@ pub fn admissible(phi: f64, p: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plant::{Aero, PlantParams};
+    use crate::plant::{PlantParams, TABLE};
 
     fn plant(alpha: f64) -> Plant {
         Plant::new(&PlantParams { aero: Aero { alpha, ..Aero::default() }, ..PlantParams::default() }).unwrap()
@@ -124,6 +165,75 @@ mod tests {
                 assert!((exact - fd).amax() <= 1e-7 * scale, "alpha {alpha}, x {x:?}: {exact} vs {fd}");
             }
         }
+    }
+
+    /// f at (φ, p) for `aero` (NaN if its parameters are invalid).
+    fn f_of(aero: &Aero, phi: f64, p: f64) -> f64 {
+        aero.coefficients().map_or(f64::NAN, |k| k.f(phi, p))
+    }
+
+    #[test]
+    fn aero_partials_match_finite_differences_off_the_table_rows() {
+        let custom = Aero { custom_coefficients: true, a: [-0.03, 0.02, 0.05, -0.2, 0.4], ..Aero::default() };
+        for aero in [Aero { alpha: 18.0, ..Aero::default() }, Aero { alpha: 23.7, ..Aero::default() }, custom] {
+            for (phi, p) in [(0.3, -0.4), (1.8, 1.0), (-2.5, 7.0)] {
+                let exact = aero.f_partials("", phi, p).unwrap();
+                for (k, which) in AeroParameter::ALL.into_iter().enumerate() {
+                    let at = |dx: f64| {
+                        let mut a = aero.clone();
+                        match which {
+                            AeroParameter::Alpha => a.alpha += dx,
+                            AeroParameter::C => a.c += dx,
+                            AeroParameter::D => a.d += dx,
+                            _ => a.a[k - 1] += dx,
+                        }
+                        f_of(&a, phi, p)
+                    };
+                    let h = 1e-6;
+                    let fd = (at(h) - at(-h)) / (2.0 * h);
+                    let scale = 1.0 + fd.abs() + f_of(&aero, phi, p).abs();
+                    assert!((exact[k] - fd).abs() <= 1e-8 * scale, "{aero:?} at ({phi}, {p}), {which:?}: {} vs {fd}", exact[k]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_alpha_slope_is_the_segment_s_at_and_between_the_rows() {
+        let slope = |lo: usize| -> [f64; 5] {
+            std::array::from_fn(|i| (TABLE[lo + 1].1[i] - TABLE[lo].1[i]) / (TABLE[lo + 1].0 - TABLE[lo].0))
+        };
+        assert_eq!(table_slope(15.0), slope(0));
+        assert_eq!(table_slope(20.0), slope(0));
+        assert_eq!(table_slope(21.5), slope(1), "at a row: the segment above it");
+        assert_eq!(table_slope(25.0), slope(1), "at the top row: the last segment");
+        // At the top row, the one-sided difference from below.
+        let aero = Aero::default();
+        let (phi, p) = (0.4, -0.3);
+        let h = 1e-6;
+        let fd = (f_of(&aero, phi, p) - f_of(&Aero { alpha: 25.0 - h, ..aero.clone() }, phi, p)) / h;
+        let exact = aero.f_partials("", phi, p).unwrap()[AeroParameter::Alpha as usize];
+        assert!((exact - fd).abs() <= 1e-8 * (1.0 + fd.abs()), "{exact} vs {fd}");
+        assert_eq!(Aero { alpha: 30.0, ..aero.clone() }.f_partials("model_", phi, p).unwrap_err().name, "model_alpha");
+    }
+
+    #[test]
+    fn time_and_disturbance_partials_match_finite_differences() {
+        let pl = plant(25.0);
+        let (phi, p, u, d) = (0.3, -0.4, 0.25, -0.1);
+        for t in [0.0, 0.37, 12.5, 1.7e3] {
+            let h = 1e-7;
+            let pdot = |pl: &Plant, t: f64| pl.derivatives(t, phi, p, u, d)[1];
+            let fd_t = (pdot(&pl, t + h) - pdot(&pl, t - h)) / (2.0 * h);
+            assert!((pl.time_partial(t) - fd_t).abs() <= 1e-6 * (1.0 + fd_t.abs()), "t {t}: {} vs {fd_t}", pl.time_partial(t));
+            let [d_ad, d_omega] = pl.disturbance_partials(t);
+            let with = |ad: f64, omega_d: f64| Plant { ad, omega_d, ..pl.clone() };
+            let fd_ad = (pdot(&with(pl.ad + h, pl.omega_d), t) - pdot(&with(pl.ad - h, pl.omega_d), t)) / (2.0 * h);
+            let fd_omega = (pdot(&with(pl.ad, pl.omega_d + h), t) - pdot(&with(pl.ad, pl.omega_d - h), t)) / (2.0 * h);
+            assert!((d_ad - fd_ad).abs() <= 1e-6 * (1.0 + fd_ad.abs()), "t {t}: {d_ad} vs {fd_ad}");
+            assert!((d_omega - fd_omega).abs() <= 1e-6 * (1.0 + fd_omega.abs() + t), "t {t}: {d_omega} vs {fd_omega}");
+        }
+        assert_eq!(pl.time_partial(0.0), 0.0);
     }
 
     #[test]

@@ -5,8 +5,8 @@ mod linear;
 mod params;
 mod phase;
 
-pub use aero::{table_coefficients, Aero, RollCoefficients, TABLE};
-pub use linear::{admissible, admissible_indicators, Jacobian};
+pub use aero::{table_coefficients, table_slope, Aero, AeroParameter, RollCoefficients, TABLE};
+pub use linear::{admissible, admissible_indicators, AeroPartials, Jacobian};
 pub use params::PlantParams;
 pub use phase::phase;
 

@@ -180,6 +180,121 @@ fn matches_central_differences_for_every_algorithm_case_and_number_of_sets() {
     }
 }
 
+/// `c` with `known` moved by `dx` (the model's coefficients rebuilt from its parameters).
+fn moved(c: &Controller, known: ControllerKnown, dx: f64) -> Controller {
+    use ControllerKnown as K;
+    let mut c = c.clone();
+    let prm = &mut c.params;
+    match known {
+        K::Time => unreachable!("time is an argument"),
+        K::K1 => prm.k1 += dx,
+        K::K2 => prm.k2 += dx,
+        K::KGain => prm.k_gain += dx,
+        K::Eta => prm.eta += dx,
+        K::PhiBoundary => prm.phi_boundary += dx,
+        K::UMax => prm.u_max += dx,
+        K::RefAmplitude => prm.ref_amplitude += dx,
+        K::RefOmega => prm.ref_omega += dx,
+        K::RefPhase => prm.ref_phase += dx,
+        K::Kp => c.kp += dx,
+        K::Model(a) => {
+            match a {
+                AeroParameter::Alpha => prm.model.alpha += dx,
+                AeroParameter::C => prm.model.c += dx,
+                AeroParameter::D => prm.model.d += dx,
+                _ => prm.model.a[a as usize - 1] += dx,
+            }
+            c.model = c.params.model.coefficients_named("model_").unwrap();
+        }
+    }
+    c
+}
+
+/// Every known of [`ControllerKnown`]: the scalars, kp and the model's parameters.
+fn knowns() -> Vec<ControllerKnown> {
+    let mut all = ControllerKnown::SCALARS.to_vec();
+    all.push(ControllerKnown::Kp);
+    all.extend(AeroParameter::ALL.map(ControllerKnown::Model));
+    all
+}
+
+/// [`Controller::known_partials`] against central differences at the points of
+/// [`matches_central_differences_for_every_algorithm_case_and_number_of_sets`], the model's α off
+/// the table rows (and custom coefficients half of the time); u_max = 0 (no limit) is a
+/// discontinuity in u_max, where only the convention (slope 0) is checked.
+#[test]
+fn known_partials_match_central_differences() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15;
+    for algorithm in Algorithm::ALL {
+        for m in [2, 3] {
+            for external in [false, true] {
+                let mut c = adapted(algorithm, m, external, &mut seed);
+                if rng(&mut seed) < 0.5 {
+                    c.params.model.alpha = 16.0 + 8.0 * rng(&mut seed);
+                    if (c.params.model.alpha - 21.5).abs() < 0.1 {
+                        c.params.model.alpha = 20.0;
+                    }
+                } else {
+                    c.params.model.custom_coefficients = true;
+                    c.params.model.a = [-0.05, 0.02, 0.06, -0.3, 1.2];
+                }
+                c.model = c.params.model.coefficients_named("model_").unwrap();
+                let sign = c.params.phi_boundary == 0.0;
+                let layers: &[bool] = if algorithm == Algorithm::Mfsmc || sign { &[false] } else { &[true, false] };
+                for &inside_layer in layers {
+                    for clamped in [false, true] {
+                        let t = 5.0 * rng(&mut seed);
+                        let x = point(&mut c, t, Case { inside_layer, clamped }, &mut seed);
+                        let r = Reference { phi: x[2], p: x[3], pdot: x[4] };
+                        for known in knowns() {
+                            let exact = c.known_partials(t, x[0], x[1], r, known).unwrap();
+                            let what = format!("{algorithm} m = {m} external {external} {known:?} clamped {clamped}");
+                            if known == ControllerKnown::UMax && c.params.u_max == 0.0 {
+                                assert_eq!(exact, KnownColumn::zeros(), "{what}");
+                                continue;
+                            }
+                            let at = |dx: f64| match known {
+                                ControllerKnown::Time => sample(&c, t + dx, x),
+                                _ => sample(&moved(&c, known, dx), t, x),
+                            };
+                            let base = match known {
+                                ControllerKnown::Time => t,
+                                _ => 1.0,
+                            };
+                            let h = 1e-6 * base.abs().max(1.0);
+                            let (hi, lo) = (at(h), at(-h));
+                            for o in SampleOutput::ALL {
+                                let d = (value(&hi, o) - value(&lo, o)) / (2.0 * h);
+                                let e = exact[o as usize];
+                                // The rounding of the output itself, over 2h, counts too.
+                                let y = value(&hi, o).abs();
+                                assert!(
+                                    (e - d).abs() <= 1e-6 * (1.0 + d.abs() + y),
+                                    "d{}/d{known:?} = {e}, central differences {d} ({what}, t = {t}, x = {x:?})",
+                                    o.name()
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn knowns_by_their_fmu_names() {
+    use ControllerKnown as K;
+    assert_eq!(K::named("K"), Some(K::KGain));
+    assert_eq!(K::named("Phi"), Some(K::PhiBoundary));
+    assert_eq!(K::named("kp0"), Some(K::Kp));
+    assert_eq!(K::named("time"), Some(K::Time));
+    assert_eq!(K::named("model_a3"), Some(K::Model(AeroParameter::A3)));
+    assert_eq!(K::named("model_C"), Some(K::Model(AeroParameter::C)));
+    assert_eq!(K::named("a3"), None, "the plant's name, not the model's");
+    assert_eq!(K::named("gamma_f"), None);
+}
+
 /// Before any sample (the FMU before initialisation) and at adapted states with the external
 /// reference. (That it changes nothing is its `&self`: the controller has no interior mutability.)
 #[test]
