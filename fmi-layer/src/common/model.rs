@@ -252,7 +252,8 @@ pub fn value_of<M>(v: &Variable<M>, model: &M) -> Value {
 /// Check the static description of `M` for consistency: unique names and value references
 /// (per base type), known units and enumeration types, legal causality/variability/initial
 /// combinations, setters where FMI lets the importer set, `depends_on` naming inputs, start
-/// values inside `[min, max]` and among the enumeration items.
+/// values inside `[min, max]` and among the enumeration items, and (with
+/// `PROVIDES_DIRECTIONAL_DERIVATIVE`) partial derivatives on every unknown with a listed known.
 pub fn validate_table<M: Model>() -> Result<(), String> {
     let vars = M::VARIABLES;
     if M::MODEL_IDENTIFIER.is_empty() || M::GUID.text().is_empty() {
@@ -402,6 +403,14 @@ pub fn validate_table<M: Model>() -> Result<(), String> {
         if M::PROVIDES_DIRECTIONAL_DERIVATIVE && unknown && !v.depends_on.is_empty() && v.partials.is_none() {
             return err("depends on inputs or states but declares no partial derivatives, and the model says \
                         providesDirectionalDerivative=\"true\"");
+        }
+        let real_parameter = |p: &Variable<M>| p.base_type() == BaseType::Real && v.lists_parameter(p);
+        let beyond = v.depends_on_time || vars.iter().any(real_parameter);
+        let real_unknown = unknown && v.base_type() == BaseType::Real;
+        if M::PROVIDES_DIRECTIONAL_DERIVATIVE && real_unknown && beyond && v.partials.is_none() {
+            return err("depends on time or Real parameters but declares no partial derivatives, and the model \
+                        says providesDirectionalDerivative=\"true\" (the derivative functions answer for every \
+                        known the ModelStructure lists)");
         }
         if v.initial_depends_on.is_some() && !is_initial_unknown::<M>(v) {
             return err("initial_depends_on is only meaningful for the unknowns of initialization");

@@ -163,7 +163,9 @@ pub struct Variable<M: 'static> {
     /// For a state derivative (Model Exchange): the value reference of the Real continuous state
     /// it is the derivative of (`derivative="…"` in the XML).
     pub derivative_of: Option<u32>,
-    /// For outputs and state derivatives: their partial derivatives against `depends_on`.
+    /// For outputs and state derivatives: their partial derivatives against every known the
+    /// `ModelStructure` lists for them ([`Variable::lists_known`]): `depends_on`, `time` with
+    /// `depends_on_time`, and the parameters of [`Variable::lists_parameter`] (see [`Partials`]).
     pub partials: Option<Partials<M>>,
     /// For a continuous state: how fmi2SetContinuousStates writes it (the getter reads it).
     pub set_state: Option<fn(&mut M, f64)>,
@@ -214,9 +216,19 @@ impl InitialDependencies {
 }
 
 /// The partial derivatives of an output or state derivative at `time` and the current point
-/// against each of the value references `depends_on` (its own, passed along), written in that
-/// order into the slice of that length; `Err(message)` when they cannot be computed. The layer
-/// has brought the outputs up to date.
+/// against each of the value references `knowns`, written in that order into the slice of that
+/// length; `Err(message)` when they cannot be computed. The layer has brought the outputs up to
+/// date, and asks only for knowns the `ModelStructure` lists for the variable
+/// ([`Variable::lists_known`]):
+/// - its `depends_on` (inputs, continuous states), all of them in that order, in one call;
+/// - the independent variable (its value reference), if `depends_on_time`: the derivative in time
+///   with the inputs and states held;
+/// - a Real parameter of [`Variable::lists_parameter`], where the master may change it now
+///   ([`crate::Instance::get_directional_derivative`]): in Initialization Mode any of them, and
+///   there the equations are those of initialization (a start value acts through the state it
+///   sets); later only a tunable one (FMI 3.0, Event Mode and communication points).
+///
+/// A time or parameter known comes one at a time, after the `depends_on` call.
 pub type Partials<M> = fn(&M, f64, &[u32], &mut [f64]) -> crate::common::outcome::ModelResult;
 
 /// The most `depends_on` entries a variable with partial derivatives may have.
@@ -433,8 +445,9 @@ impl<M> Variable<M> {
         self
     }
 
-    /// Outputs and state derivatives: their exact partial derivatives against
-    /// [`Self::depends_on`], for fmi2GetDirectionalDerivative (see [`Partials`]).
+    /// Outputs and state derivatives: their exact partial derivatives against every known the
+    /// `ModelStructure` lists ([`Self::lists_known`]), for fmi2GetDirectionalDerivative,
+    /// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative (see [`Partials`]).
     pub const fn partials(mut self, f: Partials<M>) -> Self {
         self.partials = Some(f);
         self
@@ -465,6 +478,32 @@ impl<M> Variable<M> {
     pub const fn event_indicator(mut self) -> Self {
         self.event_indicator = true;
         self
+    }
+
+    /// Whether the `ModelStructure` lists the parameter `p` among the knowns of this output or
+    /// state derivative: the parameters its initial value depends on ([`Self::initial_depends_on`];
+    /// without it, every exact-initial parameter), the same list for the simulation (FMI 3.0
+    /// `Output`, `ContinuousStateDerivative`, [`crate::fmi3::xml::model_structure`]) as for
+    /// initialization (`InitialUnknown`, both versions). False for a `p` that is no parameter.
+    pub fn lists_parameter(&self, p: &Variable<M>) -> bool {
+        let exact = p.causality == Causality::Parameter && p.effective_initial() == Some(Initial::Exact);
+        match self.initial_depends_on {
+            Some(InitialDependencies::Only(names)) => exact && names.contains(&p.name),
+            Some(InitialDependencies::AllBut(names)) => exact && !names.contains(&p.name),
+            None => p.causality == Causality::Parameter,
+        }
+    }
+
+    /// Whether the `ModelStructure` lists the variable `k` (with value reference `k_vr`, Real)
+    /// among the knowns of this output or state derivative: an input or continuous state of
+    /// [`Self::depends_on`], the independent variable with [`Self::depends_on_time`], or a
+    /// parameter of [`Self::lists_parameter`].
+    pub fn lists_known(&self, k: &Variable<M>) -> bool {
+        match k.causality {
+            Causality::Independent => self.depends_on_time,
+            Causality::Parameter => self.lists_parameter(k),
+            _ => self.depends_on.contains(&k.value_reference),
+        }
     }
 
     /// Whether this is a state derivative.

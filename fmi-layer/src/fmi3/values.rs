@@ -150,9 +150,11 @@ impl<M: Model> Instance<M> {
         self.set_boolean(&vrs, &values)
     }
 
-    /// `fmi3GetDirectionalDerivative`: the FMI 2.0 directional derivative of the expanded value
+    /// `fmi3GetDirectionalDerivative`: the core's directional derivative of the expanded value
     /// references; `seed` has one value per value of the knowns, `sensitivity` per value of the
-    /// unknowns. The knowns must be inputs or continuous states.
+    /// unknowns. The knowns are those FMI 3.0 lists (§2.4.8): inputs, continuous states,
+    /// `time`, and parameters where the core's mode rule admits them
+    /// ([`Instance::get_directional_derivative`]).
     pub fn fmi3_directional_derivative(
         &mut self,
         t: &Table<M>,
@@ -163,13 +165,13 @@ impl<M: Model> Instance<M> {
     ) -> Outcome {
         let (unknowns, knowns) =
             operands(t, (unknowns, sensitivity.len(), "nSensitivity"), (knowns, seed.len(), "nSeed"))?;
-        self.get_directional_derivative(&unknowns, &knowns, seed, sensitivity)
+        self.get_directional_derivative(&unknowns, &knowns, seed, sensitivity).map_err(fmi3_words)
     }
 
     /// `fmi3GetAdjointDerivative`: `sensitivity = Jᵀ · seed` with J = ∂unknowns/∂knowns; `seed`
     /// has one value per value of the unknowns, `sensitivity` per value of the knowns. Built
-    /// column by column from the directional derivative (one per known value); the knowns as
-    /// there.
+    /// column by column from the directional derivative (one per known value); the knowns and
+    /// the mode rules as there.
     pub fn fmi3_adjoint_derivative(
         &mut self,
         t: &Table<M>,
@@ -188,7 +190,7 @@ impl<M: Model> Instance<M> {
         let mut out = vec![0.0; knowns.len()];
         for j in 0..knowns.len() {
             unit[j] = 1.0;
-            self.get_directional_derivative(&unknowns, &knowns, &unit, &mut column)?;
+            self.get_directional_derivative(&unknowns, &knowns, &unit, &mut column).map_err(fmi3_words)?;
             unit[j] = 0.0;
             out[j] = column.iter().zip(seed).map(|(d, s)| d * s).sum();
         }
@@ -216,28 +218,38 @@ fn operands<'a, M: Model>(
     Ok((unknowns, knowns))
 }
 
-/// Refuses a known of the derivative functions that is not an input or a continuous state: FMI
-/// 3.0 also lists parameters and the independent variable among an unknown's dependencies
-/// ([`super::xml::model_structure`]), but the partial derivatives the model declares are those
-/// against its inputs and states only.
+/// Refuses a known of the derivative functions that FMI 3.0 never counts as one (§2.4.8: the
+/// knowns are inputs, continuous states, parameters and the independent variable), by its FMI 3.0
+/// name; whether a parameter is a known in the current state, and a Float64 variable at all, the
+/// core and the expansion decide (an element of an array parameter is checked by its own name).
 fn derivative_knowns<M: Model>(t: &Table<M>, knowns: &[u32]) -> Outcome {
     for &vr in knowns {
         let Some(v) = t.find(vr) else { continue }; // refused by the expansion, which names the type
         let what = match v.first.causality {
-            Causality::Input => continue,
+            Causality::Input | Causality::Parameter | Causality::Independent => continue,
             _ if v.ty == Type::Float64 && is_state::<M>(v.first.value_reference) => continue,
-            Causality::Parameter | Causality::CalculatedParameter => "a parameter",
-            Causality::Independent => "the independent variable",
+            Causality::CalculatedParameter => "a calculated parameter",
             Causality::Output => "an output",
             Causality::Local => "a local variable",
         };
         return Err(Refusal::error(format!(
-            "knowns: '{}' (vr {vr}) is {what}: this FMU provides derivatives with respect to inputs and \
-             continuous states only (not parameters or time)",
+            "knowns: '{}' (vr {vr}) is {what}, not a known: the knowns are inputs, continuous states, parameters \
+             and the independent variable (FMI 3.0 §2.4.8)",
             v.name
         )));
     }
     Ok(())
+}
+
+/// A refusal of the core's directional derivative with its arguments named as FMI 3.0 names them.
+fn fmi3_words(r: Refusal) -> Refusal {
+    let renamed = [("vUnknown_ref: ", "unknowns: "), ("vKnown_ref: ", "knowns: "), ("dvKnown for ", "seed for ")]
+        .into_iter()
+        .find_map(|(fmi2, fmi3)| r.message.strip_prefix(fmi2).map(|rest| format!("{fmi3}{rest}")));
+    match renamed {
+        Some(message) => Refusal { message, ..r },
+        None => r,
+    }
 }
 
 fn named(what: &str, r: Refusal) -> Refusal {

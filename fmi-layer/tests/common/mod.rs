@@ -202,8 +202,11 @@ impl Model for Decay {
             .state(|m, v| m.x = v)
             .nominal(2.0)
             .depends_on(&[DVR_X])
-            .partials(|_, _, _, d| {
-                d[0] = 1.0;
+            // x0 sets x only at fmi2ExitInitializationMode: before it, x does not follow x0.
+            .partials(|_, _, knowns, d| {
+                for (d, &k) in d.iter_mut().zip(knowns) {
+                    *d = if k == DVR_X { 1.0 } else { 0.0 };
+                }
                 Ok(())
             })
             .initial_depends_on(&["x0"]),
@@ -215,8 +218,15 @@ impl Model for Decay {
         })
         .derivative_of(DVR_X)
         .depends_on(&[DVR_X, DVR_U])
-        .partials(|m, _, _, d| {
-            d.copy_from_slice(&[-m.k, 1.0]);
+        .partials(|m, _, knowns, d| {
+            for (d, &k) in d.iter_mut().zip(knowns) {
+                *d = match k {
+                    DVR_X => -m.k,
+                    DVR_U => 1.0,
+                    DVR_K => -m.x,
+                    _ => 0.0, // x0: see x
+                };
+            }
             Ok(())
         })
         .initial_depends_on(&["x0", "k"]),

@@ -98,12 +98,26 @@ fn directional_derivative_in_both_interfaces() {
         assert!(f
             .log
             .contains("vUnknown_ref: 'k' (vr 0, causality parameter) is neither an output nor a state derivative"));
+        // FMI 2.0: parameters are knowns in Initialization Mode only (§2.1.9, §2.2.8).
         assert_eq!(f.directional(&[DVR_DER_X], &[DVR_X0], &[1.0]).0, ERROR);
-        assert!(f
-            .log
-            .contains("vKnown_ref: 'x0' (vr 5, causality parameter) is neither an input nor a continuous state"));
+        assert!(f.log.contains("vKnown_ref: 'x0' (vr 5) is a parameter, not a known in "), "{}", f.log.dump());
+        assert!(f.log.contains("FMI 2.0 counts parameters among the knowns in Initialization Mode only"));
+        assert_eq!(f.directional(&[DVR_DER_X], &[DVR_LEVEL], &[1.0]).0, ERROR);
         assert_eq!(f.directional(&[DVR_DER_X], &[DVR_X], &[f64::INFINITY]).0, ERROR);
         assert!(f.log.contains("dvKnown for 'x' (vr 3) is inf, not finite"));
+    }
+    // In Initialization Mode the parameters are knowns (of the InitialUnknowns): der(x) against
+    // k is -x, against x0 zero (x0 sets x only at fmi2ExitInitializationMode), against level
+    // (not listed) zero.
+    for fmu_type in [ME, fmi2Type_fmi2CoSimulation] {
+        let f = Fmu::<Decay>::instantiate(fmu_type, false);
+        assert_eq!(f.setup(0.0, None), OK);
+        assert_eq!(f.enter(), OK);
+        let knowns = [DVR_K, DVR_X0, DVR_LEVEL, DVR_U];
+        assert_eq!(f.directional(&[DVR_DER_X], &knowns, &[2.0, 1.0, 1.0, 3.0]), (OK, vec![-2.0 * 1.0 + 3.0]));
+        assert_eq!(f.directional(&[DVR_X], &[DVR_X0], &[1.0]), (OK, vec![0.0]));
+        assert_eq!(f.exit(), OK);
+        assert_eq!(f.directional(&[DVR_DER_X], &[DVR_K], &[1.0]).0, ERROR);
     }
     // Lag does not provide it.
     let lag = Fmu::initialized();

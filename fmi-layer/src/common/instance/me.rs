@@ -5,7 +5,7 @@
 
 use super::{refuse, Instance, MachineState as S, Outcome, Refusal};
 use crate::common::clock::check_clock;
-use crate::common::machine::Interface;
+use crate::common::machine::{Api, Interface};
 use crate::common::model::{
     continuous_states, is_state, number_of_states, read_states, real_value, Model, ModelExchangeFns, Verdict,
 };
@@ -219,9 +219,112 @@ impl<M: Model> Instance<M> {
         self.lookup(BaseType::Real, vr).map_err(|r| Refusal::error(format!("{role}: {}", r.message)))
     }
 
-    /// `fmi2GetDirectionalDerivative` (both interfaces): `dv_unknown = J · dv_known` with
-    /// J = ∂unknowns/∂knowns at the current point; unknowns must be Real outputs or state
-    /// derivatives, knowns Real inputs or continuous states, the seed finite.
+    /// The state's name in the words of the instance's FMI version.
+    fn mode_name(&self) -> &'static str {
+        match (self.state, self.api) {
+            (S::Instantiated, _) => "Instantiated",
+            (S::InitializationMode, _) => "Initialization Mode",
+            (S::StepComplete, Api::Fmi2) => "Step Complete",
+            (S::StepComplete, Api::Fmi3) => "Step Mode",
+            (S::StepFailed, _) => "the state after a refused or discarded step",
+            (S::Terminated, _) => "Terminated",
+            (S::Fatal, _) => "the fatal state",
+            (S::EventMode, _) => "Event Mode",
+            (S::ContinuousTimeMode, _) => "Continuous-Time Mode",
+        }
+    }
+
+    /// Whether the Real parameter at `index` of `M::VARIABLES` is a known of the derivative
+    /// functions now: the knowns are what the master can change in the current state (FMI 3.0
+    /// §2.2.12, FMI 2.0 §2.1.9), and which those are per state the `ModelStructure` says (FMI 3.0
+    /// §2.4.8, FMI 2.0 §2.2.8, `dependencies`).
+    /// - FMI 2.0: in Initialization Mode (the knowns of the InitialUnknowns: inputs, variables with
+    ///   initial = exact, the independent variable), never after it (the knowns of Outputs and
+    ///   Derivatives are the inputs, the continuous states and the independent variable).
+    /// - FMI 3.0: where it can be set: in Initialization Mode any parameter (§2.3.3), in Event Mode
+    ///   and Step Mode a tunable one (§2.3.5, §4.2.1), in Continuous-Time Mode none (§3.2.1), nor
+    ///   after a refused step or fmi3Terminate.
+    pub fn parameter_known(&self, index: usize) -> Result<(), String> {
+        let v = &M::VARIABLES[index];
+        let settable = self.index.setting[index].settable & (1 << self.state as u8) != 0;
+        let (name, vr, mode) = (v.name, v.value_reference, self.mode_name());
+        let why = match self.api {
+            Api::Fmi2 if self.state == S::InitializationMode && settable => return Ok(()),
+            Api::Fmi2 => format!(
+                "FMI 2.0 counts parameters among the knowns in Initialization Mode only (§2.1.9, §2.2.8: the \
+                 knowns of the InitialUnknowns); in {mode} the knowns are the inputs, the continuous states and \
+                 the independent variable"
+            ),
+            Api::Fmi3 if settable => return Ok(()),
+            Api::Fmi3 => {
+                let rule = "the knowns are the variables the importer can change in the current state (FMI 3.0 \
+                            §2.2.12, §2.4.8)";
+                match self.state {
+                    S::ContinuousTimeMode => format!(
+                        "in Continuous-Time Mode no parameter can be set (§3.2.1), and {rule}; a tunable one is a \
+                         known in Event Mode, every one in Initialization Mode"
+                    ),
+                    S::StepComplete | S::EventMode => format!(
+                        "it is {} and after Initialization Mode only tunable parameters can be set (§2.3.5, \
+                         §4.2.1), and {rule}; it is a known in Initialization Mode",
+                        v.variability.as_str()
+                    ),
+                    _ => format!("no parameter can be set in {mode}, and {rule}"),
+                }
+            }
+        };
+        Err(format!("vKnown_ref: '{name}' (vr {vr}) is a parameter, not a known in {mode}: {why}"))
+    }
+
+    /// A known of the derivative functions: a Real input, continuous state or the independent
+    /// variable, or a Real parameter where [`Self::parameter_known`] lets it be one.
+    fn check_known(&self, vr: u32) -> Outcome<&'static Variable<M>> {
+        let index =
+            self.lookup_index(BaseType::Real, vr).map_err(|r| Refusal::error(format!("vKnown_ref: {}", r.message)))?;
+        let v = &M::VARIABLES[index];
+        match v.causality {
+            Causality::Input | Causality::Independent => Ok(v),
+            _ if is_state::<M>(vr) => Ok(v),
+            Causality::Parameter => self.parameter_known(index).map(|()| v).map_err(Refusal::error),
+            _ => refuse(format!(
+                "vKnown_ref: '{}' (vr {vr}, causality {}) is neither an input nor a continuous state (nor a \
+                 parameter or the independent variable)",
+                v.name,
+                v.causality.as_str()
+            )),
+        }
+    }
+
+    /// The partial derivative of `v` against the known `k` (value reference `k_vr`) beyond its
+    /// `depends_on`: against the independent variable or a parameter the `ModelStructure` lists
+    /// for it, from its [`Variable::partials`]; `None` for any other known (a partial that is
+    /// identically zero).
+    #[inline(never)]
+    fn listed_partial(&self, v: &Variable<M>, k_vr: u32, t: f64) -> Outcome<Option<f64>> {
+        let Some(k) = self.variable(BaseType::Real, k_vr) else { return Ok(None) };
+        if !matches!(k.causality, Causality::Independent | Causality::Parameter) || !v.lists_known(k) {
+            return Ok(None);
+        }
+        let Some(f) = v.partials else {
+            return refuse(format!("'{}' declares no partial derivatives (against '{}')", v.name, k.name));
+        };
+        let mut out = [f64::NAN];
+        f(&self.model, t, &[k_vr], &mut out).map_err(|m| {
+            Refusal::error(format!(
+                "the partial derivative of '{}' against '{}' at t = {t} cannot be computed: {m}",
+                v.name, k.name
+            ))
+        })?;
+        Ok(Some(out[0]))
+    }
+
+    /// `fmi2GetDirectionalDerivative` (both interfaces), and through [`crate::fmi3::values`]
+    /// `fmi3GetDirectionalDerivative` and `fmi3GetAdjointDerivative`: `dv_unknown = J · dv_known`
+    /// with J = ∂unknowns/∂knowns at the current point; unknowns must be Real outputs or state
+    /// derivatives, knowns Real inputs, continuous states, the independent variable or (where
+    /// [`Self::parameter_known`] says so) Real parameters, the seed finite. A known the
+    /// `ModelStructure` does not list for an unknown has the partial 0 (FMI 3.0 §2.4.8); the
+    /// others come from the unknown's [`Variable::partials`].
     pub fn get_directional_derivative(
         &mut self,
         unknowns: &[u32],
@@ -243,14 +346,7 @@ impl<M: Model> Instance<M> {
             }
         }
         for (&vr, &seed) in knowns.iter().zip(dv_known) {
-            let v = self.real_variable(vr, "vKnown_ref")?;
-            if !(v.causality == Causality::Input || is_state::<M>(vr)) {
-                return refuse(format!(
-                    "vKnown_ref: '{}' (vr {vr}, causality {}) is neither an input nor a continuous state",
-                    v.name,
-                    v.causality.as_str()
-                ));
-            }
+            let v = self.check_known(vr)?;
             if !seed.is_finite() {
                 return refuse(format!("dvKnown for '{}' (vr {vr}) is {seed}, not finite", v.name));
             }
@@ -274,10 +370,12 @@ impl<M: Model> Instance<M> {
             }
             let mut sum = 0.0;
             for (&k, &seed) in knowns.iter().zip(dv_known) {
-                // Against a known it does not depend on, the derivative is 0.
                 if let Some(j) = v.depends_on.iter().position(|&d| d == k) {
                     sum += partials[j] * seed;
+                } else if let Some(d) = self.listed_partial(v, k, t)? {
+                    sum += d * seed;
                 }
+                // Against a known it does not depend on, the derivative is 0.
             }
             if !sum.is_finite() {
                 return refuse(format!("the directional derivative of '{}' at t = {t} is {sum}, not finite", v.name));
