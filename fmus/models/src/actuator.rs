@@ -41,16 +41,26 @@ impl ActuatorFmu {
         self.with_actuator(|a| a.derivative(a.u, u_cmd)).unwrap_or(f64::NAN)
     }
 
-    /// ∂der(u)/∂(u, u_cmd) at the knowns `knowns` (value references), into `out`: the core's
-    /// [`Actuator::jacobian`], exact off the kinks, the linear side's at a kink (§9.3).
+    /// ∂der(u)/∂ each of `knowns` (value references), into `out`: against u and u_cmd the
+    /// core's [`Actuator::jacobian`], against tau, rate_max and u_max its
+    /// [`Actuator::parameter_jacobian`], exact off the kinks, the linear side's at a kink (§9.3);
+    /// against u0, before initialization (where it is the state), the one against u, and 0 after.
     fn jacobian(&self, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
         let u_cmd = self.u_cmd;
-        let j = self.with_actuator(|a| a.jacobian(a.u, u_cmd))?;
+        let before_initialization = self.actuator.is_none();
+        let (j, p) = self.with_actuator(|a| (a.jacobian(a.u, u_cmd), a.parameter_jacobian(a.u, u_cmd)))?;
         for (o, &vr) in out.iter_mut().zip(knowns) {
             *o = match vr {
                 VR_U => j.d_u,
                 VR_U_CMD => j.d_u_cmd,
-                _ => return Err(format!("vr {vr} is not a known of the actuator").into()),
+                _ => match crate::real_name::<Self>(vr) {
+                    Some("tau") => p.d_tau,
+                    Some("rate_max") => p.d_rate_max,
+                    Some("u_max") => p.d_u_max,
+                    Some("u0") if before_initialization => j.d_u,
+                    Some("u0") => 0.0,
+                    _ => return Err(format!("vr {vr} is not a known of der(u)").into()),
+                },
             };
             if !o.is_finite() {
                 return Err(format!("the partial derivative {o} is not finite (tau = {})", self.params.tau).into());
@@ -78,8 +88,15 @@ const SIGNALS: &[V] = &[
         .unit("rad/s2")
         .state(|m, v| m.actuator.iter_mut().for_each(|a| a.u = v))
         .depends_on(&[VR_U])
-        .partials(|_, _, _, d| {
-            d.copy_from_slice(&[1.0]);
+        .partials(|m, _, knowns, d| {
+            // 1 against itself, and before initialization against u0, which it is then.
+            for (o, &vr) in d.iter_mut().zip(knowns) {
+                *o = match vr {
+                    VR_U => 1.0,
+                    _ if crate::real_name::<ActuatorFmu>(vr) == Some("u0") => m.actuator.is_none() as u8 as f64,
+                    _ => return Err(format!("vr {vr} is not a known of u").into()),
+                };
+            }
             Ok(())
         })
         .initial_depends_on(&["u0"]),

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use wingrock::controller::{SampleInput, SampleOutput};
 use wingrock::fuzzy::INPUTS;
 use wingrock::params::{Declarations, Declared, Host};
+use wingrock::controller::ControllerKnown;
 use wingrock::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
 
 use crate::{enumeration_items, table, table_len};
@@ -90,25 +91,67 @@ impl ControllerFmu {
         self.ctrl.as_ref().map_or(self.params.ki0, Controller::ki)
     }
 
-    /// ∂`output`/∂`inputs` (value references 0–4, the order of [`SampleInput::ALL`]) into `out`,
-    /// exact through the fuzzy system and the PI term ([`Controller::output_jacobian`]). Zero
-    /// while Model Exchange holds the outputs: they do not follow the inputs between events.
-    fn partials(&self, t: f64, output: SampleOutput, inputs: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
+    /// ∂`output`/∂ each of `knowns` (value references) into `out`: against the inputs (value
+    /// references 0–4, the order of [`SampleInput::ALL`]) exact through the fuzzy system and the
+    /// PI term ([`Controller::output_jacobian`]); against `time` and the parameters the output
+    /// depends on directly at a sample ([`Controller::known_partials`]), kp0 only before
+    /// initialization (where it is kp; after it kp is a state of its own). Zero while Model
+    /// Exchange holds the outputs: they follow nothing between events.
+    fn partials(&self, t: f64, output: SampleOutput, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
         if self.held.is_some() {
             out.fill(0.0);
             return Ok(());
         }
         let (phi, p, r) = (self.phi, self.p, self.reference);
-        let j = match &self.ctrl {
-            Some(c) => c.output_jacobian(t, phi, p, r),
-            None => Controller::new(self.params.clone()).map_err(|e| e.to_string())?.output_jacobian(t, phi, p, r),
+        let fresh;
+        let c = match &self.ctrl {
+            Some(c) => c,
+            None => {
+                fresh = Controller::new(self.params.clone()).map_err(|e| e.to_string())?;
+                &fresh
+            }
         };
-        if !j.is_finite() {
-            return Err(format!("not finite at phi = {phi}, p = {p}").into());
+        let mut jacobian = None;
+        for (o, &vr) in out.iter_mut().zip(knowns) {
+            *o = match SampleInput::ALL.get(vr as usize) {
+                Some(input) => {
+                    let j = match jacobian {
+                        Some(j) => j,
+                        None => *jacobian.insert(c.output_jacobian(t, phi, p, r)),
+                    };
+                    if !j.is_finite() {
+                        return Err(format!("not finite at phi = {phi}, p = {p}").into());
+                    }
+                    j.get(output, *input)
+                }
+                None => {
+                    let name = crate::real_name::<Self>(vr).ok_or_else(|| format!("vr {vr} is not a known"))?;
+                    match ControllerKnown::named(name) {
+                        Some(ControllerKnown::Kp) if self.ctrl.is_some() => 0.0,
+                        Some(known) => {
+                            let d = c.known_partials(t, phi, p, r, known).map_err(|e| e.to_string())?[output as usize];
+                            if !d.is_finite() {
+                                return Err(format!("not finite against '{name}' at phi = {phi}, p = {p}").into());
+                            }
+                            d
+                        }
+                        None => return Err(format!("'{name}' (vr {vr}) is not a known of {}", output.name()).into()),
+                    }
+                }
+            };
         }
-        for (o, &vr) in out.iter_mut().zip(inputs) {
-            let input = SampleInput::ALL.get(vr as usize).ok_or_else(|| format!("vr {vr} is not an input"))?;
-            *o = j.get(output, *input);
+        Ok(())
+    }
+
+    /// ∂`output`/∂`start` (its start parameter, the only known it lists) into `out`: 1 before
+    /// initialization, where the output is that parameter's value, and 0 after it, where the output
+    /// is an adaptive state of its own (kp, ki, c, sigma).
+    fn start_partials(&self, start: &str, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
+        for (o, &vr) in out.iter_mut().zip(knowns) {
+            if crate::real_name::<Self>(vr) != Some(start) {
+                return Err(format!("vr {vr} is not a known (only '{start}' is)").into());
+            }
+            *o = if self.ctrl.is_none() { 1.0 } else { 0.0 };
         }
         Ok(())
     }
@@ -178,6 +221,7 @@ macro_rules! grid4 {
             .variability(Variability::Discrete)
             .unit($unit)
             .initial_depends_on(&[concat!($start, $idx)])
+            .partials(|m, _, knowns, d| m.start_partials(concat!($start, $idx), knowns, d))
             .element_of(Element {
                 array: $name,
                 description: concat!($desc, ": row i = input i (phi in rad, p in rad/s), column j = its set j"),
@@ -282,8 +326,14 @@ const SIGNALS: &[V] = &[
         .depends_on(&[PHI, P])
         .partials(|m, t, inputs, d| m.partials(t, SampleOutput::FHat, inputs, d))
         .initial_depends_on(&F_HAT_INITIAL),
-    held(V::real("kp", 15, "Adaptive proportional gain of u_PI", |m| m.kp())).unit("1/s").initial_depends_on(&["kp0"]),
-    held(V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki())).unit("1/s2").initial_depends_on(&["ki0"]),
+    held(V::real("kp", 15, "Adaptive proportional gain of u_PI", |m| m.kp()))
+        .unit("1/s")
+        .initial_depends_on(&["kp0"])
+        .partials(|m, _, knowns, d| m.start_partials("kp0", knowns, d)),
+    held(V::real("ki", 16, "Adaptive integral gain of u_PI", |m| m.ki()))
+        .unit("1/s2")
+        .initial_depends_on(&["ki0"])
+        .partials(|m, _, knowns, d| m.start_partials("ki0", knowns, d)),
 ];
 
 /// The adapted parameters, value references 20–31.
@@ -469,7 +519,8 @@ impl Model for ControllerFmu {
 
     /// Model Exchange: a sampled unit (see [`ModelExchange for ControllerFmu`](ControllerFmu)).
     const MODEL_EXCHANGE: Option<ModelExchangeFns<Self>> = Some(ModelExchangeFns::of());
-    /// u, s, e1, e2 and f_hat against phi, p and the external reference, exact.
+    /// u, s, e1, e2 and f_hat against phi, p, the external reference, time and the parameters
+    /// they depend on; kp, ki, c and sigma against their start values; exact.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
     fn initialize(&mut self, start_time: f64) -> fmi_layer::ModelResult {

@@ -120,6 +120,12 @@ pub const fn enumeration_items<const N: usize>(items: &[Item]) -> [EnumerationIt
     out
 }
 
+/// The name of `M`'s Real variable with value reference `vr` (the partial derivatives find the
+/// parameters they are asked about by name: their value references follow the declarations).
+pub(crate) fn real_name<M: fmi_layer::Model>(vr: u32) -> Option<&'static str> {
+    M::VARIABLES.iter().find(|v| v.value_reference == vr && v.base_type() == fmi_layer::BaseType::Real).map(|v| v.name)
+}
+
 /// The names of `lists` one after the other, for `initial_depends_on` lists built from parts.
 pub(crate) const fn concat_names<const N: usize>(lists: &[&[&'static str]]) -> [&'static str; N] {
     let mut out = [""; N];

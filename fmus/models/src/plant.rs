@@ -3,7 +3,7 @@
 use fmi_layer::{Model, ModelExchange, ModelExchangeFns, Variable, Verdict};
 use serde::{Deserialize, Serialize};
 use wingrock::params::{Declarations, Declared, Host};
-use wingrock::plant::{admissible, admissible_indicators, RUNAWAY_LIMIT};
+use wingrock::plant::{admissible, admissible_indicators, AeroParameter, Jacobian, RUNAWAY_LIMIT};
 use wingrock::{Input, Plant, PlantParams};
 
 use crate::{table, table_len};
@@ -54,22 +54,69 @@ impl PlantFmu {
         self.with_plant(|plant| plant.derivatives(t, plant.phi, plant.p, u, d_ext)[1]).unwrap_or(f64::NAN)
     }
 
-    /// Row `row` (0: der(phi), 1: der(p)) of ∂(der(phi), der(p))/∂(phi, p, u, d_ext) at the
-    /// knowns `knowns` (value references), into `out`: f's row is der(p)'s without u and d_ext.
-    fn jacobian(&self, row: usize, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
-        let j = self.with_plant(|plant| plant.jacobian(plant.phi, plant.p))?;
-        for (o, &vr) in out.iter_mut().zip(knowns) {
-            let column = match vr {
-                VR_PHI => 0,
-                VR_P => 1,
-                VR_U => 2,
-                VR_D_EXT => 3,
-                _ => return Err(format!("vr {vr} is not a known of the plant").into()),
+    /// The partial derivatives of `row` at time `t` against the knowns `knowns` (value
+    /// references), into `out`: against phi, p, u, d_ext the rows of the exact Jacobian
+    /// ([`Plant::jacobian`]; f's row is der(p)'s without u and d_ext); against `time`, `Ad` and
+    /// `omega_d` der(p)'s disturbance term; against the aerodynamic parameters f's
+    /// ([`wingrock::Aero::f_partials`]); against `phi0` and `p0`, before initialization (where they
+    /// are the states), the column of the state they set, and 0 after it.
+    fn partials(&self, row: Row, t: f64, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
+        let before_initialization = self.plant.is_none();
+        let partial = |plant: &Plant, j: &Jacobian, vr: u32| -> Result<f64, String> {
+            let column = |c: usize| {
+                match row {
+                    Row::Phi => (c == 0) as u8 as f64,
+                    Row::P => (c == 1) as u8 as f64,
+                    Row::F if c < 2 => j[(1, c)],
+                    Row::F => 0.0,
+                    Row::DerPhi => j[(0, c)],
+                    Row::DerP => j[(1, c)],
+                }
             };
-            *o = j[(row, column)];
-        }
+            let in_der_p = |x: f64| if row == Row::DerP { x } else { 0.0 };
+            Ok(match vr {
+                VR_PHI => column(0),
+                VR_P => column(1),
+                VR_U => column(2),
+                VR_D_EXT => column(3),
+                crate::VR_TIME => in_der_p(plant.time_partial(t)),
+                _ => match crate::real_name::<Self>(vr) {
+                    Some("Ad") => in_der_p(plant.disturbance_partials(t)[0]),
+                    Some("omega_d") => in_der_p(plant.disturbance_partials(t)[1]),
+                    Some("phi0") if before_initialization => column(0),
+                    Some("p0") if before_initialization => column(1),
+                    Some("phi0" | "p0") => 0.0,
+                    Some(name) => match AeroParameter::named("", name) {
+                        Some(a) if matches!(row, Row::F | Row::DerP) => {
+                            self.params.aero.f_partials("", plant.phi, plant.p).map_err(|e| e.to_string())?
+                                [a as usize]
+                        }
+                        Some(_) => 0.0,
+                        None => return Err(format!("'{name}' (vr {vr}) is not a known of the plant")),
+                    },
+                    None => return Err(format!("vr {vr} is not a known of the plant")),
+                },
+            })
+        };
+        self.with_plant(|plant| {
+            let j = plant.jacobian(plant.phi, plant.p);
+            for (o, &vr) in out.iter_mut().zip(knowns) {
+                *o = partial(plant, &j, vr)?;
+            }
+            Ok::<(), String>(())
+        })??;
         Ok(())
     }
+}
+
+/// The unknowns of the plant with partial derivatives.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Row {
+    Phi,
+    P,
+    F,
+    DerPhi,
+    DerP,
 }
 
 type V = Variable<PlantFmu>;
@@ -92,7 +139,7 @@ const DER_P_INITIAL: [&str; 13] = crate::concat_names(&[&F_INITIAL, &["Ad", "ome
 /// The independent variable (value reference 5), outputs (value references 0–2; phi and p are the continuous states), the state derivatives
 /// (3–4, appended for Model Exchange), inputs (10–11) and the event indicators (6–7, in the order
 /// of `get_event_indicators`). Each output and derivative declares
-/// its partial derivatives against its `depends_on`, in that order.
+/// its partial derivatives against every known its `ModelStructure` lists ([`PlantFmu::partials`]).
 const SIGNALS: &[V] = &[
     V::time("time", crate::VR_TIME, "Simulation time"),
     V::real("phi", VR_PHI, "Roll angle", |m| m.phi())
@@ -100,26 +147,20 @@ const SIGNALS: &[V] = &[
         .unit("rad")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.phi = v))
         .depends_on(&[VR_PHI])
-        .partials(|_, _, _, d| {
-            d.copy_from_slice(&[1.0]);
-            Ok(())
-        })
+        .partials(|m, t, knowns, d| m.partials(Row::Phi, t, knowns, d))
         .initial_depends_on(&["phi0"]),
     V::real("p", VR_P, "Roll rate", |m| m.p())
         .output()
         .unit("rad/s")
         .state(|m, v| m.plant.iter_mut().for_each(|p| p.p = v))
         .depends_on(&[VR_P])
-        .partials(|_, _, _, d| {
-            d.copy_from_slice(&[1.0]);
-            Ok(())
-        })
+        .partials(|m, t, knowns, d| m.partials(Row::P, t, knowns, d))
         .initial_depends_on(&["p0"]),
     V::real("f", VR_F, "Aerodynamic roll acceleration f(phi, p), without control and disturbance", |m| m.f())
         .output()
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P])
-        .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
+        .partials(|m, t, knowns, d| m.partials(Row::F, t, knowns, d))
         .initial_depends_on(&F_INITIAL),
     V::real("u", VR_U, "Control input (roll acceleration); held over the step (FMI 2.0: or ramped at the rate fmi2SetRealInputDerivatives set)", |m| m.u.value)
         .set_real(|m, v| m.u.value = v)
@@ -133,14 +174,14 @@ const SIGNALS: &[V] = &[
         .derivative_of(VR_PHI)
         .unit("rad/s")
         .depends_on(&[VR_P])
-        .partials(|m, _, knowns, d| m.jacobian(0, knowns, d))
+        .partials(|m, t, knowns, d| m.partials(Row::DerPhi, t, knowns, d))
         .initial_depends_on(&["p0"]),
     V::real("der(p)", VR_DER_P, "Roll acceleration f(phi, p) + u + Ad*cos(omega_d*t) + d_ext", |m| m.der_p())
         .derivative_of(VR_P)
         .unit("rad/s2")
         .depends_on(&[VR_PHI, VR_P, VR_U, VR_D_EXT])
         .depends_on_time() // Ad*cos(omega_d*t)
-        .partials(|m, _, knowns, d| m.jacobian(1, knowns, d))
+        .partials(|m, t, knowns, d| m.partials(Row::DerP, t, knowns, d))
         .initial_depends_on(&DER_P_INITIAL),
     V::real("margin_phi", VR_MARGIN_PHI, "Event indicator (Model Exchange): 1e4 - |phi|, zero where the admissible region ends", |m| admissible_indicators(m.phi(), m.p())[0])
         .unit("rad")
