@@ -4,10 +4,10 @@ use fmi_layer::{
     time_tolerance, Element, EnumerationType, Model, ModelExchange, ModelExchangeFns, Variability, Variable, Verdict,
 };
 use serde::{Deserialize, Serialize};
+use wingrock::controller::ControllerKnown;
 use wingrock::controller::{SampleInput, SampleOutput};
 use wingrock::fuzzy::INPUTS;
 use wingrock::params::{Declarations, Declared, Host};
-use wingrock::controller::ControllerKnown;
 use wingrock::{Algorithm, Controller, ControllerOutput, ControllerParams, Reference};
 
 use crate::{enumeration_items, table, table_len};

@@ -63,15 +63,13 @@ impl PlantFmu {
     fn partials(&self, row: Row, t: f64, knowns: &[u32], out: &mut [f64]) -> fmi_layer::ModelResult {
         let before_initialization = self.plant.is_none();
         let partial = |plant: &Plant, j: &Jacobian, vr: u32| -> Result<f64, String> {
-            let column = |c: usize| {
-                match row {
-                    Row::Phi => (c == 0) as u8 as f64,
-                    Row::P => (c == 1) as u8 as f64,
-                    Row::F if c < 2 => j[(1, c)],
-                    Row::F => 0.0,
-                    Row::DerPhi => j[(0, c)],
-                    Row::DerP => j[(1, c)],
-                }
+            let column = |c: usize| match row {
+                Row::Phi => (c == 0) as u8 as f64,
+                Row::P => (c == 1) as u8 as f64,
+                Row::F if c < 2 => j[(1, c)],
+                Row::F => 0.0,
+                Row::DerPhi => j[(0, c)],
+                Row::DerP => j[(1, c)],
             };
             let in_der_p = |x: f64| if row == Row::DerP { x } else { 0.0 };
             Ok(match vr {
@@ -88,8 +86,7 @@ impl PlantFmu {
                     Some("phi0" | "p0") => 0.0,
                     Some(name) => match AeroParameter::named("", name) {
                         Some(a) if matches!(row, Row::F | Row::DerP) => {
-                            self.params.aero.f_partials("", plant.phi, plant.p).map_err(|e| e.to_string())?
-                                [a as usize]
+                            self.params.aero.f_partials("", plant.phi, plant.p).map_err(|e| e.to_string())?[a as usize]
                         }
                         Some(_) => 0.0,
                         None => return Err(format!("'{name}' (vr {vr}) is not a known of the plant")),

@@ -19,7 +19,7 @@ const H: f64 = 1e-3;
 
 /// A core instance of either FMI version (an FMI 3.0 one inside its [`Fmi3Instance`]).
 enum Versioned<M: Model> {
-    Fmi2(Instance<M>),
+    Fmi2(Box<Instance<M>>),
     Fmi3(Box<Fmi3Instance<M>>),
 }
 
@@ -46,7 +46,14 @@ impl<M: Model> DerefMut for Versioned<M> {
 /// Integer values `ints` and the Real values `reals` (parameters, then inputs).
 fn initializing<M: Model>(api: Api, interface: Interface, ints: &[(&str, i32)], reals: &[(&str, f64)]) -> Versioned<M> {
     let mut i = match api {
-        Api::Fmi2 => Versioned::Fmi2(Instance::<M>::new_for(interface, c"jacobian".into(), None, null_mut(), false, None)),
+        Api::Fmi2 => Versioned::Fmi2(Box::new(Instance::<M>::new_for(
+            interface,
+            c"jacobian".into(),
+            None,
+            null_mut(),
+            false,
+            None,
+        ))),
         Api::Fmi3 => Versioned::Fmi3(Box::new(
             Fmi3Instance::<M>::new(interface, c"jacobian".into(), None, null_mut(), false, None).unwrap(),
         )),
@@ -255,8 +262,11 @@ fn the_plant_passes_in_initialization_mode() {
 /// with the command clipped.
 #[test]
 fn the_actuator_passes_in_initialization_mode() {
-    let points: [&[(&str, f64)]; 3] =
-        [&[("u_cmd", 1.0), ("u0", 0.5)], &[("u0", 19.5), ("u_cmd", 0.3)], &[("u0", 12.0), ("u_max", 12.5), ("u_cmd", 30.0)]];
+    let points: [&[(&str, f64)]; 3] = [
+        &[("u_cmd", 1.0), ("u0", 0.5)],
+        &[("u0", 19.5), ("u_cmd", 0.3)],
+        &[("u0", 12.0), ("u_max", 12.5), ("u_cmd", 30.0)],
+    ];
     for api in [Api::Fmi2, Api::Fmi3] {
         for interface in [Interface::CoSimulation, Interface::ModelExchange] {
             for reals in points {
@@ -289,7 +299,10 @@ fn the_controller_passes_in_initialization_mode_for_every_control_law() {
                     initializing::<ControllerFmu>(api, Interface::CoSimulation, &[("algorithm", algorithm)], &reals);
                 assert_eq!(status_of(&i.set_real(&[vr::<ControllerFmu>("model_a3")], &[0.1])), Status::Ok);
                 checked(&mut i, &format!("{api:?} algorithm {algorithm}, Phi {phi_boundary}, u_max {u_max}"));
-                assert_eq!(status_of(&i.set_boolean(&[vr::<ControllerFmu>("model_custom_coefficients")], &[1])), Status::Ok);
+                assert_eq!(
+                    status_of(&i.set_boolean(&[vr::<ControllerFmu>("model_custom_coefficients")], &[1])),
+                    Status::Ok
+                );
                 checked(&mut i, &format!("{api:?} algorithm {algorithm}, custom model, Phi {phi_boundary}"));
             }
         }
