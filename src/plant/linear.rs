@@ -192,7 +192,11 @@ mod tests {
                     let h = 1e-6;
                     let fd = (at(h) - at(-h)) / (2.0 * h);
                     let scale = 1.0 + fd.abs() + f_of(&aero, phi, p).abs();
-                    assert!((exact[k] - fd).abs() <= 1e-8 * scale, "{aero:?} at ({phi}, {p}), {which:?}: {} vs {fd}", exact[k]);
+                    assert!(
+                        (exact[k] - fd).abs() <= 1e-8 * scale,
+                        "{aero:?} at ({phi}, {p}), {which:?}: {} vs {fd}",
+                        exact[k]
+                    );
                 }
             }
         }
@@ -225,7 +229,11 @@ mod tests {
             let h = 1e-7;
             let pdot = |pl: &Plant, t: f64| pl.derivatives(t, phi, p, u, d)[1];
             let fd_t = (pdot(&pl, t + h) - pdot(&pl, t - h)) / (2.0 * h);
-            assert!((pl.time_partial(t) - fd_t).abs() <= 1e-6 * (1.0 + fd_t.abs()), "t {t}: {} vs {fd_t}", pl.time_partial(t));
+            assert!(
+                (pl.time_partial(t) - fd_t).abs() <= 1e-6 * (1.0 + fd_t.abs()),
+                "t {t}: {} vs {fd_t}",
+                pl.time_partial(t)
+            );
             let [d_ad, d_omega] = pl.disturbance_partials(t);
             let with = |ad: f64, omega_d: f64| Plant { ad, omega_d, ..pl.clone() };
             let fd_ad = (pdot(&with(pl.ad + h, pl.omega_d), t) - pdot(&with(pl.ad - h, pl.omega_d), t)) / (2.0 * h);

@@ -66,9 +66,7 @@ pub fn check<M: Model>(fmu: &mut Instance<M>) -> Result<usize, String> {
     if fmu.interface() == Interface::ModelExchange && fmu.state() != MachineState::InitializationMode {
         knowns.extend(continuous_states::<M>().enumerate().map(|(k, (_, s))| (Known::State(k), s)));
     }
-    knowns.extend(
-        M::VARIABLES.iter().position(|v| v.causality == Causality::Independent).map(|i| (Known::Time, i)),
-    );
+    knowns.extend(M::VARIABLES.iter().position(|v| v.causality == Causality::Independent).map(|i| (Known::Time, i)));
     let mut refused = Vec::new();
     for (i, v) in M::VARIABLES.iter().enumerate() {
         if v.causality == Causality::Parameter && real(v) {
