@@ -377,3 +377,23 @@ fn fmi3_counts_the_tunable_parameters_of_the_controller_after_initialization() {
         }
     }
 }
+
+/// The knowns the derivative functions answer for beyond `depends_on` ([`fmi_layer::Variable::lists_known`])
+/// are the ones FMI 3.0's `ModelStructure` lists (`fmi3::xml::model_structure`), for every
+/// output and state derivative of every model: the same time, the same parameters.
+fn lists_the_fmi3_dependencies<M: Model>() {
+    let s = fmi_layer::fmi3::xml::model_structure::<M>().unwrap();
+    for u in s.outputs.iter().chain(&s.derivatives) {
+        let v = &M::VARIABLES[u.index];
+        let listed: Vec<usize> = (0..M::VARIABLES.len()).filter(|&k| v.lists_known(&M::VARIABLES[k])).collect();
+        let in_xml: Vec<usize> = u.dependencies.clone();
+        assert_eq!(listed, in_xml, "{}: '{}'", M::MODEL_IDENTIFIER, v.name);
+    }
+}
+
+#[test]
+fn the_knowns_answered_are_the_fmi3_dependencies() {
+    lists_the_fmi3_dependencies::<PlantFmu>();
+    lists_the_fmi3_dependencies::<ControllerFmu>();
+    lists_the_fmi3_dependencies::<ActuatorFmu>();
+}
