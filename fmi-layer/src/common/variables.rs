@@ -494,10 +494,10 @@ impl<M> Variable<M> {
         }
     }
 
-    /// Whether the `ModelStructure` lists the variable `k` (with value reference `k_vr`, Real)
-    /// among the knowns of this output or state derivative: an input or continuous state of
-    /// [`Self::depends_on`], the independent variable with [`Self::depends_on_time`], or a
-    /// parameter of [`Self::lists_parameter`].
+    /// Whether the `ModelStructure` lists the variable `k` among the knowns of this output or
+    /// state derivative: an input or continuous state of [`Self::depends_on`] (by value
+    /// reference), the independent variable with [`Self::depends_on_time`], or a parameter of
+    /// [`Self::lists_parameter`].
     pub fn lists_known(&self, k: &Variable<M>) -> bool {
         match k.causality {
             Causality::Independent => self.depends_on_time,
