@@ -246,8 +246,11 @@ impl<M: Model> Instance<M> {
     ///   after a refused step or fmi3Terminate.
     pub fn parameter_known(&self, index: usize) -> Result<(), String> {
         let v = &M::VARIABLES[index];
-        let settable = self.index.setting[index].settable & (1 << self.state as u8) != 0;
         let (name, vr, mode) = (v.name, v.value_reference, self.mode_name());
+        if v.causality != Causality::Parameter || v.base_type() != BaseType::Real {
+            return Err(format!("vKnown_ref: '{name}' (vr {vr}) is not a Real parameter"));
+        }
+        let settable = self.index.setting[index].settable & (1 << self.state as u8) != 0;
         let why = match self.api {
             Api::Fmi2 if self.state == S::InitializationMode && settable => return Ok(()),
             Api::Fmi2 => format!(
