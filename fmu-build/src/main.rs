@@ -18,6 +18,7 @@ macro_rules! models {
         [
             $($f)::+::<wingrock_fmus::PlantFmu>($($arg),*),
             $($f)::+::<wingrock_fmus::ControllerFmu>($($arg),*),
+            $($f)::+::<wingrock_fmus::ActuatorFmu>($($arg),*),
         ]
     };
 }

@@ -211,3 +211,8 @@ impl ModelExchange for ActuatorFmu {
         Verdict::Continue
     }
 }
+
+// What fmu-build ships beside the library, at the end (the code above keeps the line numbers its
+// panic messages carry) and only with the feature `packaging` (so the library stays the same).
+#[cfg(feature = "packaging")]
+pub(crate) mod shipped;

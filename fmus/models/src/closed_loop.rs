@@ -37,8 +37,8 @@ pub const SYSTEM: System = System {
 };
 
 /// The SSVs: `default` (the defaults, bound by the system), then one per paper case; each sets
-/// the plant's `alpha`, `phi0`, `p0`.
-fn parameter_sets() -> Result<Vec<ParameterSet>, String> {
+/// the plant's `alpha`, `phi0`, `p0` (the loop through the actuator has the same).
+pub(crate) fn parameter_sets() -> Result<Vec<ParameterSet>, String> {
     let sets = std::iter::once(("default".to_string(), PlantParams::default()))
         .chain(paper_cases().into_iter().map(|c| (c.name, c.plant)));
     Ok(sets

@@ -7,6 +7,8 @@
 //! the default feature `packaging`, which the cdylibs leave out (the shipped libraries carry none
 //! of it).
 
+#[cfg(feature = "packaging")]
+pub mod actuated_loop;
 pub mod actuator;
 #[cfg(feature = "packaging")]
 pub mod closed_loop;
@@ -34,7 +36,7 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment =
 
 /// The systems fmu-build packs as `.ssp` archives (each also a section of its components' pages).
 #[cfg(feature = "packaging")]
-pub const SYSTEMS: &[shipped::system::System] = &[closed_loop::SYSTEM];
+pub const SYSTEMS: &[shipped::system::System] = &[closed_loop::SYSTEM, actuated_loop::SYSTEM];
 
 /// Value reference of `time`, the independent variable of every FMU.
 pub const VR_TIME: u32 = 5;
