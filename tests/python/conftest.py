@@ -24,7 +24,8 @@ def _fmpy_log_proxy():
 
 
 def _archives(d: Path) -> Path:
-    missing = [n for n in ("WingRockPlant.fmu", "WingRockController.fmu") if not (d / n).is_file()]
+    missing = [n for n in ("WingRockPlant.fmu", "WingRockController.fmu", "WingRockActuator.fmu")
+               if not (d / n).is_file()]
     if missing:
         pytest.fail(f"{', '.join(missing)} not found in {d} (WINGROCK_DIST): "
                     "run cargo run --release -p fmu-build", pytrace=False)
@@ -53,6 +54,11 @@ def controller_fmu(dist) -> str:
 
 
 @pytest.fixture(scope="session")
+def actuator_fmu(dist) -> str:
+    return str(dist / "WingRockActuator.fmu")
+
+
+@pytest.fixture(scope="session")
 def plant_fmu3(dist3) -> str:
     return str(dist3 / "WingRockPlant.fmu")
 
@@ -60,6 +66,11 @@ def plant_fmu3(dist3) -> str:
 @pytest.fixture(scope="session")
 def controller_fmu3(dist3) -> str:
     return str(dist3 / "WingRockController.fmu")
+
+
+@pytest.fixture(scope="session")
+def actuator_fmu3(dist3) -> str:
+    return str(dist3 / "WingRockActuator.fmu")
 
 
 def _extract(paths, tmp_path_factory):

@@ -16,7 +16,7 @@ from fmpy.util import read_csv, read_ref_opt_file
 
 from test_reference_material import assert_matches, replay
 
-MODELS = ("WingRockPlant", "WingRockController")
+MODELS = ("WingRockPlant", "WingRockController", "WingRockActuator")
 #: FMI version -> the archives' folder under dist.
 VERSIONS = {"2.0": ".", "3.0": "fmi3"}
 

@@ -23,7 +23,7 @@ CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--hide-scrollbars"]
-MODELS = ["WingRockPlant", "WingRockController"]
+MODELS = ["WingRockPlant", "WingRockController", "WingRockActuator"]
 # FMI version: (folder of its archives in dist, path of the icon in an archive).
 VERSIONS = {"2.0": ("", "model.png"), "3.0": ("fmi3", "terminalsAndIcons/icon.png")}
 ARCHIVES = [(version, model) for version in VERSIONS for model in MODELS]
@@ -149,8 +149,12 @@ def test_page_renders_in_headless_chromium(dist, version, model, tmp_path):
     # Nothing but the page itself is loaded (no image, style, font or script file), no console message.
     assert loaded_files(dom.stderr) == [url]
     assert console_messages(dom.stderr) == []
-    # The parsed DOM has the rendered parts: MathML equations, the two SVG figures, the tables.
-    assert dom.stdout.count("<math") >= 4 and dom.stdout.count("<svg") == 2 and dom.stdout.count("<table") >= 4
+    # The parsed DOM has the rendered parts: MathML equations, the SVG figures (a wiring diagram and a
+    # plot for each system the model is part of), the tables.
+    html = page(dist, version, model)
+    figures, systems = html.count("<svg"), html.count("<figcaption>Wiring:")
+    assert systems >= 1 and figures == 2 * systems
+    assert dom.stdout.count("<math") >= 4 and dom.stdout.count("<svg") == figures and dom.stdout.count("<table") >= 4
     shot = tmp_path / "page.png"
     run = chromium(["--window-size=1100,2400", f"--screenshot={shot}", url], tmp_path / "profile-shot")
     assert run.returncode == 0 and shot.is_file(), run.stderr[-2000:]

@@ -13,7 +13,7 @@ from fmpy.validation import validate_fmu
 from support import CASES, assert_tracks
 from wingrock_fmu import ClosedLoop, MePlant, Slave, cosimulate
 
-ARCHIVES = ["WingRockPlant.fmu", "WingRockController.fmu"]
+ARCHIVES = ["WingRockPlant.fmu", "WingRockController.fmu", "WingRockActuator.fmu"]
 ORDERINGS = ("gauss-seidel", "jacobi")
 LARGE = {"alpha": 25, "phi0": 1.8, "p0": 1.0}
 ESCAPING = ({"alpha": 15, "phi0": 1.8, "p0": 1.0}, {"u_max": 1e-6})

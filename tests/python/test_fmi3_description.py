@@ -11,7 +11,7 @@ from fmpy.validation import validate_model_description
 from lxml import etree
 
 REPO = Path(__file__).resolve().parents[2]
-NAMES = ["WingRockPlant", "WingRockController"]
+NAMES = ["WingRockPlant", "WingRockController", "WingRockActuator"]
 
 
 def _path(name: str) -> Path:

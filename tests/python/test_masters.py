@@ -1,4 +1,5 @@
-"""The closed loop in masters we did not write: FMPy's SSP master and OSP libcosim (libcosimpy).
+"""The closed loop in masters we did not write: FMPy's SSP master and OSP libcosim (libcosimpy); the
+loop through the actuator (WingRockActuatedLoop.ssp) in FMPy's SSP master.
 
 FMUs and the SSP come from $WINGROCK_DIST (default <repo>/dist), built by `fmu-build`.
 Tracking criterion (docs/model.md §4): |e1| = |phi - sin t| <= 0.01 rad for t >= 2 s, computed from the
@@ -21,7 +22,12 @@ REPO = Path(__file__).resolve().parents[2]
 DIST = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
 PLANT = DIST / "WingRockPlant.fmu"
 CONTROLLER = DIST / "WingRockController.fmu"
+ACTUATOR = DIST / "WingRockActuator.fmu"
 SSP = DIST / "WingRockClosedLoop.ssp"
+ACTUATED_SSP = DIST / "WingRockActuatedLoop.ssp"
+#: Each SSP: its components (element name, archive) in the SSD's order.
+SSPS = {SSP: [("plant", PLANT), ("controller", CONTROLLER)],
+        ACTUATED_SSP: [("plant", PLANT), ("controller", CONTROLLER), ("actuator", ACTUATOR)]}
 
 H = 1e-3  # communication step (docs/model.md §5.3)
 STOP = 20.0
@@ -31,6 +37,8 @@ K1, K2 = 1.0, 60.0  # controller defaults (docs/model.md §3)
 # Value references (modelDescription/*.xml): plant phi, p, u; controller phi, p, u.
 PLANT_PHI, PLANT_P, PLANT_U = 0, 1, 10
 CTRL_PHI, CTRL_P, CTRL_U = 0, 1, 10
+# The actuator's u (its state, the output) and u_cmd.
+ACT_U, ACT_U_CMD = 0, 10
 
 CONNECTIONS = [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"),
                ("controller", "u", "plant", "u")]
@@ -38,7 +46,7 @@ CONNECTIONS = [("plant", "phi", "controller", "phi"), ("plant", "p", "controller
 
 @pytest.fixture(scope="module", autouse=True)
 def _artifacts():
-    missing = [p for p in (PLANT, CONTROLLER, SSP) if not p.is_file()]
+    missing = [p for p in (PLANT, CONTROLLER, ACTUATOR, SSP, ACTUATED_SSP) if not p.is_file()]
     if missing:
         pytest.fail(f"missing {', '.join(map(str, missing))}: run `cargo run --release -p fmu-build`")
 
@@ -94,22 +102,24 @@ def fmpy_schema(name: str):
     return etree.XMLSchema(file=str(Path(fmpy.ssp.__file__).parent / "schema" / name))
 
 
-def test_ssp_layout_is_deterministic_and_carries_the_built_fmus():
-    with zipfile.ZipFile(SSP) as z:
+@pytest.mark.parametrize("ssp", SSPS, ids=lambda p: p.stem)
+def test_ssp_layout_is_deterministic_and_carries_the_built_fmus(ssp):
+    fmus = [f"resources/{fmu.name}" for _, fmu in SSPS[ssp]]
+    with zipfile.ZipFile(ssp) as z:
         names = z.namelist()
-        assert names[:3] == ["SystemStructure.ssd", "resources/WingRockPlant.fmu",
-                             "resources/WingRockController.fmu"]
+        assert names[:1 + len(fmus)] == ["SystemStructure.ssd", *fmus]
         assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in z.infolist())
-        assert z.read("resources/WingRockPlant.fmu") == PLANT.read_bytes()
-        assert z.read("resources/WingRockController.fmu") == CONTROLLER.read_bytes()
+        for name, (_, fmu) in zip(fmus, SSPS[ssp]):
+            assert z.read(name) == fmu.read_bytes(), name
 
 
-def test_ssd_and_ssvs_are_schema_valid():
+@pytest.mark.parametrize("ssp", SSPS, ids=lambda p: p.stem)
+def test_ssd_and_ssvs_are_schema_valid(ssp):
     from lxml import etree
 
     ssd_schema = fmpy_schema("SystemStructureDescription.xsd")
     ssv_schema = fmpy_schema("SystemStructureParameterValues.xsd")
-    with zipfile.ZipFile(SSP) as z:
+    with zipfile.ZipFile(ssp) as z:
         ssd = etree.fromstring(z.read("SystemStructure.ssd"))
         assert ssd_schema.validate(ssd), ssd_schema.error_log
         ssvs = [n for n in z.namelist() if n.endswith(".ssv")]
@@ -147,12 +157,41 @@ def test_ssd_wires_spec_5():
     assert units == {"phi": "rad", "p": "rad/s", "u": "rad/s2", "e1": "rad"}
 
 
-def test_ssd_binds_the_default_set_and_ships_the_others():
+ACTUATED_CONNECTIONS = [("plant", "phi", "controller", "phi"), ("plant", "p", "controller", "p"),
+                        ("controller", "u", "actuator", "u_cmd"), ("actuator", "u", "plant", "u")]
+
+
+def test_actuated_ssd_wires_spec_9_5():
+    """docs/model.md §9.5: the closed loop's wiring with the actuator in the command's path."""
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(ACTUATED_SSP))
+    comps = {c.name: c for c in ssd.system.elements}
+    assert {n: c.source for n, c in comps.items()} == {n: f"resources/{f.name}" for n, f in SSPS[ACTUATED_SSP]}
+    wired = [(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections]
+    assert sorted(wired) == sorted(ACTUATED_CONNECTIONS)
+    kinds = {(c.name, k.name): k.kind for c in comps.values() for k in c.connectors}
+    assert kinds == {("plant", "phi"): "output", ("plant", "p"): "output", ("plant", "u"): "input",
+                     ("controller", "phi"): "input", ("controller", "p"): "input", ("controller", "u"): "output",
+                     ("controller", "e1"): "output", ("actuator", "u_cmd"): "input", ("actuator", "u"): "output"}
+    from lxml import etree
+
+    with zipfile.ZipFile(ACTUATED_SSP) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+    units = {(c.get("name"), k.get("name")): k.find("ssc:Real", ns).get("unit")
+             for c in root.iterfind(".//ssd:Component", ns) for k in c.iterfind("ssd:Connectors/ssd:Connector", ns)}
+    assert units[("actuator", "u_cmd")] == units[("actuator", "u")] == units[("plant", "u")] == "rad/s2"
+
+
+@pytest.mark.parametrize("ssp", SSPS, ids=lambda p: p.stem)
+def test_ssd_binds_the_default_set_and_ships_the_others(ssp):
     """The system binds resources/default.ssv (the FMUs' defaults); the case sets are shipped, unbound."""
     from fmpy import read_model_description
     from fmpy.ssp.ssd import read_ssd, read_ssv
 
-    ssd = read_ssd(str(SSP))
+    ssd = read_ssd(str(ssp))
     (binding,) = ssd.system.parameterBindings
     assert binding.source == "resources/default.ssv" and not binding.prefix
     (default,) = binding.parameterValues
@@ -162,18 +201,19 @@ def test_ssd_binds_the_default_set_and_ships_the_others():
     assert {p.name: float(p.value) for p in default.parameters} == {
         f"plant.{n}": starts[n] for n in ("alpha", "phi0", "p0")}
     assert all(not c.parameterBindings for c in ssd.system.elements)
-    with zipfile.ZipFile(SSP) as z:
+    with zipfile.ZipFile(ssp) as z:
         cases = sorted(n for n in z.namelist() if n.endswith(".ssv") and n != binding.source)
     assert cases == sorted(f"resources/alpha{a}_{s}.ssv" for a in ("15", "21p5", "25") for s in ("small", "large"))
-    assert read_ssv(str(SSP), resource="resources/alpha15_large.ssv").parameters
+    assert read_ssv(str(ssp), resource="resources/alpha15_large.ssv").parameters
 
 
-def test_ssd_has_geometry_for_graphical_editors():
+@pytest.mark.parametrize("ssp", SSPS, ids=lambda p: p.stem)
+def test_ssd_has_geometry_for_graphical_editors(ssp):
     """Each component has an ElementGeometry, inside the SystemGeometry and not overlapping; each
     connector a ConnectorGeometry on the left (inputs) or right (outputs) edge."""
     from lxml import etree
 
-    with zipfile.ZipFile(SSP) as z:
+    with zipfile.ZipFile(ssp) as z:
         root = etree.fromstring(z.read("SystemStructure.ssd"))
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
     box = lambda e: [float(e.get(k)) for k in ("x1", "y1", "x2", "y2")]  # noqa: E731
@@ -187,8 +227,10 @@ def test_ssd_has_geometry_for_graphical_editors():
             g = k.find("ssd:ConnectorGeometry", ns)
             x, y = float(g.get("x")), float(g.get("y"))
             assert x == (0.0 if k.get("kind") == "input" else 1.0) and 0 < y < 1, k.get("name")
-    (a, b) = boxes
-    assert a[2] <= b[0] or b[2] <= a[0], "components overlap"
+    assert len(boxes) == len(SSPS[ssp])
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert a[2] <= b[0] or b[2] <= a[0] or a[3] <= b[1] or b[3] <= a[1], "components overlap"
 
 
 # --- FMPy's SSP master -------------------------------------------------------------------------
@@ -226,6 +268,61 @@ def test_fmpy_ssp_applies_a_case_parameter_set():
     ref = reference_jacobi(False, False, plant={"alpha": 25.0, "phi0": 1.8, "p0": 1.0})
     assert np.array_equal(r["plant.phi"], ref[1:])
     assert max_e1_after(r["time"] + H, r["plant.phi"]) <= TOL_E1
+
+
+def actuated_jacobi(n: int) -> dict[str, np.ndarray]:
+    """The loop through the actuator as FMPy's simulate_ssp runs it, by hand through FMU2Slave:
+    connectors from 0, each step sets every component's inputs from the connectors, steps each
+    and reads its outputs, then the connections carry the outputs over (Jacobi). Returns the
+    connectors after each step k = 0..n-1."""
+    p, c, a = Slave.load(str(PLANT), "plant"), Slave.load(str(CONTROLLER), "controller"), \
+        Slave.load(str(ACTUATOR), "actuator")
+    try:
+        phi_p, u_cmd, u = [0.0, 0.0], [0.0], [0.0]
+        out = {k: np.empty(n) for k in ("plant.phi", "controller.u", "actuator.u")}
+        t = 0.0
+        for k in range(n):
+            c.fmu.setReal([CTRL_PHI, CTRL_P], phi_p)
+            a.fmu.setReal([ACT_U_CMD], u_cmd)
+            p.fmu.setReal([PLANT_U], u)
+            for s in (p, c, a):
+                s.fmu.doStep(t, H)
+            phi_p, u_cmd, u = p.fmu.getReal([PLANT_PHI, PLANT_P]), c.fmu.getReal([CTRL_U]), a.fmu.getReal([ACT_U])
+            out["plant.phi"][k], out["controller.u"][k], out["actuator.u"][k] = phi_p[0], u_cmd[0], u[0]
+            t += H
+        return out
+    finally:
+        for s in (p, c, a):
+            s.close()
+
+
+def test_fmpy_ssp_runs_the_loop_through_the_actuator_as_jacobi():
+    """simulate_ssp runs WingRockActuatedLoop.ssp: 1.5 s, bit for bit the Jacobi loop of the three
+    FMUs wired as its SSD says (before the runaway of docs/model.md §9.7 at about 2 s)."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    stop = 1.5
+    r = simulate_ssp(str(ACTUATED_SSP), stop_time=stop, step_size=H)
+    n = len(r)  # FMPy's clock, t += h, may take one step past stop - h
+    assert n in (round(stop / H), round(stop / H) + 1)
+    assert np.array_equal(r["plant.u"], r["actuator.u"]) and np.array_equal(r["actuator.u_cmd"], r["controller.u"])
+    ref = actuated_jacobi(n)
+    for name, values in ref.items():
+        assert np.array_equal(r[name], values), name
+    # The actuator holds its limits while the command winds up beyond them.
+    assert np.max(np.abs(r["actuator.u"])) <= 20.0 < np.max(np.abs(r["controller.u"]))
+
+
+def test_fmpy_ssp_stops_on_the_runaway_through_the_actuator():
+    """Run on, the loop through the default actuator runs away (docs/model.md §9.7) and FMPy's SSP
+    master stops on the plant's fmi2Discard, as in test_failure_semantics."""
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import fmi2Discard
+    from fmpy.ssp.simulation import simulate_ssp
+
+    with pytest.raises(FMICallException) as e:
+        simulate_ssp(str(ACTUATED_SSP), stop_time=3.0, step_size=H)
+    assert e.value.status == fmi2Discard
 
 
 # --- OSP libcosim ------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The reference material inside each archive (FMI-LS-REF, `extra/org.fmi-standard.fmi-ls-ref/`),
-replayed through FMPy's `simulate_fmu` (Co-Simulation; the plant's also in Model Exchange with
-CVode) and compared with its stated tolerances.
+replayed through FMPy's `simulate_fmu` (Co-Simulation; the plant's and the actuator's also in Model
+Exchange with CVode) and compared with its stated tolerances.
 
 Each experiment of `experiments.xml` gives start values (SSV), stimuli and reference outputs
 (CSV) and a `_ref.opt` (stop time, step, RelTol, AbsTol); the `result` file is the default
@@ -24,7 +24,7 @@ REF = "extra/org.fmi-standard.fmi-ls-ref"
 NS_LS = "{http://fmi-standard.org/fmi-ls-manifest}"
 NS_EXP = "{http://modelica.org/HSExperiments1/HSExperiments}"
 NS_SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
-MODELS = ("WingRockPlant", "WingRockController")
+MODELS = ("WingRockPlant", "WingRockController", "WingRockActuator")
 
 
 def archive(dist, model) -> dict[str, bytes]:
@@ -122,10 +122,14 @@ def test_default_result_replays(dist, model):
 
 ALPHAS = ("15", "21p5", "25")
 #: The plant's cases: an open loop per alpha (small, bounded, a known input) and the limit cycle;
-#: the controller's: the paper's cases.
+#: the controller's: the paper's cases; the actuator's: commands through its lag and limits.
 PLANT_CASES = [f"alpha{a}_open_loop" for a in ALPHAS] + ["open_loop_limit_cycle"]
+ACTUATOR_CASES = ["step_on_the_lag", "command_beyond_u_max", "fast_ramp_at_the_rate_limit", "full_reversal"]
 CASES = ([("WingRockPlant", c) for c in PLANT_CASES]
-         + [("WingRockController", f"alpha{a}_{s}") for a in ALPHAS for s in ("small", "large")])
+         + [("WingRockController", f"alpha{a}_{s}") for a in ALPHAS for s in ("small", "large")]
+         + [("WingRockActuator", c) for c in ACTUATOR_CASES])
+#: The cases that state Model Exchange tolerances: the plant's and the actuator's.
+ME_CASES = [(m, c) for m, c in CASES if m in ("WingRockPlant", "WingRockActuator")]
 
 
 def experiment(folder, model, case):
@@ -148,17 +152,18 @@ def test_reference_case_replays_in_stock_fmpy(dist, model, case, version, recwar
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
-@pytest.mark.parametrize("case", PLANT_CASES)
-def test_plant_case_replays_in_model_exchange(dist, case, version, recwarn):
+@pytest.mark.parametrize("model,case", ME_CASES)
+def test_case_replays_in_model_exchange(dist, model, case, version, recwarn):
     """Stock `simulate_fmu` in ME with CVode at the case's `MESolverRelTol`, the stimuli as `input=`
     (interpolated linearly at every solver time), compared with the case's ME tolerances."""
     folder = dist if version == "2.0" else dist / "fmi3"
-    name, start, stimuli, ref, opt = experiment(folder, "WingRockPlant", case)
-    r = simulate_fmu(str(folder / "WingRockPlant.fmu"), fmi_type="ModelExchange", solver="CVode",
+    name, start, stimuli, ref, opt = experiment(folder, model, case)
+    assert "MERelTol" in opt, f"{model} {case} states no Model Exchange tolerances"
+    r = simulate_fmu(str(folder / f"{model}.fmu"), fmi_type="ModelExchange", solver="CVode",
                      relative_tolerance=opt["MESolverRelTol"], start_time=0.0, stop_time=opt["StopTime"],
                      output_interval=opt["OutputIntervalLength"], start_values=start, input=stimuli, validate=True)
     assert abs(r["time"][-1] - opt["StopTime"]) < 1e-9
-    assert_matches(r, ref, opt["MERelTol"], opt["MEAbsTol"], f"WingRockPlant {version} ME {name}")
+    assert_matches(r, ref, opt["MERelTol"], opt["MEAbsTol"], f"{model} {version} ME {name}")
     assert not [w for w in recwarn if "missing input" in str(w.message)], [str(w.message) for w in recwarn]
 
 
@@ -186,8 +191,9 @@ def test_experiments_state_the_input_convention(dist):
     text = archive(dist, "WingRockController")[f"{REF}/experiments.xml"].decode()
     assert "held over the step" in text and "before or after it sets the inputs" in text
     assert "Outputs at t_k follow the inputs at t_k (interpolated linearly)" not in text
-    plant = archive(dist, "WingRockPlant")[f"{REF}/experiments.xml"].decode()
-    assert "Co-Simulation" in plant and "Model Exchange" in plant and "MESolverRelTol" in plant
+    for model in ("WingRockPlant", "WingRockActuator"):
+        text = archive(dist, model)[f"{REF}/experiments.xml"].decode()
+        assert "Co-Simulation" in text and "Model Exchange" in text and "MESolverRelTol" in text, model
 
 
 #: The committed anchor: each reference's values at these times. The references are computed
@@ -199,6 +205,13 @@ SUMMARY = Path(__file__).with_name("reference_summary.json")
 SUMMARY_TIMES = (1.0, 5.0, 20.0)
 
 
+def summary_times(end: float) -> tuple[float, ...]:
+    """SUMMARY_TIMES and the end; a reference shorter than the first of them (the actuator's) at a
+    tenth, a quarter and half of its horizon instead."""
+    times = SUMMARY_TIMES if end >= SUMMARY_TIMES[0] else tuple(round(end * f, 6) for f in (0.1, 0.25, 0.5))
+    return times + (end,)
+
+
 def summary(dist) -> dict:
     out = {}
     for model in MODELS:
@@ -206,7 +219,7 @@ def summary(dist) -> dict:
         refs = {"default": table(files[f"{REF}/{model}_out.csv"])}
         refs.update((e[0], e[3]) for e in experiments(files))
         out[model] = {
-            case: {n: [float(np.interp(t, ref["time"], ref[n])) for t in SUMMARY_TIMES + (float(ref["time"][-1]),)]
+            case: {n: [float(np.interp(t, ref["time"], ref[n])) for t in summary_times(float(ref["time"][-1]))]
                    for n in ref.dtype.names[1:]}
             for case, ref in refs.items()}
     return out
@@ -223,7 +236,7 @@ def test_references_match_the_committed_summary(dist):
         for case, columns in cases.items():
             for name, values in columns.items():
                 np.testing.assert_allclose(now[model][case][name], values, rtol=1e-6, atol=1e-9,
-                                           err_msg=f"{model} {case} {name} at t = {SUMMARY_TIMES} and the end")
+                                           err_msg=f"{model} {case} {name} at t = {SUMMARY_TIMES} (or within a short horizon) and the end")
 
 
 def test_parameter_sets_are_schema_valid(dist):
@@ -238,4 +251,4 @@ def test_parameter_sets_are_schema_valid(dist):
             if name.endswith(".ssv"):
                 assert schema.validate(etree.fromstring(data)), (name, schema.error_log)
                 count += 1
-    assert count == len(PLANT_CASES)  # every plant case has start values
+    assert count == len(PLANT_CASES) + 1  # every plant case has start values, and the actuator's reversal

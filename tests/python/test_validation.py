@@ -1,4 +1,4 @@
-"""Both archives pass FMPy's validation and fmu-manipulation-toolbox's `fmutool -check`; a broken
+"""The archives pass FMPy's validation and fmu-manipulation-toolbox's `fmutool -check`; a broken
 copy is caught by both (so the checks can fail)."""
 
 import shutil
@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from fmpy.validation import validate_fmu
 
-ARCHIVES = ["WingRockPlant.fmu", "WingRockController.fmu"]
+ARCHIVES = ["WingRockPlant.fmu", "WingRockController.fmu", "WingRockActuator.fmu"]
 
 
 def _fmutool():

@@ -17,8 +17,8 @@ use std::{
 
 use wingrock::{Aero, Plant, PlantParams};
 
-/// The model identifiers of the two FMUs.
-pub const MODELS: [&str; 2] = ["WingRockPlant", "WingRockController"];
+/// The model identifiers of the FMUs fmu-build ships.
+pub const MODELS: [&str; 3] = ["WingRockPlant", "WingRockController", "WingRockActuator"];
 
 /// What every shipped library exports: the FMI 2.0 and the FMI 3.0 functions, nothing else.
 /// (The one list of functions, `fmi_layer::common::functions`, whose names

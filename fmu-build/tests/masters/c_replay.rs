@@ -1,5 +1,5 @@
 //! The C program `fmu-build/tests/c/replay.c` (official FMI 2.0 headers) replays every FMI-LS-REF reference
-//! case of both archives in Co-Simulation, natively, in fmusim's convention (record the outputs of
+//! case of every archive in Co-Simulation, natively, in fmusim's convention (record the outputs of
 //! t_k, set the inputs of t_k, step), and each case's outputs agree with its `_ref.csv` within the
 //! tolerances of its `_ref.opt`.
 
@@ -46,9 +46,9 @@ fn compare(case: &reference::Case, stdout: &str) {
 }
 
 #[test]
-fn c_loop_replays_every_reference_case_of_both_fmus() {
+fn c_loop_replays_every_reference_case_of_every_fmu() {
     let exe = c::build(PROGRAM, "c-replay");
-    for id in ["WingRockPlant", "WingRockController"] {
+    for id in common::MODELS {
         let fmu = common::unpack(id, &format!("c-replay-{id}"));
         let cases = reference::cases(&fmu);
         assert!(cases.len() >= 4, "{id}: {} cases", cases.len());

@@ -10,8 +10,11 @@ use std::collections::BTreeSet;
 use std::process::Command;
 
 /// The cargo package of each FMU's cdylib.
-const PACKAGES: [(&str, &str); 2] =
-    [("WingRockPlant", "wingrock-plant-fmu"), ("WingRockController", "wingrock-controller-fmu")];
+const PACKAGES: [(&str, &str); 3] = [
+    ("WingRockPlant", "wingrock-plant-fmu"),
+    ("WingRockController", "wingrock-controller-fmu"),
+    ("WingRockActuator", "wingrock-actuator-fmu"),
+];
 
 /// The Rust targets of each platform folder's binary.
 const PLATFORM_TARGETS: [(&str, &[&str]); 3] = [

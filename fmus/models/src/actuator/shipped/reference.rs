@@ -32,10 +32,11 @@ fn run(params: &ActuatorParams, stimuli: Option<&Table>, grid: Grid) -> Result<T
 /// Comparison tolerances of a Model Exchange replay (CVode at
 /// [`ME_SOLVER_RTOL`](crate::shipped::reference::ME_SOLVER_RTOL)): the exact solution against
 /// the integrator's, which has no event at the kinks (the right-hand side is continuous there,
-/// docs/model.md §9.3). FMPy's CVode misses the references by at most 3e-8 (at 1e-10, in u
-/// of up to 20 rad/s²), so the bound is about 3 times the floor.
-const ME_RTOL: f64 = 1e-8;
-const ME_ATOL: f64 = 1e-7;
+/// docs/model.md §9.3). The references are printed to 8 significant digits, a rounding of up to
+/// 5e-8 relative; FMPy's CVode misses them by that rounding and no more (by 4.9e-7 at u near
+/// 20 rad/s², the same at 1e-12), so the bound is twice the rounding.
+const ME_RTOL: f64 = 1e-7;
+const ME_ATOL: f64 = 1e-8;
 
 /// One case: its name, what it shows, the start values, the command's rows (time, u_cmd; linear
 /// in between) and the horizon (s).
