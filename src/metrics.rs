@@ -80,20 +80,121 @@ pub struct RunMetrics {
 
 impl RunMetrics {
     pub fn of(samples: &[Sample]) -> Self {
-        let col = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
-        let (t, e1, e2, u) = (col(|s| s.t), col(|s| s.e1), col(|s| s.e2), col(|s| s.u));
-        let t_end = t.last().copied().unwrap_or(0.0);
-        let approx = samples.iter().filter(|s| s.t >= t_end / 2.0).fold(0.0_f64, |m, s| m.max((s.f - s.f_hat).abs()));
-        let finite =
-            samples.iter().all(|s| [s.phi, s.p, s.u, s.e1, s.e2, s.s, s.f, s.f_hat].iter().all(|v| v.is_finite()));
-        Self {
-            settling_position: settling_time(&t, &e1, POSITION_TOL),
-            settling_velocity: settling_time(&t, &e2, VELOCITY_TOL),
-            rms_e1: rms_window(&t, &e1, RMS_WINDOW.0, RMS_WINDOW.1),
-            peak_u: peak_abs(&u),
-            chattering: chattering_index(&u),
-            max_approx_error: approx,
-            finite,
+        let mut running = RunningMetrics::new(samples.last().map_or(0.0, |s| s.t));
+        samples.iter().for_each(|s| running.push(s));
+        running.finish()
+    }
+}
+
+/// [`RunMetrics`] of samples taken one at a time, in order, without keeping them: the same
+/// figures, bit for bit, as [`RunMetrics::of`] the whole run, given the time of its last sample
+/// up front (a grid's stop time, [`crate::sim::Grid::time`] of its last point).
+#[derive(Clone, Copy, Debug)]
+pub struct RunningMetrics {
+    /// Where max |f − f̂| starts: half the last sample's time.
+    approx_from: f64,
+    /// The RMS window widened as [`rms_window`] widens it.
+    rms_lo: f64,
+    rms_hi: f64,
+    position: Settling,
+    velocity: Settling,
+    rms_sum: f64,
+    rms_count: usize,
+    peak_u: f64,
+    /// The previous u and Σ|u(k+1) − u(k)| so far.
+    last_u: Option<f64>,
+    chattering: f64,
+    approx: f64,
+    finite: bool,
+}
+
+/// [`settling_time`] one sample at a time.
+#[derive(Clone, Copy, Debug)]
+struct Settling {
+    tol: f64,
+    first: Option<f64>,
+    /// Whether a sample was outside the band, and the time of the sample after the last such
+    /// one (None while the last sample seen is outside).
+    left: bool,
+    back: Option<f64>,
+}
+
+impl Settling {
+    fn new(tol: f64) -> Self {
+        Settling { tol, first: None, left: false, back: None }
+    }
+
+    #[inline]
+    fn push(&mut self, t: f64, e: f64) {
+        self.first.get_or_insert(t);
+        if e.is_nan() || e.abs() > self.tol {
+            (self.left, self.back) = (true, None);
+        } else if self.left && self.back.is_none() {
+            self.back = Some(t);
+        }
+    }
+
+    fn time(&self) -> Option<f64> {
+        if self.left {
+            self.back
+        } else {
+            self.first
+        }
+    }
+}
+
+impl RunningMetrics {
+    /// For a run whose last sample is at `t_end`.
+    pub fn new(t_end: f64) -> Self {
+        let slack = |x: f64| 1e-9 * x.abs().max(1.0);
+        let (t0, t1) = RMS_WINDOW;
+        RunningMetrics {
+            approx_from: t_end / 2.0,
+            rms_lo: t0 - slack(t0),
+            rms_hi: t1 + slack(t1),
+            position: Settling::new(POSITION_TOL),
+            velocity: Settling::new(VELOCITY_TOL),
+            rms_sum: 0.0,
+            rms_count: 0,
+            peak_u: 0.0,
+            last_u: None,
+            // What `Sum` of no f64 gives (a run of one sample).
+            chattering: std::iter::empty::<f64>().sum(),
+            approx: 0.0,
+            finite: true,
+        }
+    }
+
+    /// The next sample.
+    #[inline]
+    pub fn push(&mut self, s: &Sample) {
+        self.position.push(s.t, s.e1);
+        self.velocity.push(s.t, s.e2);
+        if (self.rms_lo..=self.rms_hi).contains(&s.t) {
+            self.rms_sum += s.e1 * s.e1;
+            self.rms_count += 1;
+        }
+        self.peak_u = self.peak_u.max(s.u.abs());
+        if let Some(last) = self.last_u {
+            self.chattering += (s.u - last).abs();
+        }
+        self.last_u = Some(s.u);
+        if s.t >= self.approx_from {
+            self.approx = self.approx.max((s.f - s.f_hat).abs());
+        }
+        self.finite &= [s.phi, s.p, s.u, s.e1, s.e2, s.s, s.f, s.f_hat].iter().all(|v| v.is_finite());
+    }
+
+    /// The figures of the samples pushed.
+    pub fn finish(&self) -> RunMetrics {
+        RunMetrics {
+            settling_position: self.position.time(),
+            settling_velocity: self.velocity.time(),
+            rms_e1: (self.rms_sum / self.rms_count as f64).sqrt(),
+            peak_u: self.peak_u,
+            chattering: self.chattering,
+            max_approx_error: self.approx,
+            finite: self.finite,
         }
     }
 }
@@ -109,6 +210,84 @@ mod tests {
         assert_eq!(settling_time(&t, &[0.0; 5], 0.1), Some(0.0));
         assert_eq!(settling_time(&t, &[0.0, 0.0, 0.0, 0.0, 0.2], 0.1), None);
         assert_eq!(settling_time(&t, &[0.0, f64::NAN, 0.0, 0.0, 0.0], 0.1), Some(2.0));
+    }
+
+    /// [`RunMetrics::of`] as it was computed before [`RunningMetrics`]: from columns of the samples.
+    fn from_columns(samples: &[Sample]) -> RunMetrics {
+        let col = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
+        let (t, e1, e2, u) = (col(|s| s.t), col(|s| s.e1), col(|s| s.e2), col(|s| s.u));
+        let t_end = t.last().copied().unwrap_or(0.0);
+        let approx = samples.iter().filter(|s| s.t >= t_end / 2.0).fold(0.0_f64, |m, s| m.max((s.f - s.f_hat).abs()));
+        let finite =
+            samples.iter().all(|s| [s.phi, s.p, s.u, s.e1, s.e2, s.s, s.f, s.f_hat].iter().all(|v| v.is_finite()));
+        RunMetrics {
+            settling_position: settling_time(&t, &e1, POSITION_TOL),
+            settling_velocity: settling_time(&t, &e2, VELOCITY_TOL),
+            rms_e1: rms_window(&t, &e1, RMS_WINDOW.0, RMS_WINDOW.1),
+            peak_u: peak_abs(&u),
+            chattering: chattering_index(&u),
+            max_approx_error: approx,
+            finite,
+        }
+    }
+
+    /// The bits of each figure, any NaN as one (its sign and payload are not part of a result:
+    /// numbers print as `NaN` whatever they are).
+    fn bits(m: &RunMetrics) -> [u64; 7] {
+        let b = |v: f64| if v.is_nan() { f64::NAN.to_bits() } else { v.to_bits() };
+        let settle = |t: Option<f64>| t.map_or(u64::MAX, b);
+        [
+            settle(m.settling_position),
+            settle(m.settling_velocity),
+            b(m.rms_e1),
+            b(m.peak_u),
+            b(m.chattering),
+            b(m.max_approx_error),
+            m.finite as u64,
+        ]
+    }
+
+    #[test]
+    fn running_figures_are_the_column_figures_bit_for_bit() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (n, step) in [(0, 1.0), (1, 1.0), (2, 1.0), (5, 4.0), (30, 1.0), (2001, 0.01), (20_001, 1e-3)] {
+            for round in 0..6 {
+                let mut samples: Vec<Sample> = (0..n)
+                    .map(|k| {
+                        // Errors that leave and re-enter the bands, shrinking, some exactly at a tolerance.
+                        let decay = (-(k as f64) * step / 3.0).exp();
+                        let mut v = || (next() - 0.5) * 0.3 * decay;
+                        Sample {
+                            t: k as f64 * step,
+                            phi: v(),
+                            p: v(),
+                            u: 40.0 * v(),
+                            e1: if k % 97 == 3 { POSITION_TOL } else { v() },
+                            e2: if k % 89 == 5 { -VELOCITY_TOL } else { v() },
+                            s: v(),
+                            f: v(),
+                            f_hat: v(),
+                        }
+                    })
+                    .collect();
+                match round {
+                    1 if n > 0 => samples[n / 2].e1 = f64::NAN,
+                    2 if n > 0 => samples[n - 1].e2 = 1.0,
+                    3 if n > 0 => samples[n / 3].u = f64::INFINITY,
+                    4 if n > 0 => samples[n - 1].f_hat = f64::NAN,
+                    5 => samples.iter_mut().for_each(|s| (s.e1, s.e2, s.u) = (0.0, -0.0, -0.0)),
+                    _ => {}
+                }
+                let (running, columns) = (RunMetrics::of(&samples), from_columns(&samples));
+                assert_eq!(bits(&running), bits(&columns), "{n} samples, round {round}: {running:?} vs {columns:?}");
+            }
+        }
     }
 
     #[test]

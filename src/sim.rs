@@ -102,16 +102,19 @@ impl Grid {
 
     /// The nominal time of point k: k·h as the double nearest the decimal k·h when `step` has a
     /// short decimal form (h = m·10^−d: (k·m)/10^d, so 1 ms gives 0.009, not 0.009000000000000001),
-    /// else k·h in floating point; `stop` at the last point.
+    /// else k·h in floating point; `stop` at the last point. [`Grid::times`] gives the same for
+    /// every point without working out the decimal form each time.
     pub fn time(&self, k: usize) -> f64 {
-        if k >= self.steps() {
-            return self.stop;
-        }
-        match decimal(self.step) {
-            Some((m, d)) if (k as u64).checked_mul(m).is_some_and(|km| km < 1 << 53) => {
-                (k as u64 * m) as f64 / 10f64.powi(d)
-            }
-            _ => k as f64 * self.step,
+        self.times().at(k)
+    }
+
+    /// [`Grid::time`] of every point, with the step's decimal form worked out once.
+    pub fn times(&self) -> Times {
+        Times {
+            steps: self.steps(),
+            step: self.step,
+            stop: self.stop,
+            decimal: decimal(self.step).map(|(m, d)| (m, 10f64.powi(d))),
         }
     }
 
@@ -131,6 +134,32 @@ impl Grid {
             t += h.unwrap_or(0.0);
             point
         })
+    }
+}
+
+/// The nominal times of a grid's points ([`Grid::time`]), from [`Grid::times`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Times {
+    steps: usize,
+    step: f64,
+    stop: f64,
+    /// m and 10^d of the step's decimal form m·10^−d, if it has one.
+    decimal: Option<(u64, f64)>,
+}
+
+impl Times {
+    /// The nominal time of point k ([`Grid::time`]).
+    #[inline]
+    pub fn at(&self, k: usize) -> f64 {
+        if k >= self.steps {
+            return self.stop;
+        }
+        match self.decimal {
+            Some((m, scale)) if (k as u64).checked_mul(m).is_some_and(|km| km < 1 << 53) => {
+                (k as u64 * m) as f64 / scale
+            }
+            _ => k as f64 * self.step,
+        }
     }
 }
 
@@ -288,12 +317,26 @@ pub fn simulate_ordered(
     grid: Grid,
     ordering: Ordering,
 ) -> Result<Vec<Sample>, SimError> {
+    let mut samples = Vec::with_capacity(grid.steps() + 1);
+    simulate_observed(plant, controller, grid, ordering, |s| samples.push(*s))?;
+    Ok(samples)
+}
+
+/// [`simulate_ordered`] without keeping the samples: `observe` gets each in turn (those before
+/// a refusal, when the run stops early).
+pub fn simulate_observed(
+    plant: &PlantParams,
+    controller: &ControllerParams,
+    grid: Grid,
+    ordering: Ordering,
+    observe: impl FnMut(&Sample),
+) -> Result<(), SimError> {
     grid.validate()?;
     let mut plant = Plant::new(plant)?;
     let mut controller = Controller::new(controller.clone())?;
-    let (samples, result) = run_grid(&mut plant, &mut controller, grid, Reference::default(), ordering);
-    result.map_err(|error| SimError::stopped(error, samples.len()))?;
-    Ok(samples)
+    let (completed, result) =
+        run_grid_observed(&mut plant, &mut controller, grid, Reference::default(), ordering, observe);
+    result.map_err(|error| SimError::stopped(error, completed))
 }
 
 /// The loop from built models over `grid` (not validated here): the samples at the nominal
@@ -306,10 +349,26 @@ pub fn run_grid<C: SampledController>(
     ordering: Ordering,
 ) -> (Vec<Sample>, Result<(), LoopError>) {
     let mut samples = Vec::with_capacity(grid.steps() + 1);
-    let result = run_closed_loop_ordered(plant, controller, grid.points(), external, ordering, |s, _, _| {
-        samples.push(Sample { t: grid.time(samples.len()), ..*s })
-    });
+    let (_, result) = run_grid_observed(plant, controller, grid, external, ordering, |s| samples.push(*s));
     (samples, result)
+}
+
+/// [`run_grid`] handing each sample to `observe` instead of keeping it: how many samples there
+/// were and how the run ended.
+pub fn run_grid_observed<C: SampledController>(
+    plant: &mut Plant,
+    controller: &mut C,
+    grid: Grid,
+    external: Reference,
+    ordering: Ordering,
+    mut observe: impl FnMut(&Sample),
+) -> (usize, Result<(), LoopError>) {
+    let (times, mut k) = (grid.times(), 0);
+    let result = run_closed_loop_ordered(plant, controller, grid.points(), external, ordering, |s, _, _| {
+        observe(&Sample { t: times.at(k), ..*s });
+        k += 1;
+    });
+    (k, result)
 }
 
 /// One row of an open-loop run (u = 0): `t,phi,p,f`.
@@ -356,8 +415,8 @@ pub fn open_loop(params: &PlantParams, grid: Grid) -> Result<Vec<OpenLoopSample>
 /// The plant alone over `grid` (not validated here): the samples at the nominal times (all, or
 /// those before a refused step) and how the run ended.
 pub fn run_open_loop_grid(plant: &mut Plant, grid: Grid) -> (Vec<OpenLoopSample>, Result<(), PlantError>) {
-    let mut samples = Vec::with_capacity(grid.steps() + 1);
+    let (mut samples, times) = (Vec::with_capacity(grid.steps() + 1), grid.times());
     let result =
-        run_open_loop(plant, grid.points(), |s| samples.push(OpenLoopSample { t: grid.time(samples.len()), ..*s }));
+        run_open_loop(plant, grid.points(), |s| samples.push(OpenLoopSample { t: times.at(samples.len()), ..*s }));
     (samples, result)
 }

@@ -22,11 +22,11 @@ use rayon::prelude::*;
 use std::fmt;
 
 use crate::controller::{Algorithm, ControllerParams};
-use crate::metrics::{self, RunMetrics};
+use crate::metrics::{self, RunMetrics, RunningMetrics};
 use crate::number::plain;
 use crate::params::{self, Access, Param, ParamError};
 use crate::plant::{table_coefficients, Aero, PlantFailure, PlantParams};
-use crate::sim::{simulate_ordered, Grid, Ordering, SimError};
+use crate::sim::{simulate_observed, Grid, Ordering, SimError};
 
 /// The sweep's own names (see the module documentation).
 pub const OWN_PARAMETERS: [&str; 4] = ["sets", "model_error", "step", "ordering"];
@@ -558,8 +558,10 @@ pub fn run_case(case: &Case, grid: Grid) -> Outcome {
     let run = || -> Result<RunMetrics, Failure> {
         let (grid, ordering) = case.master(grid).map_err(|e| Failure::from(SimError::Param(e)))?;
         let (plant, ctrl) = case.params().map_err(|e| Failure::from(SimError::Param(e)))?;
-        match simulate_ordered(&plant, &ctrl, grid, ordering) {
-            Ok(samples) => Ok(RunMetrics::of(&samples)),
+        // The figures as the samples come ([`RunningMetrics`]): a run's samples are not kept.
+        let mut figures = RunningMetrics::new(grid.time(grid.steps()));
+        match simulate_observed(&plant, &ctrl, grid, ordering, |s| figures.push(s)) {
+            Ok(()) => Ok(figures.finish()),
             Err(e) => {
                 let mut failure = Failure::from(e);
                 failure.time = failure.time.map(|t| grid.time((t / grid.step).round() as usize));
