@@ -9,6 +9,20 @@ use nalgebra::SVector;
 /// A state of `N` components, and each stage (a slope) of the method.
 pub type State<const N: usize> = SVector<f64, N>;
 
+/// The right-hand side y' = f(t, y) of [`dopri5_rhs`]: any `FnMut(f64, &State<N>) -> State<N>`, or
+/// a type of its own, whose `eval` can be marked `#[inline(always)]` so that the stages run
+/// inside the integrator's loop rather than through calls (which would spill its stages).
+pub trait Rhs<const N: usize> {
+    fn eval(&mut self, t: f64, y: &State<N>) -> State<N>;
+}
+
+impl<const N: usize, F: FnMut(f64, &State<N>) -> State<N>> Rhs<N> for F {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &State<N>) -> State<N> {
+        self(t, y)
+    }
+}
+
 /// Tolerances and safety limits of [`dopri5`].
 #[derive(Clone, Copy, Debug)]
 pub struct Tolerances {
@@ -84,17 +98,11 @@ fn scale(tol: Tolerances, y: f64) -> f64 {
 
 /// Starting step size (Hairer, Nørsett & Wanner, II.4): small enough that an explicit Euler
 /// step changes the state and its slope by about 1 % in the error norm.
-fn initial_step<const N: usize>(
-    rhs: &impl Fn(f64, &State<N>) -> State<N>,
-    t0: f64,
-    y: &State<N>,
-    f0: &State<N>,
-    tol: Tolerances,
-) -> f64 {
+fn initial_step<const N: usize>(rhs: &mut impl Rhs<N>, t0: f64, y: &State<N>, f0: &State<N>, tol: Tolerances) -> f64 {
     let norm = |v: &State<N>| v.zip_map(y, |v, y| (v / scale(tol, y)).powi(2)).sum().sqrt() / (N as f64).sqrt();
     let (d0, d1) = (norm(y), norm(f0));
     let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    let f1 = rhs(t0 + h0, &(y + f0 * h0));
+    let f1 = rhs.eval(t0 + h0, &(y + f0 * h0));
     let d2 = norm(&(f1 - f0)) / h0;
     let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
     let h = (100.0 * h0).min(h1);
@@ -112,7 +120,21 @@ fn initial_step<const N: usize>(
 /// The smallest step is relative to max(|t0|, t1 − t0, 1): a caller that needs fine steps far
 /// from t = 0 integrates in local time (from 0), as the plant does.
 pub fn dopri5<const N: usize>(
-    rhs: impl Fn(f64, &State<N>) -> State<N>,
+    rhs: impl FnMut(f64, &State<N>) -> State<N>,
+    admissible: impl Fn(&State<N>) -> bool,
+    t0: f64,
+    t1: f64,
+    y: &mut State<N>,
+    h_hint: &mut f64,
+    tol: Tolerances,
+) -> Result<(), IntegrationFailure> {
+    dopri5_rhs(rhs, admissible, t0, t1, y, h_hint, tol)
+}
+
+/// [`dopri5`] for any [`Rhs`].
+#[inline]
+pub fn dopri5_rhs<const N: usize>(
+    mut rhs: impl Rhs<N>,
     admissible: impl Fn(&State<N>) -> bool,
     t0: f64,
     t1: f64,
@@ -125,8 +147,8 @@ pub fn dopri5<const N: usize>(
         return Ok(());
     }
     let mut t = t0;
-    let mut k1 = rhs(t, y);
-    let mut h = if h_hint.is_finite() && *h_hint > 0.0 { *h_hint } else { initial_step(&rhs, t0, y, &k1, tol) };
+    let mut k1 = rhs.eval(t, y);
+    let mut h = if h_hint.is_finite() && *h_hint > 0.0 { *h_hint } else { initial_step(&mut rhs, t0, y, &k1, tol) };
     let min_h = 1e-14 * span.max(t0.abs()).max(1.0);
     for _ in 0..tol.max_substeps {
         let last = t + h >= t1 - 1e-12 * span;
@@ -134,13 +156,13 @@ pub fn dopri5<const N: usize>(
         if last {
             h = t1 - t;
         }
-        let k2 = rhs(t + C2 * h, &comb(y, h, &[(A21, &k1)]));
-        let k3 = rhs(t + C3 * h, &comb(y, h, &[(A31, &k1), (A32, &k2)]));
-        let k4 = rhs(t + C4 * h, &comb(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
-        let k5 = rhs(t + C5 * h, &comb(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-        let k6 = rhs(t + h, &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
+        let k2 = rhs.eval(t + C2 * h, &comb(y, h, &[(A21, &k1)]));
+        let k3 = rhs.eval(t + C3 * h, &comb(y, h, &[(A31, &k1), (A32, &k2)]));
+        let k4 = rhs.eval(t + C4 * h, &comb(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
+        let k5 = rhs.eval(t + C5 * h, &comb(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+        let k6 = rhs.eval(t + h, &comb(y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]));
         let y_new = comb(y, h, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
-        let k7 = rhs(t + h, &y_new);
+        let k7 = rhs.eval(t + h, &y_new);
         // Error relative to the state at the start of the substep: a wild trial step cannot
         // excuse its own error by growing the scale it is measured against.
         let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;

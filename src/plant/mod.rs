@@ -11,10 +11,9 @@ pub use params::PlantParams;
 pub use phase::phase;
 
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
 use std::fmt;
 
-use crate::integrate::{dopri5, IntegrationFailure, State, Tolerances};
+use crate::integrate::{dopri5_rhs, IntegrationFailure, Rhs, State, Tolerances};
 use crate::params::ParamError;
 
 /// |φ| or |p| beyond this is a runaway (the cubic terms escape in finite time).
@@ -147,7 +146,10 @@ struct StageMemo {
     omega_d: f64,
     tau: [f64; STAGE_SLOTS],
     cos_sin: [(f64, f64); STAGE_SLOTS],
+    /// The slot the next new offset goes to.
     next: usize,
+    /// The slot after the last one looked up: where the next stage's offset is expected.
+    cursor: usize,
 }
 
 /// Six distinct stage offsets per substep (Dormand–Prince's last two share τ), and room to spare.
@@ -155,7 +157,13 @@ const STAGE_SLOTS: usize = 8;
 
 impl Default for StageMemo {
     fn default() -> Self {
-        StageMemo { omega_d: f64::NAN, tau: [f64::NAN; STAGE_SLOTS], cos_sin: [(1.0, 0.0); STAGE_SLOTS], next: 0 }
+        StageMemo {
+            omega_d: f64::NAN,
+            tau: [f64::NAN; STAGE_SLOTS],
+            cos_sin: [(1.0, 0.0); STAGE_SLOTS],
+            next: 0,
+            cursor: 0,
+        }
     }
 }
 
@@ -174,15 +182,43 @@ impl StageMemo {
     }
 
     /// (cos ωd·τ, sin ωd·τ), from the memo when τ is one of its offsets (NaN never matches).
-    #[inline]
+    ///
+    /// The slots hold distinct offsets, so where one is found does not change what is returned.
+    /// A step of one substep looks its offsets up in the order they were stored, the last one
+    /// twice, then starts again from slot 0: those three places are tried first.
+    #[inline(always)]
     fn cos_sin(&mut self, tau: f64) -> (f64, f64) {
-        if let Some(i) = self.tau.iter().position(|&x| x == tau) {
+        let i = self.cursor;
+        if self.tau[i] == tau {
+            self.cursor = (i + 1) % STAGE_SLOTS;
             return self.cos_sin[i];
         }
-        let v = cos_sin_call(self.omega_d * tau);
-        let i = self.next;
-        (self.tau[i], self.cos_sin[i], self.next) = (tau, v, (i + 1) % STAGE_SLOTS);
-        v
+        let last = (i + STAGE_SLOTS - 1) % STAGE_SLOTS;
+        if self.tau[last] == tau {
+            return self.cos_sin[last];
+        }
+        if self.tau[0] == tau {
+            self.cursor = 1;
+            return self.cos_sin[0];
+        }
+        self.cos_sin_search(tau)
+    }
+
+    /// [`Self::cos_sin`] for an offset that is not where it is expected: anywhere in the memo,
+    /// or computed and stored.
+    #[inline(never)]
+    fn cos_sin_search(&mut self, tau: f64) -> (f64, f64) {
+        let i = match self.tau.iter().position(|&x| x == tau) {
+            Some(i) => i,
+            None => {
+                let i = self.next;
+                (self.tau[i], self.cos_sin[i], self.next) =
+                    (tau, cos_sin_call(self.omega_d * tau), (i + 1) % STAGE_SLOTS);
+                i
+            }
+        };
+        self.cursor = (i + 1) % STAGE_SLOTS;
+        self.cos_sin[i]
     }
 }
 
@@ -278,19 +314,11 @@ impl Plant {
         }
         let (sin0, cos0) = if ad == 0.0 { (0.0, 1.0) } else { phase0.sin_cos() };
         self.stage_memo.keep_for(self.omega_d);
-        let memo = RefCell::new(&mut self.stage_memo);
-        let disturbance = |tau: f64| {
-            if ad == 0.0 {
-                return 0.0;
-            }
-            let (cos, sin) = memo.borrow_mut().cos_sin(tau);
-            ad * (cos0 * cos - sin0 * sin)
-        };
-        let rhs = |tau: f64, x: &RollState| rates(&k, x[0], x[1], [u.at(tau), disturbance(tau), d_ext.at(tau)]);
+        let rhs = StepRates { k, ad, cos0, sin0, u, d_ext, memo: &mut self.stage_memo };
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = RollState::new(self.phi, self.p);
         let mut h_hint = self.h_hint;
-        let result = dopri5(rhs, admissible, 0.0, h, &mut x, &mut h_hint, Tolerances::default());
+        let result = dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, Tolerances::default());
         match result {
             Ok(()) => {
                 [self.phi, self.p] = [x[0], x[1]];
@@ -308,6 +336,32 @@ impl Plant {
                 }
             }),
         }
+    }
+}
+
+/// The right-hand side of one step in local time τ: [`rates`] with u and d_ext at τ and the
+/// disturbance Ad·cos(φ0 + ωd·τ) from the cosine and sine of the step's phase φ0 and the memo's
+/// of ωd·τ.
+struct StepRates<'a> {
+    k: RollCoefficients,
+    ad: f64,
+    cos0: f64,
+    sin0: f64,
+    u: Input,
+    d_ext: Input,
+    memo: &'a mut StageMemo,
+}
+
+impl Rhs<2> for StepRates<'_> {
+    #[inline(always)]
+    fn eval(&mut self, tau: f64, x: &RollState) -> RollState {
+        let disturbance = if self.ad == 0.0 {
+            0.0
+        } else {
+            let (cos, sin) = self.memo.cos_sin(tau);
+            self.ad * (self.cos0 * cos - self.sin0 * sin)
+        };
+        rates(&self.k, x[0], x[1], [self.u.at(tau), disturbance, self.d_ext.at(tau)])
     }
 }
 
