@@ -12,14 +12,16 @@
 //!   unless `WINGROCK_GRID_STRIDE` says otherwise), each case through `run_case` and through its bare
 //!   loop (the same parameters and grid, stopping where the case stops), in turn: the sums' ratio.
 //!
-//! `WINGROCK_PROFILE=loop:N` (or `case:N`, `grid:N`) runs only that, N times, for `perf record` or
+//! - the large case's plant alone (the recorded u) and its controller alone (the recorded φ, p).
+//!
+//! `WINGROCK_PROFILE=loop:N` (or `plant:N`, `controller:N`, `case:N`, `grid:N`) runs only that, N times, for `perf record` or
 //! callgrind.
 
 use std::hint::black_box;
 
 use wingrock::sim::{run_closed_loop_ordered, Grid};
 use wingrock::sweep::{self, Axis, Case, Sweep};
-use wingrock::{Controller, ControllerParams, Plant, PlantParams, Reference};
+use wingrock::{Controller, ControllerParams, Input, Plant, PlantParams, Reference};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 20_000;
@@ -64,6 +66,53 @@ fn large_loop() -> f64 {
     )
     .unwrap();
     last
+}
+
+/// One step of the large case's loop: the time, the plant state there and the u applied.
+#[derive(Clone, Copy)]
+struct Recorded {
+    t: f64,
+    phi: f64,
+    p: f64,
+    u: f64,
+}
+
+fn record() -> Vec<Recorded> {
+    let params = PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() };
+    let (mut plant, mut ctrl) = (Plant::new(&params).unwrap(), Controller::new(ControllerParams::default()).unwrap());
+    let mut rows = Vec::with_capacity(STEPS + 1);
+    run_closed_loop_ordered(
+        &mut plant,
+        &mut ctrl,
+        grid().points(),
+        Reference::default(),
+        Default::default(),
+        |s, _, _| rows.push(Recorded { t: s.t, phi: s.phi, p: s.p, u: s.u }),
+    )
+    .unwrap();
+    rows.pop();
+    rows
+}
+
+/// The large case's plant alone, with the recorded u.
+fn plant_alone(rec: &[Recorded]) -> f64 {
+    let mut plant = Plant::new(&PlantParams { phi0: 1.8, p0: 1.0, ..PlantParams::default() }).unwrap();
+    for r in rec {
+        plant.step(r.t, H, Input::held(r.u), Input::held(0.0)).unwrap();
+        black_box((plant.phi, plant.p));
+    }
+    plant.phi
+}
+
+/// The large case's controller alone, at the recorded φ, p.
+fn controller_alone(rec: &[Recorded]) -> f64 {
+    let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
+    let mut u = 0.0;
+    for r in rec {
+        u = ctrl.checked_sample(r.t, r.phi, r.p, Reference::default()).unwrap().u;
+        ctrl.advance(r.t, H).unwrap();
+    }
+    u
 }
 
 /// The bare loop of a sweep case: its models and grid, no recording; φ where it ended.
@@ -112,10 +161,13 @@ fn main() {
     let large = large_case();
     if let Ok(what) = std::env::var("WINGROCK_PROFILE") {
         let (which, n) = what.split_once(':').unwrap_or((&what, "1"));
-        let n: usize = n.parse().expect("WINGROCK_PROFILE=loop|case|grid:N");
+        let n: usize = n.parse().expect("WINGROCK_PROFILE=loop|plant|controller|case|grid:N");
+        let rec = if which == "plant" || which == "controller" { record() } else { Vec::new() };
         for _ in 0..n {
             let ns = match which {
                 "loop" => timed(large_loop) / STEPS as f64,
+                "plant" => timed(|| plant_alone(&rec)) / STEPS as f64,
+                "controller" => timed(|| controller_alone(&rec)) / STEPS as f64,
                 "case" => timed(|| case_run(&large)) / STEPS as f64,
                 _ => timed(|| cases.iter().map(case_run).sum()) / cases.len() as f64 / 1e6,
             };
@@ -123,12 +175,15 @@ fn main() {
         }
         return;
     }
-    let (mut lp, mut cs) = (Vec::new(), Vec::new());
+    let rec = record();
+    let (mut lp, mut cs, mut pl, mut ct) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..ROUNDS {
         lp.push(timed(large_loop) / STEPS as f64);
         cs.push(timed(|| case_run(&large)) / STEPS as f64);
+        pl.push(timed(|| plant_alone(&rec)) / STEPS as f64);
+        ct.push(timed(|| controller_alone(&rec)) / STEPS as f64);
     }
-    let (lp, cs) = (median(lp), median(cs));
+    let (lp, cs, pl, ct) = (median(lp), median(cs), median(pl), median(ct));
     let (mut grid_case, mut grid_loop) = (0.0, 0.0);
     for case in &cases {
         grid_loop += timed(|| case_loop(case));
@@ -139,6 +194,8 @@ fn main() {
     println!("| what | loop | sweep case | case / loop |");
     println!("|---|---:|---:|---:|");
     println!("| large case, ns per 1 ms step | {lp:.1} | {cs:.1} | {:.3}x |", cs / lp);
+    println!("| large case, its plant alone (recorded u), ns per step | {pl:.1} | — | — |");
+    println!("| large case, its controller alone (recorded φ, p), ns per step | {ct:.1} | — | — |");
     println!(
         "| README grid, every {stride}th of 2601 cases ({}), ms per case | {:.3} | {:.3} | {:.3}x |",
         cases.len(),
