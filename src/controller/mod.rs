@@ -146,6 +146,12 @@ impl<const M: usize> Core<M> {
         if !next.iter().all(|t| t.is_finite()) {
             return false;
         }
+        if surely_within(next.as_slice(), m_f) {
+            // What the projection below leaves as it is (scale 1), without its divisions and
+            // square root, which lie on the loop's critical path.
+            self.fuzzy.theta = next;
+            return true;
+        }
         let (big, ratio) = scaled_norm(next.as_slice());
         let norm = big * ratio;
         // The projection factor, also when the norm itself overflows though every entry is finite.
@@ -252,6 +258,22 @@ fn scaled_norm(v: &[f64]) -> (f64, f64) {
         (0.0, 0.0)
     }
 }
+
+/// Whether Σ vᵢ² alone proves that [`scaled_norm`]'s big·ratio is at most `m_f`, for up to
+/// [`MAX_RULES`] entries: both are within γ₅₂ ≈ 6e-15 (relative) of the exact norm (rounding
+/// errors of the squares, the divisions, the sum and the square root), so Σ vᵢ² ≤ m_f²·(1 − 1e-12)
+/// leaves a margin of 5e-13 on the norm, far above them. m_f² below 1e-290 is never proved
+/// (squares that underflow would count against the margin), nor any against an m_f² that overflows.
+fn surely_within(v: &[f64], m_f: f64) -> bool {
+    debug_assert!(v.len() <= MAX_RULES);
+    let bound = m_f * m_f * (1.0 - 1e-12);
+    let sum = v.iter().fold(0.0, |s, t| s + t * t);
+    bound.is_finite() && bound >= 1e-290 && sum <= bound
+}
+
+/// The most rules of any core (m = 7).
+const MAX_RULES: usize = 49;
+const _: () = assert!(*SETS.end() * *SETS.end() <= MAX_RULES);
 
 /// ‖θ‖; not finite if an entry is not, or if the norm overflows.
 fn theta_norm(theta: &[f64]) -> f64 {
@@ -502,5 +524,43 @@ impl Controller {
                 true
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fuzzy::tests::rng;
+
+    #[test]
+    fn the_sum_of_squares_never_claims_what_the_scaled_norm_denies() {
+        let mut seed = 0x51ed_270b_a3f4_9c1d;
+        let (mut claimed, mut near_claimed) = (0, 0);
+        for n in [4, 9, 16, 25, 36, 49] {
+            for m_f in [1e-140, 1e-3, 1.0, 10.0, 1e100, 1e150] {
+                for k in 0..4000 {
+                    // Entries over many magnitudes, scaled to a norm just around m_f (most of them
+                    // within a few times the margin), or well inside.
+                    let mut v: Vec<f64> =
+                        (0..n).map(|_| (rng(&mut seed) - 0.5) * 10f64.powf(-12.0 * rng(&mut seed))).collect();
+                    let exact = v.iter().map(|t| t * t).sum::<f64>().sqrt();
+                    let offset = match k % 4 {
+                        0 => -1e-3 * rng(&mut seed),
+                        _ => (rng(&mut seed) - 0.5) * 4e-12,
+                    };
+                    v.iter_mut().for_each(|t| *t *= m_f * (1.0 + offset) / exact);
+                    let (big, ratio) = scaled_norm(&v);
+                    if surely_within(&v, m_f) {
+                        assert!(big * ratio <= m_f, "n {n}, m_f {m_f:e}: {} > {m_f:e}", big * ratio);
+                        claimed += 1;
+                        near_claimed += (offset > -1e-11) as usize;
+                    }
+                }
+            }
+        }
+        assert!(claimed > 30_000 && near_claimed > 1_000, "{claimed} {near_claimed}");
+        assert!(!surely_within(&[1e-150, 0.0], 1e-146), "m_f² too small to prove anything");
+        assert!(!surely_within(&[1e300, 1e300], 1e160), "a sum that overflows");
+        assert!(!surely_within(&[1.0, 1.0], 1e200), "an m_f² that overflows");
     }
 }

@@ -153,6 +153,7 @@ struct StageMemo {
 }
 
 /// Six distinct stage offsets per substep (Dormand–Prince's last two share τ), and room to spare.
+const STEP_OFFSETS: usize = 6;
 const STAGE_SLOTS: usize = 8;
 
 impl Default for StageMemo {
@@ -184,8 +185,9 @@ impl StageMemo {
     /// (cos ωd·τ, sin ωd·τ), from the memo when τ is one of its offsets (NaN never matches).
     ///
     /// The slots hold distinct offsets, so where one is found does not change what is returned.
-    /// A step of one substep looks its offsets up in the order they were stored, the last one
-    /// twice, then starts again from slot 0: those three places are tried first.
+    /// Equal steps of one substep each look their six offsets up in the order they were stored
+    /// (one after the other, from some slot on), the last one twice, then start again from the
+    /// first: those three places are tried first.
     #[inline(always)]
     fn cos_sin(&mut self, tau: f64) -> (f64, f64) {
         let i = self.cursor;
@@ -197,9 +199,10 @@ impl StageMemo {
         if self.tau[last] == tau {
             return self.cos_sin[last];
         }
-        if self.tau[0] == tau {
-            self.cursor = 1;
-            return self.cos_sin[0];
+        let first = (i + STAGE_SLOTS - STEP_OFFSETS) % STAGE_SLOTS;
+        if self.tau[first] == tau {
+            self.cursor = (first + 1) % STAGE_SLOTS;
+            return self.cos_sin[first];
         }
         self.cos_sin_search(tau)
     }
