@@ -150,6 +150,10 @@ struct StageMemo {
     next: usize,
     /// The slot after the last one looked up: where the next stage's offset is expected.
     cursor: usize,
+    /// The bits of the time the next step is expected to start at (where the last one ended),
+    /// and (sin, cos) of the disturbance's phase there, worked out ahead: the cosine and sine
+    /// are then off the start of that step's chain of stages.
+    ahead: Option<(u64, (f64, f64))>,
 }
 
 /// Six distinct stage offsets per substep (Dormand–Prince's last two share τ), and room to spare.
@@ -164,6 +168,7 @@ impl Default for StageMemo {
             cos_sin: [(1.0, 0.0); STAGE_SLOTS],
             next: 0,
             cursor: 0,
+            ahead: None,
         }
     }
 }
@@ -309,23 +314,56 @@ impl Plant {
         // `self`'s (the instance lives on the heap inside the FMU). The disturbance's cosine and
         // sine at each stage offset are remembered across stages and steps ([`StageMemo`]), the
         // same bits; without a disturbance nothing is evaluated.
-        let (k, ad) = (self.coefficients, self.ad);
-        let phase0 = if ad == 0.0 { 0.0 } else { phase(self.omega_d, t) };
+        let (k, ad, omega_d) = (self.coefficients, self.ad, self.omega_d);
         let refuse = |tau: f64, cause| PlantError { step_start: t, time: t + tau, phi: self.phi, p: self.p, cause };
-        if !phase0.is_finite() {
-            return Err(refuse(0.0, PlantFailure::Unresolvable(Unresolvable::PhaseOverflow)));
-        }
-        let (sin0, cos0) = if ad == 0.0 { (0.0, 1.0) } else { phase0.sin_cos() };
-        self.stage_memo.keep_for(self.omega_d);
-        let rhs = StepRates { k, ad, cos0, sin0, u, d_ext, memo: &mut self.stage_memo };
+        self.stage_memo.keep_for(omega_d);
+        let (sin0, cos0) = match self.stage_memo.ahead.take() {
+            _ if ad == 0.0 => (0.0, 1.0),
+            Some((start, sin_cos)) if start == t.to_bits() => sin_cos,
+            _ => {
+                let phase0 = phase(omega_d, t);
+                if !phase0.is_finite() {
+                    return Err(refuse(0.0, PlantFailure::Unresolvable(Unresolvable::PhaseOverflow)));
+                }
+                phase0.sin_cos()
+            }
+        };
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = RollState::new(self.phi, self.p);
         let mut h_hint = self.h_hint;
-        let result = dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, Tolerances::default());
+        let memo = &mut self.stage_memo;
+        let tol = Tolerances::default();
+        // The integrator built for the terms that are there (see `StepRates`).
+        let result = match (ad != 0.0, d_ext != Input::held(0.0)) {
+            (true, false) => {
+                let rhs = StepRates::<true, false> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (true, true) => {
+                let rhs = StepRates::<true, true> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (false, false) => {
+                let rhs = StepRates::<false, false> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (false, true) => {
+                let rhs = StepRates::<false, true> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+        };
         match result {
             Ok(()) => {
                 [self.phi, self.p] = [x[0], x[1]];
                 self.h_hint = h_hint;
+                // A master's next step starts at t + h, as the grid's points do.
+                if ad != 0.0 {
+                    let next = t + h;
+                    let phase1 = phase(omega_d, next);
+                    if phase1.is_finite() {
+                        self.stage_memo.ahead = Some((next.to_bits(), phase1.sin_cos()));
+                    }
+                }
                 Ok(())
             }
             // The integrator's times are local: τ into the step.
@@ -345,7 +383,7 @@ impl Plant {
 /// The right-hand side of one step in local time τ: [`rates`] with u and d_ext at τ and the
 /// disturbance Ad·cos(φ0 + ωd·τ) from the cosine and sine of the step's phase φ0 and the memo's
 /// of ωd·τ.
-struct StepRates<'a> {
+struct StepRates<'a, const DISTURBED: bool, const EXTERNAL: bool> {
     k: RollCoefficients,
     ad: f64,
     cos0: f64,
@@ -355,16 +393,25 @@ struct StepRates<'a> {
     memo: &'a mut StageMemo,
 }
 
-impl Rhs<2> for StepRates<'_> {
+impl<const DISTURBED: bool, const EXTERNAL: bool> Rhs<2> for StepRates<'_, DISTURBED, EXTERNAL> {
+    /// [`rates`]: f + u + d + d_ext in that order, but without the terms that are exactly zero
+    /// all through the step: the disturbance unless `DISTURBED`, d_ext unless `EXTERNAL`.
+    /// Adding such a term changes nothing but the sign of a zero acceleration, and no state
+    /// depends on that: the stages enter the solution and the next stages' arguments through
+    /// sums that start from +0 (which never turn −0), the error estimate through |·|. Each
+    /// addition left out is one off every stage's chain of dependent operations.
     #[inline(always)]
     fn eval(&mut self, tau: f64, x: &RollState) -> RollState {
-        let disturbance = if self.ad == 0.0 {
-            0.0
-        } else {
+        let (phi, p) = (x[0], x[1]);
+        let mut acceleration = self.k.f(phi, p) + self.u.at(tau);
+        if DISTURBED {
             let (cos, sin) = self.memo.cos_sin(tau);
-            self.ad * (self.cos0 * cos - self.sin0 * sin)
-        };
-        rates(&self.k, x[0], x[1], [self.u.at(tau), disturbance, self.d_ext.at(tau)])
+            acceleration += self.ad * (self.cos0 * cos - self.sin0 * sin);
+        }
+        if EXTERNAL {
+            acceleration += self.d_ext.at(tau);
+        }
+        RollState::new(p, acceleration)
     }
 }
 
@@ -380,4 +427,81 @@ pub fn rates(k: &RollCoefficients, phi: f64, p: f64, accelerations: [f64; 3]) ->
 #[inline]
 pub fn disturbance(ad: f64, omega_d: f64, t: f64) -> f64 {
     ad * phase(omega_d, t).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::dopri5;
+
+    /// `Plant::step` as it was first written: every stage from [`rates`] with all three
+    /// accelerations, the disturbance's cosine and sine of ωd·τ evaluated at every stage.
+    fn step_as_written(plant: &mut Plant, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), IntegrationFailure> {
+        let (k, ad, omega_d) = (plant.coefficients, plant.ad, plant.omega_d);
+        let (sin0, cos0) = if ad == 0.0 { (0.0, 1.0) } else { phase(omega_d, t).sin_cos() };
+        let disturbance = |tau: f64| {
+            if ad == 0.0 {
+                return 0.0;
+            }
+            let (sin, cos) = (omega_d * tau).sin_cos();
+            ad * (cos0 * cos - sin0 * sin)
+        };
+        let rhs = |tau: f64, x: &RollState| rates(&k, x[0], x[1], [u.at(tau), disturbance(tau), d_ext.at(tau)]);
+        let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
+        let mut x = RollState::new(plant.phi, plant.p);
+        dopri5(rhs, admissible, 0.0, h, &mut x, &mut plant.h_hint, Tolerances::default())?;
+        [plant.phi, plant.p] = [x[0], x[1]];
+        Ok(())
+    }
+
+    #[test]
+    fn steps_are_bit_for_bit_those_of_the_plain_right_hand_side() {
+        let bits = |p: &Plant| [p.phi.to_bits(), p.p.to_bits(), p.h_hint.to_bits()];
+        let (mut steps, mut failures) = (0, 0);
+        for alpha in [15.0, 25.0] {
+            for (ad, omega_d) in [(0.0, 10.0), (1.5, 10.0), (-0.7, 900.0)] {
+                for external in 0..4 {
+                    for (phi0, p0, h) in [(0.0, 0.0, 1e-3), (1.8, 1.0, 1e-3), (0.3, -0.2, 7e-3), (2.5, 3.0, 0.05)] {
+                        let params = PlantParams { aero: Aero { alpha, ..Aero::default() }, ad, omega_d, phi0, p0 };
+                        let (mut fast, mut plain) = (Plant::new(&params).unwrap(), Plant::new(&params).unwrap());
+                        for k in 0..1500 {
+                            let t = k as f64 * h;
+                            if k == 700 {
+                                // A master setting the state, as Model Exchange does.
+                                (fast.phi, fast.p, plain.phi, plain.p) = (-0.0, 0.0, -0.0, 0.0);
+                            }
+                            // The last runs are pushed away until they run away.
+                            let gain = if h == 0.05 { 8.0 } else { -2.0 };
+                            let value = -3.0 * fast.phi + gain * fast.p + (3.0 * t).sin();
+                            let u = Input { value, rate: if k % 3 == 0 { 0.0 } else { (5.0 * t).cos() } };
+                            let d_ext = match external {
+                                0 => Input::held(0.0),
+                                1 => Input::held(-0.0),
+                                2 => Input { value: 0.0, rate: 0.4 },
+                                _ => Input { value: 0.25 * (t).sin(), rate: -0.0 },
+                            };
+                            let (a, b) = (fast.step(t, h, u, d_ext), step_as_written(&mut plain, t, h, u, d_ext));
+                            match (a, b) {
+                                (Ok(()), Ok(())) => {}
+                                (Err(a), Err(b)) => {
+                                    let tau = match b {
+                                        IntegrationFailure::Inadmissible { t }
+                                        | IntegrationFailure::StepSizeCollapse { t, .. }
+                                        | IntegrationFailure::TooManySubsteps { t } => t,
+                                    };
+                                    assert_eq!(a.time.to_bits(), (t + tau).to_bits(), "{params:?} step {k}");
+                                    failures += 1;
+                                    break;
+                                }
+                                (a, b) => panic!("{params:?} step {k}: {a:?} vs {b:?}"),
+                            }
+                            assert_eq!(bits(&fast), bits(&plain), "{params:?}, d_ext {d_ext:?}, step {k}");
+                            steps += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(steps > 100_000 && failures > 0, "{steps} steps, {failures} runs ended by a refused step");
+    }
 }
