@@ -317,6 +317,7 @@ pub fn simulate_ordered(
     grid: Grid,
     ordering: Ordering,
 ) -> Result<Vec<Sample>, SimError> {
+    grid.validate()?;
     let mut samples = Vec::with_capacity(grid.steps() + 1);
     simulate_observed(plant, controller, grid, ordering, |s| samples.push(*s))?;
     Ok(samples)
