@@ -10,12 +10,11 @@
 //! - that case through [`sweep::run_case`] (parameters, loop, recording, figures) against its loop;
 //! - the README's sweep grid (α × algorithm × φ0 × p0, 2,601 cases of 20 s; every `STRIDE`-th case
 //!   unless `WINGROCK_GRID_STRIDE` says otherwise), each case through `run_case` and through its bare
-//!   loop (the same parameters and grid, stopping where the case stops), in turn: the sums' ratio.
-//!
+//!   loop (the same parameters and grid, stopping where the case stops), in turn: the sums' ratio;
 //! - the large case's plant alone (the recorded u) and its controller alone (the recorded φ, p).
 //!
-//! `WINGROCK_PROFILE=loop:N` (or `plant:N`, `controller:N`, `case:N`, `grid:N`) runs only that, N times, for `perf record` or
-//! callgrind.
+//! `WINGROCK_PROFILE=loop:N` (or `plant:N`, `controller:N`, `case:N`, `grid:N`) runs only that,
+//! N times, for `perf record` or callgrind.
 
 use std::hint::black_box;
 
