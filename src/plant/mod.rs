@@ -11,10 +11,9 @@ pub use params::PlantParams;
 pub use phase::phase;
 
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
 use std::fmt;
 
-use crate::integrate::{dopri5, IntegrationFailure, State, Tolerances};
+use crate::integrate::{dopri5_rhs, IntegrationFailure, Rhs, State, Tolerances};
 use crate::params::ParamError;
 
 /// |φ| or |p| beyond this is a runaway (the cubic terms escape in finite time).
@@ -147,15 +146,30 @@ struct StageMemo {
     omega_d: f64,
     tau: [f64; STAGE_SLOTS],
     cos_sin: [(f64, f64); STAGE_SLOTS],
+    /// The slot the next new offset goes to.
     next: usize,
+    /// The slot after the last one looked up: where the next stage's offset is expected.
+    cursor: usize,
+    /// The bits of the time the next step is expected to start at (where the last one ended),
+    /// and (sin, cos) of the disturbance's phase there, worked out ahead: the cosine and sine
+    /// are then off the start of that step's chain of stages.
+    ahead: Option<(u64, (f64, f64))>,
 }
 
 /// Six distinct stage offsets per substep (Dormand–Prince's last two share τ), and room to spare.
+const STEP_OFFSETS: usize = 6;
 const STAGE_SLOTS: usize = 8;
 
 impl Default for StageMemo {
     fn default() -> Self {
-        StageMemo { omega_d: f64::NAN, tau: [f64::NAN; STAGE_SLOTS], cos_sin: [(1.0, 0.0); STAGE_SLOTS], next: 0 }
+        StageMemo {
+            omega_d: f64::NAN,
+            tau: [f64::NAN; STAGE_SLOTS],
+            cos_sin: [(1.0, 0.0); STAGE_SLOTS],
+            next: 0,
+            cursor: 0,
+            ahead: None,
+        }
     }
 }
 
@@ -174,15 +188,45 @@ impl StageMemo {
     }
 
     /// (cos ωd·τ, sin ωd·τ), from the memo when τ is one of its offsets (NaN never matches).
-    #[inline]
+    ///
+    /// The slots hold distinct offsets, so where one is found does not change what is returned.
+    /// Equal steps of one substep each look their six offsets up in the order they were stored
+    /// (one after the other, from some slot on), the last one twice, then start again from the
+    /// first: those three places are tried first.
+    #[inline(always)]
     fn cos_sin(&mut self, tau: f64) -> (f64, f64) {
-        if let Some(i) = self.tau.iter().position(|&x| x == tau) {
+        let i = self.cursor;
+        if self.tau[i] == tau {
+            self.cursor = (i + 1) % STAGE_SLOTS;
             return self.cos_sin[i];
         }
-        let v = cos_sin_call(self.omega_d * tau);
-        let i = self.next;
-        (self.tau[i], self.cos_sin[i], self.next) = (tau, v, (i + 1) % STAGE_SLOTS);
-        v
+        let last = (i + STAGE_SLOTS - 1) % STAGE_SLOTS;
+        if self.tau[last] == tau {
+            return self.cos_sin[last];
+        }
+        let first = (i + STAGE_SLOTS - STEP_OFFSETS) % STAGE_SLOTS;
+        if self.tau[first] == tau {
+            self.cursor = (first + 1) % STAGE_SLOTS;
+            return self.cos_sin[first];
+        }
+        self.cos_sin_search(tau)
+    }
+
+    /// [`Self::cos_sin`] for an offset that is not where it is expected: anywhere in the memo,
+    /// or computed and stored.
+    #[inline(never)]
+    fn cos_sin_search(&mut self, tau: f64) -> (f64, f64) {
+        let i = match self.tau.iter().position(|&x| x == tau) {
+            Some(i) => i,
+            None => {
+                let i = self.next;
+                (self.tau[i], self.cos_sin[i], self.next) =
+                    (tau, cos_sin_call(self.omega_d * tau), (i + 1) % STAGE_SLOTS);
+                i
+            }
+        };
+        self.cursor = (i + 1) % STAGE_SLOTS;
+        self.cos_sin[i]
     }
 }
 
@@ -270,31 +314,56 @@ impl Plant {
         // `self`'s (the instance lives on the heap inside the FMU). The disturbance's cosine and
         // sine at each stage offset are remembered across stages and steps ([`StageMemo`]), the
         // same bits; without a disturbance nothing is evaluated.
-        let (k, ad) = (self.coefficients, self.ad);
-        let phase0 = if ad == 0.0 { 0.0 } else { phase(self.omega_d, t) };
+        let (k, ad, omega_d) = (self.coefficients, self.ad, self.omega_d);
         let refuse = |tau: f64, cause| PlantError { step_start: t, time: t + tau, phi: self.phi, p: self.p, cause };
-        if !phase0.is_finite() {
-            return Err(refuse(0.0, PlantFailure::Unresolvable(Unresolvable::PhaseOverflow)));
-        }
-        let (sin0, cos0) = if ad == 0.0 { (0.0, 1.0) } else { phase0.sin_cos() };
-        self.stage_memo.keep_for(self.omega_d);
-        let memo = RefCell::new(&mut self.stage_memo);
-        let disturbance = |tau: f64| {
-            if ad == 0.0 {
-                return 0.0;
+        self.stage_memo.keep_for(omega_d);
+        let (sin0, cos0) = match self.stage_memo.ahead.take() {
+            _ if ad == 0.0 => (0.0, 1.0),
+            Some((start, sin_cos)) if start == t.to_bits() => sin_cos,
+            _ => {
+                let phase0 = phase(omega_d, t);
+                if !phase0.is_finite() {
+                    return Err(refuse(0.0, PlantFailure::Unresolvable(Unresolvable::PhaseOverflow)));
+                }
+                phase0.sin_cos()
             }
-            let (cos, sin) = memo.borrow_mut().cos_sin(tau);
-            ad * (cos0 * cos - sin0 * sin)
         };
-        let rhs = |tau: f64, x: &RollState| rates(&k, x[0], x[1], [u.at(tau), disturbance(tau), d_ext.at(tau)]);
         let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
         let mut x = RollState::new(self.phi, self.p);
         let mut h_hint = self.h_hint;
-        let result = dopri5(rhs, admissible, 0.0, h, &mut x, &mut h_hint, Tolerances::default());
+        let memo = &mut self.stage_memo;
+        let tol = Tolerances::default();
+        // The integrator built for the terms that are there (see `StepRates`).
+        let result = match (ad != 0.0, d_ext != Input::held(0.0)) {
+            (true, false) => {
+                let rhs = StepRates::<true, false> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (true, true) => {
+                let rhs = StepRates::<true, true> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (false, false) => {
+                let rhs = StepRates::<false, false> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+            (false, true) => {
+                let rhs = StepRates::<false, true> { k, ad, cos0, sin0, u, d_ext, memo };
+                dopri5_rhs(rhs, admissible, 0.0, h, &mut x, &mut h_hint, tol)
+            }
+        };
         match result {
             Ok(()) => {
                 [self.phi, self.p] = [x[0], x[1]];
                 self.h_hint = h_hint;
+                // A master's next step starts at t + h, as the grid's points do.
+                if ad != 0.0 {
+                    let next = t + h;
+                    let phase1 = phase(omega_d, next);
+                    if phase1.is_finite() {
+                        self.stage_memo.ahead = Some((next.to_bits(), phase1.sin_cos()));
+                    }
+                }
                 Ok(())
             }
             // The integrator's times are local: τ into the step.
@@ -311,6 +380,41 @@ impl Plant {
     }
 }
 
+/// The right-hand side of one step in local time τ: [`rates`] with u and d_ext at τ and the
+/// disturbance Ad·cos(φ0 + ωd·τ) from the cosine and sine of the step's phase φ0 and the memo's
+/// of ωd·τ.
+struct StepRates<'a, const DISTURBED: bool, const EXTERNAL: bool> {
+    k: RollCoefficients,
+    ad: f64,
+    cos0: f64,
+    sin0: f64,
+    u: Input,
+    d_ext: Input,
+    memo: &'a mut StageMemo,
+}
+
+impl<const DISTURBED: bool, const EXTERNAL: bool> Rhs<2> for StepRates<'_, DISTURBED, EXTERNAL> {
+    /// [`rates`]: f + u + d + d_ext in that order, but without the terms that are exactly zero
+    /// all through the step: the disturbance unless `DISTURBED`, d_ext unless `EXTERNAL`.
+    /// Adding such a term changes nothing but the sign of a zero acceleration, and no state
+    /// depends on that: the stages enter the solution and the next stages' arguments through
+    /// sums that start from +0 (which never turn −0), the error estimate through |·|. Each
+    /// addition left out is one off every stage's chain of dependent operations.
+    #[inline(always)]
+    fn eval(&mut self, tau: f64, x: &RollState) -> RollState {
+        let (phi, p) = (x[0], x[1]);
+        let mut acceleration = self.k.f(phi, p) + self.u.at(tau);
+        if DISTURBED {
+            let (cos, sin) = self.memo.cos_sin(tau);
+            acceleration += self.ad * (self.cos0 * cos - self.sin0 * sin);
+        }
+        if EXTERNAL {
+            acceleration += self.d_ext.at(tau);
+        }
+        RollState::new(p, acceleration)
+    }
+}
+
 /// The right-hand side ẋ = (p, f(φ, p) + u + d + d_ext) of docs/model.md §1.1, the one place it
 /// is written: `accelerations` = (u, Ad·cos(ωd·t), d_ext), added in that order.
 #[inline]
@@ -323,4 +427,81 @@ pub fn rates(k: &RollCoefficients, phi: f64, p: f64, accelerations: [f64; 3]) ->
 #[inline]
 pub fn disturbance(ad: f64, omega_d: f64, t: f64) -> f64 {
     ad * phase(omega_d, t).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::dopri5;
+
+    /// `Plant::step` as it was first written: every stage from [`rates`] with all three
+    /// accelerations, the disturbance's cosine and sine of ωd·τ evaluated at every stage.
+    fn step_as_written(plant: &mut Plant, t: f64, h: f64, u: Input, d_ext: Input) -> Result<(), IntegrationFailure> {
+        let (k, ad, omega_d) = (plant.coefficients, plant.ad, plant.omega_d);
+        let (sin0, cos0) = if ad == 0.0 { (0.0, 1.0) } else { phase(omega_d, t).sin_cos() };
+        let disturbance = |tau: f64| {
+            if ad == 0.0 {
+                return 0.0;
+            }
+            let (sin, cos) = (omega_d * tau).sin_cos();
+            ad * (cos0 * cos - sin0 * sin)
+        };
+        let rhs = |tau: f64, x: &RollState| rates(&k, x[0], x[1], [u.at(tau), disturbance(tau), d_ext.at(tau)]);
+        let admissible = |x: &RollState| x.iter().all(|v| v.abs() <= RUNAWAY_LIMIT);
+        let mut x = RollState::new(plant.phi, plant.p);
+        dopri5(rhs, admissible, 0.0, h, &mut x, &mut plant.h_hint, Tolerances::default())?;
+        [plant.phi, plant.p] = [x[0], x[1]];
+        Ok(())
+    }
+
+    #[test]
+    fn steps_are_bit_for_bit_those_of_the_plain_right_hand_side() {
+        let bits = |p: &Plant| [p.phi.to_bits(), p.p.to_bits(), p.h_hint.to_bits()];
+        let (mut steps, mut failures) = (0, 0);
+        for alpha in [15.0, 25.0] {
+            for (ad, omega_d) in [(0.0, 10.0), (1.5, 10.0), (-0.7, 900.0)] {
+                for external in 0..4 {
+                    for (phi0, p0, h) in [(0.0, 0.0, 1e-3), (1.8, 1.0, 1e-3), (0.3, -0.2, 7e-3), (2.5, 3.0, 0.05)] {
+                        let params = PlantParams { aero: Aero { alpha, ..Aero::default() }, ad, omega_d, phi0, p0 };
+                        let (mut fast, mut plain) = (Plant::new(&params).unwrap(), Plant::new(&params).unwrap());
+                        for k in 0..1500 {
+                            let t = k as f64 * h;
+                            if k == 700 {
+                                // A master setting the state, as Model Exchange does.
+                                (fast.phi, fast.p, plain.phi, plain.p) = (-0.0, 0.0, -0.0, 0.0);
+                            }
+                            // The last runs are pushed away until they run away.
+                            let gain = if h == 0.05 { 8.0 } else { -2.0 };
+                            let value = -3.0 * fast.phi + gain * fast.p + (3.0 * t).sin();
+                            let u = Input { value, rate: if k % 3 == 0 { 0.0 } else { (5.0 * t).cos() } };
+                            let d_ext = match external {
+                                0 => Input::held(0.0),
+                                1 => Input::held(-0.0),
+                                2 => Input { value: 0.0, rate: 0.4 },
+                                _ => Input { value: 0.25 * (t).sin(), rate: -0.0 },
+                            };
+                            let (a, b) = (fast.step(t, h, u, d_ext), step_as_written(&mut plain, t, h, u, d_ext));
+                            match (a, b) {
+                                (Ok(()), Ok(())) => {}
+                                (Err(a), Err(b)) => {
+                                    let tau = match b {
+                                        IntegrationFailure::Inadmissible { t }
+                                        | IntegrationFailure::StepSizeCollapse { t, .. }
+                                        | IntegrationFailure::TooManySubsteps { t } => t,
+                                    };
+                                    assert_eq!(a.time.to_bits(), (t + tau).to_bits(), "{params:?} step {k}");
+                                    failures += 1;
+                                    break;
+                                }
+                                (a, b) => panic!("{params:?} step {k}: {a:?} vs {b:?}"),
+                            }
+                            assert_eq!(bits(&fast), bits(&plain), "{params:?}, d_ext {d_ext:?}, step {k}");
+                            steps += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(steps > 100_000 && failures > 0, "{steps} steps, {failures} runs ended by a refused step");
+    }
 }
