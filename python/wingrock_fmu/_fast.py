@@ -6,8 +6,8 @@ is done here. Per run: the value references become C arrays once, every argument
 made once (`_Unit`), and FMPy's loaded entry points (`fmu.dll.fmi2GetReal`, ...) are called
 without argument conversion (`_fmpy.entry_point`). The FMUs write their outputs straight into a
 preallocated float64 array, one row per point in the order of the get calls; the inputs they read
-(φ, p for the controller; u for the plant) are taken from the same row, so no Python float is
-made for a wired value. The columns are put in the package's order at the end (an exact copy).
+(φ, p for the controller; u for the plant, or with the actuator its u_cmd and the plant's u) are
+taken from the same row, so no Python float is made for a wired value. The columns are put in the package's order at the end (an exact copy).
 
 What stays as in the reference (`ClosedLoop.exchange` and `step` through FMPy's methods, run by
 `record`, and `reference=True`): the FMI calls and their order, hence the rows bit for bit and the
@@ -77,6 +77,11 @@ def replicates(loop: ClosedLoop) -> bool:
     p_out, c_out = loop._p_out, loop._c_out
     laid_out = (list(p_out.picks or range(p_out.n_values))[:3] == [0, 1, 2] and len(loop._c_in) == 2
                 and len(loop._p_u) == 1 and (c_out.picks or [0])[0] == 0)
+    a = loop.actuator
+    if a is not None:
+        a_out = loop._a_out
+        laid_out = (laid_out and len(loop._a_in) == 1 and a_out.n_values == 1 and (a_out.picks or [0]) == [0]
+                    and a.KIND == "co-simulation" and _unit_replicated(a))
     return laid_out and _unit_replicated(loop.plant) and _unit_replicated(loop.controller)
 
 
@@ -141,17 +146,31 @@ def _positions(selection: Selection) -> list[int]:
 
 def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> Result:
     """`record(loop, loop.names, hs, stamps)` on the FMUs' C functions (see the module's doc)."""
-    p, c = loop.plant, loop.controller
+    p, c, a = loop.plant, loop.controller, loop.actuator
     P, C = _Unit(p), _Unit(c)
     p_out, c_out = loop._p_out, loop._c_out
-    # A row: the loop's time, then the values of the plant's get call, then the controller's.
+    # A row: the loop's time, then the values of the plant's get call, then the controller's
+    # (then the actuator's u).
     start_c = 1 + p_out.n_values
-    raw = np.empty((len(hs) + 1, start_c + c_out.n_values))
+    start_a = start_c + c_out.n_values
+    raw = np.empty((len(hs) + 1, start_a + (1 if a is not None else 0)))
     p_row, c_row = c_void_p(), c_void_p()  # this row's plant block (φ, p, f) and controller block (u, ...)
+    a_row = c_void_p()  # and the actuator's u
     p_get, c_get = P.get_args(p_out, p_row), C.get_args(c_out, c_row)
-    c_set, p_set = C.set_args(loop._c_in, p_row), P.set_args(loop._p_u, c_row)  # φ, p and u where the get put them
+    # φ, p and u where the get put them: the plant's u the controller's, or the actuator's
+    c_set, p_set = C.set_args(loop._c_in, p_row), P.set_args(loop._p_u, c_row if a is None else a_row)
     pget, pset, cget, cset = P.get, P.set, C.get, C.set
-    inputs = [_input(P if slave is p else C, vr, f"{slave.name} vr {vr}", stimulus) for slave, vr, stimulus in
+    units = {id(p): P, id(c): C}
+    if a is not None:
+        A = _Unit(a)
+        units[id(a)] = A
+        a_get, a_set = A.get_args(loop._a_out, a_row), A.set_args(loop._a_in, c_row)  # u_cmd: the controller's u
+        aget, aset, a_do, a_args = A.get, A.set, A.do_step, A.step_args
+        a_time, a_h, a_terminate, a_last, a3 = A.time, A.h, A.terminate, A.last, A.fmi3
+        G_A, S_A = A.get_function, A.set_function
+        ta = a.time
+    own_a = a is not None
+    inputs = [_input(units[id(slave)], vr, f"{slave.name} vr {vr}", stimulus) for slave, vr, stimulus in
               loop.inputs]
     sample = None if type(c).sample is _SAMPLE else c.sample  # the ME controller's time event at each point
     gauss_seidel = loop.ordering == "gauss-seidel"
@@ -173,6 +192,8 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
         for k in range(last + 1):
             p_row.value = address + _FLOAT
             c_row.value = address + start_c * _FLOAT
+            if a is not None:
+                a_row.value = address + start_a * _FLOAT
             if gauss_seidel:
                 for function, args, value, name, stimulus, slave, called in inputs:
                     value[0] = input_value(name, stimulus, t)
@@ -190,6 +211,13 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
                 st = cget(*c_get)
                 if st > 1:
                     c.refused(G_C, st)
+                if a is not None:
+                    st = aset(*a_set)
+                    if st > 1:
+                        a.refused(S_A, st)
+                    st = aget(*a_get)
+                    if st > 1:
+                        a.refused(G_A, st)
             else:
                 st = pget(*p_get)
                 if st > 1:
@@ -197,9 +225,17 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
                 st = cget(*c_get)
                 if st > 1:
                     c.refused(G_C, st)
+                if a is not None:
+                    st = aget(*a_get)
+                    if st > 1:
+                        a.refused(G_A, st)
                 st = cset(*c_set)
                 if st > 1:
                     c.refused(S_C, st)
+                if a is not None:
+                    st = aset(*a_set)
+                    if st > 1:
+                        a.refused(S_A, st)
                 for function, args, value, name, stimulus, slave, called in inputs:
                     value[0] = input_value(name, stimulus, t)
                     st = function(*args)
@@ -223,6 +259,15 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
                 tc += h
             else:
                 c.step(h)
+            if a is not None:
+                a_time.value, a_h.value = ta, h
+                if a3:
+                    a_terminate.value, a_last.value = False, 0.0
+                st = a_do(*a_args)
+                if st > 1:
+                    a.time, own_a = ta, False
+                    a.refused_step(st, a_terminate.value, a_last.value)
+                ta += h
             if p_do is not None:
                 p_time.value, p_h.value = tp, h
                 if p3:
@@ -244,12 +289,15 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
             c.time = tc
         if own_p:
             p.time = tp
+        if own_a and a is not None:
+            a.time = ta
         loop.time = t
     rows = raw[:n]
     rows[:, 0] = _clock(t0, hs, n) if stamps is None else stamps[:n]
     pp, pc = _positions(p_out), [start_c + i for i in _positions(c_out)]
-    # COLUMNS: t, phi, p, u, e1, e2, s, f, f_hat, then the extra controller outputs
-    columns = [0, 1 + pp[0], 1 + pp[1], pc[0], pc[1], pc[2], pc[3], 1 + pp[2], pc[4], *pc[5:]]
+    # COLUMNS: t, phi, p, u, e1, e2, s, f, f_hat, (u_applied,) then the extra controller outputs
+    applied = [start_a] if a is not None else []
+    columns = [0, 1 + pp[0], 1 + pp[1], pc[0], pc[1], pc[2], pc[3], 1 + pp[2], pc[4], *applied, *pc[5:]]
     return Result(to_records(rows[:, columns], loop.names), status)
 
 

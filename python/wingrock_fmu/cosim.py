@@ -8,6 +8,14 @@
 
 Wiring (docs/model.md §5.3): plant.phi -> controller.phi, plant.p -> controller.p, controller.u -> plant.u.
 
+With an actuator archive between them (docs/model.md §9.5: `actuator_fmu=`, its start values
+`actuator={"tau": 0.05}`) controller.u -> actuator.u_cmd and actuator.u -> plant.u; the run's `u`
+stays the commanded one and the applied one is the column `u_applied`:
+
+    run = cosimulate(archive("plant"), archive("controller"), actuator_fmu=archive("actuator"),
+                     actuator={"tau": 0.05}, plant={"alpha": 25, "phi0": 0.2, "p0": 0.05})
+    run.u, run.u_applied
+
 For step-by-step control (interleaving loops, FMU state) use `ClosedLoop`; `fmi2_callbacks(logger)`
 captures the FMUs' log messages instead of printing them.
 
@@ -42,6 +50,9 @@ from ._versions import Fmi2, Kind, for_version, kind_of
 
 #: Columns of a run, the same as the Rust CLI's CSV.
 COLUMNS = ("t", "phi", "p", "u", "e1", "e2", "s", "f", "f_hat")
+#: The column a loop through the actuator adds after COLUMNS: the actuator's output, the plant's u
+#: (`u` stays the controller's command).
+U_APPLIED = "u_applied"
 
 #: A log sink: logger(instance_name, status, category, message); status 0..4 = OK..Fatal.
 Logger: TypeAlias = Callable[[str, int, str, str], None]
@@ -327,7 +338,11 @@ class Slave:
             raise ValueError("give the FMU's path or an extracted folder (unzipdir)")
         md = read_model_description(unzipdir or path)
         if model is not None and md.modelName != model:
-            swapped = " (were the plant's and the controller's archives swapped?)" if md.modelName in MODELS else ""
+            swapped = ""
+            if ACTUATOR_MODEL in (model, md.modelName) and md.modelName in (*MODELS, ACTUATOR_MODEL):
+                swapped = " (were the plant's, the controller's and the actuator's archives swapped?)"
+            elif md.modelName in MODELS:
+                swapped = " (were the plant's and the controller's archives swapped?)"
             raise ValueError(f"{instance_name}: {path or unzipdir} holds the model {md.modelName}, not {model}{swapped}")
         api = for_version(md.fmiVersion)
         interface = cls.interface(md)
@@ -791,9 +806,17 @@ def _field(name: str) -> str:
 
 #: The model names of the plant's and the controller's archives.
 MODELS = ("WingRockPlant", "WingRockController")
+#: The model name of the actuator's archive (docs/model.md §9.5).
+ACTUATOR_MODEL = "WingRockActuator"
 
 #: Inputs the loop wires itself (not settable through `inputs=`).
-WIRED = {"plant": ("u",), "controller": ("phi", "p")}
+WIRED = {"plant": ("u",), "controller": ("phi", "p"), "actuator": ("u_cmd",)}
+
+#: The FMU states of a loop at one point: (time, plant state, controller state[, actuator state]).
+LoopState: TypeAlias = "tuple[float, tuple[float, Any], tuple[float, Any]] | " \
+                       "tuple[float, tuple[float, Any], tuple[float, Any], tuple[float, Any]]"
+#: A loop's serialized states: (time, plant bytes, controller bytes[, actuator bytes]).
+SavedLoop: TypeAlias = "tuple[float, bytes, bytes] | tuple[float, bytes, bytes, bytes]"
 
 
 def signal(name: str, given: InputSignal) -> Callable[[float], float]:
@@ -828,16 +851,25 @@ class ClosedLoop:
     `inputs`: per-step inputs of either FMU by variable name (`"d_ext"`, `"phi_ref"`, or
     `"plant.d_ext"`), each a function of t or (times, values), set at every communication point.
     `step`: the communication step, used as the ME controller's default `sample_period`.
+
+    `actuator_fmu`: WingRockActuator.fmu (FMI 2.0 or 3.0, Co-Simulation) between controller and
+    plant (docs/model.md §9.5), with its start values `actuator` (e.g. {"tau": 0.05}): the
+    controller's u is the actuator's `u_cmd`, the actuator's `u` the plant's u. The rows then hold
+    COLUMNS (`u` the command), `u_applied` (the actuator's output at the point, what the plant
+    holds over the step), then the extras; `unzipdirs` and `names` may give a third item, the
+    actuator's (its instance is named "actuator" by default).
     """
 
     def __init__(self, plant_fmu: str | None, controller_fmu: str | None,
                  plant: StartValues | None = None,
                  controller: StartValues | None = None, ordering: Ordering = "gauss-seidel",
                  extra: Iterable[str] = (), logger: Logger | None = None,
-                 unzipdirs: tuple[str, str] | None = None, names: tuple[str, str] = ("plant", "controller"),
+                 unzipdirs: tuple[str, str] | tuple[str, str, str] | None = None,
+                 names: tuple[str, str] | tuple[str, str, str] = ("plant", "controller"),
                  plant_interface: Interface = "co-simulation", relative_tolerance: float = 1e-10,
                  controller_interface: Interface = "co-simulation",
-                 inputs: Mapping[str, InputSignal] | None = None, step: float | None = None):
+                 inputs: Mapping[str, InputSignal] | None = None, step: float | None = None,
+                 actuator_fmu: str | None = None, actuator: StartValues | None = None):
         if ordering not in ORDERINGS:
             raise ValueError(f"unknown ordering {ordering!r} (expected {' or '.join(ORDERINGS)})")
         for name, interface in (("plant", plant_interface), ("controller", controller_interface)):
@@ -845,13 +877,18 @@ class ClosedLoop:
                 raise ValueError(f"unknown {name}_interface {interface!r} (expected {' or '.join(INTERFACES)})")
         if controller_interface == "model-exchange" and ordering != "gauss-seidel":
             raise ValueError("the ME controller samples at its events: use ordering='gauss-seidel'")
+        adir = unzipdirs[2] if unzipdirs is not None and len(unzipdirs) > 2 else None
+        if actuator is not None and actuator_fmu is None and adir is None:
+            raise ValueError("actuator start values given without the actuator's archive (actuator_fmu)")
         controller = dict(controller or {})
         if controller_interface == "model-exchange" and "sample_period" not in controller and step is not None:
             controller["sample_period"] = step
         self.ordering: Ordering = ordering
-        pdir, cdir = unzipdirs or (None, None)
+        pdir, cdir = unzipdirs[:2] if unzipdirs is not None else (None, None)
         self.plant: Slave
         self.controller: Slave
+        #: The actuator between controller and plant, or None (the two-FMU loop).
+        self.actuator: Slave | None = None
         if plant_interface == "model-exchange":
             self.plant = MePlant.load(plant_fmu, names[0], plant, logger=logger, unzipdir=pdir, model=MODELS[0],
                                       relative_tolerance=relative_tolerance)
@@ -865,26 +902,43 @@ class ClosedLoop:
             self.plant.close()
             raise
         try:
+            if actuator_fmu is not None or adir is not None:
+                self.actuator = Slave.load(actuator_fmu, names[2] if len(names) > 2 else "actuator", actuator,
+                                           logger=logger, unzipdir=adir, model=ACTUATOR_MODEL)
+        except BaseException:
+            self.close()
+            raise
+        try:
             self.inputs = self._resolve_inputs(inputs or {})
             # an FMI 3.0 array as extra: all its elements, named as in FMI 2.0 (c[1,1], ...)
             self.extra = tuple(e for x in extra for e in self.controller.elements(x))
-            self.names = list(COLUMNS) + [_field(x) for x in self.extra]
+            applied = [U_APPLIED] if self.actuator is not None else []
+            self.names = list(COLUMNS) + applied + [_field(x) for x in self.extra]
             self._p_out = self.plant.select(["phi", "p", "f"])
             self._c_in = self.controller.real_vrs(["phi", "p"])
             self._c_out = self.controller.select(["u", "e1", "e2", "s", "f_hat", *self.extra])
             self._p_u = self.plant.real_vrs(["u"])
+            if self.actuator is not None:
+                self._a_in = self.actuator.real_vrs(["u_cmd"])
+                self._a_out = self.actuator.select(["u"])
         except BaseException:
             self.close()
             raise
         self.time = 0.0
 
+    def units(self) -> list[tuple[str, Slave]]:
+        """(role, FMU) of each unit of the loop: plant, controller[, actuator]."""
+        out = [("plant", self.plant), ("controller", self.controller)]
+        return out + ([("actuator", self.actuator)] if self.actuator is not None else [])
+
     def _resolve_inputs(self, inputs: Mapping[str, InputSignal]) -> list[tuple[Slave, int, Callable[[float], float]]]:
-        """(FMU, value reference, signal) of each input, found by name in the plant, then the controller."""
+        """(FMU, value reference, signal) of each input, found by name in the plant, then the
+        controller (then the actuator)."""
         out = []
+        units = self.units()
         for key, given in inputs.items():
             owner, _, name = key.rpartition(".")
-            candidates = [(label, s) for label, s in (("plant", self.plant), ("controller", self.controller))
-                          if owner in ("", label)]
+            candidates = [(label, s) for label, s in units if owner in ("", label)]
             found = None
             for label, slave in candidates:
                 var = slave.variables.get(name) or slave.variables.get(name.replace("-", "_"))
@@ -894,7 +948,7 @@ class ClosedLoop:
                     found = (slave, int(var.valueReference), signal(key, given))
                     break
             if found is None:
-                free = [f"{label}.{v.name}" for label, s in (("plant", self.plant), ("controller", self.controller))
+                free = [f"{label}.{v.name}" for label, s in units
                         for v in s.variables.values() if v.causality == "input" and v.name not in WIRED[label]]
                 raise KeyError(f"{key!r} is not an input of the FMUs; inputs: {', '.join(free)}")
             out.append(found)
@@ -905,56 +959,80 @@ class ClosedLoop:
             slave.set_floats([vr], [input_value(f"{slave.name} vr {vr}", stimulus, self.time)])
 
     def exchange(self) -> tuple[float, ...]:
-        """Move values along the wires at the current point; returns (t, phi, p, u, ..., *extra).
+        """Move values along the wires at the current point; returns (t, phi, p, u, ..., *extra)
+        (with the actuator: (t, phi, p, u, ..., f_hat, u_applied, *extra)).
 
-        Gauss-Seidel: the per-step inputs, plant outputs -> controller inputs, then u is read.
+        Gauss-Seidel: the per-step inputs, plant outputs -> controller inputs, then u is read
+        (with the actuator: u -> its u_cmd, then its u is read).
         Jacobi: all outputs are read first (u from the inputs of the previous point), then all
         inputs are set.
+        The plant's u is set last: the controller's u, or the actuator's.
         """
-        p, c = self.plant, self.controller
+        p, c, a = self.plant, self.controller, self.actuator
         if self.ordering == "gauss-seidel":
             self._apply_inputs()
             phi, rate, f = p.get_floats(self._p_out)
             c.set_floats(self._c_in, [phi, rate])
             c.sample()
             u, e1, e2, s, f_hat, *more = c.get_floats(self._c_out)
+            if a is not None:
+                a.set_floats(self._a_in, [u])
+                (applied,) = a.get_floats(self._a_out)
         else:
             phi, rate, f = p.get_floats(self._p_out)
             u, e1, e2, s, f_hat, *more = c.get_floats(self._c_out)
+            if a is not None:
+                (applied,) = a.get_floats(self._a_out)
             c.set_floats(self._c_in, [phi, rate])
+            if a is not None:
+                a.set_floats(self._a_in, [u])
             self._apply_inputs()
-        p.set_floats(self._p_u, [u])
-        return (self.time, phi, rate, u, e1, e2, s, f, f_hat, *more)
+        if a is None:
+            p.set_floats(self._p_u, [u])
+            return (self.time, phi, rate, u, e1, e2, s, f, f_hat, *more)
+        p.set_floats(self._p_u, [applied])
+        return (self.time, phi, rate, u, e1, e2, s, f, f_hat, applied, *more)
 
     def step(self, h: float) -> None:
-        """Both FMUs over h (`Terminated` if one ends the simulation)."""
+        """Every FMU over h: controller, actuator, plant (`Terminated` if one ends the simulation)."""
         self.controller.step(h)
+        if self.actuator is not None:
+            self.actuator.step(h)
         self.plant.step(h)
         self.time += h
 
-    def get_state(self) -> tuple[float, tuple[float, Any], tuple[float, Any]]:
-        """Both FMU states (in memory) at the current point."""
-        return self.time, self.plant.get_state(), self.controller.get_state()
+    def get_state(self) -> LoopState:
+        """Every FMU's state (in memory) at the current point: (time, plant, controller[, actuator])."""
+        if self.actuator is None:
+            return self.time, self.plant.get_state(), self.controller.get_state()
+        return self.time, self.plant.get_state(), self.controller.get_state(), self.actuator.get_state()
 
-    def set_state(self, state: tuple[float, tuple[float, Any], tuple[float, Any]]) -> None:
-        self.time, ps, cs = state
-        self.plant.set_state(ps)
-        self.controller.set_state(cs)
+    def set_state(self, state: LoopState) -> None:
+        self._check_units(len(state) - 1)
+        self.time = state[0]
+        for (_, unit), unit_state in zip(self.units(), state[1:]):
+            unit.set_state(unit_state)
 
-    def free_state(self, state: tuple[float, tuple[float, Any], tuple[float, Any]]) -> None:
-        _, (_, ps), (_, cs) = state
-        self.plant.free_state(ps)
-        self.controller.free_state(cs)
+    def free_state(self, state: LoopState) -> None:
+        for (_, unit), (_, fmu_state) in zip(self.units(), state[1:]):
+            unit.free_state(fmu_state)
 
-    def serialize(self) -> tuple[float, bytes, bytes]:
-        """(time, plant bytes, controller bytes)."""
-        return self.time, self.plant.serialize()[1], self.controller.serialize()[1]
+    def serialize(self) -> SavedLoop:
+        """(time, plant bytes, controller bytes[, actuator bytes])."""
+        if self.actuator is None:
+            return self.time, self.plant.serialize()[1], self.controller.serialize()[1]
+        return self.time, self.plant.serialize()[1], self.controller.serialize()[1], self.actuator.serialize()[1]
 
-    def deserialize(self, saved: tuple[float, bytes, bytes]) -> None:
-        time, pb, cb = saved
-        self.plant.deserialize((time, pb))
-        self.controller.deserialize((time, cb))
+    def deserialize(self, saved: SavedLoop) -> None:
+        self._check_units(len(saved) - 1)
+        time = saved[0]
+        for (_, unit), blob in zip(self.units(), saved[1:]):
+            unit.deserialize((time, blob))
         self.time = time
+
+    def _check_units(self, n: int) -> None:
+        if n != len(self.units()):
+            raise ValueError(f"a state of {n} FMUs, but this loop has {len(self.units())}")
 
     def run(self, steps: ArrayLike, times: ArrayLike | None = None, reference: bool = False) -> Result:
         """Exchange, step over each h of `steps`, exchange at the end; one row per point, its `t`
@@ -975,9 +1053,13 @@ class ClosedLoop:
 
     def close(self) -> None:
         try:
-            self.controller.close()
+            if self.actuator is not None:
+                self.actuator.close()
         finally:
-            self.plant.close()
+            try:
+                self.controller.close()
+            finally:
+                self.plant.close()
 
     def __enter__(self) -> ClosedLoop:
         return self
@@ -1046,7 +1128,8 @@ def cosimulate(plant_fmu: str, controller_fmu: str, plant: StartValues | None = 
                stop: float = 20.0, ordering: Ordering = "gauss-seidel", extra: Iterable[str] = (),
                logger: Logger | None = None, plant_interface: Interface = "co-simulation",
                relative_tolerance: float = 1e-10, controller_interface: Interface = "co-simulation",
-               inputs: Mapping[str, InputSignal] | None = None, reference: bool = False) -> Result:
+               inputs: Mapping[str, InputSignal] | None = None, reference: bool = False,
+               actuator_fmu: str | None = None, actuator: StartValues | None = None) -> Result:
     """Run the closed loop; returns a `Result` (fields COLUMNS + the `extra` controller outputs,
     and the `status`: a run the plant ends, e.g. at a runaway, keeps its rows up to there). The
     `t` column holds the nominal times k·h (`nominal_times`) of a scalar step.
@@ -1062,11 +1145,14 @@ def cosimulate(plant_fmu: str, controller_fmu: str, plant: StartValues | None = 
     inputs: per-step inputs by name, e.g. {"d_ext": lambda t: 0.5 * (t > 5)} (see `ClosedLoop`).
     reference=True: the loop through FMPy's per-call methods, the reference of the default fast
     loop (the same rows bit for bit; see `ClosedLoop.run`).
+    actuator_fmu: WingRockActuator.fmu between controller and plant, with its start values
+    `actuator` (docs/model.md §9.5; see `ClosedLoop`): `u` is the command, `u_applied` the
+    actuator's output that the plant receives.
     """
     with ClosedLoop(plant_fmu, controller_fmu, plant, controller, ordering, extra, logger,
                     plant_interface=plant_interface, relative_tolerance=relative_tolerance,
                     controller_interface=controller_interface, inputs=inputs,
-                    step=_uniform_step(step)) as loop:
+                    step=_uniform_step(step), actuator_fmu=actuator_fmu, actuator=actuator) as loop:
         times = None if np.ndim(step) else nominal_times(float(step), stop)  # type: ignore[arg-type]
         return loop.run(step_sizes(step, stop), times, reference=reference)
 

@@ -30,8 +30,8 @@ def test_the_wheel_carries_the_archives_of_dist_byte_for_byte(wheel, dist):
         names = z.namelist()
         packed = {n.removeprefix("wingrock_fmu/archives/"): z.read(n) for n in names
                   if n.startswith("wingrock_fmu/archives/")}
-    want = ["WingRockClosedLoop.ssp", "WingRockController.fmu", "WingRockPlant.fmu",
-            "fmi3/WingRockController.fmu", "fmi3/WingRockPlant.fmu"]
+    want = ["WingRockActuatedLoop.ssp", "WingRockActuator.fmu", "WingRockClosedLoop.ssp", "WingRockController.fmu",
+            "WingRockPlant.fmu", "fmi3/WingRockActuator.fmu", "fmi3/WingRockController.fmu", "fmi3/WingRockPlant.fmu"]
     assert sorted(packed) == want
     assert {"wingrock_fmu/py.typed", "wingrock_fmu/cosim.py"} <= set(names)
     for name in want:
@@ -62,7 +62,8 @@ def run(venv: tuple[Path, dict[str, str]], code: str, cwd: Path) -> str:
 def test_archive_finds_every_archive_inside_the_installed_package(venv, tmp_path):
     out = run(venv, "import wingrock_fmu as w\n"
                     "print(w.__file__)\n"
-                    "for n, v in [('plant', 2), ('controller', 2), ('ssp', 2), ('plant', 3), ('controller', 3)]:\n"
+                    "for n, v in [('plant', 2), ('controller', 2), ('actuator', 2), ('ssp', 2), ('actuated_ssp', 2),\n"
+                    "             ('plant', 3), ('controller', 3), ('actuator', 3)]:\n"
                     "    print(w.archive(n, fmi=v))\n", tmp_path)
     package, *paths = out.split()
     folder = Path(package).parent
