@@ -4,7 +4,8 @@
 rows (the raw float64 bits, NaN payloads included), the FMUs' log messages, the exceptions
 (`FMUError` with its function, status, FMU and reason; `Terminated`; a refused input), the rows a
 runaway leaves and its `Status`, and the clocks the loop and its units are left at. FMI 2.0 and 3.0,
-both orderings, the plant's and the controller's Model Exchange interfaces."""
+both orderings, the plant's and the controller's Model Exchange interfaces; issue 28: the loop
+through the actuator (controller → actuator → plant) the same way."""
 
 from __future__ import annotations
 
@@ -53,8 +54,8 @@ def outcome(make: Callable[..., ClosedLoop], reference: bool, steps: Any, times:
             got.update(names=run.names, status=run.status, bits=bits(run))
         except Exception as e:  # compared between the two paths below
             got.update(raised=described(e))
-        got.update(clocks=(loop.time, loop.plant.time, loop.controller.time), records=records,
-                   kept=(list(loop.plant.messages), list(loop.controller.messages)))
+        got.update(clocks=(loop.time, *(unit.time for _, unit in loop.units())), records=records,
+                   kept=tuple(list(unit.messages) for _, unit in loop.units()))
     return got
 
 
@@ -219,3 +220,92 @@ def test_sweep_cases_give_the_same_figures(plant_fmu, controller_fmu):
                     assert value == other, (key, got)
     finally:
         fmu_sweep.release_worker()
+
+
+# ---------------------------------------------------------------- issue 28: through the actuator
+
+#: The paper's small start at 25°: through the default actuator it runs away within 2 s
+#: (docs/model.md §9.7); with the rate limit lifted to 200 rad/s³ at 50 ms it tracks.
+SMALL = {"alpha": 25, "phi0": 0.2, "p0": 0.05}
+LIFTED = {"tau": 0.05, "rate_max": 200.0}
+
+
+@pytest.fixture(params=["2.0", "3.0"])
+def three(request, plant_fmu, controller_fmu, actuator_fmu, plant_fmu3, controller_fmu3,
+          actuator_fmu3) -> tuple[str, str, str]:
+    """(plant, controller, actuator) archives of one FMI version."""
+    if request.param == "2.0":
+        return plant_fmu, controller_fmu, actuator_fmu
+    return plant_fmu3, controller_fmu3, actuator_fmu3
+
+
+def actuated_loop_of(plant_fmu: str, controller_fmu: str, actuator_fmu: str, **options: Any) -> Callable[..., ClosedLoop]:
+    return lambda **more: ClosedLoop(plant_fmu, controller_fmu, actuator_fmu=actuator_fmu, **{**options, **more})
+
+
+@pytest.mark.parametrize("ordering", ORDERINGS)
+def test_the_actuated_loop_is_bit_identical(three, ordering):
+    """20 s through an actuator that lets MF-SMC track; the applied u is the column after COLUMNS."""
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, actuator=LIFTED, ordering=ordering),
+                      step_sizes(1e-3, 20.0), nominal_times(1e-3, 20.0))
+    assert not now["status"].terminated and now["bits"].shape == (20001, 10)
+    assert now["names"][9] == "u_applied" and len(now["clocks"]) == 4 and len(now["kept"]) == 3
+
+
+@pytest.mark.parametrize("ordering", ORDERINGS)
+def test_the_actuated_loop_with_extras_inputs_and_uneven_steps(three, ordering):
+    rng = np.random.default_rng(28)
+    steps = rng.uniform(2e-4, 2e-3, 2000)
+    inputs = {"d_ext": lambda t: 0.3 * (t > 0.5), "phi_ref": ([0.0, 1.0, 3.0], [0.0, 0.2, -0.1])}
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, actuator=LIFTED, controller={"external_reference": True},
+                                       ordering=ordering, extra=EXTRA, inputs=inputs), steps)
+    assert now["bits"].shape[1] == 9 + 1 + 1 + 1 + 4 + 1 and now["names"][9:11] == ("u_applied", "kp")
+
+
+@pytest.mark.parametrize("ordering", ORDERINGS)
+def test_the_runaway_through_the_default_actuator_ends_both_the_same_way(three, ordering):
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, ordering=ordering),
+                      step_sizes(1e-3, 20.0), nominal_times(1e-3, 20.0))
+    assert now["status"].terminated and now["status"].fmu == "plant" and "ran away" in now["status"].reason
+    assert 1000 < len(now["bits"]) < 2500 and now["records"], now["status"]
+
+
+@pytest.mark.parametrize("ordering", ORDERINGS)
+def test_a_refused_actuator_step_raises_the_same_fmu_error(three, ordering):
+    def off(loop: ClosedLoop) -> None:
+        assert loop.actuator is not None
+        loop.actuator.time = 0.5
+
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, ordering=ordering), step_sizes(1e-3, 1.0), prepare=off)
+    kind, _, function, status, fmu, reason, *_ = now["raised"]
+    assert kind is FMUError and function.endswith("DoStep") and status == 3 and fmu == "actuator" and reason
+
+
+def test_the_actuated_loop_with_the_model_exchange_plant(three):
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, actuator=LIFTED, plant_interface="model-exchange"),
+                      step_sizes(1e-3, 1.0), nominal_times(1e-3, 1.0))
+    assert now["bits"].shape == (1001, 10)
+
+
+def test_the_actuated_loop_with_the_model_exchange_controller(three):
+    now = assert_same(actuated_loop_of(*three, plant=SMALL, actuator=LIFTED, step=2e-3,
+                                       controller_interface="model-exchange", extra=EXTRA),
+                      step_sizes(2e-3, 1.0), nominal_times(2e-3, 1.0))
+    assert now["bits"].shape[0] == 501
+
+
+def test_an_fmi3_actuator_in_an_fmi2_loop(plant_fmu, controller_fmu, actuator_fmu3):
+    now = assert_same(actuated_loop_of(plant_fmu, controller_fmu, actuator_fmu3, plant=SMALL, actuator=LIFTED),
+                      step_sizes(1e-3, 2.0), nominal_times(1e-3, 2.0))
+    assert now["bits"].shape == (2001, 10)
+
+
+def test_a_replaced_actuator_method_runs_the_reference_loop(plant_fmu, controller_fmu, actuator_fmu, monkeypatch):
+    with ClosedLoop(plant_fmu, controller_fmu, actuator_fmu=actuator_fmu) as loop:
+        assert loop.actuator is not None and _fast.replicates(loop)
+        calls = []
+        real = loop.actuator.step
+        monkeypatch.setattr(loop.actuator, "step", lambda h: (calls.append(h), real(h)))
+        assert not _fast.replicates(loop)
+        run = loop.run(np.full(10, 1e-3))
+    assert len(run) == 11 and len(calls) == 10
