@@ -245,6 +245,47 @@ def ablation(idx, labels, alpha, path):
     return _save(fig, path)
 
 
+def actuator(acts, taus, lifted, path, u_max=20.0, horizon=4.0):
+    """MF-SMC through the roll actuator (docs/model.md §9.7), one case: φ against the reference, and
+    the commanded vs the applied u, at each τ with the default limits and at (τ, rate limit) =
+    `lifted`; u on a symmetric log axis (linear within ±u_max), the runaway marked."""
+    panels = [next((a for a in acts if a.tau == tau and a.rate_max == min(b.rate_max for b in acts)), None)
+              for tau in taus]
+    panels.append(next((a for a in acts if (a.tau, a.rate_max) == tuple(lifted)), None))
+    panels = [a for a in panels if a is not None]
+    fig, ax = plt.subplots(2, len(panels), figsize=(3.2 * len(panels), 6.5), sharex=True, sharey="row", squeeze=False)
+    for col, a in enumerate(panels):
+        d = a.data
+        m = d.t <= horizon
+        ax[0, col].plot(d.t[m], d.phi[m] * DEG, lw=0.9, label="φ")
+        ax[0, col].plot(d.t[m], (d.phi - d.e1)[m] * DEG, "k--", lw=0.8, label="φd = sin t")
+        ax[1, col].plot(d.t[m], d.u[m] * DEG, lw=0.8, color="C3", label="u commanded")
+        ax[1, col].plot(d.t[m], d.u_applied[m] * DEG, lw=0.9, color="C0", label="u applied")
+        for k, lim in enumerate((u_max, -u_max)):
+            ax[1, col].axhline(lim * DEG, color="k", ls=":", lw=0.7, label="±u_max" if k == 0 else None)
+        ax[1, col].set_yscale("symlog", linthresh=u_max * DEG)
+        runaway = a.metrics.get("runaway")
+        if runaway is not None:
+            for row in ax[:, col]:
+                row.axvline(runaway, color="C3", ls=":", lw=0.9)
+            ax[0, col].text(0.03, 0.04, f"runaway at {runaway:.2f} s", transform=ax[0, col].transAxes, fontsize=8,
+                            color="C3")
+        else:
+            verdict = "suppressed" if a.metrics.get("suppressed") else "not suppressed"
+            ax[0, col].text(0.03, 0.04, f"{verdict}: RMS e1 (10–20 s) {a.metrics['rms_e1'] * DEG:.2g} deg",
+                            transform=ax[0, col].transAxes, fontsize=8)
+        limits = "default limits" if col < len(taus) else "rate limit lifted"
+        ax[0, col].set_title(f"τ = {a.tau * 1e3:g} ms, u̇max = {a.rate_max:g} rad/s³\n({limits})", fontsize=9)
+        ax[1, col].set_xlabel("t (s)")
+    ax[0, 0].set_ylabel("roll angle φ (deg)")
+    ax[1, 0].set_ylabel("u (deg/s²), symlog: linear within ±u_max")
+    ax[0, 0].legend(loc="upper right", fontsize=7)
+    ax[1, 0].legend(loc="upper right", fontsize=7)
+    first = panels[0]
+    fig.suptitle(f"MF-SMC through the roll actuator (±{u_max:g} rad/s²) — {_title(first.case, first.alpha)}")
+    return _save(fig, path)
+
+
 def save(fig, path: Path, dpi: int = DPI) -> Path:
     """`path` (PNG) and the same figure as PDF beside it; closes the figure."""
     fig.savefig(path, dpi=dpi)

@@ -1,6 +1,7 @@
 """The paper's study through the FMUs: every case (docs/model.md §3) with every algorithm, an ablation,
-open-loop limit cycles, in Gauss–Seidel and in Jacobi order; writes results/csv/*.csv, the figures
-(results/*.png and *.pdf) and results/summary.md.
+open-loop limit cycles, in Gauss–Seidel and in Jacobi order, and MF-SMC through the roll actuator
+(docs/model.md §9.7: the three FMUs at τ = 10, 20, 50 ms with the default limits, and with the rate
+limit lifted); writes results/csv/*.csv, the figures (results/*.png and *.pdf) and results/summary.md.
 
     .venv/bin/python python/study.py          (FMUs from $WINGROCK_DIST, default <repo>/dist)
 
@@ -28,6 +29,7 @@ REPO = Path(__file__).resolve().parent.parent
 DIST = Path(os.environ.get("WINGROCK_DIST", REPO / "dist"))
 PLANT_FMU = str(DIST / "WingRockPlant.fmu")
 CONTROLLER_FMU = str(DIST / "WingRockController.fmu")
+ACTUATOR_FMU = str(DIST / "WingRockActuator.fmu")
 OUT = REPO / "results"
 CSV = OUT / "csv"
 
@@ -187,6 +189,82 @@ def progress(i: int, n: int, run: Run, dt: float):
           f"{dt:.1f} s", flush=True)
 
 
+# --- through the actuator (docs/model.md §9.7) -----------------------------------------------------
+
+#: The actuator's time constants of the study (s) and its default limits (docs/model.md §9.2).
+TAUS = (0.01, 0.02, 0.05)
+U_MAX, RATE_MAX = 20.0, 80.0
+#: What it takes: rate limits (rad/s³) tried at the slowest lag with the small start.
+LIFTED = ((0.05, 150.0), (0.05, 200.0))
+#: The case fig10 shows.
+ACTUATED_FIGURE_CASE = ("small", 25.0)
+
+
+@dataclass
+class ActuatedRun:
+    """MF-SMC (the paper's gains) through the actuator: one case at one (τ, rate limit)."""
+
+    case: str
+    alpha: float
+    tau: float
+    rate_max: float
+    metrics: dict
+    data: object | None = None  # the wingrock_fmu.Result, kept for the figure's case only
+    error: str = ""
+
+
+def suppressed(m: dict) -> bool:
+    """Wing rock suppressed as the Rust core's study judges it (tests/numerics/actuator.rs): the
+    run reaches its end, position settling ≤ 2 s and RMS e1 over 10–20 s ≤ 3e-3 rad (docs/model.md §4)."""
+    return m["runaway"] is None and m["ts_pos"] <= 2.0 and m["rms_e1"] <= 3e-3
+
+
+def actuated_loop(job: tuple) -> tuple[ActuatedRun, float]:
+    """The three FMUs controller → actuator → plant (Gauss–Seidel, 1 ms, 20 s) for one job
+    (case, α, τ, rate limit), and its wall time."""
+    case, alpha, tau, rate_max = job
+    phi0, p0 = STARTS[case]
+    t0 = time.perf_counter()
+    try:
+        r = cosimulate(PLANT_FMU, CONTROLLER_FMU, plant={"alpha": alpha, "phi0": phi0, "p0": p0},
+                       controller={"algorithm": "mfsmc"}, step=STEP, stop=STOP, actuator_fmu=ACTUATOR_FMU,
+                       actuator={"tau": tau, "rate_max": rate_max, "u_max": U_MAX})
+    except FMICallException as exc:  # an FMU refused a step with fmi2Error
+        return ActuatedRun(case, alpha, tau, rate_max, {}, error=f"{type(exc).__name__}: {exc}"), \
+            time.perf_counter() - t0
+    write_csv(CSV / f"actuated_{case}_a{alpha:g}_tau{tau * 1e3:g}ms_rate{rate_max:g}.csv", r)
+    ended = r.status.terminated
+    m = {
+        "runaway": r.status.time if ended else None,
+        "reason": r.status.reason,
+        "ts_pos": settling_time(r.t, r.e1, POSITION_TOL) if not ended else float("inf"),
+        "rms_e1": rms(r.t, r.e1) if not ended else float("nan"),
+        "peak_cmd": float(np.max(np.abs(r.u))),
+        "peak_applied": float(np.max(np.abs(r.u_applied))),
+        "max_rate": float(np.max(np.abs(np.diff(r.u_applied)) / np.diff(r.t))),
+    }
+    m["suppressed"] = suppressed(m)
+    keep = (case, alpha) == ACTUATED_FIGURE_CASE
+    return ActuatedRun(case, alpha, tau, rate_max, m, r if keep else None), time.perf_counter() - t0
+
+
+def actuated_jobs() -> list[tuple]:
+    """Every case at every τ with the default limits, then the small cases with lifted rate limits."""
+    jobs = [(case, alpha, tau, RATE_MAX) for tau in TAUS for alpha in ALPHAS for case in STARTS]
+    return jobs + [("small", alpha, tau, rate) for tau, rate in LIFTED for alpha in ALPHAS]
+
+
+def actuated_progress(i: int, n: int, run: ActuatedRun, dt: float):
+    head = f"[actuator {i:2d}/{n}] τ={run.tau * 1e3:g} ms u̇max={run.rate_max:g} {run.case:5s} α={run.alpha:<4g}"
+    if run.error:
+        print(f"{head} FAILED ({run.error})  {dt:.1f} s", flush=True)
+        return
+    m = run.metrics
+    what = (f"runaway at {m['runaway']:.3f} s" if m["runaway"] is not None else
+            f"{'suppressed' if m['suppressed'] else 'not suppressed'}, RMS e1={m['rms_e1']:.2e} rad")
+    print(f"{head} {what}  peak|u_cmd|={m['peak_cmd']:.2g}  peak|u|={m['peak_applied']:.4g}  {dt:.1f} s", flush=True)
+
+
 # --- summary.md --------------------------------------------------------------------------------
 
 PAPER = {  # the paper's Tables 2–3; ESAFIS and RBF are its citations of Rong et al. 2014
@@ -331,6 +409,90 @@ def _chattering_text(idx):
             f"{min(rm['smc']):.1e} rad for the boundary-layer smc): at a 1 kHz update rate chattering buys accuracy."]
 
 
+def _count(acts, tau, rate=RATE_MAX, cases=None):
+    """(suppressed, runs) among the actuated runs at (τ, rate limit), of the given starts."""
+    runs = [a for a in acts if a.tau == tau and a.rate_max == rate and not a.error and (cases is None or a.case in cases)]
+    return sum(a.metrics["suppressed"] for a in runs), len(runs)
+
+
+def _actuator_table(acts):
+    lines = ["| τ (ms) | u̇max (rad/s³) | case | α (°) | wing rock suppressed | runaway at (s) / RMS e1 10–20 s (rad) "
+             "| peak \\|u\\| commanded (rad/s²) | peak \\|u\\| applied (rad/s²) | max \\|du/dt\\| applied (rad/s³) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for a in acts:
+        head = f"| {a.tau * 1e3:g} | {a.rate_max:g} | {a.case} | {a.alpha:g} |"
+        if a.error:
+            lines.append(f"{head} failed: {a.error} | | | | |")
+            continue
+        m = a.metrics
+        end = f"runaway at {m['runaway']:.3f} s" if m["runaway"] is not None else f"{m['rms_e1']:.2e} rad"
+        lines.append(f"{head} {'yes' if m['suppressed'] else 'no'} | {end} | {m['peak_cmd']:.3g} | "
+                     f"{m['peak_applied']:.4g} | {m['max_rate']:.4g} |")
+    return lines
+
+
+def _actuator_text(acts, idx):
+    """The answer to issue 28's question, from the actuated runs (and the runs without the actuator)."""
+    default = [a for a in acts if a.rate_max == RATE_MAX and not a.error]
+    if not default:
+        return []
+    n_cases = len(STARTS) * len(ALPHAS)
+    counts = [_count(acts, tau) for tau in TAUS]
+    total = sum(c for c, _ in counts)
+    taus = ", ".join(f"{tau * 1e3:g}" for tau in TAUS)
+    per_tau = ", ".join(f"{c} of {n} at {tau * 1e3:g} ms" for (c, n), tau in zip(counts, TAUS))
+    if total == 0:
+        answer = f"**No.** MF-SMC suppresses wing rock in none of the {n_cases} cases at any τ ({per_tau})."
+    elif total == sum(n for _, n in counts):
+        answer = f"**Yes**, in every case at every τ ({per_tau})."
+    else:
+        answer = f"**Only in part**: it suppresses wing rock in {per_tau}."
+    out = ["", "## Through the actuator (docs/model.md §9)", "",
+           f"Can MF-SMC with the paper's gains still suppress wing rock through a roll actuator of τ = {taus} ms with "
+           f"realistic limits (±{U_MAX:g} rad/s², {RATE_MAX:g} rad/s³, docs/model.md §9.2)? The three FMUs "
+           "`WingRockPlant.fmu`, `WingRockController.fmu` and `WingRockActuator.fmu` wired controller → actuator → "
+           f"plant (`wingrock_fmu.ClosedLoop(..., actuator_fmu=)`), Gauss–Seidel, {STEP * 1e3:g} ms, {STOP:g} s, the "
+           "six cases. Wing rock counts as suppressed when the run reaches its end with position settling ≤ 2 s and "
+           "RMS e1 over 10–20 s ≤ 3e-3 rad (docs/model.md §4; the criterion of the Rust core's study, "
+           "`tests/numerics/actuator.rs`). `u` is the controller's command, the applied u the actuator's output, "
+           "what the plant receives (fig10).", "", answer, ""]
+    unstable = [a for a in default if a.alpha != 15.0]
+    stable = [a for a in default if a.alpha == 15.0]
+    ran = [a.metrics["runaway"] for a in unstable if a.metrics["runaway"] is not None]
+    if unstable and len(ran) == len(unstable):
+        out.append(f"- Where the origin is unstable (α = 21.5° and 25°, the wing-rock angles) the roll runs away in "
+                   f"every run, at t = {min(ran):.2f}–{max(ran):.2f} s: the plant leaves its admissible region and "
+                   "ends the run (fmi2Discard).")
+    bounded = [a for a in stable if a.metrics["runaway"] is None]
+    if bounded:
+        free = [idx[(c, 15.0, "mfsmc")].metrics["rms_e1"] for c in STARTS if (c, 15.0, "mfsmc") in idx]
+        without = f" (without the actuator: {_mm(min(free), max(free), '{:.1e}')} rad)" if free else ""
+        out.append(f"- At α = 15° the loop stays bounded in {len(bounded)} of {len(stable)} runs but φ does not "
+                   f"follow the reference: RMS e1 {_mm(min(a.metrics['rms_e1'] for a in bounded), max(a.metrics['rms_e1'] for a in bounded))} "
+                   f"rad{without}.")
+    pk_a = [a.metrics["peak_applied"] for a in default]
+    pk_c = [a.metrics["peak_cmd"] for a in default]
+    rate = max(a.metrics["max_rate"] for a in default)
+    out.append(f"- The applied u reaches {min(pk_a):.4g}–{max(pk_a):.4g} rad/s² and never passes the limit "
+               f"{U_MAX:g}; it never moves faster than {rate:.4g} rad/s³ (limit {RATE_MAX:g}). The controller does not "
+               f"know the limits: its command winds up to {min(pk_c):.2g}–{max(pk_c):.2g} rad/s².")
+    tried = []
+    for tau, rate_max in LIFTED:
+        c, n = _count(acts, tau, rate_max, ("small",))
+        done = [a for a in acts if a.tau == tau and a.rate_max == rate_max and not a.error and a.metrics["suppressed"]]
+        detail = (f" (position settling {_mm(min(a.metrics['ts_pos'] for a in done), max(a.metrics['ts_pos'] for a in done))} s, "
+                  f"RMS e1 {_mm(min(a.metrics['rms_e1'] for a in done), max(a.metrics['rms_e1'] for a in done), '{:.1e}')} rad)"
+                  if done else "")
+        tried.append(f"at {rate_max:g} rad/s³ ({rate_max / RATE_MAX:g} × the default) and τ = {tau * 1e3:g} ms "
+                     f"in {c} of {n}{detail}")
+    if tried:
+        out.append("- What it takes: with the rate limit lifted (the position limit kept), MF-SMC suppresses wing rock "
+                   "from the small start " + "; ".join(tried) + ".")
+    out += ["", "Rows: every case at each τ with the default limits, then the small start with the lifted rate limits.",
+            ""]
+    return out + _actuator_table(acts)
+
+
 #: Every figure of results/ (PNG, and PDF beside it) and what it shows; the step map is the Rust sweep's.
 FIGURES = {
     "fig1_small_a25_tracking": "small start, α = 25°: φ, p against the reference, e1, e2, s, u, and the first "
@@ -345,6 +507,9 @@ FIGURES = {
     "fig8_open_loop": "open-loop plant: φ(t) and phase portraits at each α (limit cycles, the escape at 15°)",
     "fig9_hopf": "eigenvalues of the FMU's Jacobian at the origin against α (Hopf point) and the limit-cycle "
                  "amplitudes (`python/linearization.py`)",
+    "fig10_actuator": "MF-SMC through the roll actuator, small start at α = 25°: φ against the reference and the "
+                      "commanded vs the applied u at τ = 10, 20, 50 ms with the default limits (±20 rad/s², "
+                      "80 rad/s³), and at 50 ms with the rate limit lifted to 200 rad/s³",
     "robustness_settling": "position settling time over φ(0) × p(0), per α and algorithm (Rust sweep, 1 ms)",
     "robustness_rms": "RMS e1 over 10–20 s over φ(0) × p(0), per α and algorithm (Rust sweep, 1 ms)",
     "robustness_model_error": "RMS e1 against model error × α at both starts (Rust sweep, 1 ms)",
@@ -384,13 +549,14 @@ def _ordering_text(idx, jdx):
             f"docs/model.md §4's acceptance figures in Jacobi order.", ""]
 
 
-def write_summary(path: Path, runs, loops, wall: float):
+def write_summary(path: Path, runs, loops, wall: float, acts=()):
     import fmpy
     idx = {(r.case, r.alpha, r.label): r for r in runs if r.data is not None and r.ordering == "gauss-seidel"}
     jdx = {(r.case, r.alpha, r.label): r for r in runs if r.data is not None and r.ordering == "jacobi"}
     L = ["# Study: moving-fuzzy SMC of wing rock, through the FMUs", "",
          f"Generated by `scripts/study.sh` (builds the FMUs, then `python/study.py`); {len(runs)} closed-loop "
-         f"co-simulations, {len(loops)} open-loop runs and the figures took **{wall:.0f} s** wall time "
+         f"co-simulations, {len(acts)} through the actuator, {len(loops)} open-loop runs and the figures took "
+         f"**{wall:.0f} s** wall time "
          f"(FMPy {fmpy.__version__}, 2-core machine). CSVs of every run: `results/csv/` (not in git).", "",
          "## Setup", "",
          f"- `WingRockPlant.fmu` + `WingRockController.fmu`, FMPy `FMU2Slave`, Gauss–Seidel (and Jacobi for the "
@@ -434,6 +600,7 @@ def write_summary(path: Path, runs, loops, wall: float):
               f"{min(pp):.0f}–{max(pp):.0f} rad/s: k2 = 60 with e1(0) = 1.8 rad gives s(0) = 108. No real aileron "
               "provides a roll acceleration of ~2,100 rad/s²; the paper's large case is a numerical exercise. The "
               "controller's `u_max` parameter (not used in this study) imposes an actuator limit."]
+    L += _actuator_text(acts, idx)
     L += ["", "## Open loop (plant alone, u = 0, Ad = 0)", "",
           "| α (°) | φ0 (rad) | p0 (rad/s) | simulated | outcome | max \\|φ\\|, last 300 s (rad) | period (s) |",
           "|---|---|---|---|---|---|---|"]
@@ -479,11 +646,25 @@ def headline(idx, jdx) -> list[str]:
                    f"{meeting(idx)} of {n} cases in Gauss–Seidel order and {meeting(jdx)} of {n} in Jacobi order."]
 
 
-def write_results_page(idx, jdx) -> None:
+def actuator_headline(acts) -> list[str]:
+    """MF-SMC through the actuator: in how many cases it suppresses wing rock, per τ."""
+    if not any(a.rate_max == RATE_MAX and not a.error for a in acts):
+        return []
+    per_tau = ", ".join(f"{c} of {n} at τ = {tau * 1e3:g} ms" for (c, n), tau in
+                        ((_count(acts, tau), tau) for tau in TAUS))
+    lifted = "; ".join(f"with the rate limit at {rate:g} rad/s³ (τ = {tau * 1e3:g} ms), in "
+                       f"{'{} of {}'.format(*_count(acts, tau, rate, ('small',)))} small-start cases"
+                       for tau, rate in LIFTED)
+    return ["", f"Through the roll actuator (docs/model.md §9; ±{U_MAX:g} rad/s², {RATE_MAX:g} rad/s³) MF-SMC with the "
+            f"paper's gains suppresses wing rock in {per_tau}; {lifted}."]
+
+
+def write_results_page(idx, jdx, acts=()) -> None:
     """The generated block of docs/results.md."""
     text = RESULTS_PAGE.read_text()
     i, j = text.index(PAGE_BEGIN) + len(PAGE_BEGIN), text.index(PAGE_END)
-    RESULTS_PAGE.write_text(text[:i] + "\n".join(headline(idx, jdx)) + "\n" + text[j:])
+    block = headline(idx, jdx) + actuator_headline(acts)
+    RESULTS_PAGE.write_text(text[:i] + "\n".join(block) + "\n" + text[j:])
 
 
 def main() -> int:
@@ -491,7 +672,7 @@ def main() -> int:
 
     t_start = time.perf_counter()
     CSV.mkdir(parents=True, exist_ok=True)
-    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+    for fmu in (PLANT_FMU, CONTROLLER_FMU, ACTUATOR_FMU):
         if not Path(fmu).is_file():
             print(f"study: {fmu} not found (build with `cargo run --release -p fmu-build`)", file=sys.stderr)
             return 2
@@ -506,10 +687,16 @@ def main() -> int:
     jobs = [(*job, "gauss-seidel") for job in jobs] + [(*job, "jacobi") for job in jobs if job[2] in MAIN]
     runs = []
     # The runs are independent: one process per core, results in job order.
+    acts = []
     with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         for i, (run, dt) in enumerate(pool.map(timed_closed_loop, jobs), 1):
             runs.append(run)
             progress(i, len(jobs), run, dt)
+        # MF-SMC through the actuator (docs/model.md §9.7).
+        more = actuated_jobs()
+        for i, (act, dt) in enumerate(pool.map(actuated_loop, more), 1):
+            acts.append(act)
+            actuated_progress(i, len(more), act, dt)
 
     loops = []
     for alpha, starts in OPEN_LOOP_STARTS.items():
@@ -526,17 +713,20 @@ def main() -> int:
             print(f"[open loop] α={alpha:<4g} φ0={phi0:<4g} p0={p0:<4g} {t[-1]:5.0f} s simulated: {what}", flush=True)
 
     paths = figures.make_all([r for r in runs if r.ordering == "gauss-seidel"], loops, OUT)
+    paths.append(figures.actuator([a for a in acts if a.data is not None], TAUS, LIFTED[-1], OUT / "fig10_actuator.png",
+                                  u_max=U_MAX))
     for p in paths:
         print(f"[figure] {p.relative_to(REPO)}", flush=True)
     wall = time.perf_counter() - t_start
-    write_summary(OUT / "summary.md", runs, loops, wall)
+    write_summary(OUT / "summary.md", runs, loops, wall, acts)
     by_key = lambda order: {(r.case, r.alpha, r.label): r for r in runs if r.data is not None and r.ordering == order}
-    write_results_page(by_key("gauss-seidel"), by_key("jacobi"))
+    write_results_page(by_key("gauss-seidel"), by_key("jacobi"), acts)
     print(f"[results page] {RESULTS_PAGE.relative_to(REPO)}")
     print(f"[summary] {(OUT / 'summary.md').relative_to(REPO)}")
-    print(f"study: {len(runs)} closed-loop runs, {len(loops)} open-loop runs, wall time {wall:.1f} s")
+    print(f"study: {len(runs)} closed-loop runs, {len(acts)} through the actuator, {len(loops)} open-loop runs, "
+          f"wall time {wall:.1f} s")
     failed = [r for r in runs if r.data is None and r.label in MAIN and r.ordering == "gauss-seidel"]
-    return 1 if failed else 0
+    return 1 if failed or any(a.error for a in acts) else 0
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the Python wheel with the built archives inside, for users without a Rust toolchain:
 DIST/wingrock_fmu-<version>-py3-none-any.whl holds the package `wingrock_fmu` and, as its package
-data `wingrock_fmu/archives/`, the FMI 2.0 and 3.0 archives and the SSP of DIST (the names and
+data `wingrock_fmu/archives/`, the FMI 2.0 and 3.0 archives and the SSPs of DIST (the names and
 folders of `wingrock_fmu.archives`, which `archive()` reads back).
 
     .venv/bin/python scripts/wheel.py DIST
@@ -32,7 +32,7 @@ def bundled(dist: Path) -> list[str]:
             try:
                 rel = relative_path(name, fmi)
             except ValueError:
-                continue  # no such archive (the SSP in FMI 3.0)
+                continue  # no such archive (the SSPs in FMI 3.0)
             if not (dist / rel).is_file():
                 sys.exit(f"wheel: {dist / rel} is missing: build the archives first (cargo run --release -p fmu-build)")
             names.append(rel)

@@ -1,7 +1,8 @@
 """FMPy helpers for WingRockPlant.fmu and WingRockController.fmu: the closed loop (`cosimulate`,
-`ClosedLoop`), one archive alone (`simulate`, the command `wingrock-fmu-simulate`), the FMUs one by
-one (`Slave`, `MePlant`, `MeController`), docs/model.md §4 metrics
-(`wingrock_fmu.metrics`) and the parameter sweep over the FMUs on Dask (`wingrock_fmu.sweep`).
+`ClosedLoop`; through WingRockActuator.fmu with `actuator_fmu=`), one archive alone (`simulate`,
+the command `wingrock-fmu-simulate`), the FMUs one by one (`Slave`, `MePlant`, `MeController`),
+docs/model.md §4 metrics (`wingrock_fmu.metrics`) and the parameter sweep over the FMUs on Dask
+(`wingrock_fmu.sweep`).
 
     from wingrock_fmu import archive, cosimulate
     run = cosimulate(archive("plant"), archive("controller"),
@@ -28,6 +29,7 @@ from .cosim import (
     Status,
     Terminated,
     FMUError,
+    U_APPLIED,
     cosimulate,
     fmi2_callbacks,
     install_log_proxy,
@@ -38,4 +40,4 @@ from .cosim import (
 __all__ = ["COLUMNS", "ClosedLoop", "FMUError", "InputSignal", "Interface", "Logger", "MeController", "MePlant",
            "Ordering",
            "Result", "Slave", "StartValue", "Status", "Terminated", "archive", "cosimulate", "fmi2_callbacks",
-           "install_log_proxy", "nominal_times", "simulate", "step_sizes"]
+           "install_log_proxy", "nominal_times", "simulate", "step_sizes", "U_APPLIED"]

@@ -48,3 +48,32 @@ def test_open_loop_legends_fit_their_panels(monkeypatch, tmp_path):
     assert len(legends) == 3
     for ax, legend in legends:
         assert inside(legend.get_window_extent(renderer), ax.get_window_extent(renderer)), ax.get_title()
+
+
+def test_actuator_figure_legends_and_title_fit(monkeypatch, tmp_path):
+    """fig10 (python/figures.py `actuator`): four panels of the runs through the actuator, three
+    at the default limits ending in a runaway, one with the rate limit lifted."""
+    from types import SimpleNamespace
+
+    fig_module = script("figures")
+    t = np.linspace(0, 20, 20001)
+
+    def run(tau, rate_max, end):
+        m = t <= end
+        phi = np.sin(t[m]) + 0.1 * np.exp(t[m] - end)
+        data = SimpleNamespace(t=t[m], phi=phi, e1=phi - np.sin(t[m]), u=1e3 * np.sinh(3 * t[m]) * np.cos(5 * t[m]),
+                               u_applied=np.clip(20 * np.sin(5 * t[m]), -20, 20))
+        ended = end < 20
+        return SimpleNamespace(case="small", alpha=25.0, tau=tau, rate_max=rate_max, data=data,
+                               metrics={"runaway": end if ended else None, "suppressed": not ended, "rms_e1": 1e-3})
+
+    acts = [run(0.01, 80.0, 1.85), run(0.02, 80.0, 1.85), run(0.05, 80.0, 1.88), run(0.05, 200.0, 20.0)]
+    fig, renderer = drawn(fig_module, monkeypatch, lambda: fig_module.actuator(
+        acts, (0.01, 0.02, 0.05), (0.05, 200.0), tmp_path / "x.png"))
+    assert len(fig.axes) == 8
+    legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 2
+    for ax, legend in legends:
+        assert inside(legend.get_window_extent(renderer), ax.get_window_extent(renderer)), ax.get_title()
+    title = fig._suptitle
+    assert title is not None and inside(title.get_window_extent(renderer), fig.bbox), title.get_text()
