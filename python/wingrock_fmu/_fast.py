@@ -7,7 +7,8 @@ made once (`_Unit`), and FMPy's loaded entry points (`fmu.dll.fmi2GetReal`, ...)
 without argument conversion (`_fmpy.entry_point`). The FMUs write their outputs straight into a
 preallocated float64 array, one row per point in the order of the get calls; the inputs they read
 (φ, p for the controller; u for the plant, or with the actuator its u_cmd and the plant's u) are
-taken from the same row, so no Python float is made for a wired value. The columns are put in the package's order at the end (an exact copy).
+taken from the same row, so no Python float is made for a wired value. The columns are put in
+the package's order at the end (an exact copy).
 
 What stays as in the reference (`ClosedLoop.exchange` and `step` through FMPy's methods, run by
 `record`, and `reference=True`): the FMI calls and their order, hence the rows bit for bit and the
