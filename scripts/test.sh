@@ -45,12 +45,24 @@ ls "$WINGROCK_DIST"/wingrock_fmu-*.whl >/dev/null
 stage "Rust format and lints"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -q -- -D warnings
-stage "Rust tests"
-cargo test --workspace --release --no-fail-fast
+stage "Rust tests (the reproducible-archive test in the background)"
+# The reproducible-archive test builds a copy of the checkout from scratch with an empty
+# CARGO_HOME, mostly downloads and single-threaded steps: its binary runs beside the other tests
+# and the Python stages (run directly, so that no cargo lock is held meanwhile), its output
+# printed at the end.
+repro_test=another_folder_and_cargo_home_give_the_same_archives
+repro_bin=$(cargo test --release -q -p fmu-build --test reproducible --no-run --message-format=json |
+  python3 -c 'import json, sys
+print(next(m["executable"] for m in map(json.loads, sys.stdin)
+           if m.get("executable") and m["target"]["name"] == "reproducible" and m["profile"]["test"]))')
+repro_log=$(mktemp)
+"$repro_bin" --exact "$repro_test" --nocapture > "$repro_log" 2>&1 &
+repro=$!
+cargo test --workspace --release --no-fail-fast -- --skip "$repro_test"
 # valgrind is single-threaded: it runs beside the Python stages, its output printed after them.
 stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy), in the background"
 memcheck_log=$(mktemp)
-trap 'rm -f "$stamp" "$page" "$memcheck_log"' EXIT
+trap 'rm -f "$stamp" "$page" "$memcheck_log" "$repro_log"' EXIT
 scripts/memcheck.sh > "$memcheck_log" 2>&1 &
 memcheck=$!
 stage "Python types (mypy --strict over the package)"
@@ -61,12 +73,20 @@ set +e
 status=$?
 wait "$memcheck"
 memcheck_status=$?
+wait "$repro"
+repro_status=$?
 set -e
 stage "valgrind memcheck's output"
 cat "$memcheck_log"
+stage "the reproducible-archive test's output"
+cat "$repro_log"
 echo "test.sh: $((SECONDS - start)) s"
 if [ "$memcheck_status" -ne 0 ]; then
   echo "valgrind memcheck failed ($memcheck_status)" >&2
+  exit 1
+fi
+if [ "$repro_status" -ne 0 ]; then
+  echo "the reproducible-archive test failed ($repro_status)" >&2
   exit 1
 fi
 if [ "$status" -eq 5 ]; then
