@@ -53,7 +53,8 @@ stage "Rust tests (the reproducible-archive test in the background)"
 repro_test=another_folder_and_cargo_home_give_the_same_archives
 repro_bin=$(cargo test --release -q -p fmu-build --test reproducible --no-run --message-format=json |
   python3 -c 'import json, sys
-print(next(m["executable"] for m in map(json.loads, sys.stdin)
+messages = [json.loads(line) for line in sys.stdin]  # all of them: cargo must not write into a closed pipe
+print(next(m["executable"] for m in messages
            if m.get("executable") and m["target"]["name"] == "reproducible" and m["profile"]["test"]))')
 repro_log=$(mktemp)
 "$repro_bin" --exact "$repro_test" --nocapture > "$repro_log" 2>&1 &
