@@ -21,7 +21,18 @@ shellcheck -x scripts/*.sh .ci/run
 stage "the main command: scripts/study.sh"
 stamp=$(mktemp)
 page=$(mktemp)
-trap 'rm -f "$stamp" "$page"' EXIT
+repro='' memcheck='' repro_log='' memcheck_log=''
+# On any exit, a stage still running in the background stops with its children: each runs in a
+# session of its own (setsid), whose process group is killed.
+# shellcheck disable=SC2317 # (called by the trap)
+cleanup() {
+  local pid
+  for pid in $repro $memcheck; do
+    kill -- "-$pid" 2>/dev/null || true
+  done
+  rm -f "$stamp" "$page" "$repro_log" "$memcheck_log"
+}
+trap cleanup EXIT
 cp docs/results.md "$page"
 sleep 1 # file times have a resolution of a second or less: what study.sh writes is newer
 scripts/study.sh
@@ -59,7 +70,7 @@ messages = [json.loads(line) for line in sys.stdin]  # all of them: cargo must n
 print(next(m["executable"] for m in messages
            if m.get("executable") and m["target"]["name"] == "reproducible" and m["profile"]["test"]))')
 repro_log=$(mktemp)
-"$repro_bin" --exact "$repro_test" --nocapture > "$repro_log" 2>&1 &
+setsid "$repro_bin" --exact "$repro_test" --nocapture > "$repro_log" 2>&1 &
 repro=$!
 stage "Rust lints"
 cargo clippy --workspace --all-targets --release -q -- -D warnings
@@ -68,8 +79,7 @@ cargo test --workspace --release --no-fail-fast -- --skip "$repro_test"
 # valgrind is single-threaded: it runs beside the Python stages, its output printed after them.
 stage "valgrind memcheck (C master, FMU-state functions, logger re-entrancy), in the background"
 memcheck_log=$(mktemp)
-trap 'rm -f "$stamp" "$page" "$memcheck_log" "$repro_log"' EXIT
-scripts/memcheck.sh > "$memcheck_log" 2>&1 &
+setsid scripts/memcheck.sh > "$memcheck_log" 2>&1 &
 memcheck=$!
 stage "Python types (mypy --strict over the package)"
 .venv/bin/python -m mypy --strict python/wingrock_fmu
