@@ -635,10 +635,10 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
-    fn not_settable(&self, v: &Variable<M>, vr: u32) -> Outcome {
+    fn not_settable(&self, v: &Variable<M>) -> Outcome {
+        let (name, vr) = self.shown(v);
         refuse(format!(
-            "variable '{}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
-            v.name,
+            "variable '{name}' (vr {vr}, causality {}, variability {}) cannot be set in state {:?}",
             v.causality.as_str(),
             v.variability.as_str(),
             self.state
@@ -653,15 +653,22 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
-    fn invalid_value(v: &Variable<M>, vr: u32, msg: String) -> Outcome {
-        refuse(format!("variable '{}' (vr {vr}): {msg}", v.name))
+    fn invalid_value(&self, v: &Variable<M>, msg: String) -> Outcome {
+        let (name, vr) = self.shown(v);
+        refuse(format!("variable '{name}' (vr {vr}): {msg}"))
     }
 
     /// A value the model computed that may not reach the master (a non-finite Real).
     #[cold]
     #[inline(never)]
-    fn not_finite(&self, v: &Variable<M>, vr: u32, x: &dyn fmt::Display) -> Outcome {
-        refuse(format!("outputs at t = {} cannot be computed: '{}' (vr {vr}) = {x} is not finite", self.time, v.name))
+    fn not_finite(&self, v: &Variable<M>, x: &dyn fmt::Display) -> Outcome {
+        let (name, vr) = self.shown(v);
+        refuse(format!("outputs at t = {} cannot be computed: '{name}' (vr {vr}) = {x} is not finite", self.time))
+    }
+
+    /// How messages name `v` to this instance's master ([`crate::common::model::shown_name`]).
+    pub(crate) fn shown(&self, v: &Variable<M>) -> (std::borrow::Cow<'static, str>, u32) {
+        crate::common::model::shown_name(v, self.api, &self.model)
     }
 
     /// Look up every value reference, bring the outputs up to date, then read; a value that
@@ -686,7 +693,7 @@ impl<M: Model> Instance<M> {
             if let Some(v) = self.variable(t, vr) {
                 let x = read(v, &self.model);
                 if !valid(x) {
-                    return self.not_finite(v, vr, &x);
+                    return self.not_finite(v, &x);
                 }
                 *o = x;
             }
@@ -712,10 +719,10 @@ impl<M: Model> Instance<M> {
             let i = self.lookup_index(t, vr)?;
             let (v, setting) = (&M::VARIABLES[i], self.index.setting[i]);
             if setting.settable & now == 0 {
-                return self.not_settable(v, vr);
+                return self.not_settable(v);
             }
             if let Err(msg) = check(v, x) {
-                return Self::invalid_value(v, vr, msg);
+                return self.invalid_value(v, msg);
             }
             retunes |= setting.retunes;
         }
@@ -796,7 +803,7 @@ impl<M: Model> Instance<M> {
             if let Some(e) = self.index.real_entry(vr) {
                 let x = if e.flags & INDEPENDENT != 0 { self.time } else { (e.get)(&self.model) };
                 if !x.is_finite() {
-                    return self.not_finite(&M::VARIABLES[e.index as usize], vr, &x);
+                    return self.not_finite(&M::VARIABLES[e.index as usize], &x);
                 }
                 *o = x;
             }
@@ -897,10 +904,10 @@ impl<M: Model> Instance<M> {
             };
             let v = &M::VARIABLES[e.index as usize];
             if e.settable & now == 0 {
-                return self.not_settable(v, vr);
+                return self.not_settable(v);
             }
             if !x.is_finite() {
-                return Self::invalid_value(v, vr, format!("value {x} is not finite"));
+                return self.invalid_value(v, format!("value {x} is not finite"));
             }
         }
         Ok(())
@@ -1100,7 +1107,8 @@ impl<M: Model> Instance<M> {
                 None
             };
             if let Some(p) = problem {
-                return refuse(format!("variable '{}' (vr {vr}): {p}", v.name));
+                let (name, vr) = self.shown(v);
+                return refuse(format!("variable '{name}' (vr {vr}): {p}"));
             }
         }
         for (&vr, &x) in vrs.iter().zip(vals) {

@@ -3,7 +3,12 @@
 
 use crate::common::guid::Guid;
 pub use crate::common::outcome::{ModelResult, Refused, Verdict};
-use crate::common::variables::{Access, BaseType, Causality, EnumerationType, Initial, Unit, Variability, Variable};
+use std::borrow::Cow;
+
+use crate::common::machine::Api;
+use crate::common::variables::{
+    Access, BaseType, Causality, Dim, EnumerationType, Initial, Unit, Variability, Variable,
+};
 
 /// `DefaultExperiment` of the model description.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -247,6 +252,41 @@ pub fn value_of<M>(v: &Variable<M>, model: &M) -> Value {
         Access::Integer { get, .. } | Access::Enumeration { get, .. } => Value::Integer(get(model)),
         Access::Boolean { get, .. } => Value::Boolean(get(model)),
     }
+}
+
+/// The value of the structural parameter at `index` of the table in `model` (0 if it is no
+/// Integer variable, which the FMI 3.0 view rules out).
+pub fn structural_value<M: Model>(index: usize, model: &M) -> usize {
+    match M::VARIABLES[index].access {
+        Access::Integer { get, .. } => usize::try_from(get(model)).unwrap_or(0),
+        _ => 0,
+    }
+}
+
+/// The name and value reference by which a message names `v` to the master of an `api`
+/// instance. FMI 2.0: its own. FMI 3.0 names an element of an array by the array's value
+/// reference and the element's indices at the array's current size in `model`, as its model
+/// description does: `'c0[1,3]'` and the value reference of `c0` at m = 3, not the table row's.
+pub fn shown_name<M: Model>(v: &Variable<M>, api: Api, model: &M) -> (Cow<'static, str>, u32) {
+    let own = (Cow::Borrowed(v.name), v.value_reference);
+    let Some(e) = v.element_of.filter(|_| api == Api::Fmi3) else { return own };
+    let same_array = |w: &&Variable<M>| w.element_of.is_some_and(|f| f.array == e.array && f.index == 0);
+    let Some(first) = M::VARIABLES.iter().find(same_array) else { return own };
+    let name = match e.dims {
+        Some([_, cols]) => {
+            let cols = match cols {
+                Dim::Fixed(n) => n,
+                Dim::Parameter(vr) => M::VARIABLES
+                    .iter()
+                    .position(|w| w.value_reference == vr && w.causality == Causality::StructuralParameter)
+                    .map_or(0, |i| structural_value(i, model)),
+            }
+            .max(1);
+            Cow::Owned(format!("{}[{},{}]", e.array, e.index / cols + 1, e.index % cols + 1))
+        }
+        None => Cow::Borrowed(v.name),
+    };
+    (name, first.value_reference)
 }
 
 /// The variables both FMI versions have: the table but its [`Variable::fmi3_only`] variables,

@@ -100,10 +100,7 @@ impl Shape {
 fn extent_of<M: Model>(extent: Extent, model: &M) -> usize {
     match extent {
         Extent::Fixed(n) => n,
-        Extent::Parameter { index, .. } => match M::VARIABLES[index].access {
-            Access::Integer { get, .. } => usize::try_from(get(model)).unwrap_or(0),
-            _ => 0,
-        },
+        Extent::Parameter { index, .. } => crate::common::model::structural_value(index, model),
     }
 }
 

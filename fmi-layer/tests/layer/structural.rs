@@ -172,6 +172,30 @@ fn n_is_set_in_configuration_mode_only_and_within_its_bounds() {
     assert_eq!(f.f64s(&[VR_G], 4), [1.0, 2.0, 3.0, 4.0]);
 }
 
+/// A message names an element of g as the FMI 3.0 description does: by the array's value
+/// reference and the element's indices at the current n (not by the table row behind it, whose
+/// value reference FMI 3.0 does not have). FMI 2.0 names its own variables.
+#[test]
+fn messages_name_elements_by_the_array_and_their_indices_at_n() {
+    let f = configured(3);
+    let mut g = [1.0; 6];
+    for (k, name) in [(2, "g[1,3]"), (3, "g[2,1]"), (5, "g[2,3]")] {
+        g[k] = f64::NAN;
+        assert_eq!(f.set_f64(&[VR_G], &g), ERROR);
+        let log = taken(&f.log);
+        assert!(log.contains(&format!("variable '{name}' (vr {VR_G}): value NaN is not finite")), "{log}");
+        g[k] = 1.0;
+    }
+    let two = configured(2);
+    assert_eq!(two.set_f64(&[VR_G], &[1.0, 1.0, 1.0, f64::INFINITY]), ERROR);
+    let log = taken(&two.log);
+    assert!(log.contains(&format!("variable 'g[2,2]' (vr {VR_G}): value inf is not finite")), "{log}");
+    let f2 = Fmu::<Gains>::instantiate(fmi2Type_fmi2CoSimulation, true);
+    assert_eq!(f2.set_real(VR_G + 3, f64::NAN), ERROR);
+    let log = f2.log.dump();
+    assert!(log.contains(&format!("variable 'g[2,2]' (vr {}): value NaN is not finite", VR_G + 3)), "{log}");
+}
+
 #[test]
 fn fmi2_neither_lists_nor_serves_n_and_the_elements_beyond() {
     let f = Fmu::<Gains>::instantiate(fmi2Type_fmi2CoSimulation, true);

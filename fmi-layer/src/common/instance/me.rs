@@ -247,7 +247,7 @@ impl<M: Model> Instance<M> {
     ///   after a refused step or fmi3Terminate.
     pub fn parameter_known(&self, index: usize) -> Result<(), String> {
         let v = &M::VARIABLES[index];
-        let (name, vr, mode) = (v.name, v.value_reference, self.mode_name());
+        let ((name, vr), mode) = (self.shown(v), self.mode_name());
         if v.causality != Causality::Parameter || v.base_type() != BaseType::Real {
             return Err(format!("vKnown_ref: '{name}' (vr {vr}) is not a Real parameter"));
         }
@@ -290,12 +290,14 @@ impl<M: Model> Instance<M> {
             Causality::Input | Causality::Independent => Ok(v),
             _ if is_state::<M>(vr) => Ok(v),
             Causality::Parameter => self.parameter_known(index).map(|()| v).map_err(Refusal::error),
-            _ => refuse(format!(
-                "vKnown_ref: '{}' (vr {vr}, causality {}) is neither an input nor a continuous state (nor a \
-                 parameter or the independent variable)",
-                v.name,
-                v.causality.as_str()
-            )),
+            _ => {
+                let (name, vr) = self.shown(v);
+                refuse(format!(
+                    "vKnown_ref: '{name}' (vr {vr}, causality {}) is neither an input nor a continuous state (nor \
+                     a parameter or the independent variable)",
+                    v.causality.as_str()
+                ))
+            }
         }
     }
 
@@ -310,13 +312,18 @@ impl<M: Model> Instance<M> {
             return Ok(None);
         }
         let Some(f) = v.partials else {
-            return refuse(format!("'{}' declares no partial derivatives (against '{}')", v.name, k.name));
+            return refuse(format!(
+                "'{}' declares no partial derivatives (against '{}')",
+                self.shown(v).0,
+                self.shown(k).0
+            ));
         };
         let mut out = [f64::NAN];
         f(&self.model, t, &[k_vr], &mut out).map_err(|m| {
             Refusal::error(format!(
                 "the partial derivative of '{}' against '{}' at t = {t} cannot be computed: {m}",
-                v.name, k.name
+                self.shown(v).0,
+                self.shown(k).0
             ))
         })?;
         Ok(Some(out[0]))
@@ -342,9 +349,9 @@ impl<M: Model> Instance<M> {
         for &vr in unknowns {
             let v = self.real_variable(vr, "vUnknown_ref")?;
             if !(v.causality == Causality::Output || v.is_derivative()) {
+                let (name, vr) = self.shown(v);
                 return refuse(format!(
-                    "vUnknown_ref: '{}' (vr {vr}, causality {}) is neither an output nor a state derivative",
-                    v.name,
+                    "vUnknown_ref: '{name}' (vr {vr}, causality {}) is neither an output nor a state derivative",
                     v.causality.as_str()
                 ));
             }
@@ -352,7 +359,8 @@ impl<M: Model> Instance<M> {
         for (&vr, &seed) in knowns.iter().zip(dv_known) {
             let v = self.check_known(vr)?;
             if !seed.is_finite() {
-                return refuse(format!("dvKnown for '{}' (vr {vr}) is {seed}, not finite", v.name));
+                let (name, vr) = self.shown(v);
+                return refuse(format!("dvKnown for '{name}' (vr {vr}) is {seed}, not finite"));
             }
         }
         self.refresh()?;
@@ -362,13 +370,13 @@ impl<M: Model> Instance<M> {
             let v = self.real_variable(u, "vUnknown_ref")?;
             let partials = &mut partials[..v.depends_on.len()];
             if v.partials.is_none() && !v.depends_on.is_empty() {
-                return refuse(format!("'{}' declares no partial derivatives", v.name));
+                return refuse(format!("'{}' declares no partial derivatives", self.shown(v).0));
             }
             if let Some(f) = v.partials {
                 f(&self.model, t, v.depends_on, partials).map_err(|m| {
                     Refusal::error(format!(
                         "the partial derivatives of '{}' at t = {t} cannot be computed: {m}",
-                        v.name
+                        self.shown(v).0
                     ))
                 })?;
             }
@@ -382,7 +390,8 @@ impl<M: Model> Instance<M> {
                 // Against a known it does not depend on, the derivative is 0.
             }
             if !sum.is_finite() {
-                return refuse(format!("the directional derivative of '{}' at t = {t} is {sum}, not finite", v.name));
+                let name = self.shown(v).0;
+                return refuse(format!("the directional derivative of '{name}' at t = {t} is {sum}, not finite"));
             }
             *out = sum;
         }

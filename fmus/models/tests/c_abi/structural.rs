@@ -147,3 +147,29 @@ fn fmu_states_carry_m() {
     assert_eq!(two.restore_serialized(&bytes), ERROR);
     assert!(two.log.dump().contains("FMI 2.0 instance has its start value only"), "{}", two.log.dump());
 }
+
+/// At m = 3 a refused element of `c0` or `theta` is named as the FMI 3.0 description has it:
+/// the array's value reference and the element's indices at m = 3 (docs/fmi-versions.md quotes
+/// one).
+#[test]
+fn refusals_name_the_elements_at_m() {
+    let c = controller(3);
+    let (c0, theta) = (vr3::<C>("c0"), vr3::<C>("theta"));
+    for (k, name) in [(2, "c0[1,3]"), (4, "c0[2,2]")] {
+        let mut v = [0.0; 6];
+        v[k] = f64::NAN;
+        assert_eq!(c.set_f64(&[c0], &v), ERROR);
+        let log = c.log.dump();
+        let message = format!("variable '{name}' (vr {c0}): value NaN is not finite");
+        assert!(log.contains(&message), "{log}");
+        if k == 2 {
+            let page = include_str!("../../../../docs/fmi-versions.md");
+            assert!(page.contains(&format!("`{message}` at `m = 3`")), "docs/fmi-versions.md quotes another message");
+        }
+    }
+    c.ok(c.enter(0.0, None));
+    c.ok(c.exit());
+    assert_eq!(c.set_f64(&[theta], &[0.0; 9]), ERROR, "theta is an output");
+    let log = c.log.dump();
+    assert!(log.contains(&format!("variable 'theta[1,1]' (vr {theta}, causality output")), "{log}");
+}
