@@ -23,6 +23,8 @@
 # its CPU time per case against the monolithic loop's per 20-s case (the bench's figure); the
 # Dask sweep on 1 and 2 workers. With --against REV, REV's package, FMUs and `wingrock` are
 # measured the same way, in the same rounds.
+# With valgrind, a table of instructions per step of the three closed loops (callgrind), for
+# both trees with --against: counts, not times, so they compare trees on a loaded machine.
 # Uses $CARGO_TARGET_DIR if set (else target/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -73,8 +75,51 @@ bench() {
   (cd "$1" && WINGROCK_FMPY_NS=$3 CARGO_TARGET_DIR=$2 cargo bench --quiet -p wingrock-fmus --bench per_step)
 }
 
+# instructions TREE TARGET: instructions per 1 ms step of each closed loop, "core layer abi" (the
+# monolithic loop, the layer's Rust API, the C ABI), counted by callgrind: a run of two loops of
+# 20,000 steps minus a run of one, so the setup cancels. Unlike the times, the counts do not
+# depend on the machine's load.
+instructions() {
+  local bin loop n counts=()
+  bin=$(cd "$1" && CARGO_TARGET_DIR=$2 cargo bench --quiet --no-run -p wingrock-fmus --bench per_step \
+    --message-format=json | python3 -c 'import json, sys
+messages = [json.loads(line) for line in sys.stdin]
+print(next(m["executable"] for m in messages if m.get("executable") and m["target"]["name"] == "per_step"))')
+  for loop in core layer abi; do
+    for n in 1 2; do
+      (cd "$1/fmus/models" && CARGO_TARGET_DIR=$2 WINGROCK_PROFILE=$loop:$n valgrind --tool=callgrind \
+        --callgrind-out-file="$scratch/callgrind.$loop.$n" "$bin" >/dev/null 2>&1)
+    done
+    counts+=("$(python3 - "$scratch/callgrind.$loop" <<'EOF'
+import sys
+def total(path):
+    return next(int(line.split()[1]) for line in open(path) if line.startswith("summary:"))
+print(round((total(sys.argv[1] + ".2") - total(sys.argv[1] + ".1")) / 20000))
+EOF
+)")
+  done
+  echo "${counts[*]}"
+}
+
+# instructions_table LABEL COUNTS [LABEL COUNTS]: the table of what `instructions` counted.
+instructions_table() {
+  python3 - "$@" <<'EOF'
+import sys
+sides = [(sys.argv[k], [int(x) for x in sys.argv[k + 1].split()]) for k in range(1, len(sys.argv), 2)]
+print("Instructions per 1 ms step of the closed loop (callgrind: two loops of 20,000 steps minus one).")
+print()
+print("| closed loop | " + " | ".join(f"{label} | ratio" for label, _ in sides) + " |")
+print("|---|" + "---:|---:|" * len(sides))
+rows = ["monolithic Rust (`wingrock::sim`)", "layer's Rust `Instance` API", "C ABI of both cdylibs (Gauss–Seidel)"]
+for k, row in enumerate(rows):
+    print(f"| {row} | " + " | ".join(f"{c[k]} | {c[k] / c[0]:.2f}x" for _, c in sides) + " |")
+EOF
+}
+
 fmpy=
 if .venv/bin/python -c "import fmpy" 2>/dev/null; then fmpy=1; fi
+callgrind=
+if command -v valgrind >/dev/null; then callgrind=1; fi
 build "$here" "$target" after
 
 model=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
@@ -84,6 +129,10 @@ echo
 if [ -z "$against" ]; then
   bench "$here" "$target" "$([ -n "$fmpy" ] && fmpy_ns "$scratch/after")" | tee "$scratch/after.1"
   loop_sides=(--side now "$here" "$scratch/after" "$target/release/wingrock" "$scratch/after.1")
+  if [ -n "$callgrind" ]; then
+    echo
+    instructions_table now "$(instructions "$here" "$target")"
+  fi
 else
   # One folder per revision, kept for the next run: the build (which records its source path)
   # is then reused, and a checkout's old file times can never pass for a fresh build.
@@ -155,6 +204,11 @@ for label in runs["after"][0]:
         cols += [fmt(mono), fmt(fmu), ratio]
     print(f"| {label} | " + " | ".join(cols) + " |")
 EOF
+  if [ -n "$callgrind" ]; then
+    echo
+    instructions_table "$against" "$(instructions "$base" "$target/against-$rev/target")" \
+      now "$(instructions "$here" "$target")"
+  fi
   loop_sides=(--side "$against" "$base" "$scratch/before" "$target/against-$rev/target/release/wingrock"
               "$scratch/before.1,$scratch/before.2,$scratch/before.3"
               --side now "$here" "$scratch/after" "$target/release/wingrock"
@@ -167,4 +221,8 @@ fi
 if [ -z "$fmpy" ]; then
   echo
   echo "(FMPy row and the loop and sweep tables left out: no .venv with FMPy; run scripts/setup.sh)"
+fi
+if [ -z "$callgrind" ]; then
+  echo
+  echo "(instruction counts left out: no valgrind; scripts/setup.sh --tests installs it)"
 fi
