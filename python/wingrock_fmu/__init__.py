@@ -14,9 +14,9 @@ read from the archive. `archive` finds them in the installed wheel or in the che
 
 from .archives import archive
 from .single import simulate
-from .cosim import (
+from .cosim import ClosedLoop, cosimulate, nominal_times, step_sizes
+from .units import (
     COLUMNS,
-    ClosedLoop,
     InputSignal,
     Interface,
     Logger,
@@ -30,11 +30,8 @@ from .cosim import (
     Terminated,
     FMUError,
     U_APPLIED,
-    cosimulate,
     fmi2_callbacks,
     install_log_proxy,
-    nominal_times,
-    step_sizes,
 )
 
 __all__ = ["COLUMNS", "ClosedLoop", "FMUError", "InputSignal", "Interface", "Logger", "MeController", "MePlant",

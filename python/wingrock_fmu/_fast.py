@@ -24,17 +24,45 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from ctypes import Array, c_bool, c_double, c_int, c_size_t, c_uint, c_void_p, pointer
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 from fmpy.fmi2 import FMU2Model, FMU2Slave
 from fmpy.fmi3 import FMU3Model, FMU3Slave
 
 from . import _fmpy
-from .cosim import ClosedLoop, FloatArray, Result, Selection, Slave, Status, Terminated, input_value, to_records
+from .units import FloatArray, Ordering, Result, Selection, Slave, Status, Terminated, input_value, to_records
 
-if TYPE_CHECKING:
-    from .single import _Run
+#: A per-step input as a loop or a run resolves it: (FMU, value reference, signal).
+Stimulus = tuple[Slave, int, Callable[[float], float]]
+
+
+class Loop(Protocol):
+    """What `closed_loop` reads of a `wingrock_fmu.cosim.ClosedLoop` (whose `runs_fast` says when
+    it may stand in for the loop's own methods) and leaves set: the clock."""
+
+    time: float
+    plant: Slave
+    controller: Slave
+    actuator: Slave | None
+    names: list[str]
+    ordering: Ordering
+    inputs: list[Stimulus]
+    _p_out: Selection
+    _c_in: list[int]
+    _c_out: Selection
+    _p_u: list[int]
+    _a_in: list[int]
+    _a_out: Selection
+
+
+class Run(Protocol):
+    """What `single` reads of one archive's run (`wingrock_fmu.single`): its FMU, the outputs'
+    get call and the inputs by (name, value reference, signal)."""
+
+    slave: Slave
+    selection: Selection
+    inputs: list[tuple[str, int, Callable[[float], float]]]
 
 #: FMPy's classes the package instantiates, and the methods of each the reference loop calls (a
 #: run whose FMPy methods were replaced since this module was imported goes the reference way).
@@ -43,15 +71,14 @@ _FMPY_METHODS = {cls: {name: getattr(cls, name) for name in names} for cls, name
     (FMU2Model, ("getReal", "setReal", "fmi2GetReal", "fmi2SetReal")),
     (FMU3Slave, ("getFloat64", "setFloat64", "fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep")),
     (FMU3Model, ("getFloat64", "setFloat64", "fmi3GetFloat64", "fmi3SetFloat64")))}
-#: The package's methods this module stands in for.
-_LOOP_METHODS = {name: getattr(ClosedLoop, name) for name in ("exchange", "step", "_apply_inputs")}
+#: The package's methods of one FMU this module stands in for.
 _SLAVE_METHODS = {name: getattr(Slave, name) for name in ("get_floats", "set_floats", "step")}
 _SAMPLE = Slave.sample  # a Co-Simulation unit's sample(): nothing to do
 
 _FLOAT = 8  # bytes of a float64
 
 
-def _unit_replicated(slave: Slave) -> bool:
+def unit_replicated(slave: Slave) -> bool:
     """Whether the fast loop does for `slave` exactly what its methods do."""
     fmu = slave.fmu
     methods = _FMPY_METHODS.get(type(fmu))
@@ -69,12 +96,11 @@ def _unit_replicated(slave: Slave) -> bool:
     return slave.KIND != "co-simulation" or cls.step is _SLAVE_METHODS["step"]
 
 
-def replicates(loop: ClosedLoop) -> bool:
-    """Whether `closed_loop` does exactly what `record(loop, ...)` does: the loop's and its units'
-    methods are the package's own (not a subclass's or a patched instance's), the FMUs FMPy's
-    instances without an FMI call logger, and the wired values laid out as the package selects them."""
-    if any(getattr(type(loop), n) is not m or n in vars(loop) for n, m in _LOOP_METHODS.items()):
-        return False
+def replicates(loop: Loop) -> bool:
+    """Whether `closed_loop` does exactly what `loop`'s units and wiring do: the units' methods
+    are the package's own (not a subclass's or a patched instance's), the FMUs FMPy's instances
+    without an FMI call logger, and the wired values laid out as the package selects them. (The
+    loop's own methods are for `ClosedLoop.runs_fast` to check.)"""
     p_out, c_out = loop._p_out, loop._c_out
     laid_out = (list(p_out.picks or range(p_out.n_values))[:3] == [0, 1, 2] and len(loop._c_in) == 2
                 and len(loop._p_u) == 1 and (c_out.picks or [0])[0] == 0)
@@ -82,8 +108,8 @@ def replicates(loop: ClosedLoop) -> bool:
     if a is not None:
         a_out = loop._a_out
         laid_out = (laid_out and len(loop._a_in) == 1 and a_out.n_values == 1 and (a_out.picks or [0]) == [0]
-                    and a.KIND == "co-simulation" and _unit_replicated(a))
-    return laid_out and _unit_replicated(loop.plant) and _unit_replicated(loop.controller)
+                    and a.KIND == "co-simulation" and unit_replicated(a))
+    return laid_out and unit_replicated(loop.plant) and unit_replicated(loop.controller)
 
 
 class _Unit:
@@ -145,7 +171,7 @@ def _positions(selection: Selection) -> list[int]:
     return list(selection.picks) if selection.picks is not None else list(range(selection.n_values))
 
 
-def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> Result:
+def closed_loop(loop: Loop, hs: FloatArray, stamps: FloatArray | None) -> Result:
     """`record(loop, loop.names, hs, stamps)` on the FMUs' C functions (see the module's doc)."""
     p, c, a = loop.plant, loop.controller, loop.actuator
     P, C = _Unit(p), _Unit(c)
@@ -302,16 +328,7 @@ def closed_loop(loop: ClosedLoop, hs: FloatArray, stamps: FloatArray | None) -> 
     return Result(to_records(rows[:, columns], loop.names), status)
 
 
-def single_replicates(run: _Run) -> bool:
-    """Whether `single` does exactly what `record(run, ...)` does (see `replicates`)."""
-    from .single import _Run
-
-    if any(getattr(type(run), n) is not getattr(_Run, n) or n in vars(run) for n in ("exchange", "step")):
-        return False
-    return run.slave.KIND == "co-simulation" and _unit_replicated(run.slave)
-
-
-def single(run: _Run, names: Sequence[str], hs: FloatArray, stamps: FloatArray | None) -> Result:
+def single(run: Run, names: Sequence[str], hs: FloatArray, stamps: FloatArray | None) -> Result:
     """`record(run, names, hs, stamps)` for one archive (`simulate`) on its C functions: the
     inputs set, the outputs read into the row, the step, at each point."""
     slave = run.slave

@@ -29,19 +29,8 @@ from fmpy import read_model_description
 
 from . import _fast
 from ._versions import kind_of
-from .cosim import (
-    FMUError,
-    InputSignal,
-    Logger,
-    Result,
-    Slave,
-    StartValues,
-    input_value,
-    nominal_times,
-    record,
-    signal,
-    step_sizes,
-)
+from .cosim import nominal_times, record, step_sizes
+from .units import FMUError, InputSignal, Logger, Result, Slave, StartValues, input_value, signal
 
 __all__ = ["simulate", "main", "DEFAULT_STEP", "TIME"]
 
@@ -71,6 +60,13 @@ class _Run:
 
     def step(self, h: float) -> None:
         self.slave.step(h)
+
+    def runs_fast(self) -> bool:
+        """Whether `simulate` may take the fast loop (`wingrock_fmu._fast.single`): this run's
+        methods and its unit's are the package's own, and the unit is a Co-Simulation one."""
+        if any(getattr(type(self), n) is not getattr(_Run, n) or n in vars(self) for n in ("exchange", "step")):
+            return False
+        return self.slave.KIND == "co-simulation" and _fast.unit_replicated(self.slave)
 
 
 def _checked_inputs(slave: Slave, inputs: Mapping[str, InputSignal]) -> Mapping[str, InputSignal]:
@@ -115,7 +111,7 @@ def simulate(archive: str, start_values: StartValues | None = None, stop: float 
     with Slave.load(archive, Path(archive).stem, start_values, stop_time=stop, logger=logger) as slave:
         names = [e for o in (default_outputs(slave) if outputs is None else outputs) for e in slave.elements(o)]
         run = _Run(slave, inputs or {}, names)
-        if not reference and _fast.single_replicates(run):
+        if not reference and run.runs_fast():
             return _fast.single(run, [TIME, *names], hs, nominal_times(step, stop))
         return record(run, [TIME, *names], hs, nominal_times(step, stop))
 

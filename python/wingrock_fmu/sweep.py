@@ -39,8 +39,9 @@ import numpy as np
 from fmpy import extract, read_model_description
 
 from ._fmpy import FMICallException
-from .cosim import ClosedLoop, Interface, Ordering, Result, Slave, StartValue, model_reason, nominal_times, step_sizes
+from .cosim import ClosedLoop, nominal_times, step_sizes
 from .metrics import POSITION_TOL, VELOCITY_TOL, WINDOW, chattering_index, rms, settling_time
+from .units import Interface, Ordering, Result, Slave, StartValue, model_reason
 
 #: A parameter value: a number, a Boolean, or a name (algorithm, ordering, interface).
 Value: TypeAlias = "float | bool | str"

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from wingrock_fmu import ClosedLoop, FMUError, Terminated, _fast, nominal_times, simulate, step_sizes
+from wingrock_fmu import ClosedLoop, FMUError, Terminated, nominal_times, simulate, step_sizes
 from wingrock_fmu import sweep as fmu_sweep
 
 LARGE = {"alpha": 25, "phi0": 1.8, "p0": 1.0}
@@ -47,7 +47,7 @@ def outcome(make: Callable[..., ClosedLoop], reference: bool, steps: Any, times:
     with make(logger=lambda *r: records.append(r)) as loop:
         if prepare is not None:
             prepare(loop)
-        assert _fast.replicates(loop), "the fast loop would not run for this loop"
+        assert loop.runs_fast(), "the fast loop would not run for this loop"
         got: dict[str, Any] = {}
         try:
             run = loop.run(steps, times, reference=reference)
@@ -171,7 +171,7 @@ def test_a_replaced_method_runs_the_reference_loop(plant_fmu, controller_fmu, mo
         calls = []
         real = loop.plant.step
         monkeypatch.setattr(loop.plant, "step", lambda h: (calls.append(h), real(h)))
-        assert not _fast.replicates(loop)
+        assert not loop.runs_fast()
         run = loop.run(np.full(10, 1e-3))
     assert len(run) == 11 and len(calls) == 10
 
@@ -307,10 +307,10 @@ def test_an_fmi3_actuator_in_an_fmi2_loop(plant_fmu, controller_fmu, actuator_fm
 
 def test_a_replaced_actuator_method_runs_the_reference_loop(plant_fmu, controller_fmu, actuator_fmu, monkeypatch):
     with ClosedLoop(plant_fmu, controller_fmu, actuator_fmu=actuator_fmu) as loop:
-        assert loop.actuator is not None and _fast.replicates(loop)
+        assert loop.actuator is not None and loop.runs_fast()
         calls = []
         real = loop.actuator.step
         monkeypatch.setattr(loop.actuator, "step", lambda h: (calls.append(h), real(h)))
-        assert not _fast.replicates(loop)
+        assert not loop.runs_fast()
         run = loop.run(np.full(10, 1e-3))
     assert len(run) == 11 and len(calls) == 10
