@@ -82,9 +82,7 @@ bench() {
 instructions() {
   local bin loop n counts=()
   bin=$(cd "$1" && CARGO_TARGET_DIR=$2 cargo bench --quiet --no-run -p wingrock-fmus --bench per_step \
-    --message-format=json | python3 -c 'import json, sys
-messages = [json.loads(line) for line in sys.stdin]
-print(next(m["executable"] for m in messages if m.get("executable") and m["target"]["name"] == "per_step"))')
+    --message-format=json | python3 "$here/scripts/cargo_executable.py" per_step)
   for loop in core layer abi; do
     for n in 1 2; do
       (cd "$1/fmus/models" && CARGO_TARGET_DIR=$2 WINGROCK_PROFILE=$loop:$n valgrind --tool=callgrind \

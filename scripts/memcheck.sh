@@ -58,11 +58,6 @@ echo "== memcheck: logger re-entrancy (fmi-layer tests/layer/hardening.rs)"
 # built the binary already (with `-p fmi-layer` alone, fmi-layer and its dependencies were compiled
 # again with other features).
 layer=$(cargo test --release -q --workspace --test layer --no-run --message-format=json 2>/dev/null |
-    python3 -c '
-import json, sys
-for line in sys.stdin:
-    m = json.loads(line)
-    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "layer" and m.get("executable"):
-        print(m["executable"])')
+  python3 scripts/cargo_executable.py layer)
 "${vg[@]}" "$layer" hardening:: --test-threads=1 -q
 echo "memcheck: 0 errors, 0 bytes definitely lost"

@@ -65,10 +65,7 @@ stage "the reproducible-archive test, in the background"
 # second time with other features).
 repro_test=another_folder_and_cargo_home_give_the_same_archives
 repro_bin=$(cargo test --workspace --release -q --test reproducible --no-run --message-format=json |
-  python3 -c 'import json, sys
-messages = [json.loads(line) for line in sys.stdin]  # all of them: cargo must not write into a closed pipe
-print(next(m["executable"] for m in messages
-           if m.get("executable") and m["target"]["name"] == "reproducible" and m["profile"]["test"]))')
+  python3 scripts/cargo_executable.py reproducible)
 repro_log=$(mktemp)
 setsid "$repro_bin" --exact "$repro_test" --nocapture > "$repro_log" 2>&1 &
 repro=$!
